@@ -1,0 +1,64 @@
+"""The ``graspopt`` command line."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+
+from . import __version__
+from .errors import GraspOptError
+from .examples import EXAMPLES, example
+from .quality import METHODS, quality
+
+DEMO_METHODS = ["hull"]
+
+
+def _demo(args: argparse.Namespace) -> int:
+    rows = []
+    for name in args.examples or ["paper-triangle", "sphere-tetrahedron"]:
+        grasp = example(name)
+        for norm in ("l1", "linf"):
+            for method in args.methods:
+                result = quality(grasp, norm, method=method)
+                rows.append(
+                    (name, norm, method, f"{result.value:.6f}", "yes" if result.force_closure else "no",
+                     f"{result.seconds * 1e3:.2f}")
+                )
+    header = ("grasp", "norm", "method", "Q", "force closure", "ms")
+    widths = [max(len(str(r[k])) for r in [header, *rows]) for k in range(len(header))]
+    for row in [header, tuple("-" * w for w in widths), *rows]:
+        print("  ".join(str(c).ljust(w) for c, w in zip(row, widths)).rstrip())
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of ``graspopt``."""
+    parser = argparse.ArgumentParser(prog="graspopt", description=__doc__)
+    parser.add_argument("--version", action="version", version=f"graspopt {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True)
+    demo = sub.add_parser("demo", help="evaluate the built-in example grasps and print a table")
+    demo.add_argument(
+        "examples", nargs="*", metavar="EXAMPLE",
+        help=f"examples to run (default: paper-triangle sphere-tetrahedron); any of {', '.join(EXAMPLES)}",
+    )
+    demo.add_argument(
+        "--methods", type=lambda s: s.split(","), default=DEMO_METHODS,
+        help=f"comma-separated methods among {', '.join(METHODS)} (default: {','.join(DEMO_METHODS)})",
+    )
+    demo.set_defaults(run=_demo)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``graspopt`` console script."""
+    args = build_parser().parse_args(argv)
+    try:
+        return int(args.run(args))
+    except GraspOptError as exc:
+        print(f"graspopt: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

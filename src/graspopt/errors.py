@@ -1,0 +1,43 @@
+"""The graspopt error hierarchy.
+
+Every error graspopt raises on purpose derives from :class:`GraspOptError`, so a caller can catch the
+library's errors in one clause. Errors raised by a backend (numpy, qhull, a solver) are re-raised as
+one of these, chained with ``from exc`` so the original stays visible in a debugger but never reaches a
+user as a bare traceback.
+"""
+
+from __future__ import annotations
+
+
+class GraspOptError(Exception):
+    """Base class of every error graspopt raises."""
+
+
+class InvalidGraspError(GraspOptError, ValueError):
+    """A grasp, a contact, a force set or an option is malformed (the message names the argument)."""
+
+
+class InvalidGeometryError(GraspOptError, ValueError):
+    """A polygon or other object geometry is malformed (too few vertices, zero area, self-intersecting)."""
+
+
+class SolverError(GraspOptError, RuntimeError):
+    """A solver failed, or returned an answer too inaccurate to trust."""
+
+
+class SolverNotFoundError(GraspOptError, LookupError):
+    """The requested solver is unknown or not installed (the message lists what is installed)."""
+
+
+class ProblemTooLargeError(GraspOptError):
+    """A method refuses a problem past its documented size limit (the message names the alternative)."""
+
+
+__all__ = [
+    "GraspOptError",
+    "InvalidGeometryError",
+    "InvalidGraspError",
+    "ProblemTooLargeError",
+    "SolverError",
+    "SolverNotFoundError",
+]

@@ -1,0 +1,83 @@
+"""Results are data: frozen dataclasses that carry the value, its certificate and how it was got."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from .contacts import FloatArray
+
+
+@dataclass(frozen=True)
+class QualityResult:
+    """A grasp quality value and how it was obtained.
+
+    Attributes
+    ----------
+    value : float
+        The quality Q (0 when the grasp is not force closure).
+    lower, upper : float
+        A certified bracket ``lower <= Q <= upper``. Exact methods give ``lower == upper`` to
+        rounding; a sampled upper bound gives ``lower = 0`` unless a bound is known.
+    force_closure : bool
+        Whether the origin is strictly inside the wrench set.
+    norm : str
+        The force set (``"l1"``, ``"linf"``, ``"weighted"``, ...).
+    method : str
+        ``"hull"``, ``"sampled"`` or ``"exact"``.
+    solver : str or None
+        The backend that solved the programs, or ``None`` for closed forms and qhull.
+    worst_direction : ndarray or None
+        Unit wrench direction along which the grasp is weakest: the normal of the facet (or
+        supporting hyperplane) of the wrench set nearest to the origin. For a grasp that is not
+        force closure, a direction ``u`` with ``u . w <= 0`` for every achievable wrench.
+    seconds : float
+        Wall time of the computation.
+    iterations : int
+        Iterations (or programs solved) of the method.
+    status : str
+        ``"optimal"``, ``"not_force_closure"``, ``"degenerate"``, ``"max_iterations"``, ...
+    details : dict
+        Method-specific information (facet counts, per-direction tables, the reason for Q = 0).
+    """
+
+    value: float
+    lower: float
+    upper: float
+    force_closure: bool
+    norm: str
+    method: str
+    solver: str | None = None
+    worst_direction: FloatArray | None = None
+    seconds: float = 0.0
+    iterations: int = 0
+    status: str = "optimal"
+    details: dict[str, Any] = field(default_factory=dict, compare=False)
+
+    @property
+    def gap(self) -> float:
+        """Width ``upper - lower`` of the certified bracket."""
+        return self.upper - self.lower
+
+    def check(self, rtol: float = 1e-9) -> None:
+        """Raise ``AssertionError`` unless the bracket is ordered and contains the value."""
+        slack = rtol * max(1.0, abs(self.upper))
+        assert self.lower <= self.value + slack, (self.lower, self.value)
+        assert self.value <= self.upper + slack, (self.value, self.upper)
+        assert self.force_closure == (self.value > 0), (self.force_closure, self.value)
+
+    def __repr__(self) -> str:
+        bracket = "" if self.gap <= 1e-12 * max(1.0, self.upper) else f" in [{self.lower:.6g}, {self.upper:.6g}]"
+        solver = f", solver={self.solver!r}" if self.solver else ""
+        return (
+            f"QualityResult(Q={self.value:.6g}{bracket}, norm={self.norm!r}, method={self.method!r}"
+            f"{solver}, force_closure={self.force_closure}, status={self.status!r})"
+        )
+
+
+def unit(vector: FloatArray) -> FloatArray:
+    """``vector`` scaled to unit length (unchanged if it is zero)."""
+    length = float(np.linalg.norm(vector))
+    return vector / length if length > 0 else vector

@@ -1,0 +1,42 @@
+"""Shared fixtures and grasp generators for the test-suite."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+sys.path.insert(0, str(Path(__file__).parent))
+
+import graspopt  # noqa: E402
+
+
+def random_grasp(
+    rng: np.random.Generator,
+    n: int,
+    dim: int = 3,
+    edges: int = 8,
+    mu: float | tuple[float, float] = (0.2, 1.0),
+    **options: object,
+) -> graspopt.Grasp:
+    """Contacts on the unit sphere (or circle) with normals tilted inwards at random."""
+    points = rng.normal(size=(n, dim))
+    points /= np.linalg.norm(points, axis=1, keepdims=True)
+    normals = -points + 0.4 * rng.normal(size=(n, dim))
+    mus = rng.uniform(*mu, size=n) if isinstance(mu, tuple) else mu
+    return graspopt.Grasp(points, normals, mus, edges=edges, **options)  # type: ignore[arg-type]
+
+
+def random_rotation(rng: np.random.Generator, dim: int) -> np.ndarray:
+    q, r = np.linalg.qr(rng.normal(size=(dim, dim)))
+    q = q * np.sign(np.diag(r))
+    if np.linalg.det(q) < 0:
+        q[:, 0] = -q[:, 0]
+    return q
+
+
+@pytest.fixture
+def rng() -> np.random.Generator:
+    return np.random.default_rng(20261213)

@@ -1,0 +1,32 @@
+"""Named tolerances for the test-suite (in the manner of qpbenchmark's tolerance.py)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Tolerance:
+    """An absolute plus relative tolerance with a name that says what it is for."""
+
+    name: str
+    rtol: float
+    atol: float = 0.0
+
+    def close(self, actual: float, expected: float) -> bool:
+        return bool(np.isclose(actual, expected, rtol=self.rtol, atol=self.atol))
+
+    def assert_close(self, actual: float, expected: float, what: str = "") -> None:
+        assert self.close(actual, expected), (
+            f"{what or self.name}: {actual!r} != {expected!r} "
+            f"(rtol={self.rtol:g}, atol={self.atol:g}, diff={actual - expected:.3g})"
+        )
+
+
+CLOSED_FORM = Tolerance("hull against a derived closed form", rtol=1e-9, atol=1e-12)
+INVARIANCE = Tolerance("same quality after a rigid motion or rescaling", rtol=1e-7, atol=1e-10)
+EXACT_VS_HULL = Tolerance("exact method against the hull on polyhedral sets", rtol=1e-9, atol=1e-11)
+ORDERING = 1e-9
+"""Slack allowed in inequalities such as Q_inf >= Q1 (relative to the larger value)."""
