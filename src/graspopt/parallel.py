@@ -1,0 +1,295 @@
+r"""Run a function over many items: serially, on a local process pool, or on a Dask cluster.
+
+:func:`parallel_map` is the one scale-out primitive of graspopt; :func:`graspopt.quality_many` and
+:mod:`graspopt.study` call it. Whatever runs the work, the answer is the list
+``[func(x) for x in items]`` in the order of ``items``.
+
+* ``client=None, processes=None`` (or 1), or a batch too small to be worth a pool: in-process, no
+  overhead.
+* ``processes=k > 1``: a local :class:`concurrent.futures.ProcessPoolExecutor` with the ``spawn``
+  start method (safe with threads and on every OS), so ``func`` must be a picklable top-level
+  function and the caller's main module must be importable (guard scripts with
+  ``if __name__ == "__main__":``).
+* ``client=`` a :class:`dask.distributed.Client`, or a scheduler address such as
+  ``"tcp://HOST:8786"``: the items are sent in chunks to the cluster (``pip install
+  "graspopt[dask]"``).
+
+Items are grouped in chunks so one task carries many small evaluations; the default chunk size
+gives each worker about four chunks, which amortises the per-task overhead and still balances load.
+"""
+
+from __future__ import annotations
+
+import math
+import multiprocessing
+import os
+import pickle
+import sys
+import time
+from collections.abc import Callable, Iterable, Sequence
+from concurrent.futures import ProcessPoolExecutor
+from typing import Any, TextIO, TypeVar
+
+from .errors import GraspOptError, InvalidGraspError
+
+T = TypeVar("T")
+R = TypeVar("R")
+
+SERIAL_BELOW = 8
+"""With fewer items than this, a local pool is not worth starting: the work runs in-process."""
+
+CHUNKS_PER_WORKER = 4
+"""Default number of chunks per worker (load balance against per-task overhead)."""
+
+CONNECT_TIMEOUT = 10.0
+"""Seconds to wait for a Dask scheduler given by address."""
+
+DASK_EXTRA = 'pip install "graspopt[dask]"'
+
+
+class ParallelError(GraspOptError, RuntimeError):
+    """A pool or cluster could not run the work (not an error raised by the function itself)."""
+
+
+class MissingDependencyError(GraspOptError, ImportError):
+    """An optional dependency is missing; the message names the pip extra that installs it."""
+
+
+class ProgressBar:
+    """A dependency-free one-line progress bar on stderr: ``[#####-----] 50/100  12.3 s``.
+
+    Examples
+    --------
+    >>> import io
+    >>> bar = ProgressBar(4, stream=io.StringIO(), width=4)
+    >>> bar.advance(2); bar.close()
+    >>> bar.stream.getvalue().splitlines()[-1].split()[0]
+    '[##--]'
+    """
+
+    def __init__(self, total: int, *, stream: TextIO | None = None, width: int = 30) -> None:
+        self.total = max(0, int(total))
+        self.done = 0
+        self.width = width
+        self.stream = sys.stderr if stream is None else stream
+        self.start = time.perf_counter()
+        self._draw()
+
+    def _draw(self) -> None:
+        filled = self.width if self.total == 0 else self.width * self.done // self.total
+        bar = "#" * filled + "-" * (self.width - filled)
+        elapsed = time.perf_counter() - self.start
+        self.stream.write(f"\r[{bar}] {self.done}/{self.total}  {elapsed:.1f} s")
+        self.stream.flush()
+
+    def advance(self, steps: int = 1) -> None:
+        """Count ``steps`` more units as done and redraw."""
+        self.done = min(self.total, self.done + steps)
+        self._draw()
+
+    def close(self) -> None:
+        """Finish the line."""
+        self._draw()
+        self.stream.write("\n")
+        self.stream.flush()
+
+
+def _run_chunk(func: Callable[[T], R], chunk: Sequence[T]) -> list[R]:
+    """Apply ``func`` to every item of one chunk (a top-level function, so it pickles)."""
+    return [func(item) for item in chunk]
+
+
+def chunked(items: Sequence[T], size: int) -> list[list[T]]:
+    """Consecutive chunks of ``items`` of length ``size`` (the last may be shorter).
+
+    Examples
+    --------
+    >>> chunked([1, 2, 3, 4, 5], 2)
+    [[1, 2], [3, 4], [5]]
+    """
+    return [list(items[k : k + size]) for k in range(0, len(items), size)]
+
+
+def default_chunksize(n_items: int, workers: int) -> int:
+    r"""Chunk size giving each worker about :data:`CHUNKS_PER_WORKER` chunks.
+
+    .. math:: \text{chunksize} = \max\Bigl(1, \Bigl\lceil \frac{N}{4 w} \Bigr\rceil\Bigr)
+
+    Examples
+    --------
+    >>> default_chunksize(100, 2)
+    13
+    """
+    return max(1, math.ceil(n_items / (CHUNKS_PER_WORKER * max(1, workers))))
+
+
+def _check_positive(name: str, value: int | None) -> None:
+    if value is None:
+        return
+    if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+        raise InvalidGraspError(f"{name} must be a positive integer or None, got {value!r}")
+
+
+def _collect(futures: Sequence[Any], progress: bool) -> list[Any]:
+    """Concatenate the chunk results of ``futures`` in order, advancing a bar per chunk."""
+    bar = ProgressBar(len(futures)) if progress else None
+    results: list[Any] = []
+    try:
+        for future in futures:
+            results.extend(future.result())
+            if bar is not None:
+                bar.advance()
+    finally:
+        if bar is not None:
+            bar.close()
+    return results
+
+
+def _serial(func: Callable[[T], R], items: Sequence[T], progress: bool) -> list[R]:
+    if not progress:
+        return [func(item) for item in items]
+    bar = ProgressBar(len(items))
+    try:
+        results = []
+        for item in items:
+            results.append(func(item))
+            bar.advance()
+        return results
+    finally:
+        bar.close()
+
+
+def _local_pool(
+    func: Callable[[T], R], items: Sequence[T], processes: int, chunksize: int, progress: bool
+) -> list[R]:
+    chunks = chunked(items, chunksize)
+    context = multiprocessing.get_context("spawn")
+    try:
+        workers = min(processes, len(chunks))
+        with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
+            futures = [pool.submit(_run_chunk, func, chunk) for chunk in chunks]
+            results: list[R] = _collect(futures, progress)
+    except (pickle.PicklingError, AttributeError, TypeError) as exc:
+        if isinstance(exc, pickle.PicklingError) or "pickle" in str(exc).lower():
+            raise ParallelError(
+                f"cannot send {getattr(func, '__name__', func)!r} to worker processes: give a "
+                f"top-level function of an importable module ({exc})"
+            ) from exc
+        raise
+    except OSError as exc:  # could not start processes
+        raise ParallelError(f"the local process pool failed to start: {exc}") from exc
+    return results
+
+
+def _dask_client(client: Any) -> tuple[Any, bool]:
+    """A ``dask.distributed.Client`` for ``client`` and whether we created it (then we close it)."""
+    try:
+        from dask import distributed
+    except ImportError as exc:
+        raise MissingDependencyError(
+            f"running on a Dask cluster needs dask.distributed: {DASK_EXTRA}"
+        ) from exc
+    if isinstance(client, str):
+        try:
+            return distributed.Client(client, timeout=CONNECT_TIMEOUT), True
+        except (OSError, TimeoutError) as exc:
+            raise ParallelError(
+                f"cannot connect to the Dask scheduler at {client!r} "
+                f"within {CONNECT_TIMEOUT:g} s: {exc}"
+            ) from exc
+    if isinstance(client, distributed.Client):
+        return client, False
+    raise InvalidGraspError(
+        f"client must be a dask.distributed.Client or a scheduler address 'tcp://HOST:PORT', "
+        f"got {type(client).__name__}"
+    )
+
+
+def _dask_workers(client: Any) -> int:
+    try:
+        return max(1, sum(client.nthreads().values()))
+    except Exception:  # a client that cannot tell: assume one worker thread
+        return 1
+
+
+def _dask(
+    func: Callable[[T], R], items: Sequence[T], client: Any, chunksize: int | None, progress: bool
+) -> list[R]:
+    dask_client, owned = _dask_client(client)
+    try:
+        size = chunksize or default_chunksize(len(items), _dask_workers(dask_client))
+        chunks = chunked(items, size)
+        futures = [dask_client.submit(_run_chunk, func, chunk, pure=False) for chunk in chunks]
+        results: list[R] = _collect(futures, progress)
+        return results
+    finally:
+        if owned:
+            dask_client.close()
+
+
+def parallel_map(
+    func: Callable[[T], R],
+    items: Iterable[T],
+    *,
+    client: Any = None,
+    processes: int | None = None,
+    chunksize: int | None = None,
+    progress: bool = False,
+) -> list[R]:
+    """``[func(x) for x in items]``, in order, possibly on a process pool or a Dask cluster.
+
+    Parameters
+    ----------
+    func : callable
+        A picklable top-level function of one argument (for pools and clusters).
+    items : iterable
+        The arguments; materialised into a list first.
+    client : dask.distributed.Client or str, optional
+        Run on this Dask cluster (a client or a scheduler address ``"tcp://HOST:8786"``; an address
+        opens a client that is closed at the end). Takes precedence over ``processes``.
+    processes : int, optional
+        Number of local worker processes. ``None`` or 1 runs in-process; so does a batch of fewer
+        than :data:`SERIAL_BELOW` items. ``-1`` uses every CPU (``os.cpu_count()``).
+    chunksize : int, optional
+        Items per task; default from :func:`default_chunksize`.
+    progress : bool
+        Draw a progress bar on stderr (advanced per chunk on pools and clusters).
+
+    Returns
+    -------
+    list
+        ``func(item)`` for every item, in the order of ``items``. An exception raised by ``func``
+        propagates unchanged (the first one, in item order).
+
+    Examples
+    --------
+    >>> parallel_map(abs, [-1, 2, -3])
+    [1, 2, 3]
+    >>> parallel_map(abs, range(-20, 0), processes=2)[:3]
+    [20, 19, 18]
+    """
+    seq = list(items)
+    if processes == -1:
+        processes = os.cpu_count() or 1
+    _check_positive("processes", processes)
+    _check_positive("chunksize", chunksize)
+    if not seq:
+        return []
+    if client is not None:
+        return _dask(func, seq, client, chunksize, progress)
+    if processes is None or processes == 1 or len(seq) < SERIAL_BELOW:
+        return _serial(func, seq, progress)
+    size = chunksize or default_chunksize(len(seq), processes)
+    return _local_pool(func, seq, processes, size, progress)
+
+
+__all__ = [
+    "CHUNKS_PER_WORKER",
+    "SERIAL_BELOW",
+    "MissingDependencyError",
+    "ParallelError",
+    "ProgressBar",
+    "chunked",
+    "default_chunksize",
+    "parallel_map",
+]

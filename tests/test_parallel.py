@@ -1,0 +1,165 @@
+"""parallel_map: order, in-process fast path, local process pool, Dask cluster, errors."""
+
+from __future__ import annotations
+
+import io
+import os
+import sys
+
+import pytest
+
+import graspopt
+from graspopt import examples, parallel
+from graspopt.parallel import (
+    SERIAL_BELOW,
+    MissingDependencyError,
+    ParallelError,
+    ProgressBar,
+    chunked,
+    default_chunksize,
+    parallel_map,
+)
+
+
+def square_with_pid(x: int) -> tuple[int, int]:
+    """A top-level (picklable) function that also says which process ran it."""
+    return x * x, os.getpid()
+
+
+def fail_on_seven(x: int) -> int:
+    if x == 7:
+        raise ValueError(f"item {x} is bad")
+    return x
+
+
+def test_serial_keeps_order_and_runs_in_process() -> None:
+    items = list(range(SERIAL_BELOW + 5))
+    out = parallel_map(square_with_pid, items)
+    assert [v for v, _ in out] == [x * x for x in items]
+    assert {pid for _, pid in out} == {os.getpid()}
+
+
+def test_small_batch_skips_the_pool() -> None:
+    items = list(range(SERIAL_BELOW - 1))
+    out = parallel_map(square_with_pid, items, processes=2)
+    assert {pid for _, pid in out} == {os.getpid()}
+
+
+def test_empty_input() -> None:
+    assert parallel_map(square_with_pid, [], processes=2) == []
+
+
+def test_process_pool_matches_serial_in_order() -> None:
+    items = list(range(-15, 25))
+    out = parallel_map(square_with_pid, items, processes=2, chunksize=3)
+    assert [v for v, _ in out] == [x * x for x in items]
+    assert os.getpid() not in {pid for _, pid in out}
+
+
+def test_process_pool_runs_graspopt_quality() -> None:
+    grasps = [examples.antipodal_pair(mu=0.1 + 0.05 * k) for k in range(SERIAL_BELOW + 2)]
+    local = [graspopt.quality(g, "l1", method="hull").value for g in grasps]
+    pooled = parallel_map(_hull_l1, grasps, processes=2)
+    assert pooled == local
+
+
+def _hull_l1(grasp: graspopt.Grasp) -> float:
+    return graspopt.quality(grasp, "l1", method="hull").value
+
+
+def test_function_errors_propagate_from_the_pool() -> None:
+    with pytest.raises(ValueError, match="item 7 is bad"):
+        parallel_map(fail_on_seven, range(20), processes=2)
+    with pytest.raises(ValueError, match="item 7 is bad"):
+        parallel_map(fail_on_seven, range(20))
+
+
+def test_unpicklable_function_is_a_clear_error() -> None:
+    with pytest.raises(ParallelError, match="top-level function"):
+        parallel_map(lambda x: x, range(20), processes=2)
+
+
+@pytest.mark.parametrize("bad", [0, -2, 1.5, True])
+def test_bad_processes_or_chunksize(bad: object) -> None:
+    with pytest.raises(graspopt.InvalidGraspError, match="processes"):
+        parallel_map(abs, [1, 2], processes=bad)  # type: ignore[arg-type]
+    with pytest.raises(graspopt.InvalidGraspError, match="chunksize"):
+        parallel_map(abs, [1, 2], chunksize=bad)  # type: ignore[arg-type]
+
+
+def test_chunking_helpers() -> None:
+    items = list(range(11))
+    chunks = chunked(items, 4)
+    assert [len(c) for c in chunks] == [4, 4, 3]
+    assert [x for c in chunks for x in c] == items
+    size = default_chunksize(1000, 2)
+    assert len(chunked(list(range(1000)), size)) <= 4 * 2
+    assert default_chunksize(1, 8) == 1
+
+
+def test_progress_bar_draws_to_the_end() -> None:
+    stream = io.StringIO()
+    bar = ProgressBar(3, stream=stream, width=6)
+    for _ in range(3):
+        bar.advance()
+    bar.close()
+    last = stream.getvalue().strip().split("\r")[-1]
+    assert last.startswith("[######] 3/3")
+
+
+def test_progress_goes_to_stderr(capsys: pytest.CaptureFixture[str]) -> None:
+    parallel_map(abs, range(-3, 0), progress=True)
+    err = capsys.readouterr().err
+    assert "3/3" in err
+
+
+def test_missing_dask_names_the_extra(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setitem(sys.modules, "dask", None)
+    with pytest.raises(MissingDependencyError, match=r"graspopt\[dask\]"):
+        parallel_map(abs, [1, 2], client="tcp://127.0.0.1:1")
+
+
+def test_wrong_client_type() -> None:
+    pytest.importorskip("dask.distributed")
+    with pytest.raises(graspopt.InvalidGraspError, match="client"):
+        parallel_map(abs, [1, 2], client=42)
+
+
+@pytest.fixture(scope="module")
+def dask_client():  # type: ignore[no-untyped-def]
+    distributed = pytest.importorskip("dask.distributed")
+    cluster = distributed.LocalCluster(
+        n_workers=1, threads_per_worker=2, processes=False, protocol="tcp", host="127.0.0.1",
+        dashboard_address=None,
+    )
+    client = distributed.Client(cluster)
+    yield client
+    client.close()
+    cluster.close()
+
+
+def test_dask_client_matches_local_run(dask_client) -> None:  # type: ignore[no-untyped-def]
+    items = list(range(-10, 30))
+    local = parallel_map(square_with_pid, items)
+    remote = parallel_map(square_with_pid, items, client=dask_client, chunksize=7)
+    assert [v for v, _ in remote] == [v for v, _ in local]
+
+
+def test_dask_scheduler_address(dask_client) -> None:  # type: ignore[no-untyped-def]
+    address = dask_client.scheduler.address
+    assert address.startswith("tcp://127.0.0.1:")
+    grasps = [examples.paper_triangle(mu=0.2 + 0.1 * k) for k in range(5)]
+    remote = parallel_map(_hull_l1, grasps, client=address)
+    assert remote == [_hull_l1(g) for g in grasps]
+
+
+def test_dask_errors_propagate(dask_client) -> None:  # type: ignore[no-untyped-def]
+    with pytest.raises(ValueError, match="item 7 is bad"):
+        parallel_map(fail_on_seven, range(12), client=dask_client)
+
+
+def test_unreachable_scheduler(monkeypatch: pytest.MonkeyPatch) -> None:
+    pytest.importorskip("dask.distributed")
+    monkeypatch.setattr(parallel, "CONNECT_TIMEOUT", 1.0)
+    with pytest.raises(ParallelError, match="cannot connect"):
+        parallel_map(abs, [1, 2], client="tcp://127.0.0.1:9")
