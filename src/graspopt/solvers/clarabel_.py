@@ -1,0 +1,92 @@
+"""Clarabel through its direct API: LPs, QPs and SOCPs, with data updates between solves."""
+
+from __future__ import annotations
+
+import time
+
+import clarabel
+import numpy as np
+import scipy.sparse as sp
+
+from ..contacts import FloatArray
+from .base import (
+    FAILED,
+    INACCURATE,
+    INFEASIBLE,
+    OPTIMAL,
+    UNBOUNDED,
+    Backend,
+    ConicProgram,
+    Session,
+    Solution,
+    residual,
+)
+
+_STATUS = {
+    "Solved": OPTIMAL,
+    "AlmostSolved": INACCURATE,
+    "PrimalInfeasible": INFEASIBLE,
+    "AlmostPrimalInfeasible": INFEASIBLE,
+    "DualInfeasible": UNBOUNDED,
+    "AlmostDualInfeasible": UNBOUNDED,
+}
+
+TOLERANCES = {"tol_gap_abs": 1e-10, "tol_gap_rel": 1e-10, "tol_feas": 1e-10}
+"""Tighter than Clarabel's defaults (1e-8): the answers are compared with exact ones."""
+
+
+def _cone(kind: str, dim: int) -> object:
+    if kind == "zero":
+        return clarabel.ZeroConeT(dim)
+    if kind == "nonneg":
+        return clarabel.NonnegativeConeT(dim)
+    return clarabel.SecondOrderConeT(dim)
+
+
+class ClarabelSession(Session):
+    def __init__(self, program: ConicProgram) -> None:
+        settings = clarabel.DefaultSettings()
+        settings.verbose = False
+        settings.presolve_enable = False  # keeps every row, so b and c can be updated in place
+        for key, value in TOLERANCES.items():
+            setattr(settings, key, value)
+        self.program = program
+        self.b = program.b.copy()
+        P = program.P if program.P is not None else sp.csc_matrix((program.n_variables,) * 2)
+        self.solver = clarabel.DefaultSolver(
+            sp.triu(P, format="csc"),
+            program.c,
+            program.A,
+            self.b,
+            [_cone(c.kind, c.dim) for c in program.cones],
+            settings,
+        )
+
+    def solve(self, *, b: FloatArray | None = None, c: FloatArray | None = None) -> Solution:
+        start = time.perf_counter()
+        if b is not None:
+            self.b = np.asarray(b, dtype=float)
+        data = {key: value for key, value in (("b", b), ("q", c)) if value is not None}
+        if data:
+            self.solver.update(**data)
+        sol = self.solver.solve()
+        status = _STATUS.get(str(sol.status), FAILED)
+        x = np.asarray(sol.x)
+        return Solution(
+            x=x,
+            duals=-np.asarray(sol.z),
+            status=status,
+            objective=float(sol.obj_val),
+            iterations=int(sol.iterations),
+            seconds=time.perf_counter() - start,
+            primal_residual=residual(self.program, x, self.b) if status == OPTIMAL else float("nan"),
+            solver="clarabel",
+        )
+
+
+class ClarabelBackend(Backend):
+    name = "clarabel"
+    handles_soc = True
+
+    def _open(self, program: ConicProgram) -> Session:
+        return ClarabelSession(program)

@@ -1,0 +1,72 @@
+"""HiGHS through :func:`scipy.optimize.linprog` (linear programs only).
+
+``linprog`` has no warm start or data update: every solve rebuilds the model. It is the reference
+LP solver of the solver-comparison studies, not the fast path.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import scipy.optimize
+
+from ..contacts import FloatArray
+from ..errors import SolverError
+from .base import FAILED, INFEASIBLE, OPTIMAL, UNBOUNDED, Backend, ConicProgram, Session, Solution, residual
+
+_STATUS = {0: OPTIMAL, 2: INFEASIBLE, 3: UNBOUNDED}
+
+
+class HighsSession(Session):
+    def __init__(self, program: ConicProgram) -> None:
+        if program.P is not None and program.P.nnz:
+            raise SolverError("solver 'highs' (scipy linprog) solves linear programs only, not QPs")
+        self.program = program
+        self.zero, self.nonneg = program.rows("zero"), program.rows("nonneg")
+        self.A_eq = program.A[self.zero] if self.zero.size else None
+        self.A_ub = program.A[self.nonneg] if self.nonneg.size else None
+        self.b, self.c = program.b.copy(), program.c.copy()
+
+    def solve(self, *, b: FloatArray | None = None, c: FloatArray | None = None) -> Solution:
+        start = time.perf_counter()
+        if b is not None:
+            self.b = np.asarray(b, dtype=float)
+        if c is not None:
+            self.c = np.asarray(c, dtype=float)
+        res = scipy.optimize.linprog(
+            self.c,
+            A_ub=self.A_ub,
+            b_ub=self.b[self.nonneg] if self.nonneg.size else None,
+            A_eq=self.A_eq,
+            b_eq=self.b[self.zero] if self.zero.size else None,
+            bounds=(None, None),
+            method="highs",
+        )
+        status = _STATUS.get(int(res.status), FAILED)
+        n = self.program.n_variables
+        x = np.asarray(res.x, dtype=float) if res.x is not None else np.full(n, np.nan)
+        duals = np.zeros(self.b.size)
+        if status == OPTIMAL:
+            if self.zero.size:
+                duals[self.zero] = res.eqlin.marginals
+            if self.nonneg.size:
+                duals[self.nonneg] = res.ineqlin.marginals
+        return Solution(
+            x=x,
+            duals=duals,
+            status=status,
+            objective=float(res.fun) if res.fun is not None else float("nan"),
+            iterations=int(getattr(res, "nit", 0) or 0),
+            seconds=time.perf_counter() - start,
+            primal_residual=residual(self.program, x, self.b) if status == OPTIMAL else float("nan"),
+            solver="highs",
+        )
+
+
+class HighsBackend(Backend):
+    name = "highs"
+    handles_soc = False
+
+    def _open(self, program: ConicProgram) -> Session:
+        return HighsSession(program)

@@ -1,0 +1,96 @@
+"""OSQP through its own API: a linear program is solved as a QP with P = 0.
+
+OSQP is a first-order (ADMM) method; its default tolerance 1e-3 is far too loose to compare with
+exact answers, so graspopt sets ``eps_abs = eps_rel = 1e-9`` and turns solution *polishing* on,
+which refines the ADMM iterate by solving the KKT system of the guessed active set: a polished
+LP answer is accurate to rounding. A solve whose polishing fails is reported ``"inaccurate"``.
+Second-order cones are not supported (a clear :class:`~graspopt.SolverError`).
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import osqp
+import scipy.sparse as sp
+
+from ..contacts import FloatArray
+from .base import (
+    FAILED,
+    INACCURATE,
+    INFEASIBLE,
+    OPTIMAL,
+    UNBOUNDED,
+    Backend,
+    ConicProgram,
+    Session,
+    Solution,
+    residual,
+)
+
+SETTINGS = {
+    "eps_abs": 1e-9,
+    "eps_rel": 1e-9,
+    "polishing": True,
+    "polish_refine_iter": 10,
+    "max_iter": 200_000,
+    "verbose": False,
+}
+
+
+class OSQPSession(Session):
+    def __init__(self, program: ConicProgram) -> None:
+        self.program = program
+        self.zero = program.rows("zero")
+        self.b = program.b.copy()
+        P = program.P if program.P is not None else sp.csc_matrix((program.n_variables,) * 2)
+        self.model = osqp.OSQP()
+        lower, upper = self._bounds(self.b)
+        self.model.setup(P=sp.triu(P, format="csc"), q=program.c, A=program.A, l=lower, u=upper, **SETTINGS)
+
+    def _bounds(self, b: FloatArray) -> tuple[FloatArray, FloatArray]:
+        lower = np.full_like(b, -np.inf)
+        lower[self.zero] = b[self.zero]
+        return lower, b
+
+    def solve(self, *, b: FloatArray | None = None, c: FloatArray | None = None) -> Solution:
+        start = time.perf_counter()
+        if b is not None:
+            self.b = np.asarray(b, dtype=float)
+            lower, upper = self._bounds(self.b)
+            self.model.update(l=lower, u=upper)
+        if c is not None:
+            self.model.update(q=c)
+        res = self.model.solve()
+        raw = str(res.info.status)
+        if raw == "solved":
+            status = OPTIMAL if res.info.status_polish == 1 else INACCURATE
+        elif raw == "solved inaccurate":
+            status = INACCURATE
+        elif "primal infeasible" in raw:
+            status = INFEASIBLE
+        elif "dual infeasible" in raw:
+            status = UNBOUNDED
+        else:
+            status = FAILED
+        x = np.asarray(res.x, dtype=float)
+        ok = status in (OPTIMAL, INACCURATE)
+        return Solution(
+            x=x,
+            duals=-np.asarray(res.y, dtype=float),
+            status=status,
+            objective=float(res.info.obj_val),
+            iterations=int(res.info.iter),
+            seconds=time.perf_counter() - start,
+            primal_residual=residual(self.program, x, self.b) if ok else float("nan"),
+            solver="osqp",
+        )
+
+
+class OSQPBackend(Backend):
+    name = "osqp"
+    handles_soc = False
+
+    def _open(self, program: ConicProgram) -> Session:
+        return OSQPSession(program)
