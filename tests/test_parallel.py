@@ -129,7 +129,11 @@ def test_wrong_client_type() -> None:
 def dask_client():  # type: ignore[no-untyped-def]
     distributed = pytest.importorskip("dask.distributed")
     cluster = distributed.LocalCluster(
-        n_workers=1, threads_per_worker=2, processes=False, protocol="tcp", host="127.0.0.1",
+        n_workers=1,
+        threads_per_worker=2,
+        processes=False,
+        protocol="tcp",
+        host="127.0.0.1",
         dashboard_address=None,
     )
     client = distributed.Client(cluster)
