@@ -19,6 +19,7 @@ from .errors import (
 )
 from .forcesets import L1, ForceSet, LInf, Polyhedral, Weighted, as_force_set
 from .grasp import Grasp, characteristic_length, torque_weight
+from .planning import Plan, ThreeJawGripper, TwoJawGripper, plan
 from .quality import HULL_POINT_LIMIT, METHODS, quality
 from .results import QualityResult
 from .wrench import contact_wrench_basis, grasp_matrix, primitive_wrenches, wrench_from
@@ -36,11 +37,14 @@ __all__ = [
     "InvalidGeometryError",
     "InvalidGraspError",
     "LInf",
+    "Plan",
     "Polyhedral",
     "ProblemTooLargeError",
     "QualityResult",
     "SolverError",
     "SolverNotFoundError",
+    "ThreeJawGripper",
+    "TwoJawGripper",
     "Weighted",
     "__version__",
     "as_force_set",
@@ -49,6 +53,7 @@ __all__ = [
     "edge_contact",
     "face_contact",
     "grasp_matrix",
+    "plan",
     "primitive_wrenches",
     "quality",
     "tangent_basis",
