@@ -8,6 +8,7 @@ True
 
 from __future__ import annotations
 
+from .closure import force_closure
 from .contacts import Contact, edge_contact, face_contact, tangent_basis
 from .errors import (
     GraspOptError,
@@ -20,17 +21,24 @@ from .errors import (
 from .forcesets import L1, ForceSet, LInf, Polyhedral, Weighted, as_force_set
 from .grasp import Grasp, characteristic_length, torque_weight
 from .planning import Plan, ThreeJawGripper, TwoJawGripper, plan
-from .quality import HULL_POINT_LIMIT, METHODS, quality
+from .programs import DirectionProgram, DirectionResult, SupportProgram, local_quality
+from .quality import DEFAULT_METHOD, HULL_POINT_LIMIT, METHODS, QualityBatch, quality, quality_many
+from .resist import ResistResult, resist
 from .results import QualityResult
+from .solvers import available_solvers
+from .support import SupportOracle, support
 from .wrench import contact_wrench_basis, grasp_matrix, primitive_wrenches, wrench_from
 
 __version__ = "0.1.0"
 
 __all__ = [
+    "DEFAULT_METHOD",
     "HULL_POINT_LIMIT",
     "L1",
     "METHODS",
     "Contact",
+    "DirectionProgram",
+    "DirectionResult",
     "ForceSet",
     "Grasp",
     "GraspOptError",
@@ -40,22 +48,32 @@ __all__ = [
     "Plan",
     "Polyhedral",
     "ProblemTooLargeError",
+    "QualityBatch",
     "QualityResult",
+    "ResistResult",
     "SolverError",
     "SolverNotFoundError",
+    "SupportOracle",
+    "SupportProgram",
     "ThreeJawGripper",
     "TwoJawGripper",
     "Weighted",
     "__version__",
     "as_force_set",
+    "available_solvers",
     "characteristic_length",
     "contact_wrench_basis",
     "edge_contact",
     "face_contact",
+    "force_closure",
     "grasp_matrix",
+    "local_quality",
     "plan",
     "primitive_wrenches",
     "quality",
+    "quality_many",
+    "resist",
+    "support",
     "tangent_basis",
     "torque_weight",
     "wrench_from",

@@ -251,11 +251,32 @@ class SupportProgram:
     def solve(self, direction: ArrayLike) -> float:
         """:math:`h_W(u)` for one direction (not normalised)."""
         u = np.asarray(direction, dtype=float).reshape(-1)
+        return float(u @ self.point(u))
+
+    def point(self, direction: ArrayLike) -> FloatArray:
+        """A maximiser :math:`w^* = M x^*` of :math:`u^\\top w` over W."""
+        u = np.asarray(direction, dtype=float).reshape(-1)
         sol = self.session.solve(c=-(self.variables.wrench.T @ u))
         _check(sol, "support program")
         if sol.status != OPTIMAL and sol.status != INACCURATE:
             raise SolverError(f"{sol.solver}: the support program is infeasible, which it cannot be")
-        return -sol.objective
+        return self.variables.wrench @ sol.x
+
+    # the oracle interface of the exact method (see graspopt.support.SupportOracle)
+
+    @property
+    def wrench_dim(self) -> int:
+        return self.grasp.wrench_dim
+
+    @property
+    def scale(self) -> float:
+        return float(np.max(np.linalg.norm(self.variables.wrench, axis=0)))
+
+    def support_point(self, direction: FloatArray) -> FloatArray:
+        return self.point(direction)
+
+    def support_points(self, directions: ArrayLike) -> FloatArray:
+        return np.array([self.point(u) for u in np.atleast_2d(np.asarray(directions, dtype=float))])
 
 
 def local_quality(

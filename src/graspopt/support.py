@@ -87,27 +87,55 @@ class SupportOracle:
         """:math:`h(u)` for each row of ``directions`` (shape (K, p)); not normalised."""
         return self.force_set.support(self.scores(directions))
 
-    def support_point(self, direction: ArrayLike) -> FloatArray:
-        """A wrench :math:`w^* \\in W` with :math:`u^\\top w^* = h(u)`."""
-        u = self._directions(direction)[0]
-        local = np.einsum("p,ipj->ij", u, self.basis)  # (n, k)
+    def support_points(self, directions: ArrayLike) -> FloatArray:
+        """Wrenches :math:`w^*_k \\in W` with :math:`u_k^\\top w^*_k = h(u_k)`, shape (K, p)."""
+        U = self._directions(directions)
+        local = np.einsum("kp,ipj->kij", U, self.basis)  # (K, n, k)
         if self.generators is not None:
-            values = np.einsum("ij,ijm->im", local, self.generators)
-            best = np.argmax(values, axis=1)
-            forces = self.generators[np.arange(len(best)), :, best]  # (n, k)
-            scores = values[np.arange(len(best)), best]
+            values = np.einsum("kij,ijm->kim", local, self.generators)
+            best = np.argmax(values, axis=2)  # (K, n)
+            forces = np.take_along_axis(
+                np.swapaxes(self.generators, 1, 2)[None], best[..., None, None], axis=2
+            )[:, :, 0, :]  # (K, n, k)
+            scores = np.take_along_axis(values, best[..., None], axis=2)[..., 0]
         else:
             forces = np.zeros_like(local)
-            forces[:, 0] = 1.0
-            tangent = local[:, 1:3]
-            length = np.linalg.norm(tangent, axis=1)
-            safe = np.where(length > 0, length, 1.0)
-            forces[:, 1:3] = (self.mu / safe)[:, None] * tangent * (length > 0)[:, None]
-            if local.shape[1] == 4:
-                forces[:, 3] = self.torsion * np.sign(local[:, 3])
-            scores = np.einsum("ij,ij->i", local, forces)
-        weights = self.force_set.maximizer(scores[None, :])[0]
-        return np.einsum("i,ipj,ij->p", weights, self.basis, forces)
+            forces[..., 0] = 1.0
+            tangent = local[..., 1:3]
+            length = np.linalg.norm(tangent, axis=2, keepdims=True)
+            forces[..., 1:3] = self.mu[None, :, None] * tangent / np.where(length > 0, length, 1.0)
+            if local.shape[2] == 4:
+                forces[..., 3] = self.torsion * np.sign(local[..., 3])
+            scores = np.einsum("kij,kij->ki", local, forces)
+        weights = self.force_set.maximizer(scores)  # (K, n)
+        return np.einsum("ki,ipj,kij->kp", weights, self.basis, forces)
+
+    def support_point(self, direction: FloatArray) -> FloatArray:
+        """A wrench :math:`w^* \\in W` with :math:`u^\\top w^* = h(u)` (one direction, fast path)."""
+        if self.generator_wrenches is None:
+            return self.support_points(direction)[0]
+        values = self.generator_wrenches @ direction  # (n, m)
+        best = np.argmax(values, axis=1)
+        rows = np.arange(best.size)
+        weights = self.force_set.maximizer(values[rows, best])
+        return weights @ self.generator_wrenches[rows, best]
+
+    @property
+    def scale(self) -> float:
+        """Largest wrench norm of a unit-normal-force contact force (the size of the problem)."""
+        if self.generator_wrenches is not None:
+            return float(np.max(np.linalg.norm(self.generator_wrenches, axis=2)))
+        return float(np.max(np.linalg.norm(self.basis, axis=1)) * (1.0 + float(np.max(self.mu))))
+
+    def span(self) -> FloatArray:
+        """Columns spanning the linear hull of the wrench set (each contact's admissible forces)."""
+        if self.generator_wrenches is not None:
+            return self.generator_wrenches.reshape(-1, self.wrench_dim).T
+        cols = [self.basis[:, :, 0]]
+        cols.append((self.basis[:, :, 1:3] * (self.mu > 0)[:, None, None]).transpose(0, 2, 1).reshape(-1, self.wrench_dim))
+        if self.basis.shape[2] == 4:
+            cols.append(self.basis[:, :, 3] * (self.torsion > 0)[:, None])
+        return np.vstack(cols).T
 
 
 def support(

@@ -1,0 +1,107 @@
+r"""Force closure as a linear (or conic) program, independent of any hull.
+
+A grasp is force closure when its contact forces positively span wrench space. With the force
+variables x of :mod:`graspopt.programs` (generator weights, or local forces in exact cones):
+
+.. math::
+
+    t^* = \max_{x, t}\ t \quad\text{s.t.}\quad M x = 0,\quad x - t\,\mathbf 1 \in \mathcal K
+    \text{ (strictly inside every cone)},\quad \textstyle\sum_i g_i \le 1 ,
+
+and the grasp is force closure iff :math:`\operatorname{rank} M = p` and :math:`t^* > 0`
+(positive spanning: the cone of W is a subspace — here all of R^p — exactly when some strictly
+interior combination of the generators sums to zero).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+
+from .errors import SolverError
+from .grasp import Grasp
+from .programs import ForceVariables
+from .quality.common import RANK_RTOL
+from .solvers import Cone, ConicProgram, get_backend
+from .solvers.base import INACCURATE, INFEASIBLE, OPTIMAL
+
+CLOSURE_LP_TOL = 1e-9
+"""The interiority margin t* must exceed this for force closure."""
+
+
+def _closure_program(grasp: Grasp, fv: ForceVariables) -> ConicProgram:
+    p, size = fv.wrench.shape
+    n, k = fv.n, fv.k
+    blocks: list[np.ndarray] = [np.hstack([fv.wrench, np.zeros((p, 1))])]
+    cones = [Cone("zero", p)]
+    if fv.polyhedral:
+        blocks.append(np.hstack([-np.eye(size), np.ones((size, 1))]))  # alpha_j >= t
+        cones.append(Cone("nonneg", size))
+    else:
+        blocks.append(np.hstack([-fv.normal, np.ones((n, 1))]))  # f_n >= t
+        cones.append(Cone("nonneg", n))
+        if k == 4:
+            assert grasp.torsion is not None
+            tau = np.kron(np.eye(n), np.eye(1, k, 3))
+            gam = grasp.torsion[:, None] * fv.normal
+            ones = np.ones((n, 1))
+            blocks += [np.hstack([tau - gam, ones]), np.hstack([-tau - gam, ones])]
+            cones.append(Cone("nonneg", 2 * n))
+        for i in range(n):
+            rows = np.zeros((3, size + 1))
+            rows[1, i * k + 1] = rows[2, i * k + 2] = -1.0
+            if grasp.mu[i] > 0:  # (mu f_n - t, f_t) in the Lorentz cone
+                rows[0, i * k] = -grasp.mu[i]
+                rows[0, -1] = 1.0
+                blocks.append(rows)
+                cones.append(Cone("soc", 3))
+            else:  # a frictionless contact in an exact-cone grasp: f_t = 0
+                blocks.append(rows[1:])
+                cones.append(Cone("zero", 2))
+    blocks += [np.hstack([np.ones((1, n)) @ fv.normal, np.zeros((1, 1))]), np.hstack([np.zeros((1, size)), [[1.0]]])]
+    cones.append(Cone("nonneg", 2))
+    A = sp.csc_matrix(np.vstack(blocks))
+    b = np.zeros(A.shape[0])
+    b[-2:] = 1.0
+    c = np.zeros(size + 1)
+    c[-1] = -1.0
+    return ConicProgram(c, A, b, tuple(cones))
+
+
+def _span_rank(grasp: Grasp, fv: ForceVariables) -> int:
+    """Dimension of the span of the wrench set (tangent columns of frictionless contacts dropped)."""
+    columns = fv.wrench
+    if not fv.polyhedral:
+        keep = np.ones(fv.size, dtype=bool)
+        for i in np.flatnonzero(grasp.mu == 0):
+            keep[i * fv.k + 1 : i * fv.k + 3] = False
+        columns = columns[:, keep]
+    sv = np.linalg.svd(columns, compute_uv=False)
+    return int(np.sum(sv > RANK_RTOL * sv[0])) if sv.size and sv[0] > 0 else 0
+
+
+def closure_margin(grasp: Grasp, solver: str | None = None) -> float:
+    """The interiority margin :math:`t^*` (0 when the wrench set is lower-dimensional)."""
+    fv = ForceVariables.of(grasp)
+    if _span_rank(grasp, fv) < fv.wrench.shape[0]:
+        return 0.0
+    sol = get_backend(solver).open(_closure_program(grasp, fv)).solve()
+    if sol.status == INFEASIBLE:
+        return 0.0
+    if sol.status not in (OPTIMAL, INACCURATE):
+        raise SolverError(f"{sol.solver} could not solve the force-closure program: {sol.status}")
+    return max(0.0, -sol.objective)
+
+
+def force_closure(grasp: Grasp, solver: str | None = None) -> bool:
+    """Whether the grasp is force closure (its contact forces can resist every wrench).
+
+    Examples
+    --------
+    >>> from graspopt import Grasp
+    >>> force_closure(Grasp([[1, 0], [-1, 0]], [[-1, 0], [1, 0]], mu=0.5))
+    True
+    >>> force_closure(Grasp([[1, 0], [-1, 0]], [[-1, 0], [1, 0]], mu=0.0))
+    False
+    """
+    return closure_margin(grasp, solver) > CLOSURE_LP_TOL

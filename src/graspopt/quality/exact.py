@@ -1,0 +1,169 @@
+r"""Exact, certified quality without the full hull: an expanding inner polytope.
+
+:math:`Q = \min_{\|u\|=1} h_W(u)` is found by growing a polytope :math:`P \subset W` from support
+points, in the manner of the expanding-polytope algorithm (and of Zheng 2013's incremental
+scheme for grasp quality):
+
+1. Start from the simplex spanned by :math:`0 \in W` and support points :math:`w^*(u)` chosen so
+   that each adds a new dimension; if none does, W is lower-dimensional and :math:`Q = 0`.
+2. Take the facet of P nearest the origin, with outward normal :math:`u` and offset :math:`b`.
+   Since :math:`P \subset W`, the ball of radius :math:`b` lies in W, and any direction bounds
+   Q from above:
+
+   .. math:: \text{lower} = \max(0, b) \;\le\; Q \;\le\; \text{upper} = \min_{\text{queried } u} h_W(u).
+
+3. If :math:`h_W(u) - b \le` ``tol`` :math:`\cdot\,` upper, stop: the facet supports W (to the
+   tolerance). Otherwise add :math:`w^*(u)`, which lies strictly beyond that facet, and repeat.
+
+Only the support function is needed: closed forms for L1, L∞ and weighted sets with pyramids,
+exact cones and soft fingers, and a small LP in the normal forces for general polyhedral sets.
+For polyhedral W, support points are vertices of W, so the loop ends, exact to rounding; for
+exact cones it converges to ``tol``. When ``upper`` drops to zero the grasp is not force closure
+and :math:`u` separates W from the outside (:math:`u^\top w \le 0` on W).
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from ..contacts import FloatArray
+from ..forcesets import ForceSet
+from ..grasp import Grasp
+from ..results import QualityResult
+from ..programs import SupportProgram
+from ..support import SupportOracle
+from .common import FORCE_CLOSURE_RTOL, RANK_RTOL
+from .polytope import InnerPolytope, PolytopeError
+
+POLYHEDRAL_TOL = 1e-10
+"""Default relative gap for polyhedral wrench sets (pyramids): exact to rounding."""
+
+SMOOTH_TOL = 1e-6
+"""Default relative gap for exact cones and soft fingers."""
+
+MAX_ITERATIONS = 20_000
+
+Oracle = SupportOracle | SupportProgram
+"""What the exact method asks: ``support_point(u)``, ``support_points(U)``, ``scale``, ``wrench_dim``."""
+
+
+def initial_simplex(oracle: Oracle) -> tuple[FloatArray | None, FloatArray]:
+    """A full-dimensional simplex of points of W with 0 as a vertex, or ``(None, v)``.
+
+    The candidates are the support points along :math:`\\pm e_k`; each step keeps the one
+    farthest from the span of those already kept (Gram–Schmidt). Missing dimensions are filled
+    by asking for the support points along a normal ``v`` of the span and its opposite; if both
+    lie in the span, W lies in :math:`v^\\perp` and ``v`` is returned as the certificate.
+    """
+    p = oracle.wrench_dim
+    tol = RANK_RTOL * max(oracle.scale, 1e-300)
+    candidates = oracle.support_points(np.vstack([np.eye(p), -np.eye(p)]))
+    kept = [np.zeros(p)]
+    basis = np.zeros((0, p))
+    while len(kept) <= p:
+        residual = candidates - (candidates @ basis.T) @ basis
+        lengths = np.linalg.norm(residual, axis=1)
+        k = int(np.argmax(lengths))
+        if lengths[k] <= tol:
+            normal = _orthogonal_complement(basis)[0]
+            pair = oracle.support_points(np.vstack([normal, -normal]))
+            along = np.abs(pair @ normal)
+            if np.max(along) <= tol:
+                return None, normal
+            candidates = np.vstack([candidates, pair])
+            continue
+        kept.append(candidates[k])
+        basis = np.vstack([basis, residual[k] / lengths[k]])
+    return np.array(kept), np.zeros(p)
+
+
+def _orthogonal_complement(basis: FloatArray) -> FloatArray:
+    p = basis.shape[1]
+    _, _, vt = np.linalg.svd(np.vstack([basis, np.zeros((p, p))]))
+    return vt[basis.shape[0] :]
+
+
+def exact_quality(
+    grasp: Grasp,
+    force_set: ForceSet,
+    *,
+    tol: float | None = None,
+    max_iterations: int = MAX_ITERATIONS,
+    solver: str | None = None,
+) -> QualityResult:
+    """Q with a certified bracket, by the expanding inner polytope (see the module docstring).
+
+    Parameters
+    ----------
+    grasp : Grasp
+    force_set : ForceSet
+    tol : float, optional
+        Relative gap ``(upper - lower) / upper`` at which to stop. Default
+        :data:`POLYHEDRAL_TOL` for pyramids, :data:`SMOOTH_TOL` for exact cones.
+    max_iterations : int
+        Stop with ``status="max_iterations"`` (and the bracket reached) after this many steps.
+    solver : str, optional
+        Evaluate the support function with :class:`~graspopt.programs.SupportProgram` on this
+        backend instead of the closed forms (slower; the cross-check, and solver studies).
+    """
+    start = time.perf_counter()
+    oracle: Oracle = SupportOracle.of(grasp, force_set) if solver is None else SupportProgram(grasp, force_set, solver)
+    if tol is None:
+        tol = POLYHEDRAL_TOL if grasp.is_polyhedral else SMOOTH_TOL
+    closure_floor = FORCE_CLOSURE_RTOL * oracle.scale
+
+    def result(lower: float, upper: float, direction: FloatArray, status: str, it: int, **details: object) -> QualityResult:
+        closure = status not in ("not_force_closure", "degenerate")
+        value = 0.5 * (lower + upper) if closure else 0.0
+        return QualityResult(
+            value=value,
+            lower=lower if closure else 0.0,
+            upper=upper if closure else 0.0,
+            force_closure=closure,
+            norm=force_set.name,
+            method="exact",
+            solver=None if solver is None else oracle.backend.name,  # type: ignore[union-attr]
+            worst_direction=direction,
+            seconds=time.perf_counter() - start,
+            iterations=it,
+            status=status,
+            details=dict(details),
+        )
+
+    simplex, normal = initial_simplex(oracle)
+    if simplex is None:
+        return result(0.0, 0.0, normal, "degenerate", 0,
+                      reason=f"the wrench set lies in a hyperplane: u.w = 0 for all w (u = worst_direction)")
+    poly = InnerPolytope(simplex)
+    upper, best = np.inf, simplex[1] / np.linalg.norm(simplex[1])
+    lower, it = 0.0, 0
+    for it in range(1, max_iterations + 1):
+        f = poly.nearest()
+        u, offset = poly.normals[f].copy(), float(poly.offsets[f])
+        point = oracle.support_point(u)
+        h = float(u @ point)
+        if h < upper:
+            upper, best = h, u
+        if upper <= closure_floor:
+            return result(0.0, 0.0, best, "not_force_closure", it,
+                          reason="a direction u with h(u) <= 0: every achievable wrench has u.w <= 0",
+                          support_value=upper, vertices=poly.vertices.shape[0])
+        lower = max(0.0, offset)
+        if offset > 0 and upper - offset <= tol * upper:
+            break
+        try:
+            grew = poly.add(point)
+        except PolytopeError as exc:  # pragma: no cover - qhull could not rebuild
+            return result(lower, upper, best, "numerical_trouble", it, reason=str(exc))
+        if not grew:  # no facet sees the support point: P's facet supports W to rounding
+            if offset > 0:
+                break
+            return result(0.0, 0.0, best, "not_force_closure", it,
+                          reason="the origin lies on the boundary of the wrench set")
+    else:
+        return result(lower, upper, best, "max_iterations", it, vertices=poly.vertices.shape[0],
+                      facets=poly.facets.shape[0], rebuilds=poly.rebuilds)
+    return result(lower, upper, best, "optimal", it, vertices=poly.vertices.shape[0],
+                  facets=poly.facets.shape[0], rebuilds=poly.rebuilds, tol=tol)
