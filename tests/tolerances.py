@@ -30,3 +30,7 @@ INVARIANCE = Tolerance("same quality after a rigid motion or rescaling", rtol=1e
 EXACT_VS_HULL = Tolerance("exact method against the hull on polyhedral sets", rtol=1e-9, atol=1e-11)
 ORDERING = 1e-9
 """Slack allowed in inequalities such as Q_inf >= Q1 (relative to the larger value)."""
+
+# planning (tests/test_planning.py)
+SYMMETRY = Tolerance("planning candidates related by a symmetry", rtol=1e-7, atol=1e-10)
+GEOMETRY = Tolerance("hand-checked contact coordinates and normals", rtol=1e-9, atol=1e-12)

@@ -9,6 +9,7 @@ from collections.abc import Sequence
 from . import __version__
 from .errors import GraspOptError
 from .examples import EXAMPLES, example
+from .planning.cli import add_demo_arguments, add_plan_command, run_plan_demo
 from .quality import METHODS, quality
 
 DEMO_METHODS = ["hull"]
@@ -29,6 +30,7 @@ def _demo(args: argparse.Namespace) -> int:
     widths = [max(len(str(r[k])) for r in [header, *rows]) for k in range(len(header))]
     for row in [header, tuple("-" * w for w in widths), *rows]:
         print("  ".join(str(c).ljust(w) for c, w in zip(row, widths)).rstrip())
+    run_plan_demo(args)
     return 0
 
 
@@ -46,7 +48,9 @@ def build_parser() -> argparse.ArgumentParser:
         "--methods", type=lambda s: s.split(","), default=DEMO_METHODS,
         help=f"comma-separated methods among {', '.join(METHODS)} (default: {','.join(DEMO_METHODS)})",
     )
+    add_demo_arguments(demo)
     demo.set_defaults(run=_demo)
+    add_plan_command(sub)
     return parser
 
 

@@ -14,7 +14,7 @@ from ..contacts import check_option
 from ..forcesets import ForceSet, as_force_set
 from .continuous import optimise_interval
 from .evaluate import resolve_method
-from .grippers import Gripper, ThreeJawGripper, TwoJawGripper, as_gripper
+from .grippers import Gripper, ThreeJawGripper, as_gripper
 from .model import Candidate, Model, rules
 from .polygon import PlanarObject, as_planar_object
 from .sweep import Feature, Interval, critical_orientations, features_at
@@ -143,10 +143,11 @@ def _continuous(
 
 
 def model_seeds(model: Model, interval: Interval) -> Sequence[float]:
-    """Orientations the continuous search must try: the two-jaw right-angle orientation."""
-    if isinstance(model.gripper, TwoJawGripper):
-        return list(rules(model.gripper).interval_orientations(model.obj, interval))
-    return ()
+    """Orientations the continuous search must try: those of ``search="candidates"``.
+
+    So a continuous plan is never worse than the candidates plan of the same gripper.
+    """
+    return list(rules(model.gripper).interval_orientations(model.obj, interval))
 
 
 def _raw_orientation(theta: float, period: float, lo: float) -> float:
@@ -281,4 +282,4 @@ def sweep_orientations(
     return model.candidates(configs)
 
 
-__all__ = ["SEARCHES", "Plan", "ThreeJawGripper", "TwoJawGripper", "plan", "sweep_orientations"]
+__all__ = ["BOUNDARY_TOL", "SEARCHES", "Plan", "plan", "sweep_orientations"]

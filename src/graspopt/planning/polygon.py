@@ -184,6 +184,8 @@ def _to_geometry(shape: Any) -> Any:
         return _to_geometry(_read_file(shape))
     if isinstance(shape, str):
         stripped = shape.strip()
+        if not stripped:
+            raise InvalidGeometryError("the polygon is an empty string")
         looks_inline = (
             stripped.startswith(("{", "["))
             or stripped.split("(", 1)[0].strip().upper().split(" ")[0] in _WKT_WORDS
