@@ -31,6 +31,29 @@ EXACT_VS_HULL = Tolerance("exact method against the hull on polyhedral sets", rt
 ORDERING = 1e-9
 """Slack allowed in inequalities such as Q_inf >= Q1 (relative to the larger value)."""
 
+SOLVER_RTOL = {
+    "clarabel": 1e-7,
+    "osqp": 1e-5,
+    "highs": 1e-8,
+    "cvxpy": 1e-6,
+    "cvxpy:CLARABEL": 1e-6,
+    "cvxpy:ECOS": 1e-6,
+    "cvxpy:HIGHS": 1e-7,
+    "cvxpy:OSQP": 1e-3,
+    "cvxpy:SCS": 2e-2,
+    "cvxpy:SCIPY": 1e-7,
+}
+"""Relative accuracy expected of each backend on one direction or support program."""
+
+
+def solver_tolerance(solver: str) -> Tolerance:
+    """The named tolerance of a backend (1e-5 for one not listed)."""
+    return Tolerance(f"{solver} program against the reference", rtol=SOLVER_RTOL.get(solver, 1e-5), atol=1e-8)
+
+
+CONE_BRACKET = 1e-6
+"""Relative slack when checking inscribed pyramid <= exact cone <= circumscribed pyramid."""
+
 # planning (tests/test_planning.py)
 SYMMETRY = Tolerance("planning candidates related by a symmetry", rtol=1e-7, atol=1e-10)
 GEOMETRY = Tolerance("hand-checked contact coordinates and normals", rtol=1e-9, atol=1e-12)

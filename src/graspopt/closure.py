@@ -25,8 +25,11 @@ from .quality.common import RANK_RTOL
 from .solvers import Cone, ConicProgram, get_backend
 from .solvers.base import INACCURATE, INFEASIBLE, OPTIMAL
 
-CLOSURE_LP_TOL = 1e-9
-"""The interiority margin t* must exceed this for force closure."""
+CLOSURE_LP_TOL = 1e-7
+"""The interiority margin t* must exceed this for force closure. The margin of a force-closure
+grasp is the least generator weight of a balanced combination with total normal force 1 (around
+1/(n m) for a sound grasp); interior-point solvers such as ECOS report boundary cases at about
+1e-8, so a smaller threshold would call them force closure."""
 
 
 def _closure_program(grasp: Grasp, fv: ForceVariables) -> ConicProgram:

@@ -5,18 +5,21 @@ Variables are the contact forces: generator weights :math:`\alpha \ge 0` for pol
 :math:`x_i = (f_n, f_t[, \tau_n])` with :math:`\|f_t\| \le \mu_i f_n` (and
 :math:`|\tau_n| \le \gamma_i f_n`) for exact cones. :math:`M` maps them to a wrench.
 
-Local quality along a direction d (the paper's LQ), posed as the *gauge* of W:
+Local quality along a direction d (the paper's LQ):
 
 .. math::
 
-    \rho(d) = \min_{x, s}\ s \quad\text{s.t.}\quad M x = d,\ x \in \mathcal K,\ A_g\, g(x) \le s\, b_g,
+    LQ(d) = \max_{x, t}\ t \quad\text{s.t.}\quad M x = t\, d,\quad x \in \mathcal K,\quad
+    A_g\, g(x) \le b_g .
 
-so that :math:`LQ(d) = \max\{t : t d \in W\} = 1/\rho(d)` — the paper's program
-:math:`\max t \text{ s.t. } M x = t d` after the change of variables :math:`s = 1/t`. The
-direction enters only the right-hand side, so one program serves every direction. Its dual is
-:math:`\rho(d) = \max\{y^\top d : h_W(y) \le 1\}`: the multiplier :math:`y` of :math:`M x = d`
-gives the supporting hyperplane at the boundary point :math:`t d`, with unit normal
-:math:`u = y/\|y\|` and :math:`h_W(u) = 1/\|y\|`.
+The direction enters only the column of t, so the program is built once per grasp and re-solved
+by updating those p entries of the constraint matrix. Its dual is
+:math:`LQ(d) = \min\{h_W(v) : v^\top d = 1\}`: the multiplier v of :math:`M x = t d` gives the
+supporting hyperplane at the boundary point :math:`LQ(d)\, d`, with unit normal
+:math:`u = v/\|v\|` and :math:`h_W(u) = LQ(d)/\|v\|`. (The feasible set is bounded, which
+first-order solvers such as OSQP need; the equivalent gauge form
+:math:`\min\{s : M x = d,\ A_g g \le s b_g\}`, with d on the right-hand side, is used by
+:func:`graspopt.resist`.)
 
 Support function as a program (the cross-check of the closed forms, and the only way for custom
 force sets): :math:`h_W(u) = \max\{u^\top M x : x \in \mathcal K,\ A_g g(x) \le b_g\}`.
@@ -117,6 +120,24 @@ def gauge_program(grasp: Grasp, force_set: ForceSet) -> tuple[ConicProgram, Forc
     return program, fv
 
 
+def direction_program(grasp: Grasp, force_set: ForceSet) -> tuple[ConicProgram, ForceVariables]:
+    """The LQ program with variables ``(x, t)``; ``A_updatable`` is the column of t (rows 0..p-1)."""
+    fv = ForceVariables.of(grasp)
+    A_g, b_g = force_set.polyhedron(grasp.n_contacts)
+    p = fv.wrench.shape[0]
+    blocks, rhs, cones = _cone_rows(grasp, fv)
+    rows = [np.hstack([fv.wrench, -np.ones((p, 1))])]  # placeholder d = (1, ..., 1) keeps the pattern
+    rows += [np.hstack([blk, np.zeros((blk.shape[0], 1))]) for blk in [*blocks, A_g @ fv.normal]]
+    A = sp.csc_matrix(np.vstack(rows))
+    column = np.arange(A.indptr[fv.size], A.indptr[fv.size + 1])
+    assert column.size == p
+    b = np.concatenate([np.zeros(p), *rhs, b_g])
+    c = np.zeros(fv.size + 1)
+    c[-1] = -1.0
+    cones_all = _merge([Cone("zero", p), *cones, Cone("nonneg", A_g.shape[0])])
+    return ConicProgram(c, A, b, cones_all, A_updatable=column), fv
+
+
 def support_program(grasp: Grasp, force_set: ForceSet) -> tuple[ConicProgram, ForceVariables]:
     """The support program: ``c = -M^T u`` is set per direction; the optimum is ``-h(u)``."""
     fv = ForceVariables.of(grasp)
@@ -142,6 +163,11 @@ def _merge(cones: list[Cone]) -> tuple[Cone, ...]:
 def _check(solution: Solution, what: str) -> None:
     if solution.status not in (OPTIMAL, INACCURATE, INFEASIBLE):
         raise SolverError(f"{solution.solver} could not solve the {what}: status {solution.status!r}")
+
+
+def failed(solution: Solution) -> bool:
+    """True when a solve gave no usable answer (the caller flags or raises)."""
+    return solution.status not in (OPTIMAL, INACCURATE)
 
 
 @dataclass(frozen=True, eq=False)
@@ -199,7 +225,7 @@ class DirectionProgram:
         self.grasp = grasp
         self.force_set = as_force_set(norm)
         self.backend = get_backend(solver)
-        self.program, self.variables = gauge_program(grasp, self.force_set)
+        self.program, self.variables = direction_program(grasp, self.force_set)
         self.session: Session = self.backend.open(self.program)
 
     def solve(self, direction: ArrayLike) -> DirectionResult:
@@ -209,28 +235,25 @@ class DirectionProgram:
         if d.shape != (p,) or not np.all(np.isfinite(d)) or np.linalg.norm(d) == 0:
             raise InvalidGraspError(f"direction must be a non-zero finite {p}-vector, got {d.tolist()}")
         d = d / np.linalg.norm(d)
-        b = self.program.b.copy()
-        b[:p] = d
-        sol = self.session.solve(b=b)
-        _check(sol, "direction program")
+        sol = self.session.solve(a_values=-d)
         fv = self.variables
         n, k = fv.n, fv.k
-        if sol.status == INFEASIBLE or sol.x[-1] <= 0:
-            zeros = np.zeros((n, k))
-            return DirectionResult(d, 0.0, zeros, np.zeros(n), None, 0.0, sol.status, sol.solver,
-                                   sol.iterations, sol.seconds, sol.primal_residual)
-        scale = float(sol.x[-1])
-        x = sol.x[:-1] / scale
-        y = sol.duals[:p]
-        norm_y = float(np.linalg.norm(y))
-        normal = y / norm_y if norm_y > 0 else None
+        if failed(sol):
+            nan = np.full((n, k), np.nan)
+            return DirectionResult(d, float("nan"), nan, np.full(n, np.nan), None, float("nan"),
+                                   sol.status, sol.solver, sol.iterations, sol.seconds, float("nan"))
+        t = max(0.0, float(sol.x[-1]))
+        x = sol.x[:-1]
+        v = sol.duals[:p]
+        v = v * np.sign(v @ d) if v @ d != 0 else v
+        norm_v = float(np.linalg.norm(v))
         return DirectionResult(
             direction=d,
-            value=1.0 / scale,
+            value=t,
             local_forces=(fv.local @ x).reshape(n, k),
             normal_forces=fv.normal @ x,
-            support_normal=normal,
-            support_value=1.0 / norm_y if norm_y > 0 else float("inf"),
+            support_normal=v / norm_v if norm_v > 0 and t > 0 else None,
+            support_value=t / norm_v if norm_v > 0 else float("inf"),
             status=sol.status,
             solver=sol.solver,
             iterations=sol.iterations,
@@ -282,8 +305,17 @@ class SupportProgram:
 def local_quality(
     grasp: Grasp, direction: ArrayLike, norm: ForceSet | str = "l1", solver: str | None = None
 ) -> DirectionResult:
-    """The paper's LQ along one direction (see :class:`DirectionProgram` to re-solve many)."""
-    return DirectionProgram(grasp, norm, solver).solve(direction)
+    """The paper's LQ along one direction (see :class:`DirectionProgram` to re-solve many).
+
+    Raises
+    ------
+    SolverError
+        If the solver gives no usable answer.
+    """
+    result = DirectionProgram(grasp, norm, solver).solve(direction)
+    if not np.isfinite(result.value):
+        raise SolverError(f"{result.solver} could not solve the direction program: {result.status}")
+    return result
 
 
 def elapsed(start: float) -> float:

@@ -22,7 +22,7 @@ import scipy.stats.qmc
 from numpy.typing import ArrayLike
 
 from ..contacts import FloatArray
-from ..errors import InvalidGraspError
+from ..errors import InvalidGraspError, SolverError
 from ..forcesets import ForceSet
 from ..grasp import Grasp
 from ..programs import DirectionProgram
@@ -84,13 +84,17 @@ def sampled_quality(
     program = DirectionProgram(grasp, force_set, solver)
     rows = [program.solve(d) for d in D]
     values = np.array([r.value for r in rows])
+    good = np.isfinite(values)
+    if not np.any(good):
+        raise SolverError(f"{program.backend.name} solved none of the {len(rows)} direction programs")
+    values = np.where(good, values, np.inf)
     best = int(np.argmin(values))
     upper = float(values[best])
     scale = float(np.max(np.abs(program.variables.wrench)))
     closure = upper > FORCE_CLOSURE_RTOL * scale
     lower = 0.0
     if closure:
-        boundary = values[:, None] * np.array([r.direction for r in rows])
+        boundary = values[good, None] * np.array([r.direction for r in rows])[good]
         q_in, _, _ = nearest_facet(boundary)
         lower = max(0.0, min(q_in, upper))
     table = [
@@ -109,7 +113,8 @@ def sampled_quality(
         worst_direction=rows[best].direction,
         seconds=time.perf_counter() - start,
         iterations=len(rows),
-        status="upper_bound" if closure else "not_force_closure",
-        details={"table": table, "directions": len(rows),
-                 "best_dual_bound": float(min(r.support_value for r in rows))},
+        status=("upper_bound" if closure else "not_force_closure") + ("" if np.all(good) else "_with_failures"),
+        details={"table": table, "directions": len(rows), "failed_directions": int(np.sum(~good)),
+                 "inaccurate_directions": sum(r.status == "inaccurate" for r in rows),
+                 "best_dual_bound": float(np.nanmin([r.support_value for r in rows]))},
     )

@@ -51,6 +51,8 @@ class ConicProgram:
     b: FloatArray
     cones: tuple[Cone, ...]
     P: sp.csc_matrix | None = None
+    A_updatable: FloatArray | None = None
+    """Indices into ``A.data`` (CSC order) that :meth:`Session.solve` may change."""
 
     def __post_init__(self) -> None:
         rows, cols = self.A.shape
@@ -102,8 +104,17 @@ class Session(ABC):
     """A program set up once in a backend, solvable repeatedly with new ``b`` and/or ``c``."""
 
     @abstractmethod
-    def solve(self, *, b: FloatArray | None = None, c: FloatArray | None = None) -> Solution:
-        """Solve, after replacing the data given."""
+    def solve(
+        self,
+        *,
+        b: FloatArray | None = None,
+        c: FloatArray | None = None,
+        a_values: FloatArray | None = None,
+    ) -> Solution:
+        """Solve, after replacing the data given.
+
+        ``a_values`` are new values of the entries ``program.A_updatable`` of ``A.data``.
+        """
 
 
 class Backend(ABC):
@@ -125,9 +136,20 @@ class Backend(ABC):
     def _open(self, program: ConicProgram) -> Session: ...
 
 
-def residual(program: ConicProgram, x: FloatArray, b: FloatArray) -> float:
+def updated_matrix(program: ConicProgram, a_values: FloatArray | None) -> sp.csc_matrix:
+    """``program.A`` with the updatable entries set to ``a_values`` (``A`` itself if ``None``)."""
+    if a_values is None:
+        return program.A
+    if program.A_updatable is None:
+        raise ValueError("this program has no updatable entries of A")
+    data = program.A.data.copy()
+    data[program.A_updatable] = a_values
+    return sp.csc_matrix((data, program.A.indices, program.A.indptr), shape=program.A.shape)
+
+
+def residual(program: ConicProgram, x: FloatArray, b: FloatArray, A: sp.csc_matrix | None = None) -> float:
     """Largest violation of the equality and inequality rows at ``x`` (cones ignored)."""
-    r = b - program.A @ x
+    r = b - (program.A if A is None else A) @ x
     zero, nonneg = program.rows("zero"), program.rows("nonneg")
     worst = 0.0
     if zero.size:

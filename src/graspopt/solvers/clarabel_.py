@@ -20,6 +20,7 @@ from .base import (
     Session,
     Solution,
     residual,
+    updated_matrix,
 )
 
 _STATUS = {
@@ -52,6 +53,7 @@ class ClarabelSession(Session):
             setattr(settings, key, value)
         self.program = program
         self.b = program.b.copy()
+        self.A = program.A
         P = program.P if program.P is not None else sp.csc_matrix((program.n_variables,) * 2)
         self.solver = clarabel.DefaultSolver(
             sp.triu(P, format="csc"),
@@ -62,11 +64,20 @@ class ClarabelSession(Session):
             settings,
         )
 
-    def solve(self, *, b: FloatArray | None = None, c: FloatArray | None = None) -> Solution:
+    def solve(
+        self,
+        *,
+        b: FloatArray | None = None,
+        c: FloatArray | None = None,
+        a_values: FloatArray | None = None,
+    ) -> Solution:
         start = time.perf_counter()
         if b is not None:
             self.b = np.asarray(b, dtype=float)
-        data = {key: value for key, value in (("b", b), ("q", c)) if value is not None}
+        data: dict[str, object] = {key: value for key, value in (("b", b), ("q", c)) if value is not None}
+        if a_values is not None:
+            self.A = updated_matrix(self.program, a_values)
+            data["A"] = (self.program.A_updatable, np.asarray(a_values, dtype=float))
         if data:
             self.solver.update(**data)
         sol = self.solver.solve()
@@ -79,7 +90,7 @@ class ClarabelSession(Session):
             objective=float(sol.obj_val),
             iterations=int(sol.iterations),
             seconds=time.perf_counter() - start,
-            primal_residual=residual(self.program, x, self.b) if status == OPTIMAL else float("nan"),
+            primal_residual=residual(self.program, x, self.b, self.A) if status == OPTIMAL else float("nan"),
             solver="clarabel",
         )
 

@@ -10,10 +10,23 @@ from __future__ import annotations
 import time
 
 import numpy as np
+import scipy.sparse as sp
 
 from ..contacts import FloatArray
 from ..errors import SolverError, SolverNotFoundError
-from .base import FAILED, INACCURATE, INFEASIBLE, OPTIMAL, UNBOUNDED, Backend, ConicProgram, Session, Solution, residual
+from .base import (
+    FAILED,
+    INACCURATE,
+    INFEASIBLE,
+    OPTIMAL,
+    UNBOUNDED,
+    Backend,
+    ConicProgram,
+    Session,
+    Solution,
+    residual,
+    updated_matrix,
+)
 
 DEFAULT_CVXPY_SOLVER = "CLARABEL"
 _LP_ONLY = {"OSQP", "HIGHS", "SCIPY", "GLPK", "GLOP", "CBC", "PDLP"}
@@ -32,12 +45,12 @@ class CvxpySession(Session):
         import cvxpy as cp
 
         self.cp, self.solver, self.program = cp, solver, program
+        self.A = program.A
         n = program.n_variables
         self.x = cp.Variable(n)
         self.b = cp.Parameter(program.b.size, value=program.b)
         self.c = cp.Parameter(n, value=program.c)
-        A = program.A.tocsr()
-        slack = self.b - A @ self.x
+        slack = self.b - self._product(program)
         self.constraints: list[tuple[object, object]] = []
         start = 0
         for cone in program.cones:
@@ -56,8 +69,33 @@ class CvxpySession(Session):
         self.row_kinds = [cone.kind for cone in program.cones for _ in range(cone.dim)]
         self.problem = cp.Problem(cp.Minimize(objective), [con for _, con in self.constraints])
 
-    def solve(self, *, b: FloatArray | None = None, c: FloatArray | None = None) -> Solution:
+    def _product(self, program: ConicProgram) -> object:
+        """``A @ x`` as a DPP expression: the updatable entries of A are a parameter ``theta``."""
+        cp, A, upd = self.cp, program.A, program.A_updatable
+        self.theta = None
+        if upd is None or len(upd) == 0:
+            return A @ self.x
+        cols = np.repeat(np.arange(A.shape[1]), np.diff(A.indptr))[upd]
+        rows = A.indices[upd]
+        fixed = A.copy()
+        fixed.data[upd] = 0.0
+        place = sp.csr_matrix((np.ones(len(upd)), (rows, np.arange(len(upd)))), shape=(A.shape[0], len(upd)))
+        self.theta = cp.Parameter(len(upd), value=A.data[upd])
+        return fixed @ self.x + place @ cp.multiply(self.theta, self.x[cols])
+
+    def solve(
+        self,
+        *,
+        b: FloatArray | None = None,
+        c: FloatArray | None = None,
+        a_values: FloatArray | None = None,
+    ) -> Solution:
         start = time.perf_counter()
+        if a_values is not None:
+            if self.theta is None:
+                raise ValueError("this program has no updatable entries of A")
+            self.theta.value = np.asarray(a_values, dtype=float)
+            self.A = updated_matrix(self.program, a_values)
         if b is not None:
             self.b.value = np.asarray(b, dtype=float)
         if c is not None:
@@ -75,7 +113,7 @@ class CvxpySession(Session):
             for rows, con in self.constraints:
                 value = con.dual_value  # type: ignore[attr-defined]
                 if isinstance(value, list):  # SOC: [t-multiplier, x-multipliers]
-                    value = np.concatenate([np.atleast_1d(v) for v in value])
+                    value = np.concatenate([np.ravel(v) for v in value])
                 # cvxpy's Lagrangian adds +y (b - Ax) for "slack == 0" and -y (b - Ax) for the
                 # cones, so the sensitivity to b is +y for equalities and -y otherwise
                 sign = 1.0 if rows_kind[rows.start] == "zero" else -1.0
@@ -88,7 +126,7 @@ class CvxpySession(Session):
             objective=float(self.problem.value) if status in (OPTIMAL, INACCURATE) else float("nan"),
             iterations=int(stats.num_iters or 0) if stats is not None else 0,
             seconds=time.perf_counter() - start,
-            primal_residual=residual(self.program, x, self.b.value) if status == OPTIMAL else float("nan"),
+            primal_residual=residual(self.program, x, self.b.value, self.A) if status == OPTIMAL else float("nan"),
             solver=f"cvxpy:{self.solver}",
         )
 

@@ -13,7 +13,18 @@ import scipy.optimize
 
 from ..contacts import FloatArray
 from ..errors import SolverError
-from .base import FAILED, INFEASIBLE, OPTIMAL, UNBOUNDED, Backend, ConicProgram, Session, Solution, residual
+from .base import (
+    FAILED,
+    INFEASIBLE,
+    OPTIMAL,
+    UNBOUNDED,
+    Backend,
+    ConicProgram,
+    Session,
+    Solution,
+    residual,
+    updated_matrix,
+)
 
 _STATUS = {0: OPTIMAL, 2: INFEASIBLE, 3: UNBOUNDED}
 
@@ -24,12 +35,24 @@ class HighsSession(Session):
             raise SolverError("solver 'highs' (scipy linprog) solves linear programs only, not QPs")
         self.program = program
         self.zero, self.nonneg = program.rows("zero"), program.rows("nonneg")
-        self.A_eq = program.A[self.zero] if self.zero.size else None
-        self.A_ub = program.A[self.nonneg] if self.nonneg.size else None
+        self._split(program.A)
         self.b, self.c = program.b.copy(), program.c.copy()
 
-    def solve(self, *, b: FloatArray | None = None, c: FloatArray | None = None) -> Solution:
+    def _split(self, A: object) -> None:
+        self.A = A
+        self.A_eq = self.A[self.zero] if self.zero.size else None  # type: ignore[index]
+        self.A_ub = self.A[self.nonneg] if self.nonneg.size else None  # type: ignore[index]
+
+    def solve(
+        self,
+        *,
+        b: FloatArray | None = None,
+        c: FloatArray | None = None,
+        a_values: FloatArray | None = None,
+    ) -> Solution:
         start = time.perf_counter()
+        if a_values is not None:
+            self._split(updated_matrix(self.program, a_values))
         if b is not None:
             self.b = np.asarray(b, dtype=float)
         if c is not None:
@@ -59,7 +82,7 @@ class HighsSession(Session):
             objective=float(res.fun) if res.fun is not None else float("nan"),
             iterations=int(getattr(res, "nit", 0) or 0),
             seconds=time.perf_counter() - start,
-            primal_residual=residual(self.program, x, self.b) if status == OPTIMAL else float("nan"),
+            primal_residual=residual(self.program, x, self.b, self.A) if status == OPTIMAL else float("nan"),
             solver="highs",
         )
 

@@ -27,16 +27,21 @@ from .base import (
     Session,
     Solution,
     residual,
+    updated_matrix,
 )
 
 SETTINGS = {
-    "eps_abs": 1e-9,
-    "eps_rel": 1e-9,
+    "eps_abs": 1e-7,
+    "eps_rel": 1e-7,
     "polishing": True,
     "polish_refine_iter": 10,
-    "max_iter": 200_000,
+    "max_iter": 20_000,
     "verbose": False,
 }
+"""ADMM stops at 1e-7; polishing then makes a converged LP answer exact to rounding. Seen here:
+on LQ programs along random directions about 1 solve in 10 stops unpolished (``"inaccurate"``,
+accurate to about 1e-7) and, on grasps that are not force closure, where the optimum is the
+degenerate vertex x = 0, many hit ``max_iter`` (``"failed"``)."""
 
 
 class OSQPSession(Session):
@@ -44,6 +49,7 @@ class OSQPSession(Session):
         self.program = program
         self.zero = program.rows("zero")
         self.b = program.b.copy()
+        self.A = program.A
         P = program.P if program.P is not None else sp.csc_matrix((program.n_variables,) * 2)
         self.model = osqp.OSQP()
         lower, upper = self._bounds(self.b)
@@ -54,8 +60,17 @@ class OSQPSession(Session):
         lower[self.zero] = b[self.zero]
         return lower, b
 
-    def solve(self, *, b: FloatArray | None = None, c: FloatArray | None = None) -> Solution:
+    def solve(
+        self,
+        *,
+        b: FloatArray | None = None,
+        c: FloatArray | None = None,
+        a_values: FloatArray | None = None,
+    ) -> Solution:
         start = time.perf_counter()
+        if a_values is not None:
+            self.A = updated_matrix(self.program, a_values)
+            self.model.update(Ax=np.asarray(a_values, dtype=float), Ax_idx=self.program.A_updatable)
         if b is not None:
             self.b = np.asarray(b, dtype=float)
             lower, upper = self._bounds(self.b)
@@ -68,7 +83,7 @@ class OSQPSession(Session):
             status = OPTIMAL if res.info.status_polish == 1 else INACCURATE
         elif raw == "solved inaccurate":
             status = INACCURATE
-        elif "primal infeasible" in raw:
+        elif "primal infeasible" in raw and "inaccurate" not in raw:
             status = INFEASIBLE
         elif "dual infeasible" in raw:
             status = UNBOUNDED
@@ -83,7 +98,7 @@ class OSQPSession(Session):
             objective=float(res.info.obj_val),
             iterations=int(res.info.iter),
             seconds=time.perf_counter() - start,
-            primal_residual=residual(self.program, x, self.b) if ok else float("nan"),
+            primal_residual=residual(self.program, x, self.b, self.A) if ok else float("nan"),
             solver="osqp",
         )
 
