@@ -268,12 +268,8 @@ def sweep_orientations(
     """
     obj = as_planar_object(polygon, lam=lam)
     grip = as_gripper(gripper, mu=mu)
-    model = Model(
-        obj,
-        grip,
-        as_force_set(norm).name if isinstance(norm, str) else norm,
-        resolve_method(method),
-    )
+    as_force_set(norm)  # a bad norm fails here, before any work
+    model = Model(obj, grip, norm, resolve_method(method))
     if isinstance(orientations, (int, np.integer)):
         thetas = list(np.arange(int(orientations)) * grip.period / int(orientations))
     else:

@@ -94,6 +94,10 @@ class PlanarObject:
         d = self.edge_vectors
         return np.mod(np.arctan2(-d[:, 0], d[:, 1]), 2.0 * np.pi)
 
+    def __repr__(self) -> str:
+        c = ", ".join(f"{v:.6g}" for v in self.centroid)
+        return f"PlanarObject({self.n} vertices, centroid=({c}), lam={self.lam:.6g})"
+
     def support(self, direction: FloatArray) -> float:
         r"""The support value :math:`h(a) = \max_v a^\top v`."""
         return float(np.max(self.vertices @ direction))
@@ -232,6 +236,8 @@ def _validated_polygon(geometry: Any) -> Any:
         raise InvalidGeometryError(f"expected a Polygon, got a {kind}")
     if geometry.is_empty:
         raise InvalidGeometryError("the polygon is empty")
+    if geometry.has_z:
+        geometry = shapely.force_2d(geometry)
     coords = np.asarray(geometry.exterior.coords, dtype=float)
     _check_finite(coords)
     distinct = np.unique(coords, axis=0)
