@@ -11,6 +11,7 @@ from .errors import GraspOptError
 from .examples import EXAMPLES, example
 from .planning.cli import add_demo_arguments, add_plan_command, run_plan_demo
 from .quality import METHODS, quality
+from .study_cli import add_research_commands
 
 DEMO_METHODS = ["hull"]
 
@@ -51,6 +52,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_demo_arguments(demo)
     demo.set_defaults(run=_demo)
     add_plan_command(sub)
+    add_research_commands(sub)
     return parser
 
 

@@ -192,8 +192,14 @@ class Record:
     approach: FloatArray | None = None
 
     @classmethod
-    def from_mapping(cls, row: Mapping[str, Any], index: int = 0) -> Record:
-        """Parse one row (a dict from JSON or CSV); errors name the row and the field."""
+    def from_mapping(
+        cls, row: Mapping[str, Any], index: int = 0, *, reported_required: bool = True
+    ) -> Record:
+        """Parse one row (a dict from JSON or CSV); errors name the row and the field.
+
+        With ``reported_required=False`` (grasp files for studies) ``reported_q`` may be absent
+        and is then NaN.
+        """
         name = _text(row.get("id")) or str(index)
         where = f"row {index} (id {name!r})"
         unknown = sorted(set(row) - set(REQUIRED) - set(OPTIONAL))
@@ -202,13 +208,15 @@ class Record:
                 f"{where}: unknown field(s) {', '.join(unknown)}; "
                 f"the schema has {', '.join(REQUIRED + OPTIONAL)}"
             )
-        missing = [k for k in REQUIRED if _text(row.get(k)) is None and row.get(k) is None]
+        required = REQUIRED if reported_required else REQUIRED[:-1]
+        missing = [k for k in required if _text(row.get(k)) is None and row.get(k) is None]
         if missing:
             raise InvalidGraspError(f"{where}: missing required field(s) {', '.join(missing)}")
         points = _array(row["points"], f"{where} points", ndim=2)
         normals = _array(row["normals"], f"{where} normals", ndim=2)
         mu = _array(row["mu"], f"{where} mu")
-        reported = _number(row["reported_q"], f"{where} reported_q")
+        reported = _number(row.get("reported_q"), f"{where} reported_q")
+        reported = math.nan if reported is None and not reported_required else reported
         assert points is not None and normals is not None and mu is not None
         assert reported is not None
         if points.shape != normals.shape:
@@ -266,7 +274,7 @@ class Record:
         return out
 
 
-def read_table(path: str | Path) -> list[Record]:
+def read_table(path: str | Path, *, reported_required: bool = True) -> list[Record]:
     """Read a validation table (``.json`` or ``.csv``; see the module docstring for the schema)."""
     p = Path(path)
     if not p.is_file():
@@ -287,7 +295,10 @@ def read_table(path: str | Path) -> list[Record]:
         raise InvalidGraspError(f"{p}: a validation table is .csv or .json, not {suffix or 'none'}")
     if not rows:
         raise InvalidGraspError(f"{p}: the table has no grasps")
-    return [Record.from_mapping(row, k) for k, row in enumerate(rows)]
+    return [
+        Record.from_mapping(row, k, reported_required=reported_required)
+        for k, row in enumerate(rows)
+    ]
 
 
 def write_table(records: Sequence[Record], path: str | Path) -> None:
