@@ -162,4 +162,6 @@ def test_missing_matplotlib_names_the_install(monkeypatch: pytest.MonkeyPatch) -
 
 def test_plot_plan_forwards_to_the_planner() -> None:
     pytest.importorskip("graspopt.planning.figure")
-    assert callable(plot.plot_plan)
+    result = graspopt.plan([(0, 0), (4, 0), (1, 3)], "three-jaw", method="hull")
+    fig = plot.plot_plan(result)
+    assert f"Q = {result.best.value:.4g}" in fig.axes[0].get_title()

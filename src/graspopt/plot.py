@@ -499,7 +499,7 @@ def plot_plan(*args: Any, **kwargs: Any) -> Any:
     implementation of the figure.
     """
     try:
-        from .planning import figure as planning_figure  # type: ignore[attr-defined]
+        from .planning import figure as planning_figure
     except ImportError as exc:
         raise MissingDependencyError(
             f"the planning figure needs graspopt.planning ({exc}); update graspopt"
