@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import statistics
 import time
 from collections.abc import Callable
@@ -31,15 +32,18 @@ SHAPE = Path(__file__).resolve().parent.parent / "examples" / "ellipse-100.geojs
 TARGET_MS = 100.0
 
 
-def median_ms(fn: Callable[[], Any], repeats: int) -> tuple[float, Any]:
-    """Median wall time in ms over ``repeats`` calls (after a warm-up call), and the last result."""
+def timed_ms(fn: Callable[[], Any], repeats: int) -> tuple[float, float, Any]:
+    """Median and fastest wall time in ms over ``repeats`` calls after a warm-up, and the result.
+
+    The fastest run shows what the code costs when the shared machine leaves it alone.
+    """
     result = fn()
     times = []
     for _ in range(repeats):
         start = time.perf_counter()
         result = fn()
         times.append((time.perf_counter() - start) * 1e3)
-    return statistics.median(times), result
+    return statistics.median(times), min(times), result
 
 
 def best_of(candidates: Any) -> float:
@@ -52,14 +56,14 @@ def run(repeats: int, methods: list[str]) -> list[dict[str, Any]]:
         for gripper in ("two-jaw", "three-jaw"):
             period = graspopt.planning.as_gripper(gripper).period
             n_sweep = round(np.degrees(period) * 10)  # 0.1° steps
-            t_plan, p = median_ms(
+            t_plan, t_min, p = timed_ms(
                 lambda g=gripper, m=method: graspopt.plan(SHAPE, g, method=m), repeats
             )
-            t_cont, c = median_ms(
+            t_cont, _, c = timed_ms(
                 lambda g=gripper, m=method: graspopt.plan(SHAPE, g, search="continuous", method=m),
                 max(1, repeats // 5),
             )
-            t_sweep, s = median_ms(
+            t_sweep, _, s = timed_ms(
                 lambda g=gripper, k=n_sweep, m=method: sweep_orientations(SHAPE, g, k, method=m), 1
             )
             rows.append(
@@ -69,6 +73,7 @@ def run(repeats: int, methods: list[str]) -> list[dict[str, Any]]:
                     "vertices": p.object.n,
                     "candidates": len(p.candidates),
                     "plan_ms": t_plan,
+                    "plan_min_ms": t_min,
                     "continuous_ms": t_cont,
                     "sweep": n_sweep,
                     "sweep_ms": t_sweep,
@@ -88,6 +93,7 @@ def format_row(r: dict[str, Any]) -> list[str]:
         str(r["vertices"]),
         str(r["candidates"]),
         f"{r['plan_ms']:.1f}",
+        f"{r['plan_min_ms']:.1f}",
         f"{r['continuous_ms']:.0f}",
         f"{r['sweep_ms']:.0f} ({r['sweep']})",
         f"{r['sweep_ms'] / r['plan_ms']:.1f}x",
@@ -104,6 +110,7 @@ HEADER = [
     "n",
     "candidates",
     "plan ms",
+    "plan ms (fastest)",
     "continuous ms",
     "sweep (0.1°) ms",
     "sweep / plan",
@@ -130,7 +137,8 @@ def main() -> None:
     default = importlib.import_module("graspopt.quality").DEFAULT_METHOD
     methods = args.methods.split(",") if args.methods else list(dict.fromkeys([default, "hull"]))
     rows = run(5 if args.quick else args.repeats, methods)
-    print(f"polygon: {SHAPE.name}; default method: {default}; median of repeats")
+    load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
+    print(f"polygon: {SHAPE.name}; default method: {default}; median of repeats; load {load}")
     print_table(rows)
     two = [r for r in rows if r["gripper"] == "two-jaw" and r["method"] == default]
     if two:
