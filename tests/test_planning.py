@@ -93,10 +93,17 @@ def test_every_input_form_gives_the_same_object(tmp_path: Path) -> None:
         assert np.array_equal(obj.centroid, ref.centroid)
 
 
-def test_example_shape_files_load() -> None:
-    for path in sorted(EXAMPLES.glob("*")):
-        if path.suffix in (".json", ".wkt", ".geojson"):
-            assert as_planar_object(path).n >= 3
+SHAPE_FILES = {  # name: hull vertices
+    "paper-triangle.json": 3,
+    "hexagon.wkt": 6,
+    "l-shape.geojson": 5,
+    "ellipse-100.geojson": 100,
+}
+
+
+@pytest.mark.parametrize(("name", "vertices"), SHAPE_FILES.items())
+def test_example_shape_files_load(name: str, vertices: int) -> None:
+    assert as_planar_object(EXAMPLES / name).n == vertices
 
 
 @pytest.mark.parametrize(
