@@ -115,7 +115,7 @@ def test_not_force_closure_gives_a_separating_direction() -> None:
 def test_minkowski_hull_refuses_past_its_limit(rng: np.random.Generator) -> None:
     g = random_grasp(rng, 8, edges=8)
     with pytest.raises(ProblemTooLargeError, match="method='exact'"):
-        quality(g, "linf", method="hull", limit=10_000)
+        quality(g, "linf", method="hull", limit=500)
 
 
 def test_hull_refuses_exact_cones_and_unknown_options(rng: np.random.Generator) -> None:

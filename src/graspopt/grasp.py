@@ -90,6 +90,22 @@ def _contact_array(value: ArrayLike, name: str) -> FloatArray:
     return arr
 
 
+def _tangent_array(tangent: ArrayLike, normals: FloatArray) -> FloatArray:
+    t = _contact_array(tangent, "tangent")
+    if t.shape != normals.shape or t.shape[1] != 3:
+        raise InvalidGraspError(
+            f"tangent must have shape {normals.shape} and is for spatial grasps only, got {t.shape}"
+        )
+    t = t - np.sum(t * normals, axis=1, keepdims=True) * normals
+    length = np.linalg.norm(t, axis=1)
+    bad = np.flatnonzero(length <= 1e-9)
+    if bad.size:
+        raise InvalidGraspError(f"tangent of contact {bad[0]} is parallel to its normal")
+    t = t / length[:, None]
+    t.setflags(write=False)
+    return t
+
+
 @dataclass(frozen=True, eq=False, init=False)
 class Grasp:
     r"""A set of contacts on an object.
@@ -120,6 +136,11 @@ class Grasp:
     torsion : float or array_like, optional
         Torsional friction coefficient :math:`\gamma` of soft contacts (a length):
         :math:`|\tau_n| \le \gamma f_n`. Required for ``contact="soft"``.
+    tangent : array_like, shape (n, 3), optional
+        The first tangent :math:`t_1` of each spatial contact (projected onto the tangent plane
+        and normalised), which fixes how the pyramid sits around the normal. Default: the
+        convention of :func:`graspopt.tangent_basis`. :meth:`transformed` rotates it with the
+        grasp, so that a pyramid grasp's quality is invariant under rigid motion.
 
     Examples
     --------
@@ -137,6 +158,7 @@ class Grasp:
     lam: float
     center: FloatArray
     torsion: FloatArray | None
+    tangent: FloatArray | None
 
     def __init__(
         self,
@@ -150,6 +172,7 @@ class Grasp:
         lam: float | str = 1.0,
         center: ArrayLike | None = None,
         torsion: ArrayLike | None = None,
+        tangent: ArrayLike | None = None,
     ) -> None:
         pts = _contact_array(points, "points")
         nrm = _contact_array(normals, "normals")
@@ -201,6 +224,8 @@ class Grasp:
             if torsion is not None:
                 raise InvalidGraspError(f"torsion= is only used with contact='soft', not {contact!r}")
             tors = None
+        t1 = None if tangent is None else _tangent_array(tangent, nrm)
+        object.__setattr__(self, "tangent", t1)
         for name, value in (("points", pts), ("normals", nrm), ("mu", mu_arr), ("center", c)):
             value.setflags(write=False)
             object.__setattr__(self, name, value)
@@ -253,6 +278,7 @@ class Grasp:
             "lam": self.lam,
             "center": self.center,
             "torsion": self.torsion,
+            "tangent": self.tangent,
         }
         args.update(changes)
         if args["contact"] != "soft" and "contact" in changes:
@@ -267,8 +293,12 @@ class Grasp:
         if rot.shape != (self.dim, self.dim):
             raise InvalidGraspError(f"rotation must be {self.dim}x{self.dim}, got {rot.shape}")
         t = np.zeros(self.dim) if translation is None else np.asarray(translation, dtype=float)
+        tangent = self.tangents[:, 0, :] @ rot.T if self.dim == 3 else None
         return self.replace(
-            points=self.points @ rot.T + t, normals=self.normals @ rot.T, center=rot @ self.center + t
+            points=self.points @ rot.T + t,
+            normals=self.normals @ rot.T,
+            center=rot @ self.center + t,
+            tangent=tangent,
         )
 
     # -- derived quantities ---------------------------------------------------------------------
@@ -306,7 +336,10 @@ class Grasp:
     @cached_property
     def tangents(self) -> FloatArray:
         """Tangent basis, shape (n, d - 1, d) (see :func:`graspopt.contacts.tangent_basis`)."""
-        return tangent_basis(self.normals)
+        if self.tangent is None:
+            return tangent_basis(self.normals)
+        t2 = np.cross(self.normals, self.tangent)
+        return np.stack([self.tangent, t2], axis=1)
 
     @cached_property
     def local_generators(self) -> FloatArray:

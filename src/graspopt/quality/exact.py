@@ -45,6 +45,9 @@ SMOOTH_TOL = 1e-6
 
 MAX_ITERATIONS = 20_000
 
+MAX_REBUILDS = 25
+"""Stop (status ``"stalled"``, bracket kept) once the polytope has needed this many qhull rebuilds."""
+
 Oracle = SupportOracle | SupportProgram
 """What the exact method asks: ``support_point(u)``, ``support_points(U)``, ``scale``, ``wrench_dim``."""
 
@@ -64,6 +67,7 @@ def initial_simplex(oracle: Oracle) -> tuple[FloatArray | None, FloatArray]:
     basis = np.zeros((0, p))
     while len(kept) <= p:
         residual = candidates - (candidates @ basis.T) @ basis
+        residual -= (residual @ basis.T) @ basis  # twice is enough (Kahan): a stable projection
         lengths = np.linalg.norm(residual, axis=1)
         k = int(np.argmax(lengths))
         if lengths[k] <= tol:
@@ -136,7 +140,11 @@ def exact_quality(
     if simplex is None:
         return result(0.0, 0.0, normal, "degenerate", 0,
                       reason=f"the wrench set lies in a hyperplane: u.w = 0 for all w (u = worst_direction)")
-    poly = InnerPolytope(simplex)
+    try:
+        poly = InnerPolytope(simplex)
+    except PolytopeError:
+        return result(0.0, 0.0, normal, "degenerate", 0,
+                      reason="the wrench set is flat to rounding (its starting simplex has no volume)")
     upper, best = np.inf, simplex[1] / np.linalg.norm(simplex[1])
     lower, it = 0.0, 0
     for it in range(1, max_iterations + 1):
@@ -154,9 +162,12 @@ def exact_quality(
         if offset > 0 and upper - offset <= tol * upper:
             break
         try:
-            grew = poly.add(point)
+            grew = poly.add(point, seed=f)
         except PolytopeError as exc:  # pragma: no cover - qhull could not rebuild
             return result(lower, upper, best, "numerical_trouble", it, reason=str(exc))
+        if poly.rebuilds > MAX_REBUILDS:  # rounding defeats the updates: stop with the bracket
+            return result(lower, upper, best, "stalled", it, rebuilds=poly.rebuilds,
+                          reason="the inner polytope kept needing rebuilds (a nearly flat wrench set)")
         if not grew:  # no facet sees the support point: P's facet supports W to rounding
             if offset > 0:
                 break

@@ -127,10 +127,17 @@ class InnerPolytope:
         """Index of the live facet whose plane passes closest to the origin (smallest offset)."""
         return int(np.argmin(self.offsets))
 
-    def add(self, x: FloatArray) -> bool:
-        """Add ``x``; ``False`` (and no change) when no facet sees it."""
+    def add(self, x: FloatArray, seed: int | None = None) -> bool:
+        """Add ``x``; ``False`` (and no change) when no facet sees it.
+
+        With ``seed`` (a facet known to see x), the seen region is grown from it through
+        neighbouring facets only, as robust quickhull does: a far facet that rounding calls
+        visible cannot then tear the surface.
+        """
         eps = VISIBLE_RTOL * max(self.scale, float(np.max(np.abs(x))))
         seen = self.normals @ x - self.offsets > eps
+        if seed is not None and seen[seed]:
+            seen = self._connected(seen, seed)
         if not np.any(seen):
             return False
         index = self.vertices.shape[0]
@@ -140,6 +147,18 @@ class InnerPolytope:
         elif np.count_nonzero(~self.alive) > 2 * self.n_facets + 64:
             self._compact()
         return True
+
+    def _connected(self, visible: np.ndarray, seed: int) -> np.ndarray:
+        """The facets of ``visible`` reachable from ``seed`` through visible neighbours."""
+        region = np.zeros_like(visible)
+        region[seed] = True
+        frontier = np.array([seed])
+        while frontier.size:
+            nb = self.neighbors[frontier].ravel()
+            nb = np.unique(nb[visible[nb] & ~region[nb]])
+            region[nb] = True
+            frontier = nb
+        return region
 
     def _cone_horizon(self, seen_ids: IntArray, seen: FloatArray, index: int) -> bool:
         """Replace the seen facets by the cone from vertex ``index`` over their horizon."""

@@ -1,0 +1,180 @@
+"""The exact method against the hull reference, closed forms and properties (issue 4)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from closed_forms import antipodal_grasp, antipodal_q1, antipodal_qinf, disc_three_grasp, disc_three_q1
+from conftest import random_grasp, random_rotation
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from suites import accuracy_suite
+from tolerances import CLOSED_FORM, EXACT_VS_HULL, INVARIANCE, ORDERING, solver_tolerance
+
+import graspopt
+from graspopt import Grasp, Polyhedral, Weighted, quality, quality_many
+from graspopt.examples import sphere_tetrahedron
+
+SUITE_SIZE = 1000
+
+
+def assert_brackets(result: graspopt.QualityResult, reference: float, what: str) -> None:
+    slack = EXACT_VS_HULL.rtol * max(1.0, reference) + EXACT_VS_HULL.atol
+    assert result.lower <= reference + slack, (what, result.lower, reference)
+    assert result.upper >= reference - slack, (what, result.upper, reference)
+
+
+def test_exact_matches_the_hull_on_a_seeded_suite_of_1000_grasps() -> None:
+    worst, closure_cases = 0.0, 0
+    for label, grasp, norm in accuracy_suite(seed=2026, count=SUITE_SIZE):
+        ref = quality(grasp, norm, method="hull")
+        got = quality(grasp, norm)
+        got.check()
+        assert got.force_closure == ref.force_closure, label
+        assert_brackets(got, ref.value, label)
+        EXACT_VS_HULL.assert_close(got.value, ref.value, label)
+        worst = max(worst, abs(got.value - ref.value) / max(ref.value, 1e-300) if ref.value else 0.0)
+        closure_cases += ref.force_closure
+    assert 200 < closure_cases < SUITE_SIZE  # the suite has both kinds
+    print(f"worst relative error over {SUITE_SIZE} grasps: {worst:.2e}")
+
+
+@pytest.mark.parametrize(("mu", "radius", "lam"), [(0.3, 1.0, 1.0), (1.2, 0.5, 2.0)])
+def test_exact_matches_closed_forms(mu: float, radius: float, lam: float) -> None:
+    s = np.sqrt(lam) * radius
+    g = antipodal_grasp(mu, radius, lam)
+    CLOSED_FORM.assert_close(quality(g, "l1").value, antipodal_q1(mu, s))
+    CLOSED_FORM.assert_close(quality(g, "linf").value, antipodal_qinf(mu, s))
+    CLOSED_FORM.assert_close(quality(disc_three_grasp(mu, radius, lam), "l1").value, disc_three_q1(mu, s))
+
+
+contacts = st.integers(2, 5)
+frictions = st.floats(0.0, 1.5)
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(seed=st.integers(0, 2**32 - 1), n=contacts, dim=st.sampled_from([2, 3]), mu=frictions,
+       norm=st.sampled_from(["l1", "linf"]))
+def test_bracket_contains_the_hull_value(seed: int, n: int, dim: int, mu: float, norm: str) -> None:
+    g = random_grasp(np.random.default_rng(seed), n if dim == 2 or norm == "l1" else min(n, 3),
+                     dim=dim, edges=4, mu=mu)
+    ref = quality(g, norm, method="hull")
+    got = quality(g, norm)
+    assert got.force_closure == ref.force_closure
+    assert_brackets(got, ref.value, f"seed {seed}")
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), n=st.integers(2, 8), dim=st.sampled_from([2, 3]), mu=frictions)
+def test_qinf_is_at_least_q1(seed: int, n: int, dim: int, mu: float) -> None:
+    g = random_grasp(np.random.default_rng(seed), n, dim=dim, edges=6, mu=mu)
+    q1, qinf = quality(g, "l1"), quality(g, "linf")
+    assert qinf.upper >= q1.lower * (1 - ORDERING)
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), n=st.integers(2, 8), dim=st.sampled_from([2, 3]),
+       norm=st.sampled_from(["l1", "linf"]))
+def test_invariant_under_rigid_motion_of_grasp_and_centre(seed: int, n: int, dim: int, norm: str) -> None:
+    rng = np.random.default_rng(seed)
+    g = random_grasp(rng, n, dim=dim, edges=6, center=rng.normal(size=dim))
+    moved = g.transformed(random_rotation(rng, dim), 3 * rng.normal(size=dim))
+    INVARIANCE.assert_close(quality(moved, norm).value, quality(g, norm).value)
+
+
+@pytest.mark.parametrize("norm", ["l1", "linf"])
+def test_exact_cone_between_inscribed_and_circumscribed_pyramids(norm: str) -> None:
+    rng = np.random.default_rng(21)
+    for _ in range(4):
+        cone = random_grasp(rng, 4, edges=8, cone="exact")
+        got = quality(cone, norm, tol=1e-7)
+        assert got.status == "optimal" and got.gap <= 1e-7 * got.upper + 1e-15
+        inner = quality(cone.replace(cone="pyramid"), norm)
+        outer = quality(cone.replace(cone="pyramid", mu=cone.mu / np.cos(np.pi / cone.edges)), norm)
+        assert inner.value <= got.upper * (1 + 1e-9)
+        assert got.lower <= outer.value * (1 + 1e-9)
+
+
+def test_finer_pyramids_converge_to_the_exact_cone() -> None:
+    g = sphere_tetrahedron(mu=0.5).replace(cone="exact")
+    exact = quality(g, "l1", tol=1e-8).value
+    gaps = [exact - quality(g.replace(cone="pyramid", edges=m), "l1").value for m in (4, 8, 16, 32)]
+    assert all(gap >= -1e-9 for gap in gaps)
+    assert gaps[-1] < gaps[0] / 10
+
+
+def test_soft_fingers() -> None:
+    hard = sphere_tetrahedron(mu=0.4)
+    soft0 = hard.replace(contact="soft", torsion=0.0)
+    assert np.isclose(quality(soft0, "l1").value, quality(hard, "l1").value, rtol=1e-9)
+    soft = hard.replace(contact="soft", torsion=0.2, edges=6)
+    ref = quality(soft, "l1", method="hull")  # the soft pyramid is polyhedral
+    EXACT_VS_HULL.assert_close(quality(soft, "l1").value, ref.value)
+    assert ref.value > quality(hard.replace(edges=6), "l1").value  # torsion can only help
+    cone = quality(soft.replace(cone="exact"), "linf")
+    assert cone.status == "optimal" and cone.value >= quality(soft, "linf").value * (1 - 1e-9)
+
+
+def test_custom_force_sets_agree_with_their_closed_form_twins() -> None:
+    g = random_grasp(np.random.default_rng(22), 3, dim=2, mu=(0.4, 0.9))
+    limits = [1.0, 0.5, 2.0]
+    weighted = quality(g, Weighted(limits))
+    EXACT_VS_HULL.assert_close(weighted.value, quality(g, Weighted(limits), method="hull").value)
+    EXACT_VS_HULL.assert_close(quality(g, Polyhedral(np.eye(3), limits)).value, weighted.value)
+    EXACT_VS_HULL.assert_close(quality(g, Polyhedral(np.ones((1, 3)), [1.0])).value, quality(g, "l1").value)
+    # a coupled bound lies between L1 (sum <= 1) and Linf (each <= 1)
+    coupled = quality(g, Polyhedral([[1, 1, 1], [1, 0, 0], [0, 1, 0], [0, 0, 1]], [1.5, 1, 1, 1])).value
+    assert quality(g, "l1").value <= coupled * (1 + 1e-9) <= quality(g, "linf").value * (1 + 1e-9)
+
+
+@pytest.mark.parametrize("solver", ["clarabel", "highs"])
+def test_exact_with_a_support_program_matches_the_closed_form(solver: str) -> None:
+    g = sphere_tetrahedron(edges=6)
+    for norm in ("l1", "linf"):
+        via_program = quality(g, norm, solver=solver)
+        assert via_program.solver == solver
+        solver_tolerance(solver).assert_close(via_program.value, quality(g, norm).value)
+
+
+def test_not_force_closure_returns_a_separating_certificate() -> None:
+    g = Grasp([[1, 0, 0], [0, 1, 0], [0, 0, 1]], [[-1, 0, 0], [0, -1, 0], [0, 0, -1]], mu=0.3)
+    r = quality(g, "l1")
+    assert not r.force_closure and r.value == 0.0 and r.status == "not_force_closure"
+    u = r.worst_direction
+    assert u is not None and np.isclose(np.linalg.norm(u), 1.0)
+    assert np.all(graspopt.primitive_wrenches(g).reshape(-1, 6) @ u <= 1e-9)
+    assert r.iterations < 50
+
+
+def test_degenerate_grasps_give_zero_without_errors() -> None:
+    coplanar = Grasp([[1, 0, 0], [-1, 0, 0], [0, 1, 0]], [[-1, 0, 0], [1, 0, 0], [0, -1, 0]], mu=0.0)
+    r = quality(coplanar, "linf")
+    assert r.value == 0.0 and r.status == "degenerate"
+    assert np.allclose(graspopt.grasp_matrix(coplanar).T @ r.worst_direction, 0.0, atol=1e-9)
+    single = Grasp([[0, 0, 1]], [[0, 0, -1]], mu=0.8, cone="exact")
+    assert quality(single).value == 0.0
+    planar_frictionless = Grasp([[1, 0], [-1, 0], [0, 1]], [[-1, 0], [1, 0], [0, -1]], mu=0.0)
+    assert not quality(planar_frictionless, "linf").force_closure
+
+
+def test_iteration_cap_keeps_a_valid_bracket() -> None:
+    g = random_grasp(np.random.default_rng(23), 4, edges=8)
+    ref = quality(g, "linf", method="exact").value
+    capped = quality(g, "linf", max_iterations=3)
+    assert capped.status == "max_iterations" and capped.iterations == 3
+    assert capped.lower <= ref * (1 + 1e-9) and capped.upper >= ref * (1 - 1e-9)
+
+
+def test_unknown_options_are_rejected() -> None:
+    with pytest.raises(graspopt.InvalidGraspError, match="takes no option directions"):
+        quality(sphere_tetrahedron(), "l1", method="exact", directions=10)
+
+
+def test_quality_many_matches_one_by_one() -> None:
+    rng = np.random.default_rng(24)
+    grasps = [random_grasp(rng, 4, edges=6) for _ in range(10)]
+    batch = quality_many(grasps, "linf")
+    assert [r.value for r in batch] == [quality(g, "linf").value for g in grasps]
+    assert batch.throughput > 0 and batch.seconds > 0
+    pooled = quality_many(grasps, "linf", processes=2)
+    assert [r.value for r in pooled] == [r.value for r in batch]
