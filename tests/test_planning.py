@@ -469,6 +469,28 @@ def test_two_jaw_right_angle_rule_is_the_interval_optimum_of_an_antipodal_pair()
     )
 
 
+def test_right_angle_rule_is_not_optimal_when_the_centroid_is_off_the_contact_line() -> None:
+    # beyond the paper: with torques about the centroid, the best orientation of an antipodal vertex
+    # pair is at right angles only if the centroid is on the line v_i v_j (as in the rectangle)
+    from graspopt.planning import two_jaw
+    from graspopt.planning.continuous import optimise_interval
+    from graspopt.planning.model import Model
+    from graspopt.planning.polygon import hull_vertices
+    from graspopt.planning.sweep import Feature
+
+    obj = as_planar_object(hull_vertices(np.random.default_rng(4).normal(size=(12, 2)) * [1.5, 1]))
+    gripper = TwoJawGripper(mu=0.5)
+    model = Model(obj, gripper, "l1", METHOD)
+    gains = []
+    for iv in critical_orientations(obj, gripper.jaw_angles, gripper.period)[1]:
+        seeds = two_jaw.interval_orientations(obj, iv)
+        if seeds:
+            feats = tuple(Feature("vertex", v) for v in iv.vertices)
+            right_angle = model.at(seeds[0], feats).value
+            gains.append(optimise_interval(model, iv, seeds).value / right_angle - 1)
+    assert gains and min(gains) >= -ORDERING and max(gains) > 1e-3
+
+
 # -- the result ---------------------------------------------------------------------------------
 
 

@@ -128,7 +128,7 @@ def _continuous(
     """
     out = []
     for iv, (left, right) in zip(intervals, ends, strict=True):
-        seeds = model_seeds(model, iv)
+        seeds = _seeds(model, iv)
         best = optimise_interval(model, iv, seeds)
         at_end = [
             end
@@ -142,7 +142,7 @@ def _continuous(
     return out
 
 
-def model_seeds(model: Model, interval: Interval) -> Sequence[float]:
+def _seeds(model: Model, interval: Interval) -> Sequence[float]:
     """Orientations the continuous search must try: those of ``search="candidates"``.
 
     So a continuous plan is never worse than the candidates plan of the same gripper.
