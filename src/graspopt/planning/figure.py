@@ -119,7 +119,7 @@ def _draw_jaws(ax: Any, plan: Plan, candidate: Candidate) -> None:
         mid = seg.mean(axis=0)
         normal = candidate.contacts[k].normal
         ax.annotate(
-            str(k), mid - 0.12 * plan.object.rho * normal, fontsize=8, ha="center", va="center"
+            str(k), mid - 0.2 * plan.object.rho * normal, fontsize=8, ha="center", va="center"
         )
 
 
