@@ -257,6 +257,8 @@ def test_compare_bad_solver_is_a_message_not_a_traceback(capsys: Any) -> None:
     assert main(["compare", "--solvers", "nope"]) == 2
     err = capsys.readouterr().err
     assert "graspopt: error:" in err and "nope" in err and "Traceback" not in err
+    assert main(["compare", "--out", "results.xlsx"]) == 2
+    assert ".csv or .parquet" in capsys.readouterr().err
 
 
 def test_validate_command(tmp_path: Path, capsys: Any) -> None:

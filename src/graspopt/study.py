@@ -612,21 +612,32 @@ def _seconds(t: float) -> str:
 # -- export -------------------------------------------------------------------------------------
 
 
-def export(table: Any, path: str | Path) -> Path:
-    """Write a study table (or a summary) to ``.csv`` or ``.parquet`` (the latter needs pyarrow)."""
+def check_export_path(path: str | Path) -> str:
+    """The format (``"csv"`` or ``"parquet"``) of an export path, or an error saying what is wrong.
+
+    Call it before a long study, so a bad ``--out`` fails at once.
+    """
     p = Path(path)
     suffix = p.suffix.lower()
     if suffix == ".csv":
-        table.to_csv(p, index=table.index.name is not None or table.index.nlevels > 1)
-        return p
+        return "csv"
     if suffix in (".parquet", ".pq"):
         try:
             import pyarrow  # noqa: F401
         except ImportError as exc:
             raise MissingDependencyError(f"Parquet export needs pyarrow: {PARQUET_HINT}") from exc
-        table.to_parquet(p)
-        return p
+        return "parquet"
     raise InvalidGraspError(f"export to .csv or .parquet, not {suffix or 'no suffix'} ({p})")
+
+
+def export(table: Any, path: str | Path) -> Path:
+    """Write a study table (or a summary) to ``.csv`` or ``.parquet`` (the latter needs pyarrow)."""
+    p = Path(path)
+    if check_export_path(p) == "csv":
+        table.to_csv(p, index=table.index.name is not None or table.index.nlevels > 1)
+    else:
+        table.to_parquet(p)
+    return p
 
 
 __all__ = [
@@ -635,6 +646,7 @@ __all__ = [
     "PLANNER_POLYGONS",
     "Run",
     "Suite",
+    "check_export_path",
     "check_solvers",
     "evaluate",
     "export",

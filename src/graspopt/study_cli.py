@@ -15,6 +15,7 @@ from .conventions import CONVENTIONS
 from .study import (
     SUCCESS_RTOL,
     SUITE_PATTERNS,
+    check_export_path,
     export,
     format_summary,
     run_study,
@@ -48,6 +49,9 @@ def _scale_out(args: argparse.Namespace) -> dict[str, Any]:
 def _run_compare(args: argparse.Namespace) -> int:
     from .study import plan_runs
 
+    for path in (args.out, args.summary_out):
+        if path:
+            check_export_path(path)
     the_suite = suite(args.suite, count=args.count, seed=args.seed)
     norms = args.norms.split(",")
     methods = args.methods.split(",")
@@ -90,6 +94,8 @@ def _run_compare(args: argparse.Namespace) -> int:
 
 
 def _run_validate(args: argparse.Namespace) -> int:
+    if args.out:
+        check_export_path(args.out)
     results = validate(
         args.table,
         args.convention,
