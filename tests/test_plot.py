@@ -98,7 +98,7 @@ def test_linf_vertices_are_sums_of_one_point_per_contact() -> None:
 @pytest.mark.parametrize("part", plot.PARTS)
 def test_spatial_projection_contains_the_ball_section(norm: str, part: str) -> None:
     grasp = examples.sphere_tetrahedron(edges=6)
-    result = graspopt.quality(grasp, norm, method="hull")
+    result = graspopt.quality(grasp, norm)  # the exact method (the 6-D L∞ hull takes seconds)
     ax = plot.plot_largest_ball(grasp, norm, part=part, result=result)
     (verts,) = drawn_sets(ax)
     assert drawn_radius(ax) == result.value
