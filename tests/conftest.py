@@ -10,7 +10,7 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).parent))
 
-import graspopt  # noqa: E402
+import graspopt
 
 
 def random_grasp(

@@ -12,7 +12,9 @@ SPATIAL_L1_MAX_GENERATORS = 96
 """Keep the hull reference affordable: at most this many generators for spatial L1 grasps."""
 
 
-def _contacts(rng: np.random.Generator, n: int, dim: int, kind: str) -> tuple[np.ndarray, np.ndarray]:
+def _contacts(
+    rng: np.random.Generator, n: int, dim: int, kind: str
+) -> tuple[np.ndarray, np.ndarray]:
     points = rng.normal(size=(n, dim))
     points /= np.linalg.norm(points, axis=1, keepdims=True)
     normals = -points + 0.5 * rng.normal(size=(n, dim))
@@ -40,9 +42,15 @@ def accuracy_suite(seed: int, count: int) -> Iterator[tuple[str, graspopt.Grasp,
             n = int(rng.integers(2, min(12, SPATIAL_L1_MAX_GENERATORS // edges) + 1))
         else:
             n = int(rng.integers(2, 13))
-        kind = ["frictionless", "coplanar", "repeated", "random", "random"][k % 5] if k % 4 == 0 else "random"
+        kind = (
+            ["frictionless", "coplanar", "repeated", "random", "random"][k % 5]
+            if k % 4 == 0
+            else "random"
+        )
         mu = 0.0 if kind == "frictionless" else float(rng.uniform(0.0, 1.5))
         points, normals = _contacts(rng, n, dim, kind)
         center = 0.2 * rng.normal(size=dim)
-        grasp = graspopt.Grasp(points, normals, mu, edges=edges, center=center, lam=float(rng.uniform(0.3, 3.0)))
+        grasp = graspopt.Grasp(
+            points, normals, mu, edges=edges, center=center, lam=float(rng.uniform(0.3, 3.0))
+        )
         yield f"{k}:{kind}:{dim}d:n{n}:m{edges}:{norm}", grasp, norm

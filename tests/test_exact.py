@@ -4,16 +4,22 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from closed_forms import antipodal_grasp, antipodal_q1, antipodal_qinf, disc_three_grasp, disc_three_q1
-from conftest import random_grasp, random_rotation
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from suites import accuracy_suite
-from tolerances import CLOSED_FORM, EXACT_VS_HULL, INVARIANCE, ORDERING, solver_tolerance
 
 import graspopt
+from closed_forms import (
+    antipodal_grasp,
+    antipodal_q1,
+    antipodal_qinf,
+    disc_three_grasp,
+    disc_three_q1,
+)
+from conftest import random_grasp, random_rotation
 from graspopt import Grasp, Polyhedral, Weighted, quality, quality_many
 from graspopt.examples import sphere_tetrahedron
+from suites import accuracy_suite
+from tolerances import CLOSED_FORM, EXACT_VS_HULL, INVARIANCE, ORDERING, solver_tolerance
 
 SUITE_SIZE = 1000
 
@@ -33,7 +39,9 @@ def test_exact_matches_the_hull_on_a_seeded_suite_of_1000_grasps() -> None:
         assert got.force_closure == ref.force_closure, label
         assert_brackets(got, ref.value, label)
         EXACT_VS_HULL.assert_close(got.value, ref.value, label)
-        worst = max(worst, abs(got.value - ref.value) / max(ref.value, 1e-300) if ref.value else 0.0)
+        worst = max(
+            worst, abs(got.value - ref.value) / max(ref.value, 1e-300) if ref.value else 0.0
+        )
         closure_cases += ref.force_closure
     assert 200 < closure_cases < SUITE_SIZE  # the suite has both kinds
     print(f"worst relative error over {SUITE_SIZE} grasps: {worst:.2e}")
@@ -45,7 +53,9 @@ def test_exact_matches_closed_forms(mu: float, radius: float, lam: float) -> Non
     g = antipodal_grasp(mu, radius, lam)
     CLOSED_FORM.assert_close(quality(g, "l1").value, antipodal_q1(mu, s))
     CLOSED_FORM.assert_close(quality(g, "linf").value, antipodal_qinf(mu, s))
-    CLOSED_FORM.assert_close(quality(disc_three_grasp(mu, radius, lam), "l1").value, disc_three_q1(mu, s))
+    CLOSED_FORM.assert_close(
+        quality(disc_three_grasp(mu, radius, lam), "l1").value, disc_three_q1(mu, s)
+    )
 
 
 contacts = st.integers(2, 5)
@@ -53,11 +63,21 @@ frictions = st.floats(0.0, 1.5)
 
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(seed=st.integers(0, 2**32 - 1), n=contacts, dim=st.sampled_from([2, 3]), mu=frictions,
-       norm=st.sampled_from(["l1", "linf"]))
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    n=contacts,
+    dim=st.sampled_from([2, 3]),
+    mu=frictions,
+    norm=st.sampled_from(["l1", "linf"]),
+)
 def test_bracket_contains_the_hull_value(seed: int, n: int, dim: int, mu: float, norm: str) -> None:
-    g = random_grasp(np.random.default_rng(seed), n if dim == 2 or norm == "l1" else min(n, 3),
-                     dim=dim, edges=4, mu=mu)
+    g = random_grasp(
+        np.random.default_rng(seed),
+        n if dim == 2 or norm == "l1" else min(n, 3),
+        dim=dim,
+        edges=4,
+        mu=mu,
+    )
     ref = quality(g, norm, method="hull")
     got = quality(g, norm)
     assert got.force_closure == ref.force_closure
@@ -65,7 +85,9 @@ def test_bracket_contains_the_hull_value(seed: int, n: int, dim: int, mu: float,
 
 
 @settings(max_examples=40, deadline=None)
-@given(seed=st.integers(0, 2**32 - 1), n=st.integers(2, 8), dim=st.sampled_from([2, 3]), mu=frictions)
+@given(
+    seed=st.integers(0, 2**32 - 1), n=st.integers(2, 8), dim=st.sampled_from([2, 3]), mu=frictions
+)
 def test_qinf_is_at_least_q1(seed: int, n: int, dim: int, mu: float) -> None:
     g = random_grasp(np.random.default_rng(seed), n, dim=dim, edges=6, mu=mu)
     q1, qinf = quality(g, "l1"), quality(g, "linf")
@@ -73,9 +95,15 @@ def test_qinf_is_at_least_q1(seed: int, n: int, dim: int, mu: float) -> None:
 
 
 @settings(max_examples=40, deadline=None)
-@given(seed=st.integers(0, 2**32 - 1), n=st.integers(2, 8), dim=st.sampled_from([2, 3]),
-       norm=st.sampled_from(["l1", "linf"]))
-def test_invariant_under_rigid_motion_of_grasp_and_centre(seed: int, n: int, dim: int, norm: str) -> None:
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    n=st.integers(2, 8),
+    dim=st.sampled_from([2, 3]),
+    norm=st.sampled_from(["l1", "linf"]),
+)
+def test_invariant_under_rigid_motion_of_grasp_and_centre(
+    seed: int, n: int, dim: int, norm: str
+) -> None:
     rng = np.random.default_rng(seed)
     g = random_grasp(rng, n, dim=dim, edges=6, center=rng.normal(size=dim))
     moved = g.transformed(random_rotation(rng, dim), 3 * rng.normal(size=dim))
@@ -121,9 +149,13 @@ def test_custom_force_sets_agree_with_their_closed_form_twins() -> None:
     weighted = quality(g, Weighted(limits))
     EXACT_VS_HULL.assert_close(weighted.value, quality(g, Weighted(limits), method="hull").value)
     EXACT_VS_HULL.assert_close(quality(g, Polyhedral(np.eye(3), limits)).value, weighted.value)
-    EXACT_VS_HULL.assert_close(quality(g, Polyhedral(np.ones((1, 3)), [1.0])).value, quality(g, "l1").value)
+    EXACT_VS_HULL.assert_close(
+        quality(g, Polyhedral(np.ones((1, 3)), [1.0])).value, quality(g, "l1").value
+    )
     # a coupled bound lies between L1 (sum <= 1) and Linf (each <= 1)
-    coupled = quality(g, Polyhedral([[1, 1, 1], [1, 0, 0], [0, 1, 0], [0, 0, 1]], [1.5, 1, 1, 1])).value
+    coupled = quality(
+        g, Polyhedral([[1, 1, 1], [1, 0, 0], [0, 1, 0], [0, 0, 1]], [1.5, 1, 1, 1])
+    ).value
     assert quality(g, "l1").value <= coupled * (1 + 1e-9) <= quality(g, "linf").value * (1 + 1e-9)
 
 
@@ -147,7 +179,9 @@ def test_not_force_closure_returns_a_separating_certificate() -> None:
 
 
 def test_degenerate_grasps_give_zero_without_errors() -> None:
-    coplanar = Grasp([[1, 0, 0], [-1, 0, 0], [0, 1, 0]], [[-1, 0, 0], [1, 0, 0], [0, -1, 0]], mu=0.0)
+    coplanar = Grasp(
+        [[1, 0, 0], [-1, 0, 0], [0, 1, 0]], [[-1, 0, 0], [1, 0, 0], [0, -1, 0]], mu=0.0
+    )
     r = quality(coplanar, "linf")
     assert r.value == 0.0 and r.status == "degenerate"
     assert np.allclose(graspopt.grasp_matrix(coplanar).T @ r.worst_direction, 0.0, atol=1e-9)

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import random_grasp
 
 import graspopt
+from conftest import random_grasp
 from graspopt import Contact, Grasp, InvalidGraspError, edge_contact, face_contact
 
 
@@ -82,9 +82,9 @@ def test_edge_and_face_contacts_mix_in_one_grasp() -> None:
 def test_lam_auto_and_torque_weight() -> None:
     g = Grasp([[2, 0], [-1, 0]], [[-1, 0], [1, 0]], lam="auto")
     assert g.lam == pytest.approx(0.25)
-    assert graspopt.torque_weight(graspopt.characteristic_length([[0, 3], [4, 0]])) == pytest.approx(
-        1 / 16
-    )
+    assert graspopt.torque_weight(
+        graspopt.characteristic_length([[0, 3], [4, 0]])
+    ) == pytest.approx(1 / 16)
 
 
 def test_replace_and_transformed_validate_anew(rng: np.random.Generator) -> None:
@@ -103,7 +103,10 @@ BAD_INPUTS = [
     (dict(points=[[0, 0, 0, 0]], normals=[[1, 0, 0, 0]]), "points must have shape"),
     (dict(points=[[0, 0], [np.nan, 0]], normals=[[1, 0], [1, 0]]), "points of contact 1"),
     (dict(points=[[0, 0], [1, 0]], normals=[[1, 0], [0, np.inf]]), "normals of contact 1"),
-    (dict(points=[[0, 0], [1, 0]], normals=[[1, 0], [0, 0]]), "normal of contact 1 has zero length"),
+    (
+        dict(points=[[0, 0], [1, 0]], normals=[[1, 0], [0, 0]]),
+        "normal of contact 1 has zero length",
+    ),
     (dict(points=[[0, 0], [1, 0]], normals=[[1, 0], [-1, 0]], mu=[0.3, -0.1]), "mu of contact 1"),
     (dict(points=[[0, 0], [1, 0]], normals=[[1, 0], [-1, 0]], mu=[0.3, 0.2, 0.1]), "mu must be"),
     (dict(points=[[0, 0], [1, 0]], normals=[[1, 0], [-1, 0]], lam=-1.0), "lam must be"),

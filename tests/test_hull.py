@@ -2,8 +2,12 @@
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pytest
+
+import graspopt
 from closed_forms import (
     antipodal_grasp,
     antipodal_q1,
@@ -12,10 +16,8 @@ from closed_forms import (
     disc_three_q1,
 )
 from conftest import random_grasp, random_rotation
-from tolerances import CLOSED_FORM, INVARIANCE, ORDERING
-
-import graspopt
 from graspopt import Grasp, InvalidGraspError, ProblemTooLargeError, quality
+from tolerances import CLOSED_FORM, INVARIANCE, ORDERING
 
 CASES = [(0.2, 1.0, 1.0), (0.5, 1.0, 1.0), (1.3, 2.0, 0.5), (0.7, 0.3, 4.0)]
 
@@ -29,7 +31,9 @@ def test_antipodal_pair_matches_closed_forms(mu: float, radius: float, lam: floa
 
 
 @pytest.mark.parametrize(("mu", "radius", "lam"), CASES)
-def test_three_contacts_on_a_disc_match_the_closed_form(mu: float, radius: float, lam: float) -> None:
+def test_three_contacts_on_a_disc_match_the_closed_form(
+    mu: float, radius: float, lam: float
+) -> None:
     g = disc_three_grasp(mu, radius, lam)
     s = np.sqrt(lam) * radius
     CLOSED_FORM.assert_close(quality(g, "l1", method="hull").value, disc_three_q1(mu, s))
@@ -53,7 +57,7 @@ def test_rigid_motion_and_rescaling_leave_q_unchanged(
     rng: np.random.Generator, norm: str, dim: int
 ) -> None:
     for _ in range(3):
-        g = random_grasp(rng, 3 if dim == 3 else 3, dim=dim, edges=4, center=rng.normal(size=dim))
+        g = random_grasp(rng, 3, dim=dim, edges=4, center=rng.normal(size=dim))
         q = quality(g, norm, method="hull").value
         moved = g.transformed(random_rotation(rng, dim), rng.normal(size=dim))
         INVARIANCE.assert_close(quality(moved, norm, method="hull").value, q, "rigid motion")
@@ -69,8 +73,10 @@ def test_qinf_at_least_q1_and_monotone_in_mu(rng: np.random.Generator, dim: int)
         q1 = quality(g, "l1", method="hull").value
         qinf = quality(g, "linf", method="hull").value
         assert qinf >= q1 - ORDERING * max(1.0, qinf)
-        values = [quality(g.replace(mu=mu), "l1", method="hull").value for mu in (0.1, 0.3, 0.6, 1.2)]
-        assert all(b >= a - ORDERING for a, b in zip(values, values[1:])), values
+        values = [
+            quality(g.replace(mu=mu), "l1", method="hull").value for mu in (0.1, 0.3, 0.6, 1.2)
+        ]
+        assert all(b >= a - ORDERING for a, b in itertools.pairwise(values)), values
 
 
 @pytest.mark.parametrize(("dim", "p"), [(2, 3), (3, 6)])
@@ -123,7 +129,10 @@ def test_hull_refuses_exact_cones_and_unknown_options(rng: np.random.Generator) 
     with pytest.raises(InvalidGraspError, match="polyhedral friction cones"):
         quality(g, method="hull")
     planar = random_grasp(rng, 3, dim=2, cone="exact")
-    assert quality(planar, method="hull").value == quality(planar.replace(cone="pyramid"), method="hull").value
+    assert (
+        quality(planar, method="hull").value
+        == quality(planar.replace(cone="pyramid"), method="hull").value
+    )
     with pytest.raises(InvalidGraspError, match="'l1', 'linf'"):
         quality(planar, "l2", method="hull")
     with pytest.raises(InvalidGraspError, match="method='magic' is not a valid option"):

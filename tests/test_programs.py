@@ -4,11 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import random_grasp
-from tolerances import CLOSED_FORM, CONE_BRACKET, ORDERING, solver_tolerance
 
 import graspopt
 import graspopt.examples
+from conftest import random_grasp
 from graspopt import (
     DirectionProgram,
     Grasp,
@@ -20,6 +19,7 @@ from graspopt import (
     support,
 )
 from graspopt.solvers import get_backend
+from tolerances import CLOSED_FORM, CONE_BRACKET, ORDERING, solver_tolerance
 
 INSTALLED = graspopt.available_solvers()
 LP_SOLVERS = [s for s in INSTALLED if s not in ("cvxpy:ECOS_BB", "cvxpy:SCS")]
@@ -76,13 +76,15 @@ def test_support_program_equals_closed_form(solver: str, norm: object, cone: str
     U = rng.normal(size=(5, 6))
     closed = support(g, U, norm)  # type: ignore[arg-type]
     program = SupportProgram(g, norm, solver)  # type: ignore[arg-type]
-    for u, h in zip(U, closed):
+    for u, h in zip(U, closed, strict=False):
         tol.assert_close(program.solve(u), float(h), f"support program ({solver}, {cone})")
 
 
 @pytest.mark.parametrize("solver", SOC_SOLVERS)
 @pytest.mark.parametrize("norm", NORMS)
-def test_exact_cone_lies_between_inscribed_and_circumscribed_pyramids(solver: str, norm: str) -> None:
+def test_exact_cone_lies_between_inscribed_and_circumscribed_pyramids(
+    solver: str, norm: str
+) -> None:
     rng = np.random.default_rng(5)
     for _ in range(2):
         g = random_grasp(rng, 4, edges=6, cone="exact")
@@ -93,7 +95,7 @@ def test_exact_cone_lies_between_inscribed_and_circumscribed_pyramids(solver: st
         q_out = quality(outer, norm, method="sampled", directions=16, solver=solver)
         # along each fixed direction, LQ is monotone in the cone: compare per direction
         slack = solver_tolerance(solver).rtol
-        for a, b, c in zip(q_in.details["table"], q_cone.details["table"], q_out.details["table"]):
+        for a, b, c in zip(q_in.details["table"], q_cone.details["table"], q_out.details["table"], strict=False):
             assert a["value"] <= b["value"] * (1 + CONE_BRACKET) + slack
             assert b["value"] <= c["value"] * (1 + CONE_BRACKET) + slack
 
@@ -102,7 +104,11 @@ def test_exact_cone_lies_between_inscribed_and_circumscribed_pyramids(solver: st
 def test_planar_exact_cone_equals_planar_pyramid(solver: str) -> None:
     for g in small_grasps(6, 2):
         for norm in NORMS:
-            a = DirectionProgram(g.replace(cone="exact"), norm, solver).solve([0.3, -0.2, 1.0]).value
+            a = (
+                DirectionProgram(g.replace(cone="exact"), norm, solver)
+                .solve([0.3, -0.2, 1.0])
+                .value
+            )
             b = DirectionProgram(g, norm, "highs").solve([0.3, -0.2, 1.0]).value
             solver_tolerance(solver).assert_close(a, b)
 
@@ -118,7 +124,9 @@ def test_duals_give_a_supporting_hyperplane() -> None:
     assert np.isclose(r.support_normal @ (r.value * r.direction), r.support_value, rtol=1e-7)
     # the forces reach t d and respect the cones
     w = graspopt.contact_wrench_basis(g)
-    np.testing.assert_allclose(np.einsum("ipk,ik->p", w, r.local_forces), r.value * r.direction, atol=1e-8)
+    np.testing.assert_allclose(
+        np.einsum("ipk,ik->p", w, r.local_forces), r.value * r.direction, atol=1e-8
+    )
     assert r.normal_forces.sum() <= 1 + 1e-8 and np.all(r.normal_forces >= -1e-9)
 
 
@@ -153,8 +161,11 @@ def test_resist_balances_the_wrench_inside_the_cones(norm: str, cone: str) -> No
     tangential = np.linalg.norm(local[:, 1:], axis=1)
     assert np.all(local[:, 0] >= -1e-8)
     assert np.all(tangential <= g.mu * local[:, 0] + 1e-6)
-    expected = {"l1": r.normal_forces.sum(), "linf": r.normal_forces.max(),
-                "l2": np.sqrt(np.sum(r.forces**2))}[norm]
+    expected = {
+        "l1": r.normal_forces.sum(),
+        "linf": r.normal_forces.max(),
+        "l2": np.sqrt(np.sum(r.forces**2)),
+    }[norm]
     assert np.isclose(r.magnitude, expected, rtol=1e-5, atol=1e-8)
 
 
@@ -203,5 +214,5 @@ def test_qinf_sampled_at_least_q1_sampled() -> None:
     for g in small_grasps(14, 3):
         a = quality(g, "l1", method="sampled", directions=20)
         b = quality(g, "linf", method="sampled", directions=20)
-        for ra, rb in zip(a.details["table"], b.details["table"]):
+        for ra, rb in zip(a.details["table"], b.details["table"], strict=False):
             assert rb["value"] >= ra["value"] * (1 - ORDERING) - 1e-9

@@ -48,7 +48,9 @@ SOLVER_RTOL = {
 
 def solver_tolerance(solver: str) -> Tolerance:
     """The named tolerance of a backend (1e-5 for one not listed)."""
-    return Tolerance(f"{solver} program against the reference", rtol=SOLVER_RTOL.get(solver, 1e-5), atol=1e-8)
+    return Tolerance(
+        f"{solver} program against the reference", rtol=SOLVER_RTOL.get(solver, 1e-5), atol=1e-8
+    )
 
 
 CONE_BRACKET = 1e-6

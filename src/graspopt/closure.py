@@ -61,7 +61,10 @@ def _closure_program(grasp: Grasp, fv: ForceVariables) -> ConicProgram:
             else:  # a frictionless contact in an exact-cone grasp: f_t = 0
                 blocks.append(rows[1:])
                 cones.append(Cone("zero", 2))
-    blocks += [np.hstack([np.ones((1, n)) @ fv.normal, np.zeros((1, 1))]), np.hstack([np.zeros((1, size)), [[1.0]]])]
+    blocks += [
+        np.hstack([np.ones((1, n)) @ fv.normal, np.zeros((1, 1))]),
+        np.hstack([np.zeros((1, size)), [[1.0]]]),
+    ]
     cones.append(Cone("nonneg", 2))
     A = sp.csc_matrix(np.vstack(blocks))
     b = np.zeros(A.shape[0])

@@ -163,7 +163,9 @@ class Polyhedral(ForceSet):
             raise InvalidGraspError("A and b of a polyhedral force set must be finite")
         if np.any(b_arr < 0):
             raise InvalidGraspError("b must be >= 0 so that zero normal force is admissible")
-        res = scipy.optimize.linprog(-np.ones(a_arr.shape[1]), A_ub=a_arr, b_ub=b_arr, method="highs")
+        res = scipy.optimize.linprog(
+            -np.ones(a_arr.shape[1]), A_ub=a_arr, b_ub=b_arr, method="highs"
+        )
         if res.status == 3:
             raise InvalidGraspError("the polyhedral force set A g <= b, g >= 0 is unbounded")
         object.__setattr__(self, "A", a_arr)
@@ -191,7 +193,7 @@ def as_force_set(norm: str | ForceSet) -> ForceSet:
     """``"l1"``, ``"linf"`` (also ``"inf"``) or a :class:`ForceSet` instance."""
     if isinstance(norm, ForceSet):
         return norm
-    aliases = {"l1": L1, "linf": LInf, "inf": LInf, "l_inf": LInf}
+    aliases: dict[str, type[L1] | type[LInf]] = {"l1": L1, "linf": LInf, "inf": LInf, "l_inf": LInf}
     if isinstance(norm, str) and norm.lower() in aliases:
         return aliases[norm.lower()]()
     raise InvalidGraspError(

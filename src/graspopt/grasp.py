@@ -40,7 +40,9 @@ def characteristic_length(points: ArrayLike, center: ArrayLike | None = None) ->
     c = np.zeros(pts.shape[1]) if center is None else np.asarray(center, dtype=float)
     rho = float(np.max(np.linalg.norm(pts - c, axis=1)))
     if not np.isfinite(rho) or rho <= 0.0:
-        raise InvalidGraspError("characteristic length is zero: all points coincide with the centre")
+        raise InvalidGraspError(
+            "characteristic length is zero: all points coincide with the centre"
+        )
     return rho
 
 
@@ -66,7 +68,9 @@ def _per_contact(value: ArrayLike, n: int, name: str) -> FloatArray:
     if arr.ndim == 0:
         arr = np.full(n, float(arr))
     if arr.shape != (n,):
-        raise InvalidGraspError(f"{name} must be a scalar or one value per contact ({n}), got {arr.shape}")
+        raise InvalidGraspError(
+            f"{name} must be a scalar or one value per contact ({n}), got {arr.shape}"
+        )
     bad = np.flatnonzero(~np.isfinite(arr) | (arr < 0))
     if bad.size:
         raise InvalidGraspError(
@@ -83,10 +87,14 @@ def _contact_array(value: ArrayLike, name: str) -> FloatArray:
     if arr.ndim == 1 and arr.shape[0] in (2, 3):
         arr = arr[None, :]
     if arr.ndim != 2 or arr.shape[1] not in (2, 3) or arr.shape[0] == 0:
-        raise InvalidGraspError(f"{name} must have shape (n, 2) or (n, 3) with n >= 1, got {arr.shape}")
+        raise InvalidGraspError(
+            f"{name} must have shape (n, 2) or (n, 3) with n >= 1, got {arr.shape}"
+        )
     bad = np.flatnonzero(~np.all(np.isfinite(arr), axis=1))
     if bad.size:
-        raise InvalidGraspError(f"{name} of contact {bad[0]} contains NaN or inf: {arr[bad[0]].tolist()}")
+        raise InvalidGraspError(
+            f"{name} of contact {bad[0]} contains NaN or inf: {arr[bad[0]].tolist()}"
+        )
     return arr
 
 
@@ -195,7 +203,12 @@ class Grasp:
             )
         if isinstance(edges, bool) or not isinstance(edges, (int, np.integer)):
             raise InvalidGraspError(f"edges must be an integer, got {edges!r}")
-        if dim == 3 and contact != "frictionless" and cone == "pyramid" and edges < MIN_SPATIAL_EDGES:
+        if (
+            dim == 3
+            and contact != "frictionless"
+            and cone == "pyramid"
+            and edges < MIN_SPATIAL_EDGES
+        ):
             raise InvalidGraspError(
                 f"edges={edges}: a spatial friction pyramid needs at least {MIN_SPATIAL_EDGES} edges"
             )
@@ -218,11 +231,15 @@ class Grasp:
                 raise InvalidGraspError(f"lam must be finite and >= 0, got {lam}")
         if contact == "soft":
             if torsion is None:
-                raise InvalidGraspError("contact='soft' needs torsion=, the torsional friction coefficient")
+                raise InvalidGraspError(
+                    "contact='soft' needs torsion=, the torsional friction coefficient"
+                )
             tors = _per_contact(torsion, n, "torsion")
         else:
             if torsion is not None:
-                raise InvalidGraspError(f"torsion= is only used with contact='soft', not {contact!r}")
+                raise InvalidGraspError(
+                    f"torsion= is only used with contact='soft', not {contact!r}"
+                )
             tors = None
         t1 = None if tangent is None else _tangent_array(tangent, nrm)
         object.__setattr__(self, "tangent", t1)
@@ -268,7 +285,7 @@ class Grasp:
 
     def replace(self, **changes: Any) -> Grasp:
         """A copy with some arguments changed, validated anew (e.g. ``g.replace(mu=0.2)``)."""
-        args = {
+        args: dict[str, Any] = {
             "points": self.points,
             "normals": self.normals,
             "mu": self.mu,
@@ -346,7 +363,11 @@ class Grasp:
         """Pyramid generators in local force coordinates, shape (n, k, m)."""
         zeros = np.zeros(self.n_contacts)
         return local_generators(
-            self.contact, self.mu, self.edges, self.dim, self.torsion if self.torsion is not None else zeros
+            self.contact,
+            self.mu,
+            self.edges,
+            self.dim,
+            self.torsion if self.torsion is not None else zeros,
         )
 
     def __repr__(self) -> str:

@@ -61,16 +61,16 @@ class ForceVariables:
     @classmethod
     def of(cls, grasp: Grasp) -> ForceVariables:
         basis = contact_wrench_basis(grasp)  # (n, p, k)
-        n, p, k = basis.shape
+        n, _, k = basis.shape
         if grasp.is_polyhedral:
             gens = grasp.local_generators  # (n, k, m)
             m = gens.shape[2]
             local = sp.block_diag(list(gens)).toarray()  # (n k, n m)
-            normal = np.kron(np.eye(n), np.ones((1, m)))
+            normal: FloatArray = np.kron(np.eye(n), np.ones((1, m))).astype(float)
         else:
             local = np.eye(n * k)
-            normal = np.kron(np.eye(n), np.eye(1, k))
-        wrench = np.hstack(list(basis)) @ local
+            normal = np.kron(np.eye(n), np.eye(1, k)).astype(float)
+        wrench = np.asarray(np.hstack(list(basis)) @ local, dtype=float)
         return cls(wrench, normal, local, grasp.is_polyhedral, n, k)
 
     @property
@@ -111,7 +111,10 @@ def gauge_program(grasp: Grasp, force_set: ForceSet) -> tuple[ConicProgram, Forc
     blocks, rhs, cones = _cone_rows(grasp, fv)
     rows = [np.hstack([fv.wrench, np.zeros((p, 1))])]
     rows += [np.hstack([b, np.zeros((b.shape[0], 1))]) for b in blocks]
-    rows += [np.hstack([A_g @ fv.normal, -b_g[:, None]]), np.hstack([np.zeros((1, fv.size)), [[-1.0]]])]
+    rows += [
+        np.hstack([A_g @ fv.normal, -b_g[:, None]]),
+        np.hstack([np.zeros((1, fv.size)), [[-1.0]]]),
+    ]
     b = np.concatenate([np.zeros(p), *rhs, np.zeros(A_g.shape[0] + 1)])
     all_cones = [Cone("zero", p), *cones, Cone("nonneg", A_g.shape[0] + 1)]
     c = np.zeros(fv.size + 1)
@@ -126,7 +129,9 @@ def direction_program(grasp: Grasp, force_set: ForceSet) -> tuple[ConicProgram, 
     A_g, b_g = force_set.polyhedron(grasp.n_contacts)
     p = fv.wrench.shape[0]
     blocks, rhs, cones = _cone_rows(grasp, fv)
-    rows = [np.hstack([fv.wrench, -np.ones((p, 1))])]  # placeholder d = (1, ..., 1) keeps the pattern
+    rows = [
+        np.hstack([fv.wrench, -np.ones((p, 1))])
+    ]  # placeholder d = (1, ..., 1) keeps the pattern
     rows += [np.hstack([blk, np.zeros((blk.shape[0], 1))]) for blk in [*blocks, A_g @ fv.normal]]
     A = sp.csc_matrix(np.vstack(rows))
     column = np.arange(A.indptr[fv.size], A.indptr[fv.size + 1])
@@ -145,7 +150,9 @@ def support_program(grasp: Grasp, force_set: ForceSet) -> tuple[ConicProgram, Fo
     blocks, rhs, cones = _cone_rows(grasp, fv)
     A = np.vstack([*blocks, A_g @ fv.normal])
     b = np.concatenate([*rhs, b_g])
-    program = ConicProgram(np.zeros(fv.size), sp.csc_matrix(A), b, _merge([*cones, Cone("nonneg", A_g.shape[0])]))
+    program = ConicProgram(
+        np.zeros(fv.size), sp.csc_matrix(A), b, _merge([*cones, Cone("nonneg", A_g.shape[0])])
+    )
     return program, fv
 
 
@@ -162,7 +169,9 @@ def _merge(cones: list[Cone]) -> tuple[Cone, ...]:
 
 def _check(solution: Solution, what: str) -> None:
     if solution.status not in (OPTIMAL, INACCURATE, INFEASIBLE):
-        raise SolverError(f"{solution.solver} could not solve the {what}: status {solution.status!r}")
+        raise SolverError(
+            f"{solution.solver} could not solve the {what}: status {solution.status!r}"
+        )
 
 
 def failed(solution: Solution) -> bool:
@@ -221,7 +230,9 @@ class DirectionProgram:
     0.5
     """
 
-    def __init__(self, grasp: Grasp, norm: ForceSet | str = "l1", solver: str | Backend | None = None):
+    def __init__(
+        self, grasp: Grasp, norm: ForceSet | str = "l1", solver: str | Backend | None = None
+    ):
         self.grasp = grasp
         self.force_set = as_force_set(norm)
         self.backend = get_backend(solver)
@@ -233,15 +244,28 @@ class DirectionProgram:
         d = np.asarray(direction, dtype=float).reshape(-1)
         p = self.grasp.wrench_dim
         if d.shape != (p,) or not np.all(np.isfinite(d)) or np.linalg.norm(d) == 0:
-            raise InvalidGraspError(f"direction must be a non-zero finite {p}-vector, got {d.tolist()}")
+            raise InvalidGraspError(
+                f"direction must be a non-zero finite {p}-vector, got {d.tolist()}"
+            )
         d = d / np.linalg.norm(d)
         sol = self.session.solve(a_values=-d)
         fv = self.variables
         n, k = fv.n, fv.k
         if failed(sol):
             nan = np.full((n, k), np.nan)
-            return DirectionResult(d, float("nan"), nan, np.full(n, np.nan), None, float("nan"),
-                                   sol.status, sol.solver, sol.iterations, sol.seconds, float("nan"))
+            return DirectionResult(
+                d,
+                float("nan"),
+                nan,
+                np.full(n, np.nan),
+                None,
+                float("nan"),
+                sol.status,
+                sol.solver,
+                sol.iterations,
+                sol.seconds,
+                float("nan"),
+            )
         t = max(0.0, float(sol.x[-1]))
         x = sol.x[:-1]
         v = sol.duals[:p]
@@ -265,7 +289,9 @@ class DirectionProgram:
 class SupportProgram:
     """:math:`h_W(u)` as a program, built once and re-solved by updating the objective."""
 
-    def __init__(self, grasp: Grasp, norm: ForceSet | str = "l1", solver: str | Backend | None = None):
+    def __init__(
+        self, grasp: Grasp, norm: ForceSet | str = "l1", solver: str | Backend | None = None
+    ):
         self.grasp = grasp
         self.backend = get_backend(solver)
         self.program, self.variables = support_program(grasp, as_force_set(norm))
@@ -282,7 +308,9 @@ class SupportProgram:
         sol = self.session.solve(c=-(self.variables.wrench.T @ u))
         _check(sol, "support program")
         if sol.status != OPTIMAL and sol.status != INACCURATE:
-            raise SolverError(f"{sol.solver}: the support program is infeasible, which it cannot be")
+            raise SolverError(
+                f"{sol.solver}: the support program is infeasible, which it cannot be"
+            )
         return self.variables.wrench @ sol.x
 
     # the oracle interface of the exact method (see graspopt.support.SupportOracle)

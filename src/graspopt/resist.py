@@ -17,6 +17,7 @@ from __future__ import annotations
 import time
 import warnings
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import scipy.sparse as sp
@@ -78,7 +79,9 @@ def _l2_program(grasp: Grasp, fv: ForceVariables, wrench: FloatArray) -> ConicPr
     blocks, rhs, cones = _cone_rows(grasp, fv)
     A = sp.csc_matrix(np.vstack([fv.wrench, *blocks]))
     b = np.concatenate([-wrench, *rhs])
-    return ConicProgram(np.zeros(fv.size), A, b, _merge([Cone("zero", fv.wrench.shape[0]), *cones]), P)
+    return ConicProgram(
+        np.zeros(fv.size), A, b, _merge([Cone("zero", fv.wrench.shape[0]), *cones]), P
+    )
 
 
 def _solve_l2_qpsolvers(program: ConicProgram, solver: str) -> tuple[FloatArray | None, str, float]:
@@ -91,9 +94,16 @@ def _solve_l2_qpsolvers(program: ConicProgram, solver: str) -> tuple[FloatArray 
     zero, nonneg = program.rows("zero"), program.rows("nonneg")
     start = time.perf_counter()
     problem = qpsolvers.Problem(
-        program.P, program.c, G=program.A[nonneg], h=program.b[nonneg], A=program.A[zero], b=program.b[zero]
+        program.P,
+        program.c,
+        G=program.A[nonneg],
+        h=program.b[nonneg],
+        A=program.A[zero],
+        b=program.b[zero],
     )
-    options = {"eps_abs": 1e-10, "eps_rel": 1e-10, "polishing": True} if solver == "osqp" else {}
+    options: dict[str, Any] = (
+        {"eps_abs": 1e-10, "eps_rel": 1e-10, "polishing": True} if solver == "osqp" else {}
+    )
     with warnings.catch_warnings():  # an infeasible wrench is a result here, not a warning
         warnings.simplefilter("ignore", UserWarning)
         solution = qpsolvers.solve_problem(problem, solver=solver, **options)
@@ -129,7 +139,9 @@ def resist(
     p = grasp.wrench_dim
     w = np.asarray(wrench, dtype=float).reshape(-1)
     if w.shape != (p,) or not np.all(np.isfinite(w)):
-        raise InvalidGraspError(f"wrench must be a finite {p}-vector, got {np.asarray(wrench).tolist()}")
+        raise InvalidGraspError(
+            f"wrench must be a finite {p}-vector, got {np.asarray(wrench).tolist()}"
+        )
     fv = ForceVariables.of(grasp)
     iterations, residual_value = 0, float("nan")
     if norm == "l2":
@@ -142,6 +154,7 @@ def resist(
             sol = get_backend(solver or "clarabel").open(program).solve()
             x = sol.x if sol.status in (OPTIMAL, INACCURATE) else None
             status, solver_name, iterations = sol.status, sol.solver, sol.iterations
+        assert program.P is not None
         magnitude = float(np.sqrt(max(0.0, 0.5 * x @ (program.P @ x)))) if x is not None else np.inf
     else:
         program, _ = gauge_program(grasp, L1() if norm == "l1" else LInf())
@@ -156,8 +169,20 @@ def resist(
     n, k = fv.n, fv.k
     if x is None:
         nan = np.full((n, grasp.dim), np.nan)
-        return ResistResult(w, norm, nan, None, np.full(n, np.nan), np.inf, False, status, solver_name,
-                            iterations, time.perf_counter() - start, residual_value)
+        return ResistResult(
+            w,
+            norm,
+            nan,
+            None,
+            np.full(n, np.nan),
+            np.inf,
+            False,
+            status,
+            solver_name,
+            iterations,
+            time.perf_counter() - start,
+            residual_value,
+        )
     local = (fv.local @ x).reshape(n, k)
     residual_value = float(np.max(np.abs(fv.wrench @ x + w)))
     return ResistResult(

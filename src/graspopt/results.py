@@ -69,7 +69,11 @@ class QualityResult:
         assert self.force_closure == (self.value > 0), (self.force_closure, self.value)
 
     def __repr__(self) -> str:
-        bracket = "" if self.gap <= 1e-12 * max(1.0, self.upper) else f" in [{self.lower:.6g}, {self.upper:.6g}]"
+        bracket = (
+            ""
+            if self.gap <= 1e-12 * max(1.0, self.upper)
+            else f" in [{self.lower:.6g}, {self.upper:.6g}]"
+        )
         solver = f", solver={self.solver!r}" if self.solver else ""
         return (
             f"QualityResult(Q={self.value:.6g}{bracket}, norm={self.norm!r}, method={self.method!r}"

@@ -132,15 +132,17 @@ class SupportOracle:
         if self.generator_wrenches is not None:
             return self.generator_wrenches.reshape(-1, self.wrench_dim).T
         cols = [self.basis[:, :, 0]]
-        cols.append((self.basis[:, :, 1:3] * (self.mu > 0)[:, None, None]).transpose(0, 2, 1).reshape(-1, self.wrench_dim))
+        cols.append(
+            (self.basis[:, :, 1:3] * (self.mu > 0)[:, None, None])
+            .transpose(0, 2, 1)
+            .reshape(-1, self.wrench_dim)
+        )
         if self.basis.shape[2] == 4:
             cols.append(self.basis[:, :, 3] * (self.torsion > 0)[:, None])
         return np.vstack(cols).T
 
 
-def support(
-    grasp: Grasp, directions: ArrayLike, norm: ForceSet | str = "l1"
-) -> FloatArray:
+def support(grasp: Grasp, directions: ArrayLike, norm: ForceSet | str = "l1") -> FloatArray:
     r"""The support function :math:`h_W(u) = \max_{w \in W} u^\top w` in closed form.
 
     Parameters

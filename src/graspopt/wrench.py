@@ -43,7 +43,9 @@ def contact_wrench_basis(grasp: Grasp) -> FloatArray:
     torque = np.sqrt(grasp.lam) * _cross(np.broadcast_to(r, dirs.shape), dirs)
     basis = np.concatenate([dirs, torque], axis=2)  # (n, k_force, p)
     if grasp.contact == "soft":
-        twist = np.concatenate([np.zeros_like(grasp.normals), np.sqrt(grasp.lam) * grasp.normals], axis=1)
+        twist = np.concatenate(
+            [np.zeros_like(grasp.normals), np.sqrt(grasp.lam) * grasp.normals], axis=1
+        )
         basis = np.concatenate([basis, twist[:, None, :]], axis=1)
     return np.ascontiguousarray(np.swapaxes(basis, 1, 2))
 

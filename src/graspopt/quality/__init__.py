@@ -26,7 +26,11 @@ from .sampled import sampled_quality
 
 Method = Callable[..., QualityResult]
 
-METHODS: dict[str, Method] = {"exact": exact_quality, "sampled": sampled_quality, "hull": hull_quality}
+METHODS: dict[str, Method] = {
+    "exact": exact_quality,
+    "sampled": sampled_quality,
+    "hull": hull_quality,
+}
 DEFAULT_METHOD = "exact"
 
 _OPTIONS = {
@@ -80,7 +84,7 @@ def quality(
     return METHODS[method](g, force_set, **options)
 
 
-class QualityBatch(list):  # type: ignore[type-arg]
+class QualityBatch(list[QualityResult]):
     """The results of :func:`quality_many`: a list of :class:`QualityResult` with timing."""
 
     seconds: float = 0.0
@@ -143,8 +147,9 @@ def quality_many(
     check_option("method", method, tuple(METHODS))
     start = time.perf_counter()
     work = [(g, norm, method, options) for g in items]
-    results = parallel_map(_evaluate, work, client=client, processes=processes,
-                           chunksize=chunksize, progress=progress)
+    results = parallel_map(
+        _evaluate, work, client=client, processes=processes, chunksize=chunksize, progress=progress
+    )
     batch = QualityBatch(results)
     batch.seconds = time.perf_counter() - start
     batch.workers = 1 if client is None and not processes else (processes or 0)

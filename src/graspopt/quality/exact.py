@@ -31,8 +31,8 @@ import numpy as np
 from ..contacts import FloatArray
 from ..forcesets import ForceSet
 from ..grasp import Grasp
-from ..results import QualityResult
 from ..programs import SupportProgram
+from ..results import QualityResult
 from ..support import SupportOracle
 from .common import FORCE_CLOSURE_RTOL, RANK_RTOL
 from .polytope import InnerPolytope, PolytopeError
@@ -113,12 +113,18 @@ def exact_quality(
         backend instead of the closed forms (slower; the cross-check, and solver studies).
     """
     start = time.perf_counter()
-    oracle: Oracle = SupportOracle.of(grasp, force_set) if solver is None else SupportProgram(grasp, force_set, solver)
+    oracle: Oracle = (
+        SupportOracle.of(grasp, force_set)
+        if solver is None
+        else SupportProgram(grasp, force_set, solver)
+    )
     if tol is None:
         tol = POLYHEDRAL_TOL if grasp.is_polyhedral else SMOOTH_TOL
     closure_floor = FORCE_CLOSURE_RTOL * oracle.scale
 
-    def result(lower: float, upper: float, direction: FloatArray, status: str, it: int, **details: object) -> QualityResult:
+    def result(
+        lower: float, upper: float, direction: FloatArray, status: str, it: int, **details: object
+    ) -> QualityResult:
         closure = status not in ("not_force_closure", "degenerate")
         value = 0.5 * (lower + upper) if closure else 0.0
         return QualityResult(
@@ -138,13 +144,25 @@ def exact_quality(
 
     simplex, normal = initial_simplex(oracle)
     if simplex is None:
-        return result(0.0, 0.0, normal, "degenerate", 0,
-                      reason=f"the wrench set lies in a hyperplane: u.w = 0 for all w (u = worst_direction)")
+        return result(
+            0.0,
+            0.0,
+            normal,
+            "degenerate",
+            0,
+            reason="the wrench set lies in a hyperplane: u.w = 0 for all w (u = worst_direction)",
+        )
     try:
         poly = InnerPolytope(simplex)
     except PolytopeError:
-        return result(0.0, 0.0, normal, "degenerate", 0,
-                      reason="the wrench set is flat to rounding (its starting simplex has no volume)")
+        return result(
+            0.0,
+            0.0,
+            normal,
+            "degenerate",
+            0,
+            reason="the wrench set is flat to rounding (its starting simplex has no volume)",
+        )
     upper, best = np.inf, simplex[1] / np.linalg.norm(simplex[1])
     lower, it = 0.0, 0
     for it in range(1, max_iterations + 1):
@@ -155,26 +173,69 @@ def exact_quality(
         if h < upper:
             upper, best = h, u
         if upper <= closure_floor:
-            return result(0.0, 0.0, best, "not_force_closure", it,
-                          reason="a direction u with h(u) <= 0: every achievable wrench has u.w <= 0",
-                          support_value=upper, vertices=poly.vertices.shape[0])
-        lower = max(0.0, offset)
+            return result(
+                0.0,
+                0.0,
+                best,
+                "not_force_closure",
+                it,
+                reason="a direction u with h(u) <= 0: every achievable wrench has u.w <= 0",
+                support_value=upper,
+                vertices=poly.vertices.shape[0],
+            )
         if offset > 0 and upper - offset <= tol * upper:
-            break
+            # the certificate: that facet's plane recomputed exactly from its vertices (the
+            # incremental planes carry rounding), and still the nearest
+            offset = poly.refresh(f)
+            if poly.nearest() == f and upper - offset <= tol * upper:
+                lower = offset
+                break
+            continue
+        lower = max(0.0, offset)
         try:
             grew = poly.add(point, seed=f)
         except PolytopeError as exc:  # pragma: no cover - qhull could not rebuild
             return result(lower, upper, best, "numerical_trouble", it, reason=str(exc))
         if poly.rebuilds > MAX_REBUILDS:  # rounding defeats the updates: stop with the bracket
-            return result(lower, upper, best, "stalled", it, rebuilds=poly.rebuilds,
-                          reason="the inner polytope kept needing rebuilds (a nearly flat wrench set)")
+            return result(
+                lower,
+                upper,
+                best,
+                "stalled",
+                it,
+                rebuilds=poly.rebuilds,
+                reason="the inner polytope kept needing rebuilds (a nearly flat wrench set)",
+            )
         if not grew:  # no facet sees the support point: P's facet supports W to rounding
             if offset > 0:
                 break
-            return result(0.0, 0.0, best, "not_force_closure", it,
-                          reason="the origin lies on the boundary of the wrench set")
+            return result(
+                0.0,
+                0.0,
+                best,
+                "not_force_closure",
+                it,
+                reason="the origin lies on the boundary of the wrench set",
+            )
     else:
-        return result(lower, upper, best, "max_iterations", it, vertices=poly.vertices.shape[0],
-                      facets=poly.facets.shape[0], rebuilds=poly.rebuilds)
-    return result(lower, upper, best, "optimal", it, vertices=poly.vertices.shape[0],
-                  facets=poly.facets.shape[0], rebuilds=poly.rebuilds, tol=tol)
+        return result(
+            lower,
+            upper,
+            best,
+            "max_iterations",
+            it,
+            vertices=poly.vertices.shape[0],
+            facets=poly.facets.shape[0],
+            rebuilds=poly.rebuilds,
+        )
+    return result(
+        lower,
+        upper,
+        best,
+        "optimal",
+        it,
+        vertices=poly.vertices.shape[0],
+        facets=poly.facets.shape[0],
+        rebuilds=poly.rebuilds,
+        tol=tol,
+    )

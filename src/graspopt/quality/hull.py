@@ -74,7 +74,9 @@ def minkowski_points(sets: list[FloatArray], limit: int = HULL_POINT_LIMIT) -> F
     return acc
 
 
-def hull_points(force_set: ForceSet, wrenches: FloatArray, limit: int = HULL_POINT_LIMIT) -> FloatArray:
+def hull_points(
+    force_set: ForceSet, wrenches: FloatArray, limit: int = HULL_POINT_LIMIT
+) -> FloatArray:
     """The point set whose convex hull is the wrench set of ``force_set`` (wrenches: (n, m, p))."""
     n, _, p = wrenches.shape
     zero = np.zeros((1, p))
@@ -86,7 +88,9 @@ def hull_points(force_set: ForceSet, wrenches: FloatArray, limit: int = HULL_POI
             f"the hull reference handles the l1, linf and weighted force sets, not {force_set.name!r}; "
             "use method='exact'"
         )
-    return minkowski_points([np.vstack([zero, b * w]) for b, w in zip(limits, wrenches)], limit)
+    return minkowski_points(
+        [np.vstack([zero, b * w]) for b, w in zip(limits, wrenches, strict=False)], limit
+    )
 
 
 def nearest_facet(points: FloatArray) -> tuple[float, FloatArray, dict[str, Any]]:
@@ -114,7 +118,9 @@ def nearest_facet(points: FloatArray) -> tuple[float, FloatArray, dict[str, Any]
     return float(distances[k]), hull.equations[k, :-1].copy(), info
 
 
-def hull_quality(grasp: Grasp, force_set: ForceSet, *, limit: int = HULL_POINT_LIMIT) -> QualityResult:
+def hull_quality(
+    grasp: Grasp, force_set: ForceSet, *, limit: int = HULL_POINT_LIMIT
+) -> QualityResult:
     """Q by the convex hull of the wrench set (the reference every other method is checked against).
 
     Parameters

@@ -45,7 +45,9 @@ def leave_one_out(size: int) -> IntArray:
     return np.array([[i for i in range(size) if i != j] for j in range(size)], dtype=np.int64)
 
 
-def facet_planes(vertices: FloatArray, facets: IntArray, interior: FloatArray) -> tuple[FloatArray, FloatArray]:
+def facet_planes(
+    vertices: FloatArray, facets: IntArray, interior: FloatArray
+) -> tuple[FloatArray, FloatArray]:
     """Unit outward normals and offsets of simplicial facets; zero normals for flat ones.
 
     The plane through a facet's vertices :math:`X` (rows) is :math:`a^\\top (x - c) = 1` with
@@ -67,7 +69,9 @@ def facet_planes(vertices: FloatArray, facets: IntArray, interior: FloatArray) -
     return normals, offsets
 
 
-def _facet_planes_by_determinants(X: FloatArray, interior: FloatArray) -> tuple[FloatArray, FloatArray]:
+def _facet_planes_by_determinants(
+    X: FloatArray, interior: FloatArray
+) -> tuple[FloatArray, FloatArray]:
     D = X[:, 1:, :] - X[:, :1, :]  # (F, p-1, p)
     p = X.shape[2]
     minors = np.swapaxes(D[:, :, leave_one_out(p)], 1, 2)  # (F, p, p-1, p-1)
@@ -150,17 +154,24 @@ class InnerPolytope:
 
     def _connected(self, visible: np.ndarray, seed: int) -> np.ndarray:
         """The facets of ``visible`` reachable from ``seed`` through visible neighbours."""
+        ids = np.flatnonzero(visible)
+        local = np.full(visible.size + 1, -1, dtype=np.int64)  # index -1 stays -1
+        local[ids] = np.arange(ids.size)
+        adjacency = local[self.neighbors[ids]]  # (S, p), -1 where the neighbour is unseen
+        reached = np.zeros(ids.size + 1, dtype=bool)  # slot -1 is never reached
+        reached[local[seed]] = True
+        count = 1
+        while True:
+            reached[:-1] |= np.any(reached[adjacency], axis=1)
+            grown = int(np.count_nonzero(reached))
+            if grown == count:
+                break
+            count = grown
         region = np.zeros_like(visible)
-        region[seed] = True
-        frontier = np.array([seed])
-        while frontier.size:
-            nb = self.neighbors[frontier].ravel()
-            nb = np.unique(nb[visible[nb] & ~region[nb]])
-            region[nb] = True
-            frontier = nb
+        region[ids[reached[:-1]]] = True
         return region
 
-    def _cone_horizon(self, seen_ids: IntArray, seen: FloatArray, index: int) -> bool:
+    def _cone_horizon(self, seen_ids: IntArray, seen: np.ndarray, index: int) -> bool:
         """Replace the seen facets by the cone from vertex ``index`` over their horizon."""
         p = self.p
         nb = self.neighbors[seen_ids]  # (S, p)
@@ -172,9 +183,10 @@ class InnerPolytope:
         outer = nb[hs, hj]
         ridges = self.facets[inner[:, None], self.drop[hj]]  # (H, p-1), sorted
         new = np.hstack([ridges, np.full((ridges.shape[0], 1), index)])
-        normals, offsets = facet_planes(self.vertices, new, self.interior)
-        if np.any(np.all(normals == 0, axis=1)):
+        planes = self._pencil_planes(inner, outer, self.vertices[index])
+        if planes is None:
             return False
+        normals, offsets = planes
         # pair the new facets across their ridges through the new vertex: each sub-ridge twice
         subs = ridges[:, self.subdrop].reshape(-1, p - 2)  # (H*(p-1), p-2), row h*(p-1)+k
         keys = subs @ (np.int64(1) << (KEY_BITS * np.arange(p - 2, dtype=np.int64)))
@@ -182,8 +194,10 @@ class InnerPolytope:
             return False
         order = np.argsort(keys, kind="stable")
         sorted_keys = keys[order]
-        if sorted_keys.size % 2 or np.any(sorted_keys[0::2] != sorted_keys[1::2]) or np.any(
-            sorted_keys[1:-1:2] == sorted_keys[2::2]
+        if (
+            sorted_keys.size % 2
+            or np.any(sorted_keys[0::2] != sorted_keys[1::2])
+            or np.any(sorted_keys[1:-1:2] == sorted_keys[2::2])
         ):
             return False
         first = self.facets.shape[0]
@@ -206,6 +220,35 @@ class InnerPolytope:
         self.offsets[seen_ids] = np.inf
         self.normals[seen_ids] = 0.0
         return True
+
+    def _pencil_planes(
+        self, inner: IntArray, outer: IntArray, x: FloatArray
+    ) -> tuple[FloatArray, FloatArray] | None:
+        r"""Planes of the new facets from the two facets that meet at each horizon ridge.
+
+        A plane through the ridge of a seen facet S and an unseen facet O is a combination of
+        theirs; the one through x is :math:`d_S (a_O, b_O) - d_O (a_S, b_S)` with
+        :math:`d = a^\top x - b` (:math:`d_S > 0 \ge d_O`), outward as a non-negative sum of
+        outward normals. ``None`` when both distances vanish (x on the ridge): rebuild instead.
+        """
+        dS = self.normals[inner] @ x - self.offsets[inner]
+        dO = self.normals[outer] @ x - self.offsets[outer]
+        normals = dS[:, None] * self.normals[outer] - dO[:, None] * self.normals[inner]
+        offsets = dS * self.offsets[outer] - dO * self.offsets[inner]
+        length = np.linalg.norm(normals, axis=1)
+        if np.any(length <= FLAT_RTOL * np.maximum(dS, 1e-300)) or np.any(dO > dS):
+            return None
+        return normals / length[:, None], offsets / length
+
+    def refresh(self, facet: int) -> float:
+        """Recompute one facet's plane from its vertices (the pencil updates accumulate
+        rounding); returns its offset."""
+        normals, offsets = facet_planes(
+            self.vertices, self.facets[facet : facet + 1], self.interior
+        )
+        if np.any(normals[0] != 0):
+            self.normals[facet], self.offsets[facet] = normals[0], offsets[0]
+        return float(self.offsets[facet])
 
     def _compact(self) -> None:
         """Drop the dead facet rows and renumber the neighbours."""

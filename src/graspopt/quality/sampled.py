@@ -86,7 +86,9 @@ def sampled_quality(
     values = np.array([r.value for r in rows])
     good = np.isfinite(values)
     if not np.any(good):
-        raise SolverError(f"{program.backend.name} solved none of the {len(rows)} direction programs")
+        raise SolverError(
+            f"{program.backend.name} solved none of the {len(rows)} direction programs"
+        )
     values = np.where(good, values, np.inf)
     best = int(np.argmin(values))
     upper = float(values[best])
@@ -98,8 +100,13 @@ def sampled_quality(
         q_in, _, _ = nearest_facet(boundary)
         lower = max(0.0, min(q_in, upper))
     table = [
-        {"direction": r.direction, "value": r.value, "status": r.status, "iterations": r.iterations,
-         "support_value": r.support_value}
+        {
+            "direction": r.direction,
+            "value": r.value,
+            "status": r.status,
+            "iterations": r.iterations,
+            "support_value": r.support_value,
+        }
         for r in rows
     ]
     return QualityResult(
@@ -113,8 +120,13 @@ def sampled_quality(
         worst_direction=rows[best].direction,
         seconds=time.perf_counter() - start,
         iterations=len(rows),
-        status=("upper_bound" if closure else "not_force_closure") + ("" if np.all(good) else "_with_failures"),
-        details={"table": table, "directions": len(rows), "failed_directions": int(np.sum(~good)),
-                 "inaccurate_directions": sum(r.status == "inaccurate" for r in rows),
-                 "best_dual_bound": float(np.nanmin([r.support_value for r in rows]))},
+        status=("upper_bound" if closure else "not_force_closure")
+        + ("" if np.all(good) else "_with_failures"),
+        details={
+            "table": table,
+            "directions": len(rows),
+            "failed_directions": int(np.sum(~good)),
+            "inaccurate_directions": sum(r.status == "inaccurate" for r in rows),
+            "best_dual_bound": float(np.nanmin([r.support_value for r in rows])),
+        },
     )

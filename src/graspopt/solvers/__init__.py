@@ -16,7 +16,7 @@ import importlib.util
 from collections.abc import Callable
 
 from ..errors import SolverNotFoundError
-from .base import Backend, ConicProgram, Cone, Session, Solution
+from .base import Backend, Cone, ConicProgram, Session, Solution
 
 DEFAULT_SOLVER = "clarabel"
 

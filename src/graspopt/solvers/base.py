@@ -147,7 +147,9 @@ def updated_matrix(program: ConicProgram, a_values: FloatArray | None) -> sp.csc
     return sp.csc_matrix((data, program.A.indices, program.A.indptr), shape=program.A.shape)
 
 
-def residual(program: ConicProgram, x: FloatArray, b: FloatArray, A: sp.csc_matrix | None = None) -> float:
+def residual(
+    program: ConicProgram, x: FloatArray, b: FloatArray, A: sp.csc_matrix | None = None
+) -> float:
     """Largest violation of the equality and inequality rows at ``x`` (cones ignored)."""
     r = b - (program.A if A is None else A) @ x
     zero, nonneg = program.rows("zero"), program.rows("nonneg")

@@ -74,7 +74,9 @@ class ClarabelSession(Session):
         start = time.perf_counter()
         if b is not None:
             self.b = np.asarray(b, dtype=float)
-        data: dict[str, object] = {key: value for key, value in (("b", b), ("q", c)) if value is not None}
+        data: dict[str, object] = {
+            key: value for key, value in (("b", b), ("q", c)) if value is not None
+        }
         if a_values is not None:
             self.A = updated_matrix(self.program, a_values)
             data["A"] = (self.program.A_updatable, np.asarray(a_values, dtype=float))
@@ -90,7 +92,9 @@ class ClarabelSession(Session):
             objective=float(sol.obj_val),
             iterations=int(sol.iterations),
             seconds=time.perf_counter() - start,
-            primal_residual=residual(self.program, x, self.b, self.A) if status == OPTIMAL else float("nan"),
+            primal_residual=residual(self.program, x, self.b, self.A)
+            if status == OPTIMAL
+            else float("nan"),
             solver="clarabel",
         )
 

@@ -8,6 +8,7 @@ cvxpy's per-call overhead (about a millisecond here), which the benchmark measur
 from __future__ import annotations
 
 import time
+from typing import Any
 
 import numpy as np
 import scipy.sparse as sp
@@ -51,7 +52,7 @@ class CvxpySession(Session):
         self.b = cp.Parameter(program.b.size, value=program.b)
         self.c = cp.Parameter(n, value=program.c)
         slack = self.b - self._product(program)
-        self.constraints: list[tuple[object, object]] = []
+        self.constraints: list[tuple[slice, Any]] = []
         start = 0
         for cone in program.cones:
             rows = slice(start, start + cone.dim)
@@ -79,7 +80,9 @@ class CvxpySession(Session):
         rows = A.indices[upd]
         fixed = A.copy()
         fixed.data[upd] = 0.0
-        place = sp.csr_matrix((np.ones(len(upd)), (rows, np.arange(len(upd)))), shape=(A.shape[0], len(upd)))
+        place = sp.csr_matrix(
+            (np.ones(len(upd)), (rows, np.arange(len(upd)))), shape=(A.shape[0], len(upd))
+        )
         self.theta = cp.Parameter(len(upd), value=A.data[upd])
         return fixed @ self.x + place @ cp.multiply(self.theta, self.x[cols])
 
@@ -106,12 +109,16 @@ class CvxpySession(Session):
             raise SolverError(f"cvxpy:{self.solver} failed: {exc}") from exc
         status = _STATUS.get(str(self.problem.status), FAILED)
         n = self.program.n_variables
-        x = np.asarray(self.x.value, dtype=float) if self.x.value is not None else np.full(n, np.nan)
+        x = (
+            np.asarray(self.x.value, dtype=float)
+            if self.x.value is not None
+            else np.full(n, np.nan)
+        )
         duals = np.zeros(self.program.b.size)
         rows_kind = self.row_kinds
         if status in (OPTIMAL, INACCURATE):
             for rows, con in self.constraints:
-                value = con.dual_value  # type: ignore[attr-defined]
+                value = con.dual_value
                 if isinstance(value, list):  # SOC: [t-multiplier, x-multipliers]
                     value = np.concatenate([np.ravel(v) for v in value])
                 # cvxpy's Lagrangian adds +y (b - Ax) for "slack == 0" and -y (b - Ax) for the
@@ -123,10 +130,14 @@ class CvxpySession(Session):
             x=x,
             duals=duals,
             status=status,
-            objective=float(self.problem.value) if status in (OPTIMAL, INACCURATE) else float("nan"),
+            objective=float(self.problem.value)
+            if status in (OPTIMAL, INACCURATE)
+            else float("nan"),
             iterations=int(stats.num_iters or 0) if stats is not None else 0,
             seconds=time.perf_counter() - start,
-            primal_residual=residual(self.program, x, self.b.value, self.A) if status == OPTIMAL else float("nan"),
+            primal_residual=residual(self.program, x, np.asarray(self.b.value, dtype=float), self.A)
+            if status == OPTIMAL
+            else float("nan"),
             solver=f"cvxpy:{self.solver}",
         )
 

@@ -82,7 +82,9 @@ class HighsSession(Session):
             objective=float(res.fun) if res.fun is not None else float("nan"),
             iterations=int(getattr(res, "nit", 0) or 0),
             seconds=time.perf_counter() - start,
-            primal_residual=residual(self.program, x, self.b, self.A) if status == OPTIMAL else float("nan"),
+            primal_residual=residual(self.program, x, self.b, self.A)
+            if status == OPTIMAL
+            else float("nan"),
             solver="highs",
         )
 

@@ -53,7 +53,9 @@ class OSQPSession(Session):
         P = program.P if program.P is not None else sp.csc_matrix((program.n_variables,) * 2)
         self.model = osqp.OSQP()
         lower, upper = self._bounds(self.b)
-        self.model.setup(P=sp.triu(P, format="csc"), q=program.c, A=program.A, l=lower, u=upper, **SETTINGS)
+        self.model.setup(
+            P=sp.triu(P, format="csc"), q=program.c, A=program.A, l=lower, u=upper, **SETTINGS
+        )
 
     def _bounds(self, b: FloatArray) -> tuple[FloatArray, FloatArray]:
         lower = np.full_like(b, -np.inf)

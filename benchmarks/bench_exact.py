@@ -1,0 +1,119 @@
+"""Exact method against the convex-hull reference, over a grid of spatial grasps (issue 4).
+
+Run:  .venv/bin/python benchmarks/bench_exact.py [--seeds 3] [--hull-linf-limit 5000]
+
+For every cell (contacts n, edges m, norm) it times the exact method and the hull reference on
+the same seeded grasps, in the same run, and prints the median of each and their ratio. The
+L-infinity hull is only attempted where its Minkowski point set is small enough (it is 6,561
+points for n = 4, m = 8, and about 1e7 and more beyond); elsewhere the table says so. A last table
+times exact friction cones against the 16-edge pyramid.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).parent))
+
+from common import fmt_time, markdown_table, sphere_grasp
+
+import graspopt
+
+
+def timed(func):  # type: ignore[no-untyped-def]
+    start = time.perf_counter()
+    value = func()
+    return value, time.perf_counter() - start
+
+
+def run(seeds: int, hull_linf_points: int) -> None:
+    rows = []
+    for norm in ("l1", "linf"):
+        for n in (4, 6, 8, 12):
+            for m in (8, 16):
+                exact_t, hull_t, errors, iters = [], [], [], []
+                for seed in range(seeds):
+                    g = sphere_grasp(n, m, seed)
+                    timed(lambda g=g, norm=norm: graspopt.quality(g, norm))  # warm up
+                    r, t = timed(lambda g=g, norm=norm: graspopt.quality(g, norm))
+                    exact_t.append(t)
+                    iters.append(r.iterations)
+                    if norm == "l1" or (m + 1) ** n <= hull_linf_points:
+                        ref, th = timed(
+                            lambda g=g, norm=norm: graspopt.quality(g, norm, method="hull")
+                        )
+                        hull_t.append(th)
+                        errors.append(abs(r.value - ref.value) / max(ref.value, 1e-300))
+                te = statistics.median(exact_t)
+                th = statistics.median(hull_t) if hull_t else float("nan")
+                ratio = f"{th / te:,.0f}×" if hull_t else "hull refused"
+                err = f"{max(errors):.1e}" if errors else "—"
+                rows.append(
+                    (
+                        norm,
+                        n,
+                        m,
+                        fmt_time(te),
+                        fmt_time(th),
+                        ratio,
+                        err,
+                        int(statistics.median(iters)),
+                    )
+                )
+                print(
+                    f"  {norm} n={n} m={m}: exact {fmt_time(te)}, hull {fmt_time(th)}",
+                    file=sys.stderr,
+                )
+    print("\n### Exact method against the hull reference (spatial, median over seeds)\n")
+    print(
+        markdown_table(
+            ("norm", "n", "m", "exact", "hull", "hull / exact", "max rel. error", "iterations"),
+            rows,
+        )
+    )
+
+    cone_rows = []
+    for norm in ("l1", "linf"):
+        for n in (4, 8, 12):
+            pyr, cone, gaps = [], [], []
+            for seed in range(seeds):
+                g = sphere_grasp(n, 16, seed)
+                _, tp = timed(lambda g=g, norm=norm: graspopt.quality(g, norm))
+                rc, tc = timed(
+                    lambda g=g, norm=norm: graspopt.quality(g.replace(cone="exact"), norm)
+                )
+                pyr.append(tp)
+                cone.append(tc)
+                gaps.append(rc.gap / rc.upper if rc.upper else 0.0)
+            tp, tc = statistics.median(pyr), statistics.median(cone)
+            cone_rows.append(
+                (norm, n, fmt_time(tp), fmt_time(tc), f"{tc / tp:.1f}×", f"{max(gaps):.1e}")
+            )
+    print("\n### Exact friction cones (tol 1e-6) against the 16-edge pyramid\n")
+    print(
+        markdown_table(
+            ("norm", "n", "16-edge pyramid", "exact cone", "cone / pyramid", "bracket gap"),
+            cone_rows,
+        )
+    )
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--seeds", type=int, default=3)
+    parser.add_argument(
+        "--hull-linf-points",
+        type=int,
+        default=7000,
+        help="attempt the L-infinity hull only when (m+1)^n is at most this",
+    )
+    args = parser.parse_args()
+    run(args.seeds, args.hull_linf_points)
+
+
+if __name__ == "__main__":
+    main()

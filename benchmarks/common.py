@@ -1,0 +1,54 @@
+"""Helpers shared by the benchmark scripts: seeded grasps, timing, markdown tables."""
+
+from __future__ import annotations
+
+import statistics
+import time
+from collections.abc import Callable, Sequence
+from typing import Any
+
+import numpy as np
+
+import graspopt
+
+
+def sphere_grasp(n: int, edges: int, seed: int, mu: float = 0.6, **options: Any) -> graspopt.Grasp:
+    """n contacts on the unit sphere, normals tilted inwards at random (force closure for n >= 3
+    in almost every seed), torques about the centre with lam = 1."""
+    rng = np.random.default_rng(seed)
+    points = rng.normal(size=(n, 3))
+    points /= np.linalg.norm(points, axis=1, keepdims=True)
+    normals = -points + 0.3 * rng.normal(size=(n, 3))
+    return graspopt.Grasp(points, normals, mu, edges=edges, **options)
+
+
+def median_seconds(func: Callable[[], object], repeat: int = 5, min_time: float = 0.05) -> float:
+    """Median wall time of one call, over ``repeat`` rounds of enough calls to last ``min_time``."""
+    func()  # warm up (imports, caches)
+    start = time.perf_counter()
+    func()
+    once = time.perf_counter() - start
+    number = max(1, int(min_time / max(once, 1e-7)))
+    rounds = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        for _ in range(number):
+            func()
+        rounds.append((time.perf_counter() - start) / number)
+    return statistics.median(rounds)
+
+
+def fmt_time(seconds: float) -> str:
+    if seconds != seconds:  # NaN
+        return "—"
+    if seconds < 1e-3:
+        return f"{seconds * 1e6:.0f} µs"
+    if seconds < 1.0:
+        return f"{seconds * 1e3:.2f} ms"
+    return f"{seconds:.2f} s"
+
+
+def markdown_table(header: Sequence[str], rows: Sequence[Sequence[object]]) -> str:
+    lines = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
+    lines += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
+    return "\n".join(lines)
