@@ -18,10 +18,22 @@ from closed_forms import (
 from conftest import random_grasp, random_rotation
 from graspopt import Grasp, Polyhedral, Weighted, quality, quality_many
 from graspopt.examples import sphere_tetrahedron
+from graspopt.quality.common import FORCE_CLOSURE_RTOL
 from suites import accuracy_suite
 from tolerances import CLOSED_FORM, EXACT_VS_HULL, INVARIANCE, ORDERING, solver_tolerance
 
 SUITE_SIZE = 1000
+BORDERLINE = 10.0
+
+
+def same_closure(got: graspopt.QualityResult, ref: graspopt.QualityResult, grasp: Grasp) -> bool:
+    """Force closure agrees, or Q is so close to the threshold that rounding decides (a grasp with
+    mu ~ 1e-7 has Q ~ 1e-10: qhull, merging nearly coplanar facets, may report the origin on the
+    boundary where the certified polytope still finds it inside)."""
+    if got.force_closure == ref.force_closure:
+        return True
+    scale = float(np.max(np.linalg.norm(graspopt.primitive_wrenches(grasp), axis=2)))
+    return max(got.value, ref.value) < BORDERLINE * FORCE_CLOSURE_RTOL * scale
 
 
 def assert_brackets(result: graspopt.QualityResult, reference: float, what: str) -> None:
@@ -36,7 +48,7 @@ def test_exact_matches_the_hull_on_a_seeded_suite_of_1000_grasps() -> None:
         ref = quality(grasp, norm, method="hull")
         got = quality(grasp, norm)
         got.check()
-        assert got.force_closure == ref.force_closure, label
+        assert same_closure(got, ref, grasp), label
         assert_brackets(got, ref.value, label)
         EXACT_VS_HULL.assert_close(got.value, ref.value, label)
         worst = max(
@@ -45,6 +57,21 @@ def test_exact_matches_the_hull_on_a_seeded_suite_of_1000_grasps() -> None:
         closure_cases += ref.force_closure
     assert 200 < closure_cases < SUITE_SIZE  # the suite has both kinds
     print(f"worst relative error over {SUITE_SIZE} grasps: {worst:.2e}")
+
+
+def test_the_polytope_loop_also_matches_the_hull_on_planar_l1(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    from graspopt.quality import exact
+
+    monkeypatch.setattr(exact, "SMALL_PLANAR_POINTS", 0)  # small planar L1 sets go to the hull
+    planar = [
+        (label, g, norm) for label, g, norm in accuracy_suite(seed=7, count=400) if g.dim == 2
+    ]
+    for label, grasp, norm in planar:
+        got, ref = quality(grasp, norm), quality(grasp, norm, method="hull")
+        assert "via" not in got.details and same_closure(got, ref, grasp), label
+        EXACT_VS_HULL.assert_close(got.value, ref.value, label)
 
 
 @pytest.mark.parametrize(("mu", "radius", "lam"), [(0.3, 1.0, 1.0), (1.2, 0.5, 2.0)])
@@ -80,7 +107,7 @@ def test_bracket_contains_the_hull_value(seed: int, n: int, dim: int, mu: float,
     )
     ref = quality(g, norm, method="hull")
     got = quality(g, norm)
-    assert got.force_closure == ref.force_closure
+    assert same_closure(got, ref, g)
     assert_brackets(got, ref.value, f"seed {seed}")
 
 

@@ -7,7 +7,8 @@ import numpy as np
 from ..contacts import FloatArray
 
 FORCE_CLOSURE_RTOL = 1e-10
-"""A grasp is force closure when Q exceeds this fraction of the largest primitive wrench norm."""
+"""A grasp is force closure when Q exceeds this fraction of the largest primitive wrench norm
+(the wrench of one contact's unit-normal-force generator), in every method."""
 
 RANK_RTOL = 1e-10
 """Singular values below this fraction of the largest count as zero when finding a set's span."""

@@ -25,16 +25,18 @@ and :math:`u` separates W from the outside (:math:`u^\top w \le 0` on W).
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 
 import numpy as np
 
 from ..contacts import FloatArray
-from ..forcesets import ForceSet
+from ..forcesets import L1, ForceSet
 from ..grasp import Grasp
 from ..programs import SupportProgram
 from ..results import QualityResult
 from ..support import SupportOracle
 from .common import FORCE_CLOSURE_RTOL, RANK_RTOL
+from .hull import hull_quality
 from .polytope import InnerPolytope, PolytopeError
 
 POLYHEDRAL_TOL = 1e-10
@@ -50,6 +52,31 @@ MAX_REBUILDS = 25
 
 Oracle = SupportOracle | SupportProgram
 """What the exact method asks: ``support_point(u)``, ``support_points(U)``, ``scale``, ``wrench_dim``."""
+
+
+SMALL_PLANAR_POINTS = 200
+"""A planar polyhedral wrench set with at most this many hull points is solved by its full hull:
+in three dimensions qhull on a few dozen points is the cheapest exact method there is."""
+
+
+def _small_planar(grasp: Grasp, force_set: ForceSet) -> bool:
+    if grasp.wrench_dim != 3 or not grasp.is_polyhedral:
+        return False
+    # (the L-infinity Minkowski hull needs a qhull call per contact: no faster than the loop)
+    return (
+        isinstance(force_set, L1)
+        and grasp.n_contacts * grasp.n_generators + 1 <= SMALL_PLANAR_POINTS
+    )
+
+
+def _via_hull(grasp: Grasp, force_set: ForceSet, start: float) -> QualityResult:
+    reference = hull_quality(grasp, force_set)
+    return replace(
+        reference,
+        method="exact",
+        seconds=time.perf_counter() - start,
+        details={**reference.details, "via": "full hull (small planar wrench set)"},
+    )
 
 
 def initial_simplex(oracle: Oracle) -> tuple[FloatArray | None, FloatArray]:
@@ -113,6 +140,8 @@ def exact_quality(
         backend instead of the closed forms (slower; the cross-check, and solver studies).
     """
     start = time.perf_counter()
+    if solver is None and _small_planar(grasp, force_set):
+        return _via_hull(grasp, force_set, start)
     oracle: Oracle = (
         SupportOracle.of(grasp, force_set)
         if solver is None

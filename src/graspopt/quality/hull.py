@@ -139,9 +139,10 @@ def hull_quality(
             "generators. Use cone='pyramid' or method='exact'"
         )
     force_set.check(grasp.n_contacts)
-    points = hull_points(force_set, primitive_wrenches(grasp), limit)
+    wrenches = primitive_wrenches(grasp)
+    points = hull_points(force_set, wrenches, limit)
     q, normal, info = nearest_facet(points)
-    scale = float(np.max(np.linalg.norm(points, axis=1)))
+    scale = float(np.max(np.linalg.norm(wrenches, axis=2)))  # the exact method's scale too
     closure = q > FORCE_CLOSURE_RTOL * max(scale, 1e-300)
     if not closure:
         info.setdefault("reason", "the origin is not strictly inside the wrench set")
