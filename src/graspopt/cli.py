@@ -9,28 +9,45 @@ from collections.abc import Sequence
 from . import __version__
 from .errors import GraspOptError
 from .examples import EXAMPLES, example
+from .grasp import Grasp
 from .planning.cli import add_demo_arguments, add_plan_command, run_plan_demo
 from .quality import METHODS, quality
 from .study_cli import add_research_commands
 
-DEMO_METHODS = ["hull"]
+DEMO_METHODS = ["exact", "hull"]
+DEMO_HULL_POINTS = 2000
+"""The demo skips the hull reference where its point set would be larger than this."""
+
+
+def _hull_points(grasp: Grasp, norm: str) -> int:
+    m = grasp.n_generators
+    return grasp.n_contacts * m + 1 if norm == "l1" else (m + 1) ** grasp.n_contacts
+
+
+def _demo_row(name: str, grasp: Grasp, norm: str, method: str) -> tuple[str, ...]:
+    if method == "hull" and _hull_points(grasp, norm) > DEMO_HULL_POINTS:
+        points = _hull_points(grasp, norm)
+        return (name, norm, method, "skipped", "", f"({points:,} hull points)")
+    result = quality(grasp, norm, method=method)
+    closure = "yes" if result.force_closure else "no"
+    return (name, norm, method, f"{result.value:.6f}", closure, f"{result.seconds * 1e3:.2f}")
+
+
+def print_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> None:
+    """A plain left-aligned text table on standard output."""
+    widths = [max(len(str(r[k])) for r in [header, *rows]) for k in range(len(header))]
+    for row in [header, tuple("-" * w for w in widths), *rows]:
+        print("  ".join(str(c).ljust(w) for c, w in zip(row, widths, strict=True)).rstrip())
 
 
 def _demo(args: argparse.Namespace) -> int:
-    rows = []
-    for name in args.examples or ["paper-triangle", "sphere-tetrahedron"]:
-        grasp = example(name)
-        for norm in ("l1", "linf"):
-            for method in args.methods:
-                result = quality(grasp, norm, method=method)
-                rows.append(
-                    (name, norm, method, f"{result.value:.6f}", "yes" if result.force_closure else "no",
-                     f"{result.seconds * 1e3:.2f}")
-                )
-    header = ("grasp", "norm", "method", "Q", "force closure", "ms")
-    widths = [max(len(str(r[k])) for r in [header, *rows]) for k in range(len(header))]
-    for row in [header, tuple("-" * w for w in widths), *rows]:
-        print("  ".join(str(c).ljust(w) for c, w in zip(row, widths)).rstrip())
+    rows = [
+        _demo_row(name, example(name), norm, method)
+        for name in args.examples or ["paper-triangle", "sphere-tetrahedron"]
+        for norm in ("l1", "linf")
+        for method in args.methods
+    ]
+    print_table(("grasp", "norm", "method", "Q", "force closure", "ms"), rows)
     run_plan_demo(args)
     return 0
 
