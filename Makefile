@@ -23,6 +23,9 @@ demo: $(STAMP_RUN)
 	$(BIN)/graspopt demo
 
 test: $(STAMP_TEST)
+	$(BIN)/ruff check src tests benchmarks
+	$(BIN)/ruff format --check src tests benchmarks
+	$(BIN)/mypy
 	$(BIN)/python -m pytest -q
 
 lint: $(STAMP_TEST)
@@ -36,6 +39,8 @@ check: lint typecheck test
 
 bench: $(STAMP_TEST)
 	$(BIN)/python benchmarks/bench_programs.py
+	$(BIN)/python benchmarks/bench_exact.py
+	$(BIN)/python benchmarks/bench_planning.py
 
 clean:
 	rm -rf $(VENV) build dist src/*.egg-info .pytest_cache .mypy_cache .ruff_cache

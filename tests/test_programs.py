@@ -95,7 +95,9 @@ def test_exact_cone_lies_between_inscribed_and_circumscribed_pyramids(
         q_out = quality(outer, norm, method="sampled", directions=16, solver=solver)
         # along each fixed direction, LQ is monotone in the cone: compare per direction
         slack = solver_tolerance(solver).rtol
-        for a, b, c in zip(q_in.details["table"], q_cone.details["table"], q_out.details["table"], strict=False):
+        for a, b, c in zip(
+            q_in.details["table"], q_cone.details["table"], q_out.details["table"], strict=False
+        ):
             assert a["value"] <= b["value"] * (1 + CONE_BRACKET) + slack
             assert b["value"] <= c["value"] * (1 + CONE_BRACKET) + slack
 

@@ -8,7 +8,7 @@ True
 
 from __future__ import annotations
 
-from . import conventions, plot, study, validate
+from . import conventions, examples, plot, study, validate
 from .closure import force_closure
 from .contacts import Contact, edge_contact, face_contact, tangent_basis
 from .conventions import CONVENTIONS, Convention
@@ -16,13 +16,15 @@ from .errors import (
     GraspOptError,
     InvalidGeometryError,
     InvalidGraspError,
+    MissingDependencyError,
+    ParallelError,
     ProblemTooLargeError,
     SolverError,
     SolverNotFoundError,
 )
 from .forcesets import L1, ForceSet, LInf, Polyhedral, Weighted, as_force_set
 from .grasp import Grasp, characteristic_length, torque_weight
-from .parallel import MissingDependencyError, ParallelError, parallel_map
+from .parallel import parallel_map
 from .planning import Plan, ThreeJawGripper, TwoJawGripper, plan
 from .programs import DirectionProgram, DirectionResult, SupportProgram, local_quality
 from .quality import DEFAULT_METHOD, HULL_POINT_LIMIT, METHODS, QualityBatch, quality, quality_many
@@ -74,6 +76,7 @@ __all__ = [
     "contact_wrench_basis",
     "conventions",
     "edge_contact",
+    "examples",
     "face_contact",
     "force_closure",
     "grasp_matrix",

@@ -59,11 +59,15 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True)
     demo = sub.add_parser("demo", help="evaluate the built-in example grasps and print a table")
     demo.add_argument(
-        "examples", nargs="*", metavar="EXAMPLE",
+        "examples",
+        nargs="*",
+        metavar="EXAMPLE",
         help=f"examples to run (default: paper-triangle sphere-tetrahedron); any of {', '.join(EXAMPLES)}",
     )
     demo.add_argument(
-        "--methods", type=lambda s: s.split(","), default=DEMO_METHODS,
+        "--methods",
+        type=lambda s: s.split(","),
+        default=DEMO_METHODS,
         help=f"comma-separated methods among {', '.join(METHODS)} (default: {','.join(DEMO_METHODS)})",
     )
     add_demo_arguments(demo)

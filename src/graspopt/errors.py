@@ -29,6 +29,14 @@ class SolverNotFoundError(GraspOptError, LookupError):
     """The requested solver is unknown or not installed (the message lists what is installed)."""
 
 
+class ParallelError(GraspOptError, RuntimeError):
+    """A process pool or Dask cluster could not run the work (not an error raised by the work)."""
+
+
+class MissingDependencyError(GraspOptError, ImportError):
+    """An optional dependency is missing; the message names the pip extra that installs it."""
+
+
 class ProblemTooLargeError(GraspOptError):
     """A method refuses a problem past its documented size limit (the message names the alternative)."""
 
@@ -37,6 +45,8 @@ __all__ = [
     "GraspOptError",
     "InvalidGeometryError",
     "InvalidGraspError",
+    "MissingDependencyError",
+    "ParallelError",
     "ProblemTooLargeError",
     "SolverError",
     "SolverNotFoundError",

@@ -30,7 +30,7 @@ from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from typing import Any, TextIO, TypeVar
 
-from .errors import GraspOptError, InvalidGraspError
+from .errors import InvalidGraspError, MissingDependencyError, ParallelError
 
 T = TypeVar("T")
 R = TypeVar("R")
@@ -45,14 +45,6 @@ CONNECT_TIMEOUT = 10.0
 """Seconds to wait for a Dask scheduler given by address."""
 
 DASK_EXTRA = 'pip install "graspopt[dask]"'
-
-
-class ParallelError(GraspOptError, RuntimeError):
-    """A pool or cluster could not run the work (not an error raised by the function itself)."""
-
-
-class MissingDependencyError(GraspOptError, ImportError):
-    """An optional dependency is missing; the message names the pip extra that installs it."""
 
 
 class ProgressBar:

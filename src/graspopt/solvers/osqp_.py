@@ -37,6 +37,7 @@ SETTINGS = {
     "polish_refine_iter": 10,
     "max_iter": 20_000,
     "verbose": False,
+    "raise_error": False,  # a failed solve is a status here, flagged by the caller
 }
 """ADMM stops at 1e-7; polishing then makes a converged LP answer exact to rounding. Seen here:
 on LQ programs along random directions about 1 solve in 10 stops unpolished (``"inaccurate"``,
