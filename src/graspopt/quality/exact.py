@@ -194,6 +194,7 @@ def exact_quality(
         )
     upper, best = np.inf, simplex[1] / np.linalg.norm(simplex[1])
     lower, it = 0.0, 0
+    status = "optimal"
     for it in range(1, max_iterations + 1):
         f = poly.nearest()
         u, offset = poly.normals[f].copy(), float(poly.offsets[f])
@@ -247,24 +248,6 @@ def exact_quality(
                 reason="the origin lies on the boundary of the wrench set",
             )
     else:
-        return result(
-            lower,
-            upper,
-            best,
-            "max_iterations",
-            it,
-            vertices=poly.vertices.shape[0],
-            facets=poly.facets.shape[0],
-            rebuilds=poly.rebuilds,
-        )
-    return result(
-        lower,
-        upper,
-        best,
-        "optimal",
-        it,
-        vertices=poly.vertices.shape[0],
-        facets=poly.facets.shape[0],
-        rebuilds=poly.rebuilds,
-        tol=tol,
-    )
+        status = "max_iterations"
+    stats = {"vertices": poly.vertices.shape[0], "facets": poly.n_facets, "rebuilds": poly.rebuilds}
+    return result(lower, upper, best, status, it, tol=tol, **stats)

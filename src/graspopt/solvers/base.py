@@ -15,6 +15,7 @@ sensitivity :math:`\partial(\text{optimal value})/\partial b_r`.
 
 from __future__ import annotations
 
+import time
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
 from typing import Literal
@@ -101,7 +102,37 @@ class Solution:
 
 
 class Session(ABC):
-    """A program set up once in a backend, solvable repeatedly with new ``b`` and/or ``c``."""
+    """A program set up once in a backend, solvable repeatedly with new ``b`` and/or ``c``.
+
+    Subclasses keep the current data in ``program``, ``A`` and ``b``.
+    """
+
+    program: ConicProgram
+    A: sp.csc_matrix
+    b: FloatArray
+
+    def _solution(
+        self,
+        x: FloatArray,
+        duals: FloatArray,
+        status: str,
+        objective: float,
+        iterations: int,
+        start: float,
+        solver: str,
+    ) -> Solution:
+        """The :class:`Solution` of a solve that began at ``start`` (residual when usable)."""
+        usable = status in (OPTIMAL, INACCURATE)
+        return Solution(
+            x=x,
+            duals=duals,
+            status=status,
+            objective=objective if usable else float("nan"),
+            iterations=iterations,
+            seconds=time.perf_counter() - start,
+            primal_residual=residual(self.program, x, self.b, self.A) if usable else float("nan"),
+            solver=solver,
+        )
 
     @abstractmethod
     def solve(

@@ -19,7 +19,6 @@ from .base import (
     ConicProgram,
     Session,
     Solution,
-    residual,
     updated_matrix,
 )
 
@@ -85,17 +84,14 @@ class ClarabelSession(Session):
         sol = self.solver.solve()
         status = _STATUS.get(str(sol.status), FAILED)
         x = np.asarray(sol.x)
-        return Solution(
-            x=x,
-            duals=-np.asarray(sol.z),
-            status=status,
-            objective=float(sol.obj_val),
-            iterations=int(sol.iterations),
-            seconds=time.perf_counter() - start,
-            primal_residual=residual(self.program, x, self.b, self.A)
-            if status == OPTIMAL
-            else float("nan"),
-            solver="clarabel",
+        return self._solution(
+            x,
+            -np.asarray(sol.z),
+            status,
+            float(sol.obj_val),
+            int(sol.iterations),
+            start,
+            "clarabel",
         )
 
 

@@ -25,7 +25,6 @@ from .base import (
     ConicProgram,
     Session,
     Solution,
-    residual,
     updated_matrix,
 )
 
@@ -49,9 +48,10 @@ class CvxpySession(Session):
         self.A = program.A
         n = program.n_variables
         self.x = cp.Variable(n)
-        self.b = cp.Parameter(program.b.size, value=program.b)
+        self.b = program.b.copy()
+        self.b_param = cp.Parameter(program.b.size, value=program.b)
         self.c = cp.Parameter(n, value=program.c)
-        slack = self.b - self._product(program)
+        slack = self.b_param - self._product(program)
         self.constraints: list[tuple[slice, Any]] = []
         start = 0
         for cone in program.cones:
@@ -100,7 +100,8 @@ class CvxpySession(Session):
             self.theta.value = np.asarray(a_values, dtype=float)
             self.A = updated_matrix(self.program, a_values)
         if b is not None:
-            self.b.value = np.asarray(b, dtype=float)
+            self.b = np.asarray(b, dtype=float)
+            self.b_param.value = self.b
         if c is not None:
             self.c.value = np.asarray(c, dtype=float)
         try:
@@ -126,19 +127,10 @@ class CvxpySession(Session):
                 sign = 1.0 if rows_kind[rows.start] == "zero" else -1.0
                 duals[rows] = sign * np.asarray(value, dtype=float).reshape(-1)
         stats = self.problem.solver_stats
-        return Solution(
-            x=x,
-            duals=duals,
-            status=status,
-            objective=float(self.problem.value)
-            if status in (OPTIMAL, INACCURATE)
-            else float("nan"),
-            iterations=int(stats.num_iters or 0) if stats is not None else 0,
-            seconds=time.perf_counter() - start,
-            primal_residual=residual(self.program, x, np.asarray(self.b.value, dtype=float), self.A)
-            if status == OPTIMAL
-            else float("nan"),
-            solver=f"cvxpy:{self.solver}",
+        iterations = int(stats.num_iters or 0) if stats is not None else 0
+        objective = float(self.problem.value) if self.problem.value is not None else float("nan")
+        return self._solution(
+            x, duals, status, objective, iterations, start, f"cvxpy:{self.solver}"
         )
 
 

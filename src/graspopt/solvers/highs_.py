@@ -10,6 +10,7 @@ import time
 
 import numpy as np
 import scipy.optimize
+import scipy.sparse as sp
 
 from ..contacts import FloatArray
 from ..errors import SolverError
@@ -22,7 +23,6 @@ from .base import (
     ConicProgram,
     Session,
     Solution,
-    residual,
     updated_matrix,
 )
 
@@ -38,10 +38,10 @@ class HighsSession(Session):
         self._split(program.A)
         self.b, self.c = program.b.copy(), program.c.copy()
 
-    def _split(self, A: object) -> None:
+    def _split(self, A: sp.csc_matrix) -> None:
         self.A = A
-        self.A_eq = self.A[self.zero] if self.zero.size else None  # type: ignore[index]
-        self.A_ub = self.A[self.nonneg] if self.nonneg.size else None  # type: ignore[index]
+        self.A_eq = A[self.zero] if self.zero.size else None
+        self.A_ub = A[self.nonneg] if self.nonneg.size else None
 
     def solve(
         self,
@@ -75,18 +75,9 @@ class HighsSession(Session):
                 duals[self.zero] = res.eqlin.marginals
             if self.nonneg.size:
                 duals[self.nonneg] = res.ineqlin.marginals
-        return Solution(
-            x=x,
-            duals=duals,
-            status=status,
-            objective=float(res.fun) if res.fun is not None else float("nan"),
-            iterations=int(getattr(res, "nit", 0) or 0),
-            seconds=time.perf_counter() - start,
-            primal_residual=residual(self.program, x, self.b, self.A)
-            if status == OPTIMAL
-            else float("nan"),
-            solver="highs",
-        )
+        objective = float(res.fun) if res.fun is not None else float("nan")
+        iterations = int(getattr(res, "nit", 0) or 0)
+        return self._solution(x, duals, status, objective, iterations, start, "highs")
 
 
 class HighsBackend(Backend):

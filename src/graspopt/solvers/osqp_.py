@@ -26,7 +26,6 @@ from .base import (
     ConicProgram,
     Session,
     Solution,
-    residual,
     updated_matrix,
 )
 
@@ -37,7 +36,6 @@ SETTINGS = {
     "polish_refine_iter": 10,
     "max_iter": 20_000,
     "verbose": False,
-    "raise_error": False,  # a failed solve is a status here, flagged by the caller
 }
 """ADMM stops at 1e-7; polishing then makes a converged LP answer exact to rounding. Seen here:
 on LQ programs along random directions about 1 solve in 10 stops unpolished (``"inaccurate"``,
@@ -80,7 +78,7 @@ class OSQPSession(Session):
             self.model.update(l=lower, u=upper)
         if c is not None:
             self.model.update(q=c)
-        res = self.model.solve()
+        res = self.model.solve(raise_error=False)  # a failed solve is a status, flagged by callers
         raw = str(res.info.status)
         if raw == "solved":
             status = OPTIMAL if res.info.status_polish == 1 else INACCURATE
@@ -93,16 +91,9 @@ class OSQPSession(Session):
         else:
             status = FAILED
         x = np.asarray(res.x, dtype=float)
-        ok = status in (OPTIMAL, INACCURATE)
-        return Solution(
-            x=x,
-            duals=-np.asarray(res.y, dtype=float),
-            status=status,
-            objective=float(res.info.obj_val),
-            iterations=int(res.info.iter),
-            seconds=time.perf_counter() - start,
-            primal_residual=residual(self.program, x, self.b, self.A) if ok else float("nan"),
-            solver="osqp",
+        duals = -np.asarray(res.y, dtype=float)
+        return self._solution(
+            x, duals, status, float(res.info.obj_val), int(res.info.iter), start, "osqp"
         )
 
 
