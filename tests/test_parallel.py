@@ -125,23 +125,6 @@ def test_wrong_client_type() -> None:
         parallel_map(abs, [1, 2], client=42)
 
 
-@pytest.fixture(scope="module")
-def dask_client():  # type: ignore[no-untyped-def]
-    distributed = pytest.importorskip("dask.distributed")
-    cluster = distributed.LocalCluster(
-        n_workers=1,
-        threads_per_worker=2,
-        processes=False,
-        protocol="tcp",
-        host="127.0.0.1",
-        dashboard_address=None,
-    )
-    client = distributed.Client(cluster)
-    yield client
-    client.close()
-    cluster.close()
-
-
 def test_dask_client_matches_local_run(dask_client) -> None:  # type: ignore[no-untyped-def]
     items = list(range(-10, 30))
     local = parallel_map(square_with_pid, items)

@@ -287,23 +287,6 @@ def test_validate_command_fails_on_unexplained(tmp_path: Path, capsys: Any) -> N
 # -- Dask ---------------------------------------------------------------------------------------
 
 
-@pytest.fixture(scope="module")
-def dask_client() -> Any:
-    distributed = pytest.importorskip("dask.distributed")
-    cluster = distributed.LocalCluster(
-        n_workers=1,
-        threads_per_worker=2,
-        processes=False,
-        protocol="tcp",
-        host="127.0.0.1",
-        dashboard_address=None,
-    )
-    client = distributed.Client(cluster)
-    yield client
-    client.close()
-    cluster.close()
-
-
 def test_dask_study_equals_local_run(small: study.Suite, dask_client: Any) -> None:
     local = study.run_study(small, methods="exact,hull", norms="l1")
     remote = study.run_study(small, methods="exact,hull", norms="l1", client=dask_client)
