@@ -22,7 +22,8 @@ class QualityResult:
         A certified bracket ``lower <= Q <= upper``. Exact methods give ``lower == upper`` to
         rounding; a sampled upper bound gives ``lower = 0`` unless a bound is known.
     force_closure : bool
-        Whether the origin is strictly inside the wrench set.
+        Whether the origin is certified to be strictly inside the wrench set (a method stopped
+        early, e.g. ``status="max_iterations"`` with ``lower = 0``, reports ``False``).
     norm : str
         The force set (``"l1"``, ``"linf"``, ``"weighted"``, ...).
     method : str
@@ -66,7 +67,8 @@ class QualityResult:
         slack = rtol * max(1.0, abs(self.upper))
         assert self.lower <= self.value + slack, (self.lower, self.value)
         assert self.value <= self.upper + slack, (self.value, self.upper)
-        assert self.force_closure == (self.value > 0), (self.force_closure, self.value)
+        if self.force_closure or self.status == "optimal":
+            assert self.force_closure == (self.value > 0), (self.force_closure, self.value)
 
     def __repr__(self) -> str:
         bracket = (

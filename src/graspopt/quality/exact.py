@@ -154,12 +154,13 @@ def exact_quality(
     def result(
         lower: float, upper: float, direction: FloatArray, status: str, it: int, **details: object
     ) -> QualityResult:
-        closure = status not in ("not_force_closure", "degenerate")
-        value = 0.5 * (lower + upper) if closure else 0.0
+        # force closure is certified by a positive lower bound (or by convergence)
+        zero = status in ("not_force_closure", "degenerate")
+        closure = not zero and (status == "optimal" or lower > 0)
         return QualityResult(
-            value=value,
-            lower=lower if closure else 0.0,
-            upper=upper if closure else 0.0,
+            value=0.0 if zero else 0.5 * (lower + upper),
+            lower=0.0 if zero else lower,
+            upper=0.0 if zero else upper,
             force_closure=closure,
             norm=force_set.name,
             method="exact",
