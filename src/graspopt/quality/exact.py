@@ -47,7 +47,7 @@ SMOOTH_TOL = 1e-6
 
 MAX_ITERATIONS = 20_000
 
-MAX_REBUILDS = 25
+MAX_REBUILDS = 100
 """Stop (status ``"stalled"``, bracket kept) once the polytope has needed this many qhull rebuilds."""
 
 Oracle = SupportOracle | SupportProgram

@@ -36,6 +36,13 @@ class PolytopeError(RuntimeError):
     """The polytope could not be updated or rebuilt (internal; the exact method handles it)."""
 
 
+VISIBILITY_RETRIES = 2
+VISIBILITY_RETRY_FACTOR = 1e3
+"""When the seen region's horizon is not a closed cycle, try again counting as seen only facets
+beyond the point by 1e3 (then 1e6) times more; the seed facet stays seen. A facet left out is
+within that margin of coplanar with the point: the surface stays closed and star-shaped, so the
+certificate holds. Only then is the polytope rebuilt by qhull."""
+
 KEY_BITS = 12
 """Ridges are hashed into one int64 while vertex indices fit in this many bits each."""
 
@@ -139,17 +146,25 @@ class InnerPolytope:
         visible cannot then tear the surface.
         """
         eps = VISIBLE_RTOL * max(self.scale, float(np.max(np.abs(x))))
-        seen = self.normals @ x - self.offsets > eps
-        if seed is not None and seen[seed]:
-            seen = self._connected(seen, seed)
-        if not np.any(seen):
-            return False
+        beyond = self.normals @ x - self.offsets
         index = self.vertices.shape[0]
-        self.vertices = np.vstack([self.vertices, x])
-        if not self._cone_horizon(np.flatnonzero(seen), seen, index):
-            self.rebuild()
-        elif np.count_nonzero(~self.alive) > 2 * self.n_facets + 64:
-            self._compact()
+        for attempt in range(VISIBILITY_RETRIES + 1):
+            seen = beyond > eps
+            if seed is not None and seen[seed]:
+                seen = self._connected(seen, seed)
+            if not np.any(seen):
+                return attempt > 0  # (after a first try the vertex is already in)
+            if attempt == 0:
+                self.vertices = np.vstack([self.vertices, x])
+            if self._cone_horizon(np.flatnonzero(seen), seen, index):
+                if np.count_nonzero(~self.alive) > 2 * self.n_facets + 64:
+                    self._compact()
+                return True
+            if seed is None:
+                break
+            # nearly coplanar facets tore the horizon: count only clearly seen ones
+            eps = min(eps * VISIBILITY_RETRY_FACTOR, 0.5 * float(beyond[seed]))
+        self.rebuild()
         return True
 
     def _connected(self, visible: np.ndarray, seed: int) -> np.ndarray:
