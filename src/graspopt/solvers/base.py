@@ -134,7 +134,6 @@ class Session(ABC):
             solver=solver,
         )
 
-    @abstractmethod
     def solve(
         self,
         *,
@@ -146,6 +145,26 @@ class Session(ABC):
 
         ``a_values`` are new values of the entries ``program.A_updatable`` of ``A.data``.
         """
+        start = time.perf_counter()
+        if a_values is not None:
+            a_values = np.asarray(a_values, dtype=float)
+            self.A = updated_matrix(self.program, a_values)
+        if b is not None:
+            self.b = np.asarray(b, dtype=float)
+        if c is not None:
+            c = np.asarray(c, dtype=float)
+        self._update(b, c, a_values)
+        return self._run(start)
+
+    @abstractmethod
+    def _update(
+        self, b: FloatArray | None, c: FloatArray | None, a_values: FloatArray | None
+    ) -> None:
+        """Hand the backend the new data (``self.b`` and ``self.A`` are already current)."""
+
+    @abstractmethod
+    def _run(self, start: float) -> Solution:
+        """Solve and return the :class:`Solution` (see :meth:`_solution`)."""
 
 
 class Backend(ABC):

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import time
-
 import clarabel
 import numpy as np
 import scipy.sparse as sp
@@ -19,7 +17,6 @@ from .base import (
     ConicProgram,
     Session,
     Solution,
-    updated_matrix,
 )
 
 _STATUS = {
@@ -63,24 +60,16 @@ class ClarabelSession(Session):
             settings,
         )
 
-    def solve(
-        self,
-        *,
-        b: FloatArray | None = None,
-        c: FloatArray | None = None,
-        a_values: FloatArray | None = None,
-    ) -> Solution:
-        start = time.perf_counter()
-        if b is not None:
-            self.b = np.asarray(b, dtype=float)
-        data: dict[str, object] = {
-            key: value for key, value in (("b", b), ("q", c)) if value is not None
-        }
+    def _update(
+        self, b: FloatArray | None, c: FloatArray | None, a_values: FloatArray | None
+    ) -> None:
+        data: dict[str, object] = {key: v for key, v in (("b", b), ("q", c)) if v is not None}
         if a_values is not None:
-            self.A = updated_matrix(self.program, a_values)
-            data["A"] = (self.program.A_updatable, np.asarray(a_values, dtype=float))
+            data["A"] = (self.program.A_updatable, a_values)
         if data:
             self.solver.update(**data)
+
+    def _run(self, start: float) -> Solution:
         sol = self.solver.solve()
         status = _STATUS.get(str(sol.status), FAILED)
         x = np.asarray(sol.x)

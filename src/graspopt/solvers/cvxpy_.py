@@ -7,7 +7,6 @@ cvxpy's per-call overhead (about a millisecond here), which the benchmark measur
 
 from __future__ import annotations
 
-import time
 from typing import Any
 
 import numpy as np
@@ -25,7 +24,6 @@ from .base import (
     ConicProgram,
     Session,
     Solution,
-    updated_matrix,
 )
 
 DEFAULT_CVXPY_SOLVER = "CLARABEL"
@@ -86,24 +84,19 @@ class CvxpySession(Session):
         self.theta = cp.Parameter(len(upd), value=A.data[upd])
         return fixed @ self.x + place @ cp.multiply(self.theta, self.x[cols])
 
-    def solve(
-        self,
-        *,
-        b: FloatArray | None = None,
-        c: FloatArray | None = None,
-        a_values: FloatArray | None = None,
-    ) -> Solution:
-        start = time.perf_counter()
+    def _update(
+        self, b: FloatArray | None, c: FloatArray | None, a_values: FloatArray | None
+    ) -> None:
         if a_values is not None:
             if self.theta is None:
                 raise ValueError("this program has no updatable entries of A")
-            self.theta.value = np.asarray(a_values, dtype=float)
-            self.A = updated_matrix(self.program, a_values)
+            self.theta.value = a_values
         if b is not None:
-            self.b = np.asarray(b, dtype=float)
             self.b_param.value = self.b
         if c is not None:
-            self.c.value = np.asarray(c, dtype=float)
+            self.c.value = c
+
+    def _run(self, start: float) -> Solution:
         try:
             self.problem.solve(solver=self.solver)
         except self.cp.error.SolverError as exc:

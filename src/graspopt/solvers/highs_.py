@@ -6,8 +6,6 @@ LP solver of the solver-comparison studies, not the fast path.
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 import scipy.optimize
 import scipy.sparse as sp
@@ -23,7 +21,6 @@ from .base import (
     ConicProgram,
     Session,
     Solution,
-    updated_matrix,
 )
 
 _STATUS = {0: OPTIMAL, 2: INFEASIBLE, 3: UNBOUNDED}
@@ -43,20 +40,15 @@ class HighsSession(Session):
         self.A_eq = A[self.zero] if self.zero.size else None
         self.A_ub = A[self.nonneg] if self.nonneg.size else None
 
-    def solve(
-        self,
-        *,
-        b: FloatArray | None = None,
-        c: FloatArray | None = None,
-        a_values: FloatArray | None = None,
-    ) -> Solution:
-        start = time.perf_counter()
+    def _update(
+        self, b: FloatArray | None, c: FloatArray | None, a_values: FloatArray | None
+    ) -> None:
         if a_values is not None:
-            self._split(updated_matrix(self.program, a_values))
-        if b is not None:
-            self.b = np.asarray(b, dtype=float)
+            self._split(self.A)
         if c is not None:
-            self.c = np.asarray(c, dtype=float)
+            self.c = c
+
+    def _run(self, start: float) -> Solution:
         res = scipy.optimize.linprog(
             self.c,
             A_ub=self.A_ub,

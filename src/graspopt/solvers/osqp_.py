@@ -9,8 +9,6 @@ Second-order cones are not supported (a clear :class:`~graspopt.SolverError`).
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 import osqp
 import scipy.sparse as sp
@@ -26,7 +24,6 @@ from .base import (
     ConicProgram,
     Session,
     Solution,
-    updated_matrix,
 )
 
 SETTINGS = {
@@ -61,23 +58,18 @@ class OSQPSession(Session):
         lower[self.zero] = b[self.zero]
         return lower, b
 
-    def solve(
-        self,
-        *,
-        b: FloatArray | None = None,
-        c: FloatArray | None = None,
-        a_values: FloatArray | None = None,
-    ) -> Solution:
-        start = time.perf_counter()
+    def _update(
+        self, b: FloatArray | None, c: FloatArray | None, a_values: FloatArray | None
+    ) -> None:
         if a_values is not None:
-            self.A = updated_matrix(self.program, a_values)
-            self.model.update(Ax=np.asarray(a_values, dtype=float), Ax_idx=self.program.A_updatable)
+            self.model.update(Ax=a_values, Ax_idx=self.program.A_updatable)
         if b is not None:
-            self.b = np.asarray(b, dtype=float)
             lower, upper = self._bounds(self.b)
             self.model.update(l=lower, u=upper)
         if c is not None:
             self.model.update(q=c)
+
+    def _run(self, start: float) -> Solution:
         res = self.model.solve(raise_error=False)  # a failed solve is a status, flagged by callers
         raw = str(res.info.status)
         if raw == "solved":
