@@ -27,7 +27,6 @@ force sets): :math:`h_W(u) = \max\{u^\top M x : x \in \mathcal K,\ A_g g(x) \le 
 
 from __future__ import annotations
 
-import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -344,8 +343,3 @@ def local_quality(
     if not np.isfinite(result.value):
         raise SolverError(f"{result.solver} could not solve the direction program: {result.status}")
     return result
-
-
-def elapsed(start: float) -> float:
-    """Seconds since ``start`` (a :func:`time.perf_counter` reading)."""
-    return time.perf_counter() - start

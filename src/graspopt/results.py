@@ -5,8 +5,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-import numpy as np
-
 from .contacts import FloatArray
 
 
@@ -81,9 +79,3 @@ class QualityResult:
             f"QualityResult(Q={self.value:.6g}{bracket}, norm={self.norm!r}, method={self.method!r}"
             f"{solver}, force_closure={self.force_closure}, status={self.status!r})"
         )
-
-
-def unit(vector: FloatArray) -> FloatArray:
-    """``vector`` scaled to unit length (unchanged if it is zero)."""
-    length = float(np.linalg.norm(vector))
-    return vector / length if length > 0 else vector
