@@ -47,6 +47,9 @@ SMOOTH_TOL = 1e-6
 
 MAX_ITERATIONS = 20_000
 
+SEPARATED = "a direction u with h(u) <= 0: every achievable wrench has u.w <= 0"
+ON_BOUNDARY = "the origin lies on the boundary of the wrench set"
+
 MAX_REBUILDS = 100
 """Stop (status ``"stalled"``, bracket kept) once the polytope has needed this many qhull rebuilds."""
 
@@ -210,7 +213,7 @@ def exact_quality(
                 best,
                 "not_force_closure",
                 it,
-                reason="a direction u with h(u) <= 0: every achievable wrench has u.w <= 0",
+                reason=SEPARATED,
                 support_value=upper,
                 vertices=poly.vertices.shape[0],
             )
@@ -240,14 +243,7 @@ def exact_quality(
         if not grew:  # no facet sees the support point: P's facet supports W to rounding
             if offset > 0:
                 break
-            return result(
-                0.0,
-                0.0,
-                best,
-                "not_force_closure",
-                it,
-                reason="the origin lies on the boundary of the wrench set",
-            )
+            return result(0.0, 0.0, best, "not_force_closure", it, reason=ON_BOUNDARY)
     else:
         status = "max_iterations"
     stats = {"vertices": poly.vertices.shape[0], "facets": poly.n_facets, "rebuilds": poly.rebuilds}
