@@ -11,11 +11,14 @@ $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 
-$(STAMP_RUN): pyproject.toml | $(BIN)/python
+# (setup.py builds the compiled kernel of the exact method: a change to it reinstalls)
+BUILD := pyproject.toml setup.py src/graspopt/quality/_cone.c
+
+$(STAMP_RUN): $(BUILD) | $(BIN)/python
 	$(BIN)/python -m pip install --quiet -e .
 	touch $@
 
-$(STAMP_TEST): pyproject.toml | $(BIN)/python
+$(STAMP_TEST): $(BUILD) | $(BIN)/python
 	$(BIN)/python -m pip install --quiet -e ".[test,dev,dask,notebooks,parquet]"
 	touch $@ $(STAMP_RUN)
 
@@ -23,14 +26,14 @@ demo: $(STAMP_RUN)
 	$(BIN)/graspopt demo
 
 test: $(STAMP_TEST)
-	$(BIN)/ruff check src tests benchmarks
-	$(BIN)/ruff format --check src tests benchmarks
+	$(BIN)/ruff check src tests benchmarks setup.py
+	$(BIN)/ruff format --check src tests benchmarks setup.py
 	$(BIN)/mypy
-	$(BIN)/python -m pytest -q
+	GRASPOPT_REQUIRE_COMPILED=1 $(BIN)/python -m pytest -q
 
 lint: $(STAMP_TEST)
-	$(BIN)/ruff check src tests benchmarks
-	$(BIN)/ruff format --check src tests benchmarks
+	$(BIN)/ruff check src tests benchmarks setup.py
+	$(BIN)/ruff format --check src tests benchmarks setup.py
 
 typecheck: $(STAMP_TEST)
 	$(BIN)/mypy
@@ -43,4 +46,4 @@ bench: $(STAMP_TEST)
 	$(BIN)/python benchmarks/bench_planning.py
 
 clean:
-	rm -rf $(VENV) build dist src/*.egg-info .pytest_cache .mypy_cache .ruff_cache
+	rm -rf $(VENV) build dist src/*.egg-info src/graspopt/quality/*.so .pytest_cache .mypy_cache .ruff_cache

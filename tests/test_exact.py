@@ -19,6 +19,7 @@ from conftest import random_grasp, random_rotation
 from graspopt import Grasp, Polyhedral, Weighted, quality, quality_many
 from graspopt.examples import sphere_tetrahedron
 from graspopt.quality.common import FORCE_CLOSURE_RTOL
+from graspopt.quality.polytope import KERNELS
 from suites import accuracy_suite
 from tolerances import CLOSED_FORM, EXACT_VS_HULL, INVARIANCE, ORDERING, solver_tolerance
 
@@ -71,6 +72,19 @@ def test_the_polytope_loop_also_matches_the_hull_on_planar_l1(
     for label, grasp, norm in planar:
         got, ref = quality(grasp, norm), quality(grasp, norm, method="hull")
         assert "via" not in got.details and same_closure(got, ref, grasp), label
+        EXACT_VS_HULL.assert_close(got.value, ref.value, label)
+
+
+@pytest.mark.parametrize("kernel", sorted(KERNELS))
+def test_each_polytope_kernel_matches_the_hull(
+    kernel: str, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from graspopt.quality import polytope
+
+    monkeypatch.setattr(polytope, "DEFAULT_KERNEL", kernel)
+    for label, grasp, norm in accuracy_suite(seed=5, count=150):
+        got, ref = quality(grasp, norm), quality(grasp, norm, method="hull")
+        assert same_closure(got, ref, grasp), label
         EXACT_VS_HULL.assert_close(got.value, ref.value, label)
 
 

@@ -59,3 +59,5 @@ CONE_BRACKET = 1e-6
 # planning (tests/test_planning.py)
 SYMMETRY = Tolerance("planning candidates related by a symmetry", rtol=1e-7, atol=1e-10)
 GEOMETRY = Tolerance("hand-checked contact coordinates and normals", rtol=1e-9, atol=1e-12)
+PLANE = 1e-12
+"""How far (relative to the largest coordinate) a vertex may sit beyond an inner-polytope facet plane."""

@@ -74,6 +74,10 @@ class L1(ForceSet):
 
     def maximizer(self, scores: FloatArray) -> FloatArray:
         g = np.zeros_like(scores)
+        if scores.ndim == 1:  # (the exact method's one direction at a time: keep it cheap)
+            k = int(np.argmax(scores))
+            g[k] = float(scores[k] > 0)
+            return g
         best = np.argmax(scores, axis=-1)[..., None]
         np.put_along_axis(g, best, 1.0, axis=-1)
         return g * (np.take_along_axis(scores, best, axis=-1) > 0)

@@ -14,7 +14,7 @@ The force set turns scores into :math:`h(u)` (see :mod:`graspopt.forcesets`):
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -24,6 +24,8 @@ from .errors import InvalidGraspError
 from .forcesets import ForceSet, as_force_set
 from .grasp import Grasp
 from .wrench import contact_wrench_basis
+
+IntArray = np.ndarray
 
 
 @dataclass(frozen=True, eq=False)
@@ -49,6 +51,23 @@ class SupportOracle:
     torsion: FloatArray
     force_set: ForceSet
     generator_wrenches: FloatArray | None  # (n, m, p)
+    flat_wrenches: FloatArray | None = field(init=False)  # (n m, p), contact-major
+    first_generator: IntArray = field(init=False)  # (n,): index of contact i's first in flat
+    scale: float = field(init=False)
+    """Largest wrench norm of a unit-normal-force contact force (the size of the problem)."""
+
+    def __post_init__(self) -> None:
+        gw = self.generator_wrenches
+        if gw is None:
+            flat, first = None, np.zeros(self.basis.shape[0], dtype=np.int64)
+            scale = np.max(np.linalg.norm(self.basis, axis=1)) * (1.0 + np.max(self.mu))
+        else:
+            flat = np.ascontiguousarray(gw.reshape(-1, gw.shape[2]))
+            first = gw.shape[1] * np.arange(gw.shape[0])
+            scale = np.sqrt(np.max(np.einsum("np,np->n", flat, flat)))
+        object.__setattr__(self, "flat_wrenches", flat)
+        object.__setattr__(self, "first_generator", first)
+        object.__setattr__(self, "scale", float(scale))
 
     @classmethod
     def of(cls, grasp: Grasp, force_set: ForceSet | str = "l1") -> SupportOracle:
@@ -76,7 +95,7 @@ class SupportOracle:
         """Contact scores :math:`s_i(u)`, shape (K, n), for directions of shape (K, p)."""
         U = self._directions(directions)
         if self.generator_wrenches is not None:
-            return np.max(np.einsum("kp,imp->kim", U, self.generator_wrenches), axis=2)
+            return self._best_generators(U)[0]
         local = np.einsum("kp,ipj->kij", U, self.basis)
         s = local[..., 0] + self.mu * np.linalg.norm(local[..., 1:3], axis=2)
         if local.shape[2] == 4:
@@ -90,42 +109,40 @@ class SupportOracle:
     def support_points(self, directions: ArrayLike) -> FloatArray:
         """Wrenches :math:`w^*_k \\in W` with :math:`u_k^\\top w^*_k = h(u_k)`, shape (K, p)."""
         U = self._directions(directions)
+        if self.flat_wrenches is not None:
+            scores, best = self._best_generators(U)
+            weights = self.force_set.maximizer(scores)  # (K, n)
+            return np.einsum("ki,kip->kp", weights, self.flat_wrenches[best])
         local = np.einsum("kp,ipj->kij", U, self.basis)  # (K, n, k)
-        if self.generators is not None:
-            values = np.einsum("kij,ijm->kim", local, self.generators)
-            best = np.argmax(values, axis=2)  # (K, n)
-            forces = np.take_along_axis(
-                np.swapaxes(self.generators, 1, 2)[None], best[..., None, None], axis=2
-            )[:, :, 0, :]  # (K, n, k)
-            scores = np.take_along_axis(values, best[..., None], axis=2)[..., 0]
-        else:
-            forces = np.zeros_like(local)
-            forces[..., 0] = 1.0
-            tangent = local[..., 1:3]
-            length = np.linalg.norm(tangent, axis=2, keepdims=True)
-            forces[..., 1:3] = self.mu[None, :, None] * tangent / np.where(length > 0, length, 1.0)
-            if local.shape[2] == 4:
-                forces[..., 3] = self.torsion * np.sign(local[..., 3])
-            scores = np.einsum("kij,kij->ki", local, forces)
+        forces = np.zeros_like(local)
+        forces[..., 0] = 1.0
+        tangent = local[..., 1:3]
+        length = np.linalg.norm(tangent, axis=2, keepdims=True)
+        forces[..., 1:3] = self.mu[None, :, None] * tangent / np.where(length > 0, length, 1.0)
+        if local.shape[2] == 4:
+            forces[..., 3] = self.torsion * np.sign(local[..., 3])
+        scores = np.einsum("kij,kij->ki", local, forces)
         weights = self.force_set.maximizer(scores)  # (K, n)
         return np.einsum("ki,ipj,kij->kp", weights, self.basis, forces)
 
     def support_point(self, direction: FloatArray) -> FloatArray:
-        """A wrench :math:`w^* \\in W` with :math:`u^\\top w^* = h(u)` (one direction, fast path)."""
-        if self.generator_wrenches is None:
-            return self.support_points(direction)[0]
-        values = self.generator_wrenches @ direction  # (n, m)
-        best = np.argmax(values, axis=1)
-        rows = np.arange(best.size)
-        weights = self.force_set.maximizer(values[rows, best])
-        return weights @ self.generator_wrenches[rows, best]
+        """A wrench :math:`w^* \\in W` with :math:`u^\\top w^* = h(u)`, for one direction
+        (the exact method's inner loop: the polyhedral case skips the batch machinery)."""
+        if self.flat_wrenches is None:
+            return self.support_points(direction[None, :])[0]
+        scores, best = self._best_generators(direction)
+        return self.force_set.maximizer(scores) @ self.flat_wrenches[best]
 
-    @property
-    def scale(self) -> float:
-        """Largest wrench norm of a unit-normal-force contact force (the size of the problem)."""
-        if self.generator_wrenches is not None:
-            return float(np.max(np.linalg.norm(self.generator_wrenches, axis=2)))
-        return float(np.max(np.linalg.norm(self.basis, axis=1)) * (1.0 + float(np.max(self.mu))))
+    def _best_generators(self, U: FloatArray) -> tuple[FloatArray, IntArray]:
+        """Each contact's best generator along each direction of ``U`` ((K, p) or (p,)): the
+        scores (K, n) and the indices of those generators in :attr:`flat_wrenches`."""
+        assert self.flat_wrenches is not None and self.generator_wrenches is not None
+        values = (self.flat_wrenches @ U.T).T  # (K, n m) or (n m,)
+        shape = (*values.shape[:-1], *self.generator_wrenches.shape[:2])
+        best = values.reshape(shape).argmax(axis=-1) + self.first_generator
+        if values.ndim == 1:
+            return values[best], best
+        return values[np.arange(values.shape[0])[:, None], best], best
 
     def span(self) -> FloatArray:
         """Columns spanning the linear hull of the wrench set (each contact's admissible forces)."""

@@ -23,7 +23,9 @@ def _cross(r: FloatArray, f: FloatArray) -> FloatArray:
     """Torque r x f; planar vectors give the scalar z-component with a trailing axis of size 1."""
     if r.shape[-1] == 2:
         return (r[..., 0] * f[..., 1] - r[..., 1] * f[..., 0])[..., None]
-    return np.cross(r, f)
+    # spelled out: np.cross costs more than the whole product for a few vectors
+    (r0, r1, r2), (f0, f1, f2) = np.moveaxis(r, -1, 0), np.moveaxis(f, -1, 0)
+    return np.stack([r1 * f2 - r2 * f1, r2 * f0 - r0 * f2, r0 * f1 - r1 * f0], axis=-1)
 
 
 def contact_wrench_basis(grasp: Grasp) -> FloatArray:

@@ -26,8 +26,11 @@ from __future__ import annotations
 
 import time
 from dataclasses import replace
+from functools import cache
 
 import numpy as np
+import scipy.linalg
+from scipy.linalg.lapack import dgeqp3 as geqp3
 
 from ..contacts import FloatArray
 from ..forcesets import L1, ForceSet
@@ -82,41 +85,37 @@ def _via_hull(grasp: Grasp, force_set: ForceSet, start: float) -> QualityResult:
     )
 
 
+@cache
+def axis_directions(p: int) -> FloatArray:
+    """:math:`\\pm e_1, \\dots, \\pm e_p` as rows."""
+    return np.vstack([np.eye(p), -np.eye(p)])
+
+
 def initial_simplex(oracle: Oracle) -> tuple[FloatArray | None, FloatArray]:
     """A full-dimensional simplex of points of W with 0 as a vertex, or ``(None, v)``.
 
-    The candidates are the support points along :math:`\\pm e_k`; each step keeps the one
-    farthest from the span of those already kept (Gram–Schmidt). Missing dimensions are filled
-    by asking for the support points along a normal ``v`` of the span and its opposite; if both
-    lie in the span, W lies in :math:`v^\\perp` and ``v`` is returned as the certificate.
+    The candidates are the support points along :math:`\\pm e_k`; the p kept are those a
+    QR factorisation with column pivoting (LAPACK ``geqp3``) picks, each the farthest from the
+    span of those before it: greedy Gram–Schmidt, with :math:`|R_{kk}|` the distance. Missing
+    dimensions are filled by asking for the support points along a normal ``v`` of the span and
+    its opposite; if both lie in the span, W lies in :math:`v^\\perp` and ``v`` is returned as
+    the certificate.
     """
     p = oracle.wrench_dim
     tol = RANK_RTOL * max(oracle.scale, 1e-300)
-    candidates = oracle.support_points(np.vstack([np.eye(p), -np.eye(p)]))
-    kept = [np.zeros(p)]
-    basis = np.zeros((0, p))
-    while len(kept) <= p:
-        residual = candidates - (candidates @ basis.T) @ basis
-        residual -= (residual @ basis.T) @ basis  # twice is enough (Kahan): a stable projection
-        lengths = np.linalg.norm(residual, axis=1)
-        k = int(np.argmax(lengths))
-        if lengths[k] <= tol:
-            normal = _orthogonal_complement(basis)[0]
-            pair = oracle.support_points(np.vstack([normal, -normal]))
-            along = np.abs(pair @ normal)
-            if np.max(along) <= tol:
-                return None, normal
-            candidates = np.vstack([candidates, pair])
-            continue
-        kept.append(candidates[k])
-        basis = np.vstack([basis, residual[k] / lengths[k]])
-    return np.array(kept), np.zeros(p)
-
-
-def _orthogonal_complement(basis: FloatArray) -> FloatArray:
-    p = basis.shape[1]
-    _, _, vt = np.linalg.svd(np.vstack([basis, np.zeros((p, p))]))
-    return vt[basis.shape[0] :]
+    candidates = oracle.support_points(axis_directions(p))
+    while True:
+        qr, pivots, _, _, _ = geqp3(candidates.T)
+        pivots = pivots - 1  # (LAPACK counts from 1)
+        rank = int(np.count_nonzero(np.abs(qr.diagonal()) > tol))
+        if rank == p:
+            return np.vstack([np.zeros((1, p)), candidates[pivots[:p]]]), np.zeros(p)
+        q = scipy.linalg.qr(candidates[pivots[:rank]].T)[0]
+        normal = q[:, rank]  # orthogonal to the span of the kept candidates
+        pair = oracle.support_points(np.vstack([normal, -normal]))
+        if np.max(np.abs(pair @ normal)) <= tol:
+            return None, normal
+        candidates = np.vstack([candidates, pair])
 
 
 def exact_quality(

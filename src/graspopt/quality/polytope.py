@@ -5,9 +5,11 @@ normal :math:`a_f` and offset :math:`b_f` (:math:`a_f^\top x \le b_f` on :math:`
 point :math:`x` removes the facets that see it (:math:`a_f^\top x > b_f`) and cones the horizon —
 the ridges between a seen and an unseen facet — to :math:`x`.
 
-Facet normals are generalised cross products: with :math:`D` the :math:`(p-1)\times p` matrix of
-edge vectors of a facet, :math:`a_j = (-1)^j \det D_{\setminus j}` (column j deleted), oriented
-away from a fixed interior point.
+The arrays keep spare rows, so a step writes in place. The step itself — seen region, horizon,
+new planes, pairing of the new facets — is a *kernel* with one contract and two implementations:
+:func:`cone_numpy` here, and its compiled twin ``_cone.c`` (built at install when a C compiler is
+there; about 10× faster, because a step is a few dozen operations on arrays of a few dozen rows,
+where NumPy's per-call overhead is all the cost). They are tested against each other.
 
 When rounding makes the update ill-posed — a seen region whose horizon is not a closed ridge
 cycle, or a new facet that is flat — the polytope is rebuilt from its vertices by qhull, which
@@ -16,6 +18,8 @@ merges nearly coplanar facets; that is rare, and keeps the structure a closed su
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from functools import cache
 from itertools import combinations
 
 import numpy as np
@@ -29,12 +33,8 @@ VISIBLE_RTOL = 1e-12
 IntArray = np.ndarray
 
 FLAT_RTOL = 1e-13
-"""A facet whose plane passes closer than this (relative) to the interior point counts as flat."""
-
-
-class PolytopeError(RuntimeError):
-    """The polytope could not be updated or rebuilt (internal; the exact method handles it)."""
-
+"""A facet whose plane passes closer than this (relative) to the interior point counts as flat
+(and a new facet whose pencil plane has a normal this much shorter than the point's distance)."""
 
 VISIBILITY_RETRIES = 2
 VISIBILITY_RETRY_FACTOR = 1e3
@@ -43,13 +43,36 @@ beyond the point by 1e3 (then 1e6) times more; the seed facet stays seen. A face
 within that margin of coplanar with the point: the surface stays closed and star-shaped, so the
 certificate holds. Only then is the polytope rebuilt by qhull."""
 
-KEY_BITS = 12
-"""Ridges are hashed into one int64 while vertex indices fit in this many bits each."""
+INITIAL_ROWS = 512
+"""Facet rows allocated at first (doubled when full): enough for a 6-D polytope of ~20 vertices."""
+
+OK, NOT_SEEN, TORN, FULL, TOO_MANY_VERTICES = range(5)
+"""Kernel statuses: done; no facet sees the point; the horizon is not a closed ridge cycle or a
+new plane is flat; not enough spare rows; vertex indices no longer fit the ridge keys."""
+
+Kernel = Callable[
+    [FloatArray, IntArray, IntArray, FloatArray, FloatArray, int, int, int, float],
+    tuple[int, int, int],
+]
+"""``kernel(vertices, facets, neighbors, normals, offsets, n_slots, index, seed, eps)`` adds
+``vertices[index]`` in place and returns ``(status, seen, new)``; see :func:`cone_numpy`."""
 
 
+@cache
 def leave_one_out(size: int) -> IntArray:
     """Row j lists ``0..size-1`` without j: index array of the faces of a simplex's facets."""
     return np.array([[i for i in range(size) if i != j] for j in range(size)], dtype=np.int64)
+
+
+@cache
+def simplex_facets(p: int) -> IntArray:
+    """The p + 1 facets of a p-simplex on vertices 0..p, facet f omitting vertex p - f."""
+    return np.array(list(combinations(range(p + 1), p)), dtype=np.int64)
+
+
+def key_bits(p: int) -> int:
+    """Bits per vertex index in a sub-ridge key (p - 2 indices packed into 64 bits)."""
+    return 64 // max(p - 2, 1)
 
 
 def facet_planes(
@@ -63,22 +86,24 @@ def facet_planes(
     generalised cross product (determinants of the edge matrix) is used for that batch.
     """
     X = vertices[facets]  # (F, p, p)
+    centred = X - interior
     try:
-        a = np.linalg.solve(X - interior, np.ones((*X.shape[:2], 1)))[..., 0]
+        a = np.linalg.solve(centred, np.ones((*X.shape[:2], 1)))[..., 0]
     except np.linalg.LinAlgError:
         return _facet_planes_by_determinants(X, interior)
-    length = np.linalg.norm(a, axis=1)
-    normals = a / length[:, None]
+    length = np.sqrt(np.einsum("fp,fp->f", a, a))
     offsets = (1.0 + a @ interior) / length
-    span = float(np.max(np.abs(X - interior)))
-    if not np.all(np.isfinite(offsets)) or np.any(length * span * FLAT_RTOL > 1.0):
+    # a flat facet shows as a huge |a| (or inf/nan): its plane passes near the interior point
+    if not length.max() * np.abs(centred).max() * FLAT_RTOL <= 1.0:
         return _facet_planes_by_determinants(X, interior)
-    return normals, offsets
+    return a / length[:, None], offsets
 
 
 def _facet_planes_by_determinants(
     X: FloatArray, interior: FloatArray
 ) -> tuple[FloatArray, FloatArray]:
+    r"""Generalised cross products: with D the (p-1)×p edge matrix, :math:`a_j = (-1)^j \det
+    D_{\setminus j}` (column j deleted), oriented away from the interior point."""
     D = X[:, 1:, :] - X[:, :1, :]  # (F, p-1, p)
     p = X.shape[2]
     minors = np.swapaxes(D[:, :, leave_one_out(p)], 1, 2)  # (F, p, p-1, p-1)
@@ -94,186 +119,280 @@ def _facet_planes_by_determinants(
     return normals, offsets
 
 
+def cone_numpy(
+    vertices: FloatArray,
+    facets: IntArray,
+    neighbors: IntArray,
+    normals: FloatArray,
+    offsets: FloatArray,
+    n_slots: int,
+    index: int,
+    seed: int,
+    eps: float,
+) -> tuple[int, int, int]:
+    r"""One beneath–beyond step, in place: cone the horizon of the facets seen from a point.
+
+    Rows ``[:n_slots]`` of the facet arrays are in use (dead rows have offset ``+inf`` and a zero
+    normal); the rest is spare capacity. The point is ``x = vertices[index]``, newer than every
+    vertex of a facet.
+
+    * Seen region: the facets with :math:`a_f^\top x - b_f >` ``eps`` connected to ``seed``
+      through seen neighbours (every such facet when ``seed < 0``), as robust quickhull does: a
+      far facet that rounding calls visible cannot then tear the surface.
+    * New facets: one per horizon ridge (seen facet S, unseen facet O), the ridge plus x, written
+      from row ``n_slots`` on. Its plane is the one of the pencil through the ridge that passes
+      through x, :math:`d_S (a_O, b_O) - d_O (a_S, b_S)` with :math:`d = a^\top x - b`
+      (:math:`d_S > 0 \ge d_O`), outward as a non-negative sum of outward normals.
+    * Pairing: the new facets meet across the sub-ridges through x, each of which must occur
+      exactly twice.
+
+    Nothing is written unless the whole step is consistent. Returns ``(status, seen, new)`` with
+    status :data:`OK`, :data:`NOT_SEEN`, :data:`TORN`, :data:`FULL` or
+    :data:`TOO_MANY_VERTICES`.
+    """
+    p = facets.shape[1]
+    x = vertices[index]
+    beyond = normals[:n_slots] @ x - offsets[:n_slots]
+    seen = beyond > eps
+    if seed >= 0:
+        if not seen[seed]:
+            return NOT_SEEN, 0, 0
+        seen = _connected(neighbors[:n_slots], seen, seed)
+    seen_ids = np.flatnonzero(seen)
+    if seen_ids.size == 0:
+        return NOT_SEEN, 0, 0
+    nb = neighbors[seen_ids]  # (S, p)
+    hs, hj = np.nonzero(~seen[nb])
+    n_new = hs.size
+    if n_new < p:
+        return TORN, seen_ids.size, n_new
+    if n_slots + n_new > offsets.size:
+        return FULL, seen_ids.size, n_new
+    inner, outer = seen_ids[hs], nb[hs, hj]
+    dS, dO = beyond[inner], beyond[outer]
+    new_normals = dS[:, None] * normals[outer] - dO[:, None] * normals[inner]
+    length = np.linalg.norm(new_normals, axis=1)
+    if np.any(length <= FLAT_RTOL * np.maximum(dS, 1e-300)) or np.any(dO > dS):
+        return TORN, seen_ids.size, n_new
+    new_normals /= length[:, None]
+    new_offsets = (dS * offsets[outer] - dO * offsets[inner]) / length
+    outer_slot = np.argmax(neighbors[outer] == inner[:, None], axis=1)
+    if np.any(neighbors[outer, outer_slot] != inner):
+        return TORN, seen_ids.size, n_new
+    ridges = facets[inner[:, None], leave_one_out(p)[hj]]  # (H, p-1), sorted
+    bits = key_bits(p)
+    if bits < 63 and index + 1 > 1 << bits:
+        return TOO_MANY_VERTICES, seen_ids.size, n_new
+    # each sub-ridge through x is the ridge without one vertex: row h*(p-1)+k drops vertex k
+    subs = ridges[:, leave_one_out(p - 1)].reshape(-1, p - 2).astype(np.uint64)
+    shifts = np.uint64(bits) * np.arange(p - 3, -1, -1, dtype=np.uint64)
+    keys = np.bitwise_or.reduce(subs << shifts, axis=1) if p > 3 else subs[:, 0]
+    order = np.argsort(keys, kind="stable")
+    sorted_keys = keys[order]
+    if (
+        sorted_keys.size % 2
+        or np.any(sorted_keys[0::2] != sorted_keys[1::2])
+        or np.any(sorted_keys[1:-1:2] == sorted_keys[2::2])
+    ):
+        return TORN, seen_ids.size, n_new
+    rows = np.arange(n_slots, n_slots + n_new)
+    facets[rows, : p - 1] = ridges
+    facets[rows, p - 1] = index
+    normals[rows], offsets[rows] = new_normals, new_offsets
+    neighbors[rows, p - 1] = outer
+    neighbors[outer, outer_slot] = rows
+    owner, slot = order // (p - 1) + n_slots, order % (p - 1)
+    neighbors[owner[0::2], slot[0::2]] = owner[1::2]
+    neighbors[owner[1::2], slot[1::2]] = owner[0::2]
+    offsets[seen_ids] = np.inf
+    normals[seen_ids] = 0.0
+    return OK, seen_ids.size, n_new
+
+
+def _connected(neighbors: IntArray, visible: np.ndarray, seed: int) -> np.ndarray:
+    """The facets of ``visible`` reachable from ``seed`` through visible neighbours."""
+    ids = np.flatnonzero(visible)
+    local = np.full(visible.size + 1, -1, dtype=np.int64)  # index -1 stays -1
+    local[ids] = np.arange(ids.size)
+    adjacency = local[neighbors[ids]]  # (S, p), -1 where the neighbour is unseen
+    reached = np.zeros(ids.size + 1, dtype=bool)  # slot -1 is never reached
+    reached[local[seed]] = True
+    count = 1
+    while True:
+        reached[:-1] |= np.any(reached[adjacency], axis=1)
+        grown = int(np.count_nonzero(reached))
+        if grown == count:
+            break
+        count = grown
+    region = np.zeros_like(visible)
+    region[ids[reached[:-1]]] = True
+    return region
+
+
+try:
+    from ._cone import cone as cone_compiled
+except ImportError:  # pragma: no cover - built at install wherever there is a C compiler
+    cone_compiled = None
+
+KERNELS: dict[str, Kernel] = {"numpy": cone_numpy}
+if cone_compiled is not None:
+    KERNELS["compiled"] = cone_compiled
+DEFAULT_KERNEL = "compiled" if cone_compiled is not None else "numpy"
+"""The kernel :class:`InnerPolytope` uses unless told: the compiled one when it was built."""
+
+
 class InnerPolytope:
     """The convex hull of points added one by one, as a simplicial complex with facet planes.
 
     Facets are rows of sorted vertex indices; ``neighbors[f, j]`` is the facet across the ridge
-    opposite vertex ``facets[f, j]``. Removed facets stay in the arrays as dead rows (offset
-    ``+inf``) until :meth:`_compact`.
+    opposite vertex ``facets[f, j]``. Removed facets stay as dead rows (offset ``+inf``) until
+    they are compacted away.
 
     Parameters
     ----------
     simplex : ndarray, (p + 1, p)
         Affinely independent starting points.
+    kernel : str, optional
+        ``"compiled"`` or ``"numpy"`` (see :data:`KERNELS`); default :data:`DEFAULT_KERNEL`.
     """
 
-    def __init__(self, simplex: FloatArray) -> None:
+    def __init__(self, simplex: FloatArray, kernel: str | None = None) -> None:
         self.p = p = simplex.shape[1]
-        self.vertices = np.array(simplex, dtype=float)
-        self.interior = self.vertices.mean(axis=0)
-        self.drop = leave_one_out(p)
-        self.subdrop = leave_one_out(p - 1)
+        self.kernel_name = kernel or DEFAULT_KERNEL
+        self._kernel = KERNELS[self.kernel_name]
+        self._vertices = np.zeros((max(INITIAL_ROWS // 8, 2 * (p + 1)), p))
+        self._vertices[: p + 1] = simplex
+        self.n_vertices = p + 1
+        self.interior = simplex.mean(axis=0)
+        self.scale = float(np.abs(simplex).max())
         # facet f omits vertex p - f; the facet across from its vertex v is the one omitting v
-        facets = np.array(list(combinations(range(p + 1), p)), dtype=np.int64)
-        neighbors = p - facets
-        self._set(facets, neighbors)
+        facets = simplex_facets(p)
+        self._set(facets, p - facets)
         self.rebuilds = 0
-        if np.any(np.all(self.normals == 0, axis=1)):
+        if not self.normals.any(axis=1).all():
             raise PolytopeError("the starting simplex is flat")
 
     def _set(self, facets: IntArray, neighbors: IntArray) -> None:
-        self.facets, self.neighbors = facets, neighbors
-        self.normals, self.offsets = facet_planes(self.vertices, facets, self.interior)
-        self.alive = np.ones(facets.shape[0], dtype=bool)
+        size = facets.shape[0]
+        capacity = max(INITIAL_ROWS, 4 * size)
+        self._facets = np.zeros((capacity, self.p), dtype=np.int64)
+        self._neighbors = np.zeros((capacity, self.p), dtype=np.int64)
+        self._normals = np.zeros((capacity, self.p))
+        self._offsets = np.full(capacity, np.inf)
+        self._facets[:size], self._neighbors[:size] = facets, neighbors
+        planes = facet_planes(self.vertices, facets, self.interior)
+        self._normals[:size], self._offsets[:size] = planes
+        self.n_slots = self.n_facets = size
 
     @property
-    def scale(self) -> float:
-        return float(np.max(np.abs(self.vertices)))
+    def vertices(self) -> FloatArray:
+        return self._vertices[: self.n_vertices]
 
     @property
-    def n_facets(self) -> int:
-        return int(np.count_nonzero(self.alive))
+    def facets(self) -> IntArray:
+        """Rows in use (dead ones included: see :attr:`alive`)."""
+        return self._facets[: self.n_slots]
+
+    @property
+    def neighbors(self) -> IntArray:
+        return self._neighbors[: self.n_slots]
+
+    @property
+    def normals(self) -> FloatArray:
+        return self._normals[: self.n_slots]
+
+    @property
+    def offsets(self) -> FloatArray:
+        return self._offsets[: self.n_slots]
+
+    @property
+    def alive(self) -> np.ndarray:
+        return np.isfinite(self.offsets)
 
     def nearest(self) -> int:
         """Index of the live facet whose plane passes closest to the origin (smallest offset)."""
-        return int(np.argmin(self.offsets))
+        return int(self._offsets[: self.n_slots].argmin())
 
     def add(self, x: FloatArray, seed: int | None = None) -> bool:
         """Add ``x``; ``False`` (and no change) when no facet sees it.
 
-        With ``seed`` (a facet known to see x), the seen region is grown from it through
-        neighbouring facets only, as robust quickhull does: a far facet that rounding calls
-        visible cannot then tear the surface.
+        ``seed`` is a facet known to see x; the seen region is grown from it (see
+        :func:`cone_numpy`). A torn horizon is retried with stricter visibility, then rebuilt.
         """
-        eps = VISIBLE_RTOL * max(self.scale, float(np.max(np.abs(x))))
-        beyond = self.normals @ x - self.offsets
-        index = self.vertices.shape[0]
-        for attempt in range(VISIBILITY_RETRIES + 1):
-            seen = beyond > eps
-            if seed is not None and seen[seed]:
-                seen = self._connected(seen, seed)
-            if not np.any(seen):
-                return attempt > 0  # (after a first try the vertex is already in)
-            if attempt == 0:
-                self.vertices = np.vstack([self.vertices, x])
-            if self._cone_horizon(np.flatnonzero(seen), seen, index):
-                if np.count_nonzero(~self.alive) > 2 * self.n_facets + 64:
+        size = float(np.abs(x).max())
+        eps = VISIBLE_RTOL * max(self.scale, size)
+        index = self.n_vertices
+        if index == self._vertices.shape[0]:
+            self._vertices = _grown(self._vertices, 0.0)
+        self._vertices[index] = x
+        for _ in range(VISIBILITY_RETRIES + 1):
+            status, seen, new = self._step(index, -1 if seed is None else seed, eps)
+            if status == NOT_SEEN:
+                return False
+            if status == TOO_MANY_VERTICES:
+                raise PolytopeError(f"more than {2 ** key_bits(self.p):,} vertices")
+            if status == OK:
+                self._keep_vertex(size)
+                self.n_slots += new
+                self.n_facets += new - seen
+                if self.n_slots - self.n_facets > 2 * self.n_facets + 64:
                     self._compact()
                 return True
             if seed is None:
                 break
             # nearly coplanar facets tore the horizon: count only clearly seen ones
-            eps = min(eps * VISIBILITY_RETRY_FACTOR, 0.5 * float(beyond[seed]))
+            beyond_seed = float(self._normals[seed] @ x - self._offsets[seed])
+            eps = min(eps * VISIBILITY_RETRY_FACTOR, 0.5 * beyond_seed)
+        self._keep_vertex(size)
         self.rebuild()
         return True
 
-    def _connected(self, visible: np.ndarray, seed: int) -> np.ndarray:
-        """The facets of ``visible`` reachable from ``seed`` through visible neighbours."""
-        ids = np.flatnonzero(visible)
-        local = np.full(visible.size + 1, -1, dtype=np.int64)  # index -1 stays -1
-        local[ids] = np.arange(ids.size)
-        adjacency = local[self.neighbors[ids]]  # (S, p), -1 where the neighbour is unseen
-        reached = np.zeros(ids.size + 1, dtype=bool)  # slot -1 is never reached
-        reached[local[seed]] = True
-        count = 1
+    def _step(self, index: int, seed: int, eps: float) -> tuple[int, int, int]:
         while True:
-            reached[:-1] |= np.any(reached[adjacency], axis=1)
-            grown = int(np.count_nonzero(reached))
-            if grown == count:
-                break
-            count = grown
-        region = np.zeros_like(visible)
-        region[ids[reached[:-1]]] = True
-        return region
+            result = self._kernel(
+                self._vertices,
+                self._facets,
+                self._neighbors,
+                self._normals,
+                self._offsets,
+                self.n_slots,
+                index,
+                seed,
+                eps,
+            )
+            if result[0] != FULL:
+                return result
+            self._facets = _grown(self._facets, 0)
+            self._neighbors = _grown(self._neighbors, 0)
+            self._normals = _grown(self._normals, 0.0)
+            self._offsets = _grown(self._offsets, np.inf)
 
-    def _cone_horizon(self, seen_ids: IntArray, seen: np.ndarray, index: int) -> bool:
-        """Replace the seen facets by the cone from vertex ``index`` over their horizon."""
-        p = self.p
-        nb = self.neighbors[seen_ids]  # (S, p)
-        across = ~seen[nb]
-        hs, hj = np.nonzero(across)
-        if hs.size < p:
-            return False
-        inner = seen_ids[hs]
-        outer = nb[hs, hj]
-        ridges = self.facets[inner[:, None], self.drop[hj]]  # (H, p-1), sorted
-        new = np.hstack([ridges, np.full((ridges.shape[0], 1), index)])
-        planes = self._pencil_planes(inner, outer, self.vertices[index])
-        if planes is None:
-            return False
-        normals, offsets = planes
-        # pair the new facets across their ridges through the new vertex: each sub-ridge twice
-        subs = ridges[:, self.subdrop].reshape(-1, p - 2)  # (H*(p-1), p-2), row h*(p-1)+k
-        keys = subs @ (np.int64(1) << (KEY_BITS * np.arange(p - 2, dtype=np.int64)))
-        if index >= 2**KEY_BITS:
-            return False
-        order = np.argsort(keys, kind="stable")
-        sorted_keys = keys[order]
-        if (
-            sorted_keys.size % 2
-            or np.any(sorted_keys[0::2] != sorted_keys[1::2])
-            or np.any(sorted_keys[1:-1:2] == sorted_keys[2::2])
-        ):
-            return False
-        first = self.facets.shape[0]
-        owner = order // (p - 1) + first
-        slot = order % (p - 1)
-        new_nb = np.empty((new.shape[0], p), dtype=np.int64)
-        new_nb[:, p - 1] = outer
-        a, b = 0, 1
-        new_nb[owner[a::2] - first, slot[a::2]] = owner[b::2]
-        new_nb[owner[b::2] - first, slot[b::2]] = owner[a::2]
-        # the outer facets now face the new ones
-        outer_slot = np.argmax(self.neighbors[outer] == inner[:, None], axis=1)
-        self.neighbors[outer, outer_slot] = np.arange(first, first + new.shape[0])
-        self.facets = np.vstack([self.facets, new])
-        self.neighbors = np.vstack([self.neighbors, new_nb])
-        self.normals = np.vstack([self.normals, normals])
-        self.offsets = np.concatenate([self.offsets, offsets])
-        self.alive = np.concatenate([self.alive, np.ones(new.shape[0], dtype=bool)])
-        self.alive[seen_ids] = False
-        self.offsets[seen_ids] = np.inf
-        self.normals[seen_ids] = 0.0
-        return True
-
-    def _pencil_planes(
-        self, inner: IntArray, outer: IntArray, x: FloatArray
-    ) -> tuple[FloatArray, FloatArray] | None:
-        r"""Planes of the new facets from the two facets that meet at each horizon ridge.
-
-        A plane through the ridge of a seen facet S and an unseen facet O is a combination of
-        theirs; the one through x is :math:`d_S (a_O, b_O) - d_O (a_S, b_S)` with
-        :math:`d = a^\top x - b` (:math:`d_S > 0 \ge d_O`), outward as a non-negative sum of
-        outward normals. ``None`` when both distances vanish (x on the ridge): rebuild instead.
-        """
-        dS = self.normals[inner] @ x - self.offsets[inner]
-        dO = self.normals[outer] @ x - self.offsets[outer]
-        normals = dS[:, None] * self.normals[outer] - dO[:, None] * self.normals[inner]
-        offsets = dS * self.offsets[outer] - dO * self.offsets[inner]
-        length = np.linalg.norm(normals, axis=1)
-        if np.any(length <= FLAT_RTOL * np.maximum(dS, 1e-300)) or np.any(dO > dS):
-            return None
-        return normals / length[:, None], offsets / length
+    def _keep_vertex(self, size: float) -> None:
+        self.n_vertices += 1
+        self.scale = max(self.scale, size)
 
     def refresh(self, facet: int) -> float:
         """Recompute one facet's plane from its vertices (the pencil updates accumulate
         rounding); returns its offset."""
         normals, offsets = facet_planes(
-            self.vertices, self.facets[facet : facet + 1], self.interior
+            self.vertices, self._facets[facet : facet + 1], self.interior
         )
         if np.any(normals[0] != 0):
-            self.normals[facet], self.offsets[facet] = normals[0], offsets[0]
-        return float(self.offsets[facet])
+            self._normals[facet], self._offsets[facet] = normals[0], offsets[0]
+        return float(self._offsets[facet])
 
     def _compact(self) -> None:
         """Drop the dead facet rows and renumber the neighbours."""
         live = np.flatnonzero(self.alive)
-        renumber = np.full(self.alive.size, -1, dtype=np.int64)
+        renumber = np.full(self.n_slots, -1, dtype=np.int64)
         renumber[live] = np.arange(live.size)
-        self.facets = self.facets[live]
-        self.neighbors = renumber[self.neighbors[live]]
-        self.normals, self.offsets = self.normals[live], self.offsets[live]
-        self.alive = np.ones(live.size, dtype=bool)
+        size = live.size
+        self._facets[:size] = self._facets[live]
+        self._neighbors[:size] = renumber[self._neighbors[live]]
+        self._normals[:size], self._offsets[:size] = self._normals[live], self._offsets[live]
+        self._normals[size : self.n_slots] = 0.0
+        self._offsets[size : self.n_slots] = np.inf
+        self.n_slots = self.n_facets = size
 
     def rebuild(self) -> None:
         """Rebuild the facets from the vertices with qhull (triangulated output)."""
@@ -289,3 +408,13 @@ class InnerPolytope:
         flat = np.all(self.normals == 0, axis=1)
         self.normals[flat] = hull.equations[flat, :-1]
         self.offsets[flat] = -hull.equations[flat, -1]
+
+
+def _grown(array: np.ndarray, fill: float) -> np.ndarray:
+    """``array`` with twice the rows, the new ones set to ``fill``."""
+    extra = np.full_like(array, fill)
+    return np.concatenate([array, extra])
+
+
+class PolytopeError(RuntimeError):
+    """The polytope could not be updated or rebuilt (internal; the exact method handles it)."""

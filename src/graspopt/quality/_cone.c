@@ -1,0 +1,274 @@
+/* One beneath-beyond step of graspopt's inner polytope, compiled.
+ *
+ * This is the C twin of graspopt.quality.polytope.cone_numpy; the two have the same contract and
+ * are tested against each other. The polytope lives in NumPy arrays owned by Python (rows beyond
+ * n_slots are spare capacity); this function only reads and rewrites them:
+ *
+ *   vertices  (V, p) float64   x = vertices[index] is the point being added
+ *   facets    (F, p) int64     sorted vertex indices of each facet
+ *   neighbors (F, p) int64     neighbors[f, j]: the facet across the ridge opposite facets[f, j]
+ *   normals   (F, p) float64   unit outward normals; 0 on dead rows
+ *   offsets   (F,)   float64   a.x <= b on the polytope; +inf on dead rows
+ *
+ * The seen region is the set of facets beyond x by more than eps that is connected to `seed`
+ * (every such facet when seed < 0). Its horizon ridges are coned to x: the new facets get their
+ * planes from the pencil of the two facets meeting at the ridge, d_S (a_O, b_O) - d_O (a_S, b_S)
+ * with d = a.x - b, and are paired with each other across the sub-ridges through x. Nothing is
+ * written unless the whole step is consistent.
+ *
+ * Returns (status, seen, new): status 0 on success (then `new` rows were appended at n_slots and
+ * `seen` rows killed), NOT_SEEN (1) when no facet sees x, TORN (2) when the horizon is not a
+ * closed ridge cycle or a new plane is flat, FULL (3) when fewer than `new` spare rows are left,
+ * and TOO_MANY_VERTICES (4) when vertex indices no longer fit the ridge keys.
+ */
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+
+enum { OK = 0, NOT_SEEN = 1, TORN = 2, FULL = 3, TOO_MANY_VERTICES = 4 };
+
+#define FLAT_RTOL 1e-13 /* keep equal to graspopt.quality.polytope.FLAT_RTOL */
+
+typedef struct {
+    uint64_t key;
+    int64_t id; /* new facet * (p - 1) + slot */
+} SubRidge;
+
+static int compare_subridges(const void *a, const void *b) {
+    const SubRidge *x = a, *y = b;
+    if (x->key != y->key) return x->key < y->key ? -1 : 1;
+    return x->id < y->id ? -1 : (x->id > y->id);
+}
+
+typedef struct {
+    Py_ssize_t p, n_slots, capacity;
+    const double *x;
+    int64_t *facets, *neighbors;
+    double *normals, *offsets;
+    /* scratch, n_slots or capacity long */
+    double *beyond;
+    char *seen;
+    int64_t *stack, *inner, *outer, *slot, *outer_slot;
+    double *new_normals, *new_offsets;
+    SubRidge *subs;
+} Step;
+
+/* Mark the seen region; returns its size. */
+static Py_ssize_t mark_seen(Step *s, Py_ssize_t seed, double eps) {
+    Py_ssize_t p = s->p, count = 0;
+    for (Py_ssize_t f = 0; f < s->n_slots; f++) {
+        double d = -s->offsets[f];
+        for (Py_ssize_t k = 0; k < p; k++) d += s->normals[f * p + k] * s->x[k];
+        s->beyond[f] = d;
+        s->seen[f] = 0;
+    }
+    if (seed < 0) {
+        for (Py_ssize_t f = 0; f < s->n_slots; f++)
+            if (s->beyond[f] > eps) s->seen[f] = 1, count++;
+        return count;
+    }
+    if (!(s->beyond[seed] > eps)) return 0;
+    Py_ssize_t top = 0;
+    s->stack[top++] = seed;
+    s->seen[seed] = 1;
+    count = 1;
+    while (top > 0) {
+        int64_t f = s->stack[--top];
+        for (Py_ssize_t j = 0; j < p; j++) {
+            int64_t g = s->neighbors[f * p + j];
+            if (!s->seen[g] && s->beyond[g] > eps) {
+                s->seen[g] = 1;
+                s->stack[top++] = g;
+                count++;
+            }
+        }
+    }
+    return count;
+}
+
+/* The horizon ridges (seen facet, slot, unseen facet), seen facets in index order. */
+static Py_ssize_t find_horizon(Step *s) {
+    Py_ssize_t p = s->p, h = 0;
+    for (Py_ssize_t f = 0; f < s->n_slots; f++) {
+        if (!s->seen[f]) continue;
+        for (Py_ssize_t j = 0; j < p; j++) {
+            int64_t g = s->neighbors[f * p + j];
+            if (!s->seen[g]) {
+                if (h >= s->capacity) return -1;
+                s->inner[h] = f, s->slot[h] = j, s->outer[h] = g, h++;
+            }
+        }
+    }
+    return h;
+}
+
+static int new_planes(Step *s, Py_ssize_t h_count) {
+    Py_ssize_t p = s->p;
+    for (Py_ssize_t h = 0; h < h_count; h++) {
+        int64_t S = s->inner[h], O = s->outer[h];
+        double dS = s->beyond[S], dO = s->beyond[O], length = 0.0;
+        double *a = s->new_normals + h * p;
+        for (Py_ssize_t k = 0; k < p; k++) {
+            a[k] = dS * s->normals[O * p + k] - dO * s->normals[S * p + k];
+            length += a[k] * a[k];
+        }
+        length = sqrt(length);
+        if (length <= FLAT_RTOL * (dS > 1e-300 ? dS : 1e-300) || dO > dS) return TORN;
+        for (Py_ssize_t k = 0; k < p; k++) a[k] /= length;
+        s->new_offsets[h] = (dS * s->offsets[O] - dO * s->offsets[S]) / length;
+        /* the outer facet's slot that faces the seen one */
+        Py_ssize_t t = 0;
+        while (t < p && s->neighbors[O * p + t] != S) t++;
+        if (t == p) return TORN;
+        s->outer_slot[h] = t;
+    }
+    return OK;
+}
+
+/* Ridge vertices of horizon h: facet inner[h] without its vertex at slot[h]. */
+static void ridge_of(const Step *s, Py_ssize_t h, int64_t *ridge) {
+    Py_ssize_t p = s->p, r = 0;
+    const int64_t *f = s->facets + s->inner[h] * p;
+    for (Py_ssize_t k = 0; k < p; k++)
+        if (k != s->slot[h]) ridge[r++] = f[k];
+}
+
+static int pair_subridges(Step *s, Py_ssize_t h_count, Py_ssize_t n_vertices) {
+    Py_ssize_t p = s->p, m = p - 1, n_subs = h_count * m;
+    int bits = p > 2 ? (int)(64 / (p - 2)) : 64;
+    if (bits < 63 && n_vertices >= ((int64_t)1 << bits)) return TOO_MANY_VERTICES;
+    int64_t ridge[64];
+    for (Py_ssize_t h = 0; h < h_count; h++) {
+        ridge_of(s, h, ridge);
+        for (Py_ssize_t k = 0; k < m; k++) {
+            uint64_t key = 0;
+            for (Py_ssize_t i = 0; i < m; i++)
+                if (i != k) key = (bits < 64 ? key << bits : 0) | (uint64_t)ridge[i];
+            s->subs[h * m + k].key = key;
+            s->subs[h * m + k].id = h * m + k;
+        }
+    }
+    qsort(s->subs, (size_t)n_subs, sizeof(SubRidge), compare_subridges);
+    if (n_subs % 2) return TORN;
+    for (Py_ssize_t i = 0; i < n_subs; i += 2) {
+        if (s->subs[i].key != s->subs[i + 1].key) return TORN;
+        if (i + 2 < n_subs && s->subs[i + 1].key == s->subs[i + 2].key) return TORN;
+    }
+    return OK;
+}
+
+static void commit(Step *s, Py_ssize_t h_count, Py_ssize_t index) {
+    Py_ssize_t p = s->p, m = p - 1, first = s->n_slots;
+    int64_t ridge[64];
+    for (Py_ssize_t h = 0; h < h_count; h++) {
+        Py_ssize_t row = first + h;
+        ridge_of(s, h, ridge);
+        for (Py_ssize_t k = 0; k < m; k++) s->facets[row * p + k] = ridge[k];
+        s->facets[row * p + m] = index;
+        for (Py_ssize_t k = 0; k < p; k++) s->normals[row * p + k] = s->new_normals[h * p + k];
+        s->offsets[row] = s->new_offsets[h];
+        s->neighbors[row * p + m] = s->outer[h];
+        s->neighbors[s->outer[h] * p + s->outer_slot[h]] = row;
+    }
+    for (Py_ssize_t i = 0; i < h_count * m; i += 2) {
+        int64_t a = s->subs[i].id, b = s->subs[i + 1].id;
+        s->neighbors[(first + a / m) * p + a % m] = first + b / m;
+        s->neighbors[(first + b / m) * p + b % m] = first + a / m;
+    }
+    for (Py_ssize_t f = 0; f < s->n_slots; f++) {
+        if (!s->seen[f]) continue;
+        s->offsets[f] = INFINITY;
+        for (Py_ssize_t k = 0; k < p; k++) s->normals[f * p + k] = 0.0;
+    }
+}
+
+static int run_step(Step *s, Py_ssize_t index, Py_ssize_t seed, double eps, Py_ssize_t *n_seen,
+                    Py_ssize_t *n_new) {
+    *n_seen = mark_seen(s, seed, eps);
+    if (*n_seen == 0) return NOT_SEEN;
+    Py_ssize_t h_count = find_horizon(s);
+    if (h_count < 0) return FULL; /* (more horizon ridges than rows: certainly full) */
+    *n_new = h_count;
+    if (h_count < s->p) return TORN;
+    if (s->n_slots + h_count > s->capacity) return FULL;
+    int status = new_planes(s, h_count);
+    if (status == OK) status = pair_subridges(s, h_count, index + 1);
+    if (status == OK) commit(s, h_count, index);
+    return status;
+}
+
+static int check_buffer(Py_buffer *b, Py_ssize_t itemsize, Py_ssize_t row, const char *name) {
+    if (b->itemsize != itemsize || b->len % (itemsize * row) != 0) {
+        PyErr_Format(PyExc_ValueError, "%s: expected a C-contiguous array of %zd-byte items "
+                     "with rows of %zd", name, itemsize, row);
+        return 0;
+    }
+    return 1;
+}
+
+static PyObject *cone(PyObject *self, PyObject *args) {
+    Py_buffer vb, fb, nb, ub, ob;
+    Py_ssize_t n_slots, index, seed;
+    double eps;
+    (void)self;
+    if (!PyArg_ParseTuple(args, "w*w*w*w*w*nnnd", &vb, &fb, &nb, &ub, &ob, &n_slots, &index,
+                          &seed, &eps))
+        return NULL;
+    PyObject *result = NULL;
+    Step s = {0};
+    Py_ssize_t capacity = ob.len / (Py_ssize_t)sizeof(double);
+    Py_ssize_t p = capacity > 0 ? ub.len / (Py_ssize_t)sizeof(double) / capacity : 0;
+    if (p < 2 || p > 64 || !check_buffer(&vb, 8, p, "vertices") ||
+        !check_buffer(&fb, 8, p, "facets") || !check_buffer(&nb, 8, p, "neighbors") ||
+        !check_buffer(&ub, 8, p, "normals") || fb.len != ub.len || nb.len != ub.len ||
+        n_slots < 0 || n_slots > capacity || index < 0 || index >= vb.len / (8 * p) ||
+        seed >= n_slots) {
+        if (!PyErr_Occurred()) PyErr_SetString(PyExc_ValueError, "inconsistent polytope arrays");
+        goto done;
+    }
+    s.p = p, s.n_slots = n_slots, s.capacity = capacity;
+    s.x = (const double *)vb.buf + index * p;
+    s.facets = fb.buf, s.neighbors = nb.buf, s.normals = ub.buf, s.offsets = ob.buf;
+    Py_ssize_t n = n_slots > 0 ? n_slots : 1, c = capacity > 0 ? capacity : 1;
+    s.beyond = malloc(sizeof(double) * n);
+    s.seen = malloc(n);
+    s.stack = malloc(sizeof(int64_t) * n);
+    s.inner = malloc(sizeof(int64_t) * c);
+    s.outer = malloc(sizeof(int64_t) * c);
+    s.slot = malloc(sizeof(int64_t) * c);
+    s.outer_slot = malloc(sizeof(int64_t) * c);
+    s.new_normals = malloc(sizeof(double) * c * p);
+    s.new_offsets = malloc(sizeof(double) * c);
+    s.subs = malloc(sizeof(SubRidge) * c * (p - 1));
+    if (!s.beyond || !s.seen || !s.stack || !s.inner || !s.outer || !s.slot || !s.outer_slot ||
+        !s.new_normals || !s.new_offsets || !s.subs) {
+        PyErr_NoMemory();
+        goto done;
+    }
+    Py_ssize_t n_seen = 0, n_new = 0;
+    int status = run_step(&s, index, seed, eps, &n_seen, &n_new);
+    result = Py_BuildValue("inn", status, n_seen, n_new);
+done:
+    free(s.beyond), free(s.seen), free(s.stack), free(s.inner), free(s.outer), free(s.slot);
+    free(s.outer_slot), free(s.new_normals), free(s.new_offsets), free(s.subs);
+    PyBuffer_Release(&vb), PyBuffer_Release(&fb), PyBuffer_Release(&nb);
+    PyBuffer_Release(&ub), PyBuffer_Release(&ob);
+    return result;
+}
+
+static PyMethodDef methods[] = {
+    {"cone", cone, METH_VARARGS,
+     "cone(vertices, facets, neighbors, normals, offsets, n_slots, index, seed, eps)"
+     " -> (status, seen, new)\n\nOne beneath-beyond step in place; see "
+     "graspopt.quality.polytope.cone_numpy for the contract."},
+    {NULL, NULL, 0, NULL},
+};
+
+static struct PyModuleDef module = {
+    PyModuleDef_HEAD_INIT, "_cone", "Compiled beneath-beyond step of the inner polytope.", -1,
+    methods,
+};
+
+PyMODINIT_FUNC PyInit__cone(void) { return PyModule_Create(&module); }
