@@ -1,12 +1,14 @@
 """Exact method against the convex-hull reference, over a grid of spatial grasps (issue 4).
 
-Run:  .venv/bin/python benchmarks/bench_exact.py [--seeds 3] [--hull-linf-limit 5000]
+Run:  .venv/bin/python benchmarks/bench_exact.py [--seeds 3] [--hull-linf-points 7000]
 
-For every cell (contacts n, edges m, norm) it times the exact method and the hull reference on
-the same seeded grasps, in the same run, and prints the median of each and their ratio. The
-L-infinity hull is only attempted where its Minkowski point set is small enough (it is 6,561
-points for n = 4, m = 8, and about 1e7 and more beyond); elsewhere the table says so. A last table
-times exact friction cones against the 16-edge pyramid.
+For every cell (contacts n, edges m, norm) it times the exact method (with the compiled polytope
+kernel, and with its NumPy twin) and the hull reference on the same seeded grasps, in the same
+run, and prints the median of each and their ratio. Each grasp's time is itself a median over rounds
+that time each method in turn (see ``interleaved_medians``). The L-infinity hull is only
+attempted where its Minkowski point set is small enough (it is 6,561 points for n = 4, m = 8, and
+about 1e7 and more beyond); elsewhere the table says so. A last table times exact friction cones
+against the 16-edge pyramid.
 """
 
 from __future__ import annotations
@@ -14,43 +16,53 @@ from __future__ import annotations
 import argparse
 import statistics
 import sys
-import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
 
-from common import fmt_time, markdown_table, sphere_grasp
+from common import fmt_time, interleaved_medians, markdown_table, sphere_grasp
 
 import graspopt
+from graspopt.quality import polytope
 
 
-def timed(func):  # type: ignore[no-untyped-def]
-    start = time.perf_counter()
-    value = func()
-    return value, time.perf_counter() - start
+def exact_with(kernel: str, grasp: graspopt.Grasp, norm: str) -> graspopt.QualityResult:
+    previous, polytope.DEFAULT_KERNEL = polytope.DEFAULT_KERNEL, kernel
+    try:
+        return graspopt.quality(grasp, norm)
+    finally:
+        polytope.DEFAULT_KERNEL = previous
 
 
 def run(seeds: int, hull_linf_points: int) -> None:
+    kernel = polytope.DEFAULT_KERNEL
     rows = []
     for norm in ("l1", "linf"):
         for n in (4, 6, 8, 12):
             for m in (8, 16):
-                exact_t, hull_t, errors, iters = [], [], [], []
+                exact_t, numpy_t, hull_t, errors, iters = [], [], [], [], []
                 for seed in range(seeds):
                     g = sphere_grasp(n, m, seed)
-                    timed(lambda g=g, norm=norm: graspopt.quality(g, norm))  # warm up
-                    r, t = timed(lambda g=g, norm=norm: graspopt.quality(g, norm))
-                    exact_t.append(t)
-                    iters.append(r.iterations)
+                    funcs = {
+                        "exact": lambda g=g, norm=norm: exact_with(kernel, g, norm),
+                        "numpy": lambda g=g, norm=norm: exact_with("numpy", g, norm),
+                    }
                     if norm == "l1" or (m + 1) ** n <= hull_linf_points:
-                        ref, th = timed(
-                            lambda g=g, norm=norm: graspopt.quality(g, norm, method="hull")
+                        funcs["hull"] = lambda g=g, norm=norm: graspopt.quality(
+                            g, norm, method="hull"
                         )
-                        hull_t.append(th)
+                    timing = interleaved_medians(funcs)
+                    r = timing["exact"][0]
+                    exact_t.append(timing["exact"][1])
+                    numpy_t.append(timing["numpy"][1])
+                    iters.append(r.iterations)
+                    if "hull" in timing:
+                        ref, t = timing["hull"]
+                        hull_t.append(t)
                         errors.append(abs(r.value - ref.value) / max(ref.value, 1e-300))
-                te = statistics.median(exact_t)
+                te, tn = statistics.median(exact_t), statistics.median(numpy_t)
                 th = statistics.median(hull_t) if hull_t else float("nan")
-                ratio = f"{th / te:,.0f}×" if hull_t else "hull refused"
+                ratio = f"{th / te:,.1f}×" if hull_t else "hull refused"
                 err = f"{max(errors):.1e}" if errors else "—"
                 rows.append(
                     (
@@ -58,6 +70,7 @@ def run(seeds: int, hull_linf_points: int) -> None:
                         n,
                         m,
                         fmt_time(te),
+                        fmt_time(tn),
                         fmt_time(th),
                         ratio,
                         err,
@@ -65,16 +78,16 @@ def run(seeds: int, hull_linf_points: int) -> None:
                     )
                 )
                 print(
-                    f"  {norm} n={n} m={m}: exact {fmt_time(te)}, hull {fmt_time(th)}",
+                    f"  {norm} n={n} m={m}: exact {fmt_time(te)} ({fmt_time(tn)} with NumPy), "
+                    f"hull {fmt_time(th)}",
                     file=sys.stderr,
                 )
-    print("\n### Exact method against the hull reference (spatial, median over seeds)\n")
     print(
-        markdown_table(
-            ("norm", "n", "m", "exact", "hull", "hull / exact", "max rel. error", "iterations"),
-            rows,
-        )
+        f"\n### Exact method ({kernel} kernel) against the hull reference "
+        "(spatial, median over seeds)\n"
     )
+    header = ("norm", "n", "m", "exact", "exact, NumPy kernel", "hull", "hull / exact")
+    print(markdown_table((*header, "max rel. error", "iterations"), rows))
 
     cone_rows = []
     for norm in ("l1", "linf"):
@@ -82,12 +95,16 @@ def run(seeds: int, hull_linf_points: int) -> None:
             pyr, cone, gaps = [], [], []
             for seed in range(seeds):
                 g = sphere_grasp(n, 16, seed)
-                _, tp = timed(lambda g=g, norm=norm: graspopt.quality(g, norm))
-                rc, tc = timed(
-                    lambda g=g, norm=norm: graspopt.quality(g.replace(cone="exact"), norm)
+                gc = g.replace(cone="exact")
+                timing = interleaved_medians(
+                    {
+                        "pyramid": lambda g=g, norm=norm: graspopt.quality(g, norm),
+                        "cone": lambda gc=gc, norm=norm: graspopt.quality(gc, norm),
+                    }
                 )
-                pyr.append(tp)
-                cone.append(tc)
+                pyr.append(timing["pyramid"][1])
+                rc, t = timing["cone"]
+                cone.append(t)
                 gaps.append(rc.gap / rc.upper if rc.upper else 0.0)
             tp, tc = statistics.median(pyr), statistics.median(cone)
             cone_rows.append(

@@ -38,6 +38,39 @@ def median_seconds(func: Callable[[], object], repeat: int = 5, min_time: float 
     return statistics.median(rounds)
 
 
+def interleaved_medians(
+    funcs: dict[str, Callable[[], Any]], block: float = 0.03, rounds: int = 5, slow: float = 0.5
+) -> dict[str, tuple[Any, float]]:
+    """``{name: (value, seconds)}``: each function's time per call, the median over ``rounds``
+    rounds of back-to-back blocks of calls (about ``block`` seconds each), every function in turn
+    in every round, so that a burst of load on the shared machine hits all alike.
+
+    Calls are timed in blocks of one function, not one by one in turn: a qhull call just before
+    evicts the caches, which would tax the fast method's next call and not its steady state. A
+    function slower than ``slow`` on its first call keeps that one timing.
+    """
+    first = {name: _timed(func) for name, func in funcs.items()}
+    again = {name: f for name, f in funcs.items() if first[name][1] <= slow}
+    sizes = {name: max(1, int(block / max(first[name][1], 1e-6))) for name in again}
+    means: dict[str, list[float]] = {name: [] for name in again}
+    for _ in range(rounds):
+        for name, func in again.items():
+            start = time.perf_counter()
+            for _ in range(sizes[name]):
+                func()
+            means[name].append((time.perf_counter() - start) / sizes[name])
+    return {
+        name: (value, statistics.median(means[name]) if name in again else once)
+        for name, (value, once) in first.items()
+    }
+
+
+def _timed(func: Callable[[], Any]) -> tuple[Any, float]:
+    start = time.perf_counter()
+    value = func()
+    return value, time.perf_counter() - start
+
+
 def fmt_time(seconds: float) -> str:
     if seconds != seconds:  # NaN
         return "—"

@@ -20,11 +20,11 @@ from .grasp import Grasp
 
 
 def _cross(r: FloatArray, f: FloatArray) -> FloatArray:
-    """Torque r x f; planar vectors give the scalar z-component with a trailing axis of size 1."""
+    """Torque r x f (broadcast); planar vectors give the z-component, with a trailing axis of 1."""
     if r.shape[-1] == 2:
         return (r[..., 0] * f[..., 1] - r[..., 1] * f[..., 0])[..., None]
-    # spelled out: np.cross costs more than the whole product for a few vectors
-    (r0, r1, r2), (f0, f1, f2) = np.moveaxis(r, -1, 0), np.moveaxis(f, -1, 0)
+    # spelled out (np.cross costs more than the whole product for a few vectors); broadcasts
+    r0, r1, r2, f0, f1, f2 = r[..., 0], r[..., 1], r[..., 2], f[..., 0], f[..., 1], f[..., 2]
     return np.stack([r1 * f2 - r2 * f1, r2 * f0 - r0 * f2, r0 * f1 - r1 * f0], axis=-1)
 
 
@@ -42,7 +42,7 @@ def contact_wrench_basis(grasp: Grasp) -> FloatArray:
     k_force = 1 if grasp.contact == "frictionless" else grasp.dim
     dirs = dirs[:, :k_force, :]
     r = (grasp.points - grasp.center)[:, None, :]
-    torque = np.sqrt(grasp.lam) * _cross(np.broadcast_to(r, dirs.shape), dirs)
+    torque = np.sqrt(grasp.lam) * _cross(r, dirs)
     basis = np.concatenate([dirs, torque], axis=2)  # (n, k_force, p)
     if grasp.contact == "soft":
         twist = np.concatenate(
