@@ -111,8 +111,9 @@ def test_the_seen_region_grows_only_from_the_seed(kernel: str) -> None:
     seed = int(np.argmax(beyond))
     args = (poly._vertices, poly._facets, poly._neighbors, poly._normals, poly._offsets)
     poly._vertices[poly.n_vertices] = x
-    status, seen, new = KERNELS[kernel](*args, poly.n_slots, poly.n_vertices, seed, 0.0)
+    status, seen, new, nearest = KERNELS[kernel](*args, poly.n_slots, poly.n_vertices, seed, 0.0)
     assert (status, seen, new) == (0, 1, 3)
+    assert nearest == int(np.argmin(poly._offsets[: poly.n_slots + new]))
 
 
 def test_numpy_kernel_reports_an_unseen_seed() -> None:
@@ -129,7 +130,7 @@ def test_numpy_kernel_reports_an_unseen_seed() -> None:
         0,
         0.0,
     )
-    assert status == (NOT_SEEN, 0, 0)
+    assert status == (NOT_SEEN, 0, 0, -1)
 
 
 @pytest.mark.skipif(
@@ -138,3 +139,16 @@ def test_numpy_kernel_reports_an_unseen_seed() -> None:
 )
 def test_the_compiled_kernel_was_built() -> None:
     assert "compiled" in KERNELS and polytope.DEFAULT_KERNEL == "compiled"
+
+
+def test_simplex_planes_agree_with_the_general_facet_planes() -> None:
+    rng = np.random.default_rng(5)
+    for p in (3, 6):
+        simplex = rng.normal(size=(p + 1, p))
+        planes = polytope.simplex_planes(simplex)
+        assert planes is not None
+        general = polytope.facet_planes(simplex, polytope.simplex_facets(p), simplex.mean(axis=0))
+        assert np.allclose(planes[0], general[0]) and np.allclose(planes[1], general[1])
+        flat = simplex.copy()
+        flat[-1] = flat[0] + 1e-15  # two vertices in one place
+        assert polytope.simplex_planes(flat) is None

@@ -73,14 +73,11 @@ class L1(ForceSet):
         return np.ones((1, n)), np.ones(1)
 
     def maximizer(self, scores: FloatArray) -> FloatArray:
-        g = np.zeros_like(scores)
-        if scores.ndim == 1:  # (the exact method's one direction at a time: keep it cheap)
-            k = int(np.argmax(scores))
-            g[k] = float(scores[k] > 0)
-            return g
-        best = np.argmax(scores, axis=-1)[..., None]
-        np.put_along_axis(g, best, 1.0, axis=-1)
-        return g * (np.take_along_axis(scores, best, axis=-1) > 0)
+        flat = scores.reshape(-1, scores.shape[-1])
+        rows, best = np.arange(flat.shape[0]), flat.argmax(axis=1)
+        g = np.zeros_like(flat)
+        g[rows, best] = flat[rows, best] > 0  # all of it on the best contact, if that helps
+        return g.reshape(scores.shape)
 
     def support(self, scores: FloatArray) -> FloatArray:
         return np.maximum(np.max(scores, axis=-1), 0.0)

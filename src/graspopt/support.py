@@ -21,7 +21,7 @@ from numpy.typing import ArrayLike
 
 from .contacts import FloatArray
 from .errors import InvalidGraspError
-from .forcesets import ForceSet, as_force_set
+from .forcesets import L1, ForceSet, as_force_set
 from .grasp import Grasp
 from .wrench import contact_wrench_basis
 
@@ -130,6 +130,10 @@ class SupportOracle:
         (the exact method's inner loop: the polyhedral case skips the batch machinery)."""
         if self.flat_wrenches is None:
             return self.support_points(direction[None, :])[0]
+        if isinstance(self.force_set, L1):  # W = conv(0, w_ij): the best primitive wrench
+            values = self.flat_wrenches @ direction
+            k = int(values.argmax())
+            return self.flat_wrenches[k] if values[k] > 0 else np.zeros(self.wrench_dim)
         scores, best = self._best_generators(direction)
         return self.force_set.maximizer(scores) @ self.flat_wrenches[best]
 

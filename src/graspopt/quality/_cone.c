@@ -16,10 +16,11 @@
  * with d = a.x - b, and are paired with each other across the sub-ridges through x. Nothing is
  * written unless the whole step is consistent.
  *
- * Returns (status, seen, new): status 0 on success (then `new` rows were appended at n_slots and
- * `seen` rows killed), NOT_SEEN (1) when no facet sees x, TORN (2) when the horizon is not a
- * closed ridge cycle or a new plane is flat, FULL (3) when fewer than `new` spare rows are left,
- * and TOO_MANY_VERTICES (4) when vertex indices no longer fit the ridge keys.
+ * Returns (status, seen, new, nearest): status 0 on success (then `new` rows were appended at
+ * n_slots, `seen` rows killed, and `nearest` is the first row of least offset), NOT_SEEN (1) when
+ * no facet sees x, TORN (2) when the horizon is not a closed ridge cycle or a new plane is flat,
+ * FULL (3) when fewer than `new` spare rows are left, and TOO_MANY_VERTICES (4) when vertex
+ * indices no longer fit the ridge keys; nearest is -1 unless the status is 0.
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
@@ -184,6 +185,13 @@ static void commit(Step *s, Py_ssize_t h_count, Py_ssize_t index) {
     }
 }
 
+static Py_ssize_t least_offset(const Step *s, Py_ssize_t rows) {
+    Py_ssize_t best = 0;
+    for (Py_ssize_t f = 1; f < rows; f++)
+        if (s->offsets[f] < s->offsets[best]) best = f;
+    return best;
+}
+
 static int run_step(Step *s, Py_ssize_t index, Py_ssize_t seed, double eps, Py_ssize_t *n_seen,
                     Py_ssize_t *n_new) {
     *n_seen = mark_seen(s, seed, eps);
@@ -249,7 +257,8 @@ static PyObject *cone(PyObject *self, PyObject *args) {
     }
     Py_ssize_t n_seen = 0, n_new = 0;
     int status = run_step(&s, index, seed, eps, &n_seen, &n_new);
-    result = Py_BuildValue("inn", status, n_seen, n_new);
+    Py_ssize_t nearest = status == OK ? least_offset(&s, n_slots + n_new) : -1;
+    result = Py_BuildValue("innn", status, n_seen, n_new, nearest);
 done:
     free(s.beyond), free(s.seen), free(s.stack), free(s.inner), free(s.outer), free(s.slot);
     free(s.outer_slot), free(s.new_normals), free(s.new_offsets), free(s.subs);
@@ -261,7 +270,7 @@ done:
 static PyMethodDef methods[] = {
     {"cone", cone, METH_VARARGS,
      "cone(vertices, facets, neighbors, normals, offsets, n_slots, index, seed, eps)"
-     " -> (status, seen, new)\n\nOne beneath-beyond step in place; see "
+     " -> (status, seen, new, nearest)\n\nOne beneath-beyond step in place; see "
      "graspopt.quality.polytope.cone_numpy for the contract."},
     {NULL, NULL, 0, NULL},
 };

@@ -200,7 +200,7 @@ def exact_quality(
     status = "optimal"
     for it in range(1, max_iterations + 1):
         f = poly.nearest()
-        u, offset = poly.normals[f].copy(), float(poly.offsets[f])
+        u, offset = poly.plane(f)
         point = oracle.support_point(u)
         h = float(u @ point)
         if h < upper:

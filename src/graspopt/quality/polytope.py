@@ -23,6 +23,7 @@ from functools import cache
 from itertools import combinations
 
 import numpy as np
+from scipy.linalg.lapack import dgesv
 from scipy.spatial import ConvexHull, QhullError
 
 from ..contacts import FloatArray
@@ -52,10 +53,11 @@ new plane is flat; not enough spare rows; vertex indices no longer fit the ridge
 
 Kernel = Callable[
     [FloatArray, IntArray, IntArray, FloatArray, FloatArray, int, int, int, float],
-    tuple[int, int, int],
+    tuple[int, int, int, int],
 ]
 """``kernel(vertices, facets, neighbors, normals, offsets, n_slots, index, seed, eps)`` adds
-``vertices[index]`` in place and returns ``(status, seen, new)``; see :func:`cone_numpy`."""
+``vertices[index]`` in place and returns ``(status, seen, new, nearest)``; see
+:func:`cone_numpy`."""
 
 
 @cache
@@ -87,16 +89,41 @@ def facet_planes(
     """
     X = vertices[facets]  # (F, p, p)
     centred = X - interior
-    try:
-        a = np.linalg.solve(centred, np.ones((*X.shape[:2], 1)))[..., 0]
-    except np.linalg.LinAlgError:
-        return _facet_planes_by_determinants(X, interior)
+    if X.shape[0] == 1:  # (one facet: LAPACK directly, np.linalg's checks cost more than this)
+        _, _, solution, info = dgesv(centred[0], np.ones((X.shape[1], 1)))
+        if info != 0:
+            return _facet_planes_by_determinants(X, interior)
+        a = solution.T
+    else:
+        try:
+            a = np.linalg.solve(centred, np.ones((*X.shape[:2], 1)))[..., 0]
+        except np.linalg.LinAlgError:
+            return _facet_planes_by_determinants(X, interior)
     length = np.sqrt(np.einsum("fp,fp->f", a, a))
     offsets = (1.0 + a @ interior) / length
     # a flat facet shows as a huge |a| (or inf/nan): its plane passes near the interior point
     if not length.max() * np.abs(centred).max() * FLAT_RTOL <= 1.0:
         return _facet_planes_by_determinants(X, interior)
     return a / length[:, None], offsets
+
+
+def simplex_planes(simplex: FloatArray) -> tuple[FloatArray, FloatArray] | None:
+    r"""Unit outward normals and offsets of the facets of a simplex, in the order of
+    :func:`simplex_facets`; ``None`` if it is flat.
+
+    With :math:`M = [V\;\mathbf 1]` (a row per vertex), the barycentric coordinates of x are
+    :math:`[x^\top\;1]\,M^{-1}`; the facet opposite vertex v is where coordinate v vanishes,
+    and it is positive inside. One inverse gives every plane.
+    """
+    p = simplex.shape[1]
+    M = np.hstack([simplex, np.ones((p + 1, 1))])
+    _, _, inverse, info = dgesv(M, np.eye(p + 1))
+    c, d = inverse[:p, ::-1], inverse[p, ::-1]  # column f: facet f, which omits vertex p - f
+    length = np.sqrt(np.einsum("pf,pf->f", c, c))
+    span = float(np.abs(simplex - simplex.mean(axis=0)).max())
+    if info != 0 or not length.max() * span * FLAT_RTOL <= 1.0:
+        return None
+    return -(c / length).T, d / length
 
 
 def _facet_planes_by_determinants(
@@ -129,7 +156,7 @@ def cone_numpy(
     index: int,
     seed: int,
     eps: float,
-) -> tuple[int, int, int]:
+) -> tuple[int, int, int, int]:
     r"""One beneath–beyond step, in place: cone the horizon of the facets seen from a point.
 
     Rows ``[:n_slots]`` of the facet arrays are in use (dead rows have offset ``+inf`` and a zero
@@ -146,9 +173,10 @@ def cone_numpy(
     * Pairing: the new facets meet across the sub-ridges through x, each of which must occur
       exactly twice.
 
-    Nothing is written unless the whole step is consistent. Returns ``(status, seen, new)`` with
-    status :data:`OK`, :data:`NOT_SEEN`, :data:`TORN`, :data:`FULL` or
-    :data:`TOO_MANY_VERTICES`.
+    Nothing is written unless the whole step is consistent. Returns ``(status, seen, new,
+    nearest)``: status :data:`OK`, :data:`NOT_SEEN`, :data:`TORN`, :data:`FULL` or
+    :data:`TOO_MANY_VERTICES`, the numbers of facets seen and made, and (after :data:`OK`, else
+    -1) the first row of least offset — the facet the exact method asks about next.
     """
     p = facets.shape[1]
     x = vertices[index]
@@ -156,33 +184,33 @@ def cone_numpy(
     seen = beyond > eps
     if seed >= 0:
         if not seen[seed]:
-            return NOT_SEEN, 0, 0
+            return NOT_SEEN, 0, 0, -1
         seen = _connected(neighbors[:n_slots], seen, seed)
     seen_ids = np.flatnonzero(seen)
     if seen_ids.size == 0:
-        return NOT_SEEN, 0, 0
+        return NOT_SEEN, 0, 0, -1
     nb = neighbors[seen_ids]  # (S, p)
     hs, hj = np.nonzero(~seen[nb])
     n_new = hs.size
     if n_new < p:
-        return TORN, seen_ids.size, n_new
+        return TORN, seen_ids.size, n_new, -1
     if n_slots + n_new > offsets.size:
-        return FULL, seen_ids.size, n_new
+        return FULL, seen_ids.size, n_new, -1
     inner, outer = seen_ids[hs], nb[hs, hj]
     dS, dO = beyond[inner], beyond[outer]
     new_normals = dS[:, None] * normals[outer] - dO[:, None] * normals[inner]
     length = np.linalg.norm(new_normals, axis=1)
     if np.any(length <= FLAT_RTOL * np.maximum(dS, 1e-300)) or np.any(dO > dS):
-        return TORN, seen_ids.size, n_new
+        return TORN, seen_ids.size, n_new, -1
     new_normals /= length[:, None]
     new_offsets = (dS * offsets[outer] - dO * offsets[inner]) / length
     outer_slot = np.argmax(neighbors[outer] == inner[:, None], axis=1)
     if np.any(neighbors[outer, outer_slot] != inner):
-        return TORN, seen_ids.size, n_new
+        return TORN, seen_ids.size, n_new, -1
     ridges = facets[inner[:, None], leave_one_out(p)[hj]]  # (H, p-1), sorted
     bits = key_bits(p)
     if bits < 63 and index + 1 > 1 << bits:
-        return TOO_MANY_VERTICES, seen_ids.size, n_new
+        return TOO_MANY_VERTICES, seen_ids.size, n_new, -1
     # each sub-ridge through x is the ridge without one vertex: row h*(p-1)+k drops vertex k
     subs = ridges[:, leave_one_out(p - 1)].reshape(-1, p - 2).astype(np.uint64)
     shifts = np.uint64(bits) * np.arange(p - 3, -1, -1, dtype=np.uint64)
@@ -194,7 +222,7 @@ def cone_numpy(
         or np.any(sorted_keys[0::2] != sorted_keys[1::2])
         or np.any(sorted_keys[1:-1:2] == sorted_keys[2::2])
     ):
-        return TORN, seen_ids.size, n_new
+        return TORN, seen_ids.size, n_new, -1
     rows = np.arange(n_slots, n_slots + n_new)
     facets[rows, : p - 1] = ridges
     facets[rows, p - 1] = index
@@ -206,7 +234,7 @@ def cone_numpy(
     neighbors[owner[1::2], slot[1::2]] = owner[0::2]
     offsets[seen_ids] = np.inf
     normals[seen_ids] = 0.0
-    return OK, seen_ids.size, n_new
+    return OK, seen_ids.size, n_new, int(offsets[: n_slots + n_new].argmin())
 
 
 def _connected(neighbors: IntArray, visible: np.ndarray, seed: int) -> np.ndarray:
@@ -265,14 +293,17 @@ class InnerPolytope:
         self.n_vertices = p + 1
         self.interior = simplex.mean(axis=0)
         self.scale = float(np.abs(simplex).max())
+        planes = simplex_planes(simplex)
+        if planes is None:
+            raise PolytopeError("the starting simplex is flat")
         # facet f omits vertex p - f; the facet across from its vertex v is the one omitting v
         facets = simplex_facets(p)
-        self._set(facets, p - facets)
+        self._set(facets, p - facets, *planes)
         self.rebuilds = 0
-        if not self.normals.any(axis=1).all():
-            raise PolytopeError("the starting simplex is flat")
 
-    def _set(self, facets: IntArray, neighbors: IntArray) -> None:
+    def _set(
+        self, facets: IntArray, neighbors: IntArray, normals: FloatArray, offsets: FloatArray
+    ) -> None:
         size = facets.shape[0]
         capacity = max(INITIAL_ROWS, 4 * size)
         self._facets = np.zeros((capacity, self.p), dtype=np.int64)
@@ -280,9 +311,12 @@ class InnerPolytope:
         self._normals = np.zeros((capacity, self.p))
         self._offsets = np.full(capacity, np.inf)
         self._facets[:size], self._neighbors[:size] = facets, neighbors
-        planes = facet_planes(self.vertices, facets, self.interior)
-        self._normals[:size], self._offsets[:size] = planes
+        self._normals[:size], self._offsets[:size] = normals, offsets
         self.n_slots = self.n_facets = size
+        self._find_nearest()
+
+    def _find_nearest(self) -> None:
+        self._nearest = int(self._offsets[: self.n_slots].argmin())
 
     @property
     def vertices(self) -> FloatArray:
@@ -311,7 +345,11 @@ class InnerPolytope:
 
     def nearest(self) -> int:
         """Index of the live facet whose plane passes closest to the origin (smallest offset)."""
-        return int(self._offsets[: self.n_slots].argmin())
+        return self._nearest
+
+    def plane(self, facet: int) -> tuple[FloatArray, float]:
+        """A facet's unit outward normal (a copy) and offset."""
+        return self._normals[facet].copy(), float(self._offsets[facet])
 
     def add(self, x: FloatArray, seed: int | None = None) -> bool:
         """Add ``x``; ``False`` (and no change) when no facet sees it.
@@ -326,28 +364,31 @@ class InnerPolytope:
             self._vertices = _grown(self._vertices, 0.0)
         self._vertices[index] = x
         for _ in range(VISIBILITY_RETRIES + 1):
-            status, seen, new = self._step(index, -1 if seed is None else seed, eps)
+            status, seen, new, nearest = self._step(index, -1 if seed is None else seed, eps)
+            if status == OK:
+                self.n_vertices += 1
+                self.scale = max(self.scale, size)
+                self.n_slots += new
+                self.n_facets += new - seen
+                self._nearest = nearest
+                if self.n_slots - self.n_facets > 2 * self.n_facets + 64:
+                    self._compact()
+                return True
             if status == NOT_SEEN:
                 return False
             if status == TOO_MANY_VERTICES:
                 raise PolytopeError(f"more than {2 ** key_bits(self.p):,} vertices")
-            if status == OK:
-                self._keep_vertex(size)
-                self.n_slots += new
-                self.n_facets += new - seen
-                if self.n_slots - self.n_facets > 2 * self.n_facets + 64:
-                    self._compact()
-                return True
             if seed is None:
                 break
             # nearly coplanar facets tore the horizon: count only clearly seen ones
             beyond_seed = float(self._normals[seed] @ x - self._offsets[seed])
             eps = min(eps * VISIBILITY_RETRY_FACTOR, 0.5 * beyond_seed)
-        self._keep_vertex(size)
+        self.n_vertices += 1
+        self.scale = max(self.scale, size)
         self.rebuild()
         return True
 
-    def _step(self, index: int, seed: int, eps: float) -> tuple[int, int, int]:
+    def _step(self, index: int, seed: int, eps: float) -> tuple[int, int, int, int]:
         while True:
             result = self._kernel(
                 self._vertices,
@@ -367,10 +408,6 @@ class InnerPolytope:
             self._normals = _grown(self._normals, 0.0)
             self._offsets = _grown(self._offsets, np.inf)
 
-    def _keep_vertex(self, size: float) -> None:
-        self.n_vertices += 1
-        self.scale = max(self.scale, size)
-
     def refresh(self, facet: int) -> float:
         """Recompute one facet's plane from its vertices (the pencil updates accumulate
         rounding); returns its offset."""
@@ -379,6 +416,7 @@ class InnerPolytope:
         )
         if np.any(normals[0] != 0):
             self._normals[facet], self._offsets[facet] = normals[0], offsets[0]
+            self._find_nearest()
         return float(self._offsets[facet])
 
     def _compact(self) -> None:
@@ -393,6 +431,7 @@ class InnerPolytope:
         self._normals[size : self.n_slots] = 0.0
         self._offsets[size : self.n_slots] = np.inf
         self.n_slots = self.n_facets = size
+        self._find_nearest()
 
     def rebuild(self) -> None:
         """Rebuild the facets from the vertices with qhull (triangulated output)."""
@@ -404,10 +443,10 @@ class InnerPolytope:
         order = np.argsort(hull.simplices, axis=1)
         facets = np.take_along_axis(hull.simplices.astype(np.int64), order, axis=1)
         neighbors = np.take_along_axis(hull.neighbors.astype(np.int64), order, axis=1)
-        self._set(facets, neighbors)
-        flat = np.all(self.normals == 0, axis=1)
-        self.normals[flat] = hull.equations[flat, :-1]
-        self.offsets[flat] = -hull.equations[flat, -1]
+        normals, offsets = facet_planes(self.vertices, facets, self.interior)
+        flat = ~normals.any(axis=1)  # (qhull's merged plane for those)
+        normals[flat], offsets[flat] = hull.equations[flat, :-1], -hull.equations[flat, -1]
+        self._set(facets, neighbors, normals, offsets)
 
 
 def _grown(array: np.ndarray, fill: float) -> np.ndarray:
