@@ -55,8 +55,12 @@ class SupportOracle:
     first_generator: IntArray = field(init=False)  # (n,): index of contact i's first in flat
     scale: float = field(init=False)
     """Largest wrench norm of a unit-normal-force contact force (the size of the problem)."""
+    stacked_basis: FloatArray = field(init=False)  # (p, n k): the B_i side by side
 
     def __post_init__(self) -> None:
+        n, p, k = self.basis.shape
+        stacked = np.ascontiguousarray(self.basis.transpose(1, 0, 2).reshape(p, n * k))
+        object.__setattr__(self, "stacked_basis", stacked)
         gw = self.generator_wrenches
         if gw is None:
             flat, first = None, np.zeros(self.basis.shape[0], dtype=np.int64)
@@ -96,11 +100,7 @@ class SupportOracle:
         U = self._directions(directions)
         if self.generator_wrenches is not None:
             return self._best_generators(U)[0]
-        local = np.einsum("kp,ipj->kij", U, self.basis)
-        s = local[..., 0] + self.mu * np.linalg.norm(local[..., 1:3], axis=2)
-        if local.shape[2] == 4:
-            s = s + self.torsion * np.abs(local[..., 3])
-        return s
+        return self._cone_scores(self._local(U))[0]
 
     def support(self, directions: ArrayLike) -> FloatArray:
         """:math:`h(u)` for each row of ``directions`` (shape (K, p)); not normalised."""
@@ -113,17 +113,30 @@ class SupportOracle:
             scores, best = self._best_generators(U)
             weights = self.force_set.maximizer(scores)  # (K, n)
             return np.einsum("ki,kip->kp", weights, self.flat_wrenches[best])
-        local = np.einsum("kp,ipj->kij", U, self.basis)  # (K, n, k)
-        forces = np.zeros_like(local)
+        # exact cones: each contact's best unit-normal force leans mu along the tangent part
+        local = self._local(U)  # (K, n, k)
+        scores, tangential = self._cone_scores(local)
+        forces = np.empty_like(local)
         forces[..., 0] = 1.0
-        tangent = local[..., 1:3]
-        length = np.linalg.norm(tangent, axis=2, keepdims=True)
-        forces[..., 1:3] = self.mu[None, :, None] * tangent / np.where(length > 0, length, 1.0)
+        lean = self.mu / np.where(tangential > 0, tangential, 1.0)
+        forces[..., 1:3] = local[..., 1:3] * lean[..., None]
         if local.shape[2] == 4:
             forces[..., 3] = self.torsion * np.sign(local[..., 3])
-        scores = np.einsum("kij,kij->ki", local, forces)
-        weights = self.force_set.maximizer(scores)  # (K, n)
-        return np.einsum("ki,ipj,kij->kp", weights, self.basis, forces)
+        weighted = self.force_set.maximizer(scores)[..., None] * forces  # (K, n, k)
+        return weighted.reshape(U.shape[0], -1) @ self.stacked_basis.T
+
+    def _cone_scores(self, local: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """Exact-cone scores :math:`u_n + \\mu\\|u_t\\| (+\\gamma|u_\\tau|)` and
+        :math:`\\|u_t\\|`, each (K, n), from the local components (K, n, k)."""
+        tangential = np.hypot(local[..., 1], local[..., 2])
+        scores = local[..., 0] + self.mu * tangential
+        if local.shape[2] == 4:
+            scores += self.torsion * np.abs(local[..., 3])
+        return scores, tangential
+
+    def _local(self, U: FloatArray) -> FloatArray:
+        """Each contact's local components :math:`B_i^\\top u` of each direction: (K, n, k)."""
+        return (U @ self.stacked_basis).reshape(U.shape[0], *self.basis.shape[::2])
 
     def support_point(self, direction: FloatArray) -> FloatArray:
         """A wrench :math:`w^* \\in W` with :math:`u^\\top w^* = h(u)`, for one direction

@@ -27,82 +27,100 @@
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
+#include <string.h>
 
-enum { OK = 0, NOT_SEEN = 1, TORN = 2, FULL = 3, TOO_MANY_VERTICES = 4 };
+enum { OK = 0, NOT_SEEN = 1, TORN = 2, FULL = 3, TOO_MANY_VERTICES = 4, NO_MEMORY = -1 };
 
 #define FLAT_RTOL 1e-13 /* keep equal to graspopt.quality.polytope.FLAT_RTOL */
-
-typedef struct {
-    uint64_t key;
-    int64_t id; /* new facet * (p - 1) + slot */
-} SubRidge;
-
-static int compare_subridges(const void *a, const void *b) {
-    const SubRidge *x = a, *y = b;
-    if (x->key != y->key) return x->key < y->key ? -1 : 1;
-    return x->id < y->id ? -1 : (x->id > y->id);
-}
 
 typedef struct {
     Py_ssize_t p, n_slots, capacity;
     const double *x;
     int64_t *facets, *neighbors;
     double *normals, *offsets;
-    /* scratch, n_slots or capacity long */
+    /* scratch: n_slots long (beyond, state, region), then one entry per horizon ridge */
     double *beyond;
-    char *seen;
-    int64_t *stack, *inner, *outer, *slot, *outer_slot;
+    char *state;     /* UNVISITED, SEEN or VISITED (beyond computed, not seen) */
+    int64_t *region; /* the seen facets, in index order once marked */
+    Py_ssize_t n_region;
+    int64_t *inner, *outer, *slot, *outer_slot;
     double *new_normals, *new_offsets;
-    SubRidge *subs;
+    uint64_t *keys;  /* sub-ridge h * (p - 1) + k: ridge h without its vertex k, plus x */
+    int64_t *partner; /* the other sub-ridge with the same key */
 } Step;
 
-/* Mark the seen region; returns its size. */
+enum { UNVISITED = 0, SEEN = 1, VISITED = 2 };
+
+static double beyond(const Step *s, int64_t f) {
+    double d = -s->offsets[f];
+    for (Py_ssize_t k = 0; k < s->p; k++) d += s->normals[f * s->p + k] * s->x[k];
+    return d;
+}
+
+/* Mark the seen region; returns its size. From a seed, a breadth-first search through seen
+ * facets: only they and their neighbours are ever measured (dead rows are at -inf). */
 static Py_ssize_t mark_seen(Step *s, Py_ssize_t seed, double eps) {
     Py_ssize_t p = s->p, count = 0;
-    for (Py_ssize_t f = 0; f < s->n_slots; f++) {
-        double d = -s->offsets[f];
-        for (Py_ssize_t k = 0; k < p; k++) d += s->normals[f * p + k] * s->x[k];
-        s->beyond[f] = d;
-        s->seen[f] = 0;
-    }
+    memset(s->state, UNVISITED, (size_t)s->n_slots);
     if (seed < 0) {
-        for (Py_ssize_t f = 0; f < s->n_slots; f++)
-            if (s->beyond[f] > eps) s->seen[f] = 1, count++;
-        return count;
+        for (Py_ssize_t f = 0; f < s->n_slots; f++) {
+            s->beyond[f] = beyond(s, f);
+            s->state[f] = s->beyond[f] > eps ? SEEN : VISITED;
+            if (s->state[f] == SEEN) s->region[count++] = f;
+        }
+        return s->n_region = count;
     }
+    s->beyond[seed] = beyond(s, seed);
     if (!(s->beyond[seed] > eps)) return 0;
-    Py_ssize_t top = 0;
-    s->stack[top++] = seed;
-    s->seen[seed] = 1;
-    count = 1;
-    while (top > 0) {
-        int64_t f = s->stack[--top];
+    s->state[seed] = SEEN;
+    s->region[count++] = seed;
+    for (Py_ssize_t i = 0; i < count; i++) {
+        int64_t f = s->region[i];
         for (Py_ssize_t j = 0; j < p; j++) {
             int64_t g = s->neighbors[f * p + j];
-            if (!s->seen[g] && s->beyond[g] > eps) {
-                s->seen[g] = 1;
-                s->stack[top++] = g;
-                count++;
-            }
+            if (s->state[g] != UNVISITED) continue;
+            s->beyond[g] = beyond(s, g);
+            s->state[g] = s->beyond[g] > eps ? SEEN : VISITED;
+            if (s->state[g] == SEEN) s->region[count++] = g;
         }
     }
-    return count;
+    count = 0; /* (listed again in index order, as the NumPy kernel has them) */
+    for (Py_ssize_t f = 0; f < s->n_slots; f++)
+        if (s->state[f] == SEEN) s->region[count++] = f;
+    return s->n_region = count;
+}
+
+static Py_ssize_t count_horizon(const Step *s) {
+    Py_ssize_t p = s->p, h = 0;
+    for (Py_ssize_t i = 0; i < s->n_region; i++)
+        for (Py_ssize_t j = 0; j < p; j++)
+            h += s->state[s->neighbors[s->region[i] * p + j]] != SEEN;
+    return h;
 }
 
 /* The horizon ridges (seen facet, slot, unseen facet), seen facets in index order. */
-static Py_ssize_t find_horizon(Step *s) {
+static void find_horizon(Step *s) {
     Py_ssize_t p = s->p, h = 0;
-    for (Py_ssize_t f = 0; f < s->n_slots; f++) {
-        if (!s->seen[f]) continue;
+    for (Py_ssize_t i = 0; i < s->n_region; i++) {
+        int64_t f = s->region[i];
         for (Py_ssize_t j = 0; j < p; j++) {
             int64_t g = s->neighbors[f * p + j];
-            if (!s->seen[g]) {
-                if (h >= s->capacity) return -1;
-                s->inner[h] = f, s->slot[h] = j, s->outer[h] = g, h++;
-            }
+            if (s->state[g] != SEEN) s->inner[h] = f, s->slot[h] = j, s->outer[h] = g, h++;
         }
     }
-    return h;
+}
+
+/* Scratch for h horizon ridges, in one block (freed with s->inner). */
+static int alloc_horizon(Step *s, Py_ssize_t h) {
+    Py_ssize_t p = s->p;
+    size_t ints = sizeof(int64_t) * h, doubles = sizeof(double) * h;
+    char *block = malloc(4 * ints + (p + 1) * doubles + 2 * sizeof(int64_t) * h * (p - 1));
+    if (!block) return 0;
+    s->inner = (int64_t *)block, s->outer = s->inner + h, s->slot = s->outer + h;
+    s->outer_slot = s->slot + h;
+    s->new_normals = (double *)(s->outer_slot + h), s->new_offsets = s->new_normals + h * p;
+    s->keys = (uint64_t *)(s->new_offsets + h), s->partner = (int64_t *)(s->keys + h * (p - 1));
+    return 1;
 }
 
 static int new_planes(Step *s, Py_ssize_t h_count) {
@@ -136,10 +154,19 @@ static void ridge_of(const Step *s, Py_ssize_t h, int64_t *ridge) {
         if (k != s->slot[h]) ridge[r++] = f[k];
 }
 
+static uint64_t mix(uint64_t key) { /* splitmix64's finaliser */
+    key = (key ^ (key >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    key = (key ^ (key >> 27)) * 0x94d049bb133111ebULL;
+    return key ^ (key >> 31);
+}
+
+/* Pair the new facets across their sub-ridges, each of which must occur exactly twice: a hash
+ * table of the keys (vertex indices packed into 64 bits), linear probing. */
 static int pair_subridges(Step *s, Py_ssize_t h_count, Py_ssize_t n_vertices) {
     Py_ssize_t p = s->p, m = p - 1, n_subs = h_count * m;
     int bits = p > 2 ? (int)(64 / (p - 2)) : 64;
     if (bits < 63 && n_vertices >= ((int64_t)1 << bits)) return TOO_MANY_VERTICES;
+    if (n_subs % 2) return TORN;
     int64_t ridge[64];
     for (Py_ssize_t h = 0; h < h_count; h++) {
         ridge_of(s, h, ridge);
@@ -147,17 +174,31 @@ static int pair_subridges(Step *s, Py_ssize_t h_count, Py_ssize_t n_vertices) {
             uint64_t key = 0;
             for (Py_ssize_t i = 0; i < m; i++)
                 if (i != k) key = (bits < 64 ? key << bits : 0) | (uint64_t)ridge[i];
-            s->subs[h * m + k].key = key;
-            s->subs[h * m + k].id = h * m + k;
+            s->keys[h * m + k] = key;
         }
     }
-    qsort(s->subs, (size_t)n_subs, sizeof(SubRidge), compare_subridges);
-    if (n_subs % 2) return TORN;
-    for (Py_ssize_t i = 0; i < n_subs; i += 2) {
-        if (s->subs[i].key != s->subs[i + 1].key) return TORN;
-        if (i + 2 < n_subs && s->subs[i + 1].key == s->subs[i + 2].key) return TORN;
+    size_t size = 16;
+    while (size < 2 * (size_t)n_subs) size *= 2;
+    int64_t *table = malloc(sizeof(int64_t) * size);
+    if (!table) return NO_MEMORY;
+    memset(table, 0xff, sizeof(int64_t) * size); /* all -1 */
+    int status = OK;
+    for (Py_ssize_t i = 0; i < n_subs && status == OK; i++) {
+        s->partner[i] = -1;
+        size_t slot = mix(s->keys[i]) & (size - 1);
+        while (table[slot] >= 0 && s->keys[table[slot]] != s->keys[i]) slot = (slot + 1) & (size - 1);
+        int64_t j = table[slot];
+        if (j < 0)
+            table[slot] = i;
+        else if (s->partner[j] >= 0)
+            status = TORN; /* a third facet on one sub-ridge */
+        else
+            s->partner[j] = i, s->partner[i] = j;
     }
-    return OK;
+    for (Py_ssize_t i = 0; i < n_subs && status == OK; i++)
+        if (s->partner[i] < 0) status = TORN; /* a sub-ridge on one new facet only */
+    free(table);
+    return status;
 }
 
 static void commit(Step *s, Py_ssize_t h_count, Py_ssize_t index) {
@@ -173,13 +214,12 @@ static void commit(Step *s, Py_ssize_t h_count, Py_ssize_t index) {
         s->neighbors[row * p + m] = s->outer[h];
         s->neighbors[s->outer[h] * p + s->outer_slot[h]] = row;
     }
-    for (Py_ssize_t i = 0; i < h_count * m; i += 2) {
-        int64_t a = s->subs[i].id, b = s->subs[i + 1].id;
+    for (Py_ssize_t a = 0; a < h_count * m; a++) {
+        int64_t b = s->partner[a];
         s->neighbors[(first + a / m) * p + a % m] = first + b / m;
-        s->neighbors[(first + b / m) * p + b % m] = first + a / m;
     }
-    for (Py_ssize_t f = 0; f < s->n_slots; f++) {
-        if (!s->seen[f]) continue;
+    for (Py_ssize_t i = 0; i < s->n_region; i++) {
+        int64_t f = s->region[i];
         s->offsets[f] = INFINITY;
         for (Py_ssize_t k = 0; k < p; k++) s->normals[f * p + k] = 0.0;
     }
@@ -196,11 +236,12 @@ static int run_step(Step *s, Py_ssize_t index, Py_ssize_t seed, double eps, Py_s
                     Py_ssize_t *n_new) {
     *n_seen = mark_seen(s, seed, eps);
     if (*n_seen == 0) return NOT_SEEN;
-    Py_ssize_t h_count = find_horizon(s);
-    if (h_count < 0) return FULL; /* (more horizon ridges than rows: certainly full) */
+    Py_ssize_t h_count = count_horizon(s);
     *n_new = h_count;
     if (h_count < s->p) return TORN;
     if (s->n_slots + h_count > s->capacity) return FULL;
+    if (!alloc_horizon(s, h_count)) return NO_MEMORY;
+    find_horizon(s);
     int status = new_planes(s, h_count);
     if (status == OK) status = pair_subridges(s, h_count, index + 1);
     if (status == OK) commit(s, h_count, index);
@@ -239,29 +280,24 @@ static PyObject *cone(PyObject *self, PyObject *args) {
     s.p = p, s.n_slots = n_slots, s.capacity = capacity;
     s.x = (const double *)vb.buf + index * p;
     s.facets = fb.buf, s.neighbors = nb.buf, s.normals = ub.buf, s.offsets = ob.buf;
-    Py_ssize_t n = n_slots > 0 ? n_slots : 1, c = capacity > 0 ? capacity : 1;
-    s.beyond = malloc(sizeof(double) * n);
-    s.seen = malloc(n);
-    s.stack = malloc(sizeof(int64_t) * n);
-    s.inner = malloc(sizeof(int64_t) * c);
-    s.outer = malloc(sizeof(int64_t) * c);
-    s.slot = malloc(sizeof(int64_t) * c);
-    s.outer_slot = malloc(sizeof(int64_t) * c);
-    s.new_normals = malloc(sizeof(double) * c * p);
-    s.new_offsets = malloc(sizeof(double) * c);
-    s.subs = malloc(sizeof(SubRidge) * c * (p - 1));
-    if (!s.beyond || !s.seen || !s.stack || !s.inner || !s.outer || !s.slot || !s.outer_slot ||
-        !s.new_normals || !s.new_offsets || !s.subs) {
+    Py_ssize_t n = n_slots > 0 ? n_slots : 1;
+    char *block = malloc((sizeof(double) + sizeof(int64_t) + 1) * n);
+    if (!block) {
         PyErr_NoMemory();
         goto done;
     }
+    s.beyond = (double *)block, s.region = (int64_t *)(s.beyond + n);
+    s.state = (char *)(s.region + n);
     Py_ssize_t n_seen = 0, n_new = 0;
     int status = run_step(&s, index, seed, eps, &n_seen, &n_new);
+    if (status == NO_MEMORY) {
+        PyErr_NoMemory();
+        goto done;
+    }
     Py_ssize_t nearest = status == OK ? least_offset(&s, n_slots + n_new) : -1;
     result = Py_BuildValue("innn", status, n_seen, n_new, nearest);
 done:
-    free(s.beyond), free(s.seen), free(s.stack), free(s.inner), free(s.outer), free(s.slot);
-    free(s.outer_slot), free(s.new_normals), free(s.new_offsets), free(s.subs);
+    free(s.beyond), free(s.inner); /* (the two scratch blocks) */
     PyBuffer_Release(&vb), PyBuffer_Release(&fb), PyBuffer_Release(&nb);
     PyBuffer_Release(&ub), PyBuffer_Release(&ob);
     return result;
@@ -277,7 +313,7 @@ static PyMethodDef methods[] = {
 
 static struct PyModuleDef module = {
     PyModuleDef_HEAD_INIT, "_cone", "Compiled beneath-beyond step of the inner polytope.", -1,
-    methods,
+    methods, NULL, NULL, NULL, NULL,
 };
 
 PyMODINIT_FUNC PyInit__cone(void) { return PyModule_Create(&module); }
