@@ -18,14 +18,17 @@ from .contacts import FloatArray
 from .errors import InvalidGraspError
 from .grasp import Grasp
 
+LEVI_CIVITA = np.zeros((3, 3, 3))
+LEVI_CIVITA[[0, 1, 2], [1, 2, 0], [2, 0, 1]] = 1.0  # even permutations of (0, 1, 2)
+LEVI_CIVITA[[0, 1, 2], [2, 0, 1], [1, 2, 0]] = -1.0  # odd ones
+
 
 def _cross(r: FloatArray, f: FloatArray) -> FloatArray:
-    """Torque r x f (broadcast); planar vectors give the z-component, with a trailing axis of 1."""
+    """Torques :math:`(r_i \\times f_{ij})_a = \\varepsilon_{abc} r_{ib} f_{ijc}` of r (n, d)
+    and f (n, k, d); planar vectors give the z-component, with a trailing axis of 1."""
     if r.shape[-1] == 2:
-        return (r[..., 0] * f[..., 1] - r[..., 1] * f[..., 0])[..., None]
-    # spelled out (np.cross costs more than the whole product for a few vectors); broadcasts
-    r0, r1, r2, f0, f1, f2 = r[..., 0], r[..., 1], r[..., 2], f[..., 0], f[..., 1], f[..., 2]
-    return np.stack([r1 * f2 - r2 * f1, r2 * f0 - r0 * f2, r0 * f1 - r1 * f0], axis=-1)
+        return (r[:, None, 0] * f[..., 1] - r[:, None, 1] * f[..., 0])[..., None]
+    return np.einsum("abc,ib,ijc->ija", LEVI_CIVITA, r, f)
 
 
 def contact_wrench_basis(grasp: Grasp) -> FloatArray:
@@ -41,8 +44,7 @@ def contact_wrench_basis(grasp: Grasp) -> FloatArray:
     dirs = np.concatenate([grasp.normals[:, None, :], grasp.tangents], axis=1)  # (n, d, d)
     k_force = 1 if grasp.contact == "frictionless" else grasp.dim
     dirs = dirs[:, :k_force, :]
-    r = (grasp.points - grasp.center)[:, None, :]
-    torque = np.sqrt(grasp.lam) * _cross(r, dirs)
+    torque = np.sqrt(grasp.lam) * _cross(grasp.points - grasp.center, dirs)
     basis = np.concatenate([dirs, torque], axis=2)  # (n, k_force, p)
     if grasp.contact == "soft":
         twist = np.concatenate(

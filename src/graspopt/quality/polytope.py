@@ -116,14 +116,20 @@ def simplex_planes(simplex: FloatArray) -> tuple[FloatArray, FloatArray] | None:
     and it is positive inside. One inverse gives every plane.
     """
     p = simplex.shape[1]
-    M = np.hstack([simplex, np.ones((p + 1, 1))])
-    _, _, inverse, info = dgesv(M, np.eye(p + 1))
+    M = np.ones((p + 1, p + 1))
+    M[:, :p] = simplex
+    _, _, inverse, info = dgesv(M, identity(p + 1))
     c, d = inverse[:p, ::-1], inverse[p, ::-1]  # column f: facet f, which omits vertex p - f
     length = np.sqrt(np.einsum("pf,pf->f", c, c))
-    span = float(np.abs(simplex - simplex.mean(axis=0)).max())
+    span = float(np.abs(simplex - simplex[0]).max())
     if info != 0 or not length.max() * span * FLAT_RTOL <= 1.0:
         return None
     return -(c / length).T, d / length
+
+
+@cache
+def identity(size: int) -> FloatArray:
+    return np.eye(size)
 
 
 def _facet_planes_by_determinants(
