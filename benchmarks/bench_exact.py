@@ -62,7 +62,9 @@ def run(seeds: int, hull_linf_points: int) -> None:
                         errors.append(abs(r.value - ref.value) / max(ref.value, 1e-300))
                 te, tn = statistics.median(exact_t), statistics.median(numpy_t)
                 th = statistics.median(hull_t) if hull_t else float("nan")
-                ratio = f"{th / te:,.1f}×" if hull_t else "hull refused"
+                ratio = (
+                    "hull refused" if not hull_t else f"{th / te:,.{0 if th > 100 * te else 1}f}×"
+                )
                 err = f"{max(errors):.1e}" if errors else "—"
                 rows.append(
                     (

@@ -8,8 +8,9 @@ the ridges between a seen and an unseen facet — to :math:`x`.
 The arrays keep spare rows, so a step writes in place. The step itself — seen region, horizon,
 new planes, pairing of the new facets — is a *kernel* with one contract and two implementations:
 :func:`cone_numpy` here, and its compiled twin ``_cone.c`` (built at install when a C compiler is
-there; about 10× faster, because a step is a few dozen operations on arrays of a few dozen rows,
-where NumPy's per-call overhead is all the cost). They are tested against each other.
+there). A step is a few dozen operations on arrays of a few dozen rows, where NumPy's per-call
+overhead is all the cost: compiled, the whole exact method runs 4–6× faster. The two are tested
+against each other.
 
 When rounding makes the update ill-posed — a seen region whose horizon is not a closed ridge
 cycle, or a new facet that is flat — the polytope is rebuilt from its vertices by qhull, which
