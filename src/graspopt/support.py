@@ -46,7 +46,6 @@ class SupportOracle:
     """
 
     basis: FloatArray  # (n, p, k)
-    generators: FloatArray | None  # (n, k, m) for polyhedral cones, else None
     mu: FloatArray
     torsion: FloatArray
     force_set: ForceSet
@@ -81,7 +80,7 @@ class SupportOracle:
         gens = grasp.local_generators if grasp.is_polyhedral else None
         torsion = grasp.torsion if grasp.torsion is not None else np.zeros(grasp.n_contacts)
         wrenches = np.einsum("ipk,ikm->imp", basis, gens) if gens is not None else None
-        return cls(basis, gens, grasp.mu, torsion, fs, wrenches)
+        return cls(basis, grasp.mu, torsion, fs, wrenches)
 
     @property
     def wrench_dim(self) -> int:
