@@ -18,6 +18,7 @@ from closed_forms import (
 from conftest import random_grasp, random_rotation
 from graspopt import Grasp, Polyhedral, Weighted, quality, quality_many
 from graspopt.examples import sphere_tetrahedron
+from graspopt.quality import exact
 from graspopt.quality.common import FORCE_CLOSURE_RTOL
 from graspopt.quality.polytope import KERNELS
 from suites import accuracy_suite
@@ -217,6 +218,35 @@ def test_not_force_closure_returns_a_separating_certificate() -> None:
     assert u is not None and np.isclose(np.linalg.norm(u), 1.0)
     assert np.all(graspopt.primitive_wrenches(g).reshape(-1, 6) @ u <= 1e-9)
     assert r.iterations < 50
+
+
+def test_not_force_closure_with_curved_cones_ends_at_once() -> None:
+    """Exact cones, not force closure: 0 is on W's curved boundary, where support values only creep
+    towards 0 (this grasp, from a stress run, took minutes and thousands of iterations before the
+    force-closure program was asked); the program's dual separates exactly."""
+    g = Grasp(
+        [
+            [-0.0939455861074051, -0.9850716757372525, -0.14424985445794225],
+            [-0.9786087603241499, 0.013344746526694453, -0.20529688735333682],
+            [0.8476599617855126, 0.5293876952941404, -0.03494649133949698],
+        ],
+        [
+            [0.3938406566616461, 0.8893521987447546, -0.23225460974584336],
+            [0.05146529655703329, 0.7627762428304042, 0.6446112988645398],
+            [-0.9567352785284423, -0.15279956480741747, 0.24760835974128095],
+        ],
+        mu=[0.7269792042276528, 0.8959383651465218, 0.7914517544522752],
+        cone="exact",
+    )
+    assert not graspopt.force_closure(g)
+    for norm in ("l1", "linf"):
+        r = quality(g, norm)
+        assert r.status == "not_force_closure" and not r.force_closure and r.value == 0.0
+        assert r.iterations <= exact.CLOSURE_CHECK_AFTER
+        u = r.worst_direction
+        assert u is not None and np.isclose(np.linalg.norm(u), 1.0)
+        h = graspopt.support(g, u, norm)[0]
+        assert h <= FORCE_CLOSURE_RTOL and r.details["support_value"] == pytest.approx(h, abs=1e-12)
 
 
 def test_degenerate_grasps_give_zero_without_errors() -> None:

@@ -18,6 +18,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
+from .contacts import FloatArray
 from .errors import SolverError
 from .grasp import Grasp
 from .programs import ForceVariables
@@ -88,15 +89,30 @@ def _span_rank(grasp: Grasp, fv: ForceVariables) -> int:
 
 def closure_margin(grasp: Grasp, solver: str | None = None) -> float:
     """The interiority margin :math:`t^*` (0 when the wrench set is lower-dimensional)."""
+    return closure_certificate(grasp, solver)[0]
+
+
+def closure_certificate(grasp: Grasp, solver: str | None = None) -> tuple[float, FloatArray | None]:
+    r"""The interiority margin :math:`t^*` and a unit wrench direction from the program's dual.
+
+    The multipliers :math:`y` of the balance rows :math:`M x = 0` price wrenches; when the grasp
+    is not force closure (:math:`t^* = 0`), :math:`u = \pm y/\|y\|` separates: every
+    achievable wrench has :math:`u^\top w \le 0`, to the solver's accuracy (the caller checks
+    the sign and the value with the support function). ``None`` instead of u when the wrench set
+    is lower-dimensional (no program is solved) or the dual vanishes.
+    """
     fv = ForceVariables.of(grasp)
-    if _span_rank(grasp, fv) < fv.wrench.shape[0]:
-        return 0.0
+    p = fv.wrench.shape[0]
+    if _span_rank(grasp, fv) < p:
+        return 0.0, None
     sol = get_backend(solver).open(_closure_program(grasp, fv)).solve()
     if sol.status == INFEASIBLE:
-        return 0.0
+        return 0.0, None
     if sol.status not in (OPTIMAL, INACCURATE):
         raise SolverError(f"{sol.solver} could not solve the force-closure program: {sol.status}")
-    return max(0.0, -sol.objective)
+    y = sol.duals[:p]
+    length = float(np.linalg.norm(y))
+    return max(0.0, -sol.objective), (y / length if length > 0 else None)
 
 
 def force_closure(grasp: Grasp, solver: str | None = None) -> bool:

@@ -32,6 +32,7 @@ import numpy as np
 import scipy.linalg
 from scipy.linalg.lapack import dgeqp3 as geqp3
 
+from ..closure import CLOSURE_LP_TOL, closure_certificate
 from ..contacts import FloatArray
 from ..forcesets import L1, ForceSet
 from ..grasp import Grasp
@@ -52,6 +53,13 @@ MAX_ITERATIONS = 20_000
 
 SEPARATED = "a direction u with h(u) <= 0: every achievable wrench has u.w <= 0"
 ON_BOUNDARY = "the origin lies on the boundary of the wrench set"
+
+CLOSURE_CHECK_AFTER = 50
+"""A curved wrench set (exact cones, soft fingers) whose polytope still has the origin on or
+outside its surface after this many iterations is put to the force-closure program once. Where
+the origin lies on the boundary of a curved W, the support values only creep towards 0 (1e-3,
+1e-4, 1e-5 after 100, 300, 1000 iterations on a measured grasp) and no h(u) <= 0 would be found;
+the program decides at once, and its dual gives the separating direction."""
 
 MAX_REBUILDS = 100
 """Stop (status ``"stalled"``, bracket kept) once the polytope has needed this many qhull rebuilds."""
@@ -116,6 +124,22 @@ def initial_simplex(oracle: Oracle) -> tuple[FloatArray | None, FloatArray]:
         if np.max(np.abs(pair @ normal)) <= tol:
             return None, normal
         candidates = np.vstack([candidates, pair])
+
+
+def _separating_direction(
+    grasp: Grasp, oracle: Oracle, solver: str | None
+) -> tuple[FloatArray, float] | None:
+    """``(u, h(u))`` with h(u) within the force-closure floor of 0 when the force-closure program
+    finds the grasp not force closure and its dual gives such a u; else ``None``."""
+    margin, direction = closure_certificate(grasp, solver)
+    if margin > CLOSURE_LP_TOL or direction is None:
+        return None
+    signed = np.vstack([direction, -direction])
+    values = np.array([float(u @ oracle.support_point(u)) for u in signed])
+    k = int(np.argmin(values))
+    if values[k] > FORCE_CLOSURE_RTOL * oracle.scale:
+        return None  # (the dual is not accurate enough to certify: let the polytope go on)
+    return signed[k], max(0.0, float(values[k]))
 
 
 def exact_quality(
@@ -225,6 +249,21 @@ def exact_quality(
                 break
             continue
         lower = max(0.0, offset)
+        if it == CLOSURE_CHECK_AFTER and offset <= 0 and not grasp.is_polyhedral:
+            separated = _separating_direction(grasp, oracle, solver)
+            if separated is not None:
+                u, h = separated
+                certificate = "the dual of the force-closure program"
+                return result(
+                    0.0,
+                    0.0,
+                    u,
+                    "not_force_closure",
+                    it,
+                    reason=SEPARATED,
+                    support_value=h,
+                    certificate=certificate,
+                )
         try:
             grew = poly.add(point, seed=f)
         except PolytopeError as exc:  # pragma: no cover - qhull could not rebuild
