@@ -19,7 +19,9 @@ Only the support function is needed: closed forms for L1, L∞ and weighted sets
 exact cones and soft fingers, and a small LP in the normal forces for general polyhedral sets.
 For polyhedral W, support points are vertices of W, so the loop ends, exact to rounding; for
 exact cones it converges to ``tol``. When ``upper`` drops to zero the grasp is not force closure
-and :math:`u` separates W from the outside (:math:`u^\top w \le 0` on W).
+and :math:`u` separates W from the outside (:math:`u^\top w \le 0` on W). A curved W that still
+has the origin outside the polytope after :data:`CLOSURE_CHECK_AFTER` steps is put to the
+force-closure program once, whose dual gives that u where the loop would only creep towards it.
 """
 
 from __future__ import annotations
