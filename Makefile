@@ -5,14 +5,14 @@ BIN    := $(VENV)/bin
 STAMP_RUN  := $(VENV)/.installed-run
 STAMP_TEST := $(VENV)/.installed-test
 
-.PHONY: demo test lint typecheck check bench clean
+.PHONY: demo test lint typecheck architecture check bench clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 
 # (setup.py builds the compiled kernel of the exact method: a change to it reinstalls)
-BUILD := pyproject.toml setup.py src/graspopt/quality/_cone.c
+BUILD := pyproject.toml setup.py src/graspopt/methods/_polytope_step.c
 
 $(STAMP_RUN): $(BUILD) | $(BIN)/python
 	$(BIN)/python -m pip install --quiet -e .
@@ -29,6 +29,7 @@ test: $(STAMP_TEST)
 	$(BIN)/ruff check src tests benchmarks setup.py
 	$(BIN)/ruff format --check src tests benchmarks setup.py
 	$(BIN)/mypy
+	$(BIN)/lint-imports
 	GRASPOPT_REQUIRE_COMPILED=1 $(BIN)/python -m pytest -q
 
 lint: $(STAMP_TEST)
@@ -38,6 +39,9 @@ lint: $(STAMP_TEST)
 typecheck: $(STAMP_TEST)
 	$(BIN)/mypy
 
+architecture: $(STAMP_TEST)
+	$(BIN)/lint-imports
+
 check: lint typecheck test
 
 bench: $(STAMP_TEST)
@@ -46,4 +50,4 @@ bench: $(STAMP_TEST)
 	$(BIN)/python benchmarks/bench_planning.py
 
 clean:
-	rm -rf $(VENV) build dist src/*.egg-info src/graspopt/quality/*.so .pytest_cache .mypy_cache .ruff_cache
+	rm -rf $(VENV) build dist src/*.egg-info src/graspopt/methods/*.so .pytest_cache .mypy_cache .ruff_cache

@@ -8,8 +8,8 @@ from setuptools import Extension, setup
 setup(
     ext_modules=[
         Extension(
-            "graspopt.quality._cone",
-            sources=["src/graspopt/quality/_cone.c"],
+            "graspopt.methods._polytope_step",
+            sources=["src/graspopt/methods/_polytope_step.c"],
             optional=True,
         )
     ]

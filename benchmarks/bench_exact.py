@@ -23,7 +23,7 @@ sys.path.insert(0, str(Path(__file__).parent))
 from common import fmt_time, interleaved_medians, markdown_table, sphere_grasp
 
 import graspopt
-from graspopt.quality import polytope
+from graspopt.methods import polytope
 
 
 def exact_with(kernel: str, grasp: graspopt.Grasp, norm: str) -> graspopt.QualityResult:

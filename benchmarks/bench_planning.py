@@ -134,7 +134,7 @@ def main() -> None:
     parser.add_argument("--quick", action="store_true", help="5 repeats")
     parser.add_argument("--methods", default=None, help="comma-separated (default: default,hull)")
     args = parser.parse_args()
-    default = importlib.import_module("graspopt.quality").DEFAULT_METHOD
+    default = importlib.import_module("graspopt.methods").DEFAULT_METHOD
     methods = args.methods.split(",") if args.methods else list(dict.fromkeys([default, "hull"]))
     rows = run(5 if args.quick else args.repeats, methods)
     load = ", ".join(f"{x:.1f}" for x in os.getloadavg())

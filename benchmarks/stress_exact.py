@@ -22,7 +22,7 @@ sys.path.insert(0, str(Path(__file__).parent.parent / "tests"))
 
 import graspopt
 from conftest import random_grasp
-from graspopt.quality import polytope
+from graspopt.methods import polytope
 
 HULL_POINTS = 3000
 """Compare with the hull where its L-infinity point set, (m+1)^n, has at most this many points."""

@@ -17,10 +17,10 @@ from closed_forms import (
 )
 from conftest import random_grasp, random_rotation
 from graspopt import Grasp, Polyhedral, Weighted, quality, quality_many
+from graspopt.core.tolerances import FORCE_CLOSURE_RTOL
 from graspopt.examples import sphere_tetrahedron
-from graspopt.quality import exact
-from graspopt.quality.common import FORCE_CLOSURE_RTOL
-from graspopt.quality.polytope import KERNELS
+from graspopt.methods import exact
+from graspopt.methods.polytope_step import KERNELS
 from suites import accuracy_suite
 from tolerances import CLOSED_FORM, EXACT_VS_HULL, INVARIANCE, ORDERING, solver_tolerance
 
@@ -34,7 +34,7 @@ def same_closure(got: graspopt.QualityResult, ref: graspopt.QualityResult, grasp
     boundary where the certified polytope still finds it inside)."""
     if got.force_closure == ref.force_closure:
         return True
-    scale = float(np.max(np.linalg.norm(graspopt.primitive_wrenches(grasp), axis=2)))
+    scale = float(np.max(np.linalg.norm(graspopt.core.primitive_wrenches(grasp), axis=2)))
     return max(got.value, ref.value) < BORDERLINE * FORCE_CLOSURE_RTOL * scale
 
 
@@ -64,7 +64,7 @@ def test_exact_matches_the_hull_on_a_seeded_suite_of_1000_grasps() -> None:
 def test_the_polytope_loop_also_matches_the_hull_on_planar_l1(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
-    from graspopt.quality import exact
+    from graspopt.methods import exact
 
     monkeypatch.setattr(exact, "SMALL_PLANAR_POINTS", 0)  # small planar L1 sets go to the hull
     planar = [
@@ -80,7 +80,7 @@ def test_the_polytope_loop_also_matches_the_hull_on_planar_l1(
 def test_each_polytope_kernel_matches_the_hull(
     kernel: str, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    from graspopt.quality import polytope
+    from graspopt.methods import polytope
 
     monkeypatch.setattr(polytope, "DEFAULT_KERNEL", kernel)
     for label, grasp, norm in accuracy_suite(seed=5, count=150):
@@ -216,7 +216,7 @@ def test_not_force_closure_returns_a_separating_certificate() -> None:
     assert not r.force_closure and r.value == 0.0 and r.status == "not_force_closure"
     u = r.worst_direction
     assert u is not None and np.isclose(np.linalg.norm(u), 1.0)
-    assert np.all(graspopt.primitive_wrenches(g).reshape(-1, 6) @ u <= 1e-9)
+    assert np.all(graspopt.core.primitive_wrenches(g).reshape(-1, 6) @ u <= 1e-9)
     assert r.iterations < 50
 
 
@@ -245,7 +245,7 @@ def test_not_force_closure_with_curved_cones_ends_at_once() -> None:
         assert r.iterations <= exact.CLOSURE_CHECK_AFTER
         u = r.worst_direction
         assert u is not None and np.isclose(np.linalg.norm(u), 1.0)
-        h = graspopt.support(g, u, norm)[0]
+        h = graspopt.core.support(g, u, norm)[0]
         assert h <= FORCE_CLOSURE_RTOL and r.details["support_value"] == pytest.approx(h, abs=1e-12)
 
 
@@ -255,7 +255,7 @@ def test_degenerate_grasps_give_zero_without_errors() -> None:
     )
     r = quality(coplanar, "linf")
     assert r.value == 0.0 and r.status == "degenerate"
-    assert np.allclose(graspopt.grasp_matrix(coplanar).T @ r.worst_direction, 0.0, atol=1e-9)
+    assert np.allclose(graspopt.core.grasp_matrix(coplanar).T @ r.worst_direction, 0.0, atol=1e-9)
     single = Grasp([[0, 0, 1]], [[0, 0, -1]], mu=0.8, cone="exact")
     assert quality(single).value == 0.0
     planar_frictionless = Grasp([[1, 0], [-1, 0], [0, 1]], [[-1, 0], [1, 0], [0, -1]], mu=0.0)

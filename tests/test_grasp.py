@@ -21,7 +21,7 @@ def test_normals_are_normalised_and_arrays_read_only() -> None:
 def test_tangent_basis_is_orthonormal(rng: np.random.Generator, dim: int) -> None:
     normals = rng.normal(size=(50, dim))
     normals /= np.linalg.norm(normals, axis=1, keepdims=True)
-    frame = np.concatenate([normals[:, None, :], graspopt.tangent_basis(normals)], axis=1)
+    frame = np.concatenate([normals[:, None, :], graspopt.core.tangent_basis(normals)], axis=1)
     gram = np.einsum("nij,nkj->nik", frame, frame)
     assert np.allclose(gram, np.eye(dim))
     if dim == 3:  # right-handed: t2 = n x t1
@@ -30,7 +30,7 @@ def test_tangent_basis_is_orthonormal(rng: np.random.Generator, dim: int) -> Non
 
 def test_pyramid_generators_follow_the_paper_normalisation() -> None:
     g = Grasp([[0, 0, 1]], [[0, 0, -1]], mu=0.5, edges=4, lam=0.0)
-    w = graspopt.primitive_wrenches(g)[0]
+    w = graspopt.core.primitive_wrenches(g)[0]
     t1, t2 = g.tangents[0]
     for j, theta in enumerate(2 * np.pi * np.arange(4) / 4):
         expected = g.normals[0] + 0.5 * (np.cos(theta) * t1 + np.sin(theta) * t2)
@@ -41,24 +41,24 @@ def test_pyramid_generators_follow_the_paper_normalisation() -> None:
 
 def test_torque_is_scaled_by_sqrt_lambda_about_the_centre() -> None:
     g = Grasp([[2.0, 1.0]], [[-1.0, 0.0]], mu=0.0, lam=4.0, center=[1.0, 1.0])
-    w = graspopt.primitive_wrenches(g)[0]
+    w = graspopt.core.primitive_wrenches(g)[0]
     # force (-1, 0) at r = (1, 0): tau_z = 1*0 - 0*(-1) = 0; tangent force gives torque
     assert np.allclose(w, [[-1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]])
     g = Grasp([[1.0, 2.0]], [[0.0, -1.0]], mu=0.0, lam=4.0, center=[0.0, 0.0])
     # f = (0, -1) at r = (1, 2): tau_z = 1*(-1) - 2*0 = -1, times sqrt(4) = 2
-    assert np.allclose(graspopt.primitive_wrenches(g)[0, 0], [0.0, -1.0, -2.0])
+    assert np.allclose(graspopt.core.primitive_wrenches(g)[0, 0], [0.0, -1.0, -2.0])
 
 
 def test_grasp_matrix_columns_are_primitive_wrenches(rng: np.random.Generator) -> None:
     g = random_grasp(rng, 3, edges=5)
-    G = graspopt.grasp_matrix(g)
+    G = graspopt.core.grasp_matrix(g)
     assert G.shape == (6, 15)
-    assert np.allclose(G[:, 1 * 5 + 2], graspopt.primitive_wrenches(g)[1, 2])
+    assert np.allclose(G[:, 1 * 5 + 2], graspopt.core.primitive_wrenches(g)[1, 2])
 
 
 def test_soft_contact_adds_torsion_generators() -> None:
     g = Grasp([[0, 0, 1]], [[0, 0, -1]], mu=0.5, edges=4, contact="soft", torsion=0.1)
-    w = graspopt.primitive_wrenches(g)[0]
+    w = graspopt.core.primitive_wrenches(g)[0]
     assert w.shape == (8, 6)
     twist = w[:, 3:] - np.cross(g.points[0], w[:, :3])  # lam = 1
     assert np.allclose(twist[:4], 0.1 * g.normals[0])
@@ -67,7 +67,7 @@ def test_soft_contact_adds_torsion_generators() -> None:
 
 def test_frictionless_contact_has_one_generator() -> None:
     g = Grasp([[1, 0, 0], [0, 1, 0]], [[-1, 0, 0], [0, -1, 0]], contact="frictionless")
-    assert graspopt.primitive_wrenches(g).shape == (2, 1, 6)
+    assert graspopt.core.primitive_wrenches(g).shape == (2, 1, 6)
 
 
 def test_edge_and_face_contacts_mix_in_one_grasp() -> None:
@@ -83,7 +83,7 @@ def test_lam_auto_and_torque_weight() -> None:
     g = Grasp([[2, 0], [-1, 0]], [[-1, 0], [1, 0]], lam="auto")
     assert g.lam == pytest.approx(0.25)
     assert graspopt.torque_weight(
-        graspopt.characteristic_length([[0, 3], [4, 0]])
+        graspopt.core.characteristic_length([[0, 3], [4, 0]])
     ) == pytest.approx(1 / 16)
 
 

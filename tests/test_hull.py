@@ -47,7 +47,7 @@ def test_hull_result_is_a_consistent_certificate() -> None:
     u = r.worst_direction
     assert u is not None and np.isclose(np.linalg.norm(u), 1.0)
     # the facet normal supports the wrench set at distance Q: max u.w over all generators is Q
-    w = graspopt.primitive_wrenches(g).reshape(-1, 3)
+    w = graspopt.core.primitive_wrenches(g).reshape(-1, 3)
     assert np.isclose(max(0.0, float(np.max(w @ u))), r.value)
 
 
@@ -105,7 +105,7 @@ def test_degenerate_grasps_give_zero_without_a_qhull_error() -> None:
         assert r.value == 0.0 and not r.force_closure and "dimensions" in r.details["reason"]
         u = r.worst_direction
         assert u is not None
-        assert np.allclose(graspopt.grasp_matrix(g).T @ u, 0.0, atol=1e-9)
+        assert np.allclose(graspopt.core.grasp_matrix(g).T @ u, 0.0, atol=1e-9)
     one = Grasp([[0, 0, 1]], [[0, 0, -1]], mu=0.5)
     assert not quality(one, "l1", method="hull").force_closure
 
@@ -114,7 +114,7 @@ def test_not_force_closure_gives_a_separating_direction() -> None:
     g = Grasp([[1, 0], [0, 1]], [[-1, 0], [0, -1]], mu=0.2)  # both push towards -x, -y
     r = quality(g, "linf", method="hull")
     assert not r.force_closure and r.value == 0.0
-    w = graspopt.primitive_wrenches(g).reshape(-1, 3)
+    w = graspopt.core.primitive_wrenches(g).reshape(-1, 3)
     assert r.worst_direction is not None and np.all(w @ r.worst_direction <= 1e-12)
 
 

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import io
 import os
 import sys
 
@@ -10,15 +9,8 @@ import pytest
 
 import graspopt
 from graspopt import examples, parallel
-from graspopt.parallel import (
-    SERIAL_BELOW,
-    MissingDependencyError,
-    ParallelError,
-    ProgressBar,
-    chunked,
-    default_chunksize,
-    parallel_map,
-)
+from graspopt.errors import MissingDependencyError, ParallelError
+from graspopt.parallel import SERIAL_BELOW, chunked, default_chunksize, parallel_map, progress_bar
 
 
 def square_with_pid(x: int) -> tuple[int, int]:
@@ -97,20 +89,14 @@ def test_chunking_helpers() -> None:
     assert default_chunksize(1, 8) == 1
 
 
-def test_progress_bar_draws_to_the_end() -> None:
-    stream = io.StringIO()
-    bar = ProgressBar(3, stream=stream, width=6)
-    for _ in range(3):
-        bar.advance()
-    bar.close()
-    last = stream.getvalue().strip().split("\r")[-1]
-    assert last.startswith("[######] 3/3")
+def test_progress_bar_is_off_unless_asked() -> None:
+    assert progress_bar(3, False) is None
 
 
 def test_progress_goes_to_stderr(capsys: pytest.CaptureFixture[str]) -> None:
     parallel_map(abs, range(-3, 0), progress=True)
     err = capsys.readouterr().err
-    assert "3/3" in err
+    assert "3/3" in err and "100%" in err
 
 
 def test_missing_dask_names_the_extra(monkeypatch: pytest.MonkeyPatch) -> None:

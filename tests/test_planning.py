@@ -521,7 +521,7 @@ def test_linf_is_never_below_l1_candidate_by_candidate() -> None:
 def test_default_method_is_looked_up_at_call_time(monkeypatch: pytest.MonkeyPatch) -> None:
     import importlib
 
-    qmod = importlib.import_module("graspopt.quality")
+    qmod = importlib.import_module("graspopt.methods")
     original = qmod.quality
     calls: list[str] = []
 
@@ -580,29 +580,11 @@ def test_cli_reports_bad_shapes_and_infeasible_plans(
     assert "no feasible grasp" in capsys.readouterr().out
 
 
-def test_figure_shows_the_best_grasp(tmp_path: Path) -> None:
-    result = plan(L_SHAPE, "three-jaw", method=METHOD)
-    fig = result.figure(tmp_path / "f.png")
-    title = fig.axes[0].get_title()
-    assert "Q = " in title and result.best is not None and result.best.kind in title
-    assert (tmp_path / "f.png").stat().st_size > 1000
-
-
-def test_figure_without_matplotlib_gives_an_install_hint(monkeypatch: pytest.MonkeyPatch) -> None:
-    import sys
-
-    monkeypatch.setitem(sys.modules, "matplotlib.figure", None)
-    with pytest.raises(ImportError, match="pip install matplotlib"):
-        plan(RECT, method=METHOD).figure()
-
-
 def test_demo_planning_example_writes_its_figure(
     capsys: pytest.CaptureFixture[str], tmp_path: Path
 ) -> None:
-    import argparse
+    from graspopt.cli import main
 
-    from graspopt.planning.cli import run_plan_demo
-
-    run_plan_demo(argparse.Namespace(plan_figure=str(tmp_path / "demo.png")))
+    assert main(["demo", "--methods", "exact", "--plan-figure", str(tmp_path / "demo.png")]) == 0
     assert (tmp_path / "demo.png").stat().st_size > 1000
     assert "best:" in capsys.readouterr().out

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import sys
+from pathlib import Path
 from typing import Any
 
 import matplotlib
@@ -12,8 +13,7 @@ import pytest
 from scipy.spatial import ConvexHull
 
 import graspopt
-from graspopt import examples, plot
-from graspopt.parallel import MissingDependencyError
+from graspopt import MissingDependencyError, examples, plot
 from tolerances import CLOSED_FORM
 
 matplotlib.use("Agg")
@@ -58,7 +58,7 @@ def test_primitive_wrenches_are_drawn_from_the_origin() -> None:
     ax = plot.plot_primitive_wrenches(grasp)
     ends = np.array([np.array(line.get_data_3d())[:, 1] for line in ax.get_lines()])
     starts = np.array([np.array(line.get_data_3d())[:, 0] for line in ax.get_lines()])
-    expected = graspopt.primitive_wrenches(grasp).reshape(-1, 3)
+    expected = graspopt.core.primitive_wrenches(grasp).reshape(-1, 3)
     np.testing.assert_allclose(starts, 0.0)
     np.testing.assert_allclose(ends, expected)
 
@@ -67,7 +67,7 @@ def test_contact_sets_are_one_per_contact_and_contain_their_wrenches() -> None:
     grasp = examples.paper_triangle()
     ax = plot.plot_contact_sets(grasp)
     sets = drawn_sets(ax)
-    w = graspopt.primitive_wrenches(grasp)
+    w = graspopt.core.primitive_wrenches(grasp)
     assert len(sets) == grasp.n_contacts
     for verts, wi in zip(sets, w, strict=True):  # planar: the triangle {0, w_i1, w_i2}
         expected = {tuple(np.round(v, 9)) for v in np.vstack([np.zeros(3), wi])}
@@ -87,7 +87,7 @@ def test_wrench_set_facets_match_the_hull_reference(norm: str) -> None:
 def test_linf_vertices_are_sums_of_one_point_per_contact() -> None:
     grasp = examples.paper_triangle()
     (verts,) = drawn_sets(plot.plot_wrench_set(grasp, "linf"))
-    w = graspopt.primitive_wrenches(grasp)
+    w = graspopt.core.primitive_wrenches(grasp)
     options = [np.vstack([np.zeros(3), wi]) for wi in w]
     sums = np.array([a + b + c for a in options[0] for b in options[1] for c in options[2]])
     for v in verts:
@@ -109,7 +109,7 @@ def test_spatial_projection_contains_the_ball_section(norm: str, part: str) -> N
 def test_projection_of_the_force_part_is_the_projection_of_the_points() -> None:
     grasp = examples.sphere_tetrahedron(edges=6)
     points = plot.wrench_set_points(grasp, "l1", "force")
-    w = graspopt.primitive_wrenches(grasp)[..., :3].reshape(-1, 3)
+    w = graspopt.core.primitive_wrenches(grasp)[..., :3].reshape(-1, 3)
     assert points.shape == (w.shape[0] + 1, 3)
     np.testing.assert_allclose(points[1:], w)
 
@@ -160,8 +160,18 @@ def test_missing_matplotlib_names_the_install(monkeypatch: pytest.MonkeyPatch) -
         plot.plot_primitive_wrenches(examples.paper_triangle())
 
 
-def test_plot_plan_forwards_to_the_planner() -> None:
-    pytest.importorskip("graspopt.planning.figure")
+def test_plot_plan_shows_the_best_grasp(tmp_path: Path) -> None:
     result = graspopt.plan([(0, 0), (4, 0), (1, 3)], "three-jaw", method="hull")
-    fig = plot.plot_plan(result)
-    assert f"Q = {result.best.value:.4g}" in fig.axes[0].get_title()
+    fig = plot.plot_plan(result, path=tmp_path / "f.png")
+    title = fig.axes[0].get_title()
+    assert result.best is not None and result.best.kind in title
+    assert f"Q = {result.best.value:.4g}" in title
+    assert (tmp_path / "f.png").stat().st_size > 1000
+
+
+def test_plot_plan_without_matplotlib_gives_an_install_hint(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    monkeypatch.setitem(sys.modules, "matplotlib.figure", None)
+    with pytest.raises(MissingDependencyError, match="pip install matplotlib"):
+        plot.plot_plan(graspopt.plan([(0, 0), (3, 0), (3, 1), (0, 1)], method="hull"))

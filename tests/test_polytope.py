@@ -8,8 +8,9 @@ import numpy as np
 import pytest
 from scipy.spatial import ConvexHull
 
-from graspopt.quality import polytope
-from graspopt.quality.polytope import KERNELS, NOT_SEEN, InnerPolytope, cone_numpy
+from graspopt.methods import polytope
+from graspopt.methods.polytope import InnerPolytope
+from graspopt.methods.polytope_step import KERNELS, NOT_SEEN, step_numpy
 from tolerances import PLANE
 
 KERNEL_NAMES = sorted(KERNELS)
@@ -119,7 +120,7 @@ def test_the_seen_region_grows_only_from_the_seed(kernel: str) -> None:
 def test_numpy_kernel_reports_an_unseen_seed() -> None:
     poly = InnerPolytope(np.vstack([np.zeros(3), np.eye(3)]), kernel="numpy")
     poly._vertices[poly.n_vertices] = poly.interior
-    status = cone_numpy(
+    status = step_numpy(
         poly._vertices,
         poly._facets,
         poly._neighbors,

@@ -8,16 +8,9 @@ import pytest
 import graspopt
 import graspopt.examples
 from conftest import random_grasp
-from graspopt import (
-    DirectionProgram,
-    Grasp,
-    SolverError,
-    SolverNotFoundError,
-    SupportProgram,
-    quality,
-    resist,
-    support,
-)
+from graspopt import Grasp, SolverError, SolverNotFoundError, quality, resist
+from graspopt.core import support
+from graspopt.programs import DirectionProgram, SupportProgram
 from graspopt.solvers import get_backend
 from tolerances import CLOSED_FORM, CONE_BRACKET, ORDERING, solver_tolerance
 
@@ -125,7 +118,7 @@ def test_duals_give_a_supporting_hyperplane() -> None:
     CLOSED_FORM.assert_close(float(support(g, r.support_normal)[0]), r.support_value, "dual h(u)")
     assert np.isclose(r.support_normal @ (r.value * r.direction), r.support_value, rtol=1e-7)
     # the forces reach t d and respect the cones
-    w = graspopt.contact_wrench_basis(g)
+    w = graspopt.core.contact_wrench_basis(g)
     np.testing.assert_allclose(
         np.einsum("ipk,ik->p", w, r.local_forces), r.value * r.direction, atol=1e-8
     )
@@ -156,7 +149,7 @@ def test_resist_balances_the_wrench_inside_the_cones(norm: str, cone: str) -> No
     w = rng.normal(size=6) * 0.3
     r = resist(g, w, norm)
     assert r.feasible and r.status == "optimal"
-    B = graspopt.contact_wrench_basis(g)
+    B = graspopt.core.contact_wrench_basis(g)
     frame = np.concatenate([g.normals[:, None, :], g.tangents], axis=1)
     local = np.einsum("id,ikd->ik", r.forces, frame)  # (f_n, f_t1, f_t2)
     np.testing.assert_allclose(np.einsum("ipk,ik->p", B, local), -w, atol=1e-6)

@@ -13,9 +13,9 @@ import pytest
 from scipy.stats import gmean
 
 import graspopt
-from graspopt import examples, study
+from graspopt import MissingDependencyError, examples
 from graspopt.cli import main
-from graspopt.parallel import MissingDependencyError
+from graspopt.research import study
 from tolerances import EXACT_VS_HULL, ORDERING
 
 pd = pytest.importorskip("pandas")

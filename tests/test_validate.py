@@ -19,8 +19,9 @@ import pytest
 from scipy.spatial import ConvexHull
 
 import graspopt
-from graspopt import conventions, examples
-from graspopt.validate import (
+from graspopt import examples
+from graspopt.research import conventions
+from graspopt.research.validation import (
     Record,
     format_report,
     read_table,

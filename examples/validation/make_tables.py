@@ -1,7 +1,7 @@
 """Write the example validation tables of this folder.
 
 The numbers are what a hull-based tool following GraspIt!'s or Dex-Net's conventions would print,
-produced with graspopt's own convention machinery (:func:`graspopt.validate.tool_value`), with a few
+produced with graspopt's own convention machinery (:func:`graspopt.research.validation.tool_value`), with a few
 deliberate mistakes (a wrong edge count, the raw torque, the 0 left out of the L∞ sum, edges not
 cosine-weighted, -1 for a grasp without force closure) for ``graspopt validate`` to find.
 
@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 import graspopt
-from graspopt.validate import Record, declared_settings, tool_value, write_table
+from graspopt.research.validation import Record, declared_settings, tool_value, write_table
 
 HERE = Path(__file__).resolve().parent
 BOX = np.array([[x, y, z] for x in (-2, 2) for y in (-1.5, 1.5) for z in (-1, 1)], dtype=float)

@@ -6,8 +6,8 @@ from collections.abc import Callable
 
 import numpy as np
 
+from .core.grasp import Grasp, characteristic_length, torque_weight
 from .errors import InvalidGraspError
-from .grasp import Grasp, characteristic_length, torque_weight
 
 
 def paper_triangle(mu: float = 0.4) -> Grasp:

@@ -25,12 +25,12 @@ import multiprocessing
 import os
 import pickle
 import sys
-import time
 from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import ProcessPoolExecutor
-from typing import Any, TextIO, TypeVar
+from typing import Any, TypeVar
 
-from .errors import InvalidGraspError, MissingDependencyError, ParallelError
+from .errors import InvalidGraspError, ParallelError
+from .optional import optional_import
 
 T = TypeVar("T")
 R = TypeVar("R")
@@ -44,46 +44,14 @@ CHUNKS_PER_WORKER = 4
 CONNECT_TIMEOUT = 10.0
 """Seconds to wait for a Dask scheduler given by address."""
 
-DASK_EXTRA = 'pip install "graspopt[dask]"'
 
+def progress_bar(total: int, enabled: bool, unit: str = "item") -> Any:
+    """A tqdm bar on stderr with rate and ETA, or ``None`` when ``enabled`` is false."""
+    if not enabled:
+        return None
+    from tqdm.auto import tqdm
 
-class ProgressBar:
-    """A dependency-free one-line progress bar on stderr: ``[#####-----] 50/100  12.3 s``.
-
-    Examples
-    --------
-    >>> import io
-    >>> bar = ProgressBar(4, stream=io.StringIO(), width=4)
-    >>> bar.advance(2); bar.close()
-    >>> bar.stream.getvalue().splitlines()[-1].split()[0]
-    '[##--]'
-    """
-
-    def __init__(self, total: int, *, stream: TextIO | None = None, width: int = 30) -> None:
-        self.total = max(0, int(total))
-        self.done = 0
-        self.width = width
-        self.stream = sys.stderr if stream is None else stream
-        self.start = time.perf_counter()
-        self._draw()
-
-    def _draw(self) -> None:
-        filled = self.width if self.total == 0 else self.width * self.done // self.total
-        bar = "#" * filled + "-" * (self.width - filled)
-        elapsed = time.perf_counter() - self.start
-        self.stream.write(f"\r[{bar}] {self.done}/{self.total}  {elapsed:.1f} s")
-        self.stream.flush()
-
-    def advance(self, steps: int = 1) -> None:
-        """Count ``steps`` more units as done and redraw."""
-        self.done = min(self.total, self.done + steps)
-        self._draw()
-
-    def close(self) -> None:
-        """Finish the line."""
-        self._draw()
-        self.stream.write("\n")
-        self.stream.flush()
+    return tqdm(total=total, unit=unit, file=sys.stderr, dynamic_ncols=True)
 
 
 def _run_chunk(func: Callable[[T], R], chunk: Sequence[T]) -> list[R]:
@@ -122,15 +90,15 @@ def _check_positive(name: str, value: int | None) -> None:
         raise InvalidGraspError(f"{name} must be a positive integer or None, got {value!r}")
 
 
-def _collect(futures: Sequence[Any], progress: bool) -> list[Any]:
+def _collect(futures: Sequence[Any], sizes: Sequence[int], progress: bool) -> list[Any]:
     """Concatenate the chunk results of ``futures`` in order, advancing a bar per chunk."""
-    bar = ProgressBar(len(futures)) if progress else None
+    bar = progress_bar(sum(sizes), progress)
     results: list[Any] = []
     try:
-        for future in futures:
+        for future, size in zip(futures, sizes, strict=True):
             results.extend(future.result())
             if bar is not None:
-                bar.advance()
+                bar.update(size)
     finally:
         if bar is not None:
             bar.close()
@@ -138,14 +106,14 @@ def _collect(futures: Sequence[Any], progress: bool) -> list[Any]:
 
 
 def _serial(func: Callable[[T], R], items: Sequence[T], progress: bool) -> list[R]:
-    if not progress:
+    bar = progress_bar(len(items), progress)
+    if bar is None:
         return [func(item) for item in items]
-    bar = ProgressBar(len(items))
     try:
         results = []
         for item in items:
             results.append(func(item))
-            bar.advance()
+            bar.update()
         return results
     finally:
         bar.close()
@@ -160,7 +128,7 @@ def _local_pool(
         workers = min(processes, len(chunks))
         with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
             futures = [pool.submit(_run_chunk, func, chunk) for chunk in chunks]
-            results: list[R] = _collect(futures, progress)
+            results: list[R] = _collect(futures, [len(c) for c in chunks], progress)
     except (pickle.PicklingError, AttributeError, TypeError) as exc:
         if isinstance(exc, pickle.PicklingError) or "pickle" in str(exc).lower():
             raise ParallelError(
@@ -175,12 +143,7 @@ def _local_pool(
 
 def _dask_client(client: Any) -> tuple[Any, bool]:
     """A ``dask.distributed.Client`` for ``client`` and whether we created it (then we close it)."""
-    try:
-        from dask import distributed
-    except ImportError as exc:
-        raise MissingDependencyError(
-            f"running on a Dask cluster needs dask.distributed: {DASK_EXTRA}"
-        ) from exc
+    distributed = optional_import("dask.distributed", "running on a Dask cluster")
     if isinstance(client, str):
         try:
             return distributed.Client(client, timeout=CONNECT_TIMEOUT), True
@@ -212,7 +175,7 @@ def _dask(
         size = chunksize or default_chunksize(len(items), _dask_workers(dask_client))
         chunks = chunked(items, size)
         futures = [dask_client.submit(_run_chunk, func, chunk, pure=False) for chunk in chunks]
-        results: list[R] = _collect(futures, progress)
+        results: list[R] = _collect(futures, [len(c) for c in chunks], progress)
         return results
     finally:
         if owned:
@@ -278,10 +241,8 @@ def parallel_map(
 __all__ = [
     "CHUNKS_PER_WORKER",
     "SERIAL_BELOW",
-    "MissingDependencyError",
-    "ParallelError",
-    "ProgressBar",
     "chunked",
     "default_chunksize",
     "parallel_map",
+    "progress_bar",
 ]

@@ -11,7 +11,7 @@ from __future__ import annotations
 from .grippers import ThreeJawGripper, TwoJawGripper, as_gripper
 from .jaws import JawContact
 from .model import Candidate
-from .plan import SEARCHES, Plan, plan, sweep_orientations
+from .planner import SEARCHES, Plan, plan, sweep_orientations
 from .polygon import PlanarObject, as_planar_object
 
 __all__ = [

@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..contacts import FloatArray
+from ..core.arrays import FloatArray
 from ..errors import InvalidGraspError
 
 GRIPPER_NAMES = ("two-jaw", "three-jaw")

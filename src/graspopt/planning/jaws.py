@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..contacts import FloatArray
+from ..core.arrays import FloatArray
 from .polygon import PlanarObject
 from .sweep import Feature
 

@@ -14,9 +14,9 @@ from typing import Any
 
 import numpy as np
 
-from ..forcesets import ForceSet
-from ..grasp import Grasp
-from ..results import QualityResult
+from ..core.forcesets import ForceSet
+from ..core.grasp import Grasp
+from ..methods.result import QualityResult
 from . import three_jaw, two_jaw
 from .evaluate import evaluate
 from .grippers import Gripper, TwoJawGripper

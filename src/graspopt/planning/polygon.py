@@ -27,9 +27,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..contacts import FloatArray
+from ..core.arrays import FloatArray
+from ..core.grasp import characteristic_length, torque_weight
 from ..errors import InvalidGeometryError, InvalidGraspError
-from ..grasp import characteristic_length, torque_weight
 
 COLLINEAR_RTOL = 1e-9
 """A hull vertex whose turn (cross product of its two edges) is below this fraction of the squared

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..contacts import FloatArray
+from ..core.arrays import FloatArray
 from .polygon import PlanarObject
 
 ANGLE_TOL = 1e-9

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..contacts import FloatArray
+from ..core.arrays import FloatArray
 from .grippers import ThreeJawGripper
 from .jaws import EXTENT_RTOL, JawContact, Placement, clip_to_extent, jaw_direction, tangent_of
 from .polygon import PlanarObject

@@ -21,7 +21,7 @@ import math
 
 import numpy as np
 
-from ..contacts import FloatArray
+from ..core.arrays import FloatArray
 from .grippers import TwoJawGripper
 from .jaws import EXTENT_RTOL, JawContact, Placement, clip_to_extent, jaw_direction, tangent_of
 from .polygon import PlanarObject

@@ -23,7 +23,7 @@ from typing import Literal
 import numpy as np
 import scipy.sparse as sp
 
-from ..contacts import FloatArray
+from ..core.arrays import FloatArray
 from ..errors import SolverError
 
 ConeKind = Literal["zero", "nonneg", "soc"]

@@ -6,7 +6,7 @@ import clarabel
 import numpy as np
 import scipy.sparse as sp
 
-from ..contacts import FloatArray
+from ..core.arrays import FloatArray
 from .base import (
     FAILED,
     INACCURATE,

@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 import scipy.sparse as sp
 
-from ..contacts import FloatArray
+from ..core.arrays import FloatArray
 from ..errors import SolverError, SolverNotFoundError
 from .base import (
     FAILED,

@@ -10,18 +10,9 @@ import numpy as np
 import scipy.optimize
 import scipy.sparse as sp
 
-from ..contacts import FloatArray
+from ..core.arrays import FloatArray
 from ..errors import SolverError
-from .base import (
-    FAILED,
-    INFEASIBLE,
-    OPTIMAL,
-    UNBOUNDED,
-    Backend,
-    ConicProgram,
-    Session,
-    Solution,
-)
+from .base import FAILED, INFEASIBLE, OPTIMAL, UNBOUNDED, Backend, ConicProgram, Session, Solution
 
 _STATUS = {0: OPTIMAL, 2: INFEASIBLE, 3: UNBOUNDED}
 

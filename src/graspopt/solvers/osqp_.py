@@ -13,7 +13,7 @@ import numpy as np
 import osqp
 import scipy.sparse as sp
 
-from ..contacts import FloatArray
+from ..core.arrays import FloatArray
 from .base import (
     FAILED,
     INACCURATE,

@@ -1,0 +1,73 @@
+"""The ``graspopt`` command: the parser, and the one place that turns errors into exit codes."""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from collections.abc import Sequence
+from importlib.metadata import version
+
+from ..errors import GraspOptError
+from .demo_command import add_demo_command
+from .plan_command import add_plan_command
+from .quality_command import add_quality_command
+from .research_commands import add_research_commands
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of ``graspopt``."""
+    parser = argparse.ArgumentParser(
+        prog="graspopt", description="Grasp quality by linear and conic programming."
+    )
+    parser.add_argument("--version", action="version", version=f"graspopt {version('graspopt')}")
+    parser.add_argument(
+        "--debug", action="store_true", help="show the traceback of an error instead of one line"
+    )
+    sub = parser.add_subparsers(dest="command", required=True)
+    add_demo_command(sub)
+    add_quality_command(sub)
+    add_plan_command(sub)
+    add_research_commands(sub)
+    return parser
+
+
+EXIT_OK, EXIT_FINDINGS, EXIT_USAGE, EXIT_INTERNAL, EXIT_BROKEN_PIPE = 0, 1, 2, 3, 141
+"""Exit statuses: success; ran, and found what the command reports as a problem (an
+unexplained mismatch, no feasible grasp, rows that failed); bad input or usage; a bug in
+graspopt (the message asks for ``--debug``); the reader of standard output went away
+(``| head``), as a process killed by SIGPIPE would report."""
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``graspopt`` console script (see :data:`EXIT_OK` and the others)."""
+    args = build_parser().parse_args(argv)
+    try:
+        return int(args.run(args))
+    except BrokenPipeError:
+        _silence_stdout()
+        return EXIT_BROKEN_PIPE
+    except GraspOptError as exc:
+        if args.debug:
+            raise
+        print(f"graspopt: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    except Exception as exc:
+        if args.debug:
+            raise
+        print(
+            f"graspopt: internal error: {type(exc).__name__}: {exc} "
+            "(run again with --debug for the traceback, and please report it)",
+            file=sys.stderr,
+        )
+        return EXIT_INTERNAL
+
+
+def _silence_stdout() -> None:
+    """Point standard output at /dev/null, so flushing it at exit raises nothing more."""
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, sys.stdout.fileno())
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,207 @@
+"""The research commands of ``graspopt``: ``compare`` (solver studies) and ``validate``.
+
+:func:`add_research_commands` registers both on the ``graspopt`` parser; errors are
+:class:`~graspopt.GraspOptError` and are printed by :func:`graspopt.cli.main` without a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from typing import Any
+
+from ..research.conventions import CONVENTIONS
+from ..research.study import (
+    SUCCESS_RTOL,
+    SUITE_PATTERNS,
+    check_export_path,
+    export,
+    format_summary,
+    run_study,
+    suite,
+    summarize,
+)
+from ..research.validation.report import ATOL, RTOL, format_report, to_frame, validate
+from .output import progress_wanted
+
+
+def _floats(text: str) -> list[float]:
+    try:
+        return [float(t) for t in text.split(",") if t.strip()]
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(f"expected comma-separated numbers, got {text!r}") from exc
+
+
+def _scale_out(args: argparse.Namespace) -> dict[str, Any]:
+    return {"client": args.scheduler, "processes": args.processes}
+
+
+def _run_compare(args: argparse.Namespace) -> int:
+    from ..research.study import plan_runs
+
+    for path in (args.out, args.summary_out):
+        if path:
+            check_export_path(path)
+    the_suite = suite(args.suite, count=args.count, seed=args.seed)
+    norms = args.norms.split(",")
+    methods = args.methods.split(",")
+    solvers = args.solvers.split(",") if args.solvers else None
+    runs = plan_runs(
+        the_suite,
+        norms=norms,
+        methods=methods,
+        solvers=solvers or [None],
+        tolerances=args.tol or [None],
+        directions=args.directions,
+    )
+    print(
+        f"suite {the_suite.name}: {len(the_suite)} grasps, {len(runs)} runs "
+        f"({', '.join(methods)} × {', '.join(solvers or ['default solver'])} × {', '.join(norms)})",
+        file=sys.stderr,
+    )
+    table = run_study(
+        the_suite,
+        norms=norms,
+        methods=methods,
+        solvers=solvers,
+        tolerances=args.tol,
+        directions=args.directions,
+        reference=args.reference,
+        progress=progress_wanted(args.progress, len(runs)),
+        **_scale_out(args),
+    )
+    summary = summarize(table, rtol=args.rtol)
+    print(format_summary(summary))
+    errors = int((table["status"] == "error").sum())
+    if errors:
+        first = table.loc[table["status"] == "error", "message"].iloc[0]
+        print(f"\n{errors} run(s) failed; first: {first}", file=sys.stderr)
+    if args.out:
+        print(f"results: {export(table, args.out)}", file=sys.stderr)
+    if args.summary_out:
+        print(f"summary: {export(summary, args.summary_out)}", file=sys.stderr)
+    return 0
+
+
+def _run_validate(args: argparse.Namespace) -> int:
+    if args.out:
+        check_export_path(args.out)
+    results = validate(
+        args.table,
+        args.convention,
+        rtol=args.rtol,
+        atol=args.atol,
+        method=args.method,
+        pairs=not args.no_pairs,
+        **_scale_out(args),
+    )
+    if args.json:
+        print(json.dumps([v.row() for v in results], indent=1, default=str))
+    else:
+        print(format_report(results))
+    if args.out:
+        print(f"report: {export(to_frame(results), args.out)}", file=sys.stderr)
+    bad = [v for v in results if v.status in ("unexplained", "error")]
+    return 1 if bad else 0
+
+
+def _add_scale_out(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--processes",
+        type=int,
+        default=None,
+        metavar="N",
+        help="local worker processes (-1: all CPUs; default: in-process)",
+    )
+    parser.add_argument(
+        "--scheduler",
+        default=None,
+        metavar="tcp://HOST:8786",
+        help='run on this Dask scheduler (pip install "graspopt[dask]")',
+    )
+
+
+def add_compare_command(subparsers: Any) -> argparse.ArgumentParser:
+    """Register ``graspopt compare``."""
+    p = subparsers.add_parser(
+        "compare",
+        help="compare methods and solvers over a suite of grasps; print a summary table",
+        description="Run suite × norms × methods × solvers × tolerances and print a "
+        "qpbenchmark-style summary (success rate, shifted geometric mean of time normalised to "
+        "the best, error percentiles against the exact reference).",
+    )
+    p.add_argument(
+        "--suite",
+        default="default",
+        help=f"suite name or grasp file: {', '.join(SUITE_PATTERNS)} (default: default, seconds)",
+    )
+    p.add_argument("--count", type=int, default=None, help="grasps per μ in random families")
+    p.add_argument("--seed", type=int, default=None, help="override the suite's seed")
+    p.add_argument("--methods", default="exact,sampled", help="comma-separated (exact,sampled)")
+    p.add_argument(
+        "--solvers",
+        default=None,
+        help="comma-separated, e.g. clarabel,osqp,highs,cvxpy:ECOS (default: each method's own)",
+    )
+    p.add_argument("--norms", default="l1", help="comma-separated among l1,linf (default l1)")
+    p.add_argument(
+        "--tol", type=_floats, default=None, help="exact-method tolerances, e.g. 1e-9,1e-6"
+    )
+    p.add_argument("--directions", type=int, default=None, help="directions of the sampled method")
+    p.add_argument(
+        "--reference",
+        default="exact",
+        choices=["exact", "hull"],
+        help="how the reference value is computed (default exact)",
+    )
+    p.add_argument(
+        "--rtol",
+        type=float,
+        default=SUCCESS_RTOL,
+        help=f"relative error of a successful run (default {SUCCESS_RTOL:g})",
+    )
+    p.add_argument("--out", default=None, help="write the results table (.csv or .parquet)")
+    p.add_argument("--summary-out", default=None, help="write the summary (.csv or .parquet)")
+    bar = p.add_mutually_exclusive_group()
+    bar.add_argument("--progress", dest="progress", action="store_true", default=None)
+    bar.add_argument("--no-progress", dest="progress", action="store_false")
+    _add_scale_out(p)
+    p.set_defaults(run=_run_compare)
+    return p
+
+
+def add_validate_command(subparsers: Any) -> argparse.ArgumentParser:
+    """Register ``graspopt validate``."""
+    p = subparsers.add_parser(
+        "validate",
+        help="check Q values from hull-based tools (CSV/JSON) and explain mismatches",
+        description="Read grasps with externally computed Q values (schema: graspopt.validate) "
+        "and report, per grasp, graspopt's exact value, the difference and the likely cause of a "
+        "mismatch. Exit status 1 if any mismatch is unexplained or a row could not be read.",
+    )
+    p.add_argument("table", metavar="TABLE", help="a .csv or .json validation table")
+    p.add_argument(
+        "--convention",
+        default=None,
+        choices=sorted(CONVENTIONS),
+        help="treat every row with this tool's conventions (default: each row's source)",
+    )
+    p.add_argument("--rtol", type=float, default=RTOL, help=f"match tolerance (default {RTOL:g})")
+    p.add_argument("--atol", type=float, default=ATOL, help=f"absolute tolerance ({ATOL:g})")
+    p.add_argument("--method", default=None, help="graspopt method for our value (default exact)")
+    p.add_argument("--no-pairs", action="store_true", help="do not try pairs of causes")
+    p.add_argument("--json", action="store_true", help="print the report as JSON")
+    p.add_argument("--out", default=None, help="write the report (.csv or .parquet)")
+    _add_scale_out(p)
+    p.set_defaults(run=_run_validate)
+    return p
+
+
+def add_research_commands(subparsers: Any) -> None:
+    """Register ``compare`` and ``validate`` on ``graspopt``'s sub-command parsers."""
+    add_compare_command(subparsers)
+    add_validate_command(subparsers)
+
+
+__all__ = ["add_compare_command", "add_research_commands", "add_validate_command"]

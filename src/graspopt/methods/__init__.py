@@ -1,0 +1,35 @@
+"""Grasp quality measures: one module per method, one entry point.
+
+=========== ============================================================ =====================
+method      what                                                         answer
+=========== ============================================================ =====================
+``exact``   expanding inner polytope on the support function (default)   certified bracket
+``sampled`` minimum of the LQ program over a fixed direction set         upper bound
+``hull``    qhull on the paper's point sets (the reference)              exact, small problems
+=========== ============================================================ =====================
+
+:func:`quality` evaluates one grasp, :func:`quality_many` many; both return data
+(:class:`QualityResult`, :class:`QualityBatch`).
+"""
+
+from __future__ import annotations
+
+from .batch import QualityBatch, quality_many
+from .evaluation import DEFAULT_METHOD, METHODS, quality
+from .exact import exact_quality
+from .hull import HULL_POINT_LIMIT, hull_quality
+from .result import QualityResult
+from .sampled import sampled_quality
+
+__all__ = [
+    "DEFAULT_METHOD",
+    "HULL_POINT_LIMIT",
+    "METHODS",
+    "QualityBatch",
+    "QualityResult",
+    "exact_quality",
+    "hull_quality",
+    "quality",
+    "quality_many",
+    "sampled_quality",
+]

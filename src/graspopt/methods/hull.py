@@ -1,0 +1,161 @@
+r"""The convex-hull reference: the paper's construction, a thin wrapper over qhull.
+
+* :math:`W_{L_1} = \operatorname{conv}(\{0\} \cup \{w_{ij}\})`
+* :math:`W_{L_\infty} = W_1 \oplus \dots \oplus W_n`, :math:`W_i = \operatorname{conv}(\{0, w_{i1},
+  \dots, w_{im}\})` (the 0 must be in each :math:`W_i`: the bound is "at most 1", not "equal to 1").
+  Per-contact limits :math:`b_i` scale :math:`W_i` by :math:`b_i`.
+
+:math:`Q` is the smallest distance from the origin to a facet hyperplane, or 0 when the origin is
+not strictly inside (that includes wrench sets of lower dimension, where qhull would fail).
+
+The Minkowski sum has up to :math:`(m+1)^n` points; it is pruned to the hull's vertices after every
+contact, and refused with :class:`~graspopt.ProblemTooLargeError` once a step would exceed
+:data:`HULL_POINT_LIMIT` points. Use ``method="exact"`` beyond it.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+import numpy as np
+from scipy.spatial import ConvexHull, QhullError
+
+from ..core.arrays import FloatArray
+from ..core.forcesets import L1, ForceSet
+from ..core.grasp import Grasp
+from ..core.tolerances import FORCE_CLOSURE_RTOL, RANK_RTOL, null_direction
+from ..core.wrench import primitive_wrenches
+from ..errors import InvalidGraspError, ProblemTooLargeError
+from .result import QualityResult
+
+HULL_POINT_LIMIT = 200_000
+"""Largest point set (one Minkowski step before pruning) the hull reference accepts."""
+
+
+def _span(points: FloatArray) -> tuple[int, FloatArray]:
+    """Rank of the point set and an orthonormal basis (rows) of its linear span."""
+    _, sv, vt = np.linalg.svd(points, full_matrices=False)
+    if sv.size == 0 or sv[0] == 0:
+        return 0, vt[:0]
+    rank = int(np.sum(sv > RANK_RTOL * sv[0]))
+    return rank, vt[:rank]
+
+
+def prune_to_vertices(points: FloatArray) -> FloatArray:
+    """The points that are vertices of their convex hull (all points if qhull cannot tell).
+
+    The hull is taken inside the linear span of the points (they contain the origin), so
+    lower-dimensional partial Minkowski sums are pruned too.
+    """
+    rank, basis = _span(points)
+    if rank == 0:
+        return points[:1]
+    coords = points @ basis.T
+    if rank == 1:
+        return points[[int(np.argmin(coords[:, 0])), int(np.argmax(coords[:, 0]))]]
+    try:
+        return points[ConvexHull(coords).vertices]
+    except QhullError:
+        return np.unique(points, axis=0)
+
+
+def minkowski_points(sets: list[FloatArray], limit: int = HULL_POINT_LIMIT) -> FloatArray:
+    """Vertices of the Minkowski sum of the convex hulls of ``sets``, pruned after every step."""
+    acc = np.zeros((1, sets[0].shape[1]))
+    for i, pts in enumerate(sets):
+        size = acc.shape[0] * pts.shape[0]
+        if size > limit:
+            raise ProblemTooLargeError(
+                f"the hull reference would need {size:,} points after contact {i} "
+                f"(limit HULL_POINT_LIMIT = {limit:,}); use method='exact', which needs no hull"
+            )
+        acc = prune_to_vertices((acc[:, None, :] + pts[None, :, :]).reshape(-1, acc.shape[1]))
+    return acc
+
+
+def hull_points(
+    force_set: ForceSet, wrenches: FloatArray, limit: int = HULL_POINT_LIMIT
+) -> FloatArray:
+    """The point set whose convex hull is the wrench set of ``force_set`` (wrenches: (n, m, p))."""
+    n, _, p = wrenches.shape
+    zero = np.zeros((1, p))
+    if isinstance(force_set, L1):
+        return np.vstack([zero, wrenches.reshape(-1, p)])
+    limits = force_set.contact_limits(n)
+    if limits is None:
+        raise InvalidGraspError(
+            f"the hull reference handles the l1, linf and weighted force sets, not {force_set.name!r}; "
+            "use method='exact'"
+        )
+    return minkowski_points(
+        [np.vstack([zero, b * w]) for b, w in zip(limits, wrenches, strict=False)], limit
+    )
+
+
+def nearest_facet(points: FloatArray) -> tuple[float, FloatArray, dict[str, Any]]:
+    """Signed distance from the origin to the nearest facet hyperplane of ``conv(points)``.
+
+    Returns ``(q, normal, info)``: ``q > 0`` when the origin is strictly inside, and ``normal`` the
+    facet's outward unit normal (so ``normal . x <= q`` on the hull). A set of lower dimension gives
+    ``q = 0`` and a normal to its span.
+    """
+    p = points.shape[1]
+    rank, _ = _span(points)
+    info: dict[str, Any] = {"points": int(points.shape[0])}
+    if rank < p:
+        info["reason"] = f"the wrench set spans only {rank} of {p} dimensions"
+        return 0.0, null_direction(points), info
+    try:
+        hull = ConvexHull(points)
+    except QhullError as exc:  # precision trouble on an almost flat set: no force closure to trust
+        info["reason"] = f"qhull could not build the hull ({str(exc).splitlines()[0].strip()})"
+        return 0.0, null_direction(points), info
+    distances = -hull.equations[:, -1]
+    k = int(np.argmin(distances))
+    info["facets"] = int(distances.size)
+    info["vertices"] = int(hull.vertices.size)
+    return float(distances[k]), hull.equations[k, :-1].copy(), info
+
+
+def hull_quality(
+    grasp: Grasp, force_set: ForceSet, *, limit: int = HULL_POINT_LIMIT
+) -> QualityResult:
+    """Q by the convex hull of the wrench set (the reference every other method is checked against).
+
+    Parameters
+    ----------
+    grasp : Grasp
+        A grasp with polyhedral cones (``cone="pyramid"``, or any planar or frictionless grasp).
+    force_set : ForceSet
+        :class:`~graspopt.L1`, :class:`~graspopt.LInf` or :class:`~graspopt.Weighted`.
+    limit : int
+        Refuse when a Minkowski step would exceed this many points.
+    """
+    start = time.perf_counter()
+    if not grasp.is_polyhedral:
+        raise InvalidGraspError(
+            "the hull reference needs polyhedral friction cones: cone='exact' has infinitely many "
+            "generators. Use cone='pyramid' or method='exact'"
+        )
+    force_set.check(grasp.n_contacts)
+    wrenches = primitive_wrenches(grasp)
+    points = hull_points(force_set, wrenches, limit)
+    q, normal, info = nearest_facet(points)
+    scale = float(np.max(np.linalg.norm(wrenches, axis=2)))  # the exact method's scale too
+    closure = q > FORCE_CLOSURE_RTOL * max(scale, 1e-300)
+    if not closure:
+        info.setdefault("reason", "the origin is not strictly inside the wrench set")
+        q = 0.0
+    return QualityResult(
+        value=q,
+        lower=q,
+        upper=q,
+        force_closure=closure,
+        norm=force_set.name,
+        method="hull",
+        worst_direction=normal,
+        seconds=time.perf_counter() - start,
+        status="optimal" if closure else "not_force_closure",
+        details=info,
+    )

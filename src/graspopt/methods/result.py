@@ -1,0 +1,134 @@
+"""Results are data: frozen dataclasses that carry the value, its certificate and how it was got."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ..core.arrays import FloatArray
+
+
+@dataclass(frozen=True)
+class QualityResult:
+    """A grasp quality value and how it was obtained.
+
+    Attributes
+    ----------
+    value : float
+        The quality Q (0 when the grasp is not force closure).
+    lower, upper : float
+        A certified bracket ``lower <= Q <= upper``. Exact methods give ``lower == upper`` to
+        rounding; a sampled upper bound gives ``lower = 0`` unless a bound is known.
+    force_closure : bool
+        Whether the origin is certified to be strictly inside the wrench set (a method stopped
+        early, e.g. ``status="max_iterations"`` with ``lower = 0``, reports ``False``).
+    norm : str
+        The force set (``"l1"``, ``"linf"``, ``"weighted"``, ...).
+    method : str
+        ``"hull"``, ``"sampled"`` or ``"exact"``.
+    solver : str or None
+        The backend that solved the programs, or ``None`` for closed forms and qhull.
+    worst_direction : ndarray or None
+        Unit wrench direction along which the grasp is weakest: the normal of the facet (or
+        supporting hyperplane) of the wrench set nearest to the origin. For a grasp that is not
+        force closure, a direction ``u`` with ``u . w <= 0`` for every achievable wrench.
+    seconds : float
+        Wall time of the computation.
+    iterations : int
+        Iterations (or programs solved) of the method.
+    status : str
+        ``"optimal"``, ``"not_force_closure"``, ``"degenerate"``, ``"max_iterations"``, ...
+    details : dict
+        Method-specific information (facet counts, per-direction tables, the reason for Q = 0).
+    """
+
+    value: float
+    lower: float
+    upper: float
+    force_closure: bool
+    norm: str
+    method: str
+    solver: str | None = None
+    worst_direction: FloatArray | None = None
+    seconds: float = 0.0
+    iterations: int = 0
+    status: str = "optimal"
+    details: dict[str, Any] = field(default_factory=dict, compare=False, repr=False)
+
+    @property
+    def gap(self) -> float:
+        """Width ``upper - lower`` of the certified bracket."""
+        return self.upper - self.lower
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.details, Details):
+            object.__setattr__(self, "details", Details(self.details))
+
+    def check(self, rtol: float = 1e-9) -> None:
+        """Raise ``AssertionError`` unless the bracket is ordered and contains the value."""
+        slack = rtol * max(1.0, abs(self.upper))
+        assert self.lower <= self.value + slack, (self.lower, self.value)
+        assert self.value <= self.upper + slack, (self.value, self.upper)
+        if self.force_closure or self.status == "optimal":
+            assert self.force_closure == (self.value > 0), (self.force_closure, self.value)
+
+    def summary(self) -> dict[str, Any]:
+        """The scalar fields as a flat dict (a row of :meth:`QualityBatch.to_frame`)."""
+        return {
+            "value": self.value,
+            "lower": self.lower,
+            "upper": self.upper,
+            "gap": self.gap,
+            "force_closure": self.force_closure,
+            "status": self.status,
+            "norm": self.norm,
+            "method": self.method,
+            "solver": self.solver,
+            "iterations": self.iterations,
+            "seconds": self.seconds,
+        }
+
+    def __repr__(self) -> str:
+        bracket = (
+            ""
+            if self.gap <= 1e-12 * max(1.0, self.upper)
+            else f" in [{self.lower:.6g}, {self.upper:.6g}]"
+        )
+        solver = f", solver={self.solver!r}" if self.solver else ""
+        return (
+            f"QualityResult(Q={self.value:.6g}{bracket}, norm={self.norm!r}, method={self.method!r}"
+            f"{solver}, force_closure={self.force_closure}, status={self.status!r})"
+        )
+
+
+class Details(dict[str, Any]):
+    """A result's ``details``: a plain dict whose repr summarises long values.
+
+    Arrays show as ``<array (200, 6)>`` and long lists as ``<list of 200>``, so printing a result's
+    details never floods a notebook; the values themselves are untouched.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> Details(points=np.zeros((200, 6)), reason="ok")
+    {'points': <array (200, 6)>, 'reason': 'ok'}
+    """
+
+    def __repr__(self) -> str:
+        return "{" + ", ".join(f"{k!r}: {short_repr(v)}" for k, v in self.items()) + "}"
+
+
+SHORT_ITEMS = 8
+"""Lists and tuples up to this long are shown whole by :func:`short_repr`."""
+
+
+def short_repr(value: Any) -> str:
+    """A repr that never spells out a whole array or a long list."""
+    if isinstance(value, np.ndarray):
+        return repr(value) if value.size <= SHORT_ITEMS else f"<array {value.shape}>"
+    if isinstance(value, (list, tuple)) and len(value) > SHORT_ITEMS:
+        return f"<{type(value).__name__} of {len(value)}>"
+    text = repr(value)
+    return text if len(text) <= 200 else text[:120] + f"... ({len(text):,} characters)"

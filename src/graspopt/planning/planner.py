@@ -1,0 +1,274 @@
+r"""The planner's entry point :func:`plan` and its result :class:`Plan`."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+from dataclasses import asdict, dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ..core.arrays import check_option
+from ..core.forcesets import ForceSet, as_force_set
+from .continuous import optimise_interval
+from .evaluate import resolve_method
+from .grippers import Gripper, ThreeJawGripper, as_gripper
+from .model import Candidate, Model, rules
+from .polygon import PlanarObject, as_planar_object
+from .sweep import Feature, Interval, critical_orientations, features_at
+
+SEARCHES = ("candidates", "continuous")
+
+BOUNDARY_TOL = 1e-5
+"""A continuous optimum this close (radians) to an interval's end is at the end."""
+
+
+@dataclass(frozen=True, eq=False)
+class Plan:
+    """The ranked grasps of a polygon by a gripper.
+
+    Attributes
+    ----------
+    object : PlanarObject
+        The convex polygon planned on, with its centroid and torque weight.
+    gripper : TwoJawGripper or ThreeJawGripper
+    norm : str
+        The force set (``"l1"``, ``"linf"``, ...).
+    method : str
+        The quality method used (the library default when ``plan(method=None)``).
+    search : str
+        ``"candidates"`` or ``"continuous"``.
+    candidates : tuple of Candidate
+        Feasible candidates first, each group by decreasing Q (ties by orientation).
+    notes : tuple of str
+        What was assumed or changed (convex hull taken, checks skipped, ...).
+    seconds : float
+        Wall time of the plan.
+    """
+
+    object: PlanarObject
+    gripper: Gripper
+    norm: str
+    method: str
+    search: str
+    candidates: tuple[Candidate, ...]
+    notes: tuple[str, ...] = ()
+    seconds: float = 0.0
+    counts: dict[str, int] = field(default_factory=dict)
+
+    @property
+    def best(self) -> Candidate | None:
+        """The feasible candidate of largest Q, or ``None`` if no candidate is feasible."""
+        first = self.candidates[0] if self.candidates else None
+        return first if first is not None and first.feasible else None
+
+    @property
+    def feasible(self) -> tuple[Candidate, ...]:
+        """The feasible candidates, best first."""
+        return tuple(c for c in self.candidates if c.feasible)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain-data form (for ``graspopt plan --json``)."""
+        best = self.best
+        return {
+            "polygon": self.object.vertices.tolist(),
+            "centroid": self.object.centroid.tolist(),
+            "lam": self.object.lam,
+            "gripper": asdict(self.gripper),
+            "norm": self.norm,
+            "method": self.method,
+            "search": self.search,
+            "notes": list(self.notes),
+            "seconds": self.seconds,
+            "best": None if best is None else 0,
+            "candidates": [c.to_dict() for c in self.candidates],
+        }
+
+    def __repr__(self) -> str:
+        best = self.best
+        head = (
+            f"Plan({self.gripper.name}, {self.object.n}-gon, norm={self.norm!r}, "
+            f"search={self.search!r}"
+        )
+        n_feasible = len(self.feasible)
+        tail = f"best={best!r}" if best is not None else "no feasible grasp"
+        return f"{head}, {len(self.candidates)} candidates ({n_feasible} feasible), {tail})"
+
+
+def _sort_key(candidate: Candidate) -> tuple[bool, float, float]:
+    return (not candidate.feasible, -candidate.value, candidate.orientation_deg)
+
+
+def _interval_configurations(
+    obj: PlanarObject, gripper: Gripper, intervals: list[Interval]
+) -> list[tuple[float, tuple[Feature, ...], str]]:
+    """The paper's vertex configurations: the gripper rule's orientations inside each interval."""
+    configs = []
+    for iv in intervals:
+        feats = tuple(Feature("vertex", v) for v in iv.vertices)
+        configs += [(t, feats, "interval") for t in rules(gripper).interval_orientations(obj, iv)]
+    return configs
+
+
+def _continuous(
+    model: Model, intervals: list[Interval], ends: list[tuple[Candidate, Candidate]]
+) -> list[Candidate]:
+    """The best orientation inside each interval, unless a critical candidate at an end beats it.
+
+    A maximum found at an interval's end is the limit of the vertex contact, whose wrench set lies
+    in the edge contact's there, so the critical candidate (if feasible) is at least as good.
+    """
+    out = []
+    for iv, (left, right) in zip(intervals, ends, strict=True):
+        seeds = _seeds(model, iv)
+        best = optimise_interval(model, iv, seeds)
+        at_end = [
+            end
+            for end, theta in ((left, iv.lo), (right, iv.hi))
+            if abs(_raw_orientation(best.orientation, model.gripper.period, iv.lo) - theta)
+            <= BOUNDARY_TOL
+        ]
+        if any(end.feasible and end.value >= best.value for end in at_end):
+            continue
+        out.append(best)
+    return out
+
+
+def _seeds(model: Model, interval: Interval) -> Sequence[float]:
+    """Orientations the continuous search must try: those of ``search="candidates"``.
+
+    So a continuous plan is never worse than the candidates plan of the same gripper.
+    """
+    return list(rules(model.gripper).interval_orientations(model.obj, interval))
+
+
+def _raw_orientation(theta: float, period: float, lo: float) -> float:
+    """``theta`` unwrapped by whole periods to the range of an interval starting at ``lo``."""
+    while theta < lo - BOUNDARY_TOL:
+        theta += period
+    return theta
+
+
+def _notes(obj: PlanarObject, gripper: Gripper) -> list[str]:
+    notes = list(obj.notes)
+    if isinstance(gripper, ThreeJawGripper) and gripper.finger_length is None:
+        notes.append("finger_length not given: the collision and jaw-extent tests are skipped")
+    return notes
+
+
+def plan(
+    polygon: Any,
+    gripper: str | Gripper = "two-jaw",
+    norm: str | ForceSet = "l1",
+    search: str = "candidates",
+    method: str | None = None,
+    *,
+    lam: float | None = None,
+    mu: float | None = None,
+    **quality_options: Any,
+) -> Plan:
+    r"""Plan grasps of a polygon with a two-jaw or three-jaw gripper (paper §5) and rank them by Q.
+
+    Parameters
+    ----------
+    polygon : shapely Polygon, sequence of (x, y), WKT, GeoJSON, or a path to a shape file
+        The object; a non-convex polygon is planned on its convex hull (noted in the plan).
+    gripper : "two-jaw", "three-jaw", TwoJawGripper or ThreeJawGripper
+    norm : "l1", "linf" or ForceSet
+        The force bound (the paper plans with L1).
+    search : "candidates" or "continuous"
+        ``"candidates"``: the paper's finite set (a jaw flush with each edge; the vertex
+        configurations). ``"continuous"``: the critical candidates plus, in every interval between
+        critical orientations, the orientation of largest Q found by
+        :func:`~graspopt.planning.continuous.optimise_interval`.
+    method : str, optional
+        Quality method; ``None`` takes ``graspopt.quality.DEFAULT_METHOD`` at call time.
+    lam : float, optional
+        Torque weight; default :math:`1/\rho^2`, :math:`\rho` the largest centroid-vertex distance.
+    mu : float, optional
+        Friction coefficient, overriding the gripper's.
+    **quality_options
+        Passed to the quality method.
+
+    Returns
+    -------
+    Plan
+        Candidates sorted feasible first, by decreasing Q; ``plan.best`` is the first feasible one.
+
+    Examples
+    --------
+    >>> import graspopt
+    >>> p = graspopt.plan([(0, 0), (2, 0), (2, 1), (0, 1)], "two-jaw", method="hull")
+    >>> [c.kind for c in p.candidates]
+    ['edge-edge', 'edge-edge', 'vertex-vertex', 'vertex-vertex']
+    >>> p.best.contacts[0].points.tolist(), p.best.contacts[1].points.tolist()
+    ([[2.0, 0.0], [2.0, 1.0]], [[0.0, 1.0], [0.0, 0.0]])
+    """
+    start = time.perf_counter()
+    obj = as_planar_object(polygon, lam=lam)
+    grip = as_gripper(gripper, mu=mu)
+    check_option("search", search, SEARCHES)
+    force_set = as_force_set(norm)
+    method_name = resolve_method(method)
+    model = Model(obj, grip, norm, method_name, dict(quality_options))
+    criticals, intervals = critical_orientations(obj, grip.jaw_angles, grip.period)
+    configs = [(c.theta, c.features, "critical") for c in criticals]
+    if search == "candidates":
+        configs += _interval_configurations(obj, grip, intervals)
+    candidates = model.candidates(configs)
+    if search == "continuous":
+        n = len(criticals)
+        ends = [(candidates[i], candidates[(i + 1) % n]) for i in range(n)]
+        candidates += _continuous(model, intervals, ends)
+    ranked = tuple(sorted(candidates, key=_sort_key))
+    counts = {"critical": len(criticals), "intervals": len(intervals), "candidates": len(ranked)}
+    return Plan(
+        obj,
+        grip,
+        force_set.name,
+        method_name,
+        search,
+        ranked,
+        tuple(_notes(obj, grip)),
+        time.perf_counter() - start,
+        counts,
+    )
+
+
+def sweep_orientations(
+    polygon: Any,
+    gripper: str | Gripper = "two-jaw",
+    orientations: int | Sequence[float] = 720,
+    norm: str | ForceSet = "l1",
+    method: str | None = None,
+    *,
+    lam: float | None = None,
+    mu: float | None = None,
+) -> list[Candidate]:
+    """Evaluate the same gripper model at many orientations (a brute-force check of :func:`plan`).
+
+    Parameters
+    ----------
+    orientations : int or sequence of float
+        A number of orientations spread evenly over the gripper's period, or the orientations
+        (radians) themselves. The touched features are found directly at each one.
+
+    Returns
+    -------
+    list of Candidate
+        In the order of the orientations, with ``source="sweep"``.
+    """
+    obj = as_planar_object(polygon, lam=lam)
+    grip = as_gripper(gripper, mu=mu)
+    as_force_set(norm)  # a bad norm fails here, before any work
+    model = Model(obj, grip, norm, resolve_method(method))
+    if isinstance(orientations, (int, np.integer)):
+        thetas = list(np.arange(int(orientations)) * grip.period / int(orientations))
+    else:
+        thetas = [float(t) for t in orientations]
+    configs = [(float(t), features_at(obj, grip.jaw_angles, float(t)), "sweep") for t in thetas]
+    return model.candidates(configs)
+
+
+__all__ = ["BOUNDARY_TOL", "SEARCHES", "Plan", "plan", "sweep_orientations"]

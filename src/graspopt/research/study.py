@@ -1,0 +1,651 @@
+r"""Solver-comparison studies: named seeded suites, tidy results, qpbenchmark-style summaries.
+
+A **suite** is a named, seeded, reproducible set of grasps (:func:`suite`):
+
+==========================  ===================================================================
+name                        grasps
+==========================  ===================================================================
+``spatial-NxM``             N random contacts on the unit sphere, M pyramid edges, for each
+                            :math:`\mu` in :data:`MU_VALUES` (``count`` grasps per :math:`\mu`);
+                            ``spatial-NxM-mu0.5`` for one :math:`\mu`
+``planar-N``                N random contacts on the unit circle, likewise
+``random``                  a grid: contacts {3, 4, 6} × edges {4, 8} × :math:`\mu` {0.3, 0.8},
+                            planar and spatial
+``planner-two-jaw``,        every candidate grasp the planner (:func:`graspopt.plan`) generates
+``planner-three-jaw``       for a few regular and irregular polygons
+``default``                 a small mix (planar-3, spatial-4x8, the paper's examples) that a
+                            study runs through in seconds
+a ``.json``/``.csv`` path   a user's grasps, in the validation-table schema of
+                            :mod:`graspopt.validate` (``reported_q`` optional)
+==========================  ===================================================================
+
+A **study** (:func:`run_study`) evaluates suite × norms × methods × solvers × tolerances and
+returns a tidy :class:`pandas.DataFrame`, one row per evaluation, with the columns of
+:data:`COLUMNS`: the grasp's id, the method, solver and tolerance, ``value``, ``lower``,
+``upper``, ``seconds``, ``status``, and ``error = value - reference`` against the exact reference
+(``method="exact"`` with its closed forms, or the hull if asked).
+
+The **summary** (:func:`summarize`) follows qpbenchmark: per (norm, method, solver, tol),
+
+* ``success_rate``: the percentage of runs that returned without error and within ``rtol`` of the
+  reference (a sampled upper bound counts as a success only if it is that close);
+* ``time_sgm``: the shifted geometric mean of the time,
+  :math:`\bigl(\prod_k (t_k + s)\bigr)^{1/K} - s` with shift :math:`s` = :data:`TIME_SHIFT`,
+  failed runs counted at :data:`FAIL_TIME_FACTOR` times the slowest run of the study;
+* ``time_ratio``: ``time_sgm`` divided by the best ``time_sgm`` of the same norm (the best is 1);
+* ``time_raw``: the shifted geometric mean of the time of the runs that returned, with no charge
+  for inaccuracy (a sampled upper bound is never exact, so its ``time_sgm`` is mostly charges);
+* ``error_p50``, ``error_p90``, ``error_p99``, ``error_max``: percentiles of the relative error
+  :math:`|Q - Q_\text{ref}| / \max(Q_\text{ref}, \text{tiny})` over the runs that returned.
+
+Examples
+--------
+>>> from graspopt.study import suite, run_study, summarize
+>>> s = suite("planar-3", count=2)
+>>> len(s), s.ids[0]
+(6, 'planar-3/mu0.3/0')
+>>> df = run_study(s, methods=["exact", "hull"])
+>>> sorted(df["method"].unique())
+['exact', 'hull']
+>>> float(summarize(df).loc[("l1", "hull", "qhull", "-"), "success_rate"])
+100.0
+"""
+
+from __future__ import annotations
+
+import math
+import re
+import time
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..core.grasp import Grasp
+from ..errors import GraspOptError, InvalidGraspError
+from ..optional import optional_import
+from ..parallel import parallel_map
+
+MU_VALUES = (0.3, 0.6, 1.0)
+"""Friction coefficients of the random families."""
+
+DEFAULT_COUNT = 10
+"""Grasps per friction value in a random family."""
+
+NORMAL_TILT = 0.4
+"""Standard deviation of the random tilt added to the inward normals of random grasps."""
+
+TIME_SHIFT = 1e-3
+"""Shift (seconds) of the shifted geometric mean of times."""
+
+FAIL_TIME_FACTOR = 10.0
+"""A failed run counts at this many times the slowest run of the study."""
+
+SUCCESS_RTOL = 1e-6
+"""Relative error to the reference within which a run counts as a success."""
+
+PERCENTILES = (50, 90, 99)
+
+COLUMNS = (
+    "suite",
+    "grasp",
+    "dim",
+    "n_contacts",
+    "edges",
+    "mu",
+    "norm",
+    "method",
+    "solver",
+    "tol",
+    "value",
+    "lower",
+    "upper",
+    "seconds",
+    "iterations",
+    "status",
+    "force_closure",
+    "reference",
+    "error",
+    "rel_error",
+    "message",
+)
+"""Columns of the study table."""
+
+NO_SOLVER = {"exact": "closed-form", "hull": "qhull", "sampled": "default"}
+"""What the ``solver`` column says when a method runs without an explicit solver."""
+
+
+# -- suites -------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True, eq=False)
+class Suite:
+    """A named, reproducible set of grasps."""
+
+    name: str
+    grasps: tuple[Grasp, ...]
+    ids: tuple[str, ...]
+    description: str = ""
+
+    def __post_init__(self) -> None:
+        if len(self.grasps) != len(self.ids):
+            raise InvalidGraspError("a suite needs one id per grasp")
+        if len(set(self.ids)) != len(self.ids):
+            raise InvalidGraspError(f"suite {self.name!r} has duplicate grasp ids")
+
+    def __len__(self) -> int:
+        return len(self.grasps)
+
+    def __iter__(self) -> Any:
+        return iter(zip(self.ids, self.grasps, strict=True))
+
+    def __repr__(self) -> str:
+        return f"Suite({self.name!r}, {len(self)} grasps)"
+
+
+def _seed(name: str) -> int:
+    """A stable seed from a suite name (not Python's salted ``hash``)."""
+    return int.from_bytes(name.encode(), "little") % (2**32)
+
+
+def random_grasp(rng: np.random.Generator, n: int, dim: int, mu: float, edges: int = 8) -> Grasp:
+    """Contacts on the unit sphere (circle) with normals pointing inwards, tilted at random."""
+    points = rng.normal(size=(n, dim))
+    points /= np.linalg.norm(points, axis=1, keepdims=True)
+    normals = -points + NORMAL_TILT * rng.normal(size=(n, dim))
+    return Grasp(points, normals, mu, edges=edges)
+
+
+def random_family(
+    n: int,
+    dim: int,
+    *,
+    edges: int = 8,
+    mus: Sequence[float] = MU_VALUES,
+    count: int = DEFAULT_COUNT,
+    seed: int | None = None,
+    name: str | None = None,
+) -> Suite:
+    """``count`` random grasps per friction value (see :func:`random_grasp`), seeded."""
+    label = name or (f"spatial-{n}x{edges}" if dim == 3 else f"planar-{n}")
+    rng = np.random.default_rng(_seed(label) if seed is None else seed)
+    grasps, ids = [], []
+    for mu in mus:
+        for k in range(count):
+            grasps.append(random_grasp(rng, n, dim, mu, edges))
+            ids.append(f"{label}/mu{mu:g}/{k}")
+    kind = "spatial" if dim == 3 else "planar"
+    return Suite(label, tuple(grasps), tuple(ids), f"{kind}, {n} contacts, μ in {list(mus)}")
+
+
+def _grid(count: int, seed: int | None) -> Suite:
+    grasps: list[Grasp] = []
+    ids: list[str] = []
+    for dim in (2, 3):
+        for n in (3, 4, 6):
+            for edges in (4, 8) if dim == 3 else (2,):
+                fam = random_family(
+                    n,
+                    dim,
+                    edges=max(edges, 3),
+                    mus=(0.3, 0.8),
+                    count=count,
+                    seed=seed,
+                    name=f"{'spatial' if dim == 3 else 'planar'}-{n}x{edges}",
+                )
+                grasps += fam.grasps
+                ids += fam.ids
+    return Suite("random", tuple(grasps), tuple(ids), "contacts × edges × μ grid")
+
+
+PLANNER_POLYGONS: dict[str, list[tuple[float, float]]] = {
+    "triangle": [(0, 0), (4, 0), (1, 3)],
+    "rectangle": [(0, 0), (3, 0), (3, 1), (0, 1)],
+    "pentagon": [(math.cos(2 * math.pi * k / 5), math.sin(2 * math.pi * k / 5)) for k in range(5)],
+    "irregular": [(0, 0), (2.5, -0.4), (3.2, 1.1), (1.9, 2.4), (0.3, 1.8)],
+}
+"""Polygons whose planner candidates make the ``planner-*`` suites."""
+
+
+def _planner(gripper: str) -> Suite:
+    from ..planning import plan
+
+    grasps, ids = [], []
+    for shape, coords in PLANNER_POLYGONS.items():
+        result = plan(coords, gripper, method="hull")
+        for k, cand in enumerate(result.candidates):
+            grasps.append(cand.grasp)
+            ids.append(f"planner-{gripper}/{shape}/{k}-{cand.kind}")
+    return Suite(f"planner-{gripper}", tuple(grasps), tuple(ids), "planner candidates")
+
+
+def from_file(path: str | Path) -> Suite:
+    """A user's grasps from a ``.json`` or ``.csv`` file in the validation-table schema.
+
+    Each row's conventions (``torque``, ``lam``, ``edges``, ...) are applied as
+    :func:`graspopt.validate.declared_settings` reads them; ``reported_q`` may be left out.
+    """
+    from .validation import declared_settings, read_table
+    from .validation.hypotheses import grasp_and_force_set
+
+    records = read_table(path, reported_required=False)
+    grasps = [grasp_and_force_set(r, declared_settings(r))[0] for r in records]
+    return Suite(Path(path).stem, tuple(grasps), tuple(r.id for r in records), f"file {path}")
+
+
+def _default(count: int | None) -> Suite:
+    from .. import examples
+
+    parts = [
+        random_family(3, 2, count=count or 2),
+        random_family(4, 3, edges=8, count=count or 2),
+    ]
+    grasps = [g for s in parts for g in s.grasps]
+    ids = [i for s in parts for i in s.ids]
+    for name in ("paper-triangle", "sphere-tetrahedron", "antipodal-pair"):
+        grasps.append(examples.example(name))
+        ids.append(f"example/{name}")
+    return Suite("default", tuple(grasps), tuple(ids), "a small mix for quick comparisons")
+
+
+SUITE_PATTERNS = (
+    "default",
+    "random",
+    "spatial-NxM[-muX]",
+    "planar-N[-muX]",
+    "planner-two-jaw",
+    "planner-three-jaw",
+    "PATH.json|PATH.csv",
+)
+
+
+def suite(name: str, *, count: int | None = None, seed: int | None = None) -> Suite:
+    """A named suite (see the module docstring for the names).
+
+    Parameters
+    ----------
+    name : str
+    count : int, optional
+        Grasps per friction value of the random families (default :data:`DEFAULT_COUNT`; the
+        ``default`` suite uses 2).
+    seed : int, optional
+        Override the seed derived from the name.
+
+    Examples
+    --------
+    >>> s = suite("spatial-4x8-mu0.5", count=3)
+    >>> [g.n_contacts for g in s.grasps], s.grasps[0].edges
+    ([4, 4, 4], 8)
+    """
+    if count is not None and (isinstance(count, bool) or count < 1):
+        raise InvalidGraspError(f"count must be a positive integer, got {count!r}")
+    key = name.strip()
+    if key.lower().endswith((".json", ".csv")):
+        return from_file(key)
+    key = key.lower()
+    if key == "default":
+        return _default(count)
+    if key == "random":
+        return _grid(count or 2, seed)
+    if key in ("planner-two-jaw", "planner-three-jaw"):
+        return _planner(key.removeprefix("planner-"))
+    match = re.fullmatch(
+        r"(spatial)-(\d+)x(\d+)(?:-mu([0-9.]+))?|(planar)-(\d+)(?:-mu([0-9.]+))?", key
+    )
+    if match is None:
+        raise InvalidGraspError(f"unknown suite {name!r}; use one of {', '.join(SUITE_PATTERNS)}")
+    if match.group(1):
+        n, edges, mu = int(match.group(2)), int(match.group(3)), match.group(4)
+        dim = 3
+    else:
+        n, edges, mu = int(match.group(6)), 8, match.group(7)
+        dim = 2
+    mus = (float(mu),) if mu else MU_VALUES
+    return random_family(
+        n, dim, edges=edges, mus=mus, count=count or DEFAULT_COUNT, seed=seed, name=key
+    )
+
+
+# -- running a study ----------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Run:
+    """One evaluation of a study: a grasp, a norm and a method configuration."""
+
+    suite: str
+    grasp_id: str
+    grasp: Grasp
+    norm: str
+    method: str
+    solver: str | None = None
+    tol: float | None = None
+    options: dict[str, Any] = field(default_factory=dict)
+
+
+def evaluate(run: Run) -> dict[str, Any]:
+    """Evaluate one run; any graspopt error becomes a row with ``status="error"``."""
+    from ..methods.evaluation import quality
+
+    g = run.grasp
+    row: dict[str, Any] = {
+        "suite": run.suite,
+        "grasp": run.grasp_id,
+        "dim": g.dim,
+        "n_contacts": g.n_contacts,
+        "edges": g.edges if g.dim == 3 else 2,
+        "mu": float(np.mean(g.mu)),
+        "norm": run.norm,
+        "method": run.method,
+        "solver": run.solver or NO_SOLVER.get(run.method, "default"),
+        "tol": "-" if run.tol is None else f"{run.tol:g}",
+    }
+    options = dict(run.options)
+    if run.solver is not None:
+        options["solver"] = run.solver
+    if run.tol is not None:
+        options["tol"] = run.tol
+    start = time.perf_counter()
+    try:
+        result = quality(g, run.norm, method=run.method, **options)
+    except GraspOptError as exc:
+        row.update(
+            value=math.nan,
+            lower=math.nan,
+            upper=math.nan,
+            seconds=time.perf_counter() - start,
+            iterations=0,
+            status="error",
+            force_closure=None,
+            message=f"{type(exc).__name__}: {exc}",
+        )
+        return row
+    row.update(
+        value=result.value,
+        lower=result.lower,
+        upper=result.upper,
+        seconds=result.seconds or (time.perf_counter() - start),
+        iterations=result.iterations,
+        status=result.status,
+        force_closure=result.force_closure,
+        message="",
+    )
+    return row
+
+
+def _call(run: Run) -> dict[str, Any]:
+    """Top-level (picklable) entry point for :func:`~graspopt.parallel.parallel_map`."""
+    return evaluate(run)
+
+
+def _split(values: str | Iterable[Any] | None) -> list[Any]:
+    if values is None:
+        return [None]
+    if isinstance(values, str):
+        return [v.strip() for v in values.split(",") if v.strip()]
+    out = list(values)
+    return out or [None]
+
+
+def check_solvers(solvers: Sequence[str | None]) -> None:
+    """Raise :class:`~graspopt.SolverNotFoundError` for a solver that is not installed."""
+    from ..errors import SolverNotFoundError
+    from ..solvers import available_solvers
+
+    installed = available_solvers()
+    for s in solvers:
+        if s is not None and s not in installed:
+            raise SolverNotFoundError(
+                f"solver {s!r} is not available; installed: {', '.join(installed)}"
+            )
+
+
+def plan_runs(
+    the_suite: Suite,
+    *,
+    norms: Sequence[str] = ("l1",),
+    methods: Sequence[str] = ("exact",),
+    solvers: Sequence[str | None] = (None,),
+    tolerances: Sequence[float | None] = (None,),
+    directions: int | None = None,
+) -> list[Run]:
+    """Every run of a study; solvers apply to ``exact`` and ``sampled``, tolerances to ``exact``.
+
+    ``hull`` runs once per grasp and norm whatever the solvers and tolerances.
+    """
+    from ..methods.evaluation import METHODS
+
+    for m in methods:
+        if m not in METHODS:
+            raise InvalidGraspError(f"method {m!r} is unknown; choose among {', '.join(METHODS)}")
+    check_solvers(solvers)
+    runs = []
+    for grasp_id, grasp in the_suite:
+        for norm in norms:
+            for method in methods:
+                method_solvers = solvers if method in ("exact", "sampled") else [None]
+                method_tols = tolerances if method == "exact" else [None]
+                options = {"directions": directions} if method == "sampled" and directions else {}
+                for solver in method_solvers:
+                    for tol in method_tols:
+                        runs.append(
+                            Run(the_suite.name, grasp_id, grasp, norm, method, solver, tol, options)
+                        )
+    return runs
+
+
+def _references(
+    the_suite: Suite, norms: Sequence[str], reference: str, **parallel: Any
+) -> dict[tuple[str, str], float]:
+    runs = [Run(the_suite.name, i, g, n, reference) for i, g in the_suite for n in norms]
+    rows = parallel_map(_call, runs, **parallel)
+    return {(r["grasp"], r["norm"]): r["value"] for r in rows}
+
+
+def run_study(
+    the_suite: Suite | str,
+    *,
+    norms: str | Sequence[str] = ("l1",),
+    methods: str | Sequence[str] = ("exact",),
+    solvers: str | Sequence[str | None] | None = None,
+    tolerances: Sequence[float | None] | None = None,
+    directions: int | None = None,
+    reference: str = "exact",
+    client: Any = None,
+    processes: int | None = None,
+    progress: bool = False,
+) -> Any:
+    """Run suite × norms × methods × solvers × tolerances and return the tidy table.
+
+    Parameters
+    ----------
+    the_suite : Suite or str
+        A suite or its name (:func:`suite`).
+    norms, methods, solvers : str (comma-separated) or sequence
+        ``solvers=None`` runs each method with its default.
+    tolerances : sequence of float, optional
+        ``tol=`` values for the exact method (default: its own).
+    directions : int, optional
+        Directions of the sampled method (default: its own).
+    reference : {"exact", "hull"}
+        How the reference value of each grasp is computed (default solver and tolerance).
+    client, processes, progress
+        Run on a Dask cluster or a local pool (:func:`graspopt.parallel.parallel_map`).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per run, the columns of :data:`COLUMNS`.
+    """
+    import pandas as pd
+
+    s = suite(the_suite) if isinstance(the_suite, str) else the_suite
+    norm_list = [str(n) for n in _split(norms)]
+    runs = plan_runs(
+        s,
+        norms=norm_list,
+        methods=[str(m) for m in _split(methods)],
+        solvers=_split(solvers),
+        tolerances=list(tolerances) if tolerances else [None],
+        directions=directions,
+    )
+    parallel = {"client": client, "processes": processes}
+    refs = _references(s, norm_list, reference, **parallel)
+    rows = parallel_map(_call, runs, progress=progress, **parallel)
+    for row in rows:
+        ref = refs[(row["grasp"], row["norm"])]
+        row["reference"] = ref
+        row["error"] = row["value"] - ref
+        row["rel_error"] = abs(row["error"]) / max(abs(ref), 1e-12)
+    return pd.DataFrame(rows, columns=list(COLUMNS))
+
+
+# -- summary ------------------------------------------------------------------------------------
+
+
+def shifted_geometric_mean(values: Sequence[float], shift: float = TIME_SHIFT) -> float:
+    r"""The shifted geometric mean :math:`\bigl(\prod_k (v_k + s)\bigr)^{1/K} - s`.
+
+    Examples
+    --------
+    >>> round(shifted_geometric_mean([1.0, 4.0], shift=0.0), 12)
+    2.0
+    """
+    arr = np.asarray(values, dtype=float)
+    if arr.size == 0:
+        return math.nan
+    return float(np.exp(np.mean(np.log(arr + shift))) - shift)
+
+
+GROUP = ["norm", "method", "solver", "tol"]
+
+
+def summarize(table: Any, *, rtol: float = SUCCESS_RTOL, shift: float = TIME_SHIFT) -> Any:
+    """The qpbenchmark-style summary of a study table (see the module docstring).
+
+    Returns a DataFrame indexed by (norm, method, solver, tol) with columns ``runs``,
+    ``success_rate`` (%), ``time_sgm`` (s), ``time_ratio``, ``time_raw`` (s), ``error_p50``,
+    ``error_p90``, ``error_p99`` and ``error_max``.
+    """
+    import pandas as pd
+
+    df = table.copy()
+    ok = df["status"] != "error"
+    close = df["rel_error"] <= rtol
+    df["success"] = ok & (close | df["reference"].isna())
+    slowest = float(df.loc[ok, "seconds"].max()) if ok.any() else 1.0
+    df["charged"] = np.where(df["success"], df["seconds"], FAIL_TIME_FACTOR * slowest)
+    rows = []
+    for key, group in df.groupby(GROUP, sort=True):
+        errors = group.loc[group["status"] != "error", "rel_error"].to_numpy(dtype=float)
+        errors = errors[np.isfinite(errors)]
+        row = dict(zip(GROUP, key, strict=True))
+        row["runs"] = len(group)
+        row["success_rate"] = 100.0 * float(group["success"].mean())
+        row["time_sgm"] = shifted_geometric_mean(group["charged"].to_numpy(), shift)
+        returned = group.loc[group["status"] != "error", "seconds"].to_numpy(dtype=float)
+        row["time_raw"] = shifted_geometric_mean(returned, shift)
+        for p in PERCENTILES:
+            row[f"error_p{p}"] = float(np.percentile(errors, p)) if errors.size else math.nan
+        row["error_max"] = float(errors.max()) if errors.size else math.nan
+        rows.append(row)
+    out = pd.DataFrame(rows)
+    best = out.groupby("norm")["time_sgm"].transform("min")
+    out.insert(out.columns.get_loc("time_sgm") + 1, "time_ratio", out["time_sgm"] / best)
+    return out.set_index(GROUP)
+
+
+def format_summary(summary: Any) -> str:
+    """The summary as a plain-text table (for the command line and the README)."""
+    header = [
+        "norm",
+        "method",
+        "solver",
+        "tol",
+        "runs",
+        "success %",
+        "time (sgm)",
+        "ratio",
+        "raw time",
+        "err p50",
+        "err p90",
+        "err p99",
+    ]
+    lines = []
+    body = []
+    for key, r in summary.iterrows():
+        body.append(
+            [
+                *map(str, key),
+                str(int(r["runs"])),
+                f"{r['success_rate']:.1f}",
+                _seconds(r["time_sgm"]),
+                f"{r['time_ratio']:.2f}",
+                _seconds(r["time_raw"]),
+                f"{r['error_p50']:.1e}",
+                f"{r['error_p90']:.1e}",
+                f"{r['error_p99']:.1e}",
+            ]
+        )
+    widths = [max(len(x[k]) for x in [header, *body]) for k in range(len(header))]
+    for row in [header, ["-" * w for w in widths], *body]:
+        lines.append("  ".join(c.ljust(w) for c, w in zip(row, widths, strict=True)).rstrip())
+    return "\n".join(lines)
+
+
+def _seconds(t: float) -> str:
+    if not math.isfinite(t):
+        return "nan"
+    return f"{t * 1e3:.3g} ms" if t < 1 else f"{t:.3g} s"
+
+
+# -- export -------------------------------------------------------------------------------------
+
+
+def check_export_path(path: str | Path) -> str:
+    """The format (``"csv"`` or ``"parquet"``) of an export path, or an error saying what is wrong.
+
+    Call it before a long study, so a bad ``--out`` fails at once.
+    """
+    p = Path(path)
+    suffix = p.suffix.lower()
+    if suffix == ".csv":
+        return "csv"
+    if suffix in (".parquet", ".pq"):
+        optional_import("pyarrow", "Parquet export")
+        return "parquet"
+    raise InvalidGraspError(f"export to .csv or .parquet, not {suffix or 'no suffix'} ({p})")
+
+
+def export(table: Any, path: str | Path) -> Path:
+    """Write a study table (or a summary) to ``.csv`` or ``.parquet`` (the latter needs pyarrow)."""
+    p = Path(path)
+    if check_export_path(p) == "csv":
+        table.to_csv(p, index=table.index.name is not None or table.index.nlevels > 1)
+    else:
+        table.to_parquet(p)
+    return p
+
+
+__all__ = [
+    "COLUMNS",
+    "MU_VALUES",
+    "PLANNER_POLYGONS",
+    "Run",
+    "Suite",
+    "check_export_path",
+    "check_solvers",
+    "evaluate",
+    "export",
+    "format_summary",
+    "from_file",
+    "plan_runs",
+    "random_family",
+    "random_grasp",
+    "run_study",
+    "shifted_geometric_mean",
+    "suite",
+    "summarize",
+]
