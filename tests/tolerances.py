@@ -61,3 +61,6 @@ SYMMETRY = Tolerance("planning candidates related by a symmetry", rtol=1e-7, ato
 GEOMETRY = Tolerance("hand-checked contact coordinates and normals", rtol=1e-9, atol=1e-12)
 PLANE = 1e-12
 """How far (relative to the largest coordinate) a vertex may sit beyond an inner-polytope facet plane."""
+
+KERNEL_RTOL = 1e-14
+"""The compiled polytope step against its NumPy twin: planes equal to rounding (sums in another order)."""

@@ -16,7 +16,7 @@
  * with d = a.x - b, and are paired with each other across the sub-ridges through x. Nothing is
  * written unless the whole step is consistent.
  *
- * Every neighbour index read is checked against n_slots and every buffer's type and layout before
+ * Every buffer's type and layout, and every neighbour index of the rows in use, is checked before
  * anything runs, so inconsistent arrays raise ValueError instead of reading out of bounds.
  *
  * Returns (status, seen, new, nearest): status 0 on success (then `new` rows were appended at
@@ -55,7 +55,6 @@ typedef struct {
     /* scratch: n_slots long (beyond, state, region), then one entry per horizon ridge */
     double *beyond;
     char *state;     /* UNVISITED, SEEN or VISITED (beyond computed, not seen) */
-    int corrupt;     /* a neighbour index outside [0, n_slots) was read */
     int64_t *region; /* the seen facets, in index order once marked */
     Py_ssize_t n_region;
     int64_t *inner, *outer, *slot, *outer_slot;
@@ -93,10 +92,6 @@ static Py_ssize_t mark_seen(Step *s, Py_ssize_t seed, double eps) {
         int64_t f = s->region[i];
         for (Py_ssize_t j = 0; j < p; j++) {
             int64_t g = s->neighbors[f * p + j];
-            if (g < 0 || g >= s->n_slots) {
-                s->corrupt = 1;
-                return 0;
-            }
             if (s->state[g] != UNVISITED) continue;
             s->beyond[g] = beyond(s, g);
             s->state[g] = s->beyond[g] > eps ? SEEN : VISITED;
@@ -109,18 +104,20 @@ static Py_ssize_t mark_seen(Step *s, Py_ssize_t seed, double eps) {
     return s->n_region = count;
 }
 
-static Py_ssize_t count_horizon(Step *s) {
+static Py_ssize_t count_horizon(const Step *s) {
     Py_ssize_t p = s->p, h = 0;
     for (Py_ssize_t i = 0; i < s->n_region; i++)
-        for (Py_ssize_t j = 0; j < p; j++) {
-            int64_t g = s->neighbors[s->region[i] * p + j];
-            if (g < 0 || g >= s->n_slots) {
-                s->corrupt = 1;
-                return 0;
-            }
-            h += s->state[g] != SEEN;
-        }
+        for (Py_ssize_t j = 0; j < p; j++)
+            h += s->state[s->neighbors[s->region[i] * p + j]] != SEEN;
     return h;
+}
+
+/* Every neighbour index of the rows in use lies in [0, n_slots): checked once, before anything
+ * reads through them. */
+static int neighbors_in_range(const Step *s) {
+    for (Py_ssize_t k = 0; k < s->n_slots * s->p; k++)
+        if (s->neighbors[k] < 0 || s->neighbors[k] >= s->n_slots) return 0;
+    return 1;
 }
 
 /* The horizon ridges (seen facet, slot, unseen facet), seen facets in index order. */
@@ -260,11 +257,10 @@ static Py_ssize_t least_offset(const Step *s, Py_ssize_t rows) {
 
 static int run_step(Step *s, Py_ssize_t index, Py_ssize_t seed, double eps, Py_ssize_t *n_seen,
                     Py_ssize_t *n_new) {
+    if (!neighbors_in_range(s)) return CORRUPT;
     *n_seen = mark_seen(s, seed, eps);
-    if (s->corrupt) return CORRUPT;
     if (*n_seen == 0) return NOT_SEEN;
     Py_ssize_t h_count = count_horizon(s);
-    if (s->corrupt) return CORRUPT;
     *n_new = h_count;
     if (h_count < s->p) return TORN;
     if (s->n_slots + h_count > s->capacity) return FULL;

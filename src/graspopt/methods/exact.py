@@ -91,7 +91,7 @@ def _via_hull(grasp: Grasp, force_set: ForceSet, start: float) -> QualityResult:
         reference,
         method="exact",
         seconds=time.perf_counter() - start,
-        details={**reference.details, "via": "full hull (small planar wrench set)"},
+        details={**reference.details, "via": "full hull (small planar wrench set)", "kernel": None},
     )
 
 
@@ -178,6 +178,7 @@ def exact_quality(
     if tol is None:
         tol = POLYHEDRAL_TOL if grasp.is_polyhedral else SMOOTH_TOL
     closure_floor = FORCE_CLOSURE_RTOL * oracle.scale
+    kernel: str | None = None  # the polytope step's kernel, once a polytope is built
 
     def result(
         lower: float, upper: float, direction: FloatArray, status: str, it: int, **details: object
@@ -197,7 +198,7 @@ def exact_quality(
             seconds=time.perf_counter() - start,
             iterations=it,
             status=status,
-            details=dict(details),
+            details={"kernel": kernel, **details},
         )
 
     simplex, normal = initial_simplex(oracle)
@@ -212,6 +213,7 @@ def exact_quality(
         )
     try:
         poly = InnerPolytope(simplex)
+        kernel = poly.kernel_name
     except PolytopeError:
         return result(
             0.0,

@@ -20,11 +20,11 @@ def resolve_method(method: str | None) -> str:
     return methods.DEFAULT_METHOD if method is None else method
 
 
-def evaluate(
+def evaluate_grasps(
     grasps: Sequence[Grasp], norm: str | ForceSet, method: str, **options: Any
 ) -> list[QualityResult]:
     """Quality of each grasp, in order (the single call site of the quality methods)."""
     return [methods.quality(g, norm, method=method, **options) for g in grasps]
 
 
-__all__ = ["evaluate", "resolve_method"]
+__all__ = ["evaluate_grasps", "resolve_method"]

@@ -18,7 +18,7 @@ from ..core.forcesets import ForceSet
 from ..core.grasp import Grasp
 from ..methods.result import QualityResult
 from . import three_jaw, two_jaw
-from .evaluate import evaluate
+from .evaluate import evaluate_grasps
 from .grippers import Gripper, TwoJawGripper
 from .jaws import JawContact, Placement, jaw_contacts
 from .polygon import PlanarObject
@@ -136,7 +136,7 @@ class Model:
         configurations = [(*normalised(t, f, angles, period), s) for t, f, s in configurations]
         placements = [self.place(theta, feats) for theta, feats, _ in configurations]
         grasps = [grasp_of(p.contacts, self.obj, self.gripper.mu) for p in placements]
-        results = evaluate(grasps, self.norm, self.method, **self.options)
+        results = evaluate_grasps(grasps, self.norm, self.method, **self.options)
         return [
             Candidate(
                 kind_of(feats), theta, p.contacts, g, q, p.feasible, p.reason, source, p.details

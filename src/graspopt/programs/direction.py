@@ -38,7 +38,9 @@ def failed(solution: Solution) -> bool:
     return solution.status not in (OPTIMAL, INACCURATE)
 
 
-def direction_program(grasp: Grasp, force_set: ForceSet) -> tuple[ConicProgram, ForceVariables]:
+def direction_conic_program(
+    grasp: Grasp, force_set: ForceSet
+) -> tuple[ConicProgram, ForceVariables]:
     """The LQ program with variables ``(x, t)``; ``A_updatable`` is the column of t (rows 0..p-1)."""
     fv = ForceVariables.of(grasp)
     A_g, b_g = force_set.polyhedron(grasp.n_contacts)
@@ -121,7 +123,7 @@ class DirectionProgram:
         self.grasp = grasp
         self.force_set = as_force_set(norm)
         self.backend = get_backend(solver)
-        self.program, self.variables = direction_program(grasp, self.force_set)
+        self.program, self.variables = direction_conic_program(grasp, self.force_set)
         self.session: Session = self.backend.open(self.program)
 
     def solve(self, direction: ArrayLike) -> DirectionResult:

@@ -73,7 +73,7 @@ class ResistResult:
         )
 
 
-def gauge_program(grasp: Grasp, force_set: ForceSet) -> tuple[ConicProgram, ForceVariables]:
+def gauge_conic_program(grasp: Grasp, force_set: ForceSet) -> tuple[ConicProgram, ForceVariables]:
     """The gauge program :math:`\\rho(d)` with variables ``(x, s)``; rows ``0..p-1`` hold ``d``."""
     fv = ForceVariables.of(grasp)
     A_g, b_g = force_set.polyhedron(grasp.n_contacts)
@@ -185,7 +185,7 @@ def resist(
         assert program.P is not None
         magnitude = float(np.sqrt(max(0.0, 0.5 * x @ (program.P @ x)))) if x is not None else np.inf
     else:
-        program, _ = gauge_program(grasp, L1() if norm == "l1" else LInf())
+        program, _ = gauge_conic_program(grasp, L1() if norm == "l1" else LInf())
         b = program.b.copy()
         b[:p] = -w
         sol = get_backend(solver).open(program).solve(b=b)

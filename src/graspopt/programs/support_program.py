@@ -23,7 +23,7 @@ from .friction import friction_rows, merged
 from .variables import ForceVariables
 
 
-def support_program(grasp: Grasp, force_set: ForceSet) -> tuple[ConicProgram, ForceVariables]:
+def support_conic_program(grasp: Grasp, force_set: ForceSet) -> tuple[ConicProgram, ForceVariables]:
     """The support program: ``c = -M^T u`` is set per direction; the optimum is ``-h(u)``."""
     fv = ForceVariables.of(grasp)
     A_g, b_g = force_set.polyhedron(grasp.n_contacts)
@@ -54,7 +54,7 @@ class SupportProgram:
     ):
         self.grasp = grasp
         self.backend = get_backend(solver)
-        self.program, self.variables = support_program(grasp, as_force_set(norm))
+        self.program, self.variables = support_conic_program(grasp, as_force_set(norm))
         self.session = self.backend.open(self.program)
 
     def solve(self, direction: ArrayLike) -> float:

@@ -325,7 +325,7 @@ class Run:
     options: dict[str, Any] = field(default_factory=dict)
 
 
-def evaluate(run: Run) -> dict[str, Any]:
+def evaluate_run(run: Run) -> dict[str, Any]:
     """Evaluate one run; any graspopt error becomes a row with ``status="error"``."""
     from ..methods.evaluation import quality
 
@@ -377,7 +377,7 @@ def evaluate(run: Run) -> dict[str, Any]:
 
 def _call(run: Run) -> dict[str, Any]:
     """Top-level (picklable) entry point for :func:`~graspopt.parallel.parallel_map`."""
-    return evaluate(run)
+    return evaluate_run(run)
 
 
 def _split(values: str | Iterable[Any] | None) -> list[Any]:
@@ -637,7 +637,7 @@ __all__ = [
     "Suite",
     "check_export_path",
     "check_solvers",
-    "evaluate",
+    "evaluate_run",
     "export",
     "format_summary",
     "from_file",

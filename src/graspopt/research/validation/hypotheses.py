@@ -230,7 +230,7 @@ def _torque_hypotheses(record: Record, s: Settings) -> list[Hypothesis]:
     return hyps
 
 
-def hypotheses(record: Record, s: Settings) -> list[Hypothesis]:
+def candidate_hypotheses(record: Record, s: Settings) -> list[Hypothesis]:
     """Every single change of convention worth trying for a record under settings ``s``."""
     hyps = _torque_hypotheses(record, s)
     if s.norm == "linf" and s.include_zero:
@@ -302,7 +302,7 @@ def explain(
 ) -> list[str]:
     """Descriptions of the single changes (else pairs of changes) that reproduce the report."""
     found: list[str] = []
-    singles = hypotheses(record, s)
+    singles = candidate_hypotheses(record, s)
 
     def reproduces(t: Settings) -> bool:
         try:

@@ -1,0 +1,126 @@
+"""The layout: every module imports, no function is named like a module, and the import-linter
+contract that `make test` runs catches an upward import."""
+
+from __future__ import annotations
+
+import importlib
+import inspect
+import pkgutil
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import tomllib
+
+import graspopt
+
+ROOT = Path(__file__).resolve().parents[1]
+PACKAGE = ROOT / "src" / "graspopt"
+
+
+def all_modules() -> list[str]:
+    names = ["graspopt"]
+    for info in pkgutil.walk_packages(graspopt.__path__, "graspopt."):
+        if not info.name.endswith("__main__"):
+            names.append(info.name)
+    return names
+
+
+@pytest.mark.parametrize("name", all_modules())
+def test_every_module_imports_by_its_path(name: str) -> None:
+    assert importlib.import_module(name).__name__ == name
+
+
+def test_no_function_shares_a_name_with_a_module() -> None:
+    modules = all_modules()
+    leaves = {name.rsplit(".", 1)[-1] for name in modules}
+    clashes = []
+    for name in modules:
+        module = importlib.import_module(name)
+        for attr, value in vars(module).items():
+            if inspect.isfunction(value) and value.__module__ == name and attr in leaves:
+                clashes.append(f"{name}.{attr}")
+    assert not clashes, f"functions named like a module: {clashes}"
+
+
+def test_subpackages_are_attributes_of_the_package() -> None:
+    for name in graspopt.SUBPACKAGES:
+        assert getattr(graspopt, name).__name__ == f"graspopt.{name}"
+    assert callable(graspopt.quality) and graspopt.methods.DEFAULT_METHOD == "exact"
+
+
+def test_old_top_level_names_still_work_and_say_where_they_went() -> None:
+    with pytest.warns(DeprecationWarning, match="graspopt.core.primitive_wrenches"):
+        old = graspopt.primitive_wrenches
+    assert old is graspopt.core.primitive_wrenches
+    study = importlib.import_module("graspopt.study")
+    assert study.run_study is graspopt.research.study.run_study
+    assert (
+        importlib.import_module("graspopt.conventions").build is graspopt.research.conventions.build
+    )
+    assert graspopt.validate is graspopt.research.validation
+
+
+def test_the_top_level_api_is_small_and_documented() -> None:
+    assert len(graspopt.__all__) <= 35
+    for name in graspopt.__all__:
+        assert getattr(graspopt, name) is not None
+
+
+def _lint_imports(tmp: Path) -> subprocess.CompletedProcess[str]:
+    lint = shutil.which("lint-imports", path=str(Path(sys.executable).parent))
+    if lint is None:
+        pytest.skip("import-linter is not installed (pip install -e '.[dev]')")
+    config = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["importlinter"]
+    (tmp / ".importlinter").write_text(_ini(config))
+    return subprocess.run(
+        [lint, "--config", str(tmp / ".importlinter"), "--no-cache"],
+        cwd=tmp,
+        capture_output=True,
+        text=True,
+        env={"PYTHONPATH": str(tmp / "src"), "PATH": "/usr/bin:/bin"},
+    )
+
+
+def _ini(config: dict[str, object]) -> str:
+    """The pyproject contract as an .importlinter INI file."""
+    lines = ["[importlinter]", f"root_package = {config['root_package']}"]
+    for k, contract in enumerate(config["contracts"]):  # type: ignore[attr-defined]
+        lines += [f"[importlinter:contract:{k}]", f"name = {contract['name']}"]
+        lines += [f"type = {contract['type']}", "layers ="]
+        lines += [f"    {layer}" for layer in contract["layers"]]
+    return "\n".join(lines) + "\n"
+
+
+def _copy_package(tmp: Path) -> Path:
+    target = tmp / "src" / "graspopt"
+    shutil.copytree(PACKAGE, target, ignore=shutil.ignore_patterns("*.so", "__pycache__"))
+    return target
+
+
+def test_the_contract_holds_on_the_package(tmp_path: Path) -> None:
+    _copy_package(tmp_path)
+    result = _lint_imports(tmp_path)
+    assert result.returncode == 0, result.stdout[-2000:]
+
+
+@pytest.mark.parametrize(
+    "module, planted",
+    [
+        ("core/arrays.py", "from ..methods import quality"),
+        ("methods/exact.py", "from ..planning import plan"),
+        ("programs/closure.py", "from ..methods.exact import exact_quality"),
+        ("planning/planner.py", "from ..plot import plot_plan"),
+    ],
+)
+def test_the_contract_fails_on_a_planted_upward_import(
+    tmp_path: Path, module: str, planted: str
+) -> None:
+    target = _copy_package(tmp_path)
+    path = target / module
+    path.write_text(path.read_text() + f"\n\ndef _planted() -> None:\n    {planted}  # noqa\n")
+    result = _lint_imports(tmp_path)
+    assert result.returncode != 0
+    assert "BROKEN" in result.stdout

@@ -1,0 +1,141 @@
+"""The polytope-step kernel's contract in code: the compiled module and its NumPy twin agree on
+constants, refuse the same bad arrays, and do the same thing on degenerate inputs."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import graspopt
+from graspopt.methods import polytope_step
+from graspopt.methods.polytope import InnerPolytope
+from graspopt.methods.polytope_step import KERNELS, checked_step, step_numpy
+from tolerances import KERNEL_RTOL
+
+compiled = pytest.importorskip("graspopt.methods._polytope_step")
+
+
+def test_the_compiled_module_exports_the_twins_constants() -> None:
+    for name in ("OK", "NOT_SEEN", "TORN", "FULL", "TOO_MANY_VERTICES", "MAX_DIMENSION"):
+        assert getattr(compiled, name) == getattr(polytope_step, name), name
+    assert compiled.FLAT_RTOL == polytope_step.FLAT_RTOL
+
+
+@pytest.mark.parametrize("p", range(2, polytope_step.MAX_DIMENSION + 1))
+def test_the_twins_have_one_vertex_limit(p: int) -> None:
+    assert compiled.vertex_limit(p) == polytope_step.vertex_limit(p)
+
+
+def _simplex_polytope(p: int = 3) -> InnerPolytope:
+    return InnerPolytope(np.vstack([np.zeros(p), np.eye(p)]), kernel="numpy")
+
+
+def _arrays(poly: InnerPolytope) -> list[np.ndarray]:
+    return [poly._vertices, poly._facets, poly._neighbors, poly._normals, poly._offsets]
+
+
+def _call(kernel: str, arrays: list[np.ndarray], n_slots: int, index: int, seed: int) -> object:
+    return KERNELS[kernel](*arrays, n_slots, index, seed, 1e-12)
+
+
+@pytest.mark.parametrize(
+    "position, wrong",
+    [
+        (1, lambda a: a.astype(np.float64)),  # facets as floats would be written into
+        (0, lambda a: a.astype(np.float32)),
+        (3, lambda a: np.asfortranarray(a)),
+        (4, lambda a: a[:-1]),  # offsets shorter than the facet rows
+        (2, lambda a: a[:, :2].copy()),  # neighbours with the wrong number of columns
+    ],
+)
+def test_both_guards_refuse_bad_arrays(position: int, wrong: object) -> None:
+    poly = _simplex_polytope()
+    arrays = _arrays(poly)
+    arrays[position] = wrong(arrays[position])  # type: ignore[operator]
+    args = (poly.n_slots, poly.n_vertices - 1, -1, 1e-12)
+    with pytest.raises(ValueError):
+        compiled.step(*arrays, *args)
+    with pytest.raises(ValueError):
+        checked_step(step_numpy, *arrays, *args)
+
+
+def test_a_read_only_array_is_refused() -> None:
+    poly = _simplex_polytope()
+    arrays = _arrays(poly)
+    arrays[3] = arrays[3].copy()
+    arrays[3].setflags(write=False)
+    with pytest.raises((ValueError, BufferError)):
+        compiled.step(*arrays, poly.n_slots, 0, -1, 0.0)
+    with pytest.raises(ValueError, match="read-only"):
+        checked_step(step_numpy, *arrays, poly.n_slots, 0, -1, 0.0)
+
+
+@pytest.mark.parametrize("kernel", sorted(KERNELS))
+@pytest.mark.parametrize("bad", [-5, 10**6])
+def test_out_of_range_neighbours_raise_instead_of_reading_out_of_bounds(
+    kernel: str, bad: int
+) -> None:
+    poly = _simplex_polytope()
+    poly._neighbors[0, 1] = bad
+    poly._vertices[poly.n_vertices] = [1.0, 1.0, 1.0]
+    with pytest.raises(ValueError, match="neighbors"):
+        _call(kernel, _arrays(poly), poly.n_slots, poly.n_vertices, -1)
+
+
+@pytest.mark.parametrize(
+    "n_slots, index, seed",
+    [(5, 0, 0), (4, -1, 0), (4, 10**6, 0), (4, 4, 4), (4, 4, -2)],
+)
+def test_both_refuse_inconsistent_arguments(n_slots: int, index: int, seed: int) -> None:
+    poly = _simplex_polytope()
+    arrays = _arrays(poly)
+    capacity = arrays[4].shape[0]
+    n = capacity + 1 if n_slots == 5 else n_slots
+    with pytest.raises(ValueError):
+        compiled.step(*arrays, n, index, seed, 0.0)
+    with pytest.raises(ValueError):
+        checked_step(step_numpy, *arrays, n, index, seed, 0.0)
+
+
+DEGENERATE_POINTS = {
+    "inside": np.array([0.1, 0.1, 0.1]),
+    "on a facet": np.array([0.5, 0.5, 0.0]),
+    "on an edge": np.array([0.5, 0.0, 0.0]),
+    "a vertex again": np.array([1.0, 0.0, 0.0]),
+    "just beyond a facet": np.array([1 / 3, 1 / 3, 1 / 3]) * (1 + 1e-14),
+    "coplanar with a facet": np.array([2.0, -1.0, 0.0]),
+    "far away": np.array([1e12, 1e12, 1e12]),
+    "beyond several facets": np.array([-1.0, -1.0, 2.0]),
+}
+
+
+@pytest.mark.parametrize("name", sorted(DEGENERATE_POINTS))
+@pytest.mark.parametrize("seeded", [False, True])
+def test_the_twins_agree_on_degenerate_points(name: str, seeded: bool) -> None:
+    """Same status, counts and nearest facet, the same facets and neighbours afterwards, and the
+    same planes to rounding (the twins sum in different orders)."""
+    x = DEGENERATE_POINTS[name]
+    outcomes = []
+    for kernel in ("numpy", "compiled"):
+        poly = _simplex_polytope()
+        poly._vertices[poly.n_vertices] = x
+        beyond = poly.normals @ x - poly.offsets
+        seed = int(np.argmax(beyond)) if seeded else -1
+        result = _call(kernel, _arrays(poly), poly.n_slots, poly.n_vertices, seed)
+        outcomes.append((result, [a.copy() for a in _arrays(poly)]))
+    (r_numpy, a_numpy), (r_compiled, a_compiled) = outcomes
+    assert r_numpy == r_compiled
+    for left, right in zip(a_numpy, a_compiled, strict=True):
+        if left.dtype == np.int64:
+            np.testing.assert_array_equal(left, right)
+        else:
+            np.testing.assert_allclose(left, right, rtol=KERNEL_RTOL, atol=KERNEL_RTOL)
+
+
+@pytest.mark.parametrize("kernel", sorted(KERNELS))
+def test_a_result_says_which_kernel_ran(kernel: str, monkeypatch: pytest.MonkeyPatch) -> None:
+    from graspopt.methods import polytope
+
+    monkeypatch.setattr(polytope, "DEFAULT_KERNEL", kernel)
+    result = graspopt.quality(graspopt.examples.sphere_tetrahedron(), "l1")
+    assert result.details["kernel"] == kernel
