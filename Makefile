@@ -19,7 +19,7 @@ $(STAMP_RUN): $(BUILD) | $(BIN)/python
 	touch $@
 
 $(STAMP_TEST): $(BUILD) | $(BIN)/python
-	$(BIN)/python -m pip install --quiet -e ".[test,dev,dask,notebooks,parquet]"
+	$(BIN)/python -m pip install --quiet -e ".[test,dev,dask,notebooks,parquet,mesh]"
 	touch $@ $(STAMP_RUN)
 
 demo: $(STAMP_RUN)

@@ -64,3 +64,17 @@ PLANE = 1e-12
 
 KERNEL_RTOL = 1e-14
 """The compiled polytope step against its NumPy twin: planes equal to rounding (sums in another order)."""
+
+# meshes (tests/test_mesh.py)
+MESH_SURFACE_RTOL = 1e-9
+"""Contacts lie on the mesh within this fraction of the object's size."""
+MESH_EXACT_RTOL = 1e-9
+"""A closed form on an analytic object (sphere, cylinder, box) against the code."""
+MESH_QUALITY_RTOL = 1e-6
+"""The exact method (cones to tol 1e-6) against a reference or a moved copy."""
+MU_STAR_BRACKET = 1e-6
+"""Force closure at μ*(1 + this), not at μ*(1 − this)."""
+CLOSURE_MARGIN_CLOSED = 1e-9
+"""The force-closure program's margin t* of a grasp just inside force closure exceeds this ..."""
+CLOSURE_MARGIN_OPEN = 1e-10
+"""... and that of a grasp just outside stays below this (the solver's accuracy)."""

@@ -1,0 +1,95 @@
+r"""Poses of parallel-jaw grasps in 3-D: centre, closing axis, approach angle, and their frames.
+
+Grasp frame (Dex-Net's convention): a grasp is a centre :math:`c`, a unit closing axis :math:`a`
+(from jaw 1 to jaw 2) and an approach angle :math:`\theta` about it. The approach direction — from
+the palm towards the fingertips — is
+
+.. math:: x(\theta) = \cos\theta\, b_0 + \sin\theta\, (a \times b_0),
+          \qquad b_0 = \frac{a \times e_z}{\|a \times e_z\|}\ (a \times e_x \text{ when } a \parallel e_z),
+
+and the frame is :math:`R = [x, a, x \times a]`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..errors import InvalidGraspError
+
+
+def reference_directions(axes: np.ndarray) -> np.ndarray:
+    """:math:`b_0`, a unit vector orthogonal to each axis (the approach at θ = 0)."""
+    ref = np.cross(axes, np.array([0.0, 0.0, 1.0]))
+    small = np.linalg.norm(ref, axis=1) < 1e-6
+    ref[small] = np.cross(axes[small], np.array([1.0, 0.0, 0.0]))
+    return ref / np.linalg.norm(ref, axis=1)[:, None]
+
+
+def grasp_frames(axes: np.ndarray, angles: np.ndarray) -> np.ndarray:
+    """Rotation matrices (n, 3, 3) with columns approach, axis, approach × axis."""
+    a = np.asarray(axes, dtype=float).reshape(-1, 3)
+    a = a / np.linalg.norm(a, axis=1)[:, None]
+    b0 = reference_directions(a)
+    ang = np.asarray(angles, dtype=float).reshape(-1)
+    x = np.cos(ang)[:, None] * b0 + np.sin(ang)[:, None] * np.cross(a, b0)
+    return np.stack([x, a, np.cross(x, a)], axis=2)
+
+
+def frame_angle(frames_a: np.ndarray, frames_b: np.ndarray) -> np.ndarray:
+    """Rotation angle between gripper frames, up to the jaw swap (π about the approach)."""
+    swap = np.diag([1.0, -1.0, -1.0])
+    tr = np.einsum("...ji,...ji->...", frames_a, frames_b)
+    tr_swapped = np.einsum("...ji,...jk,kk->...", frames_a, frames_b, swap)
+    best = np.maximum(tr, tr_swapped)
+    return np.arccos(np.clip((best - 1.0) / 2.0, -1.0, 1.0))
+
+
+@dataclass(frozen=True, eq=False)
+class GraspPoses:
+    """Poses of ``n`` parallel-jaw grasps: centres, unit closing axes, approach angles."""
+
+    centers: np.ndarray
+    axes: np.ndarray
+    angles: np.ndarray
+
+    def __post_init__(self) -> None:
+        c = np.asarray(self.centers, dtype=float).reshape(-1, 3)
+        a = np.asarray(self.axes, dtype=float).reshape(-1, 3)
+        t = np.asarray(self.angles, dtype=float).reshape(-1)
+        if not (len(c) == len(a) == len(t)):
+            raise InvalidGraspError(
+                f"centers, axes and angles must have one row per grasp: {len(c)}, {len(a)}, {len(t)}"
+            )
+        if not (np.all(np.isfinite(c)) and np.all(np.isfinite(a)) and np.all(np.isfinite(t))):
+            raise InvalidGraspError("grasp poses contain NaN or inf")
+        length = np.linalg.norm(a, axis=1)
+        if np.any(length <= 1e-12):
+            raise InvalidGraspError(f"grasp axis {int(np.argmin(length))} has zero length")
+        object.__setattr__(self, "centers", c)
+        object.__setattr__(self, "axes", a / length[:, None])
+        object.__setattr__(self, "angles", t)
+
+    def __len__(self) -> int:
+        return len(self.centers)
+
+    def frames(self) -> np.ndarray:
+        return grasp_frames(self.axes, self.angles)
+
+    def take(self, index: Any) -> GraspPoses:
+        return GraspPoses(self.centers[index], self.axes[index], self.angles[index])
+
+    def transformed(self, rotation: Any, translation: Any = None) -> GraspPoses:
+        """The same grasps after the rigid motion x -> R x + t of the object they hold."""
+        rot = np.asarray(rotation, dtype=float)
+        t = np.zeros(3) if translation is None else np.asarray(translation, dtype=float)
+        frames = rot[None] @ self.frames()
+        axes = frames[:, :, 1]
+        b0 = reference_directions(axes)
+        x = frames[:, :, 0]
+        angles = np.arctan2(
+            np.einsum("ij,ij->i", x, np.cross(axes, b0)), np.einsum("ij,ij->i", x, b0)
+        )
+        return GraspPoses(self.centers @ rot.T + t, axes, angles)
