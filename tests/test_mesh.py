@@ -362,3 +362,33 @@ def test_robust_quality_is_seeded_and_reduces_to_the_nominal_quality(bunny, bunn
     nominal = label_grasps(bunny, p, gripper)
     np.testing.assert_allclose(c.robust_mean, nominal.q1, rtol=QUALITY_RTOL)
     np.testing.assert_array_equal(c.robust_p_fc, nominal.force_closure.astype(float))
+
+
+# -- command line and figure --------------------------------------------------------------------
+
+
+def test_sample_and_label_commands_round_trip(tmp_path, capsys):
+    from graspopt.cli.app import main
+
+    grasps, labels, figure = tmp_path / "g.parquet", tmp_path / "l.parquet", tmp_path / "f.png"
+    mesh = str(MESHES / "angle_block.STL")
+    assert main(["sample", mesh, "--scale", "0.05", "--n", "12", "--out", str(grasps)]) == 0
+    assert "kept 12 of 12" in capsys.readouterr().out
+    code = main(["label", mesh, str(grasps), "--out", str(labels), "--plot", str(figure)])
+    assert code == 0
+    table, info = read_table(str(labels))
+    assert len(table) == 12 and info["gripper"] == ParallelJawGripper()
+    assert figure.stat().st_size > 0
+    block = load_object(MESHES / "angle_block.STL", scale=0.05)
+    again = label_grasps(block, poses_from_frame(table), ParallelJawGripper())
+    np.testing.assert_array_equal(again.q1.to_numpy(), table.q1.to_numpy())
+    assert main(["label", mesh, str(tmp_path / "missing.parquet"), "--out", str(labels)]) == 2
+
+
+def test_figure_draws_the_best_grasps(bunny, bunny_sample):
+    from graspopt.plot import plot_mesh_grasps
+
+    table = label_grasps(bunny, bunny_sample.poses.take(slice(0, 12)), ParallelJawGripper())
+    ax = plot_mesh_grasps(bunny, table, top=5)
+    assert len(ax.lines) == 5
+    assert "best 5 of 12" in ax.get_title()

@@ -10,6 +10,7 @@ from importlib.metadata import version
 
 from ..errors import GraspOptError
 from .demo_command import add_demo_command
+from .mesh_commands import add_mesh_commands
 from .plan_command import add_plan_command
 from .quality_command import add_quality_command
 from .research_commands import add_research_commands
@@ -29,6 +30,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_quality_command(sub)
     add_plan_command(sub)
     add_research_commands(sub)
+    add_mesh_commands(sub)
     return parser
 
 

@@ -6,6 +6,7 @@ matplotlib is imported inside the functions.
 
 from __future__ import annotations
 
+from .meshes import plot_mesh_grasps
 from .plans import plot_plan
 from .wrench_space import (
     PARTS,
@@ -28,6 +29,7 @@ __all__ = [
     "plot_contact_sets",
     "plot_grasp",
     "plot_largest_ball",
+    "plot_mesh_grasps",
     "plot_plan",
     "plot_primitive_wrenches",
     "plot_projections",
