@@ -12,7 +12,7 @@ from ..core.forcesets import ForceSet, as_force_set
 from ..core.grasp import Grasp, as_grasp
 from ..errors import GraspOptError, InvalidGraspError
 from ..parallel import parallel_map
-from .evaluation import DEFAULT_METHOD, METHODS, quality
+from .evaluation import DEFAULT_METHOD, check_method_options, quality
 from .result import QualityResult
 
 
@@ -141,7 +141,7 @@ def quality_many(
     if ids is not None and len(ids) != len(items):
         raise InvalidGraspError(f"{len(ids)} ids for {len(items)} grasps")
     as_force_set(norm)
-    check_option("method", method, tuple(METHODS))
+    check_method_options(method, options)
     check_option("errors", errors, ERROR_MODES)
     start = time.perf_counter()
     task = _Evaluation(norm, method, options, errors)

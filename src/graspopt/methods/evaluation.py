@@ -64,6 +64,12 @@ def quality(
     """
     g = as_grasp(grasp)
     force_set = as_force_set(norm)
+    check_method_options(method, options)
+    return METHODS[method](g, force_set, **options)
+
+
+def check_method_options(method: str, options: dict[str, Any]) -> None:
+    """Raise :class:`~graspopt.InvalidGraspError` unless ``method`` exists and takes ``options``."""
     check_option("method", method, tuple(METHODS))
     unknown = set(options) - _OPTIONS[method]
     if unknown:
@@ -71,7 +77,6 @@ def quality(
             f"method={method!r} takes no option {', '.join(sorted(unknown))}; "
             f"its options are {', '.join(sorted(_OPTIONS[method]))}"
         )
-    return METHODS[method](g, force_set, **options)
 
 
-__all__ = ["DEFAULT_METHOD", "METHODS", "quality"]
+__all__ = ["DEFAULT_METHOD", "METHODS", "check_method_options", "quality"]
