@@ -29,8 +29,10 @@ from ..core.wrench import primitive_wrenches
 from ..errors import InvalidGraspError, ProblemTooLargeError
 from .result import QualityResult
 
-HULL_POINT_LIMIT = 200_000
-"""Largest point set (one Minkowski step before pruning) the hull reference accepts."""
+HULL_POINT_LIMIT = 7_000
+"""Largest point set the hull reference accepts: the L1 point set, or one Minkowski step of the
+L∞ sum before pruning. 4 contacts × 8 edges (L∞: 6,561 points, about 460,000 facets) take about
+12 s here; 4 × 16 (83,521 points) took 11 minutes and 1.1 GB, so it is refused."""
 
 
 def _span(points: FloatArray) -> tuple[int, FloatArray]:
@@ -81,6 +83,11 @@ def hull_points(
     n, _, p = wrenches.shape
     zero = np.zeros((1, p))
     if isinstance(force_set, L1):
+        if n * wrenches.shape[1] + 1 > limit:
+            raise ProblemTooLargeError(
+                f"the hull reference would need {n * wrenches.shape[1] + 1:,} points "
+                f"(limit HULL_POINT_LIMIT = {limit:,}); use method='exact', which needs no hull"
+            )
         return np.vstack([zero, wrenches.reshape(-1, p)])
     limits = force_set.contact_limits(n)
     if limits is None:

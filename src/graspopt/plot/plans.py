@@ -53,7 +53,7 @@ def plot_plan(
     Examples
     --------
     >>> import graspopt
-    >>> fig = graspopt.plan([(0, 0), (2, 0), (1, 1.5)], method="hull").figure()
+    >>> fig = plot_plan(graspopt.plan([(0, 0), (2, 0), (1, 1.5)], method="hull"))
     >>> fig.axes[0].get_title().startswith("two-jaw")
     True
     """

@@ -1,0 +1,56 @@
+"""Every ``graspopt ...`` command in the README's shell blocks runs, from a fresh directory.
+
+A command runs with the optional extras hidden unless its line says which one it needs
+(``# needs graspopt[parquet]``), so the README cannot promise what ``make demo`` alone does not
+install. ``# exit N`` gives a command's expected exit status (default 0). The README's Python
+examples are doctests (``pytest README.md``).
+"""
+
+from __future__ import annotations
+
+import re
+import shlex
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+EXTRA_MODULES = {
+    "parquet": ["pyarrow"],
+    "dask": ["dask", "distributed"],
+    "mesh": ["trimesh", "fcl", "embreex", "rtree"],
+    "test": ["ecos", "highspy"],
+    "notebooks": ["nbclient"],
+}
+"""The modules each extra adds (hidden from a command that does not name the extra)."""
+
+
+def readme_commands() -> list[str]:
+    text = (ROOT / "README.md").read_text()
+    blocks = re.findall(r"^```sh\n(.*?)^```", text, flags=re.S | re.M)
+    return [line for block in blocks for line in block.splitlines() if line.startswith("graspopt ")]
+
+
+RUN = """
+import sys
+for module in {hidden!r}:
+    sys.modules[module] = None  # as if the extra were not installed
+from graspopt.cli import main
+sys.exit(main({argv!r}))
+"""
+
+
+@pytest.mark.parametrize("line", readme_commands())
+def test_readme_command_runs(line: str, tmp_path: Path) -> None:
+    command, _, comment = line.partition("#")
+    needs = set(re.findall(r"graspopt\[(\w+)\]", comment))
+    expected = int(m.group(1)) if (m := re.search(r"exit (\d+)", comment)) else 0
+    hidden = [m for extra, ms in EXTRA_MODULES.items() if extra not in needs for m in ms]
+    (tmp_path / "examples").symlink_to(ROOT / "examples")
+    code = RUN.format(hidden=hidden, argv=shlex.split(command)[1:])
+    done = subprocess.run(
+        [sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True
+    )
+    assert done.returncode == expected, f"{line}\n{done.stderr[-2000:]}"
