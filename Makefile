@@ -48,6 +48,7 @@ bench: $(STAMP_TEST)
 	$(BIN)/python benchmarks/bench_programs.py
 	$(BIN)/python benchmarks/bench_exact.py
 	$(BIN)/python benchmarks/bench_planning.py
+	$(BIN)/python benchmarks/bench_mesh.py
 
 clean:
 	rm -rf $(VENV) build dist src/*.egg-info src/graspopt/methods/*.so .pytest_cache .mypy_cache .ruff_cache

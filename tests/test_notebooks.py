@@ -21,6 +21,7 @@ def test_the_four_notebooks_exist() -> None:
         "02-solver-comparison",
         "03-validate-hull-results",
         "04-planning",
+        "05-meshes",
     }
     assert expected <= names
 
