@@ -392,3 +392,15 @@ def test_figure_draws_the_best_grasps(bunny, bunny_sample):
     ax = plot_mesh_grasps(bunny, table, top=5)
     assert len(ax.lines) == 5
     assert "best 5 of 12" in ax.get_title()
+
+
+def test_many_objects_in_parallel_give_one_tidy_table():
+    from graspopt.mesh import label_objects
+
+    meshes = [MESHES / "angle_block.STL", MESHES / "soup.stl"]
+    serial = label_objects(meshes, 6, scale=0.05)
+    pooled = label_objects(meshes, 6, scale=0.05, processes=2)
+    assert serial.object.tolist() == ["angle_block"] * 6 + ["soup"] * 6
+    np.testing.assert_array_equal(serial.q1.to_numpy(), pooled.q1.to_numpy())
+    assert serial.attrs["throughput"] > 0
+    assert {"q1", "qinf", "mu_star", "force_closure", "p1_x", "n2_z", "t_q1"} <= set(serial.columns)
