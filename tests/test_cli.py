@@ -93,7 +93,8 @@ def test_debug_shows_the_traceback() -> None:
 
 
 def test_a_closed_pipe_is_silent(tmp_path: Path) -> None:
-    path = io.write_grasps([examples.antipodal_pair()] * 200, tmp_path / "many.json")
+    # (more output than a pipe buffers, so the writer meets the closed pipe)
+    path = io.write_grasps([examples.antipodal_pair()] * 3000, tmp_path / "many.json")
     command = [sys.executable, "-m", "graspopt", "quality", str(path), "--json"]
     proc = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     assert proc.stdout is not None and proc.stderr is not None

@@ -211,3 +211,15 @@ def test_qinf_sampled_at_least_q1_sampled() -> None:
         b = quality(g, "linf", method="sampled", directions=20)
         for ra, rb in zip(a.details["table"], b.details["table"], strict=False):
             assert rb["value"] >= ra["value"] * (1 - ORDERING) - 1e-9
+
+
+@pytest.mark.parametrize("cone", ["exact", "pyramid"])
+def test_soft_fingers_without_torsion_are_hard_fingers_to_force_closure(cone: str) -> None:
+    """Torsion 0 is an equality (tau = 0) without interior, not a margin of 0."""
+    from graspopt.programs import closure_margin
+
+    soft = graspopt.examples.sphere_tetrahedron().replace(contact="soft", torsion=0.0, cone=cone)
+    hard = soft.replace(contact="hard")
+    assert graspopt.force_closure(soft) and closure_margin(soft) > 0
+    if cone == "exact":  # (a soft pyramid doubles its generators: its margin is another number)
+        assert closure_margin(soft) == pytest.approx(closure_margin(hard), rel=1e-6)

@@ -7,7 +7,7 @@ cones. In the conic form of :mod:`graspopt.solvers` (:math:`b - A x \in K`, here
 * polyhedral cones: :math:`\alpha \ge 0` (one non-negative row per generator weight);
 * exact cones: :math:`f_{n,i} \ge 0`; :math:`(\mu_i f_{n,i}, f_{t,i}) \in \mathcal Q^3` when
   :math:`\mu_i > 0`, else :math:`f_{t,i} = 0`; a soft finger adds
-  :math:`|\tau_{n,i}| \le \gamma_i f_{n,i}`.
+  :math:`|\tau_{n,i}| \le \gamma_i f_{n,i}` when :math:`\gamma_i > 0`, else :math:`\tau_{n,i} = 0`.
 
 The force-closure program asks for forces *strictly* inside the cones, by a margin t:
 :math:`\alpha \ge t`, :math:`f_n \ge t`, :math:`(\mu f_n - t, f_t) \in \mathcal Q^3`,
@@ -53,9 +53,10 @@ def friction_rows(grasp: Grasp, variables: ForceVariables) -> FrictionRows:
         assert grasp.torsion is not None
         tau = np.kron(np.eye(n), np.eye(1, k, 3))
         gam = grasp.torsion[:, None] * fv.normal
-        blocks += [tau - gam, -tau - gam]
-        margins.append(np.ones(2 * n))
-        cones.append(Cone("nonneg", 2 * n))
+        twisting = grasp.torsion > 0  # (torsion 0: tau = 0, an equality with no interior)
+        blocks += [(tau - gam)[twisting], (-tau - gam)[twisting], tau[~twisting]]
+        margins += [np.ones(2 * int(twisting.sum())), np.zeros(int((~twisting).sum()))]
+        cones += [Cone("nonneg", 2 * int(twisting.sum())), Cone("zero", int((~twisting).sum()))]
     for i in range(n):
         tangent = np.zeros((2, fv.size))
         tangent[0, i * k + 1] = tangent[1, i * k + 2] = -1.0
