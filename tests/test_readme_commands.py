@@ -27,10 +27,12 @@ EXTRA_MODULES = {
 """The modules each extra adds (hidden from a command that does not name the extra)."""
 
 
-def readme_commands() -> list[str]:
+def readme_blocks() -> list[list[str]]:
+    """The ``graspopt`` lines of each shell block (a block's lines run in order, in one folder)."""
     text = (ROOT / "README.md").read_text()
     blocks = re.findall(r"^```sh\n(.*?)^```", text, flags=re.S | re.M)
-    return [line for block in blocks for line in block.splitlines() if line.startswith("graspopt ")]
+    lines = [[ln for ln in block.splitlines() if ln.startswith("graspopt ")] for block in blocks]
+    return [block for block in lines if block]
 
 
 RUN = """
@@ -42,15 +44,18 @@ sys.exit(main({argv!r}))
 """
 
 
-@pytest.mark.parametrize("line", readme_commands())
-def test_readme_command_runs(line: str, tmp_path: Path) -> None:
+@pytest.mark.parametrize("block", readme_blocks(), ids=lambda block: block[0][:60])
+def test_readme_commands_run(block: list[str], tmp_path: Path) -> None:
+    (tmp_path / "examples").symlink_to(ROOT / "examples")
+    for line in block:
+        run_line(line, tmp_path)
+
+
+def run_line(line: str, folder: Path) -> None:
     command, _, comment = line.partition("#")
     needs = set(re.findall(r"graspopt\[(\w+)\]", comment))
     expected = int(m.group(1)) if (m := re.search(r"exit (\d+)", comment)) else 0
     hidden = [m for extra, ms in EXTRA_MODULES.items() if extra not in needs for m in ms]
-    (tmp_path / "examples").symlink_to(ROOT / "examples")
     code = RUN.format(hidden=hidden, argv=shlex.split(command)[1:])
-    done = subprocess.run(
-        [sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True
-    )
+    done = subprocess.run([sys.executable, "-c", code], cwd=folder, capture_output=True, text=True)
     assert done.returncode == expected, f"{line}\n{done.stderr[-2000:]}"

@@ -43,6 +43,9 @@ class JawContacts:
     def ok(self) -> np.ndarray:
         return self.reason == OK
 
+    def __repr__(self) -> str:
+        return f"JawContacts({len(self.width)} grasps, {int(self.ok.sum())} closed on the mesh)"
+
 
 def close_jaws(
     obj: MeshObject,

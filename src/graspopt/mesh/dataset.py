@@ -13,11 +13,13 @@ import json
 import os
 import time
 from dataclasses import asdict, dataclass, field
+from pathlib import Path
 from typing import Any
 
 import pandas as pd
 
 from ..errors import InvalidGraspError
+from ..io.rows import table_format
 from ..optional import optional_import
 from ..parallel import parallel_map
 from .gripper import ParallelJawGripper
@@ -100,13 +102,13 @@ def _metadata(
 
 def write_table(
     table: pd.DataFrame,
-    path: str,
+    path: str | Path,
     *,
     gripper: ParallelJawGripper | None = None,
     extra: dict[str, Any] | None = None,
 ) -> None:
     """Write a grasp table to Parquet (``.parquet``) or CSV (``.csv``), with the gripper."""
-    if path.endswith(".csv"):
+    if _table_kind(path) == "csv":
         table.to_csv(path, index=False)
         return
     pa = optional_import("pyarrow", "writing Parquet")
@@ -117,17 +119,24 @@ def write_table(
     pq.write_table(arrow.replace_schema_metadata(meta), path)
 
 
-def read_table(path: str) -> tuple[pd.DataFrame, dict[str, Any]]:
+def _table_kind(path: str | Path) -> str:
+    kind = table_format(path)
+    if kind == "json":
+        raise InvalidGraspError(f"{path}: a mesh grasp table is .parquet or .csv")
+    return kind
+
+
+def read_table(path: str | Path) -> tuple[pd.DataFrame, dict[str, Any]]:
     """A grasp table and its metadata (``{"gripper": ParallelJawGripper or None, ...}``)."""
     if not os.path.exists(path):
-        raise InvalidGraspError(f"no grasp table at {path!r}")
-    if path.endswith(".csv"):
+        raise InvalidGraspError(f"no grasp table at {str(path)!r}")
+    if _table_kind(path) == "csv":
         return pd.read_csv(path), {"gripper": None}
     pq = optional_import("pyarrow.parquet", "reading Parquet")
     try:
         arrow = pq.read_table(path)
     except Exception as exc:
-        raise InvalidGraspError(f"could not read {path!r} as Parquet: {exc}") from exc
+        raise InvalidGraspError(f"could not read {str(path)!r} as Parquet: {exc}") from exc
     raw = (arrow.schema.metadata or {}).get(METADATA_KEY)
     info: dict[str, Any] = json.loads(raw) if raw else {"gripper": None}
     if info.get("gripper"):

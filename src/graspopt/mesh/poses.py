@@ -75,6 +75,9 @@ class GraspPoses:
     def __len__(self) -> int:
         return len(self.centers)
 
+    def __repr__(self) -> str:
+        return f"GraspPoses({len(self)} grasps)"
+
     def frames(self) -> np.ndarray:
         return grasp_frames(self.axes, self.angles)
 

@@ -59,6 +59,13 @@ class SampleResult:
     candidates: int = 0
     seconds: float = 0.0
 
+    def __repr__(self) -> str:
+        rejects = ", ".join(f"{n} {reason}" for reason, n in self.rejects.most_common())
+        return (
+            f"SampleResult({len(self.poses)} grasps kept of {self.candidates} candidates; "
+            f"rejects: {rejects or 'none'}; {self.seconds:.3g} s)"
+        )
+
 
 def _cone_directions(
     rng: np.random.Generator, normals: np.ndarray, mu: float, flush: np.ndarray

@@ -51,7 +51,7 @@ def friction_rows(grasp: Grasp, variables: ForceVariables) -> FrictionRows:
     cones = [Cone("nonneg", n)]
     if k == 4:
         assert grasp.torsion is not None
-        tau = np.kron(np.eye(n), np.eye(1, k, 3))
+        tau: FloatArray = np.kron(np.eye(n), np.eye(1, k, 3)).astype(float)
         gam = grasp.torsion[:, None] * fv.normal
         twisting = grasp.torsion > 0  # (torsion 0: tau = 0, an equality with no interior)
         blocks += [(tau - gam)[twisting], (-tau - gam)[twisting], tau[~twisting]]
