@@ -111,7 +111,7 @@ BAD_INPUTS = [
     (dict(points=[[0, 0], [1, 0]], normals=[[1, 0], [-1, 0]], mu=[0.3, 0.2, 0.1]), "mu must be"),
     (dict(points=[[0, 0], [1, 0]], normals=[[1, 0], [-1, 0]], lam=-1.0), "lam must be"),
     (dict(points=[[0, 0, 0]], normals=[[1, 0, 0]], edges=2), "at least 3 edges"),
-    (dict(points=[[0, 0, 0]], normals=[[1, 0, 0]], edges=4.5), "edges must be an integer"),
+    (dict(points=[[0, 0, 0]], normals=[[1, 0, 0]], edges=4.5), "edges must be a whole number"),
     (dict(points=[[0, 0]], normals=[[1, 0]], center=[0, 0, 0]), "center must be a finite 2-vector"),
     (dict(points=[[0, 0]], normals=[[1, 0]], contact="sticky"), "'frictionless', 'hard', 'soft'"),
     (dict(points=[[0, 0]], normals=[[1, 0]], cone="round"), "'pyramid', 'exact'"),
@@ -119,7 +119,7 @@ BAD_INPUTS = [
     (dict(points=[[0, 0, 0]], normals=[[1, 0, 0]], contact="soft"), "needs torsion"),
     (dict(points=[[0, 0, 0]], normals=[[1, 0, 0]], torsion=0.1), "only used with contact='soft'"),
     (dict(points=[], normals=[]), "points must have shape"),
-    (dict(points=[["a", "b"]], normals=[[1, 0]]), "points must be numeric"),
+    (dict(points=[["a", "b"]], normals=[[1, 0]]), "points must be a number or an array of numbers"),
 ]
 
 

@@ -1,7 +1,15 @@
-"""Array types and the small argument checks every layer shares."""
+"""Array types and the small argument checks every layer shares.
+
+The checks turn whatever a caller passed into a number or a float array, or raise
+:class:`~graspopt.InvalidGraspError` naming the argument: strings, booleans, ``None``, complex
+numbers, ragged or deeply nested lists and integers too large for a float are refused here, at the
+boundary, instead of surfacing later as a numpy ``ValueError`` or ``TypeError``.
+"""
 
 from __future__ import annotations
 
+import math
+import numbers
 from collections.abc import Sequence
 
 import numpy as np
@@ -20,6 +28,117 @@ def check_option(name: str, value: object, valid: Sequence[str]) -> str:
             f"{name}={value!r} is not a valid option; choose one of {', '.join(map(repr, valid))}"
         )
     return value
+
+
+def _describe(value: object) -> str:
+    text = repr(value)
+    return f"{type(value).__name__} {text if len(text) <= 60 else text[:57] + '...'}"
+
+
+def numeric_array(value: object, name: str, *, max_size: int | None = None) -> FloatArray:
+    """``value`` as a new float64 array, or an error naming ``name`` and what is wrong with it.
+
+    Numbers and (nested) sequences or arrays of numbers are accepted; text, booleans, ``None``,
+    complex numbers and ragged nesting are not. ``max_size`` bounds the number of entries, checked
+    before any copy is made. NaN and inf pass (the caller decides what is finite enough).
+
+    Examples
+    --------
+    >>> numeric_array([[1, 2], [3, 4]], "points").shape
+    (2, 2)
+    >>> numeric_array("abc", "mu")
+    Traceback (most recent call last):
+    graspopt.errors.InvalidGraspError: mu must be a number or an array of numbers, got str 'abc'
+    """
+    bad = f"{name} must be a number or an array of numbers, got {_describe(value)}"
+    if value is None or isinstance(value, (str, bytes, bool, np.bool_)):
+        raise InvalidGraspError(bad)
+    try:
+        arr = np.asarray(value)
+    except (ValueError, TypeError, RecursionError, OverflowError) as exc:
+        raise InvalidGraspError(f"{bad} ({type(exc).__name__}: {exc})") from None
+    if max_size is not None and arr.size > max_size:
+        raise InvalidGraspError(f"{name} has {arr.size:,} entries, more than {max_size:,}")
+    if arr.dtype.kind in "iuf":
+        return np.array(arr, dtype=float)
+    if arr.dtype.kind != "O":
+        raise InvalidGraspError(bad)
+    items = arr.reshape(-1).tolist()
+    if not all(isinstance(v, numbers.Real) and not isinstance(v, (bool, np.bool_)) for v in items):
+        raise InvalidGraspError(bad)
+    try:
+        return np.array(arr, dtype=float)
+    except (ValueError, TypeError, OverflowError) as exc:
+        raise InvalidGraspError(f"{bad} ({type(exc).__name__}: {exc})") from None
+
+
+def real_number(
+    value: object,
+    name: str,
+    *,
+    minimum: float | None = None,
+    positive: bool = False,
+    finite: bool = True,
+) -> float:
+    """``value`` as a float (a Python or numpy real, not a bool or text), checked against bounds.
+
+    Examples
+    --------
+    >>> real_number(0.5, "mu", minimum=0.0)
+    0.5
+    >>> real_number(float("nan"), "lam", minimum=0.0)
+    Traceback (most recent call last):
+    graspopt.errors.InvalidGraspError: lam must be a finite number >= 0, got nan
+    """
+    need = "a " + ("finite " if finite else "") + "number"
+    need += " > 0" if positive else (f" >= {minimum:g}" if minimum is not None else "")
+    is_real = isinstance(value, numbers.Real) or (
+        isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "iuf"
+    )
+    if not is_real or isinstance(value, (bool, np.bool_)):
+        raise InvalidGraspError(f"{name} must be {need}, got {_describe(value)}")
+    try:
+        number = float(value)  # type: ignore[arg-type]
+    except OverflowError:
+        raise InvalidGraspError(f"{name} must be {need}, got an integer too large") from None
+    if (
+        math.isnan(number)
+        or (finite and math.isinf(number))
+        or (positive and not number > 0)
+        or (minimum is not None and number < minimum)
+    ):
+        raise InvalidGraspError(f"{name} must be {need}, got {value}")
+    return number
+
+
+def whole_number(value: object, name: str, *, minimum: int, maximum: int) -> int:
+    """``value`` as an int in ``[minimum, maximum]``: an integer, or a float with an integral value
+    (``8.0``, as JSON or pandas may give it); booleans and fractions are refused.
+
+    Examples
+    --------
+    >>> whole_number(8.0, "edges", minimum=1, maximum=100)
+    8
+    >>> whole_number(2.5, "edges", minimum=1, maximum=100)
+    Traceback (most recent call last):
+    graspopt.errors.InvalidGraspError: edges must be a whole number in [1, 100], got 2.5
+    """
+    bad = f"{name} must be a whole number in [{minimum}, {maximum:,}], got {_describe(value)}"
+    if isinstance(value, (bool, np.bool_)):
+        raise InvalidGraspError(bad)
+    if isinstance(value, (numbers.Integral, np.integer)):
+        number = int(value)
+    elif isinstance(value, (float, np.floating)) and math.isfinite(value) and value == int(value):
+        number = int(value)
+    else:
+        if isinstance(value, (float, np.floating)):
+            bad = f"{name} must be a whole number in [{minimum}, {maximum:,}], got {value}"
+        raise InvalidGraspError(bad)
+    if not minimum <= number <= maximum:
+        raise InvalidGraspError(
+            f"{name} must be a whole number in [{minimum}, {maximum:,}], got {number:,}"
+        )
+    return number
 
 
 UNIT_RTOL = 4 * float(np.finfo(float).eps)

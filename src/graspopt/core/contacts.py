@@ -42,7 +42,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..errors import InvalidGraspError
-from .arrays import FloatArray
+from .arrays import FloatArray, numeric_array, real_number
 
 CONTACT_MODELS = ("frictionless", "hard", "soft")
 CONE_MODELS = ("pyramid", "exact")
@@ -116,7 +116,8 @@ class Contact:
     """One point contact: a point, an inward normal, and optionally its own friction and torsion.
 
     ``mu`` or ``torsion`` left as ``None`` take the grasp-wide value given to
-    :meth:`graspopt.Grasp.from_contacts`.
+    :meth:`graspopt.Grasp.from_contacts`. The fields are checked when the contact is made (finite
+    2- or 3-vectors of one dimension, a non-zero normal, ``mu`` and ``torsion`` finite and >= 0).
     """
 
     point: tuple[float, ...]
@@ -124,9 +125,26 @@ class Contact:
     mu: float | None = None
     torsion: float | None = None
 
+    def __post_init__(self) -> None:
+        point = _as_vector(self.point, "point")
+        normal = _as_vector(self.normal, "normal")
+        if len(point) != len(normal):
+            raise InvalidGraspError(
+                f"point and normal of a contact must have one dimension, got {len(point)} "
+                f"and {len(normal)}"
+            )
+        if not any(normal):
+            raise InvalidGraspError("the normal of a contact has zero length")
+        object.__setattr__(self, "point", point)
+        object.__setattr__(self, "normal", normal)
+        for name in ("mu", "torsion"):
+            value = getattr(self, name)
+            if value is not None:
+                object.__setattr__(self, name, real_number(value, name, minimum=0.0))
+
 
 def _as_vector(value: ArrayLike, name: str) -> tuple[float, ...]:
-    vec = np.asarray(value, dtype=float)
+    vec = numeric_array(value, name, max_size=3)
     if vec.ndim != 1 or vec.shape[0] not in (2, 3):
         raise InvalidGraspError(f"{name} must be a 2- or 3-vector, got shape {vec.shape}")
     if not np.all(np.isfinite(vec)):
@@ -151,7 +169,7 @@ def edge_contact(
     p0, p1, nrm = _as_vector(start, "start"), _as_vector(end, "end"), _as_vector(normal, "normal")
     if not len(p0) == len(p1) == len(nrm):
         raise InvalidGraspError("start, end and normal of an edge contact must have one dimension")
-    if np.allclose(p0, p1):
+    if p0 == p1:
         raise InvalidGraspError(f"edge contact has zero length: start = end = {p0}")
     return Contact(p0, nrm, mu), Contact(p1, nrm, mu)
 
@@ -168,7 +186,7 @@ def face_contact(
     normal : array_like, shape (3,)
         The inward normal shared by the face.
     """
-    verts = np.asarray(vertices, dtype=float)
+    verts = numeric_array(vertices, "vertices", max_size=3 * 2**16)
     if verts.ndim != 2 or verts.shape[0] < 3 or verts.shape[1] != 3:
         raise InvalidGraspError(
             f"a face contact needs at least 3 spatial vertices, shape (k, 3); got {verts.shape}"

@@ -28,7 +28,7 @@ import scipy.optimize
 from numpy.typing import ArrayLike
 
 from ..errors import InvalidGraspError, SolverError
-from .arrays import FloatArray
+from .arrays import FloatArray, numeric_array
 
 
 class ForceSet(ABC):
@@ -110,7 +110,7 @@ class Weighted(ForceSet):
     name: str = field(default="weighted", init=False)
 
     def __init__(self, limits: ArrayLike) -> None:
-        arr = np.asarray(limits, dtype=float).reshape(-1)
+        arr = numeric_array(limits, "limits").reshape(-1)
         if arr.size == 0 or not np.all(np.isfinite(arr)) or np.any(arr < 0):
             raise InvalidGraspError(f"weighted limits must be finite and >= 0, got {arr.tolist()}")
         object.__setattr__(self, "limits", tuple(float(v) for v in arr))
@@ -156,9 +156,9 @@ class Polyhedral(ForceSet):
     name: str = field(default="polyhedral", init=False)
 
     def __init__(self, A: ArrayLike, b: ArrayLike) -> None:
-        a_arr = np.atleast_2d(np.asarray(A, dtype=float))
-        b_arr = np.asarray(b, dtype=float).reshape(-1)
-        if a_arr.ndim != 2 or b_arr.shape != (a_arr.shape[0],):
+        a_arr = np.atleast_2d(numeric_array(A, "A"))
+        b_arr = numeric_array(b, "b").reshape(-1)
+        if a_arr.ndim != 2 or a_arr.size == 0 or b_arr.shape != (a_arr.shape[0],):
             raise InvalidGraspError(f"A has shape {a_arr.shape} but b has shape {b_arr.shape}")
         if not (np.all(np.isfinite(a_arr)) and np.all(np.isfinite(b_arr))):
             raise InvalidGraspError("A and b of a polyhedral force set must be finite")
@@ -169,6 +169,10 @@ class Polyhedral(ForceSet):
         )
         if res.status == 3:
             raise InvalidGraspError("the polyhedral force set A g <= b, g >= 0 is unbounded")
+        if res.status != 0:
+            raise InvalidGraspError(
+                f"could not check that A g <= b, g >= 0 is bounded: HiGHS says {res.message}"
+            )
         object.__setattr__(self, "A", a_arr)
         object.__setattr__(self, "b", b_arr)
 

@@ -2,6 +2,9 @@ r"""The grasp model: contacts on an object, their friction and the wrench-space 
 
 A :class:`Grasp` is immutable and validated when built: a bad argument raises
 :class:`~graspopt.InvalidGraspError` naming the argument and, where it applies, the contact index.
+Text, booleans, ``None`` and ragged lists are refused where numbers are expected (see
+:func:`graspopt.core.arrays.numeric_array`), and a grasp too large for its arrays to fit the
+documented bounds (:data:`MAX_EDGES`, :data:`MAX_GENERATORS`) is refused before they are made.
 
 Wrench-space metric (paper §4): :math:`\|w\|^2 = \|F\|^2 + \lambda\|\tau\|^2`. graspopt stores the
 torque multiplied by :math:`\sqrt\lambda`, so that the plain Euclidean norm of a stored wrench is the
@@ -19,8 +22,16 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..errors import InvalidGraspError
-from .arrays import UNIT_RTOL, FloatArray, check_option, unit_rows
+from ..errors import InvalidGraspError, ProblemTooLargeError
+from .arrays import (
+    UNIT_RTOL,
+    FloatArray,
+    check_option,
+    numeric_array,
+    real_number,
+    unit_rows,
+    whole_number,
+)
 from .contacts import (
     CONE_MODELS,
     CONTACT_MODELS,
@@ -31,6 +42,16 @@ from .contacts import (
 )
 
 MIN_SPATIAL_EDGES = 3
+
+MAX_EDGES = 2**16
+"""Largest number of pyramid edges per contact (65,536: a pyramid of 4,096 edges is already within
+3e-7 of its circular cone)."""
+
+MAX_GENERATORS = 2**20
+r"""Largest number of friction-cone generators of one grasp, :math:`n` contacts times the
+generators per contact (1 frictionless, 2 planar, ``edges`` hard spatial, ``2 * edges`` soft).
+It bounds the memory of a grasp's arrays before any is allocated: the primitive wrenches
+(:func:`~graspopt.core.wrench.primitive_wrenches`, 6 floats per generator) take at most 48 MiB."""
 
 GRASP_FIELDS = (
     "points",
@@ -47,56 +68,9 @@ GRASP_FIELDS = (
 """The constructor arguments of :class:`Grasp`, in order: the fields of :meth:`Grasp.to_dict`."""
 
 
-def characteristic_length(points: ArrayLike, center: ArrayLike | None = None) -> float:
-    """The largest distance from ``center`` (default the origin) to ``points``: a size ρ of the object."""
-    pts = np.atleast_2d(np.asarray(points, dtype=float))
-    c = np.zeros(pts.shape[1]) if center is None else np.asarray(center, dtype=float)
-    rho = float(np.max(np.linalg.norm(pts - c, axis=1)))
-    if not np.isfinite(rho) or rho <= 0.0:
-        raise InvalidGraspError(
-            "characteristic length is zero: all points coincide with the centre"
-        )
-    return rho
-
-
-def torque_weight(rho: float) -> float:
-    r"""The torque weight :math:`\lambda = 1/\rho^2` for a characteristic length :math:`\rho`.
-
-    With it, a force of magnitude 1 applied at distance :math:`\rho` from the centre has a torque of
-    wrench-space magnitude 1: forces and torques weigh the same at the object's scale, and the
-    quality becomes invariant to the unit of length.
-
-    Examples
-    --------
-    >>> torque_weight(0.5)
-    4.0
-    """
-    if not np.isfinite(rho) or rho <= 0:
-        raise InvalidGraspError(f"characteristic length must be positive and finite, got {rho}")
-    return 1.0 / rho**2
-
-
-def _per_contact(value: ArrayLike, n: int, name: str) -> FloatArray:
-    arr = np.asarray(value, dtype=float)
-    if arr.ndim == 0:
-        arr = np.full(n, float(arr))
-    if arr.shape != (n,):
-        raise InvalidGraspError(
-            f"{name} must be a scalar or one value per contact ({n}), got {arr.shape}"
-        )
-    bad = np.flatnonzero(~np.isfinite(arr) | (arr < 0))
-    if bad.size:
-        raise InvalidGraspError(
-            f"{name} of contact {bad[0]} is {arr[bad[0]]}: it must be finite and >= 0"
-        )
-    return arr
-
-
-def _contact_array(value: ArrayLike, name: str) -> FloatArray:
-    try:
-        arr = np.array(value, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise InvalidGraspError(f"{name} must be numeric, shape (n, 2) or (n, 3): {exc}") from exc
+def _point_rows(value: ArrayLike, name: str) -> FloatArray:
+    """Points as a finite (n, d) array, d = 2 or 3 (a single d-vector is one row)."""
+    arr = numeric_array(value, name, max_size=3 * MAX_GENERATORS)
     if arr.ndim == 1 and arr.shape[0] in (2, 3):
         arr = arr[None, :]
     if arr.ndim != 2 or arr.shape[1] not in (2, 3) or arr.shape[0] == 0:
@@ -111,8 +85,95 @@ def _contact_array(value: ArrayLike, name: str) -> FloatArray:
     return arr
 
 
+def characteristic_length(points: ArrayLike, center: ArrayLike | None = None) -> float:
+    """The largest distance from ``center`` (default the origin) to ``points``: a size ρ of the object.
+
+    Distances are taken without overflow (each row scaled by its largest entry first); a size that
+    is zero or not a finite float is an error.
+
+    Examples
+    --------
+    >>> characteristic_length([[3.0, 4.0], [1.0, 0.0]])
+    5.0
+    """
+    pts = _point_rows(points, "points")
+    dim = pts.shape[1]
+    if center is None:
+        c = np.zeros(dim)
+    else:
+        c = numeric_array(center, "center").reshape(-1)
+        if c.shape != (dim,) or not np.all(np.isfinite(c)):
+            raise InvalidGraspError(f"center must be a finite {dim}-vector, got {c.tolist()}")
+    with np.errstate(over="ignore", invalid="ignore"):
+        offsets = pts - c
+        peak = np.max(np.abs(offsets), axis=1)
+        rho = float(np.max(peak * unit_rows(offsets)[1]))
+    if not np.isfinite(rho):
+        raise InvalidGraspError(
+            "characteristic length overflows: the points are too far from the centre for a float"
+        )
+    if rho <= 0.0:
+        raise InvalidGraspError(
+            "characteristic length is zero: all points coincide with the centre"
+        )
+    return rho
+
+
+ROTATION_ATOL = 1e-9
+"""How far from orthogonal (entrywise, in R^T R - I) a rotation given to :meth:`Grasp.transformed`
+may be."""
+
+
+TORQUE_WEIGHT_RANGE = (float(np.finfo(float).tiny), float(np.finfo(float).max))
+r"""The torque weights :math:`\lambda = 1/\rho^2` that are normal floats: sizes :math:`\rho`
+from about 1e-154 to 1e154."""
+
+
+def torque_weight(rho: float) -> float:
+    r"""The torque weight :math:`\lambda = 1/\rho^2` for a characteristic length :math:`\rho`.
+
+    With it, a force of magnitude 1 applied at distance :math:`\rho` from the centre has a torque of
+    wrench-space magnitude 1: forces and torques weigh the same at the object's scale, and the
+    quality becomes invariant to the unit of length. A :math:`\rho` whose :math:`\lambda` is not a
+    normal float (:data:`TORQUE_WEIGHT_RANGE`: :math:`\rho` outside about [1e-154, 1e154]) is
+    refused rather than rounded to 0 or inf.
+
+    Examples
+    --------
+    >>> torque_weight(0.5)
+    4.0
+    """
+    length = real_number(rho, "characteristic length", positive=True)
+    with np.errstate(over="ignore", under="ignore"):
+        lam = float(np.float64(1.0) / np.float64(length) / np.float64(length))
+    low, high = TORQUE_WEIGHT_RANGE
+    if not low <= lam <= high:
+        raise InvalidGraspError(
+            f"characteristic length {length:g}: the torque weight 1/rho^2 = "
+            f"{'inf' if lam > high else 'zero'} is not representable as a float; express the "
+            "grasp in a unit of length nearer its size, or give lam explicitly"
+        )
+    return lam
+
+
+def _per_contact(value: ArrayLike, n: int, name: str) -> FloatArray:
+    arr = numeric_array(value, name, max_size=MAX_GENERATORS)
+    if arr.ndim == 0:
+        arr = np.full(n, float(arr))
+    if arr.shape != (n,):
+        raise InvalidGraspError(
+            f"{name} must be a scalar or one value per contact ({n}), got {arr.shape}"
+        )
+    bad = np.flatnonzero(~np.isfinite(arr) | (arr < 0))
+    if bad.size:
+        raise InvalidGraspError(
+            f"{name} of contact {bad[0]} is {arr[bad[0]]}: it must be finite and >= 0"
+        )
+    return arr
+
+
 def _tangent_array(tangent: ArrayLike, normals: FloatArray) -> FloatArray:
-    t = _contact_array(tangent, "tangent")
+    t = _point_rows(tangent, "tangent")
     if t.shape != normals.shape or t.shape[1] != 3:
         raise InvalidGraspError(
             f"tangent must have shape {normals.shape} and is for spatial grasps only, got {t.shape}"
@@ -131,6 +192,25 @@ def _tangent_array(tangent: ArrayLike, normals: FloatArray) -> FloatArray:
         raise InvalidGraspError(f"tangent of contact {bad[0]} is parallel to its normal")
     t.setflags(write=False)
     return t
+
+
+def generators_per_contact(contact: str, dim: int, edges: int) -> int:
+    """Friction-cone generators of one contact (1 frictionless, 2 planar, m or 2m spatial)."""
+    if contact == "frictionless":
+        return 1
+    if dim == 2:
+        return 2
+    return 2 * edges if contact == "soft" else edges
+
+
+def _check_size(n: int, contact: str, dim: int, edges: int) -> None:
+    total = n * generators_per_contact(contact, dim, edges)
+    if total > MAX_GENERATORS:
+        raise ProblemTooLargeError(
+            f"{n:,} contacts with {generators_per_contact(contact, dim, edges):,} friction-cone "
+            f"generators each make {total:,} generators, more than MAX_GENERATORS = "
+            f"{MAX_GENERATORS:,}; use fewer contacts or fewer edges"
+        )
 
 
 @dataclass(frozen=True, eq=False, init=False)
@@ -153,7 +233,10 @@ class Grasp:
         cone always uses its two exact edges); ``"exact"`` keeps the circular cone, for the conic
         programs.
     edges : int
-        Number m of pyramid generators of a spatial cone, >= 3.
+        Number m of pyramid generators of a spatial cone, 3 to :data:`MAX_EDGES` (an integral
+        float such as ``8.0`` is accepted). All contacts together may have at most
+        :data:`MAX_GENERATORS` generators, checked before any array is allocated
+        (:class:`~graspopt.ProblemTooLargeError`).
     lam : float or "auto"
         Torque weight :math:`\lambda` in :math:`\|w\|^2 = \|F\|^2 + \lambda\|\tau\|^2`, >= 0.
         ``"auto"`` takes :math:`1/\rho^2` with :math:`\rho` the largest contact distance from
@@ -201,8 +284,8 @@ class Grasp:
         torsion: ArrayLike | None = None,
         tangent: ArrayLike | None = None,
     ) -> None:
-        pts = _contact_array(points, "points")
-        nrm = _contact_array(normals, "normals")
+        pts = _point_rows(points, "points")
+        nrm = _point_rows(normals, "normals")
         if nrm.shape != pts.shape:
             raise InvalidGraspError(
                 f"normals have shape {nrm.shape} but points have shape {pts.shape}: one normal per point"
@@ -219,8 +302,7 @@ class Grasp:
                 "contact='soft' needs a spatial grasp: torsion about the normal of a planar contact "
                 "would leave the plane"
             )
-        if isinstance(edges, bool) or not isinstance(edges, (int, np.integer)):
-            raise InvalidGraspError(f"edges must be an integer, got {edges!r}")
+        edges = whole_number(edges, "edges", minimum=1, maximum=MAX_EDGES)
         if (
             dim == 3
             and contact != "frictionless"
@@ -230,23 +312,25 @@ class Grasp:
             raise InvalidGraspError(
                 f"edges={edges}: a spatial friction pyramid needs at least {MIN_SPATIAL_EDGES} edges"
             )
+        _check_size(n, contact, dim, edges)
         mu_arr = _per_contact(mu, n, "mu")
         if center is None:
             c = np.zeros(dim)
         else:
-            c = np.asarray(center, dtype=float).reshape(-1)
+            c = numeric_array(center, "center", max_size=3).reshape(-1)
             if c.shape != (dim,) or not np.all(np.isfinite(c)):
                 raise InvalidGraspError(
-                    f"center must be a finite {dim}-vector for a {dim}-D grasp, got {np.asarray(center).tolist()}"
+                    f"center must be a finite {dim}-vector for a {dim}-D grasp, got {c.tolist()}"
                 )
         if isinstance(lam, str):
             if lam != "auto":
                 raise InvalidGraspError(f"lam={lam!r}: give a number >= 0 or 'auto'")
             lam_value = torque_weight(characteristic_length(pts, c))
         else:
-            lam_value = float(lam)
-            if not np.isfinite(lam_value) or lam_value < 0:
-                raise InvalidGraspError(f"lam must be finite and >= 0, got {lam}")
+            try:
+                lam_value = real_number(lam, "lam", minimum=0.0)
+            except InvalidGraspError as exc:
+                raise InvalidGraspError(f"{exc} (give a number >= 0 or 'auto')") from None
         if contact == "soft":
             if torsion is None:
                 raise InvalidGraspError(
@@ -269,7 +353,7 @@ class Grasp:
         object.__setattr__(self, "torsion", tors)
         object.__setattr__(self, "contact", contact)
         object.__setattr__(self, "cone", cone)
-        object.__setattr__(self, "edges", int(edges))
+        object.__setattr__(self, "edges", edges)
         object.__setattr__(self, "lam", lam_value)
 
     # -- construction helpers -------------------------------------------------------------------
@@ -288,9 +372,18 @@ class Grasp:
         >>> g.n_contacts
         3
         """
+        if isinstance(contacts, (str, bytes, Contact)) or not isinstance(contacts, Iterable):
+            raise InvalidGraspError(
+                f"contacts must be an iterable of graspopt.Contact, got {type(contacts).__name__}"
+            )
         items = list(contacts)
         if not items:
             raise InvalidGraspError("a grasp needs at least one contact")
+        for k, item in enumerate(items):
+            if not isinstance(item, Contact):
+                raise InvalidGraspError(
+                    f"contacts[{k}] is a {type(item).__name__}, not a graspopt.Contact"
+                )
         default_torsion = options.pop("torsion", None)
         mus = [mu if c.mu is None else c.mu for c in items]
         if any(c.torsion is not None for c in items) or default_torsion is not None:
@@ -307,6 +400,12 @@ class Grasp:
 
     def replace(self, **changes: Any) -> Grasp:
         """A copy with some arguments changed, validated anew (e.g. ``g.replace(mu=0.2)``)."""
+        unknown = sorted(set(changes) - set(GRASP_FIELDS))
+        if unknown:
+            raise InvalidGraspError(
+                f"unknown grasp field(s) {', '.join(map(repr, unknown))}; "
+                f"a grasp has {', '.join(GRASP_FIELDS)}"
+            )
         args = self.arguments()
         args.update(changes)
         if args["contact"] != "soft" and "contact" in changes:
@@ -335,7 +434,11 @@ class Grasp:
     def from_dict(cls, data: Mapping[str, Any]) -> Grasp:
         """A grasp from the fields of :meth:`to_dict` (``points``, ``normals`` required; the rest
         default as in the constructor). An unknown field is an error that lists the known ones."""
-        unknown = sorted(set(data) - set(GRASP_FIELDS))
+        if not isinstance(data, Mapping):
+            raise InvalidGraspError(
+                f"a grasp record must be a mapping of fields, got {type(data).__name__}"
+            )
+        unknown = sorted(map(str, set(data) - set(GRASP_FIELDS)))
         if unknown:
             raise InvalidGraspError(
                 f"unknown grasp field(s) {', '.join(map(repr, unknown))}; "
@@ -349,10 +452,21 @@ class Grasp:
 
     def transformed(self, rotation: ArrayLike, translation: ArrayLike | None = None) -> Grasp:
         """The same grasp after a rigid motion x -> R x + t of the object (centre included)."""
-        rot = np.asarray(rotation, dtype=float)
-        if rot.shape != (self.dim, self.dim):
-            raise InvalidGraspError(f"rotation must be {self.dim}x{self.dim}, got {rot.shape}")
-        t = np.zeros(self.dim) if translation is None else np.asarray(translation, dtype=float)
+        rot = numeric_array(rotation, "rotation", max_size=9)
+        if rot.shape != (self.dim, self.dim) or not np.all(np.isfinite(rot)):
+            raise InvalidGraspError(
+                f"rotation must be a finite {self.dim}x{self.dim} matrix, got shape {rot.shape}"
+            )
+        if not np.allclose(rot.T @ rot, np.eye(self.dim), rtol=0.0, atol=ROTATION_ATOL):
+            raise InvalidGraspError("rotation must be orthogonal (R^T R = I): a rigid motion")
+        if translation is None:
+            t = np.zeros(self.dim)
+        else:
+            t = numeric_array(translation, "translation", max_size=3).reshape(-1)
+            if t.shape != (self.dim,) or not np.all(np.isfinite(t)):
+                raise InvalidGraspError(
+                    f"translation must be a finite {self.dim}-vector, got {t.tolist()}"
+                )
         tangent = self.tangents[:, 0, :] @ rot.T if self.dim == 3 else None
         return self.replace(
             points=self.points @ rot.T + t,

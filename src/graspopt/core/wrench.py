@@ -15,7 +15,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..errors import InvalidGraspError
-from .arrays import FloatArray
+from .arrays import FloatArray, numeric_array, real_number
 from .grasp import Grasp
 
 LEVI_CIVITA = np.zeros((3, 3, 3))
@@ -98,11 +98,17 @@ def wrench_from(
     >>> wrench_from([0, -9.81], 0.0).tolist()
     [0.0, -9.81, 0.0]
     """
-    f = np.asarray(force, dtype=float).reshape(-1)
+    f = numeric_array(force, "force", max_size=3).reshape(-1)
     if f.shape[0] not in (2, 3) or not np.all(np.isfinite(f)):
         raise InvalidGraspError(f"force must be a finite 2- or 3-vector, got {f.tolist()}")
     size = 1 if f.shape[0] == 2 else 3
-    tau = np.zeros(size) if torque is None else np.asarray(torque, dtype=float).reshape(-1)
+    tau = np.zeros(size) if torque is None else numeric_array(torque, "torque", max_size=3)
+    tau = tau.reshape(-1)
     if tau.shape != (size,) or not np.all(np.isfinite(tau)):
         raise InvalidGraspError(f"torque must be a finite {'scalar' if size == 1 else '3-vector'}")
-    return np.concatenate([f, np.sqrt(lam) * tau])
+    weight = real_number(lam, "lam", minimum=0.0)
+    with np.errstate(over="ignore"):
+        w = np.concatenate([f, np.sqrt(weight) * tau])
+    if not np.all(np.isfinite(w)):
+        raise InvalidGraspError("the weighted torque sqrt(lam) * torque overflows a float")
+    return w

@@ -137,7 +137,14 @@ def quality_many(
     >>> [round(r.value, 4) for r in batch]
     [0.0721, 0.343]
     """
+    if isinstance(grasps, Grasp) or not isinstance(grasps, Iterable):
+        raise InvalidGraspError(
+            f"quality_many takes a list of grasps, got a {type(grasps).__name__}; "
+            "use quality(grasp) for one grasp, or quality_many([grasp])"
+        )
     items: Sequence[Grasp] = [as_grasp(g) for g in grasps]
+    if ids is not None and (isinstance(ids, str) or not isinstance(ids, Sequence)):
+        raise InvalidGraspError(f"ids must be a sequence of names, got {type(ids).__name__}")
     if ids is not None and len(ids) != len(items):
         raise InvalidGraspError(f"{len(ids)} ids for {len(items)} grasps")
     as_force_set(norm)

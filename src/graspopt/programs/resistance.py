@@ -14,6 +14,7 @@ A wrench that no admissible forces can balance gives ``feasible=False``, not an 
 
 from __future__ import annotations
 
+import math
 import time
 import warnings
 from dataclasses import dataclass
@@ -23,9 +24,9 @@ import numpy as np
 import scipy.sparse as sp
 from numpy.typing import ArrayLike
 
-from ..core.arrays import FloatArray, check_option
+from ..core.arrays import FloatArray, check_option, numeric_array
 from ..core.forcesets import L1, ForceSet, LInf
-from ..core.grasp import Grasp
+from ..core.grasp import Grasp, as_grasp
 from ..errors import InvalidGraspError, SolverError, SolverNotFoundError
 from ..solvers import Cone, ConicProgram, get_backend
 from ..solvers.base import INACCURATE, INFEASIBLE, OPTIMAL
@@ -134,7 +135,13 @@ def _solve_l2_qpsolvers(program: ConicProgram, solver: str) -> tuple[FloatArray 
     )
     with warnings.catch_warnings():  # an infeasible wrench is a result here, not a warning
         warnings.simplefilter("ignore", UserWarning)
-        solution = qpsolvers.solve_problem(problem, solver=solver, **options)
+        try:
+            solution = qpsolvers.solve_problem(problem, solver=solver, **options)
+        except Exception as exc:  # each QP solver raises its own error types
+            raise SolverError(
+                f"qpsolvers:{solver} failed on the least-squares resist program: "
+                f"{type(exc).__name__}: {exc}"
+            ) from exc
     x = solution.x if solution.found else None
     return x, "optimal" if solution.found else "infeasible", time.perf_counter() - start
 
@@ -163,17 +170,22 @@ def resist(
     (True, 2.0)
     """
     start = time.perf_counter()
+    grasp = as_grasp(grasp)
     check_option("norm", norm, RESIST_NORMS)
     p = grasp.wrench_dim
-    w = np.asarray(wrench, dtype=float).reshape(-1)
+    w = numeric_array(wrench, "wrench", max_size=p).reshape(-1)
     if w.shape != (p,) or not np.all(np.isfinite(w)):
-        raise InvalidGraspError(
-            f"wrench must be a finite {p}-vector, got {np.asarray(wrench).tolist()}"
-        )
+        raise InvalidGraspError(f"wrench must be a finite {p}-vector, got {w.tolist()}")
+    # Every norm's least forces are positively homogeneous in the wrench: solve for the unit
+    # wrench w / s (s its largest entry, a power of two so the scaling is exact) and scale back,
+    # so that 1e300 and 1e-300 wrenches meet the solvers at the scale they are tuned for.
+    peak = float(np.max(np.abs(w)))
+    scale = math.ldexp(1.0, math.frexp(peak)[1] - 1) if peak > 0 else 1.0  # peak/scale in [1, 2)
+    unit = w / scale
     fv = ForceVariables.of(grasp)
     iterations, residual_value = 0, float("nan")
     if norm == "l2":
-        program = _l2_program(grasp, fv, w)
+        program = _l2_program(grasp, fv, unit)
         if grasp.is_polyhedral:
             name = solver or DEFAULT_QP_SOLVER
             x, status, _ = _solve_l2_qpsolvers(program, name)
@@ -187,7 +199,7 @@ def resist(
     else:
         program, _ = gauge_conic_program(grasp, L1() if norm == "l1" else LInf())
         b = program.b.copy()
-        b[:p] = -w
+        b[:p] = -unit
         sol = get_backend(solver).open(program).solve(b=b)
         if sol.status not in (OPTIMAL, INACCURATE, INFEASIBLE):
             raise SolverError(f"{sol.solver} could not solve the resist program: {sol.status}")
@@ -210,6 +222,12 @@ def resist(
             iterations,
             time.perf_counter() - start,
             residual_value,
+        )
+    x = x * scale
+    magnitude *= scale
+    if not (math.isfinite(magnitude) and np.all(np.isfinite(x))):
+        raise InvalidGraspError(
+            "the contact forces that resist this wrench overflow a float; give a smaller wrench"
         )
     local = (fv.local @ x).reshape(n, k)
     residual_value = float(np.max(np.abs(fv.wrench @ x + w)))

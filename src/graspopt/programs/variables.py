@@ -14,8 +14,13 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..core.arrays import FloatArray
-from ..core.grasp import Grasp
+from ..core.grasp import Grasp, as_grasp
 from ..core.wrench import contact_wrench_basis
+from ..errors import ProblemTooLargeError
+
+MAX_DENSE_ENTRIES = 2**25
+r"""Largest dense matrix the programs build (``local``: :math:`nk \times nm` entries, 256 MiB);
+a grasp past it is refused before anything is allocated."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -35,6 +40,16 @@ class ForceVariables:
 
     @classmethod
     def of(cls, grasp: Grasp) -> ForceVariables:
+        """The variables of ``grasp`` (any other argument is an error naming its type)."""
+        grasp = as_grasp(grasp)
+        n, k = grasp.n_contacts, grasp.local_dim
+        size = n * (grasp.n_generators if grasp.is_polyhedral else k)
+        if n * k * size > MAX_DENSE_ENTRIES:
+            raise ProblemTooLargeError(
+                f"the programs of a grasp with {n:,} contacts and {size:,} force variables "
+                f"need a dense {n * k:,} x {size:,} matrix, more than MAX_DENSE_ENTRIES = "
+                f"{MAX_DENSE_ENTRIES:,} entries; use fewer contacts or edges"
+            )
         basis = contact_wrench_basis(grasp)  # (n, p, k)
         n, _, k = basis.shape
         if grasp.is_polyhedral:
