@@ -151,7 +151,7 @@ def test_unreadable_file_names_the_file(tmp_path: Path) -> None:
         ({"search": "random"}, "search='random'"),
         ({"norm": "l2"}, "norm='l2'"),
         ({"mu": -0.1}, "mu must be finite and >= 0"),
-        ({"lam": -1.0}, "lam must be finite"),
+        ({"lam": -1.0}, "lam must be a finite number"),
         ({"gripper": "two-jaw", "method": "nope"}, "method='nope'"),
     ],
 )

@@ -255,6 +255,17 @@ def as_gripper(gripper: str | Gripper, mu: float | None = None) -> Gripper:
     return ThreeJawGripper(obj.jaw_directions, obj.finger_length, mu)
 
 
+def scaled_gripper(gripper: Gripper, factor: float) -> Gripper:
+    """The same gripper with every length multiplied by ``factor`` (for the local frame)."""
+
+    def scale(length: float | None) -> float | None:
+        return None if length is None else length * factor
+
+    if isinstance(gripper, TwoJawGripper):
+        return TwoJawGripper(scale(gripper.max_opening), scale(gripper.jaw_width), gripper.mu)
+    return ThreeJawGripper(gripper.jaw_directions, scale(gripper.finger_length), gripper.mu)
+
+
 __all__ = [
     "GRIPPER_NAMES",
     "Gripper",
@@ -262,4 +273,5 @@ __all__ = [
     "TwoJawGripper",
     "as_gripper",
     "closed_corners",
+    "scaled_gripper",
 ]

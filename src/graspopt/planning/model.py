@@ -8,12 +8,13 @@ gripper model.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from types import ModuleType
 from typing import Any
 
 import numpy as np
 
+from ..core.arrays import FloatArray
 from ..core.forcesets import ForceSet
 from ..core.grasp import Grasp
 from ..methods.result import QualityResult
@@ -101,11 +102,35 @@ def rules(gripper: Gripper) -> ModuleType:
     return two_jaw if isinstance(gripper, TwoJawGripper) else three_jaw
 
 
-def grasp_of(contacts: tuple[JawContact, ...], obj: PlanarObject, mu: float) -> Grasp:
+def grasp_of(contacts: tuple[JawContact, ...], obj: PlanarObject, mu: float | FloatArray) -> Grasp:
     """The planar :class:`Grasp` of the jaws' contacts, torques about the centroid."""
     points = np.vstack([c.points for c in contacts])
     normals = np.vstack([np.repeat(c.normal[None, :], c.points.shape[0], axis=0) for c in contacts])
     return Grasp(points, normals, mu, lam=obj.lam, center=obj.centroid)
+
+
+def in_user_frame(candidate: Candidate, obj: PlanarObject) -> Candidate:
+    """A candidate planned on ``obj.local()``, with its contacts, grasp and gripper numbers in
+    the user's frame of ``obj`` (its quality is unchanged: Q does not depend on the frame)."""
+    frame = obj.local().frame
+    contacts = tuple(
+        JawContact(c.jaw, c.feature, c.index, frame.to_user(c.points), c.normal)
+        for c in candidate.contacts
+    )
+    details: dict[str, Any] = dict(candidate.details)
+    for length in ("opening", "inradius"):
+        if length in details:
+            details[length] = float(details[length]) * frame.scale
+    if "gripper_center" in details:
+        details["gripper_center"] = frame.to_user(np.asarray([details["gripper_center"]]))[
+            0
+        ].tolist()
+    return replace(
+        candidate,
+        contacts=contacts,
+        grasp=grasp_of(contacts, obj, candidate.grasp.mu),
+        details=details,
+    )
 
 
 @dataclass(frozen=True, eq=False)
@@ -156,4 +181,4 @@ class Model:
         return self.candidates([(theta, feats, source)])[0]
 
 
-__all__ = ["Candidate", "Model", "grasp_of", "kind_of", "rules"]
+__all__ = ["Candidate", "Model", "grasp_of", "in_user_frame", "kind_of", "rules"]

@@ -9,12 +9,13 @@ from typing import Any
 
 import numpy as np
 
-from ..core.arrays import check_option
+from ..core.arrays import check_option, numeric_array, whole_number
 from ..core.forcesets import ForceSet, as_force_set
+from ..errors import InvalidGraspError
 from .continuous import optimise_interval
 from .evaluate import resolve_method
-from .grippers import Gripper, ThreeJawGripper, as_gripper
-from .model import Candidate, Model, rules
+from .grippers import Gripper, ThreeJawGripper, as_gripper, scaled_gripper
+from .model import Candidate, Model, in_user_frame, rules
 from .polygon import PlanarObject, as_planar_object
 from .sweep import Feature, Interval, critical_orientations, features_at
 
@@ -31,7 +32,8 @@ class Plan:
     Attributes
     ----------
     object : PlanarObject
-        The convex polygon planned on, with its centroid and torque weight.
+        The convex polygon planned on, with its centroid and torque weight, in the user's frame
+        (the planner worked in ``object.local()``; candidates are reported in the user's frame).
     gripper : TwoJawGripper or ThreeJawGripper
     norm : str
         The force set (``"l1"``, ``"linf"``, ...).
@@ -40,7 +42,8 @@ class Plan:
     search : str
         ``"candidates"`` or ``"continuous"``.
     candidates : tuple of Candidate
-        Feasible candidates first, each group by decreasing Q (ties by orientation).
+        Feasible candidates first, each group by decreasing Q (ties, equal to
+        :data:`TIE_DIGITS` digits, by orientation).
     notes : tuple of str
         What was assumed or changed (convex hull taken, checks skipped, ...).
     seconds : float
@@ -96,8 +99,14 @@ class Plan:
         return f"{head}, {len(self.candidates)} candidates ({n_feasible} feasible), {tail})"
 
 
+TIE_DIGITS = 12
+"""Qualities equal to this many significant digits are ties (ranked by orientation), so that
+rounding does not decide between symmetric grasps."""
+
+
 def _sort_key(candidate: Candidate) -> tuple[bool, float, float]:
-    return (not candidate.feasible, -candidate.value, candidate.orientation_deg)
+    value = float(f"{candidate.value:.{TIE_DIGITS}g}")
+    return (not candidate.feasible, -value, candidate.orientation_deg)
 
 
 def _interval_configurations(
@@ -164,7 +173,7 @@ def plan(
     search: str = "candidates",
     method: str | None = None,
     *,
-    lam: float | None = None,
+    lam: float | str | None = None,
     mu: float | None = None,
     **quality_options: Any,
 ) -> Plan:
@@ -184,8 +193,9 @@ def plan(
         :func:`~graspopt.planning.continuous.optimise_interval`.
     method : str, optional
         Quality method; ``None`` takes ``graspopt.quality.DEFAULT_METHOD`` at call time.
-    lam : float, optional
-        Torque weight; default :math:`1/\rho^2`, :math:`\rho` the largest centroid-vertex distance.
+    lam : float, "auto" or None
+        Torque weight; default (``None`` or ``"auto"``) :math:`1/\rho^2`, :math:`\rho` the
+        largest centroid-vertex distance.
     mu : float, optional
         Friction coefficient, overriding the gripper's.
     **quality_options
@@ -211,17 +221,19 @@ def plan(
     check_option("search", search, SEARCHES)
     force_set = as_force_set(norm)
     method_name = resolve_method(method)
-    model = Model(obj, grip, norm, method_name, dict(quality_options))
-    criticals, intervals = critical_orientations(obj, grip.jaw_angles, grip.period)
+    local = obj.local()  # (plan where the numbers are well scaled; report in the user's frame)
+    local_grip = scaled_gripper(grip, 1.0 / local.frame.scale)
+    model = Model(local, local_grip, norm, method_name, dict(quality_options))
+    criticals, intervals = critical_orientations(local, grip.jaw_angles, grip.period)
     configs = [(c.theta, c.features, "critical") for c in criticals]
     if search == "candidates":
-        configs += _interval_configurations(obj, grip, intervals)
+        configs += _interval_configurations(local, local_grip, intervals)
     candidates = model.candidates(configs)
     if search == "continuous":
         n = len(criticals)
         ends = [(candidates[i], candidates[(i + 1) % n]) for i in range(n)]
         candidates += _continuous(model, intervals, ends)
-    ranked = tuple(sorted(candidates, key=_sort_key))
+    ranked = tuple(in_user_frame(c, obj) for c in sorted(candidates, key=_sort_key))
     counts = {"critical": len(criticals), "intervals": len(intervals), "candidates": len(ranked)}
     return Plan(
         obj,
@@ -243,7 +255,7 @@ def sweep_orientations(
     norm: str | ForceSet = "l1",
     method: str | None = None,
     *,
-    lam: float | None = None,
+    lam: float | str | None = None,
     mu: float | None = None,
 ) -> list[Candidate]:
     """Evaluate the same gripper model at many orientations (a brute-force check of :func:`plan`).
@@ -262,13 +274,32 @@ def sweep_orientations(
     obj = as_planar_object(polygon, lam=lam)
     grip = as_gripper(gripper, mu=mu)
     as_force_set(norm)  # a bad norm fails here, before any work
-    model = Model(obj, grip, norm, resolve_method(method))
-    if isinstance(orientations, (int, np.integer)):
-        thetas = list(np.arange(int(orientations)) * grip.period / int(orientations))
-    else:
-        thetas = [float(t) for t in orientations]
-    configs = [(float(t), features_at(obj, grip.jaw_angles, float(t)), "sweep") for t in thetas]
-    return model.candidates(configs)
+    local = obj.local()
+    model = Model(
+        local, scaled_gripper(grip, 1.0 / local.frame.scale), norm, resolve_method(method)
+    )
+    thetas = _orientations(orientations, grip.period)
+    configs = [(t, features_at(local, grip.jaw_angles, t), "sweep") for t in thetas]
+    return [in_user_frame(c, obj) for c in model.candidates(configs)]
+
+
+MAX_SWEEP_ORIENTATIONS = 10**6
+"""Most orientations :func:`sweep_orientations` evaluates in one call."""
+
+
+def _orientations(orientations: int | Sequence[float], period: float) -> list[float]:
+    """A count spread evenly over ``period``, or the orientations themselves, checked."""
+    if isinstance(orientations, (int, np.integer)) and not isinstance(orientations, bool):
+        count = whole_number(
+            orientations, "orientations", minimum=1, maximum=MAX_SWEEP_ORIENTATIONS
+        )
+        return [float(t) for t in np.arange(count) * period / count]
+    thetas = numeric_array(orientations, "orientations", max_size=MAX_SWEEP_ORIENTATIONS)
+    if thetas.ndim != 1 or thetas.size == 0 or not np.all(np.isfinite(thetas)):
+        raise InvalidGraspError(
+            "orientations must be a count or a non-empty list of finite angles (radians)"
+        )
+    return [float(t) for t in thetas]
 
 
 __all__ = ["BOUNDARY_TOL", "SEARCHES", "Plan", "plan", "sweep_orientations"]

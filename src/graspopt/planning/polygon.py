@@ -10,15 +10,24 @@ repeated or collinear vertices, together with the object frame:
   from the centroid to a hull vertex (:func:`graspopt.torque_weight`), so a unit force at the
   object's rim has a torque of wrench-space size 1 and Q does not depend on the unit of length.
 
+* the **local frame**: the planner works on the polygon translated to the centre of its bounding
+  box and scaled by a power of two to unit size (:class:`Frame`), so that a polygon far from the
+  origin (at 1e17) or very small or large plans exactly like the same shape at the origin;
+  results are mapped back to the user's frame (the scaling is exact, the translation rounds once).
+
 Accepted inputs (see :func:`as_planar_object`): a shapely ``Polygon``; a sequence of ``(x, y)``
 pairs; a WKT string; a GeoJSON string or mapping (a ``Polygon`` geometry, or a ``Feature`` /
 one-feature ``FeatureCollection`` holding one); a path to a ``.wkt``, ``.json`` or ``.geojson``
-file holding any of these (a ``.json`` file may also hold a bare list of coordinates).
+file holding any of these (a ``.json`` file may also hold a bare list of coordinates). Files are
+read as :mod:`graspopt.io` reads tables: UTF-8 (with or without a byte-order mark) or UTF-16 with
+one, at most :data:`~graspopt.io.rows.MAX_TABLE_BYTES`, JSON nested at most
+:data:`~graspopt.io.rows.MAX_JSON_DEPTH` deep; anything else is an
+:class:`~graspopt.InvalidGeometryError`.
 """
 
 from __future__ import annotations
 
-import json
+import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -27,9 +36,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..core.arrays import FloatArray
-from ..core.grasp import characteristic_length, torque_weight
+from ..core.arrays import FloatArray, IntArray, numeric_array, real_number
+from ..core.grasp import TORQUE_WEIGHT_RANGE, characteristic_length, torque_weight
 from ..errors import InvalidGeometryError, InvalidGraspError
+from ..io.rows import MAX_TABLE_BYTES, decode_text, parse_json
 
 COLLINEAR_RTOL = 1e-9
 """A hull vertex whose turn (cross product of its two edges) is below this fraction of the squared
@@ -42,6 +52,43 @@ CONVEX_RTOL = 1e-9
 """A polygon whose hull is larger by more than this fraction of its area is non-convex."""
 
 _WKT_WORDS = ("POLYGON", "MULTIPOLYGON", "POINT", "LINESTRING", "GEOMETRYCOLLECTION", "MULTIPOINT")
+
+
+@dataclass(frozen=True)
+class Frame:
+    r"""The similarity :math:`x_\text{local} = (x - o) / s` from the user's frame to a local one.
+
+    ``origin`` :math:`o` is the centre of the polygon's bounding box and ``scale`` :math:`s` the
+    largest power of two at or below its largest coordinate distance from :math:`o`, so local
+    coordinates lie in (-2, 2) and scaling is exact. Lengths scale by :math:`s`, torque weights by :math:`s^2`.
+
+    Examples
+    --------
+    >>> f = Frame.of(np.array([[1e17, 1e17], [1e17 + 32, 1e17 + 32]]))
+    >>> f.origin == (1e17 + 16, 1e17 + 16), f.scale, f.to_local(np.array([[1e17, 1e17]])).tolist()
+    (True, 16.0, [[-1.0, -1.0]])
+    """
+
+    origin: tuple[float, float] = (0.0, 0.0)
+    scale: float = 1.0
+
+    @classmethod
+    def of(cls, points: FloatArray) -> Frame:
+        """The frame that centres ``points`` (n, 2) and scales them to about unit size."""
+        low, high = np.min(points, axis=0), np.max(points, axis=0)
+        origin = low / 2 + high / 2  # (no overflow near the float limit)
+        reach = float(np.max(np.abs(points - origin)))  # (at most half the span: finite)
+        # the power of two with reach / scale in [1, 2)
+        scale = math.ldexp(1.0, math.frexp(reach)[1] - 1) if reach > 0 else 1.0
+        return cls((float(origin[0]), float(origin[1])), scale)
+
+    def to_local(self, points: FloatArray) -> FloatArray:
+        """User coordinates (n, 2) to local ones."""
+        return (np.asarray(points, dtype=float) - np.asarray(self.origin)) / self.scale
+
+    def to_user(self, points: FloatArray) -> FloatArray:
+        """Local coordinates (n, 2) to the user's."""
+        return np.asarray(self.origin) + self.scale * np.asarray(points, dtype=float)
 
 
 @dataclass(frozen=True, eq=False)
@@ -63,6 +110,9 @@ class PlanarObject:
         The polygon as given (before the hull), for drawing.
     notes : tuple of str
         What was done to the input (convex hull taken, holes ignored, vertices dropped).
+    frame : Frame
+        The frame these coordinates are in: the identity for the object as the user gave it,
+        the local frame for the object the planner works on (:meth:`local`).
 
     Examples
     --------
@@ -77,6 +127,12 @@ class PlanarObject:
     rho: float
     source: Any
     notes: tuple[str, ...] = ()
+    frame: Frame = Frame()
+    local_object: PlanarObject | None = None
+
+    def local(self) -> PlanarObject:
+        """The same object in its local frame (:class:`Frame`), where the planner works."""
+        return self if self.local_object is None else self.local_object
 
     @property
     def n(self) -> int:
@@ -117,49 +173,64 @@ def _load_text(text: str) -> Any:
         except Exception as exc:  # shapely raises GEOSException subclasses
             raise InvalidGeometryError(f"could not parse the WKT polygon: {exc}") from exc
     try:
-        data = json.loads(stripped)
-    except json.JSONDecodeError as exc:
+        return parse_json(stripped, "the polygon")
+    except InvalidGraspError as exc:
         raise InvalidGeometryError(
-            f"could not read the polygon: not WKT and not JSON ({exc.msg} at line {exc.lineno})"
-        ) from exc
-    return data
+            f"could not read the polygon: not WKT and not JSON ({exc})"
+        ) from None
+
+
+GEOJSON_LEVELS = 3
+"""A GeoJSON polygon is at most a FeatureCollection of a Feature of a geometry."""
 
 
 def _from_mapping(data: Mapping[str, Any]) -> Any:
     """The geometry of a GeoJSON mapping (a geometry, a Feature or a one-feature collection)."""
     import shapely.geometry
 
-    kind = data.get("type")
-    if kind == "FeatureCollection":
-        features = data.get("features") or []
-        if len(features) != 1:
-            raise InvalidGeometryError(
-                "a GeoJSON FeatureCollection must hold exactly one polygon feature, "
-                f"got {len(features)}"
-            )
-        return _from_mapping(features[0])
-    if kind == "Feature":
-        geometry = data.get("geometry")
-        if not isinstance(geometry, Mapping):
-            raise InvalidGeometryError("the GeoJSON Feature has no geometry")
-        return _from_mapping(geometry)
-    try:
-        return shapely.geometry.shape(data)
-    except Exception as exc:
-        raise InvalidGeometryError(
-            f"could not read the GeoJSON geometry ({type(exc).__name__}: {exc})"
-        ) from exc
+    for _ in range(GEOJSON_LEVELS):
+        kind = data.get("type")
+        if kind == "FeatureCollection":
+            features = data.get("features")
+            if not isinstance(features, Sequence) or isinstance(features, (str, bytes)):
+                raise InvalidGeometryError(
+                    "a GeoJSON FeatureCollection needs a list of features, got "
+                    f"{type(features).__name__}"
+                )
+            if len(features) != 1:
+                raise InvalidGeometryError(
+                    "a GeoJSON FeatureCollection must hold exactly one polygon feature, "
+                    f"got {len(features)}"
+                )
+            if not isinstance(features[0], Mapping):
+                raise InvalidGeometryError(
+                    f"a GeoJSON feature must be an object, got {type(features[0]).__name__}"
+                )
+            data = features[0]
+        elif kind == "Feature":
+            geometry = data.get("geometry")
+            if not isinstance(geometry, Mapping):
+                raise InvalidGeometryError("the GeoJSON Feature has no geometry")
+            data = geometry
+        else:
+            try:
+                return shapely.geometry.shape(data)
+            except Exception as exc:
+                raise InvalidGeometryError(
+                    f"could not read the GeoJSON geometry ({type(exc).__name__}: {exc})"
+                ) from exc
+    raise InvalidGeometryError(
+        "GeoJSON nested too deeply: expected a geometry, a Feature or a FeatureCollection of one"
+    )
 
 
 def _from_coordinates(value: ArrayLike) -> Any:
     import shapely.geometry
 
     try:
-        coords = np.asarray(value, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise InvalidGeometryError(
-            f"polygon coordinates must be numeric (x, y) pairs: {exc}"
-        ) from exc
+        coords = numeric_array(value, "polygon coordinates")
+    except InvalidGraspError as exc:
+        raise InvalidGeometryError(f"{exc}: numeric (x, y) pairs are needed") from None
     if coords.ndim != 2 or coords.shape[1] != 2:
         raise InvalidGeometryError(
             f"polygon coordinates must have shape (n, 2), got {coords.shape}"
@@ -209,23 +280,29 @@ def _to_geometry(shape: Any) -> Any:
 
 def _read_file(path: Path) -> Any:
     try:
-        text = path.read_text(encoding="utf-8")
+        size = path.stat().st_size
+        if size > MAX_TABLE_BYTES:
+            raise InvalidGeometryError(
+                f"{path}: {size:,} bytes, more than {MAX_TABLE_BYTES:,} for a polygon file"
+            )
+        data = path.read_bytes()
     except FileNotFoundError:
         raise InvalidGeometryError(
             f"{str(path)!r} is neither WKT, GeoJSON nor an existing file"
         ) from None
-    except (OSError, UnicodeDecodeError) as exc:
+    except (OSError, ValueError) as exc:  # (a folder, no permission, a NUL in the name)
         raise InvalidGeometryError(f"could not read the polygon file {str(path)!r}: {exc}") from exc
     try:
-        return _load_text(text)
+        return _load_text(decode_text(data, str(path)))
+    except InvalidGraspError as exc:
+        raise InvalidGeometryError(str(exc)) from None
     except InvalidGeometryError as exc:
         raise InvalidGeometryError(f"{path}: {exc}") from exc
 
 
-def _validated_polygon(geometry: Any) -> Any:
-    """Check that ``geometry`` is one simple polygon of positive area; return it."""
+def _single_polygon(geometry: Any) -> Any:
+    """Check that ``geometry`` is one non-empty polygon with finite vertices; return it in 2-D."""
     import shapely
-    import shapely.validation
 
     kind = geometry.geom_type
     if kind == "MultiPolygon":
@@ -238,8 +315,17 @@ def _validated_polygon(geometry: Any) -> Any:
         raise InvalidGeometryError("the polygon is empty")
     if geometry.has_z:
         geometry = shapely.force_2d(geometry)
+    _check_finite(np.asarray(geometry.exterior.coords, dtype=float))
+    for ring in geometry.interiors:
+        _check_finite(np.asarray(ring.coords, dtype=float))
+    return geometry
+
+
+def _check_shape(geometry: Any) -> None:
+    """Check that a polygon (in its local frame) is simple, with 3 distinct vertices and an area."""
+    import shapely.validation
+
     coords = np.asarray(geometry.exterior.coords, dtype=float)
-    _check_finite(coords)
     distinct = np.unique(coords, axis=0)
     if distinct.shape[0] < 3:
         raise InvalidGeometryError(
@@ -253,46 +339,76 @@ def _validated_polygon(geometry: Any) -> Any:
         raise InvalidGeometryError(f"the polygon is not valid (self-intersecting?): {reason}")
     if geometry.area <= AREA_RTOL * size**2:
         raise InvalidGeometryError("the polygon has zero area")
-    return geometry
 
 
-def hull_vertices(points: FloatArray) -> FloatArray:
-    """Counter-clockwise convex hull of ``points`` without collinear vertices (monotone chain)."""
-    pts = np.unique(points, axis=0)  # sorted by x, then y
+def hull_indices(points: FloatArray) -> IntArray:
+    """Indices into ``points`` of its counter-clockwise convex hull, without collinear vertices
+    (monotone chain; of repeated points the first is used)."""
+    _, first = np.unique(points, axis=0, return_index=True)  # sorted by x, then y
+    pts = points[first]
     scale = float(np.max(np.ptp(pts, axis=0))) ** 2
     tol = COLLINEAR_RTOL * scale
 
-    def chain(seq: FloatArray) -> list[FloatArray]:
-        out: list[FloatArray] = []
-        for p in seq:
+    def chain(order: range) -> list[int]:
+        out: list[int] = []
+        for k in order:
+            p = pts[k]
             while len(out) >= 2:
-                a, b = out[-2], out[-1]
+                a, b = pts[out[-2]], pts[out[-1]]
                 cross = (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0])
                 if cross > tol:
                     break
                 out.pop()
-            out.append(p)
+            out.append(k)
         return out
 
-    lower = chain(pts)
-    upper = chain(pts[::-1])
-    return np.array(lower[:-1] + upper[:-1], dtype=float)
+    lower = chain(range(len(pts)))
+    upper = chain(range(len(pts) - 1, -1, -1))
+    return np.asarray(first[lower[:-1] + upper[:-1]], dtype=np.int64)
 
 
-def as_planar_object(shape: Any, lam: float | None = None) -> PlanarObject:
+def hull_vertices(points: FloatArray) -> FloatArray:
+    """Counter-clockwise convex hull of ``points`` without collinear vertices (monotone chain)."""
+    return np.array(points[hull_indices(points)], dtype=float)
+
+
+def _torque_weights(lam: float | str | None, rho: float, scale: float) -> tuple[float, float]:
+    """The torque weight in the user's frame and in the local one (lengths divided by ``scale``)."""
+    if lam is None or (isinstance(lam, str) and lam == "auto"):
+        return torque_weight(rho * scale), torque_weight(rho)
+    if isinstance(lam, str):
+        raise InvalidGraspError(f"lam={lam!r}: give a number >= 0, 'auto' or None")
+    user = real_number(lam, "lam", minimum=0.0)
+    local = user * scale * scale
+    if not math.isfinite(local) or (user > 0 and local < TORQUE_WEIGHT_RANGE[0]):
+        raise InvalidGraspError(
+            f"lam={user:g} times the squared size of the polygon ({scale:g}^2) is not a "
+            "normal float; express the polygon in a unit of length nearer its size"
+        )
+    return user, local
+
+
+def as_planar_object(shape: Any, lam: float | str | None = None) -> PlanarObject:
     r"""Read and validate a polygon and set up its object frame.
+
+    The checks, the convex hull and the centroid are computed in the polygon's local frame
+    (:class:`Frame`), which the returned object keeps (:meth:`PlanarObject.local`); its own
+    vertices are the user's (hull vertices are input vertices) and its centroid is the local one
+    mapped back.
 
     Parameters
     ----------
     shape : shapely Polygon, sequence of (x, y), str, Path or mapping
         The polygon (see the module docstring for the accepted forms).
-    lam : float, optional
-        Torque weight :math:`\lambda`; default :math:`1/\rho^2`.
+    lam : float, "auto" or None
+        Torque weight :math:`\lambda`; default (``None`` or ``"auto"``) :math:`1/\rho^2`.
 
     Raises
     ------
     InvalidGeometryError
         Fewer than 3 distinct vertices, zero area, self-intersection, NaN/inf, unreadable text.
+    InvalidGraspError
+        A bad ``lam``, or a polygon so small or large that :math:`1/\rho^2` is not a float.
 
     Examples
     --------
@@ -300,35 +416,49 @@ def as_planar_object(shape: Any, lam: float | None = None) -> PlanarObject:
     >>> obj.n, obj.notes[0].split(":")[0]
     (4, 'the polygon is not convex')
     """
-    polygon = _validated_polygon(_to_geometry(shape))
-    notes: list[str] = []
+    import shapely
+
+    polygon = _single_polygon(_to_geometry(shape))
     exterior = np.asarray(polygon.exterior.coords, dtype=float)[:-1]
-    vertices = hull_vertices(exterior)
-    hull_area = float(polygon.convex_hull.area)
+    frame = Frame.of(exterior)
+    local_polygon = shapely.transform(polygon, frame.to_local)
+    _check_shape(local_polygon)
+    local_exterior = np.asarray(local_polygon.exterior.coords, dtype=float)[:-1]
+    hull = hull_indices(local_exterior)
+    notes: list[str] = []
     if len(polygon.interiors):
         notes.append(
             f"{len(polygon.interiors)} hole(s) ignored for contact (they still move the centroid)"
         )
-    shell_area = float(abs(_signed_area(exterior)))
-    if hull_area > shell_area * (1.0 + CONVEX_RTOL):
+    distinct = np.unique(local_exterior, axis=0).shape[0]
+    if float(local_polygon.convex_hull.area) > float(abs(_signed_area(local_exterior))) * (
+        1.0 + CONVEX_RTOL
+    ):
         notes.append(
-            f"the polygon is not convex: planned on its convex hull ({vertices.shape[0]} of "
+            f"the polygon is not convex: planned on its convex hull ({hull.shape[0]} of "
             f"{exterior.shape[0]} vertices; the paper, §5.2)"
         )
-    elif vertices.shape[0] < np.unique(exterior, axis=0).shape[0]:
-        dropped = np.unique(exterior, axis=0).shape[0] - vertices.shape[0]
-        notes.append(f"{dropped} collinear vertex(es) dropped")
-    centroid = np.array(polygon.centroid.coords[0], dtype=float)
-    rho = characteristic_length(vertices, centroid)
-    if lam is None:
-        lam_value = torque_weight(rho)
-    else:
-        lam_value = float(lam)
-        if not np.isfinite(lam_value) or lam_value < 0:
-            raise InvalidGraspError(f"lam must be finite and >= 0, got {lam}")
-    for arr in (vertices, centroid):
+    elif hull.shape[0] < distinct:
+        notes.append(f"{distinct - hull.shape[0]} collinear vertex(es) dropped")
+    local_vertices = local_exterior[hull]
+    local_centroid = np.array(local_polygon.centroid.coords[0], dtype=float)
+    local_rho = characteristic_length(local_vertices, local_centroid)
+    lam_user, lam_local = _torque_weights(lam, local_rho, frame.scale)
+    user_vertices, user_centroid = exterior[hull], frame.to_user(local_centroid[None, :])[0]
+    for arr in (local_vertices, local_centroid, user_vertices, user_centroid):
         arr.setflags(write=False)
-    return PlanarObject(vertices, centroid, lam_value, rho, polygon, tuple(notes))
+    local = PlanarObject(
+        local_vertices, local_centroid, lam_local, local_rho, local_polygon, tuple(notes), frame
+    )
+    return PlanarObject(
+        user_vertices,
+        user_centroid,
+        lam_user,
+        local_rho * frame.scale,
+        polygon,
+        tuple(notes),
+        local_object=local,
+    )
 
 
 def _signed_area(points: FloatArray) -> float:
@@ -336,4 +466,4 @@ def _signed_area(points: FloatArray) -> float:
     return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
 
 
-__all__ = ["PlanarObject", "as_planar_object", "hull_vertices"]
+__all__ = ["Frame", "PlanarObject", "as_planar_object", "hull_indices", "hull_vertices"]

@@ -60,10 +60,13 @@ def place(
     tol = EXTENT_RTOL * obj.rho
     reasons = []
     closed = gripper.closed_inradius
+    unit = obj.frame.scale  # (messages give lengths in the user's frame)
     if radius < closed - tol:
+        assert gripper.finger_length is not None
         reasons.append(
-            f"the object lies inside the closed finger triangle (inradius {radius:.6g} < "
-            f"{closed:.6g} for finger_length {gripper.finger_length:.6g}): the jaws collide first"
+            f"the object lies inside the closed finger triangle (inradius {radius * unit:.6g} "
+            f"< {closed * unit:.6g} for finger_length {gripper.finger_length * unit:.6g}): "
+            "the jaws collide first"
         )
     out = list(contacts)
     for k, contact in enumerate(contacts):

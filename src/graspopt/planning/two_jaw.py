@@ -42,8 +42,11 @@ def place(
     details: dict[str, float | list[float]] = {"opening": width}
     reasons = []
     tol = EXTENT_RTOL * obj.rho
+    unit = obj.frame.scale  # (messages give lengths in the user's frame)
     if gripper.max_opening is not None and width > gripper.max_opening + tol:
-        reasons.append(f"opening {width:.6g} exceeds max_opening {gripper.max_opening:.6g}")
+        reasons.append(
+            f"opening {width * unit:.6g} exceeds max_opening {gripper.max_opening * unit:.6g}"
+        )
     out = list(contacts)
     if gripper.jaw_width is not None:
         half = 0.5 * gripper.jaw_width
@@ -54,7 +57,7 @@ def place(
             if clipped is None:
                 reasons.append(
                     f"the {contact.feature} contact of jaw {k} lies outside the jaw (jaw_width "
-                    f"{gripper.jaw_width:.6g}, centred on the centroid)"
+                    f"{gripper.jaw_width * unit:.6g}, centred on the centroid)"
                 )
             else:
                 out[k] = clipped
