@@ -55,9 +55,13 @@ def test_planner_suite_holds_the_planner_candidates() -> None:
 
 
 def test_file_suite_reads_the_validation_schema() -> None:
-    s = study.suite(str(EXAMPLES / "graspit-style.csv"))
-    assert len(s) >= 5 and all(g.edges == 8 for g in s.grasps)
-    assert s.ids[0] == "graspit-0"
+    s = study.suite(str(EXAMPLES / "graspit.json"))  # GraspIt! rows, built with its preset
+    assert len(s) == 10 and s.ids[0] == "dev-o01box-g0-n4m8-l1"
+    assert [g.edges for g in s.grasps][-1] == 6
+    from graspopt.research.conventions import graspit_tangents
+
+    g = s.grasps[0]
+    np.testing.assert_allclose(g.tangent, graspit_tangents(g.normals), atol=1e-15)
 
 
 def test_unknown_suite_lists_the_names() -> None:
@@ -262,15 +266,15 @@ def test_compare_bad_solver_is_a_message_not_a_traceback(capsys: Any) -> None:
 
 
 def test_validate_command(tmp_path: Path, capsys: Any) -> None:
-    table = EXAMPLES / "graspit-style.csv"
+    table = EXAMPLES / "graspit.json"
     assert main(["validate", str(table)]) == 0
     printed = capsys.readouterr().out
-    assert "explained" in printed and "number of cone edges" in printed
+    assert "explained" in printed and "graspit_non_closure" in printed
     assert main(["validate", str(table), "--convention", "graspit", "--json"]) == 0
     assert '"status"' in capsys.readouterr().out
     out = tmp_path / "report.csv"
-    assert main(["validate", str(EXAMPLES / "dexnet-style.json"), "--out", str(out)]) == 0
-    assert len(pd.read_csv(out)) >= 3
+    assert main(["validate", str(EXAMPLES / "dexnet.json"), "--out", str(out)]) == 0
+    assert len(pd.read_csv(out)) == 10
 
 
 def test_validate_command_fails_on_unexplained(tmp_path: Path, capsys: Any) -> None:

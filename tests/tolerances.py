@@ -78,3 +78,13 @@ CLOSURE_MARGIN_CLOSED = 1e-9
 """The force-closure program's margin t* of a grasp just inside force closure exceeds this ..."""
 CLOSURE_MARGIN_OPEN = 1e-10
 """... and that of a grasp just outside stays below this (the solver's accuracy)."""
+
+# tool conventions and validation (tests/test_conventions.py, tests/test_validate.py)
+TOOL_WRENCH = Tolerance(
+    "a rebuilt tool wrench against the tool's own, element by element", rtol=1e-12
+)
+TOOL_QUALITY = Tolerance(
+    "graspopt's Q of a tool's wrench set against the tool's own (accurate) value",
+    rtol=5e-8,
+    atol=1e-12,
+)

@@ -1,4 +1,5 @@
-"""The research commands of ``graspopt``: ``compare`` (solver studies) and ``validate``.
+"""The research commands of ``graspopt``: ``compare`` (solver studies) and ``validate``
+(:mod:`graspopt.cli.validate_command`).
 
 :func:`add_research_commands` registers both on the ``graspopt`` parser; errors are
 :class:`~graspopt.GraspOptError` and are printed by :func:`graspopt.cli.main` without a traceback.
@@ -7,11 +8,9 @@
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from typing import Any
 
-from ..research.conventions import CONVENTIONS
 from ..research.study import (
     SUCCESS_RTOL,
     SUITE_PATTERNS,
@@ -22,8 +21,8 @@ from ..research.study import (
     suite,
     summarize,
 )
-from ..research.validation.report import ATOL, RTOL, format_report, to_frame, validate
 from .output import progress_wanted
+from .validate_command import add_validate_command
 
 
 def _floats(text: str) -> list[float]:
@@ -82,28 +81,6 @@ def _run_compare(args: argparse.Namespace) -> int:
     if args.summary_out:
         print(f"summary: {export(summary, args.summary_out)}", file=sys.stderr)
     return 0
-
-
-def _run_validate(args: argparse.Namespace) -> int:
-    if args.out:
-        check_export_path(args.out)
-    results = validate(
-        args.table,
-        args.convention,
-        rtol=args.rtol,
-        atol=args.atol,
-        method=args.method,
-        pairs=not args.no_pairs,
-        **_scale_out(args),
-    )
-    if args.json:
-        print(json.dumps([v.row() for v in results], indent=1, default=str))
-    else:
-        print(format_report(results))
-    if args.out:
-        print(f"report: {export(to_frame(results), args.out)}", file=sys.stderr)
-    bad = [v for v in results if v.status in ("unexplained", "error")]
-    return 1 if bad else 0
 
 
 def _add_scale_out(parser: argparse.ArgumentParser) -> None:
@@ -171,37 +148,10 @@ def add_compare_command(subparsers: Any) -> argparse.ArgumentParser:
     return p
 
 
-def add_validate_command(subparsers: Any) -> argparse.ArgumentParser:
-    """Register ``graspopt validate``."""
-    p = subparsers.add_parser(
-        "validate",
-        help="check Q values from hull-based tools (CSV/JSON) and explain mismatches",
-        description="Read grasps with externally computed Q values (schema: graspopt.validate) "
-        "and report, per grasp, graspopt's exact value, the difference and the likely cause of a "
-        "mismatch. Exit status 1 if any mismatch is unexplained or a row could not be read.",
-    )
-    p.add_argument("table", metavar="TABLE", help="a .csv or .json validation table")
-    p.add_argument(
-        "--convention",
-        default=None,
-        choices=sorted(CONVENTIONS),
-        help="treat every row with this tool's conventions (default: each row's source)",
-    )
-    p.add_argument("--rtol", type=float, default=RTOL, help=f"match tolerance (default {RTOL:g})")
-    p.add_argument("--atol", type=float, default=ATOL, help=f"absolute tolerance ({ATOL:g})")
-    p.add_argument("--method", default=None, help="graspopt method for our value (default exact)")
-    p.add_argument("--no-pairs", action="store_true", help="do not try pairs of causes")
-    p.add_argument("--json", action="store_true", help="print the report as JSON")
-    p.add_argument("--out", default=None, help="write the report (.csv or .parquet)")
-    _add_scale_out(p)
-    p.set_defaults(run=_run_validate)
-    return p
-
-
 def add_research_commands(subparsers: Any) -> None:
     """Register ``compare`` and ``validate`` on ``graspopt``'s sub-command parsers."""
     add_compare_command(subparsers)
     add_validate_command(subparsers)
 
 
-__all__ = ["add_compare_command", "add_research_commands", "add_validate_command"]
+__all__ = ["add_compare_command", "add_research_commands"]

@@ -222,17 +222,30 @@ def _planner(gripper: str) -> Suite:
 
 
 def from_file(path: str | Path) -> Suite:
-    """A user's grasps from a ``.json`` or ``.csv`` file in the validation-table schema.
+    """A user's grasps from a ``.json``, ``.csv`` or ``.parquet`` file in the validation-table
+    schema (:mod:`graspopt.research.validation`; ``reported_q`` may be left out).
 
-    Each row's conventions (``torque``, ``lam``, ``edges``, ...) are applied as
-    :func:`graspopt.validate.declared_settings` reads them; ``reported_q`` may be left out.
+    Each row is built through its preset (:mod:`graspopt.research.conventions`: the row's
+    ``source``, else graspopt's own fields), so a GraspIt! or Dex-Net row gives that tool's
+    wrench set; a row that cannot be read is an error naming it.
     """
-    from .validation import declared_settings, read_table
-    from .validation.hypotheses import grasp_and_force_set
+    from .conventions import get_convention, preset_name
+    from .validation.tables import read_table
 
-    records = read_table(path, reported_required=False)
-    grasps = [grasp_and_force_set(r, declared_settings(r))[0] for r in records]
-    return Suite(Path(path).stem, tuple(grasps), tuple(r.id for r in records), f"file {path}")
+    grasps, ids = [], []
+    for record in read_table(path, reported_required=False):
+        if record.error is not None:
+            raise InvalidGraspError(record.error)
+        preset = get_convention(preset_name(record.source) or "graspopt")
+        tool = preset.build(preset.resolve(record.fields))
+        if tool.grasp is None or tool.is_finite_set:
+            raise InvalidGraspError(
+                f"{path} row {record.index} (id {record.id!r}): this wrench set is not a graspopt "
+                "Grasp (no contact can push, or Dex-Net's soft-finger torsion wrenches)"
+            )
+        grasps.append(tool.grasp)
+        ids.append(record.id)
+    return Suite(Path(path).stem, tuple(grasps), tuple(ids), f"file {path}")
 
 
 def _default(count: int | None) -> Suite:

@@ -1,94 +1,62 @@
-r"""Validate Q values that hull-based tools reported, and explain the mismatches.
+r"""Validate Q values that hull-based tools reported, and say truly why they differ.
 
-A *validation table* holds grasps with the quality some other tool computed for them. For every
-grasp, :func:`validate` computes graspopt's exact value under the conventions the row declares,
-compares, and when they differ tries the usual culprits one at a time (then in pairs), keeping the
-ones that reproduce the reported number:
-
-* the torque scaling convention (raw torque, ÷ maxRadius, × torque_scaling, λ),
-* the 0 missing from the L∞ sum (each finger pushing exactly 1 instead of at most 1),
-* the number of friction-cone edges,
-* cosine-weighted edges (Dex-Net) or not,
-* the sign convention for a grasp that is not force closure (−1, 0 or a negative signed distance),
-* the norm (Q1 and Q∞ swapped) and the torque reference point.
-
-Table schema
-------------
-A JSON file holds a list of objects (or ``{"grasps": [...]}``); a CSV file one row per grasp, with
-array-valued cells written as JSON (``"[[1, 0, 0], [-1, 0, 0]]"``) and empty cells for missing
-values. Fields:
-
-================  ========  ===============================================================
-field             required  meaning
-================  ========  ===============================================================
-``reported_q``    yes       the Q the other tool gave
-``points``        yes       contact points, (n, 2) or (n, 3)
-``normals``       yes       contact normals, same shape
-``mu``            yes       friction, a number or one per contact
-``id``                      grasp name (default: the row number)
-``source``                  the tool: ``graspit``, ``dexnet``, ``graspopt`` or any name; a
-                            known tool sets the defaults of the convention fields below
-``norm``                    ``l1`` (default) or ``linf``
-``edges``                   friction-pyramid edges (default: the tool's, else 8)
-``normals_point``           ``in`` (default) or ``out`` (Dex-Net stores outward normals)
-``torque``                  ``lambda``, ``max_radius``, ``scaling`` or ``none`` (see
-                            :mod:`graspopt.conventions`; default: the tool's, else
-                            ``lambda`` if ``lam`` is given, else ``none``)
-``lam``                     torque weight λ for ``torque = lambda``
-``torque_scaling``          Dex-Net's factor for ``torque = scaling``
-``max_radius``              GraspIt!'s maxRadius; else computed from ``vertices``
-``vertices``                the object's vertices (for maxRadius)
-``center``                  torque reference point (the centre of gravity; default origin)
-``cosine_weighted``         ``true``/``false`` (default: the tool's)
-``cosine``                  per-contact cosine factors; else from ``approach``
-``approach``                per-contact closing directions (default for two contacts: the
-                            axis between them)
-================  ========  ===============================================================
+A *validation table* holds grasps with the quality another tool computed for them (JSON, CSV or
+Parquet: :mod:`.tables`; the schema and the tools' field names: :mod:`.fields`). For each row a
+convention preset (:mod:`graspopt.research.conventions`) builds the tool's own wrench set,
+graspopt's exact method gives its Q, and the report (:mod:`.report`) says ``match``, or
+``explained`` with a stable ``cause`` id (:mod:`.causes`) — a rule of the tool, its documented
+inaccuracy, or a convention the table did not state (:mod:`.hypotheses`, tried only then) —,
+``unexplained``, ``unreadable`` (that row only) or ``error``; with an independent hull of the
+tool's wrench list as a second opinion (:mod:`.crosscheck`).
 
 Examples
 --------
->>> from graspopt.research.validation import Record, validate_record
->>> rec = Record.from_mapping({"points": [[1, 0], [-1, 0]], "normals": [[-1, 0], [1, 0]],
-...                            "mu": 0.5, "reported_q": 0.3333333, "lam": 1.0})
->>> v = validate_record(rec, method="hull")
->>> v.status, round(v.ours, 6)
-('match', 0.333333)
+>>> from graspopt.research.validation import validate
+>>> rows = [{"id": "g", "source": "graspit", "points": [[1, 0, 0], [-1, 0, 0]],
+...          "normals": [[-1, 0, 0], [1, 0, 0]], "mu": 0.5, "center": [0, 0, 0],
+...          "max_radius": 1.0, "reported_q": -1}]
+>>> v = validate(rows)[0]
+>>> v.status, v.cause
+('explained', 'graspit_flat_hull')
 """
 
 from __future__ import annotations
 
-from .hypotheses import (
-    ATOL,
-    EDGE_CANDIDATES,
-    RTOL,
-    Settings,
-    candidate_hypotheses,
-    declared_settings,
-    default_method,
-    graspopt_value,
-    signed_distance,
-    tool_value,
+from .causes import CAUSES
+from .crosscheck import SECOND_OPINION_POINTS, hull_opinion
+from .fields import ALIASES, FIELDS
+from .hypotheses import EDGE_CANDIDATES, explain_by_hypotheses
+from .report import (
+    COLUMNS,
+    STATUSES,
+    Validation,
+    counts,
+    format_report,
+    to_frame,
+    validate,
+    validate_record,
+    write_report,
 )
-from .report import Validation, format_report, to_frame, validate, validate_record
 from .tables import Record, read_table, write_table
 
 __all__ = [
-    "ATOL",
+    "ALIASES",
+    "CAUSES",
+    "COLUMNS",
     "EDGE_CANDIDATES",
-    "RTOL",
+    "FIELDS",
+    "SECOND_OPINION_POINTS",
+    "STATUSES",
     "Record",
-    "Settings",
     "Validation",
-    "candidate_hypotheses",
-    "declared_settings",
-    "default_method",
+    "counts",
+    "explain_by_hypotheses",
     "format_report",
-    "graspopt_value",
+    "hull_opinion",
     "read_table",
-    "signed_distance",
     "to_frame",
-    "tool_value",
     "validate",
     "validate_record",
+    "write_report",
     "write_table",
 ]

@@ -1,322 +1,349 @@
-"""The hypotheses about a mismatch: the conventions a tool may have used, and the values they give."""
+r"""Convention hypotheses: choices a table may not state, tried only where nothing else explains.
+
+When a row's reported number is neither graspopt's Q of the tool's wrench set nor what the
+tool's own rules make of it, the table probably misstates a choice the tool made. Each
+hypothesis changes one choice of the resolved :class:`~graspopt.research.conventions.GraspSpec`,
+rebuilds the tool's wrench set, and keeps the change only if the tool's number under it
+reproduces the report, within the match tolerance or the tool's documented accuracy; pairs of
+changes of different kinds are tried when no single one does. The ids (the ``cause`` column of a
+report) are stable:
+
+=========================  ====================================================================
+id                         the change
+=========================  ====================================================================
+``tangent_frame``          another tangent-frame rule (graspopt, graspit, dexnet, x_projection)
+``edges``                  another number of pyramid edges (:data:`EDGE_CANDIDATES`)
+``torque_convention``      another torque scale: raw, ÷ largest contact distance, ÷ maxRadius of
+                           the vertices, × or ÷ torque_scaling, λ² instead of λ
+``dexnet_soft_fingers``    Dex-Net's soft-finger torsion wrenches on (finger_radius, default
+                           0.005), or off
+``cosine_weighting``       the closing directions' cosine factors on, or off
+``closing_direction_unused``  the tool had no closing directions (no cosine, no slip check)
+``parallel_jaw_axis``      two contacts closing along the axis between them (Dex-Net's
+                           ``close_fingers``)
+``norm``                   L1 and L∞ swapped
+``torque_center``          torques about the origin, the vertices' mean or the surface centroid
+``normals_flipped``        the normals point the other way
+``linf_without_zero``      an L∞ sum without the origin in each contact's set (each finger
+                           pushing exactly 1; not GraspIt!, whose sets include 0)
+=========================  ====================================================================
+
+A cause reads ``id`` (the change reproduces the report), ``id+rule`` (with a tool rule such as
+``dexnet_slip``), or ``id+accuracy`` (within the tool's documented error only).
+"""
 
 from __future__ import annotations
 
 import itertools
-import math
-from dataclasses import dataclass, replace
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from ...core.arrays import FloatArray
-from ...core.forcesets import L1, ForceSet
-from ...core.grasp import Grasp, characteristic_length
-from ...core.wrench import primitive_wrenches
-from ...errors import InvalidGraspError, ProblemTooLargeError
-from ...methods.hull import HULL_POINT_LIMIT, hull_points, minkowski_points, nearest_facet
-from ..conventions import (
-    CONVENTIONS,
-    Convention,
-    ScaledL1,
-    build,
-    get_convention,
-    torque_lambda,
-)
-from .tables import Record
-
-RTOL = 1e-6
-"""Default relative tolerance for a reported value to match ours (tools print ~6-7 digits)."""
-ATOL = 1e-9
-"""Default absolute tolerance (for values near 0)."""
+from ...core.grasp import characteristic_length
+from ...errors import GraspOptError
+from ...methods.hull import minkowski_points, nearest_facet
+from ..conventions import FRAME_RULES, Convention, GraspSpec, Tolerance, surface_centroid
+from ..conventions.dexnet import DEFAULT_FINGER_RADIUS
+from ..conventions.preset import Cause, ToolNumber
 
 EDGE_CANDIDATES = (3, 4, 5, 6, 8, 10, 12, 16, 20, 32)
-"""Pyramid edge counts tried when looking for the cause of a mismatch."""
+"""Pyramid edge counts tried."""
 
 HYPOTHESIS_POINT_LIMIT = 3_000
-"""Largest hull point set tried while testing a hypothesis (the hull reference and the 0-less
-L∞ sum grow as (m+1)^n; a hypothesis too large to test is skipped, never an error)."""
+"""Largest hull point set built while testing ``linf_without_zero`` (skipped beyond)."""
 
-NON_CLOSURE_VALUES = (-1.0, 0.0)
-"""Values tools report for a grasp that is not force closure (besides a signed distance)."""
+MAX_PAIRS = 400
+"""Pairs of changes tried at most per row."""
 
-# -- settings: one way of computing Q -----------------------------------------------------------
+KINDS = {
+    "tangent_frame": "another tangent-frame rule",
+    "edges": "another number of pyramid edges",
+    "torque_convention": "another torque scale",
+    "dexnet_soft_fingers": "Dex-Net's soft-finger torsion wrenches",
+    "cosine_weighting": "the closing directions' cosine factors",
+    "closing_direction_unused": "the tool had no closing directions",
+    "parallel_jaw_axis": "two contacts closing along the axis between them",
+    "norm": "L1 and L∞ swapped",
+    "torque_center": "another torque reference point",
+    "normals_flipped": "the normals point the other way",
+    "linf_without_zero": "an L∞ sum without the origin in each contact's set",
+}
+"""Hypothesis ids and what each changes."""
+
+CAUSES = tuple(Cause(k, "convention", v) for k, v in KINDS.items())
 
 
 @dataclass(frozen=True)
-class Settings:
-    """The choices that turn a record into a number (the record's, or a hypothesis about them)."""
+class Change:
+    """One hypothesis: its id, a sentence with its parameter, and the changed spec."""
 
-    norm: str
-    edges: int
-    lam: float
-    cosine_weighted: bool
-    center: tuple[float, ...] | None
-    include_zero: bool = True
-    non_closure: float | str = 0.0  # a number, or "signed" for the signed facet distance
-    lam_label: str = ""
+    kind: str
+    text: str
+    spec: GraspSpec
 
 
-def _preset(record: Record, convention: str | Convention | None) -> Convention:
-    if convention is not None:
-        return get_convention(convention)
-    key = record.source.replace("-", "").replace("!", "")
-    return CONVENTIONS.get(key, CONVENTIONS["graspopt"])
-
-
-def _torque_kind(record: Record, conv: Convention, forced: bool) -> str:
-    if record.torque is not None and not forced:
-        return record.torque
-    if conv.name == "graspopt" and not forced:
-        return "lambda" if record.lam is not None else "none"
-    return conv.torque
-
-
-def _lam_for(record: Record, torque: str) -> float:
-    return torque_lambda(
-        torque,
-        lam=record.lam,
-        torque_scaling=record.torque_scaling,
-        max_radius=record.max_radius,
-        vertices=record.vertices,
-        points=record.points,
-        center=record.center,
-    )
-
-
-def declared_settings(record: Record, convention: str | Convention | None = None) -> Settings:
-    """The settings the record declares, with a preset's defaults (``convention`` overrides)."""
-    conv = _preset(record, convention)
-    forced = convention is not None
-    torque = _torque_kind(record, conv, forced)
-    edges = conv.edges if (forced and conv.edges is not None) else record.edges
-    if edges is None:
-        edges = conv.edges if conv.edges is not None else 8
-    cosine = (
-        conv.cosine_weighted
-        if (forced or record.cosine_weighted is None)
-        else bool(record.cosine_weighted)
-    )
-    return Settings(
-        norm=record.norm,
-        edges=int(edges),
-        lam=_lam_for(record, torque),
-        cosine_weighted=cosine,
-        center=None if record.center is None else tuple(float(v) for v in record.center),
-        non_closure=conv.non_closure,
-        lam_label=torque,
-    )
-
-
-# -- computing a value under some settings ------------------------------------------------------
-
-
-def default_method() -> str:
-    """``"exact"`` when graspopt has it, else the ``"hull"`` reference."""
-    from ...methods.evaluation import METHODS
-
-    return "exact" if "exact" in METHODS else "hull"
-
-
-def grasp_and_force_set(record: Record, s: Settings) -> tuple[Grasp, ForceSet]:
-    """The graspopt grasp and force set for a record under settings ``s``."""
-    return build(
-        record.points,
-        record.normals,
-        record.mu,
-        convention=Convention(
-            "custom", torque="lambda", edges=s.edges, cosine_weighted=s.cosine_weighted
-        ),
-        norm=s.norm,
-        lam=s.lam,
-        center=s.center,
-        approach=record.approach,
-        cosine=record.cosine,
-    )
-
-
-def _reference_points(
-    grasp: Grasp, force_set: ForceSet, include_zero: bool, limit: int = HULL_POINT_LIMIT
-) -> FloatArray:
-    """Points whose hull is the wrench set (or the L∞ sum without the 0s)."""
-    w = primitive_wrenches(grasp)
-    p = w.shape[2]
-    zero = np.zeros((1 if include_zero else 0, p))
-    if isinstance(force_set, ScaledL1):
-        c = np.asarray(force_set.factors)[:, None, None]
-        return np.vstack([zero, (c * w).reshape(-1, p)])
-    if isinstance(force_set, L1):
-        return np.vstack([zero, w.reshape(-1, p)])
-    if include_zero:
-        return hull_points(force_set, w, limit)
-    limits = force_set.contact_limits(grasp.n_contacts)
-    if limits is None:
-        raise InvalidGraspError("the 0-less sum is defined for per-contact (L∞) bounds only")
-    return minkowski_points([b * wi for b, wi in zip(limits, w, strict=True)], limit)
-
-
-def signed_distance(record: Record, s: Settings, limit: int = HULL_POINT_LIMIT) -> float:
-    """Signed distance from the origin to the nearest facet (negative when it is outside)."""
-    grasp, force_set = grasp_and_force_set(record, s)
-    q, _, _ = nearest_facet(_reference_points(grasp, force_set, s.include_zero, limit))
-    return float(q)
-
-
-def graspopt_value(
-    record: Record, s: Settings, method: str | None = None, limit: int = HULL_POINT_LIMIT
-) -> tuple[float, bool]:
-    """graspopt's Q (0 if not force closure) and whether the grasp is force closure.
-
-    ``limit`` bounds the hull reference's point sets (it refuses larger problems).
-    """
-    from ...methods.evaluation import quality
-
-    grasp, force_set = grasp_and_force_set(record, s)
-    method = method or default_method()
-    if method == "hull" and isinstance(force_set, ScaledL1):
-        q, _, _ = nearest_facet(_reference_points(grasp, force_set, True, limit))
-        return max(q, 0.0), q > 0
-    options: dict[str, Any] = {"limit": limit} if method == "hull" else {}
-    result = quality(grasp, force_set, method=method, **options)
-    return float(result.value), bool(result.force_closure)
-
-
-def tool_value(
-    record: Record, s: Settings, method: str | None = None, limit: int = HULL_POINT_LIMIT
-) -> float:
-    """The number a tool following settings ``s`` would report."""
-    if not s.include_zero:
-        return signed_distance(record, s, limit)
-    q, closure = graspopt_value(record, s, method, limit)
-    if closure:
-        return q
-    if s.non_closure == "signed":
-        return signed_distance(record, s, limit)
-    return float(s.non_closure)
-
-
-# -- hypotheses ---------------------------------------------------------------------------------
-
-Hypothesis = tuple[str, str, dict[str, Any]]
-"""(kind, description, the settings fields it changes)."""
-
-
-def close_enough(a: float, b: float, rtol: float, atol: float) -> bool:
-    return math.isclose(a, b, rel_tol=rtol, abs_tol=atol)
-
-
-def _torque_hypotheses(record: Record, s: Settings) -> list[Hypothesis]:
-    options: list[tuple[str, float]] = [("the raw torque (λ = 1)", 1.0)]
-    size = characteristic_length(record.points, record.center)
-    options.append((f"torque ÷ the largest contact distance {size:.4g}", 1.0 / size**2))
-    if record.vertices is not None:
-        rho = characteristic_length(record.vertices, record.center)
-        options.append((f"torque ÷ maxRadius {rho:.4g} (GraspIt!)", 1.0 / rho**2))
-    if record.max_radius is not None:
-        options.append(
-            (f"torque ÷ max_radius {record.max_radius:.4g} (GraspIt!)", 1 / record.max_radius**2)
-        )
-    if record.torque_scaling is not None:
-        t = record.torque_scaling
-        options.append((f"torque × torque_scaling {t:.4g} (Dex-Net)", t**2))
-        options.append((f"torque ÷ torque_scaling {t:.4g}", 1.0 / t**2))
-    if record.lam is not None:
-        options.append((f"λ = {record.lam:.4g} as given", record.lam))
-        options.append((f"torque × λ = {record.lam:.4g} instead of × √λ", record.lam**2))
-    hyps: list[Hypothesis] = []
-    for text, lam in options:
-        if not close_enough(lam, s.lam, 1e-12, 0.0):
-            hyps.append(("torque", f"torque scaling convention: {text}", {"lam": lam}))
-    return hyps
-
-
-def candidate_hypotheses(record: Record, s: Settings) -> list[Hypothesis]:
-    """Every single change of convention worth trying for a record under settings ``s``."""
-    hyps = _torque_hypotheses(record, s)
-    if s.norm == "linf" and s.include_zero:
-        hyps.append(
-            (
-                "zero",
-                "the 0 is missing from the L∞ sum (each finger pushing exactly 1, not at most 1)",
-                {"include_zero": False},
+def _frames(spec: GraspSpec) -> Iterator[Change]:
+    for rule in FRAME_RULES:
+        if rule != spec.frame or spec.tangent is not None:
+            yield Change(
+                "tangent_frame", f"the {rule} tangent frame", spec.changed(frame=rule, tangent=None)
             )
+
+
+def _edges(spec: GraspSpec) -> Iterator[Change]:
+    for m in EDGE_CANDIDATES:
+        if m != spec.edges:
+            yield Change("edges", f"{m} cone edges, not {spec.edges}", spec.changed(edges=m))
+
+
+def _torques(spec: GraspSpec) -> Iterator[Change]:
+    options = [("the raw torque (λ = 1)", 1.0)]
+    try:
+        rho = characteristic_length(spec.points, spec.center)
+        options.append((f"torque ÷ the largest contact distance {rho:.4g}", 1.0 / rho**2))
+    except GraspOptError:
+        pass
+    if spec.vertices is not None and spec.vertices.shape[1] == spec.dim:
+        c = np.zeros(spec.dim) if spec.center is None else spec.center
+        rho = float(np.max(np.linalg.norm(spec.vertices - c, axis=1)))
+        if rho > 0:
+            options.append((f"torque ÷ maxRadius {rho:.4g} of the vertices", 1.0 / rho**2))
+    if spec.torque_scaling is not None:
+        t = spec.torque_scaling
+        options += [
+            (f"torque × torque_scaling {t:.4g}", t**2),
+            (f"torque ÷ torque_scaling {t:.4g}", 1 / t**2),
+        ]
+    if spec.lam > 0:
+        options.append((f"λ² = {spec.lam**2:.4g} instead of λ = {spec.lam:.4g}", spec.lam**2))
+        options.append((f"√λ = {np.sqrt(spec.lam):.4g} instead of λ", float(np.sqrt(spec.lam))))
+    for text, lam in options:
+        if not np.isclose(lam, spec.lam, rtol=1e-12, atol=0.0):
+            yield Change("torque_convention", text, spec.changed(lam=lam, torque="lambda"))
+
+
+def _soft(spec: GraspSpec) -> Iterator[Change]:
+    if spec.dim != 3:
+        return
+    if spec.soft_fingers:
+        yield Change(
+            "dexnet_soft_fingers", "hard fingers, not soft", spec.changed(soft_fingers=False)
         )
-    if record.points.shape[1] == 3:
-        for m in EDGE_CANDIDATES:
-            if m != s.edges:
-                hyps.append(
+    else:
+        radius = spec.finger_radius or DEFAULT_FINGER_RADIUS
+        yield Change(
+            "dexnet_soft_fingers",
+            f"Dex-Net's soft fingers (finger_radius {radius:g})",
+            spec.changed(soft_fingers=True, finger_radius=radius),
+        )
+
+
+def _cosines(spec: GraspSpec) -> Iterator[Change]:
+    if spec.cosine_weighted:
+        yield Change(
+            "cosine_weighting", "edges not cosine-weighted", spec.changed(cosine_weighted=False)
+        )
+    elif spec.cosine is not None or spec.approach is not None:
+        yield Change(
+            "cosine_weighting", "cosine-weighted edges", spec.changed(cosine_weighted=True)
+        )
+
+
+def _unused(spec: GraspSpec) -> Iterator[Change]:
+    if spec.approach is not None and (spec.cosine_weighted or spec.slip_check):
+        yield Change(
+            "closing_direction_unused",
+            "no closing directions: no cosine factors, no slip check",
+            spec.changed(approach=None, cosine=None, cosine_weighted=False, slip_check=False),
+        )
+
+
+def _axis(spec: GraspSpec) -> Iterator[Change]:
+    if spec.n_contacts == 2 and spec.approach is None and spec.dim == 3:
+        axis = spec.points[1] - spec.points[0]
+        if np.linalg.norm(axis) > 0:
+            yield Change(
+                "parallel_jaw_axis",
+                "closing directions along the axis between the two contacts",
+                spec.changed(
+                    approach=np.stack([axis, -axis]),
+                    cosine=None,
+                    cosine_weighted=True,
+                    slip_check=True,
+                ),
+            )
+
+
+def _norm(spec: GraspSpec) -> Iterator[Change]:
+    other = "linf" if spec.norm == "l1" else "l1"
+    yield Change("norm", f"the {other} norm, not {spec.norm}", spec.changed(norm=other))
+
+
+def _centers(spec: GraspSpec) -> Iterator[Change]:
+    seen = [spec.center if spec.center is not None else np.zeros(spec.dim)]
+    options = [("torques about the origin", np.zeros(spec.dim))]
+    if spec.vertices is not None and spec.vertices.shape[1] == spec.dim:
+        options.append(("torques about the vertices' mean", spec.vertices.mean(axis=0)))
+        if spec.faces is not None:
+            try:
+                options.append(
                     (
-                        "edges",
-                        f"number of cone edges: {m} instead of {s.edges}",
-                        {"edges": m},
+                        "torques about the surface centroid",
+                        surface_centroid(spec.vertices, spec.faces),
                     )
                 )
-    can_cosine = record.cosine is not None or record.approach is not None
-    can_cosine = can_cosine or record.points.shape[0] == 2
-    if s.cosine_weighted:
-        hyps.append(("cosine", "edges not cosine-weighted", {"cosine_weighted": False}))
-    elif can_cosine:
-        hyps.append(
-            (
-                "cosine",
-                "cosine-weighted edges (Dex-Net's normal_force_magnitude)",
-                {"cosine_weighted": True},
-            )
-        )
-    other = "linf" if s.norm == "l1" else "l1"
-    hyps.append(("norm", f"the norm: {other} instead of {s.norm}", {"norm": other}))
-    if s.center is not None and any(s.center):
-        hyps.append(("center", "torques taken about the origin", {"center": None}))
-    elif record.vertices is not None:
-        c = tuple(float(v) for v in np.mean(record.vertices, axis=0))
-        hyps.append(
-            (
-                "center",
-                "torques about the vertices' mean",
-                {"center": c},
-            )
-        )
-    return hyps
+            except GraspOptError:
+                pass
+    for text, c in options:
+        if not any(np.allclose(c, s, rtol=1e-12, atol=1e-15) for s in seen):
+            seen.append(c)
+            yield Change("torque_center", text, spec.changed(center=c))
 
 
-def non_closure_causes(record: Record, s: Settings, rtol: float, atol: float) -> list[str]:
-    causes = []
-    for value in NON_CLOSURE_VALUES:
-        if value != 0.0 and close_enough(record.reported, value, rtol, atol):
-            causes.append(
-                f"not force closure: the tool reports {value:g} where graspopt reports 0 "
-                "(a sign convention, not a disagreement)"
-            )
-    if record.reported < 0 and not causes:
-        d = signed_distance(record, replace(s, include_zero=False))
-        if close_enough(record.reported, d, rtol, atol):
-            causes.append(
-                f"not force closure: the tool reports the signed facet distance {d:.6g} of the "
-                "hull without the origin (negative: the origin is outside); graspopt reports 0"
-            )
-    return causes
+def _flipped(spec: GraspSpec) -> Iterator[Change]:
+    yield Change(
+        "normals_flipped", "normals pointing the other way", spec.changed(normals=-spec.normals)
+    )
 
 
-def explain(
-    record: Record, s: Settings, rtol: float, atol: float, method: str, pairs: bool
-) -> list[str]:
-    """Descriptions of the single changes (else pairs of changes) that reproduce the report."""
-    found: list[str] = []
-    singles = candidate_hypotheses(record, s)
+GENERATORS: dict[str, Callable[[GraspSpec], Iterator[Change]]] = {
+    "tangent_frame": _frames,
+    "edges": _edges,
+    "torque_convention": _torques,
+    "dexnet_soft_fingers": _soft,
+    "cosine_weighting": _cosines,
+    "closing_direction_unused": _unused,
+    "parallel_jaw_axis": _axis,
+    "norm": _norm,
+    "torque_center": _centers,
+    "normals_flipped": _flipped,
+}
 
-    def reproduces(t: Settings) -> bool:
+
+def changes(preset: Convention, spec: GraspSpec) -> list[Change]:
+    """Every single change worth trying for a row under ``preset``."""
+    out: list[Change] = []
+    for kind in preset.hypothesis_kinds:
+        if kind in GENERATORS:
+            out += list(GENERATORS[kind](spec))
+    return out
+
+
+@dataclass(frozen=True)
+class Finding:
+    """A hypothesis that reproduces a report: its cause id, its sentence, the tool's number."""
+
+    cause: str
+    text: str
+    value: float
+
+
+def _number(preset: Convention, spec: GraspSpec) -> ToolNumber:
+    tool = preset.build(spec)
+    return preset.tool_number(tool, tool.quality())
+
+
+def _cause(kinds: list[str], rule: str, fit: str) -> str:
+    parts = list(kinds)
+    if rule not in ("quality", "non_closure"):
+        parts.append(rule)
+    if fit:
+        parts.append(fit)
+    return "+".join(parts)
+
+
+def _without_zero(
+    preset: Convention, spec: GraspSpec, reported: float, tol: Tolerance
+) -> list[Finding]:
+    """The L∞ sum without the origin (graspopt-preset rows only; reported as a signed distance)."""
+    if spec.norm != "linf":
+        return []
+    tool = preset.build(spec)
+    blocks = tool.contact_sets()
+    if int(np.prod([len(b) for b in blocks], dtype=np.float64)) > HYPOTHESIS_POINT_LIMIT:
+        return []
+    try:
+        signed, _, _ = nearest_facet(minkowski_points(blocks, HYPOTHESIS_POINT_LIMIT))
+    except GraspOptError:
+        return []
+    if tol.close(reported, signed):
+        text = "each contact's set without the origin (each finger pushing exactly 1)"
+        return [Finding("linf_without_zero", text, signed)]
+    return []
+
+
+def explain_by_hypotheses(
+    preset: Convention, spec: GraspSpec, reported: float, tol: Tolerance, *, pairs: bool = True
+) -> list[Finding]:
+    """The single changes (else pairs of changes of different kinds) that reproduce ``reported``."""
+    singles = changes(preset, spec)
+    found: list[Finding] = []
+    for change in singles:
         try:
-            value = tool_value(record, t, method, HYPOTHESIS_POINT_LIMIT)
-            return close_enough(record.reported, value, rtol, atol)
-        except (ProblemTooLargeError, InvalidGraspError):
-            return False
-
-    for _, text, change in singles:
-        if reproduces(replace(s, **change)):
-            found.append(text)
+            number = _number(preset, change.spec)
+        except GraspOptError:
+            continue
+        fit = preset.reproduces(reported, number, tol)
+        if fit is not None:
+            found.append(
+                Finding(_cause([change.kind], number.rule, fit), change.text, number.value)
+            )
+    if "linf_without_zero" in preset.hypothesis_kinds:
+        found += _without_zero(preset, spec, reported, tol)
     if found or not pairs:
         return found
-    for (k1, t1, c1), (k2, t2, c2) in itertools.combinations(singles, 2):
-        if k1 != k2 and reproduces(replace(s, **c1, **c2)):
-            found.append(f"{t1} and {t2}")
+    tried = 0
+    for first, second in itertools.combinations(singles, 2):
+        if first.kind == second.kind or tried >= MAX_PAIRS:
+            continue
+        tried += 1
+        combined = _combine(spec, first.spec, second.spec)
+        try:
+            number = _number(preset, combined)
+        except GraspOptError:
+            continue
+        fit = preset.reproduces(reported, number, tol)
+        if fit is not None:
+            found.append(
+                Finding(
+                    _cause([first.kind, second.kind], number.rule, fit),
+                    f"{first.text} and {second.text}",
+                    number.value,
+                )
+            )
     return found
+
+
+def _combine(base: GraspSpec, a: GraspSpec, b: GraspSpec) -> GraspSpec:
+    """``base`` with the fields that ``a`` and ``b`` each change."""
+    changed: dict[str, Any] = {}
+    for other in (a, b):
+        for name in base.__dataclass_fields__:
+            x, y = getattr(base, name), getattr(other, name)
+            same = (
+                (x is y)
+                or (
+                    isinstance(x, np.ndarray)
+                    and isinstance(y, np.ndarray)
+                    and x.shape == y.shape
+                    and np.array_equal(x, y)
+                )
+                or (not isinstance(x, np.ndarray) and not isinstance(y, np.ndarray) and x == y)
+            )
+            if not same:
+                changed[name] = y
+    return base.changed(**changed)
+
+
+__all__ = [
+    "CAUSES",
+    "EDGE_CANDIDATES",
+    "KINDS",
+    "MAX_PAIRS",
+    "Change",
+    "Finding",
+    "changes",
+    "explain_by_hypotheses",
+]
