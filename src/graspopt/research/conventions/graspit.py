@@ -49,6 +49,10 @@ centrum radius = 6e-4 in wrench space (``qh_detroundoff`` in qhull's ``geom2.c``
 it as ``_one-merge 0.0006`` for these options). Shifts of 5e-5 to 1e-4 are measured on
 GraspIt!'s own code."""
 
+ROUNDING = 1e-8
+"""GraspIt!'s epsilon for a grasp whose origin lies on the hull's boundary is a rounding-size
+offset (1e-11 to 1e-10 measured); up to this it counts as rounding, beyond as pre-merging."""
+
 CAUSES = (
     Cause(
         "graspit_non_closure",
@@ -153,8 +157,12 @@ class GraspItConvention(NativeConvention):
             fit = self.reproduces(reported, ToolNumber(result.value), tol)
             return [Fit(fit, result.value)] if fit else []
         if reported <= PREMERGE_TOL:
-            on_boundary = tool.norm == "linf" or outside_of(tool) <= PREMERGE_TOL
-            return [Fit("graspit_boundary", 0.0)] if on_boundary else []
+            # L-infinity sets contain the origin: without closure it is on their boundary
+            d = 0.0 if tool.norm == "linf" else outside_of(tool)
+            if max(d, reported) <= ROUNDING:
+                return [Fit("graspit_boundary", 0.0)]
+            if d <= PREMERGE_TOL:
+                return [Fit("graspit_qhull_premerge", 0.0)]  # (a merged facet across the origin)
         return []
 
     def reproduces(self, reported: float, number: ToolNumber, tol: Tolerance) -> str | None:
