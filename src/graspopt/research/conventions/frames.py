@@ -28,9 +28,9 @@ A pyramid with m edges :math:`f_j = n + \mu(\cos\theta_j\, t_1 + \sin\theta_j\, 
 Examples
 --------
 >>> n = np.array([[0.0, 0.0, 1.0]])
->>> graspit_tangents(n).tolist()
-[[0.0, 1.0, -0.0]]
->>> np.round(dexnet_tangents(n), 6).tolist()
+>>> (graspit_tangents(n) + 0.0).tolist()  # (+ 0.0: no signed zeros)
+[[0.0, 1.0, 0.0]]
+>>> (np.round(dexnet_tangents(n), 6) + 0.0).tolist()
 [[1.0, 0.0, 0.0]]
 """
 
