@@ -384,6 +384,14 @@ def test_cli_writes_a_machine_readable_report(tmp_path: Path, suffix: str) -> No
     assert {str(r["status"]) for r in rows} <= {"match", "explained"}
 
 
+def test_quality_command_scores_tool_rows_in_the_tools_wrench_set(capsys: Any) -> None:
+    table = EXAMPLES / "dexnet.json"
+    assert main(["quality", str(table), "--json"]) == 0
+    scored = {r["id"]: r["value"] for r in json.loads(capsys.readouterr().out)}
+    for v in validate(table):
+        assert scored[v.id] == pytest.approx(v.ours, rel=1e-12, abs=1e-15), v.id
+
+
 def test_format_report_counts_and_causes() -> None:
     results = validate([r for r in _load("graspit-rows.json") if "o30pri" not in r["id"]])
     text = format_report(results)

@@ -16,6 +16,8 @@ from ..io import check_output_path, read_grasps, write_records
 from ..io.grasp_files import GraspTable, grasp_from_record
 from ..methods import METHODS, QualityBatch, quality_many
 from ..methods.batch import failed_result
+from ..research.validation.scoring import needs_conventions, score_records
+from ..research.validation.tables import read_table
 from .output import print_table, progress_wanted
 
 INLINE_FIELDS = (
@@ -74,6 +76,10 @@ def run_quality(args: argparse.Namespace) -> int:
         raise InvalidGraspError(
             "give a FILE of grasps, or a grasp inline with --points and --normals"
         )
+    if args.file is not None:
+        records = read_table(args.file, reported_required=False)
+        if needs_conventions(records):  # a tool's rows: each in its tool's wrench set
+            return _report(args, _tool_rows(args, records))
     table = read_grasps(args.file) if args.file is not None else _inline_grasp(args)
     if table.ignored:
         print(f"graspopt: note: fields ignored: {', '.join(table.ignored)}", file=sys.stderr)
@@ -90,6 +96,21 @@ def run_quality(args: argparse.Namespace) -> int:
             **_options(args),
         )
         rows += _rows(table, _grasp_count(table), norm, batch, args.method)
+    return _report(args, rows)
+
+
+def _tool_rows(args: argparse.Namespace, records: list[Any]) -> list[dict[str, Any]]:
+    """Rows that state a tool's conventions, scored through their presets (one at a time)."""
+    rows = []
+    for norm in args.norm.split(","):
+        for name, result in score_records(records, norm, args.method, **_options(args)):
+            rows.append(
+                {"id": name, **result.summary(), "message": result.details.get("error", "")}
+            )
+    return rows
+
+
+def _report(args: argparse.Namespace, rows: list[dict[str, Any]]) -> int:
     if args.out:
         write_records(rows, args.out)
         print(f"results: {args.out}", file=sys.stderr)
@@ -132,8 +153,9 @@ def add_quality_command(subparsers: Any) -> argparse.ArgumentParser:
         help="evaluate grasps from a file (JSON, CSV, Parquet) or given inline",
         description="Score grasps with graspopt's quality measures. A FILE holds one grasp per "
         "record in graspopt.io's schema (points, normals, mu, contact, cone, edges, lam, center, "
-        "torsion, tangent, id). Exit status: 0 all evaluated, 1 some rows failed (reported as "
-        "errors), 2 bad usage or unreadable file.",
+        "torsion, tangent, id); rows that name a source or state a tool's conventions (the "
+        "validation-table schema) are scored in that tool's wrench set. Exit status: 0 all "
+        "evaluated, 1 some rows failed (reported as errors), 2 bad usage or unreadable file.",
     )
     p.add_argument("file", nargs="?", default=None, metavar="FILE", help=".json, .csv or .parquet")
     p.add_argument("--norm", default="l1", help="l1, linf, or both as l1,linf (default l1)")
