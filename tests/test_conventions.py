@@ -204,6 +204,11 @@ def test_graspit_max_radius_and_centre_from_the_mesh(grasp_id: str) -> None:
     )
     assert "center" in spec.filled and "max_radius" in spec.filled
     assert spec.lam == pytest.approx(rho**-2, rel=1e-9)
+    # without faces: the surface of the vertices' hull (the mesh of a convex object)
+    no_faces = conventions.get_convention("graspit").resolve(
+        {k: v for k, v in row.items() if k != "center"}
+    )
+    np.testing.assert_allclose(no_faces.center, row["center"], rtol=1e-12, atol=1e-9)
 
 
 @pytest.mark.parametrize("grasp_id", graspit_ids())
@@ -332,3 +337,19 @@ def test_unknown_convention_names_the_presets() -> None:
     with pytest.raises(graspopt.InvalidGraspError, match="graspit"):
         conventions.get_convention("openrave")
     assert conventions.get_convention("Dex-Net").name == "dexnet"
+
+
+def test_dexnet_zero_for_a_q_its_qps_cannot_resolve() -> None:
+    from graspopt.methods.result import QualityResult
+
+    tool = dexnet_tool("dexnet-dev-A000")
+    preset = conventions.get_convention("dexnet")
+
+    def closure(q: float) -> QualityResult:
+        return QualityResult(q, q, q, True, "l1", "exact")
+
+    tol = conventions.MATCH
+    assert [f.cause for f in preset.explain(0.0, tool, closure(2e-4), tol)] == [
+        "dexnet_qp_accuracy"
+    ]
+    assert preset.explain(0.0, tool, closure(1e-3), tol) == []  # Q**2 = 1e-6 > cvxopt's 1e-7

@@ -187,9 +187,13 @@ class DexNetConvention(NativeConvention):
     ) -> list[Fit]:
         if np.any(tool.slipping):
             return [Fit("dexnet_slip", 0.0)] if tol.close(reported, 0.0) else []
-        if reported <= 0 or flat(tool, with_origin=False):
+        if reported < 0 or flat(tool, with_origin=False):
             return []
         number = self.tool_number(tool, result)
+        if reported == 0:
+            # (a force-closure Q its QPs cannot tell from 0: the boundary check returns 0)
+            fit = self.reproduces(reported, number, tol) if number.rule == "quality" else None
+            return [Fit(fit, number.value)] if fit else []
         if number.rule == "dexnet_outside_distance" or (
             number.rule == "non_closure" and self._near_threshold(tool, tol)
         ):

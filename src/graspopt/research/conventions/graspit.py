@@ -32,6 +32,8 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
+from scipy.spatial import ConvexHull, QhullError
+
 from ...errors import InvalidGraspError
 from ...methods.result import QualityResult
 from .native import NativeConvention, flat, outside_of
@@ -83,14 +85,23 @@ CAUSES = (
 
 
 def graspit_center(fields: Mapping[str, Any]) -> Any:
-    """GraspIt!'s default centre of gravity from the mesh (``vertices`` and ``faces``)."""
+    """GraspIt!'s default centre of gravity from the mesh (``vertices`` and ``faces``; without
+    faces, the surface of the vertices' convex hull, which is the mesh of a convex object)."""
     vertices, faces = fields.get("vertices"), fields.get("faces")
-    if vertices is None or faces is None:
+    if vertices is None:
         raise InvalidGraspError(
             "GraspIt!'s centre of gravity: give center, or the mesh (vertices and faces) whose "
             "area-weighted surface centroid GraspIt! uses"
         )
-    return surface_centroid(float_array(vertices, "vertices", ndim=2), faces_of(faces))
+    v = float_array(vertices, "vertices", ndim=2)
+    if faces is None:
+        try:
+            faces = ConvexHull(v).simplices.tolist()
+        except QhullError as exc:
+            raise InvalidGraspError(
+                f"the vertices span no solid to take a surface from: {exc}"
+            ) from exc
+    return surface_centroid(v, faces_of(faces))
 
 
 class GraspItConvention(NativeConvention):
