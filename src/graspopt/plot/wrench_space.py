@@ -10,8 +10,13 @@ d. :math:`W_{L_\infty} = W_1 \oplus \dots \oplus W_n` and
 e. :math:`W_{L_1} = \operatorname{conv}(\{0\} \cup \{w_{ij}\})` (:func:`plot_wrench_set`),
 
 to which graspopt adds the largest origin-centred ball inside each set, of radius :math:`Q`
-(:func:`plot_ball`, :func:`plot_largest_ball`). :func:`figure1` lays the five panels out in one
-figure.
+(:func:`plot_ball`, :func:`plot_largest_ball`), the facet it touches and the point where it
+touches, and
+
+f. a close-up of (e): the set near its ball, seen along the touching facet
+   (``plot_largest_ball(..., close_up=c)``), since a small Q makes a ball too small to see touch.
+
+:func:`figure1` lays the six panels out in one figure with a legend below them.
 
 A planar grasp has a 3-D wrench space :math:`(f_x, f_y, \sqrt\lambda\,\tau_z)`, drawn as it is. A
 spatial grasp's wrench space is 6-D; every wrench-space function then takes ``part="force"``
@@ -24,11 +29,13 @@ parts side by side.
 Projections are exact: the projection of a convex hull is the hull of the projected points, and the
 projection of a Minkowski sum is the Minkowski sum of the projections.
 
-The paper's Figure 2 (a gripper's jaws and contacts on a polygon) belongs to the planner;
-:func:`plot_plan` forwards to :mod:`graspopt.planning.figure`.
+The paper's Figure 2 (a gripper's jaws and contacts on a polygon) is
+:func:`graspopt.plot.plans.plot_plan`.
 
 matplotlib is imported inside the functions; every function takes an optional ``ax`` and returns
-the axes it drew on, so panels compose freely.
+the axes it drew on, so panels compose freely: sets drawn on one axes widen its limits to hold
+them all. Without ``ax`` a function draws a pyplot figure of its own at the width of a paper's
+column (:mod:`graspopt.plot.style`), which a notebook displays.
 
 Examples
 --------
@@ -37,7 +44,7 @@ Examples
 >>> from graspopt import examples, plot
 >>> fig = plot.figure1(examples.paper_triangle())
 >>> len(fig.axes)
-5
+6
 """
 
 from __future__ import annotations
@@ -45,7 +52,7 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-from scipy.spatial import ConvexHull, QhullError
+from scipy.spatial import ConvexHull, HalfspaceIntersection, QhullError
 
 from ..core.arrays import FloatArray
 from ..core.forcesets import ForceSet, as_force_set
@@ -54,13 +61,30 @@ from ..core.wrench import primitive_wrenches
 from ..errors import InvalidGraspError
 from ..methods.hull import hull_points
 from ..methods.result import QualityResult
-from ..optional import optional_import
+from .style import COLUMN_WIDTH, LEGEND_SIZE, TEXT_WIDTH, fit_panels, new_figure, paper_axes
 
 PARTS = ("force", "torque")
 FLAT_RTOL = 1e-9
 """A point set whose smallest spread is below this fraction of its largest is drawn as flat."""
-SET_ALPHA = 0.25
-BALL_ALPHA = 0.35
+COPLANAR_RTOL = 1e-7
+"""Hull triangles whose planes agree to this fraction of the set's size are one facet."""
+SET_ALPHA = 0.12
+"""Opacity of a wrench set's faces: light, so the ball inside shows through."""
+CONTACT_SET_ALPHA = 0.35
+BALL_ALPHA = 0.9
+BALL_COLOR = "C3"
+FACET_COLOR = "#f1c40f"
+"""The facet the ball touches."""
+FACET_ALPHA = 0.2
+FACET_EDGE = "#9a7d0a"
+PANEL_SIZE = (COLUMN_WIDTH, 3.0)
+"""Inches: a panel drawn on its own (column width)."""
+CLOSE_UP = 2.5
+"""Figure 1-f shows the set within this many times Q of the origin."""
+MAX_CLOSE_UP_ELEVATION = 60.0
+"""Degrees: the highest view a close-up may take."""
+PANEL_ZOOM = 0.9
+"""Zoom of a 3-D panel's box: large enough to use the axes, small enough to keep the labels in."""
 PLANAR_LABELS = ("$f_x$", "$f_y$", r"$\sqrt{\lambda}\,\tau_z$")
 PART_LABELS = {
     "force": ("$f_x$", "$f_y$", "$f_z$"),
@@ -75,18 +99,20 @@ PART_LABELS = {
 # -- matplotlib, lazily -------------------------------------------------------------------------
 
 
-def _pyplot() -> Any:
-    """``matplotlib.pyplot``, or an error with the install hint."""
-    return optional_import("matplotlib.pyplot", "graspopt.plot")
-
-
 def _axes3d(ax: Any = None) -> Any:
-    """``ax`` if given (it must be 3-D), else a new 3-D axes in a new figure."""
+    """``ax`` if given (it must be 3-D), else a new 3-D axes in a new column-width figure."""
     if ax is None:
-        return _pyplot().figure().add_subplot(projection="3d")
+        return new_figure(PANEL_SIZE).add_subplot(projection="3d")
     if getattr(ax, "name", "") != "3d":
         raise InvalidGraspError("this plot needs 3-D axes: add_subplot(projection='3d')")
     return ax
+
+
+def _fit_alone(ax: Any) -> None:
+    """Fit a panel that has its figure to itself (see :func:`~graspopt.plot.style.fit_panels`)."""
+    from matplotlib.transforms import Bbox
+
+    fit_panels(ax.figure, [(ax, Bbox.unit())])
 
 
 def _color(k: int) -> str:
@@ -147,29 +173,89 @@ def _decorate(ax: Any, grasp: Grasp, part: str | None, title: str | None) -> Non
     ax.set_xlabel(x)
     ax.set_ylabel(y)
     ax.set_zlabel(z)
-    if title is not None:
-        ax.set_title(title)
+    ax.set_proj_type("ortho")  # parallel lines stay parallel; an edge-on facet is a line
+    paper_axes(ax, title=title)
 
 
 def _equal_aspect(ax: Any, points: FloatArray) -> None:
-    """Cubic limits around ``points`` (and the origin), so balls look round."""
+    """Cubic limits around everything drawn on ``ax`` so far (and the origin), so balls look round.
+
+    The limits hold the union of ``points``, of what earlier graspopt calls drew on ``ax`` and of
+    matplotlib's data limits, so a second set drawn on the same axes never clips the first.
+    """
     pts = np.vstack([points.reshape(-1, 3), np.zeros((1, 3))])
-    centre = (pts.max(axis=0) + pts.min(axis=0)) / 2
-    half = max(float(np.max(pts.max(axis=0) - pts.min(axis=0))) / 2, 1e-9) * 1.05
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    drawn = getattr(ax, "_graspopt_extent", None)
+    if drawn is not None:
+        lo, hi = np.minimum(lo, drawn[0]), np.maximum(hi, drawn[1])
+    if ax.has_data():
+        (x0, y0), (x1, y1) = ax.xy_dataLim.get_points()
+        z0, z1 = ax.zz_dataLim.intervalx
+        data = np.array([[x0, y0, z0], [x1, y1, z1]])
+        if np.all(np.isfinite(data)):
+            lo, hi = np.minimum(lo, data[0]), np.maximum(hi, data[1])
+    ax._graspopt_extent = (lo, hi)
+    centre = (hi + lo) / 2
+    half = max(float(np.max(hi - lo)) / 2, 1e-9) * 1.05
     ax.set_xlim(centre[0] - half, centre[0] + half)
     ax.set_ylim(centre[1] - half, centre[1] + half)
     ax.set_zlim(centre[2] - half, centre[2] + half)
-    ax.set_box_aspect((1, 1, 1))
+    ax.set_box_aspect((1, 1, 1), zoom=PANEL_ZOOM)
+
+
+def _facets(hull: ConvexHull) -> tuple[list[FloatArray], FloatArray]:
+    r"""The hull's facets as polygons, coplanar triangles merged, and their planes.
+
+    Returns the polygons (vertices in order around each facet) and the planes, shape (f, 4):
+    rows :math:`(n, b)` with :math:`n^\top x + b = 0` on the facet and :math:`n^\top x + b \le 0`
+    inside.
+    """
+    pts = hull.points
+    scale = max(float(np.max(np.ptp(pts, axis=0))), 1e-300)
+    planes: list[FloatArray] = []
+    members: list[list[int]] = []
+    for k, eq in enumerate(hull.equations):
+        for g, plane in enumerate(planes):
+            if (
+                np.all(np.abs(eq[:3] - plane[:3]) <= COPLANAR_RTOL)
+                and abs(eq[3] - plane[3]) <= COPLANAR_RTOL * scale
+            ):
+                members[g].append(k)
+                break
+        else:
+            planes.append(eq)
+            members.append([k])
+    polygons = []
+    for simplices in members:
+        corners = pts[np.unique(hull.simplices[simplices])]
+        centred = corners - corners.mean(axis=0)
+        _, _, vt = np.linalg.svd(centred, full_matrices=False)
+        angles = np.arctan2(centred @ vt[1], centred @ vt[0])
+        polygons.append(corners[np.argsort(angles)])
+    return polygons, np.array(planes)
+
+
+def _padded(polygons: list[FloatArray]) -> FloatArray:
+    """Polygons as one (f, k, 3) array, each repeating its last vertex up to the longest's length.
+
+    (matplotlib's 3-D autoscaling fails on polygons of different lengths; a repeated vertex draws
+    the same polygon.)
+    """
+    longest = max(len(p) for p in polygons)
+    return np.array([np.vstack([p, np.repeat(p[-1:], longest - len(p), axis=0)]) for p in polygons])
 
 
 def _polytope(ax: Any, points: FloatArray, color: str, alpha: float, label: str | None) -> Any:
     """Draw ``conv(points)`` in 3-D: its facets, or a flat polygon or a segment when degenerate.
 
     Returns the artist (a ``Poly3DCollection`` or a line), whose ``_graspopt_vertices`` attribute
-    holds the hull's vertices.
+    holds the hull's vertices; a full-dimensional hull's artist also has ``_graspopt_planes``
+    (its facets' planes, see :func:`_facets`) and ``_graspopt_polygons``.
     """
+    from matplotlib.colors import to_rgba
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
+    face, edge = to_rgba(color, alpha), to_rgba(color, min(1.0, 3 * alpha + 0.2))
     pts = np.unique(np.round(points, 12), axis=0)
     centred = pts - pts.mean(axis=0)
     rank, vt = 0, np.eye(3)
@@ -183,22 +269,20 @@ def _polytope(ax: Any, points: FloatArray, color: str, alpha: float, label: str 
         except QhullError:
             rank = 2
         else:
+            polygons, planes = _facets(hull)
             artist = Poly3DCollection(
-                [pts[s] for s in hull.simplices],
-                facecolor=color,
-                edgecolor=color,
-                alpha=alpha,
-                linewidths=0.3,
-                label=label,
+                _padded(polygons), facecolor=face, edgecolor=edge, linewidths=0.5, label=label
             )
             ax.add_collection3d(artist)
             artist._graspopt_vertices = pts[hull.vertices]
+            artist._graspopt_planes = planes
+            artist._graspopt_polygons = polygons
             return artist
     if rank == 2:
         flat = centred @ vt[:2].T
         order = ConvexHull(flat).vertices
         artist = Poly3DCollection(
-            [pts[order]], facecolor=color, edgecolor=color, alpha=alpha, label=label
+            [pts[order]], facecolor=face, edgecolor=edge, linewidths=0.5, label=label
         )
         ax.add_collection3d(artist)
         artist._graspopt_vertices = pts[order]
@@ -227,15 +311,16 @@ def plot_grasp(
     grasp : Grasp
         Planar (drawn in 2-D) or spatial (drawn in 3-D).
     ax : matplotlib axes, optional
+        By default a new column-width pyplot figure.
     polygon : array_like, shape (k, 2), optional
         Vertices of a planar object to outline.
     cone_length : float, optional
         Length of the drawn cone edges; default a quarter of the grasp's size.
     """
-    plt = _pyplot()
+    alone = ax is None
     spatial = grasp.dim == 3
     if ax is None:
-        fig = plt.figure()
+        fig = new_figure(PANEL_SIZE)
         ax = fig.add_subplot(projection="3d") if spatial else fig.add_subplot()
     pts, centre = grasp.points, grasp.center
     size = float(np.max(np.linalg.norm(pts - centre, axis=1))) or 1.0
@@ -245,7 +330,7 @@ def plot_grasp(
         if verts.ndim != 2 or verts.shape[1] != 2 or spatial:
             raise InvalidGraspError("polygon= needs (k, 2) vertices of a planar grasp's object")
         closed = np.vstack([verts, verts[:1]])
-        ax.fill(closed[:, 0], closed[:, 1], color="0.9", edgecolor="0.3")
+        ax.fill(closed[:, 0], closed[:, 1], color="0.9", edgecolor="0.3", linewidth=0.8)
     k = min(grasp.local_dim, grasp.dim)  # force coordinates (a soft finger's torsion is not drawn)
     forces = np.einsum("ikm,ikd->imd", grasp.local_generators[:, :k, :], _frames(grasp)[:, :k, :])
     for i, (p, f) in enumerate(zip(pts, forces, strict=True)):
@@ -253,12 +338,17 @@ def plot_grasp(
         for e in edges:
             ax.plot(*np.stack([p, p + e]).T, color=_color(i), lw=1)
         ax.plot(*np.stack([p, p + grasp.normals[i] * length]).T, color=_color(i), lw=1, ls=":")
-        ax.scatter(*p, color=_color(i), zorder=3, label=f"contact {i + 1}")
-    ax.scatter(*centre, color="k", marker="+", zorder=3, label="centre")
-    if not spatial:
+        ax.scatter(*p, color=_color(i), s=16, zorder=3, label=f"contact {i + 1}")
+    ax.scatter(*centre, color="k", marker="+", s=30, linewidths=0.8, zorder=3, label="centre")
+    ax.set_xlabel("$x$")
+    ax.set_ylabel("$y$")
+    if spatial:
+        ax.set_zlabel("$z$")
+    else:
         ax.set_aspect("equal")
-    if title is not None:
-        ax.set_title(title)
+    paper_axes(ax, title=title)
+    if alone:
+        _fit_alone(ax)
     return ax
 
 
@@ -278,6 +368,7 @@ def plot_primitive_wrenches(
 
     One colour per contact.
     """
+    alone = ax is None
     ax = _axes3d(ax)
     w = wrench_coordinates(grasp, part)
     for i, wi in enumerate(w):
@@ -288,10 +379,12 @@ def plot_primitive_wrenches(
                 lw=1.2,
                 label=f"contact {i + 1}" if j == 0 else None,
             )
-        ax.scatter(*wi.T, color=_color(i), s=12)
-    ax.scatter(0, 0, 0, color="k", s=10)
+        ax.scatter(*wi.T, color=_color(i), s=10)
+    ax.scatter(0, 0, 0, color="k", s=8)
     _equal_aspect(ax, w)
     _decorate(ax, grasp, part, title)
+    if alone:
+        _fit_alone(ax)
     return ax
 
 
@@ -303,15 +396,50 @@ def plot_contact_sets(
     title: str | None = "each contact's set $W_i$",
 ) -> Any:
     r"""Figure 1-c: each contact's set, :math:`W_i = \operatorname{conv}\{0, w_{i1}, \dots\}`."""
+    alone = ax is None
     ax = _axes3d(ax)
     w = wrench_coordinates(grasp, part)
     for i, wi in enumerate(w):
         _polytope(
-            ax, np.vstack([np.zeros((1, 3)), wi]), _color(i), SET_ALPHA + 0.15, f"$W_{{{i + 1}}}$"
+            ax, np.vstack([np.zeros((1, 3)), wi]), _color(i), CONTACT_SET_ALPHA, f"$W_{{{i + 1}}}$"
         )
     _equal_aspect(ax, w)
     _decorate(ax, grasp, part, title)
+    if alone:
+        _fit_alone(ax)
     return ax
+
+
+def _draw_wrench_set(
+    grasp: Grasp,
+    force_set: ForceSet,
+    ax: Any,
+    part: str | None,
+    color: str,
+    title: str | None,
+    clip: float | None = None,
+) -> Any:
+    """Draw the (projected) wrench set on ``ax``, cut to the cube ``[-clip, clip]^3`` if given;
+    returns its artist."""
+    points = wrench_set_points(grasp, force_set, part)
+    if clip is not None:
+        points = _clipped(points, clip)
+    artist = _polytope(ax, points, color, SET_ALPHA, f"$W_{{{_set_name(force_set)}}}$")
+    _equal_aspect(ax, points)
+    _decorate(ax, grasp, part, f"$W_{{{_set_name(force_set)}}}$" if title is None else title)
+    return artist
+
+
+def _clipped(points: FloatArray, half: float) -> FloatArray:
+    r"""Vertices of :math:`\operatorname{conv}(points) \cap [-h, h]^3`, or ``points`` if qhull
+    cannot cut it (the origin must lie strictly inside the hull)."""
+    cube = np.hstack([np.vstack([np.eye(3), -np.eye(3)]), np.full((6, 1), -half)])
+    try:
+        planes = ConvexHull(points).equations
+        cut = HalfspaceIntersection(np.vstack([planes, cube]), np.zeros(3)).intersections
+    except QhullError:
+        return points
+    return np.asarray(cut, dtype=float)
 
 
 def plot_wrench_set(
@@ -325,14 +453,26 @@ def plot_wrench_set(
 ) -> Any:
     r"""Figure 1-d/e: the wrench set :math:`W_{L_\infty}` (``norm="linf"``) or :math:`W_{L_1}`.
 
-    For a spatial grasp, its projection onto the force or torque part (``part=``).
+    For a spatial grasp, its projection onto the force or torque part (``part=``). Sets drawn on
+    the same axes compose: the limits grow to hold every one of them (the union of what is drawn).
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> from graspopt import examples
+    >>> grasp = examples.paper_triangle()
+    >>> ax = plot_wrench_set(grasp, "linf")
+    >>> wide = ax.get_xlim()
+    >>> ax = plot_wrench_set(grasp, "l1", ax, color="C1")  # the smaller set keeps the limits
+    >>> ax.get_xlim() == wide
+    True
     """
+    alone = ax is None
     ax = _axes3d(ax)
-    force_set = as_force_set(norm)
-    points = wrench_set_points(grasp, force_set, part)
-    _polytope(ax, points, color, SET_ALPHA, f"$W_{{{_set_name(force_set)}}}$")
-    _equal_aspect(ax, points)
-    _decorate(ax, grasp, part, f"$W_{{{_set_name(force_set)}}}$" if title is None else title)
+    _draw_wrench_set(grasp, as_force_set(norm), ax, part, color, title)
+    if alone:
+        _fit_alone(ax)
     return ax
 
 
@@ -344,14 +484,16 @@ def plot_ball(
     radius: float,
     ax: Any = None,
     *,
-    color: str = "C3",
+    color: str = BALL_COLOR,
     alpha: float = BALL_ALPHA,
     resolution: int = 24,
 ) -> Any:
     """A ball of ``radius`` centred at the origin (the largest ball inside a wrench set).
 
-    Returns the surface artist; its ``_graspopt_radius`` attribute is the radius drawn.
+    Drawn nearly opaque and shaded, so a small ball stays visible inside a light set. Returns the
+    surface artist; its ``_graspopt_radius`` attribute is the radius drawn.
     """
+    alone = ax is None
     ax = _axes3d(ax)
     if not np.isfinite(radius) or radius < 0:
         raise InvalidGraspError(f"ball radius must be finite and >= 0, got {radius}")
@@ -359,9 +501,48 @@ def plot_ball(
         np.linspace(0, 2 * np.pi, resolution), np.linspace(0, np.pi, resolution // 2)
     )
     xyz = radius * np.stack([np.cos(u) * np.sin(v), np.sin(u) * np.sin(v), np.cos(v)])
-    surface = ax.plot_surface(*xyz, color=color, alpha=alpha, linewidth=0)
+    surface = ax.plot_surface(*xyz, color=color, alpha=alpha, linewidth=0, shade=True)
     surface._graspopt_radius = float(radius)
+    if alone:
+        _fit_alone(ax)
     return surface
+
+
+def _touching_facet(
+    ax: Any, set_artist: Any, result: QualityResult, marker_size: float
+) -> FloatArray | None:
+    r"""Mark where the ball touches the set: the nearest facet, highlighted, and the point.
+
+    The point is :math:`Q\,u^*` (``u*`` the result's ``worst_direction``; the foot of the nearest
+    facet's normal when the result has none). The marker's ``_graspopt_touch`` attribute holds it
+    and the facet artist's ``_graspopt_plane`` the facet's plane :math:`(n, b)`, which is returned
+    (``None`` when nothing touches: Q = 0 or a flat set).
+    """
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    planes = getattr(set_artist, "_graspopt_planes", None)
+    if planes is None or result.value <= 0:
+        return None
+    nearest = int(np.argmax(planes[:, 3]))  # the largest b = -distance: the nearest plane
+    plane = planes[nearest]
+    if result.worst_direction is not None:
+        touch = result.value * np.asarray(result.worst_direction, dtype=float)
+    else:
+        touch = -plane[3] * plane[:3]
+    from matplotlib.colors import to_rgba
+
+    facet = Poly3DCollection(
+        [set_artist._graspopt_polygons[nearest]],
+        facecolor=to_rgba(FACET_COLOR, FACET_ALPHA),
+        edgecolor=FACET_EDGE,
+        linewidths=1.0,
+        label="touching facet",
+    )
+    ax.add_collection3d(facet)
+    facet._graspopt_plane = plane
+    marker = ax.scatter(*touch, color="k", s=marker_size, depthshade=False, label="touching point")
+    marker._graspopt_touch = touch
+    return plane
 
 
 def plot_largest_ball(
@@ -372,35 +553,102 @@ def plot_largest_ball(
     part: str | None = None,
     result: QualityResult | None = None,
     method: str | None = None,
+    close_up: float | None = None,
     **options: Any,
 ) -> Any:
     r"""Figure 1-d/e with the ball: the wrench set, the largest origin-centred ball in it, and Q.
 
     Q is computed with :func:`graspopt.quality` (``method=`` and ``options``; its default method if
-    not given) unless ``result`` is passed. For a planar grasp the point :math:`Q\,u^*` where the
-    ball touches the set (``u*`` the result's ``worst_direction``) is marked. For a spatial grasp
-    the ball's section by the drawn 3-D subspace is a ball of the same radius.
+    not given) unless ``result`` is passed. For a planar grasp the facet the ball touches is
+    highlighted and the point :math:`Q\,u^*` where it touches is marked (``u*`` the result's
+    ``worst_direction``). For a spatial grasp the ball's section by the drawn 3-D subspace is a
+    ball of the same radius.
+
+    ``close_up=c`` draws only :math:`W \cap [-cQ, cQ]^3`, the part of the set around the ball,
+    seen along the touching facet (edge-on), so a ball that is small beside its set is seen to
+    touch it; ignored when Q = 0.
     """
+    alone = ax is None
     from ..methods.evaluation import quality
 
-    ax = plot_wrench_set(grasp, norm, ax, part=part, title="")
+    ax = _axes3d(ax)
+    force_set = as_force_set(norm)
     if result is None:
         kwargs = dict(options)
         if method is not None:
             kwargs["method"] = method
         result = quality(grasp, norm, **kwargs)
-    plot_ball(result.value, ax)
-    if grasp.wrench_dim == 3 and result.worst_direction is not None and result.value > 0:
-        touch = result.value * np.asarray(result.worst_direction, dtype=float)
-        ax.plot(*np.stack([np.zeros(3), touch]).T, color="k", lw=1)
-        ax.scatter(*touch, color="k", s=12)
-    name = _set_name(as_force_set(norm))
-    suffix = "" if part is None else f" ({part} part)"
-    ax.set_title(f"$W_{{{name}}}${suffix}: Q = {result.value:.4g}")
+    clip = None
+    if close_up is not None:
+        if not np.isfinite(close_up) or close_up <= 1:
+            raise InvalidGraspError(f"close_up must be a finite factor > 1, got {close_up}")
+        clip = close_up * result.value if result.value > 0 else None
+    set_artist = _draw_wrench_set(grasp, force_set, ax, part, "C0", "", clip=clip)
+    plot_ball(result.value, ax, resolution=24 if clip is None else 40)
+    plane = None
+    if grasp.wrench_dim == 3:  # a dot that does not cover a small ball; larger in a close-up
+        plane = _touching_facet(ax, set_artist, result, 2.0 if clip is None else 8.0)
+    if clip is not None and plane is not None:
+        _edge_on(ax, plane[:3])
+    name = f"$W_{{{_set_name(force_set)}}}$"
+    if part is None:
+        title = f"{name}: Q = {result.value:.4g}"
+    else:  # two lines: a projection's panel is narrow
+        title = f"{name} ({part} part):\nQ = {result.value:.4g}"
+    paper_axes(ax, title=title)
+    if alone:
+        _fit_alone(ax)
     return ax
 
 
+def _edge_on(ax: Any, normal: FloatArray) -> None:
+    r"""Turn the view so that the plane with ``normal`` is seen edge-on, the axes kept apart.
+
+    Of the view directions :math:`e \perp n` looking down (elevation 0 to
+    :data:`MAX_CLOSE_UP_ELEVATION`), the one whose least foreshortened coordinate axis is longest
+    on screen, :math:`\max_e \min_i \sqrt{1 - e_i^2}`: no axis is seen end-on.
+    """
+    n = normal / np.linalg.norm(normal)
+    u = np.cross(n, np.eye(3)[int(np.argmin(np.abs(n)))])
+    u /= np.linalg.norm(u)
+    v = np.cross(n, u)
+    angles = np.linspace(0.0, 2 * np.pi, 720, endpoint=False)
+    eyes = np.cos(angles)[:, None] * u + np.sin(angles)[:, None] * v
+    elev = np.degrees(np.arcsin(np.clip(eyes[:, 2], -1, 1)))
+    eyes = eyes[(elev >= 0) & (elev <= MAX_CLOSE_UP_ELEVATION)]
+    if not len(eyes):  # a plane too steep to look down on edge-on: from the side
+        eyes = np.array([u if abs(u[2]) < abs(v[2]) else v])
+    spread = np.sqrt(np.clip(1 - eyes**2, 0, 1)).min(axis=1)
+    eye = eyes[int(np.argmax(spread))]
+    ax.view_init(
+        elev=float(np.degrees(np.arcsin(np.clip(eye[2], -1, 1)))),
+        azim=float(np.degrees(np.arctan2(eye[1], eye[0]))),
+    )
+
+
 # -- composed figures ---------------------------------------------------------------------------
+
+
+def _legend_handles(grasp: Grasp) -> list[Any]:
+    """Proxy artists for Figure 1's shared legend."""
+    from matplotlib.colors import to_rgba
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    contacts = [
+        Line2D([], [], color=_color(i), marker="o", markersize=3.5, lw=1, label=f"contact {i + 1}")
+        for i in range(grasp.n_contacts)
+    ]
+    return [
+        *contacts,
+        Patch(facecolor=BALL_COLOR, alpha=BALL_ALPHA, label="largest ball (radius Q)"),
+        Patch(
+            facecolor=to_rgba(FACET_COLOR, FACET_ALPHA),
+            edgecolor=FACET_EDGE,
+            label="touching facet",
+        ),
+        Line2D([], [], color="k", marker="o", markersize=2.5, lw=0, label="touching point"),
+    ]
 
 
 def figure1(
@@ -408,13 +656,17 @@ def figure1(
     *,
     polygon: Any = None,
     method: str | None = None,
-    figsize: tuple[float, float] = (16, 3.6),
+    figsize: tuple[float, float] = (COLUMN_WIDTH, 6.4),
     **options: Any,
 ) -> Any:
-    r"""The paper's Figure 1 for a planar grasp, in five panels.
+    r"""The paper's Figure 1 for a planar grasp: five panels, a close-up and a legend.
 
     (a) grasp, (b) primitive wrenches, (c) each contact's set, (d) :math:`W_{L_\infty}` and
-    (e) :math:`W_{L_1}`, each with its largest ball and Q.
+    (e) :math:`W_{L_1}`, each with its largest ball and Q, and (f) a close-up of (e) seen along
+    the facet its ball touches (the :math:`L_1` ball is small beside its set). The default size
+    is one column of a two-column paper (three rows of two panels); a figure wider than about
+    5 in (e.g. ``figsize=(TEXT_WIDTH, 4.6)``, the full text width) puts them in two rows of
+    three. The legend sits below the panels, outside every drawing.
 
     Examples
     --------
@@ -425,26 +677,47 @@ def figure1(
     >>> fig.axes[3].get_title()
     '(d) $W_{L_\\infty}$: Q = 0.1936'
     """
+    from ..methods.evaluation import quality
+
     if grasp.wrench_dim != 3:
         raise InvalidGraspError(
             "figure1 draws a planar grasp's 3-D wrench space; "
             "use plot_projections for a spatial grasp"
         )
-    plt = _pyplot()
-    fig = plt.figure(figsize=figsize)
-    plot_grasp(grasp, fig.add_subplot(1, 5, 1), polygon=polygon, title="(a) grasp")
-    plot_primitive_wrenches(
-        grasp, fig.add_subplot(1, 5, 2, projection="3d"), title="(b) primitive wrenches"
+    wide = figsize[0] > 0.7 * TEXT_WIDTH
+    ncols = 3 if wide else 2
+    fig = new_figure(figsize)
+    legend = fig.legend(
+        handles=_legend_handles(grasp),
+        loc="lower center",
+        bbox_to_anchor=(0.5, 0.0),
+        ncols=6 if wide else 3,
+        fontsize=LEGEND_SIZE,
+        frameon=False,
+        handlelength=1.5,
+        columnspacing=1.0,
     )
-    plot_contact_sets(
-        grasp, fig.add_subplot(1, 5, 3, projection="3d"), title="(c) contact sets $W_i$"
-    )
-    for k, (norm, tag) in enumerate((("linf", "(d)"), ("l1", "(e)"))):
-        ax = plot_largest_ball(
-            grasp, norm, fig.add_subplot(1, 5, 4 + k, projection="3d"), method=method, **options
-        )
-        ax.set_title(f"{tag} {ax.get_title()}")
-    fig.tight_layout()
+    fig.draw_without_rendering()
+    bottom = legend.get_window_extent().transformed(fig.transFigure.inverted()).y1
+    grid = fig.add_gridspec(6 // ncols, ncols, left=0, right=1, bottom=bottom, top=1)
+    grid.update(wspace=0, hspace=0)
+    slots = [grid[k // ncols, k % ncols] for k in range(6)]
+    axes = [fig.add_subplot(slots[0])] + [
+        fig.add_subplot(slot, projection="3d") for slot in slots[1:]
+    ]
+    plot_grasp(grasp, axes[0], polygon=polygon, title="(a) grasp")
+    plot_primitive_wrenches(grasp, axes[1], title="(b) primitive wrenches")
+    plot_contact_sets(grasp, axes[2], title="(c) contact sets $W_i$")
+    kwargs = dict(options)
+    if method is not None:
+        kwargs["method"] = method
+    results = {norm: quality(grasp, norm, **kwargs) for norm in ("linf", "l1")}
+    for ax, (norm, tag) in zip(axes[3:5], (("linf", "(d)"), ("l1", "(e)")), strict=True):
+        plot_largest_ball(grasp, norm, ax, result=results[norm])
+        paper_axes(ax, title=f"{tag} {ax.get_title()}")
+    plot_largest_ball(grasp, "l1", axes[5], result=results["l1"], close_up=CLOSE_UP)
+    paper_axes(axes[5], title="(f) close-up of (e)")
+    fit_panels(fig, list(zip(axes, slots, strict=True)))
     return fig
 
 
@@ -453,7 +726,7 @@ def plot_projections(
     norm: str | ForceSet = "l1",
     *,
     method: str | None = None,
-    figsize: tuple[float, float] = (10, 4.5),
+    figsize: tuple[float, float] = (COLUMN_WIDTH, 2.5),
     **options: Any,
 ) -> Any:
     """A spatial grasp's wrench set projected on its force part and its torque part, with the
@@ -478,12 +751,12 @@ def plot_projections(
     if method is not None:
         kwargs["method"] = method
     result = quality(grasp, norm, **kwargs)
-    fig = _pyplot().figure(figsize=figsize)
-    for k, part in enumerate(PARTS):
-        plot_largest_ball(
-            grasp, norm, fig.add_subplot(1, 2, k + 1, projection="3d"), part=part, result=result
-        )
-    fig.tight_layout()
+    fig = new_figure(figsize)
+    grid = fig.add_gridspec(1, 2, left=0, right=1, bottom=0, top=1, wspace=0)
+    cells = [(fig.add_subplot(grid[0, k], projection="3d"), grid[0, k]) for k in range(2)]
+    for (ax, _), part in zip(cells, PARTS, strict=True):
+        plot_largest_ball(grasp, norm, ax, part=part, result=result)
+    fit_panels(fig, cells)
     return fig
 
 
