@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import itertools
 import sys
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -10,11 +12,14 @@ import matplotlib
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from mpl_toolkits.mplot3d import proj3d
 from scipy.spatial import ConvexHull
 
 import graspopt
 from graspopt import MissingDependencyError, examples, plot
-from tolerances import CLOSED_FORM
+from graspopt.plot.style import TEXT_WIDTH
+from tolerances import CLOSED_FORM, EDGE_ON, FIGURE_GEOMETRY
 
 matplotlib.use("Agg")
 
@@ -43,14 +48,16 @@ def facet_distances(vertices: np.ndarray) -> np.ndarray:
     return -ConvexHull(vertices).equations[:, -1]
 
 
-def test_figure1_has_five_panels_with_q_values() -> None:
+def test_figure1_has_five_panels_and_a_close_up_with_q_values() -> None:
     grasp = examples.paper_triangle()
     fig = plot.figure1(grasp, polygon=[[0, 0], [4, 0], [1, 3]], method="hull")
-    assert len(fig.axes) == 5
-    for ax, norm in zip(fig.axes[3:], ("linf", "l1"), strict=True):
+    assert len(fig.axes) == 6
+    for ax, norm in zip(fig.axes[3:], ("linf", "l1", "l1"), strict=True):
         q = graspopt.quality(grasp, norm, method="hull").value
-        assert f"Q = {q:.4g}" in ax.get_title()
         CLOSED_FORM.assert_close(drawn_radius(ax), q, f"ball radius of {norm}")
+    for ax, norm in zip(fig.axes[3:5], ("linf", "l1"), strict=True):
+        assert f"Q = {graspopt.quality(grasp, norm, method='hull').value:.4g}" in ax.get_title()
+    assert fig.axes[5].get_title().startswith("(f) close-up of (e)")
 
 
 def test_primitive_wrenches_are_drawn_from_the_origin() -> None:
@@ -172,6 +179,244 @@ def test_plot_plan_shows_the_best_grasp(tmp_path: Path) -> None:
 def test_plot_plan_without_matplotlib_gives_an_install_hint(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
-    monkeypatch.setitem(sys.modules, "matplotlib.figure", None)
+    plan = graspopt.plan([(0, 0), (3, 0), (3, 1), (0, 1)], method="hull")
+    monkeypatch.setitem(sys.modules, "matplotlib.pyplot", None)
     with pytest.raises(MissingDependencyError, match="pip install matplotlib"):
-        plot.plot_plan(graspopt.plan([(0, 0), (3, 0), (3, 1), (0, 1)], method="hull"))
+        plot.plot_plan(plan)
+
+
+# -- figures fit for a paper ----------------------------------------------------------------------
+
+TRIANGLE = [[0, 0], [4, 0], [1, 3]]
+HEXAGON = [(0, 0), (3, 0), (4, 1.5), (3, 3), (0, 3), (-0.8, 1.5)]
+EDGE_PX = 1.0
+"""Pixels a bounding box may reach past the figure's edge (rounding of the text extents)."""
+
+
+def _composed() -> Any:
+    grasp = examples.paper_triangle()
+    ax = plot.plot_wrench_set(grasp, "linf", color="C0")
+    plot.plot_wrench_set(grasp, "l1", ax, color="C1")
+    plot.plot_ball(graspopt.quality(grasp, "l1", method="hull").value, ax)
+    return ax.figure
+
+
+PAPER_FIGURES: dict[str, Callable[[], Any]] = {
+    "figure1": lambda: plot.figure1(examples.paper_triangle(), polygon=TRIANGLE, method="hull"),
+    "figure1-text-width": lambda: plot.figure1(
+        examples.paper_triangle(), polygon=TRIANGLE, method="hull", figsize=(TEXT_WIDTH, 4.6)
+    ),
+    "projections": lambda: plot.plot_projections(
+        examples.sphere_tetrahedron(edges=6), "l1", method="hull"
+    ),
+    "grasp": lambda: plot.plot_grasp(examples.paper_triangle(), polygon=TRIANGLE).figure,
+    "primitive-wrenches": lambda: plot.plot_primitive_wrenches(examples.paper_triangle()).figure,
+    "contact-sets": lambda: plot.plot_contact_sets(examples.paper_triangle()).figure,
+    "largest-ball": lambda: (
+        plot.plot_largest_ball(examples.paper_triangle(), "l1", method="hull").figure
+    ),
+    "close-up": lambda: (
+        plot.plot_largest_ball(examples.paper_triangle(), "l1", method="hull", close_up=2.5).figure
+    ),
+    "composed": _composed,
+    "plan-two-jaw": lambda: plot.plot_plan(graspopt.plan(HEXAGON, "two-jaw", method="hull")),
+    "plan-three-jaw": lambda: plot.plot_plan(graspopt.plan(TRIANGLE, "three-jaw", method="hull")),
+}
+
+
+@pytest.fixture(scope="module", params=sorted(PAPER_FIGURES))
+def paper_figure(request: pytest.FixtureRequest) -> Any:
+    """Each paper figure, built once for the tests below, drawn by each test."""
+    return PAPER_FIGURES[request.param]()
+
+
+def axes_of(ax: Any) -> list[Any]:
+    return [ax.xaxis, ax.yaxis] + ([ax.zaxis] if ax.name == "3d" else [])
+
+
+def drawn_tick_labels(axis: Any) -> list[Any]:
+    """The labels of the ticks the axis drew (``get_ticklabels`` would move 3-D labels)."""
+    lo, hi = sorted(axis.get_view_interval())
+    slack = 1e-9 * max(abs(lo), abs(hi), 1.0)
+    return [
+        tick.label1
+        for tick, loc in zip(axis.majorTicks, axis.get_majorticklocs(), strict=False)
+        if lo - slack <= loc <= hi + slack and tick.label1.get_visible() and tick.label1.get_text()
+    ]
+
+
+def drawn(fig: Any) -> Any:
+    if not isinstance(fig.canvas, FigureCanvasAgg):  # closed by pyplot: draw it with Agg
+        FigureCanvasAgg(fig)
+    fig.canvas.draw()
+    return fig.canvas.get_renderer()
+
+
+def test_tick_labels_do_not_overlap(paper_figure: Any) -> None:
+    renderer = drawn(paper_figure)
+    for ax in paper_figure.axes:
+        texts = [axis.label for axis in axes_of(ax)]
+        for axis in axes_of(ax):
+            labels = drawn_tick_labels(axis)
+            assert len(labels) >= 2, f"{ax.get_title()!r}: {axis.axis_name} has no scale"
+            texts += labels
+        boxes = [(t.get_text(), t.get_window_extent(renderer)) for t in texts]
+        for (a, box_a), (b, box_b) in itertools.combinations(boxes, 2):
+            assert not box_a.overlaps(box_b), f"{ax.get_title()!r}: {a!r} overlaps {b!r}"
+
+
+def test_every_axis_is_labelled(paper_figure: Any) -> None:
+    for ax in paper_figure.axes:
+        for axis in axes_of(ax):
+            assert axis.label.get_text(), f"{ax.get_title()!r}: {axis.axis_name} has no label"
+            assert axis.label.get_fontsize() >= 6, "too small to read at column width"
+
+
+def test_everything_lies_inside_the_figure_and_off_the_other_panels(paper_figure: Any) -> None:
+    renderer = drawn(paper_figure)
+    page = paper_figure.bbox.padded(EDGE_PX)
+    tight = [ax.get_tightbbox(renderer) for ax in paper_figure.axes]
+    for ax, box in zip(paper_figure.axes, tight, strict=True):
+        inside = page.x0 <= box.x0 and box.x1 <= page.x1 and page.y0 <= box.y0 and box.y1 <= page.y1
+        assert inside, f"{ax.get_title()!r} leaves the figure: {box} not in {page}"
+    for (a, box_a), (b, _) in itertools.permutations(zip(paper_figure.axes, tight, strict=True), 2):
+        assert not box_a.overlaps(b.get_window_extent(renderer)), (
+            f"{a.get_title()!r} reaches into {b.get_title()!r}"
+        )
+
+
+def test_legends_lie_outside_every_drawing(paper_figure: Any) -> None:
+    renderer = drawn(paper_figure)
+    legends = [*paper_figure.legends, *(ax.get_legend() for ax in paper_figure.axes)]
+    for legend in [leg for leg in legends if leg is not None]:
+        box = legend.get_window_extent(renderer)
+        for ax in paper_figure.axes:
+            assert not box.overlaps(ax.get_window_extent(renderer)), "legend over a drawing"
+            for axis in axes_of(ax):
+                assert not box.overlaps(axis.get_tightbbox(renderer)), "legend over an axis"
+            assert not box.overlaps(ax.title.get_window_extent(renderer)), "legend over a title"
+
+
+def test_figure1_is_column_width_and_legible() -> None:
+    fig = plot.figure1(examples.paper_triangle(), polygon=TRIANGLE, method="hull")
+    width, _ = fig.get_size_inches()
+    assert width <= 3.5
+    texts = [t for ax in fig.axes for t in (ax.title, *(a.label for a in axes_of(ax)))]
+    assert min(t.get_fontsize() for t in texts) >= 6
+
+
+def test_plan_legend_keeps_off_the_jaws() -> None:
+    fig = plot.plot_plan(graspopt.plan(HEXAGON, "two-jaw", method="hull"))
+    renderer = drawn(fig)
+    (ax,) = fig.axes
+    legend = ax.get_legend().get_window_extent(renderer)
+    jaws = [line for line in ax.get_lines() if line.get_linewidth() >= 4]
+    assert len(jaws) == 2
+    for jaw in jaws:
+        assert not legend.overlaps(jaw.get_window_extent(renderer))
+    assert legend.y1 < ax.xaxis.get_tightbbox(renderer).y0, "the legend sits below the x label"
+
+
+def screen(ax: Any, point: np.ndarray) -> np.ndarray:
+    """Pixel position of a 3-D point on ``ax`` (after a draw)."""
+    x, y, _ = proj3d.proj_transform(*point, ax.get_proj())
+    return np.asarray(ax.transData.transform((x, y)))
+
+
+def eye_direction(ax: Any) -> np.ndarray:
+    elev, azim = np.radians(ax.elev), np.radians(ax.azim)
+    return np.array([np.cos(elev) * np.cos(azim), np.cos(elev) * np.sin(azim), np.sin(elev)])
+
+
+def ball_pixels(ax: Any, radius: float) -> float:
+    """On-screen radius of an origin-centred ball (orthographic view: any direction across it)."""
+    eye = eye_direction(ax)
+    across = np.cross(eye, [0.0, 0.0, 1.0])
+    across /= np.linalg.norm(across)
+    return float(np.linalg.norm(screen(ax, radius * across) - screen(ax, np.zeros(3))))
+
+
+def touching(ax: Any) -> tuple[np.ndarray, np.ndarray]:
+    (point,) = [a._graspopt_touch for a in ax.collections if hasattr(a, "_graspopt_touch")]
+    (plane,) = [a._graspopt_plane for a in ax.collections if hasattr(a, "_graspopt_plane")]
+    return np.asarray(point), np.asarray(plane)
+
+
+@pytest.mark.parametrize("close_up", [None, 2.5])
+@pytest.mark.parametrize("norm", ["l1", "linf"])
+def test_ball_radius_is_q_and_it_touches_the_nearest_facet(norm: str, close_up: Any) -> None:
+    grasp = examples.paper_triangle()
+    result = graspopt.quality(grasp, norm, method="hull")
+    ax = plot.plot_largest_ball(grasp, norm, result=result, close_up=close_up)
+    q = result.value
+    FIGURE_GEOMETRY.assert_close(drawn_radius(ax), q, "ball radius")
+    (verts,) = drawn_sets(ax)
+    planes = ConvexHull(verts).equations
+    point, plane = touching(ax)
+    FIGURE_GEOMETRY.assert_close(float(np.linalg.norm(point)), q, "touching point on the ball")
+    slack = planes[:, :3] @ point + planes[:, 3]
+    scale = float(np.abs(verts).max())
+    assert slack.max() <= FIGURE_GEOMETRY.rtol * scale, "touching point outside the drawn set"
+    assert abs(plane[:3] @ point + plane[3]) <= FIGURE_GEOMETRY.rtol * scale, "off its facet"
+    FIGURE_GEOMETRY.assert_close(-float(plane[3]), q, "the marked facet is the nearest")
+    if close_up is not None:
+        assert abs(eye_direction(ax) @ plane[:3]) <= EDGE_ON, "the facet is seen edge-on"
+        assert np.abs(verts).max() <= close_up * q * (1 + 1e-9), "only the set around the ball"
+
+
+def test_ball_is_visible_beside_its_markers_and_large_in_the_close_up() -> None:
+    grasp = examples.paper_triangle()
+    fig = plot.figure1(grasp, polygon=TRIANGLE, method="hull")
+    drawn(fig)
+    for ax in fig.axes[3:]:
+        (marker,) = [a for a in ax.collections if hasattr(a, "_graspopt_touch")]
+        marker_px = np.sqrt(marker.get_sizes()[0]) / 2 * fig.dpi / 72
+        assert ball_pixels(ax, drawn_radius(ax)) > 2 * marker_px, ax.get_title()
+    close_up = fig.axes[5]
+    width = close_up.get_window_extent().width
+    assert ball_pixels(close_up, drawn_radius(close_up)) > 0.1 * width
+
+
+@pytest.mark.parametrize(("first", "second"), [("linf", "l1"), ("l1", "linf")])
+def test_composed_sets_are_never_clipped(first: str, second: str) -> None:
+    grasp = examples.paper_triangle()
+    ax = plot.plot_wrench_set(grasp, first, color="C0")
+    plot.plot_wrench_set(grasp, second, ax, color="C1")
+    plot.plot_ball(graspopt.quality(grasp, "l1", method="hull").value, ax)
+    limits = np.array([ax.get_xlim(), ax.get_ylim(), ax.get_zlim()])
+    sets = drawn_sets(ax)
+    assert len(sets) == 2
+    for verts in sets:
+        assert np.all(verts >= limits[:, 0]) and np.all(verts <= limits[:, 1])
+
+
+def test_limits_hold_what_the_user_drew_first() -> None:
+    ax = plt.figure().add_subplot(projection="3d")
+    ax.plot([0.0, 3.0], [0.0, -4.0], [0.0, 5.0])
+    plot.plot_wrench_set(examples.paper_triangle(), "l1", ax)
+    assert ax.get_xlim()[1] >= 3.0 and ax.get_ylim()[0] <= -4.0 and ax.get_zlim()[1] >= 5.0
+
+
+def test_figures_are_pyplot_figures_so_notebooks_show_them() -> None:
+    plan = graspopt.plan(TRIANGLE, "three-jaw", method="hull")
+    made = [
+        plot.plot_plan(plan),
+        plot.figure1(examples.paper_triangle(), method="hull"),
+        plot.plot_grasp(examples.paper_triangle()).figure,
+        plot.plot_projections(examples.sphere_tetrahedron(edges=6), "l1", method="hull"),
+    ]
+    for fig in made:
+        assert plt.fignum_exists(fig.number)
+
+
+def test_plot_plan_into_given_axes_returns_their_figure() -> None:
+    fig, (left, right) = plt.subplots(1, 2, figsize=(7, 3))
+    plan = graspopt.plan(TRIANGLE, "three-jaw", method="hull")
+    assert plot.plot_plan(plan, ax=right) is fig
+    assert right.get_title().startswith("three-jaw") and not left.get_title()
+    assert right.get_legend() is not None
+
+
+def test_close_up_needs_a_factor_above_one() -> None:
+    with pytest.raises(graspopt.InvalidGraspError, match="close_up"):
+        plot.plot_largest_ball(examples.paper_triangle(), "l1", method="hull", close_up=0.5)

@@ -88,3 +88,8 @@ TOOL_QUALITY = Tolerance(
     rtol=5e-8,
     atol=1e-12,
 )
+
+# figures (tests/test_plot.py)
+FIGURE_GEOMETRY = Tolerance("a drawn radius or point against Q and the drawn facets", 1e-9, 1e-12)
+EDGE_ON = 1e-9
+"""|eye . n| of a close-up's view direction against its touching facet's normal."""
