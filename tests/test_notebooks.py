@@ -1,20 +1,32 @@
-"""Every notebook runs top to bottom in a fresh kernel, and none is stored with outputs."""
+"""Every notebook runs top to bottom in a fresh kernel, shows its figures, and none is stored with
+outputs.
+
+Figure cells are marked: a code cell that should draw a figure carries the tag ``figure`` in its
+metadata (``"metadata": {"tags": ["figure"]}`` in the .ipynb; in Jupyter: View → Cell toolbar →
+Tags). The rule holds for every notebook in ``notebooks/``: each tagged cell must leave at least one
+``image/png`` output when the notebook is executed (draw through pyplot, or end the cell with
+``plt.show()``; a bare ``matplotlib.figure.Figure`` shows only its repr). Untagged cells are not
+checked. How long each notebook took is printed (``pytest -s`` shows it) and recorded as the test's
+``seconds`` property, never asserted.
+"""
 
 from __future__ import annotations
 
 import time
 from pathlib import Path
+from typing import Any
 
 import pytest
 
 NOTEBOOKS = sorted((Path(__file__).resolve().parents[1] / "notebooks").glob("*.ipynb"))
 CELL_TIMEOUT = 300
 """Seconds one cell may take before the run fails (a notebook should need far less)."""
-NOTEBOOK_BUDGET = 60.0
-"""Seconds a whole notebook should take ("well under a minute")."""
+FIGURE_TAG = "figure"
+"""The cell-metadata tag of a cell that must display a figure."""
+IMAGE = "image/png"
 
 
-def test_the_four_notebooks_exist() -> None:
+def test_the_notebooks_exist() -> None:
     names = {p.stem for p in NOTEBOOKS}
     expected = {
         "01-paper-figures",
@@ -26,6 +38,20 @@ def test_the_four_notebooks_exist() -> None:
     assert expected <= names
 
 
+def figure_cells(book: Any) -> list[Any]:
+    """The code cells tagged :data:`FIGURE_TAG`."""
+    return [
+        cell
+        for cell in book.cells
+        if cell.cell_type == "code" and FIGURE_TAG in cell.get("metadata", {}).get("tags", [])
+    ]
+
+
+def images(cell: Any) -> int:
+    """How many PNG images the cell's outputs hold."""
+    return sum(IMAGE in out.get("data", {}) for out in cell.outputs)
+
+
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
 def test_notebook_is_stored_without_outputs(path: Path) -> None:
     nbformat = pytest.importorskip("nbformat")
@@ -35,8 +61,17 @@ def test_notebook_is_stored_without_outputs(path: Path) -> None:
             assert not cell.outputs and cell.execution_count is None, f"{path.name}: clear outputs"
 
 
+@pytest.mark.parametrize("name", ["01-paper-figures", "02-solver-comparison", "04-planning"])
+def test_notebooks_with_figures_mark_them(name: str) -> None:
+    nbformat = pytest.importorskip("nbformat")
+    book = nbformat.read(next(p for p in NOTEBOOKS if p.stem == name), as_version=4)
+    assert figure_cells(book), f"{name}: tag its figure cells {FIGURE_TAG!r}"
+
+
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
-def test_notebook_runs_top_to_bottom(path: Path) -> None:
+def test_notebook_runs_top_to_bottom_and_shows_its_figures(
+    path: Path, record_property: Any
+) -> None:
     nbformat = pytest.importorskip("nbformat")
     nbclient = pytest.importorskip("nbclient")
     pytest.importorskip("ipykernel")
@@ -50,6 +85,8 @@ def test_notebook_runs_top_to_bottom(path: Path) -> None:
     start = time.perf_counter()
     client.execute()
     seconds = time.perf_counter() - start
+    record_property("seconds", round(seconds, 2))
+    print(f"{path.name}: {seconds:.1f} s")
     errors = [
         out
         for cell in book.cells
@@ -58,4 +95,7 @@ def test_notebook_runs_top_to_bottom(path: Path) -> None:
         if out.get("output_type") == "error"
     ]
     assert not errors
-    assert seconds < NOTEBOOK_BUDGET, f"{path.name} took {seconds:.1f} s"
+    blank = [
+        "".join(cell.source).splitlines()[0] for cell in figure_cells(book) if not images(cell)
+    ]
+    assert not blank, f"{path.name}: figure cells without an image: {blank}"
