@@ -143,6 +143,8 @@ def test_degenerate_grasp_draws_flat_sets_and_zero_ball() -> None:
     assert drawn_radius(ax) == 0.0
     (verts,) = drawn_sets(ax)
     assert np.linalg.matrix_rank(verts - verts.mean(axis=0), tol=1e-9) < 3
+    fig = plot.figure1(grasp, method="hull")
+    assert "Q = 0" in fig.axes[5].get_title(), "no close-up of a ball that is not there"
 
 
 def test_wrong_part_and_wrong_dimension_are_clear_errors() -> None:

@@ -716,7 +716,8 @@ def figure1(
         plot_largest_ball(grasp, norm, ax, result=results[norm])
         paper_axes(ax, title=f"{tag} {ax.get_title()}")
     plot_largest_ball(grasp, "l1", axes[5], result=results["l1"], close_up=CLOSE_UP)
-    paper_axes(axes[5], title="(f) close-up of (e)")
+    closer = "close-up of (e)" if results["l1"].value > 0 else "(e) again: Q = 0, no ball"
+    paper_axes(axes[5], title=f"(f) {closer}")
     fit_panels(fig, list(zip(axes, slots, strict=True)))
     return fig
 
