@@ -16,7 +16,7 @@ name                        grasps
 ``default``                 a small mix (planar-3, spatial-4x8, the paper's examples) that a
                             study runs through in seconds
 a ``.json``/``.csv`` path   a user's grasps, in the validation-table schema of
-                            :mod:`graspopt.validate` (``reported_q`` optional)
+                            :mod:`graspopt.research.validation` (``reported_q`` optional)
 ==========================  ===================================================================
 
 A **study** (:func:`run_study`) evaluates suite × norms × methods × solvers × tolerances and
