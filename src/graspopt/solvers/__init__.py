@@ -4,7 +4,8 @@
 name                  backend                                programs            re-solve
 ====================  =====================================  ==================  =====================
 ``"clarabel"``        Clarabel direct API (default)           LP, QP, SOCP        ``update(b=, q=)``
-``"osqp"``            OSQP direct API, LP as QP with P = 0    LP, QP              ``update(l=, u=, q=)``
+``"osqp"``            OSQP direct API, certified proximal     LP, QP              ``update(l=, u=, q=)``
+                      QP steps (see :mod:`.osqp_`)
 ``"highs"``           HiGHS via ``scipy.optimize.linprog``    LP                  rebuilt every solve
 ``"cvxpy[:SOLVER]"``  cvxpy with DPP parameters               what SOLVER does    parameter refill
 ====================  =====================================  ==================  =====================

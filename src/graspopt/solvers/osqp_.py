@@ -1,13 +1,40 @@
-"""OSQP through its own API: a linear program is solved as a QP with P = 0.
+r"""OSQP through its own API, made to solve linear programs well: proximal steps and a KKT certificate.
 
-OSQP is a first-order (ADMM) method; its default tolerance 1e-3 is far too loose to compare with
-exact answers, so graspopt sets ``eps_abs = eps_rel = 1e-9`` and turns solution *polishing* on,
-which refines the ADMM iterate by solving the KKT system of the guessed active set: a polished
-LP answer is accurate to rounding. A solve whose polishing fails is reported ``"inaccurate"``.
-Second-order cones are not supported (a clear :class:`~graspopt.SolverError`).
+OSQP is an ADMM method for convex QPs. Given an LP as a QP with :math:`P = 0` it converges slowly
+and its solution polishing, which needs the right active set, often fails: on the LQ programs of
+the ``spatial-4x8`` suite only 46 % of the direction LPs came back within 1e-6 of the exact value,
+with thousands of iterations each. graspopt therefore never hands OSQP a bare LP. Each solve is a
+short *proximal-point* iteration,
+
+.. math::
+
+    x_{k+1} = \arg\min_x\ \tfrac12 x^\top P x + c^\top x + \tfrac{\varepsilon_k}{2}\|x - x_k\|^2
+    \quad\text{s.t.}\quad l \le A x \le u, \qquad x_0 = 0 ,
+
+a strongly convex QP at every step, which ADMM solves in a few hundred iterations and polishes
+reliably. For an LP the first step is the *exact regularisation* of Mangasarian and Meyer: for
+:math:`\varepsilon` below a threshold that depends on the program its solution is the least-norm
+optimum of the LP itself, and the proximal-point method ends in finitely many steps whatever
+:math:`\varepsilon` is (Rockafellar 1976; Ferris 1991). After every step
+:func:`~graspopt.solvers.kkt.certify` checks the KKT conditions of the *original* program at
+:math:`x_{k+1}` with exact multipliers on its active set; the iteration stops as soon as they hold
+to :data:`OPTIMAL_KKT` (status ``"optimal"``), else :math:`\varepsilon` shrinks by
+:data:`PROX_SHRINK` and the step repeats from :math:`x_{k+1}`. Between steps, a step that
+descends is continued along its own direction to the edge of the feasible set (the simplex
+method's ratio test, :meth:`OSQPSession._extrapolated`), which ends the slow crawl of proximal
+steps along a face that the objective is almost parallel to. A program that still misses the
+certificate after :data:`MAX_PROX_STEPS` steps is ``"inaccurate"`` if its residuals are below
+:data:`INACCURATE_KKT` and ``"failed"`` otherwise: the status is the certificate's, not ADMM's.
+
+ADMM itself warm-starts every solve from the previous solution (OSQP's ``warm_starting``: the
+previous direction's primal and dual iterate when a program is re-solved along a new direction).
+The dual values returned are the certificate's multipliers, exact in sign and support. Second-order
+cones are not supported (a clear :class:`~graspopt.SolverError`).
 """
 
 from __future__ import annotations
+
+from typing import Any
 
 import numpy as np
 import osqp
@@ -19,39 +46,92 @@ from .base import (
     INACCURATE,
     INFEASIBLE,
     OPTIMAL,
-    UNBOUNDED,
     Backend,
     ConicProgram,
     Session,
     Solution,
 )
+from .kkt import KKTCertificate, certify
 
-SETTINGS = {
-    "eps_abs": 1e-7,
-    "eps_rel": 1e-7,
+SETTINGS: dict[str, Any] = {
+    "eps_abs": 1e-6,
+    "eps_rel": 1e-6,
     "polishing": True,
     "polish_refine_iter": 10,
-    "max_iter": 20_000,
+    "max_iter": 4000,
+    "warm_starting": True,
     "verbose": False,
 }
-"""ADMM stops at 1e-7; polishing then makes a converged LP answer exact to rounding. Seen here:
-on LQ programs along random directions about 1 solve in 10 stops unpolished (``"inaccurate"``,
-accurate to about 1e-7) and, on grasps that are not force closure, where the optimum is the
-degenerate vertex x = 0, many hit ``max_iter`` (``"failed"``)."""
+"""ADMM settings of one proximal step. Measured on the LQ programs of ``spatial-4x8``
+(``benchmarks/bench_osqp.py``): a tighter ADMM tolerance costs iterations and buys nothing once the
+step is polished and certified; OSQP's defaults for ``rho`` (adaptive), ``sigma``, ``alpha`` and
+``scaling`` were as good as any setting tried."""
+
+PROX_WEIGHT = 0.1
+"""The first step's :math:`\\varepsilon`, relative to the size of the objective
+(:math:`\\max(\\|c\\|_\\infty, \\max_{ij} |P_{ij}|)`)."""
+
+PROX_SHRINK = 0.3
+""":math:`\\varepsilon_{k+1} = \\max(\\text{PROX\\_SHRINK}\\ \\varepsilon_k,\\ \\text{PROX\\_FLOOR}\\
+\\varepsilon_0 / \\text{PROX\\_WEIGHT})`: longer steps when the first did not reach the optimum
+(an objective almost parallel to a face makes short steps crawl along it)."""
+
+PROX_FLOOR = 1e-3
+"""The smallest :math:`\\varepsilon` (relative to the objective's size)."""
+
+MAX_PROX_STEPS = 12
+"""Proximal steps before the solve gives up (a certified solve takes one to four)."""
+
+MAX_ITERATIONS = 20_000
+"""ADMM iterations over all steps of one solve before it gives up."""
+
+EXTRAPOLATION_RTOL = 1e-9
+"""A row moves along a step when :math:`|A_r\\delta|` exceeds this fraction of
+:math:`\\|A_r\\|_\\infty \\|\\delta\\|_\\infty` (smaller changes are rounding of rows the step keeps
+fixed)."""
+
+OPTIMAL_KKT = 1e-9
+"""KKT residual (:class:`~graspopt.solvers.kkt.KKTCertificate`) of an ``"optimal"`` answer."""
+
+INACCURATE_KKT = 1e-6
+"""KKT residual of an ``"inaccurate"`` one (with a looser activity test, 1e-6)."""
 
 
 class OSQPSession(Session):
+    """One program in OSQP, solved by certified proximal steps (see the module docstring)."""
+
     def __init__(self, program: ConicProgram) -> None:
         self.program = program
         self.zero = program.rows("zero")
         self.b = program.b.copy()
         self.A = program.A
-        P = program.P if program.P is not None else sp.csc_matrix((program.n_variables,) * 2)
+        self.c = program.c.copy()
+        n = program.n_variables
+        self.P = program.P if program.P is not None else sp.csc_matrix((n, n))
+        self.P = sp.csc_matrix(self.P)
+        self._set_dense(self.A)
+        regularised = sp.triu(
+            self.P + sp.eye(n), format="csc"
+        )  # pattern: P's upper part + diagonal
+        regularised.sort_indices()
+        self.diagonal = self._diagonal_positions(regularised)
+        rows = regularised.indices
+        cols = np.repeat(np.arange(n), np.diff(regularised.indptr))  # CSC order, as in .data
+        self.P_data = np.asarray(self.P.toarray()[rows, cols], dtype=float)  # P's values there
+        self.lower, self.upper = self._bounds(self.b)
         self.model = osqp.OSQP()
-        lower, upper = self._bounds(self.b)
         self.model.setup(
-            P=sp.triu(P, format="csc"), q=program.c, A=program.A, l=lower, u=upper, **SETTINGS
+            P=regularised, q=self.c, A=program.A, l=self.lower, u=self.upper, **SETTINGS
         )
+
+    def _set_dense(self, A: sp.csc_matrix) -> None:
+        self.dense_A = A.toarray()
+        self.row_norms = np.max(np.abs(self.dense_A), axis=1, initial=0.0)
+
+    @staticmethod
+    def _diagonal_positions(upper: sp.csc_matrix) -> FloatArray:
+        """Indices into ``upper.data`` of the diagonal entries (the last of each column)."""
+        return np.asarray(upper.indptr[1:] - 1, dtype=np.int64)
 
     def _bounds(self, b: FloatArray) -> tuple[FloatArray, FloatArray]:
         lower = np.full_like(b, -np.inf)
@@ -63,30 +143,108 @@ class OSQPSession(Session):
     ) -> None:
         if a_values is not None:
             self.model.update(Ax=a_values, Ax_idx=self.program.A_updatable)
+            self._set_dense(self.A)
         if b is not None:
-            lower, upper = self._bounds(self.b)
-            self.model.update(l=lower, u=upper)
+            self.lower, self.upper = self._bounds(self.b)
+            self.model.update(l=self.lower, u=self.upper)
         if c is not None:
-            self.model.update(q=c)
+            self.c = c
+
+    def _weight(self) -> float:
+        size = max(
+            float(np.max(np.abs(self.c), initial=0.0)),
+            float(np.max(np.abs(self.P.data), initial=0.0)),
+        )
+        return PROX_WEIGHT * (size if size > 0 else 1.0)
+
+    def _set_weight(self, eps: float) -> None:
+        data = self.P_data.copy()
+        data[self.diagonal] += eps
+        self.model.update(Px=data)
+
+    def _extrapolated(self, x_prev: FloatArray, x: FloatArray) -> FloatArray:
+        r"""The best point on the ray from ``x_prev`` through ``x`` that stays feasible.
+
+        Proximal steps along a face of an LP advance by a fixed length each (the projected
+        objective over :math:`\varepsilon`): an objective almost parallel to the face makes them
+        crawl. Where the step :math:`\delta = x - x_\text{prev}` descends, the objective along
+        :math:`x + \tau\delta` is minimised over the feasible :math:`\tau \ge 0` (the ratio test of
+        the simplex method, and the minimiser of the quadratic if P bends it first): the point at
+        the end of the face, which the next step or the certificate then checks. ``x`` itself when
+        no such move helps.
+        """
+        delta = x - x_prev
+        gradient = self.c + self.P @ x
+        slope = float(gradient @ delta)
+        if not slope < 0:
+            return x
+        Ad = self.dense_A @ delta
+        Ax = self.dense_A @ x
+        moving = np.abs(Ad) > EXTRAPOLATION_RTOL * self.row_norms * float(np.max(np.abs(delta)))
+        slack = np.where(Ad > 0, self.upper - Ax, Ax - self.lower)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            room = np.maximum(slack, 0.0) / np.abs(Ad)
+        room = room[moving & np.isfinite(room)]
+        tau = float(np.min(room, initial=np.inf))
+        curvature = float(delta @ (self.P @ delta))
+        if curvature > 0:
+            tau = min(tau, -slope / curvature)
+        if not (np.isfinite(tau) and tau > 0):
+            return x
+        return x + max(tau, 0.0) * delta
+
+    def _certify(self, x: FloatArray, active_rtol: float | None = None) -> KKTCertificate:
+        options = {} if active_rtol is None else {"active_rtol": active_rtol}
+        return certify(self.dense_A, self.lower, self.upper, self.c, x, self.P, **options)
 
     def _run(self, start: float) -> Solution:
-        res = self.model.solve(raise_error=False)  # a failed solve is a status, flagged by callers
-        raw = str(res.info.status)
-        if raw == "solved":
-            status = OPTIMAL if res.info.status_polish == 1 else INACCURATE
-        elif raw == "solved inaccurate":
-            status = INACCURATE
-        elif "primal infeasible" in raw and "inaccurate" not in raw:
-            status = INFEASIBLE
-        elif "dual infeasible" in raw:
-            status = UNBOUNDED
-        else:
-            status = FAILED
-        x = np.asarray(res.x, dtype=float)
-        duals = -np.asarray(res.y, dtype=float)
-        return self._solution(
-            x, duals, status, float(res.info.obj_val), int(res.info.iter), start, "osqp"
-        )
+        eps = self._weight()
+        floor = eps * PROX_FLOOR / PROX_WEIGHT
+        x = np.zeros(self.program.n_variables)
+        iterations, steps = 0, 0
+        best: tuple[float, FloatArray] | None = None  # the point nearest to a certificate so far
+        while steps < MAX_PROX_STEPS and iterations < MAX_ITERATIONS:
+            self._set_weight(eps)
+            self.model.update(q=self.c - eps * x)
+            res = self.model.solve(raise_error=False)  # a failed step is a status, see below
+            iterations += int(res.info.iter)
+            steps += 1
+            raw = str(res.info.status)
+            if "primal infeasible" in raw and "inaccurate" not in raw:
+                return self._finish(None, INFEASIBLE, iterations, start)
+            step = np.asarray(res.x, dtype=float)
+            if not np.all(np.isfinite(step)):
+                break
+            x_prev, x = x, step
+            further = self._extrapolated(x_prev, step)
+            for point in (step,) if further is step else (step, further):
+                cert = self._certify(point)
+                if cert.residual <= OPTIMAL_KKT:
+                    return self._finish(point, OPTIMAL, iterations, start, cert)
+                if best is None or cert.residual < best[0]:
+                    best = (cert.residual, point)
+                x = point
+            eps = max(eps * PROX_SHRINK, floor)
+        if best is None:
+            return self._finish(None, FAILED, iterations, start)
+        loose = self._certify(best[1], INACCURATE_KKT)
+        status = INACCURATE if loose.residual <= INACCURATE_KKT else FAILED
+        return self._finish(best[1], status, iterations, start, loose)
+
+    def _finish(
+        self,
+        x: FloatArray | None,
+        status: str,
+        iterations: int,
+        start: float,
+        cert: KKTCertificate | None = None,
+    ) -> Solution:
+        n, m = self.program.n_variables, self.program.A.shape[0]
+        if x is None:
+            x = np.full(n, np.nan)
+        duals = -cert.y if cert is not None else np.full(m, np.nan)
+        objective = float(0.5 * x @ (self.P @ x) + self.c @ x)
+        return self._solution(x, duals, status, objective, iterations, start, "osqp")
 
 
 class OSQPBackend(Backend):
@@ -95,3 +253,6 @@ class OSQPBackend(Backend):
 
     def _open(self, program: ConicProgram) -> Session:
         return OSQPSession(program)
+
+
+__all__ = ["SETTINGS", "OSQPBackend", "OSQPSession"]
