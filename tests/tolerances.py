@@ -93,3 +93,17 @@ TOOL_QUALITY = Tolerance(
 FIGURE_GEOMETRY = Tolerance("a drawn radius or point against Q and the drawn facets", 1e-9, 1e-12)
 EDGE_ON = 1e-9
 """|eye . n| of a close-up's view direction against its touching facet's normal."""
+
+# OSQP and the distance to force closure (tests/test_osqp.py, tests/test_nearest_wrench.py)
+LP_VALUE = Tolerance(
+    "a direction LP against the simplex value (the study's success test)", 1e-6, 1e-9
+)
+"""What "solved" means for one direction LP (:data:`graspopt.research.study.LP_RTOL`, ``LP_ATOL``)."""
+OSQP_LP_SUCCESS = 0.95
+"""Fraction of direction LPs OSQP must solve within :data:`LP_VALUE` (the issue-14 target)."""
+CERTIFIED = Tolerance(
+    "an answer the KKT certificate calls optimal, against the exact one", 1e-8, 1e-9
+)
+CLOSURE_DISTANCE = Tolerance("distance to force closure against the facet computation", 1e-8, 1e-9)
+DISTANCE_BRACKET = 1e-8
+"""Largest ``distance - lower`` of a ClosureDistance reported ``"optimal"`` (times the wrench scale)."""

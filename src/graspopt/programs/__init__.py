@@ -1,13 +1,13 @@
 r"""The grasp measures as linear and conic programs, on any backend of :mod:`graspopt.solvers`.
 
-=====================================  ============================================================
-program                                what it computes
-=====================================  ============================================================
-:class:`DirectionProgram`              the paper's local quality LQ(d) along a direction
-:class:`SupportProgram`                the support function :math:`h_W(u)` (cross-check)
-:func:`force_closure`                  whether the forces positively span wrench space
-:func:`resist`                         the least contact forces that balance a wrench
-=====================================  ============================================================
+=======================================  ==========================================================
+program                                  what it computes
+=======================================  ==========================================================
+:class:`DirectionProgram`                the paper's local quality LQ(d) along a direction
+:class:`SupportProgram`                  the support function :math:`h_W(u)` (cross-check)
+:func:`force_closure`                    whether the forces positively span wrench space
+:func:`resist`, :class:`ResistProgram`   the least contact forces that balance a wrench
+=======================================  ==========================================================
 
 All of them share the force variables (:mod:`.variables`) and one builder of the friction-cone
 constraints (:mod:`.friction`).
@@ -18,7 +18,7 @@ from __future__ import annotations
 from .closure import CLOSURE_LP_TOL, closure_certificate, closure_margin, force_closure
 from .direction import DirectionProgram, DirectionResult, local_quality
 from .friction import FrictionRows, friction_rows
-from .resistance import ResistResult, resist
+from .resistance import ResistProgram, ResistResult, resist
 from .support_program import SupportProgram
 from .variables import ForceVariables
 
@@ -28,6 +28,7 @@ __all__ = [
     "DirectionResult",
     "ForceVariables",
     "FrictionRows",
+    "ResistProgram",
     "ResistResult",
     "SupportProgram",
     "closure_certificate",

@@ -6,10 +6,14 @@ force inside its friction cone. Among them, ``resist`` finds the one of least
 * ``"l1"``: total normal force :math:`\sum_i g_i` — the gauge program of :math:`L_1` at
   :math:`d = -w`;
 * ``"linf"``: largest normal force :math:`\max_i g_i` — the gauge program of :math:`L_\infty`;
-* ``"l2"``: sum of squared contact forces :math:`\sum_i \|f_i\|^2`, a QP solved through qpsolvers
-  (OSQP by default) for pyramids, and a conic QP with Clarabel for exact cones.
+* ``"l2"``: sum of squared contact forces :math:`\sum_i \|f_i\|^2`, a convex QP: on OSQP for
+  pyramids (the certified proximal solve of :mod:`graspopt.solvers.osqp_`), a conic QP on Clarabel
+  for exact cones; ``solver="qpsolvers:NAME"`` hands the pyramid QP to any solver qpsolvers has.
 
-A wrench that no admissible forces can balance gives ``feasible=False``, not an exception.
+:class:`ResistProgram` builds the program of one grasp once and re-solves it for every wrench (only
+the right-hand side :math:`-w` changes; OSQP warm-starts from the previous wrench's solution);
+:func:`resist` is one solve. A wrench that no admissible forces can balance gives
+``feasible=False``, not an exception; a solver that fails raises :class:`~graspopt.SolverError`.
 """
 
 from __future__ import annotations
@@ -17,8 +21,7 @@ from __future__ import annotations
 import math
 import time
 import warnings
-from dataclasses import dataclass
-from typing import Any
+from dataclasses import dataclass, replace
 
 import numpy as np
 import scipy.sparse as sp
@@ -28,13 +31,12 @@ from ..core.arrays import FloatArray, check_option, numeric_array
 from ..core.forcesets import L1, ForceSet, LInf
 from ..core.grasp import Grasp, as_grasp
 from ..errors import InvalidGraspError, SolverError, SolverNotFoundError
-from ..solvers import Cone, ConicProgram, get_backend
+from ..solvers import Backend, Cone, ConicProgram, Session, get_backend
 from ..solvers.base import INACCURATE, INFEASIBLE, OPTIMAL
 from .friction import friction_rows, merged
 from .variables import ForceVariables
 
 RESIST_NORMS = ("l1", "linf", "l2")
-DEFAULT_QP_SOLVER = "osqp"
 
 
 @dataclass(frozen=True, eq=False)
@@ -100,20 +102,27 @@ def _world_forces(grasp: Grasp, local: FloatArray) -> FloatArray:
     return np.einsum("ik,ikd->id", local[:, :k_force], frame[:, :k_force, :])
 
 
-def _l2_program(grasp: Grasp, fv: ForceVariables, wrench: FloatArray) -> ConicProgram:
+def l2_conic_program(grasp: Grasp, fv: ForceVariables) -> ConicProgram:
+    r"""The least-squares program: :math:`\min \|L x\|^2` (L: the force components of every
+    contact) s.t. :math:`M x = -w` in rows ``0..p-1`` (``b`` holds :math:`-w`, zero here)."""
     k_force = 1 if grasp.contact == "frictionless" else grasp.dim
     select = np.kron(np.eye(fv.n), np.eye(fv.k)[:k_force])  # force components of local coords
     L = select @ fv.local
     P = sp.csc_matrix(2.0 * L.T @ L)
     friction = friction_rows(grasp, fv)
     A = sp.csc_matrix(np.vstack([fv.wrench, friction.A]))
-    b = np.concatenate([-wrench, np.zeros(friction.size)])
+    b = np.zeros(fv.wrench.shape[0] + friction.size)
     return ConicProgram(
         np.zeros(fv.size), A, b, merged([Cone("zero", fv.wrench.shape[0]), *friction.cones]), P
     )
 
 
-def _solve_l2_qpsolvers(program: ConicProgram, solver: str) -> tuple[FloatArray | None, str, float]:
+QPSOLVERS_PREFIX = "qpsolvers:"
+"""``solver="qpsolvers:NAME"`` solves the ``"l2"`` program of a pyramid grasp with qpsolvers."""
+
+
+def _solve_l2_qpsolvers(program: ConicProgram, solver: str) -> FloatArray | None:
+    """The minimiser from qpsolvers' ``solver``, or ``None`` when it finds none."""
     import qpsolvers
 
     if solver not in qpsolvers.available_solvers:
@@ -121,7 +130,6 @@ def _solve_l2_qpsolvers(program: ConicProgram, solver: str) -> tuple[FloatArray 
             f"qpsolvers has no solver {solver!r}; installed: {', '.join(qpsolvers.available_solvers)}"
         )
     zero, nonneg = program.rows("zero"), program.rows("nonneg")
-    start = time.perf_counter()
     problem = qpsolvers.Problem(
         program.P,
         program.c,
@@ -130,26 +138,149 @@ def _solve_l2_qpsolvers(program: ConicProgram, solver: str) -> tuple[FloatArray 
         A=program.A[zero],
         b=program.b[zero],
     )
-    options: dict[str, Any] = (
-        {"eps_abs": 1e-10, "eps_rel": 1e-10, "polishing": True} if solver == "osqp" else {}
-    )
     with warnings.catch_warnings():  # an infeasible wrench is a result here, not a warning
         warnings.simplefilter("ignore", UserWarning)
         try:
-            solution = qpsolvers.solve_problem(problem, solver=solver, **options)
+            solution = qpsolvers.solve_problem(problem, solver=solver)
         except Exception as exc:  # each QP solver raises its own error types
             raise SolverError(
                 f"qpsolvers:{solver} failed on the least-squares resist program: "
                 f"{type(exc).__name__}: {exc}"
             ) from exc
-    x = solution.x if solution.found else None
-    return x, "optimal" if solution.found else "infeasible", time.perf_counter() - start
+    return solution.x if solution.found else None
+
+
+def default_resist_solver(grasp: Grasp, norm: str) -> str | None:
+    """OSQP for the least-squares QP of pyramids, Clarabel (the default backend) otherwise."""
+    return "osqp" if norm == "l2" and grasp.is_polyhedral else None
+
+
+class ResistProgram:
+    """The resist program of one grasp, built once and re-solved for every external wrench.
+
+    Parameters
+    ----------
+    grasp : Grasp
+    norm : {"l1", "linf", "l2"}
+    solver : str or Backend, optional
+        A backend (:func:`graspopt.available_solvers`); default ``"osqp"`` for ``"l2"`` with
+        pyramids, ``"clarabel"`` otherwise. ``"qpsolvers:NAME"`` hands the ``"l2"`` QP of a
+        pyramid grasp to qpsolvers' solver NAME.
+
+    Examples
+    --------
+    >>> from graspopt import Grasp, wrench_from
+    >>> program = ResistProgram(Grasp([[1, 0], [-1, 0]], [[-1, 0], [1, 0]], mu=0.5), "l2")
+    >>> [round(program.solve(wrench_from([0, -s], 0.0)).magnitude, 6) for s in (1.0, 2.0)]
+    [1.581139, 3.162278]
+    """
+
+    def __init__(self, grasp: Grasp, norm: str = "l1", solver: str | Backend | None = None):
+        grasp = as_grasp(grasp)
+        check_option("norm", norm, RESIST_NORMS)
+        self.grasp, self.norm = grasp, norm
+        if norm == "l2":
+            self.variables = ForceVariables.of(grasp)
+            self.program = l2_conic_program(grasp, self.variables)
+        else:
+            self.program, self.variables = gauge_conic_program(
+                grasp, L1() if norm == "l1" else LInf()
+            )
+        name = default_resist_solver(grasp, norm) if solver is None else solver
+        self.qpsolver: str | None = None
+        self.session: Session | None = None
+        if isinstance(name, str) and name.lower().startswith(QPSOLVERS_PREFIX):
+            if norm != "l2" or not grasp.is_polyhedral:
+                raise SolverNotFoundError(
+                    f"solver {name!r}: qpsolvers solves the 'l2' program of pyramid grasps only"
+                )
+            self.qpsolver = name[len(QPSOLVERS_PREFIX) :]
+        else:
+            self.session = get_backend(name).open(self.program)
+
+    def solve(self, wrench: ArrayLike) -> ResistResult:
+        """The least forces that balance ``wrench`` (graspopt's convention, see
+        :func:`graspopt.wrench_from`)."""
+        start = time.perf_counter()
+        p = self.grasp.wrench_dim
+        w = numeric_array(wrench, "wrench", max_size=p).reshape(-1)
+        if w.shape != (p,) or not np.all(np.isfinite(w)):
+            raise InvalidGraspError(f"wrench must be a finite {p}-vector, got {w.tolist()}")
+        # Every norm's least forces are positively homogeneous in the wrench: solve for the unit
+        # wrench w / s (s its largest entry, a power of two so the scaling is exact) and scale
+        # back, so that 1e300 and 1e-300 wrenches meet the solvers at the scale they are tuned for.
+        peak = float(np.max(np.abs(w)))
+        scale = (
+            math.ldexp(1.0, math.frexp(peak)[1] - 1) if peak > 0 else 1.0
+        )  # peak/scale in [1, 2)
+        b = self.program.b.copy()
+        b[:p] = -w / scale
+        if self.qpsolver is not None:
+            x = _solve_l2_qpsolvers(replace(self.program, b=b), self.qpsolver)
+            status = OPTIMAL if x is not None else INFEASIBLE
+            solver_name, iterations = QPSOLVERS_PREFIX + self.qpsolver, 0
+        else:
+            assert self.session is not None
+            sol = self.session.solve(b=b)
+            if sol.status not in (OPTIMAL, INACCURATE, INFEASIBLE):
+                raise SolverError(f"{sol.solver} could not solve the resist program: {sol.status}")
+            x = sol.x if sol.status != INFEASIBLE else None
+            status, solver_name, iterations = sol.status, sol.solver, sol.iterations
+        if x is None:
+            return self._infeasible(w, status, solver_name, iterations, start)
+        if self.norm == "l2":
+            assert self.program.P is not None
+            forces, magnitude = x, float(np.sqrt(max(0.0, 0.5 * x @ (self.program.P @ x))))
+        else:
+            forces, magnitude = x[:-1], float(x[-1])
+        forces, magnitude = forces * scale, magnitude * scale
+        if not (math.isfinite(magnitude) and np.all(np.isfinite(forces))):
+            raise InvalidGraspError(
+                "the contact forces that resist this wrench overflow a float; give a smaller wrench"
+            )
+        fv = self.variables
+        local = (fv.local @ forces).reshape(fv.n, fv.k)
+        return ResistResult(
+            wrench=w,
+            norm=self.norm,
+            forces=_world_forces(self.grasp, local),
+            torsion=local[:, 3].copy() if fv.k == 4 else None,
+            normal_forces=local[:, 0].copy(),
+            magnitude=magnitude,
+            feasible=True,
+            status=status,
+            solver=solver_name,
+            iterations=iterations,
+            seconds=time.perf_counter() - start,
+            primal_residual=float(np.max(np.abs(fv.wrench @ forces + w))),
+        )
+
+    def _infeasible(
+        self, w: FloatArray, status: str, solver: str, iterations: int, start: float
+    ) -> ResistResult:
+        n = self.grasp.n_contacts
+        return ResistResult(
+            wrench=w,
+            norm=self.norm,
+            forces=np.full((n, self.grasp.dim), np.nan),
+            torsion=None,
+            normal_forces=np.full(n, np.nan),
+            magnitude=np.inf,
+            feasible=False,
+            status=status,
+            solver=solver,
+            iterations=iterations,
+            seconds=time.perf_counter() - start,
+            primal_residual=float("nan"),
+        )
 
 
 def resist(
     grasp: Grasp, wrench: ArrayLike, norm: str = "l1", solver: str | None = None
 ) -> ResistResult:
     """The smallest admissible contact forces whose wrench balances ``wrench``.
+
+    One solve of :class:`ResistProgram` (build that once to resist many wrenches).
 
     Parameters
     ----------
@@ -158,8 +289,13 @@ def resist(
         The external wrench, in graspopt's convention (see :func:`graspopt.wrench_from`).
     norm : {"l1", "linf", "l2"}
     solver : str, optional
-        A backend name for ``l1``/``linf`` (default ``"clarabel"``); a qpsolvers name for ``l2``
-        with pyramids (default ``"osqp"``).
+        A backend name (default ``"osqp"`` for ``"l2"`` with pyramids, ``"clarabel"`` otherwise),
+        or ``"qpsolvers:NAME"`` for the ``"l2"`` QP of pyramids.
+
+    Raises
+    ------
+    SolverError
+        If the solver gives no usable answer (an infeasible wrench is ``feasible=False``).
 
     Examples
     --------
@@ -169,79 +305,4 @@ def resist(
     >>> r.feasible, round(r.magnitude, 6)
     (True, 2.0)
     """
-    start = time.perf_counter()
-    grasp = as_grasp(grasp)
-    check_option("norm", norm, RESIST_NORMS)
-    p = grasp.wrench_dim
-    w = numeric_array(wrench, "wrench", max_size=p).reshape(-1)
-    if w.shape != (p,) or not np.all(np.isfinite(w)):
-        raise InvalidGraspError(f"wrench must be a finite {p}-vector, got {w.tolist()}")
-    # Every norm's least forces are positively homogeneous in the wrench: solve for the unit
-    # wrench w / s (s its largest entry, a power of two so the scaling is exact) and scale back,
-    # so that 1e300 and 1e-300 wrenches meet the solvers at the scale they are tuned for.
-    peak = float(np.max(np.abs(w)))
-    scale = math.ldexp(1.0, math.frexp(peak)[1] - 1) if peak > 0 else 1.0  # peak/scale in [1, 2)
-    unit = w / scale
-    fv = ForceVariables.of(grasp)
-    iterations, residual_value = 0, float("nan")
-    if norm == "l2":
-        program = _l2_program(grasp, fv, unit)
-        if grasp.is_polyhedral:
-            name = solver or DEFAULT_QP_SOLVER
-            x, status, _ = _solve_l2_qpsolvers(program, name)
-            solver_name = f"qpsolvers:{name}"
-        else:
-            sol = get_backend(solver or "clarabel").open(program).solve()
-            x = sol.x if sol.status in (OPTIMAL, INACCURATE) else None
-            status, solver_name, iterations = sol.status, sol.solver, sol.iterations
-        assert program.P is not None
-        magnitude = float(np.sqrt(max(0.0, 0.5 * x @ (program.P @ x)))) if x is not None else np.inf
-    else:
-        program, _ = gauge_conic_program(grasp, L1() if norm == "l1" else LInf())
-        b = program.b.copy()
-        b[:p] = -unit
-        sol = get_backend(solver).open(program).solve(b=b)
-        if sol.status not in (OPTIMAL, INACCURATE, INFEASIBLE):
-            raise SolverError(f"{sol.solver} could not solve the resist program: {sol.status}")
-        x = sol.x[:-1] if sol.status != INFEASIBLE else None
-        magnitude = float(sol.x[-1]) if x is not None else np.inf
-        status, solver_name, iterations = sol.status, sol.solver, sol.iterations
-    n, k = fv.n, fv.k
-    if x is None:
-        nan = np.full((n, grasp.dim), np.nan)
-        return ResistResult(
-            w,
-            norm,
-            nan,
-            None,
-            np.full(n, np.nan),
-            np.inf,
-            False,
-            status,
-            solver_name,
-            iterations,
-            time.perf_counter() - start,
-            residual_value,
-        )
-    x = x * scale
-    magnitude *= scale
-    if not (math.isfinite(magnitude) and np.all(np.isfinite(x))):
-        raise InvalidGraspError(
-            "the contact forces that resist this wrench overflow a float; give a smaller wrench"
-        )
-    local = (fv.local @ x).reshape(n, k)
-    residual_value = float(np.max(np.abs(fv.wrench @ x + w)))
-    return ResistResult(
-        wrench=w,
-        norm=norm,
-        forces=_world_forces(grasp, local),
-        torsion=local[:, 3].copy() if k == 4 else None,
-        normal_forces=local[:, 0].copy(),
-        magnitude=magnitude,
-        feasible=True,
-        status=status,
-        solver=solver_name,
-        iterations=iterations,
-        seconds=time.perf_counter() - start,
-        primal_residual=residual_value,
-    )
+    return ResistProgram(grasp, norm, solver).solve(wrench)
