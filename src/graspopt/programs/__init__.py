@@ -6,6 +6,8 @@ program                                  what it computes
 :class:`DirectionProgram`                the paper's local quality LQ(d) along a direction
 :class:`SupportProgram`                  the support function :math:`h_W(u)` (cross-check)
 :func:`force_closure`                    whether the forces positively span wrench space
+:func:`closure_distance`                 by how much a grasp misses force closure: the distance
+                                         from the origin to the wrench hull without 0 (a QP)
 :func:`resist`, :class:`ResistProgram`   the least contact forces that balance a wrench
 =======================================  ==========================================================
 
@@ -18,12 +20,14 @@ from __future__ import annotations
 from .closure import CLOSURE_LP_TOL, closure_certificate, closure_margin, force_closure
 from .direction import DirectionProgram, DirectionResult, local_quality
 from .friction import FrictionRows, friction_rows
+from .nearest_wrench import ClosureDistance, closure_distance
 from .resistance import ResistProgram, ResistResult, resist
 from .support_program import SupportProgram
 from .variables import ForceVariables
 
 __all__ = [
     "CLOSURE_LP_TOL",
+    "ClosureDistance",
     "DirectionProgram",
     "DirectionResult",
     "ForceVariables",
@@ -32,6 +36,7 @@ __all__ = [
     "ResistResult",
     "SupportProgram",
     "closure_certificate",
+    "closure_distance",
     "closure_margin",
     "force_closure",
     "friction_rows",

@@ -1,0 +1,75 @@
+"""An independent reference for the distance from a point to the convex hull of points: qhull's
+facets and exact projections onto every face of the visible ones (no optimisation solver).
+
+The nearest point of a polytope to a point y outside it lies in the relative interior of a face of
+a facet that y sees. Each facet of qhull's triangulated hull is a simplex; projecting y onto the
+affine hull of every subset of a visible simplex's vertices, and keeping the projections whose
+barycentric coordinates are non-negative, lists points of the polytope among which is the nearest.
+A lower-dimensional point set is first written in coordinates of its affine hull (the distance
+across it adds in quadrature).
+"""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+import scipy.spatial
+
+BARYCENTRIC_SLACK = 1e-12
+"""Barycentric coordinates this far below 0 still count as inside a face (rounding)."""
+
+RANK_RTOL = 1e-10
+"""Singular values below this fraction of the largest do not span the point set."""
+
+
+def hull_distance(points: np.ndarray, y: np.ndarray | None = None) -> float:
+    """Euclidean distance from ``y`` (default the origin) to the convex hull of ``points`` (K, p)."""
+    X = np.asarray(points, dtype=float)
+    y = np.zeros(X.shape[1]) if y is None else np.asarray(y, dtype=float)
+    centre = X.mean(axis=0)
+    _, sv, vt = np.linalg.svd(X - centre, full_matrices=False)
+    rank = int(np.sum(sv > RANK_RTOL * max(sv[0], 1e-300))) if sv.size else 0
+    basis = vt[:rank].T  # (p, r)
+    offset = y - centre
+    inside = basis.T @ offset
+    across = float(np.linalg.norm(offset - basis @ inside))
+    if rank == 0:
+        return across
+    Y = (X - centre) @ basis
+    within = _distance_full(Y, inside) if rank > 1 else _distance_interval(Y[:, 0], inside[0])
+    return float(np.hypot(across, within))
+
+
+def _distance_interval(values: np.ndarray, y: float) -> float:
+    return float(max(values.min() - y, y - values.max(), 0.0))
+
+
+def _distance_full(Y: np.ndarray, y: np.ndarray) -> float:
+    hull = scipy.spatial.ConvexHull(Y)
+    heights = hull.equations[:, :-1] @ y + hull.equations[:, -1]
+    if np.all(heights <= 0):
+        return 0.0
+    best = np.inf
+    seen: set[tuple[int, ...]] = set()
+    for simplex in hull.simplices[heights > 0]:
+        for size in range(1, simplex.size + 1):
+            for face in itertools.combinations(sorted(simplex.tolist()), size):
+                if face in seen:
+                    continue
+                seen.add(face)
+                best = min(best, _face_distance(Y[list(face)], y))
+    return float(best)
+
+
+def _face_distance(V: np.ndarray, y: np.ndarray) -> float:
+    """Distance to the projection of y on the affine hull of the rows of V, if it lies in their
+    convex hull (else infinity)."""
+    if V.shape[0] == 1:
+        return float(np.linalg.norm(V[0] - y))
+    D = (V[1:] - V[0]).T  # (r, k-1)
+    coef, *_ = np.linalg.lstsq(D, y - V[0], rcond=None)
+    bary = np.concatenate([[1.0 - coef.sum()], coef])
+    if np.any(bary < -BARYCENTRIC_SLACK):
+        return np.inf
+    return float(np.linalg.norm(V[0] + D @ coef - y))

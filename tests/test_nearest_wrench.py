@@ -1,0 +1,131 @@
+"""The distance to force closure (graspopt.programs.nearest_wrench) and the signed quality, against
+an independent facet computation (tests/hull_distance.py) and across solvers."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import graspopt
+from conftest import random_grasp
+from graspopt import Grasp, InvalidGraspError, SolverError
+from graspopt.core.wrench import primitive_wrenches
+from graspopt.methods.hull import minkowski_points
+from graspopt.programs.nearest_wrench import closure_distance
+from graspopt.research import study
+from hull_distance import hull_distance
+from tolerances import CLOSURE_DISTANCE, DISTANCE_BRACKET
+
+SOLVERS = [s for s in graspopt.available_solvers() if s in ("osqp", "clarabel")]
+
+
+def zero_less_points(g: Grasp, norm: object) -> np.ndarray:
+    """The points whose hull is S: the primitive wrenches (L1), the Minkowski sum of each contact's
+    (scaled) generator wrenches (L∞, Weighted)."""
+    W = primitive_wrenches(g)
+    if norm == "l1":
+        return W.reshape(-1, W.shape[2])
+    limits = np.ones(g.n_contacts) if norm == "linf" else np.asarray(norm.limits)  # type: ignore[attr-defined]
+    return minkowski_points([b * w for b, w in zip(limits, W, strict=True)])
+
+
+def small_grasps(seed: int, count: int = 8) -> list[tuple[Grasp, object]]:
+    rng = np.random.default_rng(seed)
+    cases = []
+    for k in range(count):
+        n = int(rng.integers(2, 4))
+        g = random_grasp(rng, n, dim=3 if k % 2 else 2, edges=4, mu=(0.0, 0.6))
+        for norm in ("l1", "linf", graspopt.Weighted(rng.uniform(0.3, 2.0, size=n))):
+            cases.append((g, norm))
+    return cases
+
+
+def check_certificate(g: Grasp, norm: object, r: graspopt.programs.ClosureDistance) -> None:
+    """The bracket holds by construction; check it with the primitive wrenches themselves."""
+    assert 0.0 <= r.lower <= r.distance
+    scale = float(np.max(np.linalg.norm(primitive_wrenches(g), axis=2)))
+    if r.status == "optimal":
+        assert r.gap <= DISTANCE_BRACKET * scale
+    if r.separating_normal is not None:
+        # every point of S is at least `lower` along u
+        points = zero_less_points(g, norm)
+        assert np.min(points @ r.separating_normal) >= r.lower - 1e-12 * scale
+    np.testing.assert_allclose(
+        primitive_wrenches(g).reshape(-1, g.wrench_dim).T @ r.weights.ravel(),  # type: ignore[union-attr]
+        r.nearest_wrench,
+        atol=1e-12,
+    )
+    assert np.all(r.weights >= 0)  # type: ignore[operator]
+
+
+@pytest.mark.parametrize("solver", SOLVERS)
+def test_distance_agrees_with_the_facet_computation(solver: str) -> None:
+    positive = 0
+    for g, norm in small_grasps(5):
+        ref = hull_distance(zero_less_points(g, norm))
+        r = closure_distance(g, norm, solver)  # type: ignore[arg-type]
+        CLOSURE_DISTANCE.assert_close(r.distance, ref, f"{norm} distance on {solver}")
+        check_certificate(g, norm, r)
+        positive += ref > 1e-6
+    assert positive >= 10  # the cases are not all force closure
+
+
+@pytest.mark.parametrize("solver", SOLVERS)
+def test_distance_on_the_spatial_suite(solver: str) -> None:
+    """4 contacts x 8 edges, L1: the grasps of spatial-4x8 that miss force closure."""
+    missing = 0
+    for _, g in study.suite("spatial-4x8", count=4):
+        closure = graspopt.quality(g, "l1").force_closure
+        r = closure_distance(g, "l1", solver)
+        if closure:  # the origin is inside the hull of the primitive wrenches
+            assert r.distance <= 1e-9 and r.separating_normal is None
+            continue
+        missing += 1
+        ref = hull_distance(zero_less_points(g, "l1"))
+        CLOSURE_DISTANCE.assert_close(r.distance, ref, f"spatial-4x8 distance on {solver}")
+        check_certificate(g, "l1", r)
+    assert missing >= 3
+
+
+def test_osqp_and_clarabel_agree() -> None:
+    if len(SOLVERS) < 2:
+        pytest.skip("needs OSQP and Clarabel")
+    for g, norm in small_grasps(6, count=6):
+        a, b = (closure_distance(g, norm, s) for s in SOLVERS)  # type: ignore[arg-type]
+        CLOSURE_DISTANCE.assert_close(a.distance, b.distance, f"{norm}: OSQP vs Clarabel")
+        # the nearest point is unique: a point of S at norm r lies within sqrt(r^2 - D^2) of it,
+        # here with D >= lower, and 1e-9 more for the solvers' feasibility
+        lower = max(a.lower, b.lower)
+        radius = sum(np.sqrt(2 * r.distance * (r.distance - lower + 1e-9)) for r in (a, b))
+        assert np.linalg.norm(a.nearest_wrench - b.nearest_wrench) <= radius
+
+
+def test_frictionless_pushes_from_one_side_miss_by_their_push() -> None:
+    g = Grasp([[1, 0], [1, 0.5]], [[-1, 0], [-1, 0]], mu=0.0, contact="frictionless")
+    for norm, expected in (("l1", 1.0), ("linf", np.hypot(2.0, 0.5))):
+        r = closure_distance(g, norm)
+        CLOSURE_DISTANCE.assert_close(r.distance, expected, norm)
+        assert r.status == "optimal" and np.isclose(r.lower, r.distance, rtol=1e-12)
+
+
+def test_exact_cones_lie_between_their_pyramids() -> None:
+    """Inscribed pyramid ⊂ cone ⊂ circumscribed pyramid, so their S nest and the distances order."""
+    rng = np.random.default_rng(8)
+    for _ in range(4):
+        g = random_grasp(rng, 3, edges=8, mu=(0.1, 0.4))
+        outer = g.replace(mu=g.mu / np.cos(np.pi / g.edges))
+        for norm in ("l1", "linf"):
+            d_in = closure_distance(g, norm).distance
+            d_cone = closure_distance(g.replace(cone="exact"), norm).distance
+            d_out = closure_distance(outer, norm).distance
+            assert d_out - 1e-9 <= d_cone <= d_in + 1e-9, (d_out, d_cone, d_in)
+
+
+def test_bad_inputs_are_typed_errors() -> None:
+    g = random_grasp(np.random.default_rng(9), 3)
+    with pytest.raises(InvalidGraspError, match="L1, L∞ and Weighted"):
+        closure_distance(g, graspopt.Polyhedral([[1, 1, 1]], [1.0]))
+    with pytest.raises(InvalidGraspError, match="limits"):
+        closure_distance(g, graspopt.Weighted([1.0, 2.0]))
+    with pytest.raises(SolverError, match="second-order cones"):
+        closure_distance(g.replace(cone="exact"), "l1", "osqp")
