@@ -12,7 +12,7 @@ $(BIN)/python:
 	$(BIN)/python -m pip install --quiet --upgrade pip
 
 # (setup.py builds the compiled kernel of the exact method: a change to it reinstalls)
-BUILD := pyproject.toml setup.py src/graspopt/methods/_polytope_step.c
+BUILD := pyproject.toml setup.py src/graspopt/methods/_exact.c
 
 $(STAMP_RUN): $(BUILD) | $(BIN)/python
 	$(BIN)/python -m pip install --quiet -e .

@@ -3,13 +3,16 @@
 Without a C compiler the build goes on and graspopt uses the NumPy twin of the same kernel.
 """
 
+import sys
+
 from setuptools import Extension, setup
 
 setup(
     ext_modules=[
         Extension(
-            "graspopt.methods._polytope_step",
-            sources=["src/graspopt/methods/_polytope_step.c"],
+            "graspopt.methods._exact",
+            sources=["src/graspopt/methods/_exact.c"],
+            extra_compile_args=["-O3"] if sys.platform != "win32" else [],
             optional=True,
         )
     ]

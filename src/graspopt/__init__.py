@@ -40,9 +40,9 @@ from .errors import (
     SolverError,
     SolverNotFoundError,
 )
-from .methods import QualityBatch, QualityResult, quality, quality_many
+from .methods import QualityBatch, QualityResult, force_closure, quality, quality_many
 from .planning import Plan, ThreeJawGripper, TwoJawGripper, plan
-from .programs import ResistResult, force_closure, resist
+from .programs import ResistResult, resist
 from .solvers import available_solvers
 
 __version__ = "0.1.0"

@@ -85,6 +85,15 @@ def local_dimension(contact: str, dim: int) -> int:
     return 4  # soft, spatial only
 
 
+def generator_count(contact: str, dim: int, edges: int) -> int:
+    """The number m of pyramid generators of one contact (see :func:`local_generators`)."""
+    if contact == "frictionless":
+        return 1
+    if dim == 2:
+        return 2
+    return edges if contact == "hard" else 2 * edges
+
+
 def local_generators(
     contact: str, mu: FloatArray, edges: int, dim: int, torsion: FloatArray
 ) -> FloatArray:

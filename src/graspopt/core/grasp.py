@@ -36,6 +36,7 @@ from .contacts import (
     CONE_MODELS,
     CONTACT_MODELS,
     Contact,
+    generator_count,
     local_dimension,
     local_generators,
     tangent_basis,
@@ -499,8 +500,9 @@ class Grasp:
 
     @property
     def n_generators(self) -> int:
-        """Number m of pyramid generators per contact."""
-        return int(self.local_generators.shape[2])
+        """Number m of pyramid generators per contact (1 frictionless, 2 planar, ``edges`` hard,
+        ``2 * edges`` soft)."""
+        return generator_count(self.contact, self.dim, self.edges)
 
     @property
     def is_polyhedral(self) -> bool:

@@ -55,6 +55,9 @@ class SupportOracle:
     scale: float = field(init=False)
     """Largest wrench norm of a unit-normal-force contact force (the size of the problem)."""
     stacked_basis: FloatArray = field(init=False)  # (p, n k): the B_i side by side
+    sample_wrenches: FloatArray | None = None
+    """Wrenches that show the set's extent in each coordinate (the generators, or an inscribed
+    pyramid's for exact cones): what the exact method's scaling and tolerances are taken from."""
 
     def __post_init__(self) -> None:
         n, p, k = self.basis.shape
@@ -69,6 +72,8 @@ class SupportOracle:
             first = gw.shape[1] * np.arange(gw.shape[0])
             scale = np.sqrt(np.max(np.einsum("np,np->n", flat, flat)))
         object.__setattr__(self, "flat_wrenches", flat)
+        if self.sample_wrenches is None:
+            object.__setattr__(self, "sample_wrenches", flat)
         object.__setattr__(self, "first_generator", first)
         object.__setattr__(self, "scale", float(scale))
 
@@ -77,10 +82,10 @@ class SupportOracle:
         fs = as_force_set(force_set)
         fs.check(grasp.n_contacts)
         basis = contact_wrench_basis(grasp)
-        gens = grasp.local_generators if grasp.is_polyhedral else None
         torsion = grasp.torsion if grasp.torsion is not None else np.zeros(grasp.n_contacts)
-        wrenches = np.einsum("ipk,ikm->imp", basis, gens) if gens is not None else None
-        return cls(basis, grasp.mu, torsion, fs, wrenches)
+        pyramid = np.einsum("ipk,ikm->imp", basis, grasp.local_generators)
+        wrenches = pyramid if grasp.is_polyhedral else None
+        return cls(basis, grasp.mu, torsion, fs, wrenches, pyramid.reshape(-1, basis.shape[1]))
 
     @property
     def wrench_dim(self) -> int:

@@ -7,8 +7,8 @@ import numpy as np
 from .arrays import FloatArray
 
 FORCE_CLOSURE_RTOL = 1e-10
-"""A grasp is force closure when Q exceeds this fraction of the largest primitive wrench norm
-(the wrench of one contact's unit-normal-force generator), in every method."""
+"""A grasp is force closure when Q exceeds this fraction of the wrench set's scale
+(:func:`closure_tolerance`), in every method and entry point."""
 
 RANK_RTOL = 1e-10
 """Singular values below this fraction of the largest count as zero when finding a set's span."""
@@ -19,3 +19,44 @@ def null_direction(points: FloatArray) -> FloatArray:
     p = points.shape[1]
     _, _, vt = np.linalg.svd(np.vstack([points, np.zeros((max(0, p - points.shape[0]), p))]))
     return vt[-1].copy()
+
+
+def wrench_parts(p: int) -> tuple[slice, slice]:
+    """The force and torque coordinates of a p-dimensional wrench (p = 3 planar, 6 spatial)."""
+    split = 2 if p == 3 else p // 2
+    return slice(0, split), slice(split, p)
+
+
+def part_scales(wrenches: FloatArray) -> tuple[float, float]:
+    """The largest force-part and torque-part norms among the rows of ``wrenches`` (K, p)."""
+    force, torque = wrench_parts(wrenches.shape[1])
+    return (
+        float(np.max(np.linalg.norm(wrenches[:, force], axis=1), initial=0.0)),
+        float(np.max(np.linalg.norm(wrenches[:, torque], axis=1), initial=0.0)),
+    )
+
+
+def scaling_metric(wrenches: FloatArray) -> FloatArray:
+    r"""The diagonal of D that scales force and torque coordinates to unit size, :math:`y = D w`.
+
+    The exact method grows its polytope in these coordinates, so that its geometry does not
+    degrade when torques are many orders of magnitude larger or smaller than forces (contacts far
+    from the centre with :math:`\lambda = 1`, say). A part that is zero everywhere keeps scale 1.
+    """
+    force, torque = wrench_parts(wrenches.shape[1])
+    metric = np.ones(wrenches.shape[1])
+    for part, size in zip((force, torque), part_scales(wrenches), strict=True):
+        if size > 0:
+            metric[part] = 1.0 / size
+    return metric
+
+
+def closure_tolerance(wrenches: FloatArray) -> float:
+    r"""The force-closure tolerance :math:`\tau`: :data:`FORCE_CLOSURE_RTOL` times the smaller of
+    the largest force and torque norms of ``wrenches`` (the set's shorter extent, which bounds Q).
+
+    A grasp is force closure when :math:`Q > \tau`, not force closure when :math:`Q \le \tau`;
+    scaling the grasp (with :math:`\lambda` scaled to match) leaves :math:`\tau` unchanged.
+    """
+    sizes = [s for s in part_scales(wrenches) if s > 0]
+    return FORCE_CLOSURE_RTOL * min(sizes) if sizes else 0.0

@@ -11,11 +11,14 @@ finger's torsional moment :math:`\tau_n` adds :math:`\sqrt\lambda\,\tau_n n` to 
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 from numpy.typing import ArrayLike
 
 from ..errors import InvalidGraspError
 from .arrays import FloatArray, numeric_array, real_number
+from .contacts import local_generators, tangent_basis
 from .grasp import Grasp
 
 LEVI_CIVITA = np.zeros((3, 3, 3))
@@ -28,7 +31,9 @@ def _cross(r: FloatArray, f: FloatArray) -> FloatArray:
     and f (n, k, d); planar vectors give the z-component, with a trailing axis of 1."""
     if r.shape[-1] == 2:
         return (r[:, None, 0] * f[..., 1] - r[:, None, 1] * f[..., 0])[..., None]
-    return np.einsum("abc,ib,ijc->ija", LEVI_CIVITA, r, f)
+    rx, ry, rz = r[:, None, 0], r[:, None, 1], r[:, None, 2]
+    fx, fy, fz = f[..., 0], f[..., 1], f[..., 2]
+    return np.stack([ry * fz - rz * fy, rz * fx - rx * fz, rx * fy - ry * fx], axis=-1)
 
 
 def contact_wrench_basis(grasp: Grasp) -> FloatArray:
@@ -41,17 +46,61 @@ def contact_wrench_basis(grasp: Grasp) -> FloatArray:
         column 0 is the wrench of the unit normal force, the next ones those of the unit tangent
         forces, and a soft finger's last column is :math:`(0, \sqrt\lambda\, n_i)`.
     """
-    dirs = np.concatenate([grasp.normals[:, None, :], grasp.tangents], axis=1)  # (n, d, d)
-    k_force = 1 if grasp.contact == "frictionless" else grasp.dim
+    n = grasp.n_contacts
+    return _basis(
+        grasp.points - grasp.center,
+        grasp.normals,
+        grasp.tangents,
+        np.full(n, np.sqrt(grasp.lam)),
+        grasp.contact,
+    )
+
+
+def _basis(
+    arms: FloatArray, normals: FloatArray, tangents: FloatArray, root_lam: FloatArray, contact: str
+) -> FloatArray:
+    """:func:`contact_wrench_basis` of contacts given as arrays (lever arms p - c, normals,
+    tangents and the square root of each contact's torque weight), shape (N, p, k)."""
+    dirs = np.concatenate([normals[:, None, :], tangents], axis=1)  # (N, d, d)
+    k_force = 1 if contact == "frictionless" else normals.shape[1]
     dirs = dirs[:, :k_force, :]
-    torque = np.sqrt(grasp.lam) * _cross(grasp.points - grasp.center, dirs)
-    basis = np.concatenate([dirs, torque], axis=2)  # (n, k_force, p)
-    if grasp.contact == "soft":
-        twist = np.concatenate(
-            [np.zeros_like(grasp.normals), np.sqrt(grasp.lam) * grasp.normals], axis=1
-        )
+    torque = root_lam[:, None, None] * _cross(arms, dirs)
+    basis = np.concatenate([dirs, torque], axis=2)  # (N, k_force, p)
+    if contact == "soft":
+        twist = np.concatenate([np.zeros_like(normals), root_lam[:, None] * normals], axis=1)
         basis = np.concatenate([basis, twist[:, None, :]], axis=1)
     return np.ascontiguousarray(np.swapaxes(basis, 1, 2))
+
+
+def primitive_wrenches_many(grasps: Sequence[Grasp]) -> FloatArray:
+    """:func:`primitive_wrenches` of many grasps of one shape at once, shape (G, n, m, p).
+
+    The grasps must share their number of contacts, dimension, contact model and number of
+    generators (:func:`wrench_shape`); the computation is one vectorised pass over all contacts.
+    """
+    first = grasps[0]
+    shape = wrench_shape(first)
+    if any(wrench_shape(g) != shape for g in grasps):
+        raise InvalidGraspError("primitive_wrenches_many needs grasps of one shape")
+    n, G = first.n_contacts, len(grasps)
+    normals = np.concatenate([g.normals for g in grasps])
+    if all(g.tangent is None for g in grasps):
+        tangents = tangent_basis(normals)
+    else:
+        tangents = np.concatenate([g.tangents for g in grasps])
+    arms = np.concatenate([g.points - g.center for g in grasps])
+    root_lam = np.repeat(np.sqrt([g.lam for g in grasps]), n)
+    mu = np.concatenate([g.mu for g in grasps])
+    torsion = np.concatenate([g.torsion if g.torsion is not None else np.zeros(n) for g in grasps])
+    gens = local_generators(first.contact, mu, first.edges, first.dim, torsion)
+    basis = _basis(arms, normals, tangents, root_lam, first.contact)
+    w = np.matmul(basis, gens).transpose(0, 2, 1)  # (N, m, p)
+    return w.reshape(G, n, *w.shape[1:])
+
+
+def wrench_shape(grasp: Grasp) -> tuple[int, int, str, int]:
+    """What must agree for grasps to be stacked: contacts, dimension, contact model, generators."""
+    return grasp.n_contacts, grasp.dim, grasp.contact, grasp.n_generators
 
 
 def primitive_wrenches(grasp: Grasp) -> FloatArray:

@@ -35,7 +35,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..core.grasp import Grasp
-from ..programs.closure import force_closure
+from ..methods.evaluation import force_closure
 
 MU_MAX = 1e3
 """The bisection reports μ* = inf when the grasp is not force closure at this friction."""

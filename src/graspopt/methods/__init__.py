@@ -15,8 +15,8 @@ method      what                                                         answer
 from __future__ import annotations
 
 from .batch import QualityBatch, quality_many
-from .evaluation import DEFAULT_METHOD, METHODS, quality
-from .exact import exact_quality
+from .evaluation import DEFAULT_METHOD, METHODS, force_closure, quality
+from .exact import STATUSES, exact_quality
 from .hull import HULL_POINT_LIMIT, hull_quality
 from .result import QualityResult
 from .sampled import sampled_quality
@@ -25,9 +25,11 @@ __all__ = [
     "DEFAULT_METHOD",
     "HULL_POINT_LIMIT",
     "METHODS",
+    "STATUSES",
     "QualityBatch",
     "QualityResult",
     "exact_quality",
+    "force_closure",
     "hull_quality",
     "quality",
     "quality_many",

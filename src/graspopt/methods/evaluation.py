@@ -3,28 +3,43 @@
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import replace
 from typing import Any
 
 from ..core.arrays import check_option
-from ..core.forcesets import ForceSet, as_force_set
+from ..core.forcesets import ForceSet, LInf, as_force_set
 from ..core.grasp import Grasp, as_grasp
 from ..errors import InvalidGraspError
+from .compiled import handles, solve_compiled
 from .exact import exact_quality
 from .hull import hull_quality
+from .polytope_step import DEFAULT_KERNEL
 from .result import QualityResult
 from .sampled import sampled_quality
 
 Method = Callable[..., QualityResult]
 
+
+def exact_method(grasp: Grasp, force_set: ForceSet, **options: Any) -> QualityResult:
+    """``method="exact"``: the whole loop compiled where it can run (:mod:`.compiled`: polyhedral
+    sets under L1, L∞ or weighted bounds, closed-form support, the compiled kernel), else the
+    Python loop of :func:`~.exact.exact_quality`."""
+    kernel = options.get("kernel") or DEFAULT_KERNEL
+    if kernel == "compiled" and options.get("solver") is None and handles(grasp, force_set):
+        loop_options = {k: v for k, v in options.items() if k != "kernel"}
+        return solve_compiled([grasp], force_set, **loop_options)[0]
+    return exact_quality(grasp, force_set, **options)
+
+
 METHODS: dict[str, Method] = {
-    "exact": exact_quality,
+    "exact": exact_method,
     "sampled": sampled_quality,
     "hull": hull_quality,
 }
 DEFAULT_METHOD = "exact"
 
 _OPTIONS = {
-    "exact": {"tol", "max_iterations", "solver"},
+    "exact": {"tol", "max_iterations", "time_limit", "solver", "kernel"},
     "sampled": {"directions", "solver"},
     "hull": {"limit"},
 }
@@ -65,7 +80,70 @@ def quality(
     g = as_grasp(grasp)
     force_set = as_force_set(norm)
     check_method_options(method, options)
-    return METHODS[method](g, force_set, **options)
+    result = METHODS[method](g, force_set, **options)
+    if isinstance(force_set, LInf) and result.status != "error":
+        result = _verdict_of_l1(result, g, method, options)
+    return result
+
+
+def _verdict_of_l1(
+    result: QualityResult, grasp: Grasp, method: str, options: dict[str, Any]
+) -> QualityResult:
+    r"""The L∞ result with the force-closure verdict of L1 where its own bracket cannot tell.
+
+    Force closure is one property of a grasp, so every entry point must agree on it. Since
+    :math:`W_{L_1} \subseteq W_{L_\infty} \subseteq n\,W_{L_1}`, :math:`Q_\infty/n \le Q_1 \le
+    Q_\infty`: an L∞ bracket with ``lower / n > tau`` or ``upper <= tau`` decides the verdict as
+    L1 would; in between (a grasp within a factor n of the tolerance) L1 is asked.
+    """
+    tau = float(result.details.get("tau", 0.0))
+    decided = result.lower / grasp.n_contacts > tau or result.upper <= tau
+    if decided or result.status != "optimal":  # (a run stopped early stays undecided)
+        return result
+    l1_options = {k: v for k, v in options.items() if k in ("solver",)}
+    l1 = quality(grasp, "l1", "exact" if method == "sampled" else method, **l1_options)
+    if l1.force_closure is not False:
+        return replace(
+            result,
+            force_closure=l1.force_closure
+            if result.force_closure is None
+            else result.force_closure,
+        )
+    details = {
+        **result.details,
+        "reason": f"Q1 = {l1.upper:.3g} is not above the force-closure "
+        f"tolerance {tau:.3g}: near the boundary the L1 verdict decides",
+    }
+    return replace(
+        result,
+        value=0.0,
+        lower=0.0,
+        force_closure=False,
+        status="not_force_closure",
+        details=details,
+    )
+
+
+def force_closure(grasp: Grasp, solver: str | None = None) -> bool | None:
+    """Whether the grasp is force closure: its contact forces can resist every wrench.
+
+    The verdict of the exact L1 quality, ``quality(grasp, "l1", solver=solver).force_closure``:
+    ``True`` when :math:`Q_1` is certified above the force-closure tolerance :math:`\tau`
+    (:func:`graspopt.core.tolerances.closure_tolerance`), ``False`` when it is not, ``None`` in the
+    rare case a run stops early with a bracket across :math:`\tau`. :func:`quality` with any norm
+    gives the same verdict. (The interiority program of :mod:`graspopt.programs.closure` measures
+    another margin; it serves the exact method on curved sets.)
+
+    Examples
+    --------
+    >>> from graspopt import Grasp
+    >>> force_closure(Grasp([[1, 0], [-1, 0]], [[-1, 0], [1, 0]], mu=0.5))
+    True
+    >>> force_closure(Grasp([[1, 0], [-1, 0]], [[-1, 0], [1, 0]], mu=0.0))
+    False
+    """
+    options = {} if solver is None else {"solver": solver}
+    return quality(as_grasp(grasp), "l1", **options).force_closure
 
 
 def check_method_options(method: str, options: dict[str, Any]) -> None:
@@ -79,4 +157,4 @@ def check_method_options(method: str, options: dict[str, Any]) -> None:
         )
 
 
-__all__ = ["DEFAULT_METHOD", "METHODS", "check_method_options", "quality"]
+__all__ = ["DEFAULT_METHOD", "METHODS", "check_method_options", "force_closure", "quality"]

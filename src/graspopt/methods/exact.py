@@ -6,43 +6,66 @@ scheme for grasp quality):
 
 1. Start from the simplex spanned by :math:`0 \in W` and support points :math:`w^*(u)` chosen so
    that each adds a new dimension; if none does, W is lower-dimensional and :math:`Q = 0`.
-2. Take the facet of P nearest the origin, with outward normal :math:`u` and offset :math:`b`.
-   Since :math:`P \subset W`, the ball of radius :math:`b` lies in W, and any direction bounds
-   Q from above:
+2. Take the facet of P nearest the origin, with outward unit normal :math:`u` and distance
+   :math:`b`. Since :math:`P \subset W`, the ball of radius :math:`\min_f b_f` lies in W, and any
+   direction bounds Q from above:
 
-   .. math:: \text{lower} = \max(0, b) \;\le\; Q \;\le\; \text{upper} = \min_{\text{queried } u} h_W(u).
+   .. math:: \text{lower} = \max_k \min_f b_f^{(k)} \;\le\; Q \;\le\;
+             \text{upper} = \min_{\text{queried } u} h_W(u).
 
 3. If :math:`h_W(u) - b \le` ``tol`` :math:`\cdot\,` upper, stop: the facet supports W (to the
-   tolerance). Otherwise add :math:`w^*(u)`, which lies strictly beyond that facet, and repeat.
+   tolerance). Otherwise add :math:`w^*(u)`, which lies beyond that facet, and repeat.
+
+**Why the bracket is a theorem.** ``upper`` is a minimum of closed-form support values, each an
+upper bound on Q by definition. ``lower`` is the largest, over the run, of the distance from the
+origin to the nearest facet plane of the polytope at that moment: every facet's plane is computed
+from its own vertices (support points, which lie in W), the facets form a closed surface around
+an interior point, so the ball of that radius lies inside conv(vertices) ⊂ W — and P only grows,
+so a radius certified once stays certified, whatever rounding later does to the facet structure.
+
+**Coordinates.** The polytope is grown in scaled coordinates :math:`y = D w` that bring the force
+and torque parts of the wrenches to unit size (:func:`~graspopt.core.tolerances.scaling_metric`):
+its geometry, visibility tests and tolerances are then independent of the units and of
+:math:`\lambda`, while distances and support values are measured in the original metric. A grasp
+and the same grasp scaled by :math:`s` with :math:`\lambda / s^2` have the same wrenches and the
+same Q; a grasp whose torques dwarf its forces (contacts at 10¹² with :math:`\lambda = 1`) is
+handled like any other.
+
+**Force closure** has three values: ``True`` when ``lower`` exceeds the force-closure tolerance
+:math:`\tau` (:func:`~graspopt.core.tolerances.closure_tolerance`), ``False`` when ``upper`` does
+not, and ``None`` (undecided) when the bracket straddles :math:`\tau` — only when a run stops
+early. A grasp that is not force closure stops as soon as some :math:`h(u) \le \tau`, and that
+:math:`u` is the certificate. A curved W (exact cones, soft fingers) that still has the origin
+outside the polytope after :data:`CLOSURE_CHECK_AFTER` steps is put to the force-closure program
+once, whose dual gives that u where the loop would only creep towards it.
 
 Only the support function is needed: closed forms for L1, L∞ and weighted sets with pyramids,
 exact cones and soft fingers, and a small LP in the normal forces for general polyhedral sets.
 For polyhedral W, support points are vertices of W, so the loop ends, exact to rounding; for
-exact cones it converges to ``tol``. When ``upper`` drops to zero the grasp is not force closure
-and :math:`u` separates W from the outside (:math:`u^\top w \le 0` on W). A curved W that still
-has the origin outside the polytope after :data:`CLOSURE_CHECK_AFTER` steps is put to the
-force-closure program once, whose dual gives that u where the loop would only creep towards it.
+exact cones it converges to ``tol``.
 """
 
 from __future__ import annotations
 
+import math
 import time
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from functools import cache
+from typing import Any
 
 import numpy as np
-import scipy.linalg
-from scipy.linalg.lapack import dgeqp3 as geqp3
 
 from ..core.arrays import FloatArray
 from ..core.forcesets import L1, ForceSet
 from ..core.grasp import Grasp
 from ..core.support_function import SupportOracle
-from ..core.tolerances import FORCE_CLOSURE_RTOL, RANK_RTOL
+from ..core.tolerances import RANK_RTOL, closure_tolerance, scaling_metric
+from ..errors import InvalidGraspError
 from ..programs.closure import CLOSURE_LP_TOL, closure_certificate
 from ..programs.support_program import SupportProgram
 from .hull import hull_quality
-from .polytope import InnerPolytope, PolytopeError
+from .polytope import VISIBLE_RTOL, InnerPolytope, PolytopeError
+from .polytope_step import KERNELS
 from .result import QualityResult
 
 POLYHEDRAL_TOL = 1e-10
@@ -53,8 +76,11 @@ SMOOTH_TOL = 1e-6
 
 MAX_ITERATIONS = 20_000
 
-SEPARATED = "a direction u with h(u) <= 0: every achievable wrench has u.w <= 0"
-ON_BOUNDARY = "the origin lies on the boundary of the wrench set"
+TIME_LIMIT = 10.0
+"""Default wall-time bound of one evaluation, in seconds: a run that reaches it stops with
+``status="time_limit"`` and the certified bracket it has."""
+
+SEPARATED = "a direction u with h(u) <= tau: every achievable wrench has u.w <= tau"
 
 CLOSURE_CHECK_AFTER = 50
 """A curved wrench set (exact cones, soft fingers) whose polytope still has the origin on or
@@ -66,13 +92,54 @@ the program decides at once, and its dual gives the separating direction."""
 MAX_REBUILDS = 100
 """Stop (status ``"stalled"``, bracket kept) once the polytope has needed this many qhull rebuilds."""
 
-Oracle = SupportOracle | SupportProgram
-"""What the exact method asks: ``support_point(u)``, ``support_points(U)``, ``scale``, ``wrench_dim``."""
+NOISE_RTOL = 10 * VISIBLE_RTOL
+"""The exact method's resolution: a support point that lies beyond the nearest facet by less than
+this, in the scaled coordinates, shows that the facet supports W to rounding. The run then ends
+``"optimal"`` with the gap it has, which is below ``tol`` unless Q itself is tiny against the
+set's scale."""
 
+Oracle = SupportOracle | SupportProgram
+"""What the exact method asks: ``support_point(u)``, ``support_points(U)``, ``wrench_dim``,
+``sample_wrenches``."""
 
 SMALL_PLANAR_POINTS = 200
 """A planar polyhedral wrench set with at most this many hull points is solved by its full hull:
 in three dimensions qhull on a few dozen points is the cheapest exact method there is."""
+
+STATUSES = {
+    "optimal": "the bracket closed to tol (or to the method's resolution, for a tiny Q)",
+    "not_force_closure": "a certified direction u with h(u) <= tau: Q <= tau, reported as 0",
+    "degenerate": "the wrench set lies in a hyperplane (u = worst_direction is normal to it): Q = 0",
+    "max_iterations": "stopped after max_iterations steps; the bracket is certified",
+    "time_limit": "stopped after time_limit seconds; the bracket is certified",
+    "stalled": "rounding kept defeating the polytope updates; the bracket is certified",
+}
+"""Every status the exact method returns, and what it means."""
+
+
+def check_exact_options(
+    tol: float | None, max_iterations: int, time_limit: float
+) -> tuple[float | None, int, float]:
+    """The exact method's options, validated (an :class:`~graspopt.InvalidGraspError` names a bad one)."""
+    if tol is not None:
+        if isinstance(tol, bool) or not isinstance(tol, (int, float, np.floating, np.integer)):
+            raise InvalidGraspError(f"tol must be a number in [0, 1), got {tol!r}")
+        if not 0.0 <= float(tol) < 1.0:
+            raise InvalidGraspError(
+                f"tol={tol}: the relative gap (upper - lower) / upper must be in [0, 1)"
+            )
+        tol = float(tol)
+    if isinstance(max_iterations, bool) or not isinstance(max_iterations, (int, np.integer)):
+        raise InvalidGraspError(
+            f"max_iterations must be a positive integer, got {max_iterations!r}"
+        )
+    if max_iterations < 1:
+        raise InvalidGraspError(f"max_iterations={max_iterations}: at least 1 step is needed")
+    if isinstance(time_limit, bool) or not isinstance(time_limit, (int, float, np.number)):
+        raise InvalidGraspError(f"time_limit must be a number of seconds, got {time_limit!r}")
+    if not float(time_limit) > 0:
+        raise InvalidGraspError(f"time_limit={time_limit}: it must be positive (math.inf: none)")
+    return tol, int(max_iterations), float(time_limit)
 
 
 def _small_planar(grasp: Grasp, force_set: ForceSet) -> bool:
@@ -101,47 +168,78 @@ def axis_directions(p: int) -> FloatArray:
     return np.vstack([np.eye(p), -np.eye(p)])
 
 
-def initial_simplex(oracle: Oracle) -> tuple[FloatArray | None, FloatArray]:
-    """A full-dimensional simplex of points of W with 0 as a vertex, or ``(None, v)``.
+def greedy_span(candidates: FloatArray, tol: float) -> tuple[list[int], FloatArray]:
+    """The rows a pivoted Gram–Schmidt picks, each the farthest from the span of those before (the
+    first on ties), until none is farther than ``tol``; and the orthonormal basis of their span.
+    The compiled twin picks the same rows."""
+    residual = candidates.copy()
+    picked: list[int] = []
+    basis: list[FloatArray] = []
+    for _ in range(candidates.shape[1]):
+        norms = np.sqrt(np.einsum("ip,ip->i", residual, residual))
+        best = int(np.argmax(norms))
+        if not norms[best] > tol:
+            break
+        q = residual[best] / norms[best]
+        picked.append(best)
+        basis.append(q)
+        residual -= np.outer(residual @ q, q)
+    return picked, np.array(basis).reshape(len(basis), candidates.shape[1])
 
-    The candidates are the support points along :math:`\\pm e_k`; the p kept are those a
-    QR factorisation with column pivoting (LAPACK ``geqp3``) picks, each the farthest from the
-    span of those before it: greedy Gram–Schmidt, with :math:`|R_{kk}|` the distance. Missing
-    dimensions are filled by asking for the support points along a normal ``v`` of the span and
-    its opposite; if both lie in the span, W lies in :math:`v^\\perp` and ``v`` is returned as
-    the certificate.
+
+def normal_to_span(basis: FloatArray, p: int) -> FloatArray:
+    """A unit vector orthogonal to the rows of ``basis``: the coordinate axis with the largest
+    residual, made orthogonal to them."""
+    residual = np.eye(p) - (np.eye(p) @ basis.T) @ basis if basis.size else np.eye(p)
+    norms = np.einsum("ip,ip->i", residual, residual)
+    best = int(np.argmax(norms))
+    return residual[best] / np.sqrt(norms[best])
+
+
+def initial_simplex(oracle: Oracle, metric: FloatArray) -> tuple[FloatArray | None, FloatArray]:
+    r"""A full-dimensional simplex of points of W with 0 as a vertex, or ``(None, v)``.
+
+    The candidates are the support points along :math:`\pm e_k`, in the scaled coordinates
+    ``y = metric * w``; the p kept are those a pivoted Gram–Schmidt picks (:func:`greedy_span`).
+    Missing dimensions are filled by asking for the support points along a normal ``v`` of the
+    span and its opposite (at most p + 1 times); if both lie in the span, W lies in
+    :math:`v^\perp` and ``v`` (in the original coordinates) is returned as the certificate. The
+    simplex is returned in scaled coordinates.
     """
     p = oracle.wrench_dim
-    tol = RANK_RTOL * max(oracle.scale, 1e-300)
-    candidates = oracle.support_points(axis_directions(p))
-    while True:
-        qr, pivots, _, _, _ = geqp3(candidates.T)
-        pivots = pivots - 1  # (LAPACK counts from 1)
-        rank = int(np.count_nonzero(np.abs(qr.diagonal()) > tol))
-        if rank == p:
-            return np.vstack([np.zeros((1, p)), candidates[pivots[:p]]]), np.zeros(p)
-        q = scipy.linalg.qr(candidates[pivots[:rank]].T)[0]
-        normal = q[:, rank]  # orthogonal to the span of the kept candidates
-        pair = oracle.support_points(np.vstack([normal, -normal]))
-        if np.max(np.abs(pair @ normal)) <= tol:
+    candidates = oracle.support_points(axis_directions(p)) * metric
+    normal = np.zeros(p)
+    for _ in range(p + 1):
+        tol = RANK_RTOL * max(float(np.abs(candidates).max()), 1e-300)
+        picked, basis = greedy_span(candidates, tol)
+        if len(picked) == p:
+            return np.vstack([np.zeros((1, p)), candidates[picked]]), np.zeros(p)
+        normal_y = normal_to_span(basis, p)  # orthogonal (in y) to the span of the kept ones
+        normal = normal_y * metric  # the same hyperplane, as a direction in the original w
+        normal /= np.linalg.norm(normal)
+        pair = oracle.support_points(np.vstack([normal, -normal])) * metric
+        if np.max(np.abs(pair @ normal_y)) <= tol:
             return None, normal
         candidates = np.vstack([candidates, pair])
+    return None, normal  # (rounding: the rank did not grow; report the last normal)
 
 
-def _separating_direction(
-    grasp: Grasp, oracle: Oracle, solver: str | None
-) -> tuple[FloatArray, float] | None:
-    """``(u, h(u))`` with h(u) within the force-closure floor of 0 when the force-closure program
-    finds the grasp not force closure and its dual gives such a u; else ``None``."""
-    margin, direction = closure_certificate(grasp, solver)
-    if margin > CLOSURE_LP_TOL or direction is None:
-        return None
-    signed = np.vstack([direction, -direction])
-    values = np.array([float(u @ oracle.support_point(u)) for u in signed])
-    k = int(np.argmin(values))
-    if values[k] > FORCE_CLOSURE_RTOL * oracle.scale:
-        return None  # (the dual is not accurate enough to certify: let the polytope go on)
-    return signed[k], max(0.0, float(values[k]))
+@dataclass
+class Bracket:
+    """The certified bracket of one run, and how it ended."""
+
+    lower: float = 0.0
+    upper: float = math.inf
+    direction: FloatArray | None = None
+    status: str = "optimal"
+    iterations: int = 0
+
+    def bound_above(self, h: float, u: FloatArray) -> None:
+        if h < self.upper:
+            self.upper, self.direction = h, u
+
+    def bound_below(self, distance: float) -> None:
+        self.lower = max(self.lower, distance)
 
 
 def exact_quality(
@@ -150,7 +248,9 @@ def exact_quality(
     *,
     tol: float | None = None,
     max_iterations: int = MAX_ITERATIONS,
+    time_limit: float = TIME_LIMIT,
     solver: str | None = None,
+    kernel: str | None = None,
 ) -> QualityResult:
     """Q with a certified bracket, by the expanding inner polytope (see the module docstring).
 
@@ -159,15 +259,25 @@ def exact_quality(
     grasp : Grasp
     force_set : ForceSet
     tol : float, optional
-        Relative gap ``(upper - lower) / upper`` at which to stop. Default
+        Relative gap ``(upper - lower) / upper`` at which to stop, in [0, 1). Default
         :data:`POLYHEDRAL_TOL` for pyramids, :data:`SMOOTH_TOL` for exact cones.
     max_iterations : int
         Stop with ``status="max_iterations"`` (and the bracket reached) after this many steps.
+    time_limit : float
+        Stop with ``status="time_limit"`` after this many seconds (default :data:`TIME_LIMIT`).
     solver : str, optional
         Evaluate the support function with :class:`~graspopt.programs.SupportProgram` on this
-        backend instead of the closed forms (slower; the cross-check, and solver studies).
+        backend instead of the closed forms (slower; the cross-check, and solver studies). The
+        bracket is then only as good as the solver's answers: ``certified`` is False.
+    kernel : {"compiled", "numpy"}, optional
+        The polytope step's kernel (default :data:`~.polytope_step.DEFAULT_KERNEL`). This is the
+        Python loop; :func:`graspopt.quality` runs the whole loop compiled where it can
+        (:mod:`.compiled`).
     """
     start = time.perf_counter()
+    tol, max_iterations, time_limit = check_exact_options(tol, max_iterations, time_limit)
+    if kernel is not None and kernel not in KERNELS:
+        raise InvalidGraspError(f"kernel={kernel!r}: choose one of {', '.join(map(repr, KERNELS))}")
     if solver is None and _small_planar(grasp, force_set):
         return _via_hull(grasp, force_set, start)
     oracle: Oracle = (
@@ -177,116 +287,169 @@ def exact_quality(
     )
     if tol is None:
         tol = POLYHEDRAL_TOL if grasp.is_polyhedral else SMOOTH_TOL
-    closure_floor = FORCE_CLOSURE_RTOL * oracle.scale
-    kernel: str | None = None  # the polytope step's kernel, once a polytope is built
+    run = _Run(grasp, force_set, oracle, solver, tol, start)
+    return run.solve(max_iterations, time_limit, kernel)
 
-    def result(
-        lower: float, upper: float, direction: FloatArray, status: str, it: int, **details: object
-    ) -> QualityResult:
-        # force closure is certified by a positive lower bound (or by convergence)
-        zero = status in ("not_force_closure", "degenerate")
-        closure = not zero and (status == "optimal" or lower > 0)
-        return QualityResult(
-            value=0.0 if zero else 0.5 * (lower + upper),
-            lower=0.0 if zero else lower,
-            upper=0.0 if zero else upper,
-            force_closure=closure,
-            norm=force_set.name,
-            method="exact",
-            solver=None if solver is None else oracle.backend.name,  # type: ignore[union-attr]
-            worst_direction=direction,
-            seconds=time.perf_counter() - start,
-            iterations=it,
-            status=status,
-            details={"kernel": kernel, **details},
-        )
 
-    simplex, normal = initial_simplex(oracle)
-    if simplex is None:
-        return result(
-            0.0,
-            0.0,
-            normal,
-            "degenerate",
-            0,
-            reason="the wrench set lies in a hyperplane: u.w = 0 for all w (u = worst_direction)",
-        )
-    try:
-        poly = InnerPolytope(simplex)
-        kernel = poly.kernel_name
-    except PolytopeError:
-        return result(
-            0.0,
-            0.0,
-            normal,
-            "degenerate",
-            0,
-            reason="the wrench set is flat to rounding (its starting simplex has no volume)",
-        )
-    upper, best = np.inf, simplex[1] / np.linalg.norm(simplex[1])
-    lower, it = 0.0, 0
-    status = "optimal"
-    for it in range(1, max_iterations + 1):
-        f = poly.nearest()
-        u, offset = poly.plane(f)
-        point = oracle.support_point(u)
-        h = float(u @ point)
-        if h < upper:
-            upper, best = h, u
-        if upper <= closure_floor:
-            return result(
-                0.0,
-                0.0,
-                best,
-                "not_force_closure",
-                it,
-                reason=SEPARATED,
-                support_value=upper,
-                vertices=poly.vertices.shape[0],
-            )
-        if offset > 0 and upper - offset <= tol * upper:
-            # the certificate: that facet's plane recomputed exactly from its vertices (the
-            # incremental planes carry rounding), and still the nearest
-            offset = poly.refresh(f)
-            if poly.nearest() == f and upper - offset <= tol * upper:
-                lower = offset
-                break
-            continue
-        lower = max(0.0, offset)
-        if it == CLOSURE_CHECK_AFTER and offset <= 0 and not grasp.is_polyhedral:
-            separated = _separating_direction(grasp, oracle, solver)
-            if separated is not None:
-                u, h = separated
-                certificate = "the dual of the force-closure program"
-                return result(
-                    0.0,
-                    0.0,
-                    u,
-                    "not_force_closure",
-                    it,
-                    reason=SEPARATED,
-                    support_value=h,
-                    certificate=certificate,
-                )
+class _Run:
+    """One evaluation of the exact method: the loop, and the result it ends with."""
+
+    def __init__(
+        self,
+        grasp: Grasp,
+        force_set: ForceSet,
+        oracle: Oracle,
+        solver: str | None,
+        tol: float,
+        start: float,
+    ) -> None:
+        self.grasp, self.force_set, self.oracle = grasp, force_set, oracle
+        self.solver, self.tol, self.start = solver, tol, start
+        sample = np.asarray(oracle.sample_wrenches)
+        self.metric = scaling_metric(sample)
+        self.tau = closure_tolerance(sample)
+        self.bracket = Bracket()
+        self.details: dict[str, Any] = {"kernel": None, "tol": tol, "tau": self.tau}
+
+    def solve(self, max_iterations: int, time_limit: float, kernel: str | None) -> QualityResult:
+        simplex, normal = initial_simplex(self.oracle, self.metric)
+        if simplex is None:
+            return self._zero(normal, "degenerate", reason=STATUSES["degenerate"])
         try:
-            grew = poly.add(point, seed=f)
-        except PolytopeError as exc:  # pragma: no cover - qhull could not rebuild
-            return result(lower, upper, best, "numerical_trouble", it, reason=str(exc))
-        if poly.rebuilds > MAX_REBUILDS:  # rounding defeats the updates: stop with the bracket
-            return result(
-                lower,
-                upper,
-                best,
-                "stalled",
-                it,
-                rebuilds=poly.rebuilds,
-                reason="the inner polytope kept needing rebuilds (a nearly flat wrench set)",
-            )
-        if not grew:  # no facet sees the support point: P's facet supports W to rounding
-            if offset > 0:
-                break
-            return result(0.0, 0.0, best, "not_force_closure", it, reason=ON_BOUNDARY)
+            poly = InnerPolytope(simplex, self.metric, kernel)
+        except PolytopeError:
+            return self._zero(normal, "degenerate", reason="the starting simplex has no volume")
+        self.details.update(kernel=poly.kernel_name, loop="python")
+        deadline = self.start + time_limit
+        b = self.bracket
+        b.direction = poly.direction(poly.nearest())[0]
+        for it in range(1, max_iterations + 1):
+            b.iterations = it
+            f = poly.nearest()
+            u, distance = poly.direction(f)
+            b.bound_below(distance)  # (every facet's plane from its vertices: certified)
+            point = self.oracle.support_point(u)
+            b.bound_above(float(u @ point), u)
+            if b.upper <= self.tau:
+                return self._zero(b.direction, "not_force_closure", reason=SEPARATED, poly=poly)
+            if b.lower > 0 and b.upper - b.lower <= self.tol * b.upper:
+                return self._result("optimal", poly)
+            y = point * self.metric
+            if poly.beyond(f, y) <= NOISE_RTOL * max(poly.scale, 1.0):
+                # the facet supports W to rounding: nothing more to learn along u
+                return self._result("optimal", poly)
+            if it == CLOSURE_CHECK_AFTER and b.lower <= self.tau and not self.grasp.is_polyhedral:
+                separated = self._separating_direction()
+                if separated is not None:
+                    b.bound_above(separated[1], separated[0])
+                    return self._zero(
+                        separated[0],
+                        "not_force_closure",
+                        reason=SEPARATED,
+                        poly=poly,
+                        certificate="the dual of the force-closure program",
+                    )
+            try:
+                poly.add(y, seed=f)
+            except PolytopeError as exc:
+                self.details["reason"] = str(exc).splitlines()[0]
+                return self._result("stalled", poly)
+            if poly.rebuilds > MAX_REBUILDS:
+                self.details["reason"] = "the inner polytope kept needing rebuilds"
+                return self._result("stalled", poly)
+            if time.perf_counter() > deadline:
+                return self._result("time_limit", poly)
+        return self._result("max_iterations", poly)
+
+    def _separating_direction(self) -> tuple[FloatArray, float] | None:
+        """``(u, h(u))`` with ``h(u) <= tau`` from the force-closure program's dual, or ``None``."""
+        margin, direction = closure_certificate(self.grasp, self.solver)
+        if margin > CLOSURE_LP_TOL or direction is None:
+            return None
+        signed = np.vstack([direction, -direction])
+        values = np.array([float(u @ self.oracle.support_point(u)) for u in signed])
+        k = int(np.argmin(values))
+        if values[k] > self.tau:
+            return None  # (the dual is not accurate enough to certify: let the polytope go on)
+        return signed[k], float(values[k])
+
+    def _result(self, status: str, poly: InnerPolytope) -> QualityResult:
+        self.details.update(vertices=poly.n_vertices, facets=poly.n_facets, rebuilds=poly.rebuilds)
+        return self._finish(status)
+
+    def _zero(
+        self,
+        direction: FloatArray | None,
+        status: str,
+        *,
+        poly: InnerPolytope | None = None,
+        **details: Any,
+    ) -> QualityResult:
+        self.details.update(details)
+        if poly is not None:
+            self.details.update(vertices=poly.n_vertices, rebuilds=poly.rebuilds)
+        if direction is not None:
+            self.bracket.direction = direction
+        return self._finish(status)
+
+    def _finish(self, status: str) -> QualityResult:
+        solver = None if self.solver is None else self.oracle.backend.name  # type: ignore[union-attr]
+        return bracket_result(
+            self.bracket,
+            status,
+            self.force_set,
+            self.tau,
+            self.start,
+            self.details,
+            solver=solver,
+        )
+
+
+def bracket_result(
+    bracket: Bracket,
+    status: str,
+    force_set: ForceSet,
+    tau: float,
+    start: float,
+    details: dict[str, Any],
+    *,
+    solver: str | None = None,
+    seconds: float | None = None,
+) -> QualityResult:
+    """The :class:`QualityResult` of a finished run (the Python loop's and the compiled one's).
+
+    The force-closure verdict is ``True`` when ``lower > tau``, ``False`` when ``upper <= tau``
+    (then Q is reported as 0, with the certified ``upper`` kept) and ``None`` otherwise; a
+    degenerate set has Q = 0 with ``upper = 0``. Where the two bounds cross — by a few units in
+    the last place when the nearest facet supports W exactly, or by a solver's error — they are
+    put back in order. With a solver the bracket is only as good as the solver's answers
+    (``certified=False``).
+    """
+    lower, upper = bracket.lower, bracket.upper
+    if status == "degenerate":
+        lower = upper = 0.0
+    closure = True if lower > tau else False if upper <= tau or status == "degenerate" else None
+    if closure is False:
+        if status != "degenerate":
+            status = "not_force_closure"
+            details.setdefault("reason", SEPARATED)
+        value, lower, upper = 0.0, 0.0, max(0.0, upper)
     else:
-        status = "max_iterations"
-    stats = {"vertices": poly.vertices.shape[0], "facets": poly.n_facets, "rebuilds": poly.rebuilds}
-    return result(lower, upper, best, status, it, tol=tol, **stats)
+        if lower > upper:  # rounding (a few ulps), or an inexact solver's values: keep them ordered
+            lower, upper = upper, lower
+        value = 0.5 * (lower + upper)
+    return QualityResult(
+        value=value,
+        lower=lower,
+        upper=upper,
+        force_closure=closure,
+        norm=force_set.name,
+        method="exact",
+        solver=solver,
+        worst_direction=bracket.direction,
+        seconds=time.perf_counter() - start if seconds is None else seconds,
+        iterations=bracket.iterations,
+        status=status,
+        certified=solver is None,
+        details=details,
+    )

@@ -19,14 +19,14 @@ import time
 from typing import Any
 
 import numpy as np
-from scipy.spatial import ConvexHull, QhullError
+from scipy.spatial import ConvexHull, QhullError, cKDTree
 
 from ..core.arrays import FloatArray
 from ..core.forcesets import L1, ForceSet
 from ..core.grasp import Grasp
-from ..core.tolerances import FORCE_CLOSURE_RTOL, RANK_RTOL, null_direction
+from ..core.tolerances import RANK_RTOL, closure_tolerance, null_direction, scaling_metric
 from ..core.wrench import primitive_wrenches
-from ..errors import InvalidGraspError, ProblemTooLargeError
+from ..errors import InvalidGraspError, ProblemTooLargeError, SolverError
 from .result import QualityResult
 
 HULL_POINT_LIMIT = 7_000
@@ -100,29 +100,71 @@ def hull_points(
     )
 
 
-def nearest_facet(points: FloatArray) -> tuple[float, FloatArray, dict[str, Any]]:
+DUPLICATE_RTOL = 1e-12
+"""Points closer than this (relative to the set's scale, in scaled coordinates) are merged before
+qhull sees them: near-duplicates make qhull fail (QH6271 dupridge), and merging them moves the hull
+by at most this much."""
+
+
+def merge_near_duplicates(points: FloatArray, rtol: float = DUPLICATE_RTOL) -> FloatArray:
+    """``points`` without the rows that lie within ``rtol`` times the largest coordinate of an
+    earlier row (a subset, so its hull is inside the original one)."""
+    scale = float(np.abs(points).max(initial=0.0))
+    if points.shape[0] < 2 or scale == 0:
+        return points
+    pairs = cKDTree(points).query_pairs(rtol * scale, output_type="ndarray")
+    drop = np.unique(pairs.max(axis=1)) if pairs.size else np.zeros(0, dtype=np.int64)
+    return np.delete(points, drop, axis=0)
+
+
+def nearest_facet(
+    points: FloatArray, metric: FloatArray | None = None
+) -> tuple[float, FloatArray, dict[str, Any]]:
     """Signed distance from the origin to the nearest facet hyperplane of ``conv(points)``.
 
     Returns ``(q, normal, info)``: ``q > 0`` when the origin is strictly inside, and ``normal`` the
     facet's outward unit normal (so ``normal . x <= q`` on the hull). A set of lower dimension gives
-    ``q = 0`` and a normal to its span.
+    ``q = 0``, a normal to its span and ``info["degenerate"] = True``.
+
+    The hull is built in the scaled coordinates ``y = metric * x`` (see
+    :func:`~graspopt.core.tolerances.scaling_metric`), where rank and duplicate tests do not depend
+    on units, and its facets are measured in the original ones. qhull is asked once more with
+    joggled input (option ``QJ``) when it fails; if it fails again a
+    :class:`~graspopt.SolverError` says so — a qhull failure is never reported as a verdict.
     """
     p = points.shape[1]
-    rank, _ = _span(points)
+    d = np.ones(p) if metric is None else metric
+    scaled = merge_near_duplicates(points * d)
+    rank, _ = _span(scaled)
     info: dict[str, Any] = {"points": int(points.shape[0])}
     if rank < p:
         info["reason"] = f"the wrench set spans only {rank} of {p} dimensions"
-        return 0.0, null_direction(points), info
-    try:
-        hull = ConvexHull(points)
-    except QhullError as exc:  # precision trouble on an almost flat set: no force closure to trust
-        info["reason"] = f"qhull could not build the hull ({str(exc).splitlines()[0].strip()})"
-        return 0.0, null_direction(points), info
-    distances = -hull.equations[:, -1]
+        info["degenerate"] = True
+        normal = null_direction(scaled) * d
+        return 0.0, normal / np.linalg.norm(normal), info
+    hull = _qhull(scaled, info)
+    normals = hull.equations[:, :-1] * d  # the facet planes in the original coordinates
+    length = np.linalg.norm(normals, axis=1)
+    distances = -hull.equations[:, -1] / length
     k = int(np.argmin(distances))
     info["facets"] = int(distances.size)
     info["vertices"] = int(hull.vertices.size)
-    return float(distances[k]), hull.equations[k, :-1].copy(), info
+    return float(distances[k]), normals[k] / length[k], info
+
+
+def _qhull(points: FloatArray, info: dict[str, Any]) -> ConvexHull:
+    try:
+        return ConvexHull(points)
+    except QhullError as first:
+        try:
+            hull = ConvexHull(points, qhull_options="QJ")
+        except QhullError as exc:
+            raise SolverError(
+                f"qhull could not build the hull of {points.shape[0]} points, even with joggled "
+                f"input: {str(exc).splitlines()[0].strip()}"
+            ) from exc
+        info["qhull"] = f"joggled input (QJ) after: {str(first).splitlines()[0].strip()}"
+        return hull
 
 
 def hull_quality(
@@ -137,9 +179,17 @@ def hull_quality(
     force_set : ForceSet
         :class:`~graspopt.L1`, :class:`~graspopt.LInf` or :class:`~graspopt.Weighted`.
     limit : int
-        Refuse when a Minkowski step would exceed this many points.
+        Refuse when the point set (a Minkowski step of L∞) would exceed this many points.
+
+    Returns
+    -------
+    QualityResult
+        ``status`` ``"optimal"``, ``"not_force_closure"`` (Q at most the force-closure tolerance
+        :math:`\tau`) or ``"degenerate"`` (a lower-dimensional wrench set).
     """
     start = time.perf_counter()
+    if isinstance(limit, bool) or not isinstance(limit, (int, np.integer)) or limit < 1:
+        raise InvalidGraspError(f"limit must be a positive integer, got {limit!r}")
     if not grasp.is_polyhedral:
         raise InvalidGraspError(
             "the hull reference needs polyhedral friction cones: cone='exact' has infinitely many "
@@ -147,22 +197,28 @@ def hull_quality(
         )
     force_set.check(grasp.n_contacts)
     wrenches = primitive_wrenches(grasp)
-    points = hull_points(force_set, wrenches, limit)
-    q, normal, info = nearest_facet(points)
-    scale = float(np.max(np.linalg.norm(wrenches, axis=2)))  # the exact method's scale too
-    closure = q > FORCE_CLOSURE_RTOL * max(scale, 1e-300)
+    flat = wrenches.reshape(-1, wrenches.shape[2])
+    metric = scaling_metric(flat)  # (the Minkowski pruning is done in scaled coordinates too)
+    points = hull_points(force_set, wrenches * metric, int(limit)) / metric
+    q, normal, info = nearest_facet(points, metric)
+    tau = closure_tolerance(flat)
+    info["tau"] = tau
+    closure = q > tau
+    status = (
+        "optimal" if closure else "degenerate" if info.get("degenerate") else "not_force_closure"
+    )
     if not closure:
-        info.setdefault("reason", "the origin is not strictly inside the wrench set")
-        q = 0.0
+        info.setdefault("reason", f"Q = {q:.3g} is not above the force-closure tolerance {tau:.3g}")
+    value = q if closure else 0.0
     return QualityResult(
-        value=q,
-        lower=q,
-        upper=q,
+        value=value,
+        lower=value,
+        upper=value if closure else max(q, 0.0),
         force_closure=closure,
         norm=force_set.name,
         method="hull",
         worst_direction=normal,
         seconds=time.perf_counter() - start,
-        status="optimal" if closure else "not_force_closure",
+        status=status,
         details=info,
     )

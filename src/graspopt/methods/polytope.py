@@ -9,9 +9,12 @@ The arrays keep spare rows, so a step writes in place. The step itself — seen 
 new planes, pairing of the new facets — is a *kernel* with one contract and two implementations,
 NumPy and compiled C (:mod:`.polytope_step`), tested against each other.
 
-When rounding makes the update ill-posed — a seen region whose horizon is not a closed ridge
-cycle, or a new facet that is flat — the polytope is rebuilt from its vertices by qhull, which
-merges nearly coplanar facets; that is rare, and keeps the structure a closed surface.
+Every facet's plane is computed from its own vertices, so the distances the exact method
+certifies its lower bound with carry no accumulated rounding. When rounding makes an update
+ill-posed — a seen region whose horizon is not a closed ridge cycle, a new facet that is flat or
+that would bend the surface inwards — the step is retried with stricter visibility, and then the
+polytope is rebuilt from its vertices by qhull, which merges nearly coplanar facets and gives
+their planes.
 """
 
 from __future__ import annotations
@@ -20,20 +23,19 @@ from functools import cache
 from itertools import combinations
 
 import numpy as np
-from scipy.linalg.lapack import dgesv
 from scipy.spatial import ConvexHull, QhullError
 
 from ..core.arrays import FloatArray, IntArray
 from .polytope_step import (
     DEFAULT_KERNEL,
-    FLAT_RTOL,
     FULL,
     KERNELS,
     NOT_SEEN,
     OK,
+    SOLVE_RTOL,
     TOO_MANY_VERTICES,
     checked_step,
-    leave_one_out,
+    planes_through,
     vertex_limit,
 )
 
@@ -57,110 +59,45 @@ def simplex_facets(p: int) -> IntArray:
     return np.array(list(combinations(range(p + 1), p)), dtype=np.int64)
 
 
-def facet_planes(
-    vertices: FloatArray, facets: IntArray, interior: FloatArray
-) -> tuple[FloatArray, FloatArray]:
-    """Unit outward normals and offsets of simplicial facets; zero normals for flat ones.
-
-    The plane through a facet's vertices :math:`X` (rows) is :math:`a^\\top (x - c) = 1` with
-    :math:`(X - c)\\,a = \\mathbf 1` and c the interior point, which is never on a facet plane;
-    so :math:`a/\\|a\\|` points outward. A flat facet makes the system singular; then the
-    generalised cross product (determinants of the edge matrix) is used for that batch.
-    """
-    X = vertices[facets]  # (F, p, p)
-    centred = X - interior
-    if X.shape[0] == 1:  # (one facet: LAPACK directly, np.linalg's checks cost more than this)
-        _, _, solution, info = dgesv(centred[0], np.ones((X.shape[1], 1)))
-        if info != 0:
-            return _facet_planes_by_determinants(X, interior)
-        a = solution.T
-    else:
-        try:
-            a = np.linalg.solve(centred, np.ones((*X.shape[:2], 1)))[..., 0]
-        except np.linalg.LinAlgError:
-            return _facet_planes_by_determinants(X, interior)
-    length = np.sqrt(np.einsum("fp,fp->f", a, a))
-    offsets = (1.0 + a @ interior) / length
-    # a flat facet shows as a huge |a| (or inf/nan): its plane passes near the interior point
-    if not length.max() * np.abs(centred).max() * FLAT_RTOL <= 1.0:
-        return _facet_planes_by_determinants(X, interior)
-    return a / length[:, None], offsets
-
-
-def simplex_planes(simplex: FloatArray) -> tuple[FloatArray, FloatArray] | None:
-    r"""Unit outward normals and offsets of the facets of a simplex, in the order of
-    :func:`simplex_facets`; ``None`` if it is flat.
-
-    With :math:`M = [V\;\mathbf 1]` (a row per vertex), the barycentric coordinates of x are
-    :math:`[x^\top\;1]\,M^{-1}`; the facet opposite vertex v is where coordinate v vanishes,
-    and it is positive inside. One inverse gives every plane.
-    """
-    p = simplex.shape[1]
-    M = np.ones((p + 1, p + 1))
-    M[:, :p] = simplex
-    _, _, inverse, info = dgesv(M, identity(p + 1))
-    c, d = inverse[:p, ::-1], inverse[p, ::-1]  # column f: facet f, which omits vertex p - f
-    length = np.sqrt(np.einsum("pf,pf->f", c, c))
-    span = float(np.abs(simplex - simplex[0]).max())
-    if info != 0 or not length.max() * span * FLAT_RTOL <= 1.0:
-        return None
-    return -(c / length).T, d / length
-
-
-@cache
-def identity(size: int) -> FloatArray:
-    return np.eye(size)
-
-
-def _facet_planes_by_determinants(
-    X: FloatArray, interior: FloatArray
-) -> tuple[FloatArray, FloatArray]:
-    r"""Generalised cross products: with D the (p-1)×p edge matrix, :math:`a_j = (-1)^j \det
-    D_{\setminus j}` (column j deleted), oriented away from the interior point."""
-    D = X[:, 1:, :] - X[:, :1, :]  # (F, p-1, p)
-    p = X.shape[2]
-    minors = np.swapaxes(D[:, :, leave_one_out(p)], 1, 2)  # (F, p, p-1, p-1)
-    normals = np.linalg.det(minors) * (-1.0) ** np.arange(p)
-    length = np.linalg.norm(normals, axis=1)
-    flat = length <= 1e-300
-    normals = normals / np.where(flat, 1.0, length)[:, None]
-    offsets = np.einsum("fp,fp->f", normals, X[:, 0, :])
-    flip = normals @ interior > offsets
-    normals[flip] *= -1.0
-    offsets[flip] *= -1.0
-    normals[flat] = 0.0
-    return normals, offsets
-
-
 class InnerPolytope:
-    """The convex hull of points added one by one, as a simplicial complex with facet planes.
+    r"""The convex hull of points added one by one, as a simplicial complex with facet planes.
 
     Facets are rows of sorted vertex indices; ``neighbors[f, j]`` is the facet across the ridge
     opposite vertex ``facets[f, j]``. Removed facets stay as dead rows (offset ``+inf``) until
     they are compacted away.
 
+    The polytope lives in scaled coordinates :math:`y = D x` (``metric`` is the diagonal of D),
+    where its geometry is well conditioned however unequal the scales of x (forces against
+    torques); each facet also keeps its distance from the origin in the original coordinates,
+    :math:`b_f / \lVert D a_f \rVert`, which is what the exact method bounds Q with.
+
     Parameters
     ----------
     simplex : ndarray, (p + 1, p)
-        Affinely independent starting points.
+        Affinely independent starting points, in scaled coordinates.
+    metric : ndarray, (p,), optional
+        The diagonal of D (default ones).
     kernel : str, optional
         ``"compiled"`` or ``"numpy"`` (see :data:`KERNELS`); default :data:`DEFAULT_KERNEL`.
     """
 
-    def __init__(self, simplex: FloatArray, kernel: str | None = None) -> None:
+    def __init__(
+        self, simplex: FloatArray, metric: FloatArray | None = None, kernel: str | None = None
+    ) -> None:
         self.p = p = simplex.shape[1]
         self.kernel_name = kernel or DEFAULT_KERNEL
         self._kernel = KERNELS[self.kernel_name]
+        self.metric = np.ones(p) if metric is None else np.ascontiguousarray(metric, dtype=float)
         self._vertices = np.zeros((max(INITIAL_ROWS // 8, 2 * (p + 1)), p))
         self._vertices[: p + 1] = simplex
         self.n_vertices = p + 1
         self.interior = simplex.mean(axis=0)
         self.scale = float(np.abs(simplex).max())
-        planes = simplex_planes(simplex)
-        if planes is None:
-            raise PolytopeError("the starting simplex is flat")
         # facet f omits vertex p - f; the facet across from its vertex v is the one omitting v
         facets = simplex_facets(p)
+        planes = planes_through(simplex[facets], self.interior)
+        if planes is None:
+            raise PolytopeError("the starting simplex is flat")
         self._set(facets, p - facets, *planes)
         self.rebuilds = 0
 
@@ -173,13 +110,17 @@ class InnerPolytope:
         self._neighbors = np.zeros((capacity, self.p), dtype=np.int64)
         self._normals = np.zeros((capacity, self.p))
         self._offsets = np.full(capacity, np.inf)
+        self._distances = np.full(capacity, np.inf)
+        self._errors = np.zeros(capacity)
         self._facets[:size], self._neighbors[:size] = facets, neighbors
         self._normals[:size], self._offsets[:size] = normals, offsets
+        self._distances[:size] = offsets / np.linalg.norm(normals * self.metric, axis=1)
+        self._errors[:size] = SOLVE_RTOL * max(self.scale, 1e-300)
         self.n_slots = self.n_facets = size
         self._find_nearest()
 
     def _find_nearest(self) -> None:
-        self._nearest = int(self._offsets[: self.n_slots].argmin())
+        self._nearest = int(self._distances[: self.n_slots].argmin())
 
     @property
     def vertices(self) -> FloatArray:
@@ -203,29 +144,41 @@ class InnerPolytope:
         return self._offsets[: self.n_slots]
 
     @property
+    def distances(self) -> FloatArray:
+        """Each facet's distance from the origin in the original coordinates."""
+        return self._distances[: self.n_slots]
+
+    @property
     def alive(self) -> np.ndarray:
         return np.isfinite(self.offsets)
 
     def nearest(self) -> int:
-        """Index of the live facet whose plane passes closest to the origin (smallest offset)."""
+        """Index of the live facet nearest the origin in the original coordinates."""
         return self._nearest
 
-    def plane(self, facet: int) -> tuple[FloatArray, float]:
-        """A facet's unit outward normal (a copy) and offset."""
-        return self._normals[facet].copy(), float(self._offsets[facet])
+    def direction(self, facet: int) -> tuple[FloatArray, float]:
+        """A facet's unit outward normal in the original coordinates, :math:`D a/\\lVert D a\rVert`,
+        and its distance from the origin there."""
+        n = self._normals[facet] * self.metric
+        return n / np.linalg.norm(n), float(self._distances[facet])
 
-    def add(self, x: FloatArray, seed: int | None = None) -> bool:
-        """Add ``x``; ``False`` (and no change) when no facet sees it.
+    def beyond(self, facet: int, y: FloatArray) -> float:
+        """How far the scaled point ``y`` lies beyond a facet's plane (scaled coordinates)."""
+        return float(self._normals[facet] @ y - self._offsets[facet])
 
-        ``seed`` is a facet known to see x; the seen region is grown from it (see
-        :func:`~.polytope_step.step_numpy`). A torn horizon is retried with stricter visibility, then rebuilt.
+    def add(self, y: FloatArray, seed: int | None = None) -> bool:
+        """Add the scaled point ``y``; ``False`` (and no change) when no facet sees it.
+
+        ``seed`` is a facet known to see y; the seen region is grown from it (see
+        :func:`~.polytope_step.step_numpy`). A torn horizon is retried with stricter visibility,
+        then the polytope is rebuilt.
         """
-        size = float(np.abs(x).max())
+        size = float(np.abs(y).max())
         eps = VISIBLE_RTOL * max(self.scale, size)
         index = self.n_vertices
         if index == self._vertices.shape[0]:
             self._vertices = _grown(self._vertices, 0.0)
-        self._vertices[index] = x
+        self._vertices[index] = y
         for _ in range(VISIBILITY_RETRIES + 1):
             status, seen, new, nearest = self._step(index, -1 if seed is None else seed, eps)
             if status == OK:
@@ -244,8 +197,7 @@ class InnerPolytope:
             if seed is None:
                 break
             # nearly coplanar facets tore the horizon: count only clearly seen ones
-            beyond_seed = float(self._normals[seed] @ x - self._offsets[seed])
-            eps = min(eps * VISIBILITY_RETRY_FACTOR, 0.5 * beyond_seed)
+            eps = min(eps * VISIBILITY_RETRY_FACTOR, 0.5 * self.beyond(seed, y))
         self.n_vertices += 1
         self.scale = max(self.scale, size)
         self.rebuild()
@@ -260,10 +212,15 @@ class InnerPolytope:
                 self._neighbors,
                 self._normals,
                 self._offsets,
+                self._distances,
+                self._errors,
+                self.interior,
+                self.metric,
                 self.n_slots,
                 index,
                 seed,
                 eps,
+                max(self.scale, float(np.abs(self._vertices[index]).max()), 1e-300),
             )
             if result[0] != FULL:
                 return result
@@ -271,17 +228,8 @@ class InnerPolytope:
             self._neighbors = _grown(self._neighbors, 0)
             self._normals = _grown(self._normals, 0.0)
             self._offsets = _grown(self._offsets, np.inf)
-
-    def refresh(self, facet: int) -> float:
-        """Recompute one facet's plane from its vertices (the pencil updates accumulate
-        rounding); returns its offset."""
-        normals, offsets = facet_planes(
-            self.vertices, self._facets[facet : facet + 1], self.interior
-        )
-        if np.any(normals[0] != 0):
-            self._normals[facet], self._offsets[facet] = normals[0], offsets[0]
-            self._find_nearest()
-        return float(self._offsets[facet])
+            self._distances = _grown(self._distances, np.inf)
+            self._errors = _grown(self._errors, 0.0)
 
     def _compact(self) -> None:
         """Drop the dead facet rows and renumber the neighbours."""
@@ -292,13 +240,21 @@ class InnerPolytope:
         self._facets[:size] = self._facets[live]
         self._neighbors[:size] = renumber[self._neighbors[live]]
         self._normals[:size], self._offsets[:size] = self._normals[live], self._offsets[live]
+        self._distances[:size] = self._distances[live]
+        self._errors[:size] = self._errors[live]
         self._normals[size : self.n_slots] = 0.0
         self._offsets[size : self.n_slots] = np.inf
+        self._distances[size : self.n_slots] = np.inf
         self.n_slots = self.n_facets = size
         self._find_nearest()
 
     def rebuild(self) -> None:
-        """Rebuild the facets from the vertices with qhull (triangulated output)."""
+        """Rebuild the facets from the vertices with qhull (triangulated output, qhull's planes).
+
+        Each triangulated simplex keeps the hyperplane of the qhull facet it came from: qhull
+        merges nearly coplanar facets, so those planes are sound where a sliver simplex's own
+        plane would not be.
+        """
         self.rebuilds += 1
         try:
             hull = ConvexHull(self.vertices, qhull_options="Qt Q12")
@@ -307,10 +263,12 @@ class InnerPolytope:
         order = np.argsort(hull.simplices, axis=1)
         facets = np.take_along_axis(hull.simplices.astype(np.int64), order, axis=1)
         neighbors = np.take_along_axis(hull.neighbors.astype(np.int64), order, axis=1)
-        normals, offsets = facet_planes(self.vertices, facets, self.interior)
-        flat = ~normals.any(axis=1)  # (qhull's merged plane for those)
-        normals[flat], offsets[flat] = hull.equations[flat, :-1], -hull.equations[flat, -1]
+        normals = np.ascontiguousarray(hull.equations[:, :-1])
+        offsets = -hull.equations[:, -1]
         self._set(facets, neighbors, normals, offsets)
+        # (a merged plane may miss its simplices' vertices by qhull's merge tolerance: say so)
+        residual = np.einsum("fkp,fp->fk", self.vertices[facets], normals) - offsets[:, None]
+        self._errors[: facets.shape[0]] += np.abs(residual).max(axis=1)
 
 
 def _grown(array: np.ndarray, fill: float) -> np.ndarray:

@@ -21,9 +21,11 @@ class QualityResult:
     lower, upper : float
         A certified bracket ``lower <= Q <= upper``. Exact methods give ``lower == upper`` to
         rounding; a sampled upper bound gives ``lower = 0`` unless a bound is known.
-    force_closure : bool
-        Whether the origin is certified to be strictly inside the wrench set (a method stopped
-        early, e.g. ``status="max_iterations"`` with ``lower = 0``, reports ``False``).
+    force_closure : bool or None
+        ``True`` when the bracket certifies Q above the force-closure tolerance
+        :math:`\tau` (:func:`graspopt.core.tolerances.closure_tolerance`), ``False`` when it
+        certifies Q at or below it, ``None`` when the bracket straddles :math:`\tau` (undecided:
+        a run stopped early, or a grasp within rounding of the tolerance).
     norm : str
         The force set (``"l1"``, ``"linf"``, ``"weighted"``, ...).
     method : str
@@ -39,7 +41,10 @@ class QualityResult:
     iterations : int
         Iterations (or programs solved) of the method.
     status : str
-        ``"optimal"``, ``"not_force_closure"``, ``"degenerate"``, ``"max_iterations"``, ...
+        How the computation ended; every status is listed in :data:`graspopt.methods.STATUSES`.
+    certified : bool
+        Whether ``lower <= Q <= upper`` is a theorem (closed-form support values and exact
+        geometry) rather than as accurate as a solver's tolerances (``solver=`` given).
     details : dict
         Method-specific information (facet counts, per-direction tables, the reason for Q = 0).
     """
@@ -47,7 +52,7 @@ class QualityResult:
     value: float
     lower: float
     upper: float
-    force_closure: bool
+    force_closure: bool | None
     norm: str
     method: str
     solver: str | None = None
@@ -55,6 +60,7 @@ class QualityResult:
     seconds: float = 0.0
     iterations: int = 0
     status: str = "optimal"
+    certified: bool = True
     details: dict[str, Any] = field(default_factory=dict, compare=False, repr=False)
 
     @property
@@ -71,8 +77,10 @@ class QualityResult:
         slack = rtol * max(1.0, abs(self.upper))
         assert self.lower <= self.value + slack, (self.lower, self.value)
         assert self.value <= self.upper + slack, (self.value, self.upper)
-        if self.force_closure or self.status == "optimal":
-            assert self.force_closure == (self.value > 0), (self.force_closure, self.value)
+        if self.force_closure is True:
+            assert self.lower > 0, (self.force_closure, self.lower)
+        if self.force_closure is False:
+            assert self.value == 0, (self.force_closure, self.value)
 
     def summary(self) -> dict[str, Any]:
         """The scalar fields as a flat dict (a row of :meth:`QualityBatch.to_frame`)."""
@@ -83,6 +91,7 @@ class QualityResult:
             "gap": self.gap,
             "force_closure": self.force_closure,
             "status": self.status,
+            "certified": self.certified,
             "norm": self.norm,
             "method": self.method,
             "solver": self.solver,

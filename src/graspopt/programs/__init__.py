@@ -5,7 +5,7 @@ program                                  what it computes
 =======================================  ==========================================================
 :class:`DirectionProgram`                the paper's local quality LQ(d) along a direction
 :class:`SupportProgram`                  the support function :math:`h_W(u)` (cross-check)
-:func:`force_closure`                    whether the forces positively span wrench space
+:func:`closure_margin`                   how far inside their cones balanced forces can be
 :func:`closure_distance`                 by how much a grasp misses force closure: the distance
                                          from the origin to the wrench hull without 0 (a QP)
 :func:`resist`, :class:`ResistProgram`   the least contact forces that balance a wrench
@@ -17,7 +17,7 @@ constraints (:mod:`.friction`).
 
 from __future__ import annotations
 
-from .closure import CLOSURE_LP_TOL, closure_certificate, closure_margin, force_closure
+from .closure import CLOSURE_LP_TOL, closure_certificate, closure_margin
 from .direction import DirectionProgram, DirectionResult, local_quality
 from .friction import FrictionRows, friction_rows
 from .nearest_wrench import ClosureDistance, closure_distance
@@ -38,7 +38,6 @@ __all__ = [
     "closure_certificate",
     "closure_distance",
     "closure_margin",
-    "force_closure",
     "friction_rows",
     "local_quality",
     "resist",

@@ -93,17 +93,3 @@ def closure_certificate(grasp: Grasp, solver: str | None = None) -> tuple[float,
     y = sol.duals[:p]
     length = float(np.linalg.norm(y))
     return max(0.0, -sol.objective), (y / length if length > 0 else None)
-
-
-def force_closure(grasp: Grasp, solver: str | None = None) -> bool:
-    """Whether the grasp is force closure (its contact forces can resist every wrench).
-
-    Examples
-    --------
-    >>> from graspopt import Grasp
-    >>> force_closure(Grasp([[1, 0], [-1, 0]], [[-1, 0], [1, 0]], mu=0.5))
-    True
-    >>> force_closure(Grasp([[1, 0], [-1, 0]], [[-1, 0], [1, 0]], mu=0.0))
-    False
-    """
-    return closure_margin(grasp, solver) > CLOSURE_LP_TOL

@@ -83,6 +83,11 @@ class SupportProgram:
     def scale(self) -> float:
         return float(np.max(np.linalg.norm(self.variables.wrench, axis=0)))
 
+    @property
+    def sample_wrenches(self) -> FloatArray:
+        """The wrenches of the program's force variables (their extent, for scales)."""
+        return np.ascontiguousarray(self.variables.wrench.T)
+
     def support_point(self, direction: FloatArray) -> FloatArray:
         return self.point(direction)
 

@@ -1,0 +1,1152 @@
+/* graspopt's exact method, compiled.
+ *
+ * Two entry points, each the C twin of a Python reference it is tested against:
+ *
+ *   step(...)   one beneath-beyond step of the inner polytope, in place, on arrays owned by Python:
+ *               the twin of graspopt.methods.polytope_step.step_numpy (same contract, statuses and
+ *               constants, which this module exports);
+ *   solve(...)  the whole loop of graspopt.methods.exact for polyhedral wrench sets with closed-form
+ *               support (L1, L-infinity and weighted sets over pyramids): the starting simplex, the
+ *               support points, the steps, the certified bracket. It takes a batch of grasps of one
+ *               shape and releases the GIL while it works, so threads can split a batch.
+ *
+ * The polytope lives in scaled coordinates y = D w (metric = the diagonal of D). A facet is
+ * a.y <= b with unit a; its distance from the origin in the original metric is b / |D a|. New facet
+ * planes are computed from their own vertices: (Y - c) a' = 1 with c the interior point. The loop
+ * keeps lower = the largest nearest-facet distance seen (a certified inner ball: P only grows) and
+ * upper = the least support value h(u) asked, and stops as the Python loop does. Where the Python
+ * loop would rebuild the polytope with qhull (a step torn after its retries), solve() reports
+ * FALLBACK for that grasp and the Python loop runs it instead.
+ */
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+/* step statuses (graspopt.methods.polytope_step) */
+enum { OK = 0, NOT_SEEN = 1, TORN = 2, FULL = 3, TOO_MANY_VERTICES = 4, NO_MEMORY = -1, CORRUPT = -2 };
+/* solve statuses (graspopt.methods.compiled) */
+enum {
+    S_OPTIMAL = 0, S_NOT_FORCE_CLOSURE = 1, S_DEGENERATE = 2, S_MAX_ITERATIONS = 3,
+    S_TIME_LIMIT = 4, S_FALLBACK = 5, S_NO_MEMORY = 6
+};
+/* force sets solve() handles */
+enum { SET_L1 = 0, SET_LINF = 1, SET_WEIGHTED = 2 };
+
+/* The contract's constants, exported to Python (a test asserts they equal the NumPy twin's). */
+#define FLAT_RTOL 1e-13
+#define MAX_DIMENSION 64
+#define ROUNDING (2 * 2.220446049250313e-16)
+#define PLANE_RTOL 1e-13
+#define SOLVE_RTOL (64 * 2.220446049250313e-16)
+/* The loop's constants (graspopt.methods.exact / .polytope), passed in so that one place sets them. */
+
+static int key_bits(Py_ssize_t p) { return p > 2 ? (int)(64 / (p - 2)) : 64; }
+
+/* Vertex indices 0 .. vertex_limit(p) - 1 fit a key (0: no limit below 2^63). */
+static long long vertex_limit(Py_ssize_t p) {
+    int bits = key_bits(p);
+    return bits < 63 ? (long long)1 << bits : 0;
+}
+
+#if defined(__GNUC__) || defined(__clang__)
+#define ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+#define ALWAYS_INLINE inline
+#endif
+
+/* -- the polytope and one step ------------------------------------------------------------------ */
+
+typedef struct {
+    Py_ssize_t p, capacity, n_slots, n_vertices, vertex_capacity;
+    double *vertices;
+    int64_t *facets, *neighbors;
+    double *normals, *offsets, *distances, *errors;
+    const double *interior, *metric;
+} Poly;
+
+/* Scratch memory of the steps, kept between them (the whole loop) or made for one (py_step). */
+typedef struct {
+    Py_ssize_t facet_room, horizon_room;
+    double *beyond;
+    char *state;
+    int64_t *region, *touched;
+    char *horizon_block;
+    int64_t *table;   /* the sub-ridge hash table: an entry is in use when its stamp is current */
+    uint64_t *stamps;
+    size_t table_size;
+    uint64_t stamp;
+} Scratch;
+
+typedef struct {
+    const Poly *P;
+    const double *x;
+    double scale;
+    double *beyond;
+    char *state; /* UNVISITED, SEEN or VISITED (beyond computed, not seen); reset after use */
+    int64_t *region, *touched;
+    Py_ssize_t n_region, n_touched;
+    int64_t *inner, *outer, *slot, *outer_slot, *ridges, *owner;
+    double *new_normals, *new_offsets, *new_errors;
+    uint64_t *keys;
+    int64_t *partner;
+    Scratch *scratch;
+} Step;
+
+enum { UNVISITED = 0, SEEN = 1, VISITED = 2 };
+
+static ALWAYS_INLINE double beyond_of(const Py_ssize_t p, const Step *s, int64_t f) {
+    const Poly *P = s->P;
+    double d = -P->offsets[f];
+    for (Py_ssize_t k = 0; k < p; k++) d += P->normals[f * p + k] * s->x[k];
+    return d;
+}
+
+static int compare_index(const void *a, const void *b) {
+    int64_t x = *(const int64_t *)a, y = *(const int64_t *)b;
+    return (x > y) - (x < y);
+}
+
+/* Mark the seen region (state is all UNVISITED on entry; every entry set is listed in touched).
+ * From a seed, a breadth-first search through seen facets: only they and their neighbours are
+ * measured. The region is then sorted, as the NumPy kernel lists it. */
+static ALWAYS_INLINE Py_ssize_t mark_seen(const Py_ssize_t p, Step *s, Py_ssize_t seed, double eps) {
+    const Poly *P = s->P;
+    Py_ssize_t count = 0;
+    s->n_touched = 0;
+    if (seed < 0) {
+        for (Py_ssize_t f = 0; f < P->n_slots; f++) {
+            s->beyond[f] = beyond_of(p, s, f);
+            s->state[f] = s->beyond[f] > eps ? SEEN : VISITED;
+            s->touched[s->n_touched++] = f;
+            if (s->state[f] == SEEN) s->region[count++] = f;
+        }
+        return s->n_region = count;
+    }
+    s->beyond[seed] = beyond_of(p, s, seed);
+    s->state[seed] = s->beyond[seed] > eps ? SEEN : VISITED;
+    s->touched[s->n_touched++] = seed;
+    if (s->state[seed] != SEEN) return s->n_region = 0;
+    s->region[count++] = seed;
+    for (Py_ssize_t i = 0; i < count; i++) {
+        int64_t f = s->region[i];
+        for (Py_ssize_t j = 0; j < p; j++) {
+            int64_t g = P->neighbors[f * p + j];
+            if (s->state[g] != UNVISITED) continue;
+            s->beyond[g] = beyond_of(p, s, g);
+            s->state[g] = s->beyond[g] > eps ? SEEN : VISITED;
+            s->touched[s->n_touched++] = g;
+            if (s->state[g] == SEEN) s->region[count++] = g;
+        }
+    }
+    qsort(s->region, (size_t)count, sizeof(int64_t), compare_index);
+    return s->n_region = count;
+}
+
+static void reset_state(Step *s) {
+    for (Py_ssize_t i = 0; i < s->n_touched; i++) s->state[s->touched[i]] = UNVISITED;
+    s->n_touched = 0;
+}
+
+static ALWAYS_INLINE Py_ssize_t count_horizon(const Py_ssize_t p, const Step *s) {
+    Py_ssize_t h = 0;
+    for (Py_ssize_t i = 0; i < s->n_region; i++)
+        for (Py_ssize_t j = 0; j < p; j++)
+            h += s->state[s->P->neighbors[s->region[i] * p + j]] != SEEN;
+    return h;
+}
+
+static int neighbors_in_range(const Poly *P) {
+    for (Py_ssize_t k = 0; k < P->n_slots * P->p; k++)
+        if (P->neighbors[k] < 0 || P->neighbors[k] >= P->n_slots) return 0;
+    return 1;
+}
+
+/* The horizon ridges (seen facet, slot, unseen facet), seen facets in index order, and each
+ * ridge's vertices: the seen facet's without the one at the slot (sorted, as the facet's are). */
+static ALWAYS_INLINE void find_horizon(const Py_ssize_t p, Step *s) {
+    Py_ssize_t h = 0;
+    for (Py_ssize_t i = 0; i < s->n_region; i++) {
+        int64_t f = s->region[i];
+        const int64_t *vertices = s->P->facets + f * p;
+        for (Py_ssize_t j = 0; j < p; j++) {
+            int64_t g = s->P->neighbors[f * p + j];
+            if (s->state[g] == SEEN) continue;
+            s->inner[h] = f, s->slot[h] = j, s->outer[h] = g;
+            int64_t *ridge = s->ridges + h * (p - 1);
+            for (Py_ssize_t k = 0, r = 0; k < p; k++)
+                if (k != j) ridge[r++] = vertices[k];
+            h++;
+        }
+    }
+}
+
+/* Scratch for h horizon ridges, in one block kept in the scratch (grown when short). */
+static ALWAYS_INLINE int alloc_horizon(const Py_ssize_t p, Step *s, Scratch *scratch, Py_ssize_t h) {
+    if (h > scratch->horizon_room) {
+        Py_ssize_t room = 2 * h;
+        size_t bytes = sizeof(int64_t) * 4 * room + sizeof(double) * (p + 2) * room +
+                       4 * sizeof(int64_t) * room * (p - 1);
+        char *block = realloc(scratch->horizon_block, bytes);
+        if (!block) return 0;
+        scratch->horizon_block = block, scratch->horizon_room = room;
+    }
+    Py_ssize_t room = scratch->horizon_room;
+    s->inner = (int64_t *)scratch->horizon_block, s->outer = s->inner + room;
+    s->slot = s->outer + room, s->outer_slot = s->slot + room;
+    s->new_normals = (double *)(s->outer_slot + room), s->new_offsets = s->new_normals + room * p;
+    s->new_errors = s->new_offsets + room;
+    s->keys = (uint64_t *)(s->new_errors + room), s->partner = (int64_t *)(s->keys + room * (p - 1));
+    s->ridges = s->partner + room * (p - 1), s->owner = s->ridges + room * (p - 1);
+    return 1;
+}
+
+/* Ridge vertices of horizon h: facet inner[h] without its vertex at slot[h]. */
+static ALWAYS_INLINE const int64_t *ridge_of(const Py_ssize_t p, const Step *s, Py_ssize_t h) { return s->ridges + h * (p - 1); }
+
+/* The plane a.y = b through the p points Y (rows), oriented away from c: (Y - c) a' = 1 solved by
+ * Gaussian elimination with partial pivoting; a = a'/|a'|, b = (1 + a'.c)/|a'|. Returns 0 when the
+ * points are (nearly) affinely dependent or the plane passes (nearly) through c: |a'| max|Y - c|
+ * FLAT_RTOL > 1, as graspopt.methods.polytope_step.vertex_planes decides. */
+static int plane_through(Py_ssize_t p, const double *const *Y, const double *c, double *a, double *b) {
+    double M[MAX_DIMENSION * (MAX_DIMENSION + 1)];
+    double peak = 0.0;
+    Py_ssize_t w = p + 1;
+    for (Py_ssize_t i = 0; i < p; i++) {
+        for (Py_ssize_t k = 0; k < p; k++) {
+            double v = Y[i][k] - c[k];
+            M[i * w + k] = v;
+            if (fabs(v) > peak) peak = fabs(v);
+        }
+        M[i * w + p] = 1.0;
+    }
+    for (Py_ssize_t col = 0; col < p; col++) {
+        Py_ssize_t best = col;
+        for (Py_ssize_t r = col + 1; r < p; r++)
+            if (fabs(M[r * w + col]) > fabs(M[best * w + col])) best = r;
+        if (M[best * w + col] == 0.0) return 0;
+        if (best != col)
+            for (Py_ssize_t k = col; k < w; k++) {
+                double t = M[col * w + k];
+                M[col * w + k] = M[best * w + k], M[best * w + k] = t;
+            }
+        for (Py_ssize_t r = col + 1; r < p; r++) {
+            double factor = M[r * w + col] / M[col * w + col];
+            if (factor == 0.0) continue;
+            for (Py_ssize_t k = col; k < w; k++) M[r * w + k] -= factor * M[col * w + k];
+        }
+    }
+    double length = 0.0, along = 0.0;
+    for (Py_ssize_t i = p - 1; i >= 0; i--) {
+        double v = M[i * w + p];
+        for (Py_ssize_t k = i + 1; k < p; k++) v -= M[i * w + k] * a[k];
+        a[i] = v / M[i * w + i];
+    }
+    for (Py_ssize_t k = 0; k < p; k++) length += a[k] * a[k], along += a[k] * c[k];
+    length = sqrt(length);
+    if (!(length * peak * FLAT_RTOL <= 1.0)) return 0;
+    for (Py_ssize_t k = 0; k < p; k++) a[k] /= length;
+    *b = (1.0 + along) / length;
+    return 1;
+}
+
+static ALWAYS_INLINE double metric_distance(const Py_ssize_t p, const Poly *P, const double *a, double b) {
+    double n = 0.0;
+    for (Py_ssize_t k = 0; k < p; k++) n += (a[k] * P->metric[k]) * (a[k] * P->metric[k]);
+    return b / sqrt(n);
+}
+
+/* The new facets' planes: the pencil plane d_S (a_O, b_O) - d_O (a_S, b_S) while the error bound
+ * it inherits stays within PLANE_RTOL scale, else the plane through the facet's own vertices (as
+ * graspopt.methods.polytope_step._new_planes does); then convexity at the old ridges. */
+static ALWAYS_INLINE int new_planes(const Py_ssize_t p, Step *s, Py_ssize_t h_count, double eps) {
+    const Poly *P = s->P;
+    const double *Y[MAX_DIMENSION];
+    for (Py_ssize_t h = 0; h < h_count; h++) {
+        int64_t S = s->inner[h], O = s->outer[h];
+        Py_ssize_t t = 0;
+        while (t < p && P->neighbors[O * p + t] != S) t++;
+        if (t == p) return TORN;
+        s->outer_slot[h] = t;
+    }
+    for (Py_ssize_t h = 0; h < h_count; h++) {
+        int64_t S = s->inner[h], O = s->outer[h];
+        double dS = s->beyond[S], dO = s->beyond[O], length = 0.0;
+        double *a = s->new_normals + h * p;
+        for (Py_ssize_t k = 0; k < p; k++) {
+            a[k] = dS * P->normals[O * p + k] - dO * P->normals[S * p + k];
+            length += a[k] * a[k];
+        }
+        length = sqrt(length);
+        double error = fabs(dS) * P->errors[O] + fabs(dO) * P->errors[S] +
+                       ROUNDING * (fabs(dS) + fabs(dO)) * s->scale;
+        error /= length > 0 ? length : 1.0;
+        if (length > 0 && error <= PLANE_RTOL * s->scale) {
+            double inverse = 1.0 / length;
+            for (Py_ssize_t k = 0; k < p; k++) a[k] *= inverse;
+            s->new_offsets[h] = (dS * P->offsets[O] - dO * P->offsets[S]) * inverse;
+            s->new_errors[h] = error;
+            continue;
+        }
+        const int64_t *ridge = ridge_of(p, s, h);
+        for (Py_ssize_t k = 0; k < p - 1; k++) Y[k] = P->vertices + ridge[k] * p;
+        Y[p - 1] = s->x;
+        if (!plane_through(p, Y, P->interior, a, &s->new_offsets[h])) return TORN;
+        s->new_errors[h] = SOLVE_RTOL * s->scale;
+    }
+    for (Py_ssize_t h = 0; h < h_count; h++) { /* convex at the ridge: O's far vertex inside */
+        int64_t O = s->outer[h];
+        const double *far = P->vertices + P->facets[O * p + s->outer_slot[h]] * p;
+        const double *a = s->new_normals + h * p;
+        double d = -s->new_offsets[h];
+        for (Py_ssize_t k = 0; k < p; k++) d += a[k] * far[k];
+        if (d > eps) return TORN;
+    }
+    return OK;
+}
+
+static uint64_t mix(uint64_t key) { /* splitmix64's finaliser */
+    key = (key ^ (key >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    key = (key ^ (key >> 27)) * 0x94d049bb133111ebULL;
+    return key ^ (key >> 31);
+}
+
+/* Room in the scratch's hash table for n_subs keys (a power of two at least twice that). */
+static int table_room(Scratch *scratch, Py_ssize_t n_subs) {
+    size_t size = scratch->table_size ? scratch->table_size : 64;
+    while (size < 2 * (size_t)n_subs) size *= 2;
+    if (size == scratch->table_size) return 1;
+    free(scratch->table), free(scratch->stamps);
+    scratch->table = malloc(sizeof(int64_t) * size);
+    scratch->stamps = calloc(size, sizeof(uint64_t));
+    scratch->table_size = size, scratch->stamp = 0;
+    return scratch->table && scratch->stamps;
+}
+
+/* Pair the new facets across their sub-ridges, each of which must occur exactly twice: a hash
+ * table of the keys (vertex indices packed into 64 bits), linear probing. */
+static ALWAYS_INLINE int pair_subridges(const Py_ssize_t p, Step *s, Py_ssize_t h_count, Py_ssize_t n_vertices) {
+    Py_ssize_t m = p - 1, n_subs = h_count * m;
+    int bits = key_bits(p);
+    long long limit = vertex_limit(p);
+    if (limit > 0 && n_vertices > limit) return TOO_MANY_VERTICES;
+    if (n_subs % 2) return TORN;
+    for (Py_ssize_t h = 0; h < h_count; h++) {
+        const int64_t *ridge = ridge_of(p, s, h);
+        for (Py_ssize_t k = 0; k < m; k++) {
+            uint64_t key = 0;
+            for (Py_ssize_t i = 0; i < m; i++)
+                if (i != k) key = (bits < 64 ? key << bits : 0) | (uint64_t)ridge[i];
+            s->keys[h * m + k] = key;
+            s->owner[h * m + k] = h;
+        }
+    }
+    Scratch *scratch = s->scratch;
+    if (!table_room(scratch, n_subs)) return NO_MEMORY;
+    size_t mask = scratch->table_size - 1;
+    uint64_t stamp = ++scratch->stamp;
+    int64_t *table = scratch->table;
+    uint64_t *stamps = scratch->stamps;
+    for (Py_ssize_t i = 0; i < n_subs; i++) {
+        s->partner[i] = -1;
+        size_t slot = mix(s->keys[i]) & mask;
+        while (stamps[slot] == stamp && s->keys[table[slot]] != s->keys[i]) slot = (slot + 1) & mask;
+        if (stamps[slot] != stamp) {
+            stamps[slot] = stamp, table[slot] = i;
+            continue;
+        }
+        int64_t j = table[slot];
+        if (s->partner[j] >= 0) return TORN; /* a third facet on one sub-ridge */
+        s->partner[j] = i, s->partner[i] = j;
+    }
+    for (Py_ssize_t i = 0; i < n_subs; i++)
+        if (s->partner[i] < 0) return TORN; /* a sub-ridge on one new facet only */
+    return OK;
+}
+
+/* Convex across every ridge between two new facets: the vertex each one has and the other has not
+ * (the ridge vertex it dropped for the shared sub-ridge) lies inside the other's plane. */
+static ALWAYS_INLINE int convex_between_new(const Py_ssize_t p, const Step *s, Py_ssize_t h_count, double eps) {
+    const Poly *P = s->P;
+    Py_ssize_t m = p - 1;
+    for (Py_ssize_t i = 0; i < h_count * m; i++) {
+        Py_ssize_t j = s->partner[i], own = s->owner[i];
+        const double *far = P->vertices + s->ridges[j] * p; /* ridge (j / m), vertex (j % m) */
+        const double *a = s->new_normals + own * p;
+        double d = -s->new_offsets[own];
+        for (Py_ssize_t k = 0; k < p; k++) d += a[k] * far[k];
+        if (d > eps) return TORN;
+    }
+    return OK;
+}
+
+static ALWAYS_INLINE void commit(const Py_ssize_t p, Step *s, Py_ssize_t h_count, Py_ssize_t index) {
+    Poly *P = (Poly *)s->P;
+    Py_ssize_t m = p - 1, first = P->n_slots;
+    for (Py_ssize_t h = 0; h < h_count; h++) {
+        Py_ssize_t row = first + h;
+        const int64_t *ridge = ridge_of(p, s, h);
+        for (Py_ssize_t k = 0; k < m; k++) P->facets[row * p + k] = ridge[k];
+        P->facets[row * p + m] = index;
+        for (Py_ssize_t k = 0; k < p; k++) P->normals[row * p + k] = s->new_normals[h * p + k];
+        P->offsets[row] = s->new_offsets[h];
+        P->errors[row] = s->new_errors[h];
+        P->distances[row] = metric_distance(p, P, s->new_normals + h * p, s->new_offsets[h]);
+        P->neighbors[row * p + m] = s->outer[h];
+        P->neighbors[s->outer[h] * p + s->outer_slot[h]] = row;
+    }
+    for (Py_ssize_t h = 0, a = 0; h < h_count; h++)
+        for (Py_ssize_t k = 0; k < m; k++, a++) /* (the sub-ridge without ridge vertex k) */
+            P->neighbors[(first + h) * p + k] = first + s->owner[s->partner[a]];
+    for (Py_ssize_t i = 0; i < s->n_region; i++) {
+        int64_t f = s->region[i];
+        P->offsets[f] = INFINITY;
+        P->distances[f] = INFINITY;
+        for (Py_ssize_t k = 0; k < p; k++) P->normals[f * p + k] = 0.0;
+    }
+}
+
+static Py_ssize_t least_distance(const Poly *P, Py_ssize_t rows) {
+    Py_ssize_t best = 0;
+    for (Py_ssize_t f = 1; f < rows; f++)
+        if (P->distances[f] < P->distances[best]) best = f;
+    return best;
+}
+
+static void scratch_free(Scratch *scratch) {
+    free(scratch->beyond), free(scratch->state), free(scratch->region), free(scratch->touched);
+    free(scratch->horizon_block), free(scratch->table), free(scratch->stamps);
+    memset(scratch, 0, sizeof(*scratch));
+}
+
+/* Room for `rows` facet rows in the per-facet scratch (state stays all UNVISITED). */
+static int scratch_room(Scratch *scratch, Py_ssize_t rows) {
+    if (rows <= scratch->facet_room) return 1;
+    Py_ssize_t room = 2 * rows, old = scratch->facet_room;
+    double *beyond = realloc(scratch->beyond, sizeof(double) * room);
+    if (beyond) scratch->beyond = beyond;
+    char *state = realloc(scratch->state, (size_t)room);
+    if (state) scratch->state = state;
+    int64_t *region = realloc(scratch->region, sizeof(int64_t) * room);
+    if (region) scratch->region = region;
+    int64_t *touched = realloc(scratch->touched, sizeof(int64_t) * room);
+    if (touched) scratch->touched = touched;
+    if (!beyond || !state || !region || !touched) return 0;
+    memset(scratch->state + old, UNVISITED, (size_t)(room - old));
+    scratch->facet_room = room;
+    return 1;
+}
+
+/* One step (no nearest facet: the caller finds it); on OK the caller adds n_new to n_slots. */
+static ALWAYS_INLINE int poly_step_impl(const Py_ssize_t p, Poly *P, Scratch *scratch, Py_ssize_t index, Py_ssize_t seed, double eps,
+                     double scale, Py_ssize_t *n_seen, Py_ssize_t *n_new) {
+    Step s = {0};
+    s.P = P;
+    s.x = P->vertices + index * p;
+    s.scale = scale;
+    s.scratch = scratch;
+    *n_seen = *n_new = 0;
+    if (!scratch_room(scratch, P->n_slots > 0 ? P->n_slots : 1)) return NO_MEMORY;
+    s.beyond = scratch->beyond, s.state = scratch->state;
+    s.region = scratch->region, s.touched = scratch->touched;
+    int status = OK;
+    *n_seen = mark_seen(p, &s, seed, eps);
+    if (*n_seen == 0) status = NOT_SEEN;
+    Py_ssize_t h_count = 0;
+    if (status == OK) {
+        h_count = count_horizon(p, &s);
+        *n_new = h_count;
+        if (h_count < p) status = TORN;
+        else if (P->n_slots + h_count > P->capacity) status = FULL;
+        else if (!alloc_horizon(p, &s, scratch, h_count)) status = NO_MEMORY;
+    }
+    if (status == OK) {
+        find_horizon(p, &s);
+        status = new_planes(p, &s, h_count, eps);
+        if (status == OK) status = pair_subridges(p, &s, h_count, index + 1);
+        if (status == OK) status = convex_between_new(p, &s, h_count, eps);
+        if (status == OK) commit(p, &s, h_count, index);
+    }
+    reset_state(&s);
+    return status;
+}
+
+/* The step, compiled once for each common wrench-space dimension (planar 3, spatial 6) so that its
+ * loops have a constant trip count the compiler unrolls, and once for any other p. */
+static int poly_step_3(Poly *P, Scratch *scratch, Py_ssize_t index, Py_ssize_t seed, double eps,
+                       double scale, Py_ssize_t *n_seen, Py_ssize_t *n_new) {
+    return poly_step_impl(3, P, scratch, index, seed, eps, scale, n_seen, n_new);
+}
+
+static int poly_step_6(Poly *P, Scratch *scratch, Py_ssize_t index, Py_ssize_t seed, double eps,
+                       double scale, Py_ssize_t *n_seen, Py_ssize_t *n_new) {
+    return poly_step_impl(6, P, scratch, index, seed, eps, scale, n_seen, n_new);
+}
+
+static int poly_step_any(Poly *P, Scratch *scratch, Py_ssize_t index, Py_ssize_t seed, double eps,
+                         double scale, Py_ssize_t *n_seen, Py_ssize_t *n_new) {
+    return poly_step_impl(P->p, P, scratch, index, seed, eps, scale, n_seen, n_new);
+}
+
+static int poly_step(Poly *P, Scratch *scratch, Py_ssize_t index, Py_ssize_t seed, double eps,
+                     double scale, Py_ssize_t *n_seen, Py_ssize_t *n_new) {
+    if (P->p == 6) return poly_step_6(P, scratch, index, seed, eps, scale, n_seen, n_new);
+    if (P->p == 3) return poly_step_3(P, scratch, index, seed, eps, scale, n_seen, n_new);
+    return poly_step_any(P, scratch, index, seed, eps, scale, n_seen, n_new);
+}
+
+/* -- the Python entry point of one step ----------------------------------------------------------- */
+
+static int get_buffer(PyObject *obj, Py_buffer *b, char kind, Py_ssize_t row, int writable,
+                      const char *name) {
+    int flags = PyBUF_FORMAT | PyBUF_C_CONTIGUOUS | (writable ? PyBUF_WRITABLE : 0);
+    if (PyObject_GetBuffer(obj, b, flags) < 0) {
+        b->obj = NULL;
+        return 0;
+    }
+    const char *f = b->format ? b->format : "B";
+    if (*f == '<' || *f == '=' || *f == '@') f++;
+    int type_ok = kind == 'd' ? strcmp(f, "d") == 0 : (strcmp(f, "l") == 0 || strcmp(f, "q") == 0);
+    int shape_ok = row == 0 ? b->ndim == 1 : (b->ndim == 2 && (row < 0 || b->shape[1] == row));
+    if (!type_ok || b->itemsize != 8 || !shape_ok) {
+        PyErr_Format(PyExc_ValueError, "%s: expected a C-contiguous %s array%s", name,
+                     kind == 'd' ? "float64" : "int64", row == 0 ? " of one axis" : " of shape (rows, p)");
+        PyBuffer_Release(b);
+        b->obj = NULL;
+        return 0;
+    }
+    return 1;
+}
+
+static void release(Py_buffer *b) {
+    if (b->obj) PyBuffer_Release(b);
+}
+
+static PyObject *py_step(PyObject *self, PyObject *args) {
+    PyObject *vo, *fo, *no, *uo, *oo, *do_, *eo, *io, *mo;
+    Py_buffer vb = {0}, fb = {0}, nb = {0}, ub = {0}, ob = {0}, db = {0}, eb = {0}, ib = {0};
+    Py_buffer mb = {0};
+    Py_ssize_t n_slots, index, seed;
+    double eps, scale;
+    Scratch scratch = {0};
+    (void)self;
+    if (!PyArg_ParseTuple(args, "OOOOOOOOOnnndd", &vo, &fo, &no, &uo, &oo, &do_, &eo, &io, &mo,
+                          &n_slots, &index, &seed, &eps, &scale))
+        return NULL;
+    PyObject *result = NULL;
+    if (!get_buffer(uo, &ub, 'd', -1, 1, "normals")) goto done;
+    Py_ssize_t capacity = ub.shape[0], p = ub.shape[1];
+    if (!get_buffer(vo, &vb, 'd', p, 0, "vertices") || !get_buffer(fo, &fb, 'l', p, 1, "facets") ||
+        !get_buffer(no, &nb, 'l', p, 1, "neighbors") || !get_buffer(oo, &ob, 'd', 0, 1, "offsets") ||
+        !get_buffer(do_, &db, 'd', 0, 1, "distances") || !get_buffer(eo, &eb, 'd', 0, 1, "errors") ||
+        !get_buffer(io, &ib, 'd', 0, 0, "interior") || !get_buffer(mo, &mb, 'd', 0, 0, "metric"))
+        goto done;
+    if (p < 2 || p > MAX_DIMENSION || fb.shape[0] != capacity || nb.shape[0] != capacity ||
+        ob.shape[0] != capacity || db.shape[0] != capacity || eb.shape[0] != capacity ||
+        ib.shape[0] != p || mb.shape[0] != p || n_slots < 0 || n_slots > capacity || index < 0 ||
+        index >= vb.shape[0] || seed >= n_slots || seed < -1 || !(eps >= 0.0) || !(scale > 0.0)) {
+        PyErr_SetString(PyExc_ValueError, "inconsistent polytope arrays or arguments");
+        goto done;
+    }
+    Poly P = {p, capacity, n_slots, vb.shape[0], vb.shape[0], vb.buf, fb.buf, nb.buf, ub.buf, ob.buf,
+              db.buf, eb.buf, ib.buf, mb.buf};
+    if (!neighbors_in_range(&P)) {
+        PyErr_SetString(PyExc_ValueError, "neighbors: a facet index is outside [0, n_slots)");
+        goto done;
+    }
+    Py_ssize_t n_seen, n_new, nearest = -1;
+    int status = poly_step(&P, &scratch, index, seed, eps, scale, &n_seen, &n_new);
+    if (status == NO_MEMORY) {
+        PyErr_NoMemory();
+        goto done;
+    }
+    if (status == OK) nearest = least_distance(&P, n_slots + n_new);
+    result = Py_BuildValue("innn", status, n_seen, n_new, nearest);
+done:
+    scratch_free(&scratch);
+    release(&vb), release(&fb), release(&nb), release(&ub), release(&ob), release(&db);
+    release(&eb), release(&ib), release(&mb);
+    return result;
+}
+
+/* -- the whole loop for polyhedral closed-form support ---------------------------------------------- */
+
+typedef struct { /* one grasp's wrench set */
+    Py_ssize_t n, m, p;
+    const double *W;      /* (n m, p) generator wrenches, contact-major */
+    int kind;             /* SET_L1, SET_LINF, SET_WEIGHTED */
+    const double *limits; /* (n,) for SET_WEIGHTED */
+} WrenchSet;
+
+typedef struct { /* the loop's settings (graspopt.methods.exact and .polytope) */
+    double tol, time_limit, rank_rtol, visible_rtol, noise_rtol, retry_factor;
+    Py_ssize_t max_iterations, retries, initial_rows;
+} Settings;
+
+typedef struct { /* what the loop ends with */
+    int status;
+    double lower, upper, seconds;
+    double *direction; /* (p,) */
+    Py_ssize_t iterations, vertices, facets;
+} Outcome;
+
+/* A support point w*(u) of the set, and h(u) = u.w*. */
+static ALWAYS_INLINE double support_point_impl(const Py_ssize_t p, const WrenchSet *S,
+                                               const double *u, double *point) {
+    Py_ssize_t m = S->m;
+    memset(point, 0, sizeof(double) * p);
+    if (S->kind == SET_L1) {
+        Py_ssize_t best = 0;
+        double top = -INFINITY;
+        for (Py_ssize_t g = 0; g < S->n * m; g++) {
+            double v = 0.0;
+            for (Py_ssize_t k = 0; k < p; k++) v += S->W[g * p + k] * u[k];
+            if (v > top) top = v, best = g;
+        }
+        if (top > 0)
+            for (Py_ssize_t k = 0; k < p; k++) point[k] = S->W[best * p + k];
+    } else {
+        for (Py_ssize_t i = 0; i < S->n; i++) {
+            Py_ssize_t best = 0;
+            double top = -INFINITY;
+            for (Py_ssize_t j = 0; j < m; j++) {
+                const double *w = S->W + (i * m + j) * p;
+                double v = 0.0;
+                for (Py_ssize_t k = 0; k < p; k++) v += w[k] * u[k];
+                if (v > top) top = v, best = j;
+            }
+            double weight = top > 0 ? (S->kind == SET_WEIGHTED ? S->limits[i] : 1.0) : 0.0;
+            if (weight != 0.0)
+                for (Py_ssize_t k = 0; k < p; k++) point[k] += weight * S->W[(i * m + best) * p + k];
+        }
+    }
+    double h = 0.0;
+    for (Py_ssize_t k = 0; k < p; k++) h += u[k] * point[k];
+    return h;
+}
+
+static double support_point_3(const WrenchSet *S, const double *u, double *point) {
+    return support_point_impl(3, S, u, point);
+}
+
+static double support_point_6(const WrenchSet *S, const double *u, double *point) {
+    return support_point_impl(6, S, u, point);
+}
+
+static double support_point(const WrenchSet *S, const double *u, double *point) {
+    if (S->p == 6) return support_point_6(S, u, point);
+    if (S->p == 3) return support_point_3(S, u, point);
+    return support_point_impl(S->p, S, u, point);
+}
+
+/* Greedy pivoted Gram-Schmidt over the rows of C (count, p): the indices picked, farthest first
+ * from the span of those before (ties: the first); stops below tol. Returns the rank; Q gets the
+ * orthonormal rows. Same as graspopt.methods.exact.greedy_span. */
+static Py_ssize_t greedy_span(const double *C, Py_ssize_t count, Py_ssize_t p, double tol,
+                              Py_ssize_t *picked, double *Q, double *R) {
+    memcpy(R, C, sizeof(double) * count * p);
+    Py_ssize_t rank = 0;
+    for (; rank < p; rank++) {
+        Py_ssize_t best = -1;
+        double top = -1.0;
+        for (Py_ssize_t i = 0; i < count; i++) {
+            double v = 0.0;
+            for (Py_ssize_t k = 0; k < p; k++) v += R[i * p + k] * R[i * p + k];
+            v = sqrt(v);
+            if (v > top) top = v, best = i;
+        }
+        if (!(top > tol)) break;
+        picked[rank] = best;
+        double *q = Q + rank * p;
+        for (Py_ssize_t k = 0; k < p; k++) q[k] = R[best * p + k] / top;
+        for (Py_ssize_t i = 0; i < count; i++) {
+            double d = 0.0;
+            for (Py_ssize_t k = 0; k < p; k++) d += R[i * p + k] * q[k];
+            for (Py_ssize_t k = 0; k < p; k++) R[i * p + k] -= d * q[k];
+        }
+    }
+    return rank;
+}
+
+/* A unit vector orthogonal to the rows of Q (rank of them): the coordinate axis with the largest
+ * residual, made orthogonal. Same as graspopt.methods.exact.normal_to_span. */
+static void normal_to_span(const double *Q, Py_ssize_t rank, Py_ssize_t p, double *normal) {
+    double best[MAX_DIMENSION], top = -1.0;
+    for (Py_ssize_t j = 0; j < p; j++) {
+        double e[MAX_DIMENSION] = {0};
+        e[j] = 1.0;
+        for (Py_ssize_t r = 0; r < rank; r++) {
+            double d = 0.0;
+            for (Py_ssize_t k = 0; k < p; k++) d += e[k] * Q[r * p + k];
+            for (Py_ssize_t k = 0; k < p; k++) e[k] -= d * Q[r * p + k];
+        }
+        double v = 0.0;
+        for (Py_ssize_t k = 0; k < p; k++) v += e[k] * e[k];
+        if (v > top) top = v, memcpy(best, e, sizeof(double) * p);
+    }
+    top = sqrt(top);
+    for (Py_ssize_t k = 0; k < p; k++) normal[k] = best[k] / top;
+}
+
+static double max_abs(const double *x, Py_ssize_t count) {
+    double m = 0.0;
+    for (Py_ssize_t k = 0; k < count; k++)
+        if (fabs(x[k]) > m) m = fabs(x[k]);
+    return m;
+}
+
+/* The starting simplex (p + 1 rows, 0 first) in scaled coordinates; 0 if W is degenerate (then
+ * `normal` is the certificate, in the original coordinates). */
+static int starting_simplex(const WrenchSet *S, const double *metric, const Settings *cfg,
+                            double *simplex, double *normal) {
+    Py_ssize_t p = S->p, count = 2 * p, cap = 4 * p + 2;
+    double C[(4 * MAX_DIMENSION + 2) * MAX_DIMENSION], Q[MAX_DIMENSION * MAX_DIMENSION];
+    double R[(4 * MAX_DIMENSION + 2) * MAX_DIMENSION], u[MAX_DIMENSION], point[MAX_DIMENSION];
+    Py_ssize_t picked[MAX_DIMENSION];
+    for (Py_ssize_t d = 0; d < count; d++) {
+        memset(u, 0, sizeof(double) * p);
+        u[d % p] = d < p ? 1.0 : -1.0;
+        support_point(S, u, point);
+        for (Py_ssize_t k = 0; k < p; k++) C[d * p + k] = point[k] * metric[k];
+    }
+    for (Py_ssize_t round = 0; round <= p; round++) {
+        double tol = cfg->rank_rtol * fmax(max_abs(C, count * p), 1e-300);
+        Py_ssize_t rank = greedy_span(C, count, p, tol, picked, Q, R);
+        if (rank == p) {
+            memset(simplex, 0, sizeof(double) * p);
+            for (Py_ssize_t r = 0; r < p; r++)
+                memcpy(simplex + (r + 1) * p, C + picked[r] * p, sizeof(double) * p);
+            return 1;
+        }
+        double normal_y[MAX_DIMENSION], length = 0.0;
+        normal_to_span(Q, rank, p, normal_y);
+        for (Py_ssize_t k = 0; k < p; k++) normal[k] = normal_y[k] * metric[k], length += normal[k] * normal[k];
+        length = sqrt(length);
+        for (Py_ssize_t k = 0; k < p; k++) normal[k] /= length;
+        double off = 0.0;
+        for (int side = 0; side < 2 && count + 1 < cap; side++) {
+            for (Py_ssize_t k = 0; k < p; k++) u[k] = side ? -normal[k] : normal[k];
+            support_point(S, u, point);
+            double d = 0.0;
+            for (Py_ssize_t k = 0; k < p; k++) C[count * p + k] = point[k] * metric[k], d += C[count * p + k] * normal_y[k];
+            if (fabs(d) > off) off = fabs(d);
+            count++;
+        }
+        if (off <= tol) return 0;
+    }
+    return 0;
+}
+
+static double now(void) {
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* Owned arrays of a polytope, grown by doubling. */
+static int poly_alloc(Poly *P, Py_ssize_t p, Py_ssize_t rows, Py_ssize_t vertex_rows) {
+    P->p = p, P->capacity = rows, P->n_slots = 0, P->n_vertices = 0, P->vertex_capacity = vertex_rows;
+    P->vertices = calloc((size_t)(vertex_rows * p), sizeof(double));
+    P->facets = malloc(sizeof(int64_t) * rows * p);
+    P->neighbors = malloc(sizeof(int64_t) * rows * p);
+    P->normals = calloc((size_t)(rows * p), sizeof(double));
+    P->offsets = malloc(sizeof(double) * rows);
+    P->distances = malloc(sizeof(double) * rows);
+    P->errors = calloc((size_t)rows, sizeof(double));
+    if (!P->vertices || !P->facets || !P->neighbors || !P->normals || !P->offsets || !P->distances ||
+        !P->errors)
+        return 0;
+    for (Py_ssize_t f = 0; f < rows; f++) P->offsets[f] = P->distances[f] = INFINITY;
+    return 1;
+}
+
+static void poly_free(Poly *P) {
+    free(P->vertices), free(P->facets), free(P->neighbors), free(P->normals), free(P->offsets);
+    free(P->distances), free(P->errors);
+}
+
+static int grow(void **array, size_t old_bytes, size_t new_bytes) {
+    void *grown = realloc(*array, new_bytes);
+    if (!grown) return 0;
+    memset((char *)grown + old_bytes, 0, new_bytes - old_bytes);
+    *array = grown;
+    return 1;
+}
+
+static int grow_facets(Poly *P) {
+    Py_ssize_t old = P->capacity, rows = 2 * old, p = P->p;
+    if (!grow((void **)&P->facets, sizeof(int64_t) * old * p, sizeof(int64_t) * rows * p) ||
+        !grow((void **)&P->neighbors, sizeof(int64_t) * old * p, sizeof(int64_t) * rows * p) ||
+        !grow((void **)&P->normals, sizeof(double) * old * p, sizeof(double) * rows * p) ||
+        !grow((void **)&P->offsets, sizeof(double) * old, sizeof(double) * rows) ||
+        !grow((void **)&P->distances, sizeof(double) * old, sizeof(double) * rows) ||
+        !grow((void **)&P->errors, sizeof(double) * old, sizeof(double) * rows))
+        return 0;
+    for (Py_ssize_t f = old; f < rows; f++) P->offsets[f] = P->distances[f] = INFINITY;
+    P->capacity = rows;
+    return 1;
+}
+
+/* Drop dead rows and renumber neighbours (graspopt.methods.polytope.InnerPolytope._compact). */
+static int compact(Poly *P, Py_ssize_t *n_facets) {
+    Py_ssize_t p = P->p, live = 0;
+    int64_t *renumber = malloc(sizeof(int64_t) * (P->n_slots > 0 ? P->n_slots : 1));
+    if (!renumber) return 0;
+    for (Py_ssize_t f = 0; f < P->n_slots; f++) renumber[f] = isfinite(P->offsets[f]) ? live++ : -1;
+    for (Py_ssize_t f = 0; f < P->n_slots; f++) {
+        Py_ssize_t to = renumber[f];
+        if (to < 0) continue;
+        for (Py_ssize_t k = 0; k < p; k++) {
+            P->facets[to * p + k] = P->facets[f * p + k];
+            P->neighbors[to * p + k] = renumber[P->neighbors[f * p + k]];
+            P->normals[to * p + k] = P->normals[f * p + k];
+        }
+        P->offsets[to] = P->offsets[f], P->distances[to] = P->distances[f];
+        P->errors[to] = P->errors[f];
+    }
+    for (Py_ssize_t f = live; f < P->n_slots; f++) {
+        for (Py_ssize_t k = 0; k < p; k++) P->normals[f * p + k] = 0.0;
+        P->offsets[f] = P->distances[f] = INFINITY;
+    }
+    P->n_slots = *n_facets = live;
+    free(renumber);
+    return 1;
+}
+
+/* The facets of the starting simplex: facet f omits vertex p - f (as
+ * graspopt.methods.polytope.simplex_facets lists them), and the facet across vertex v omits v. */
+static int simplex_polytope(Poly *P, const double *simplex) {
+    Py_ssize_t p = P->p;
+    double *interior = (double *)P->interior;
+    memcpy(P->vertices, simplex, sizeof(double) * (p + 1) * p);
+    P->n_vertices = p + 1;
+    for (Py_ssize_t k = 0; k < p; k++) {
+        interior[k] = 0.0;
+        for (Py_ssize_t v = 0; v <= p; v++) interior[k] += simplex[v * p + k];
+        interior[k] /= (double)(p + 1);
+    }
+    const double *Y[MAX_DIMENSION];
+    for (Py_ssize_t f = 0; f <= p; f++) {
+        Py_ssize_t omit = p - f, r = 0;
+        for (Py_ssize_t v = 0; v <= p; v++) {
+            if (v == omit) continue;
+            P->facets[f * p + r] = v;
+            Y[r++] = simplex + v * p;
+        }
+        for (Py_ssize_t j = 0; j < p; j++) P->neighbors[f * p + j] = p - P->facets[f * p + j];
+        if (!plane_through(p, Y, interior, P->normals + f * p, &P->offsets[f])) return 0;
+        P->distances[f] = metric_distance(p, P, P->normals + f * p, P->offsets[f]);
+    }
+    double scale = fmax(max_abs(simplex, (p + 1) * p), 1e-300);
+    for (Py_ssize_t f = 0; f <= p; f++) P->errors[f] = SOLVE_RTOL * scale;
+    P->n_slots = p + 1;
+    return 1;
+}
+
+/* The nearest live facet, kept in a binary heap of (distance, row) with lazy deletion: a popped row
+ * that has died since it was pushed is skipped. Ties go to the lower row, as argmin's first
+ * index does in the Python loop. */
+typedef struct {
+    double distance;
+    int64_t row;
+} Entry;
+
+typedef struct {
+    Entry *items;
+    Py_ssize_t size, room;
+} Heap;
+
+static int entry_less(Entry a, Entry b) {
+    return a.distance < b.distance || (a.distance == b.distance && a.row < b.row);
+}
+
+static int heap_push(Heap *H, double distance, int64_t row) {
+    if (H->size == H->room) {
+        Py_ssize_t room = H->room ? 2 * H->room : 256;
+        Entry *items = realloc(H->items, sizeof(Entry) * room);
+        if (!items) return 0;
+        H->items = items, H->room = room;
+    }
+    Py_ssize_t i = H->size++;
+    Entry e = {distance, row};
+    while (i > 0 && entry_less(e, H->items[(i - 1) / 2])) {
+        H->items[i] = H->items[(i - 1) / 2];
+        i = (i - 1) / 2;
+    }
+    H->items[i] = e;
+    return 1;
+}
+
+static void heap_pop(Heap *H) {
+    Entry last = H->items[--H->size];
+    Py_ssize_t i = 0;
+    for (;;) {
+        Py_ssize_t c = 2 * i + 1;
+        if (c >= H->size) break;
+        if (c + 1 < H->size && entry_less(H->items[c + 1], H->items[c])) c++;
+        if (!entry_less(H->items[c], last)) break;
+        H->items[i] = H->items[c];
+        i = c;
+    }
+    if (H->size > 0) H->items[i] = last;
+}
+
+/* The nearest live row (-1 if none). */
+static Py_ssize_t heap_nearest(Heap *H, const Poly *P) {
+    while (H->size > 0) {
+        Entry top = H->items[0];
+        if (isfinite(P->offsets[top.row]) && P->distances[top.row] == top.distance) return top.row;
+        heap_pop(H);
+    }
+    return -1;
+}
+
+static int heap_fill(Heap *H, const Poly *P, Py_ssize_t from) {
+    for (Py_ssize_t f = from; f < P->n_slots; f++)
+        if (isfinite(P->offsets[f]) && !heap_push(H, P->distances[f], f)) return 0;
+    return 1;
+}
+
+/* One grasp, the whole loop. `out->direction` must have room for p doubles. */
+static void solve_one(const WrenchSet *S, const double *metric, double tau, const Settings *cfg,
+                      Outcome *out) {
+    Py_ssize_t p = S->p;
+    double simplex[(MAX_DIMENSION + 1) * MAX_DIMENSION], interior[MAX_DIMENSION];
+    double u[MAX_DIMENSION], point[MAX_DIMENSION], y[MAX_DIMENSION];
+    double started = now(), deadline = started + cfg->time_limit;
+    out->lower = 0.0, out->upper = INFINITY, out->iterations = 0, out->vertices = 0, out->facets = 0;
+    out->seconds = 0.0;
+    if (!starting_simplex(S, metric, cfg, simplex, out->direction)) {
+        out->status = S_DEGENERATE, out->upper = 0.0, out->seconds = now() - started;
+        return;
+    }
+    Poly P;
+    Py_ssize_t rows = cfg->initial_rows > 4 * (p + 1) ? cfg->initial_rows : 4 * (p + 1);
+    Py_ssize_t vrows = rows / 8 > 2 * (p + 1) ? rows / 8 : 2 * (p + 1);
+    if (!poly_alloc(&P, p, rows, vrows)) {
+        poly_free(&P);
+        out->status = S_NO_MEMORY;
+        return;
+    }
+    P.metric = metric, P.interior = interior;
+    if (!simplex_polytope(&P, simplex)) {
+        poly_free(&P);
+        out->status = S_DEGENERATE, out->upper = 0.0;
+        return;
+    }
+    double scale = max_abs(simplex, (p + 1) * p);
+    Scratch scratch = {0};
+    Heap heap = {0};
+    Py_ssize_t n_facets = P.n_slots;
+    int status = S_MAX_ITERATIONS;
+    if (!heap_fill(&heap, &P, 0)) status = S_NO_MEMORY;
+    Py_ssize_t nearest = heap_nearest(&heap, &P);
+    { /* the direction of the first nearest facet, as the Python loop starts with */
+        double len = 0.0;
+        for (Py_ssize_t k = 0; k < p; k++) u[k] = P.normals[nearest * p + k] * metric[k], len += u[k] * u[k];
+        len = sqrt(len);
+        for (Py_ssize_t k = 0; k < p; k++) out->direction[k] = u[k] / len;
+    }
+    for (Py_ssize_t it = 1; it <= cfg->max_iterations && status != S_NO_MEMORY; it++) {
+        out->iterations = it;
+        Py_ssize_t f = nearest;
+        double len = 0.0;
+        for (Py_ssize_t k = 0; k < p; k++) u[k] = P.normals[f * p + k] * metric[k], len += u[k] * u[k];
+        len = sqrt(len);
+        for (Py_ssize_t k = 0; k < p; k++) u[k] /= len;
+        double distance = P.distances[f];
+        if (distance > out->lower) out->lower = distance;
+        double h = support_point(S, u, point);
+        if (h < out->upper) {
+            out->upper = h;
+            memcpy(out->direction, u, sizeof(double) * p);
+        }
+        if (out->upper <= tau) {
+            status = S_NOT_FORCE_CLOSURE;
+            break;
+        }
+        if (out->lower > 0 && out->upper - out->lower <= cfg->tol * out->upper) {
+            status = S_OPTIMAL;
+            break;
+        }
+        double size = 0.0, seed_beyond = -P.offsets[f];
+        for (Py_ssize_t k = 0; k < p; k++) {
+            y[k] = point[k] * metric[k];
+            seed_beyond += P.normals[f * p + k] * y[k];
+            if (fabs(y[k]) > size) size = fabs(y[k]);
+        }
+        if (seed_beyond <= cfg->noise_rtol * fmax(scale, 1.0)) {
+            status = S_OPTIMAL;
+            break;
+        }
+        if (P.n_vertices == P.vertex_capacity) {
+            if (!grow((void **)&P.vertices, sizeof(double) * P.vertex_capacity * p,
+                      sizeof(double) * 2 * P.vertex_capacity * p)) {
+                status = S_NO_MEMORY;
+                break;
+            }
+            P.vertex_capacity *= 2;
+        }
+        Py_ssize_t index = P.n_vertices;
+        memcpy(P.vertices + index * p, y, sizeof(double) * p);
+        double eps = cfg->visible_rtol * fmax(scale, size), step_scale = fmax(fmax(scale, size), 1e-300);
+        int step = TORN;
+        for (Py_ssize_t attempt = 0; attempt <= cfg->retries; attempt++) {
+            Py_ssize_t n_seen, n_new, first = P.n_slots;
+            while ((step = poly_step(&P, &scratch, index, f, eps, step_scale, &n_seen, &n_new)) == FULL)
+                if (!grow_facets(&P)) {
+                    step = NO_MEMORY;
+                    break;
+                }
+            if (step == OK) {
+                P.n_vertices++;
+                if (size > scale) scale = size;
+                P.n_slots += n_new;
+                n_facets += n_new - n_seen;
+                if (P.n_slots - n_facets > 2 * n_facets + 64) {
+                    if (!compact(&P, &n_facets)) {
+                        step = NO_MEMORY;
+                        break;
+                    }
+                    heap.size = 0;
+                    first = 0;
+                }
+                if (!heap_fill(&heap, &P, first)) step = NO_MEMORY;
+                nearest = heap_nearest(&heap, &P);
+                break;
+            }
+            if (step != TORN) break;
+            double next = eps * cfg->retry_factor, half = 0.5 * seed_beyond;
+            eps = next < half ? next : half;
+        }
+        if (step == NOT_SEEN) { /* (cannot be: the seed is beyond by more than eps) */
+            status = S_OPTIMAL;
+            break;
+        }
+        if (step != OK) {
+            status = step == NO_MEMORY ? S_NO_MEMORY : S_FALLBACK;
+            break;
+        }
+        if (now() > deadline) {
+            status = S_TIME_LIMIT;
+            break;
+        }
+    }
+    scratch_free(&scratch);
+    free(heap.items);
+    out->status = status, out->vertices = P.n_vertices, out->facets = n_facets;
+    out->seconds = now() - started;
+    poly_free(&P);
+}
+
+static PyObject *py_solve(PyObject *self, PyObject *args) {
+    PyObject *wo, *lo, *mo, *to, *so, *lowo, *upo, *dio, *ito, *vo, *fo, *seco;
+    Py_ssize_t n, m, max_iterations, retries, initial_rows;
+    int kind;
+    double tol, time_limit, rank_rtol, visible_rtol, noise_rtol, retry_factor;
+    (void)self;
+    if (!PyArg_ParseTuple(args, "OnniOOOddnddddnnOOOOOOOO", &wo, &n, &m, &kind, &lo, &mo, &to, &tol,
+                          &time_limit, &max_iterations, &rank_rtol, &visible_rtol, &noise_rtol,
+                          &retry_factor, &retries, &initial_rows, &so, &lowo, &upo, &dio, &ito, &vo,
+                          &fo, &seco))
+        return NULL;
+    Py_buffer wb = {0}, lb = {0}, mb = {0}, tb = {0}, sb = {0}, lowb = {0}, upb = {0}, dib = {0};
+    Py_buffer itb = {0}, vb = {0}, fb = {0}, secb = {0};
+    PyObject *result = NULL;
+    if (!get_buffer(mo, &mb, 'd', -1, 0, "metric")) goto done;
+    Py_ssize_t G = mb.shape[0], p = mb.shape[1];
+    if (!get_buffer(wo, &wb, 'd', p, 0, "wrenches") || !get_buffer(to, &tb, 'd', 0, 0, "tau") ||
+        !get_buffer(so, &sb, 'l', 0, 1, "status") || !get_buffer(lowo, &lowb, 'd', 0, 1, "lower") ||
+        !get_buffer(upo, &upb, 'd', 0, 1, "upper") || !get_buffer(dio, &dib, 'd', p, 1, "direction") ||
+        !get_buffer(ito, &itb, 'l', 0, 1, "iterations") || !get_buffer(vo, &vb, 'l', 0, 1, "vertices") ||
+        !get_buffer(fo, &fb, 'l', 0, 1, "facets") || !get_buffer(seco, &secb, 'd', 0, 1, "seconds"))
+        goto done;
+    if (kind == SET_WEIGHTED && !get_buffer(lo, &lb, 'd', n, 0, "limits")) goto done;
+    if (p < 2 || p > MAX_DIMENSION || n < 1 || m < 1 || wb.shape[0] != G * n * m ||
+        tb.shape[0] != G || sb.shape[0] != G || lowb.shape[0] != G || upb.shape[0] != G ||
+        dib.shape[0] != G || itb.shape[0] != G || vb.shape[0] != G || fb.shape[0] != G ||
+        secb.shape[0] != G ||
+        (kind == SET_WEIGHTED && lb.shape[0] != G) || kind < SET_L1 || kind > SET_WEIGHTED ||
+        max_iterations < 1 || !(time_limit > 0) || !(tol >= 0)) {
+        PyErr_SetString(PyExc_ValueError, "solve: inconsistent arrays or settings");
+        goto done;
+    }
+    Settings cfg = {tol, time_limit, rank_rtol, visible_rtol, noise_rtol, retry_factor,
+                    max_iterations, retries, initial_rows};
+    Py_BEGIN_ALLOW_THREADS
+    for (Py_ssize_t g = 0; g < G; g++) {
+        WrenchSet S = {n, m, p, (const double *)wb.buf + g * n * m * p, kind,
+                       kind == SET_WEIGHTED ? (const double *)lb.buf + g * n : NULL};
+        Outcome out = {0};
+        out.direction = (double *)dib.buf + g * p;
+        solve_one(&S, (const double *)mb.buf + g * p, ((const double *)tb.buf)[g], &cfg, &out);
+        ((int64_t *)sb.buf)[g] = out.status;
+        ((double *)lowb.buf)[g] = out.lower;
+        ((double *)upb.buf)[g] = out.upper;
+        ((int64_t *)itb.buf)[g] = out.iterations;
+        ((int64_t *)vb.buf)[g] = out.vertices;
+        ((int64_t *)fb.buf)[g] = out.facets;
+        ((double *)secb.buf)[g] = out.seconds;
+    }
+    Py_END_ALLOW_THREADS
+    Py_INCREF(Py_None);
+    result = Py_None;
+done:
+    release(&wb), release(&lb), release(&mb), release(&tb), release(&sb), release(&lowb);
+    release(&upb), release(&dib), release(&itb), release(&vb), release(&fb), release(&secb);
+    return result;
+}
+
+static PyObject *py_vertex_limit(PyObject *self, PyObject *arg) {
+    (void)self;
+    Py_ssize_t p = PyLong_AsSsize_t(arg);
+    if (p == -1 && PyErr_Occurred()) return NULL;
+    return PyLong_FromLongLong(vertex_limit(p));
+}
+
+static PyMethodDef methods[] = {
+    {"step", py_step, METH_VARARGS,
+     "step(vertices, facets, neighbors, normals, offsets, distances, interior, metric, n_slots, "
+     "index, seed, eps) -> (status, seen, new, nearest)\n\nOne beneath-beyond step in place; see "
+     "graspopt.methods.polytope_step.step_numpy for the contract."},
+    {"solve", py_solve, METH_VARARGS,
+     "solve(wrenches, n, m, kind, limits, metric, tau, tol, time_limit, max_iterations, rank_rtol, "
+     "visible_rtol, noise_rtol, retry_factor, retries, initial_rows, status, lower, upper, "
+     "direction, iterations, vertices, facets, seconds) -> None\n\nThe exact method for a batch of grasps "
+     "(outputs written in place); see graspopt.methods.compiled."},
+    {"vertex_limit", py_vertex_limit, METH_O,
+     "vertex_limit(p) -> int: vertex indices below it fit a sub-ridge key (0: no limit)."},
+    {NULL, NULL, 0, NULL},
+};
+
+static struct PyModuleDef module = {
+    PyModuleDef_HEAD_INIT, "_exact", "graspopt's exact method, compiled.", -1, methods,
+    NULL, NULL, NULL, NULL,
+};
+
+PyMODINIT_FUNC PyInit__exact(void) {
+    PyObject *m = PyModule_Create(&module);
+    if (!m) return NULL;
+    struct { const char *name; long value; } ints[] = {
+        {"OK", OK}, {"NOT_SEEN", NOT_SEEN}, {"TORN", TORN}, {"FULL", FULL},
+        {"TOO_MANY_VERTICES", TOO_MANY_VERTICES}, {"MAX_DIMENSION", MAX_DIMENSION},
+        {"SOLVE_OPTIMAL", S_OPTIMAL}, {"SOLVE_NOT_FORCE_CLOSURE", S_NOT_FORCE_CLOSURE},
+        {"SOLVE_DEGENERATE", S_DEGENERATE}, {"SOLVE_MAX_ITERATIONS", S_MAX_ITERATIONS},
+        {"SOLVE_TIME_LIMIT", S_TIME_LIMIT}, {"SOLVE_FALLBACK", S_FALLBACK},
+        {"SOLVE_NO_MEMORY", S_NO_MEMORY}, {"SET_L1", SET_L1}, {"SET_LINF", SET_LINF},
+        {"SET_WEIGHTED", SET_WEIGHTED}, {"CONTRACT", 2},
+    };
+    for (size_t k = 0; k < sizeof(ints) / sizeof(ints[0]); k++)
+        if (PyModule_AddIntConstant(m, ints[k].name, ints[k].value)) {
+            Py_DECREF(m);
+            return NULL;
+        }
+    if (PyModule_AddObject(m, "FLAT_RTOL", PyFloat_FromDouble(FLAT_RTOL))) {
+        Py_DECREF(m);
+        return NULL;
+    }
+    return m;
+}

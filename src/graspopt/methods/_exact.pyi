@@ -1,0 +1,68 @@
+"""Type stub of the compiled exact method (``_exact.c``); the contracts are in ``polytope_step``
+(``step``) and ``compiled`` (``solve``)."""
+
+import numpy as np
+from numpy.typing import NDArray
+
+OK: int
+NOT_SEEN: int
+TORN: int
+FULL: int
+TOO_MANY_VERTICES: int
+MAX_DIMENSION: int
+FLAT_RTOL: float
+CONTRACT: int
+SOLVE_OPTIMAL: int
+SOLVE_NOT_FORCE_CLOSURE: int
+SOLVE_DEGENERATE: int
+SOLVE_MAX_ITERATIONS: int
+SOLVE_TIME_LIMIT: int
+SOLVE_FALLBACK: int
+SOLVE_NO_MEMORY: int
+SET_L1: int
+SET_LINF: int
+SET_WEIGHTED: int
+
+def step(
+    vertices: NDArray[np.float64],
+    facets: NDArray[np.int64],
+    neighbors: NDArray[np.int64],
+    normals: NDArray[np.float64],
+    offsets: NDArray[np.float64],
+    distances: NDArray[np.float64],
+    interior: NDArray[np.float64],
+    metric: NDArray[np.float64],
+    n_slots: int,
+    index: int,
+    seed: int,
+    eps: float,
+    /,
+) -> tuple[int, int, int, int]: ...
+def solve(
+    wrenches: NDArray[np.float64],
+    n: int,
+    m: int,
+    kind: int,
+    limits: NDArray[np.float64] | None,
+    metric: NDArray[np.float64],
+    tau: NDArray[np.float64],
+    tol: float,
+    time_limit: float,
+    max_iterations: int,
+    rank_rtol: float,
+    visible_rtol: float,
+    noise_rtol: float,
+    retry_factor: float,
+    retries: int,
+    initial_rows: int,
+    status: NDArray[np.int64],
+    lower: NDArray[np.float64],
+    upper: NDArray[np.float64],
+    direction: NDArray[np.float64],
+    iterations: NDArray[np.int64],
+    vertices: NDArray[np.int64],
+    facets: NDArray[np.int64],
+    seconds: NDArray[np.float64],
+    /,
+) -> None: ...
+def vertex_limit(p: int, /) -> int: ...
