@@ -12,13 +12,21 @@ from graspopt.methods.polytope import InnerPolytope
 from graspopt.methods.polytope_step import KERNELS, checked_step, step_numpy
 from tolerances import KERNEL_RTOL
 
-compiled = pytest.importorskip("graspopt.methods._polytope_step")
+compiled = pytest.importorskip("graspopt.methods._exact")
 
 
 def test_the_compiled_module_exports_the_twins_constants() -> None:
     for name in ("OK", "NOT_SEEN", "TORN", "FULL", "TOO_MANY_VERTICES", "MAX_DIMENSION"):
         assert getattr(compiled, name) == getattr(polytope_step, name), name
-    assert compiled.FLAT_RTOL == polytope_step.FLAT_RTOL
+    for name in ("FLAT_RTOL", "ROUNDING", "PLANE_RTOL", "SOLVE_RTOL"):
+        assert getattr(compiled, name) == getattr(polytope_step, name), name
+
+
+def test_the_compiled_loop_statuses_are_named() -> None:
+    from graspopt.methods.compiled import STATUS_NAMES
+
+    codes = {name: getattr(compiled, f"SOLVE_{name.upper()}") for name in STATUS_NAMES}
+    assert [codes[name] for name in STATUS_NAMES] == list(range(len(STATUS_NAMES)))
 
 
 @pytest.mark.parametrize("p", range(2, polytope_step.MAX_DIMENSION + 1))
@@ -31,11 +39,21 @@ def _simplex_polytope(p: int = 3) -> InnerPolytope:
 
 
 def _arrays(poly: InnerPolytope) -> list[np.ndarray]:
-    return [poly._vertices, poly._facets, poly._neighbors, poly._normals, poly._offsets]
+    return [
+        poly._vertices,
+        poly._facets,
+        poly._neighbors,
+        poly._normals,
+        poly._offsets,
+        poly._distances,
+        poly._errors,
+        poly.interior,
+        poly.metric,
+    ]
 
 
 def _call(kernel: str, arrays: list[np.ndarray], n_slots: int, index: int, seed: int) -> object:
-    return KERNELS[kernel](*arrays, n_slots, index, seed, 1e-12)
+    return KERNELS[kernel](*arrays, n_slots, index, seed, 1e-12, 1.0)
 
 
 @pytest.mark.parametrize(
@@ -52,7 +70,7 @@ def test_both_guards_refuse_bad_arrays(position: int, wrong: object) -> None:
     poly = _simplex_polytope()
     arrays = _arrays(poly)
     arrays[position] = wrong(arrays[position])  # type: ignore[operator]
-    args = (poly.n_slots, poly.n_vertices - 1, -1, 1e-12)
+    args = (poly.n_slots, poly.n_vertices - 1, -1, 1e-12, 1.0)
     with pytest.raises(ValueError):
         compiled.step(*arrays, *args)
     with pytest.raises(ValueError):
@@ -65,9 +83,9 @@ def test_a_read_only_array_is_refused() -> None:
     arrays[3] = arrays[3].copy()
     arrays[3].setflags(write=False)
     with pytest.raises((ValueError, BufferError)):
-        compiled.step(*arrays, poly.n_slots, 0, -1, 0.0)
+        compiled.step(*arrays, poly.n_slots, 0, -1, 0.0, 1.0)
     with pytest.raises(ValueError, match="read-only"):
-        checked_step(step_numpy, *arrays, poly.n_slots, 0, -1, 0.0)
+        checked_step(step_numpy, *arrays, poly.n_slots, 0, -1, 0.0, 1.0)
 
 
 @pytest.mark.parametrize("kernel", sorted(KERNELS))
@@ -92,9 +110,9 @@ def test_both_refuse_inconsistent_arguments(n_slots: int, index: int, seed: int)
     capacity = arrays[4].shape[0]
     n = capacity + 1 if n_slots == 5 else n_slots
     with pytest.raises(ValueError):
-        compiled.step(*arrays, n, index, seed, 0.0)
+        compiled.step(*arrays, n, index, seed, 0.0, 1.0)
     with pytest.raises(ValueError):
-        checked_step(step_numpy, *arrays, n, index, seed, 0.0)
+        checked_step(step_numpy, *arrays, n, index, seed, 0.0, 1.0)
 
 
 DEGENERATE_POINTS = {
@@ -133,9 +151,10 @@ def test_the_twins_agree_on_degenerate_points(name: str, seeded: bool) -> None:
 
 
 @pytest.mark.parametrize("kernel", sorted(KERNELS))
-def test_a_result_says_which_kernel_ran(kernel: str, monkeypatch: pytest.MonkeyPatch) -> None:
-    from graspopt.methods import polytope
-
-    monkeypatch.setattr(polytope, "DEFAULT_KERNEL", kernel)
-    result = graspopt.quality(graspopt.examples.sphere_tetrahedron(), "l1")
+def test_a_result_says_which_kernel_and_loop_ran(kernel: str) -> None:
+    result = graspopt.quality(graspopt.examples.sphere_tetrahedron(), "l1", kernel=kernel)
     assert result.details["kernel"] == kernel
+    assert result.details["loop"] == ("compiled" if kernel == "compiled" else "python")
+    cones = graspopt.examples.sphere_tetrahedron().replace(cone="exact")  # (no compiled loop)
+    curved = graspopt.quality(cones, "l1", kernel=kernel)
+    assert curved.details["kernel"] == kernel and curved.details["loop"] == "python"

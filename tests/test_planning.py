@@ -23,7 +23,7 @@ from graspopt import (
 )
 from graspopt.planning import as_planar_object, sweep_orientations
 from graspopt.planning.sweep import critical_orientations, features_at
-from tolerances import CLOSED_FORM, GEOMETRY, INVARIANCE, ORDERING, SYMMETRY
+from tolerances import CLOSED_FORM, GEOMETRY, INVARIANCE, ORDERING, ROUNDING, SYMMETRY
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 RECT = [(0.0, 0.0), (2.0, 0.0), (2.0, 1.0), (0.0, 1.0)]
@@ -502,7 +502,10 @@ def test_plan_is_sorted_and_each_quality_is_reproducible() -> None:
         points = np.vstack([contact.points for contact in c.contacts])
         assert np.array_equal(c.grasp.points, points)
         again = graspopt.quality(c.grasp, "l1", method="hull").value
-        assert again == c.value and c.quality.norm == "l1"
+        # (planned in the local frame, re-evaluated in the user's: equal to rounding)
+        assert (
+            again == pytest.approx(c.value, rel=ROUNDING, abs=ROUNDING) and c.quality.norm == "l1"
+        )
         assert 0.0 <= c.orientation < result.gripper.period + 1e-12
     data = json.loads(json.dumps(result.to_dict()))
     assert data["best"] == 0 and len(data["candidates"]) == len(result.candidates)

@@ -10,7 +10,7 @@ from scipy.spatial import ConvexHull
 
 from graspopt.methods import polytope
 from graspopt.methods.polytope import InnerPolytope
-from graspopt.methods.polytope_step import KERNELS, NOT_SEEN, step_numpy
+from graspopt.methods.polytope_step import KERNELS, NOT_SEEN, planes_through, step_numpy
 from tolerances import PLANE
 
 KERNEL_NAMES = sorted(KERNELS)
@@ -102,6 +102,20 @@ def test_a_point_inside_changes_nothing(kernel: str) -> None:
     assert np.array_equal(poly.offsets, before[2])
 
 
+def _step_arrays(poly: InnerPolytope) -> tuple[np.ndarray, ...]:
+    return (
+        poly._vertices,
+        poly._facets,
+        poly._neighbors,
+        poly._normals,
+        poly._offsets,
+        poly._distances,
+        poly._errors,
+        poly.interior,
+        poly.metric,
+    )
+
+
 @pytest.mark.parametrize("kernel", KERNEL_NAMES)
 def test_the_seen_region_grows_only_from_the_seed(kernel: str) -> None:
     """A facet beyond which x lies, but not connected to the seed through seen facets, is not
@@ -110,27 +124,18 @@ def test_the_seen_region_grows_only_from_the_seed(kernel: str) -> None:
     x = np.array([1.0, 1.0, 1.0])  # sees only the facet x + y + z = 1
     beyond = poly.normals @ x - poly.offsets
     seed = int(np.argmax(beyond))
-    args = (poly._vertices, poly._facets, poly._neighbors, poly._normals, poly._offsets)
     poly._vertices[poly.n_vertices] = x
-    status, seen, new, nearest = KERNELS[kernel](*args, poly.n_slots, poly.n_vertices, seed, 0.0)
+    status, seen, new, nearest = KERNELS[kernel](
+        *_step_arrays(poly), poly.n_slots, poly.n_vertices, seed, 0.0, 1.0
+    )
     assert (status, seen, new) == (0, 1, 3)
-    assert nearest == int(np.argmin(poly._offsets[: poly.n_slots + new]))
+    assert nearest == int(np.argmin(poly._distances[: poly.n_slots + new]))
 
 
 def test_numpy_kernel_reports_an_unseen_seed() -> None:
     poly = InnerPolytope(np.vstack([np.zeros(3), np.eye(3)]), kernel="numpy")
     poly._vertices[poly.n_vertices] = poly.interior
-    status = step_numpy(
-        poly._vertices,
-        poly._facets,
-        poly._neighbors,
-        poly._normals,
-        poly._offsets,
-        poly.n_slots,
-        poly.n_vertices,
-        0,
-        0.0,
-    )
+    status = step_numpy(*_step_arrays(poly), poly.n_slots, poly.n_vertices, 0, 0.0, 1.0)
     assert status == (NOT_SEEN, 0, 0, -1)
 
 
@@ -142,14 +147,18 @@ def test_the_compiled_kernel_was_built() -> None:
     assert "compiled" in KERNELS and polytope.DEFAULT_KERNEL == "compiled"
 
 
-def test_simplex_planes_agree_with_the_general_facet_planes() -> None:
+def test_planes_through_pass_through_their_vertices_and_face_outwards() -> None:
     rng = np.random.default_rng(5)
     for p in (3, 6):
         simplex = rng.normal(size=(p + 1, p))
-        planes = polytope.simplex_planes(simplex)
+        interior = simplex.mean(axis=0)
+        facets = polytope.simplex_facets(p)
+        planes = planes_through(simplex[facets], interior)
         assert planes is not None
-        general = polytope.facet_planes(simplex, polytope.simplex_facets(p), simplex.mean(axis=0))
-        assert np.allclose(planes[0], general[0]) and np.allclose(planes[1], general[1])
+        normals, offsets = planes
+        on_plane = np.einsum("fkp,fp->fk", simplex[facets], normals) - offsets[:, None]
+        assert np.abs(on_plane).max() <= PLANE
+        assert np.all(normals @ interior < offsets)  # the interior point is inside every facet
         flat = simplex.copy()
         flat[-1] = flat[0] + 1e-15  # two vertices in one place
-        assert polytope.simplex_planes(flat) is None
+        assert planes_through(flat[facets], flat.mean(axis=0)) is None

@@ -107,3 +107,6 @@ CERTIFIED = Tolerance(
 CLOSURE_DISTANCE = Tolerance("distance to force closure against the facet computation", 1e-8, 1e-9)
 DISTANCE_BRACKET = 1e-8
 """Largest ``distance - lower`` of a ClosureDistance reported ``"optimal"`` (times the wrench scale)."""
+
+ROUNDING = 1e-14
+"""Two computations of one number that differ only in the order of floating-point operations."""

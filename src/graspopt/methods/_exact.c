@@ -1137,16 +1137,21 @@ PyMODINIT_FUNC PyInit__exact(void) {
         {"SOLVE_DEGENERATE", S_DEGENERATE}, {"SOLVE_MAX_ITERATIONS", S_MAX_ITERATIONS},
         {"SOLVE_TIME_LIMIT", S_TIME_LIMIT}, {"SOLVE_FALLBACK", S_FALLBACK},
         {"SOLVE_NO_MEMORY", S_NO_MEMORY}, {"SET_L1", SET_L1}, {"SET_LINF", SET_LINF},
-        {"SET_WEIGHTED", SET_WEIGHTED}, {"CONTRACT", 2},
+        {"SET_WEIGHTED", SET_WEIGHTED},
     };
     for (size_t k = 0; k < sizeof(ints) / sizeof(ints[0]); k++)
         if (PyModule_AddIntConstant(m, ints[k].name, ints[k].value)) {
             Py_DECREF(m);
             return NULL;
         }
-    if (PyModule_AddObject(m, "FLAT_RTOL", PyFloat_FromDouble(FLAT_RTOL))) {
-        Py_DECREF(m);
-        return NULL;
-    }
+    struct { const char *name; double value; } floats[] = {
+        {"FLAT_RTOL", FLAT_RTOL}, {"ROUNDING", ROUNDING}, {"PLANE_RTOL", PLANE_RTOL},
+        {"SOLVE_RTOL", SOLVE_RTOL},
+    };
+    for (size_t k = 0; k < sizeof(floats) / sizeof(floats[0]); k++)
+        if (PyModule_AddObject(m, floats[k].name, PyFloat_FromDouble(floats[k].value))) {
+            Py_DECREF(m);
+            return NULL;
+        }
     return m;
 }

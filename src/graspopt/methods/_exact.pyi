@@ -11,7 +11,9 @@ FULL: int
 TOO_MANY_VERTICES: int
 MAX_DIMENSION: int
 FLAT_RTOL: float
-CONTRACT: int
+ROUNDING: float
+PLANE_RTOL: float
+SOLVE_RTOL: float
 SOLVE_OPTIMAL: int
 SOLVE_NOT_FORCE_CLOSURE: int
 SOLVE_DEGENERATE: int
@@ -30,12 +32,14 @@ def step(
     normals: NDArray[np.float64],
     offsets: NDArray[np.float64],
     distances: NDArray[np.float64],
+    errors: NDArray[np.float64],
     interior: NDArray[np.float64],
     metric: NDArray[np.float64],
     n_slots: int,
     index: int,
     seed: int,
     eps: float,
+    scale: float,
     /,
 ) -> tuple[int, int, int, int]: ...
 def solve(

@@ -1,0 +1,204 @@
+"""Certified means certified: the exact method's bracket, verdicts and statuses under hostile input
+(the examples of issue 11 are regression tests here), and the compiled loop against the Python one."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import graspopt
+from graspopt import Grasp, InvalidGraspError, quality
+from graspopt.core import L1, LInf
+from graspopt.methods import STATUSES, exact
+from graspopt.methods.compiled import handles, solve_compiled
+from suites import accuracy_suite
+from tolerances import CLOSED_FORM, EXACT_VS_HULL, INVARIANCE, ROUNDING
+
+V = np.array([[1, 1, 1], [1, -1, -1], [-1, 1, -1], [-1, -1, 1]]) / np.sqrt(3)
+"""The sphere-tetrahedron contacts of the issue's examples."""
+
+
+def tetrahedron(**options: object) -> Grasp:
+    return Grasp(V, -V, **options)  # type: ignore[arg-type]
+
+
+def assert_sound(r: graspopt.QualityResult) -> None:
+    assert r.lower <= r.value <= r.upper, r
+    assert r.status in STATUSES or r.method != "exact", r.status
+    if r.force_closure is True:
+        assert r.lower > r.details["tau"]
+    if r.force_closure is False:
+        assert r.value == 0.0 and r.lower == 0.0
+
+
+def test_a_near_duplicate_contact_keeps_the_bracket() -> None:
+    duplicate = Grasp(np.vstack([V, V[2] + 1e-12]), np.vstack([-V, -V[2]]))
+    r = quality(duplicate, "l1")
+    assert_sound(r)
+    assert r.status == "optimal" and r.force_closure is True
+    EXACT_VS_HULL.assert_close(r.value, quality(tetrahedron(), "l1").value, "Q1 with a duplicate")
+    EXACT_VS_HULL.assert_close(r.value, quality(duplicate, "l1", "hull").value, "against the hull")
+
+
+def test_the_hull_reference_survives_near_duplicates() -> None:
+    duplicate = Grasp(np.vstack([V, V[0] + 1e-13]), np.vstack([-V, -V[0]]))
+    r = quality(duplicate, "l1", "hull")
+    assert r.status == "optimal" and r.force_closure is True
+    EXACT_VS_HULL.assert_close(r.value, quality(duplicate, "l1").value, "hull with a duplicate")
+
+
+def test_a_tighter_tolerance_never_loses_a_bound() -> None:
+    cones = tetrahedron(cone="exact")
+    loose, tight = quality(cones, "l1", tol=1e-11), quality(cones, "l1", tol=1e-12)
+    for r in (loose, tight):
+        assert_sound(r)
+        assert r.force_closure is True and r.seconds < exact.TIME_LIMIT + 1.0
+    assert tight.lower >= loose.lower and tight.upper <= loose.upper
+
+
+def test_a_tiny_but_certain_quality_is_force_closure_and_fast() -> None:
+    r = quality(tetrahedron(mu=1e-10), "linf")
+    assert_sound(r)
+    assert r.status == "optimal" and r.force_closure is True and r.lower > 2e-10
+    assert r.iterations < 1_000
+
+
+@pytest.mark.parametrize("solver", ["cvxpy:SCS", "osqp", "cvxpy:ECOS", "cvxpy:OSQP"])
+def test_an_inexact_solver_gives_an_ordered_uncertified_bracket(solver: str) -> None:
+    if solver not in graspopt.available_solvers():
+        pytest.skip(f"{solver} is not installed")
+    r = quality(tetrahedron(), "l1", solver=solver)
+    assert r.lower <= r.upper and not r.certified
+    assert quality(tetrahedron(), "l1").certified
+
+
+def test_contacts_far_out_with_the_same_weight_cannot_lower_q() -> None:
+    values = [quality(Grasp(V * s, -V), "l1") for s in (1e10, 1e12)]
+    for r in values:
+        assert_sound(r)
+        assert r.status == "optimal" and r.force_closure is True
+    assert values[1].value >= values[0].value * (1 - 1e-9)
+
+
+@pytest.mark.parametrize("scale", [1e-12, 1e-6, 1e6, 1e12])
+@pytest.mark.parametrize("norm", ["l1", "linf"])
+def test_q_is_invariant_under_scaling_with_lambda_scaled_to_match(scale: float, norm: str) -> None:
+    rng = np.random.default_rng(3)
+    base = Grasp(rng.normal(size=(5, 3)), rng.normal(size=(5, 3)) - 0.5, mu=0.7, lam=0.8)
+    scaled = base.replace(points=base.points * scale, lam=base.lam / scale**2)
+    INVARIANCE.assert_close(quality(scaled, norm).value, quality(base, norm).value, "scaled")
+
+
+def test_huge_friction_and_torsion_do_not_make_a_set_degenerate() -> None:
+    pair = Grasp([[1, 0], [-1, 0]], [[-1, 0.3], [1, 0.3]])
+    q = [quality(pair.replace(mu=mu), "l1") for mu in (1e8, 1e10)]
+    assert all(r.force_closure is True for r in q) and q[1].value >= q[0].value * (1 - 1e-9)
+    soft = tetrahedron(contact="soft", cone="exact", mu=0.5, torsion=1.0)
+    s = [quality(soft.replace(torsion=t), "l1") for t in (1e8, 1e10)]
+    assert all(r.force_closure is True for r in s) and s[1].value >= s[0].value * (1 - 1e-6)
+
+
+def test_huge_normals_are_normalised_not_zeroed() -> None:
+    CLOSED_FORM.assert_close(
+        quality(Grasp(V, -V * 1e155), "l1").value, quality(tetrahedron(), "l1").value, "1e155"
+    )
+
+
+def near_boundary_pair(gap: float, mu: float = 0.5) -> Grasp:
+    """A planar antipodal pair whose normals sit ``gap`` (in tan) inside the friction cones."""
+    theta = np.arctan(mu - gap)
+    normals = [[-np.cos(theta), np.sin(theta)], [np.cos(theta), np.sin(theta)]]
+    return Grasp([[1, 0], [-1, 0]], normals, mu=mu)
+
+
+@pytest.mark.parametrize("gap", [1e-12, 1e-10, 5e-10, 1e-8, 1e-6])
+def test_every_entry_point_gives_one_verdict_near_the_boundary(gap: float) -> None:
+    g = near_boundary_pair(gap)
+    l1, linf = quality(g, "l1"), quality(g, "linf")
+    for r in (l1, linf):
+        assert_sound(r)
+    assert l1.force_closure == linf.force_closure == graspopt.force_closure(g)
+    assert quality(g, "l1", "hull").force_closure == l1.force_closure
+
+
+@pytest.mark.parametrize(
+    "options",
+    [
+        {"tol": 1.5},
+        {"tol": math.inf},
+        {"tol": math.nan},
+        {"tol": -1e-3},
+        {"tol": "x"},
+        {"max_iterations": 0},
+        {"max_iterations": None},
+        {"max_iterations": 2.5},
+        {"max_iterations": True},
+        {"time_limit": 0},
+        {"time_limit": "soon"},
+        {"kernel": "fortran"},
+    ],
+)
+def test_bad_options_are_refused_by_name(options: dict[str, object]) -> None:
+    name = next(iter(options))
+    with pytest.raises(InvalidGraspError, match=name):
+        quality(tetrahedron(), "l1", **options)
+
+
+@pytest.mark.parametrize("limit", [0, -5, 2.5, None])
+def test_the_hull_limit_is_validated(limit: object) -> None:
+    with pytest.raises(InvalidGraspError, match="limit"):
+        quality(tetrahedron(), "l1", "hull", limit=limit)
+
+
+def test_the_hull_limit_applies_to_l1_too() -> None:
+    with pytest.raises(graspopt.ProblemTooLargeError, match="HULL_POINT_LIMIT"):
+        quality(tetrahedron(), "l1", "hull", limit=10)
+
+
+def test_a_time_limit_ends_the_run_with_a_certified_bracket() -> None:
+    rng = np.random.default_rng(4)
+    g = Grasp(rng.normal(size=(12, 3)), rng.normal(size=(12, 3)), mu=0.6, edges=16)
+    full = quality(g, "linf")
+    for kernel in ("compiled", "numpy"):
+        cut = quality(g, "linf", time_limit=1e-4, kernel=kernel)
+        assert cut.status == "time_limit" and cut.iterations < full.iterations
+        assert cut.lower <= full.value * (1 + 1e-12) and cut.upper >= full.value * (1 - 1e-12)
+
+
+def test_statuses_are_all_listed_and_the_bracket_is_sound_on_the_suite() -> None:
+    seen = set()
+    for _, g, norm in accuracy_suite(31, 200):
+        r = quality(g, norm)
+        assert_sound(r)
+        seen.add(r.status)
+    assert seen <= set(STATUSES) and {"optimal", "not_force_closure", "degenerate"} <= seen
+
+
+@pytest.mark.skipif(not handles(tetrahedron(), L1()), reason="the compiled loop was not built")
+def test_the_compiled_loop_agrees_with_the_python_loop() -> None:
+    """Same values to rounding, same statuses and verdicts, on the accuracy suite."""
+    grasps = list(accuracy_suite(37, 300))
+    for norm, force_set in (("l1", L1()), ("linf", LInf())):
+        chosen = [g for _, g, n in grasps if n == norm]
+        batch = solve_compiled(chosen, force_set)
+        for g, c in zip(chosen, batch, strict=True):
+            py = exact.exact_quality(g, force_set, kernel="numpy")
+            assert c.status == py.status and c.force_closure == py.force_closure, (c, py)
+            assert c.value == pytest.approx(py.value, rel=1e3 * ROUNDING, abs=1e-14)
+            assert c.details["loop"] == "compiled"
+
+
+@pytest.mark.skipif(not handles(tetrahedron(), L1()), reason="the compiled loop was not built")
+def test_a_batch_of_mixed_shapes_comes_back_in_order() -> None:
+    rng = np.random.default_rng(8)
+    grasps = [
+        Grasp(rng.normal(size=(n, d)), rng.normal(size=(n, d)), mu=0.6, edges=m)
+        for n, d, m in [(4, 3, 8), (3, 2, 8), (5, 3, 6), (4, 3, 8), (3, 2, 8)]
+    ]
+    batch = solve_compiled(grasps, L1())
+    for g, r in zip(grasps, batch, strict=True):
+        assert r.value == pytest.approx(
+            quality(g, "l1", kernel="numpy").value, rel=1e-12, abs=1e-14
+        )
