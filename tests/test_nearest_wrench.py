@@ -129,3 +129,77 @@ def test_bad_inputs_are_typed_errors() -> None:
         closure_distance(g, graspopt.Weighted([1.0, 2.0]))
     with pytest.raises(SolverError, match="second-order cones"):
         closure_distance(g.replace(cone="exact"), "l1", "osqp")
+
+
+# -- the signed quality -------------------------------------------------------------------------
+
+
+def test_signed_quality_is_q_or_minus_the_distance() -> None:
+    from graspopt.methods.signed import signed_quality
+
+    seen = {True: 0, False: 0}
+    for _, g in study.suite("spatial-4x8", count=3):
+        for norm in ("l1", "linf"):
+            plain = graspopt.quality(g, norm)
+            r = signed_quality(g, norm)
+            r.check()
+            seen[plain.force_closure] += 1
+            if plain.force_closure:
+                assert (r.value, r.lower, r.upper, r.status) == (
+                    plain.value,
+                    plain.lower,
+                    plain.upper,
+                    plain.status,
+                )  # unchanged
+                continue
+            ref = hull_distance(zero_less_points(g, norm)) if norm == "l1" else None
+            d = closure_distance(g, norm)
+            assert r.value == -d.distance and r.upper == -d.lower and r.force_closure is False
+            if ref is not None:
+                CLOSURE_DISTANCE.assert_close(-r.value, ref, "signed quality against the facets")
+            assert r.details["closure_distance"].distance == d.distance
+            if r.worst_direction is not None and d.separating_normal is not None:
+                # no achievable wrench has a positive component along the worst direction
+                assert np.max(primitive_wrenches(g).reshape(-1, 6) @ r.worst_direction) < 0
+    assert seen[True] and seen[False]
+
+
+def test_quality_signed_keyword_on_every_method() -> None:
+    g = Grasp([[1, 0], [0.8, 0.6]], [[-1, 0], [-0.8, -0.6]], mu=0.2)  # two fingers on one side
+    ref = hull_distance(zero_less_points(g, "l1"))
+    for method in ("exact", "hull", "sampled"):
+        r = graspopt.quality(g, "l1", method=method, signed=True)
+        CLOSURE_DISTANCE.assert_close(-r.value, ref, f"signed {method}")
+        assert graspopt.quality(g, "l1", method=method).value == 0.0
+    fc = Grasp([[1, 0], [-1, 0]], [[-1, 0], [1, 0]], mu=0.5)
+    a, b = graspopt.quality(fc, signed=True), graspopt.quality(fc)
+    assert (a.value, a.force_closure) == (b.value, b.force_closure) and a.value > 0
+
+
+def test_a_grasp_that_touches_the_origin_has_signed_quality_plus_zero() -> None:
+    g = Grasp([[1, 0], [-1, 0]], [[-1, 0], [1, 0]], mu=0.0)  # frictionless pair: balances, no FC
+    r = graspopt.quality(g, "l1", signed=True)
+    assert r.value == 0.0 and np.copysign(1.0, r.value) == 1.0 and not r.force_closure
+
+
+def test_an_undecided_result_keeps_its_zero() -> None:
+    from graspopt.methods.signed import signed_result
+
+    g = Grasp([[1, 0], [0.8, 0.6]], [[-1, 0], [-0.8, -0.6]], mu=0.2)
+    undecided = graspopt.QualityResult(0.0, 0.0, 0.1, False, "l1", "exact", status="max_iterations")
+    assert signed_result(undecided, g, graspopt.L1()) is undecided
+
+
+def test_signed_quality_needs_a_set_with_a_distance() -> None:
+    g = Grasp([[1, 0], [0.8, 0.6]], [[-1, 0], [-0.8, -0.6]], mu=0.2)
+    with pytest.raises(InvalidGraspError, match="L1, L∞ and Weighted"):
+        graspopt.quality(g, graspopt.Polyhedral([[1, 1]], [1.0]), signed=True)
+
+
+def test_distance_agrees_with_the_validation_nnls_reference() -> None:
+    """A third method: the nearest point by non-negative least squares (research.conventions)."""
+    from graspopt.research.conventions.point_sets import outside_distance
+
+    for _, g in study.suite("spatial-4x8", count=2):
+        d, _ = outside_distance(zero_less_points(g, "l1"))
+        CLOSURE_DISTANCE.assert_close(closure_distance(g, "l1").distance, d, "against NNLS")

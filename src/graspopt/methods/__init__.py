@@ -9,7 +9,9 @@ method      what                                                         answer
 =========== ============================================================ =====================
 
 :func:`quality` evaluates one grasp, :func:`quality_many` many; both return data
-(:class:`QualityResult`, :class:`QualityBatch`).
+(:class:`QualityResult`, :class:`QualityBatch`). :func:`signed_quality` (also
+``quality(..., signed=True)``) reports a grasp that misses force closure with minus the distance
+by which it misses (:mod:`.signed`).
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ from .exact import STATUSES, exact_quality
 from .hull import HULL_POINT_LIMIT, hull_quality
 from .result import QualityResult
 from .sampled import sampled_quality
+from .signed import signed_quality
 
 __all__ = [
     "DEFAULT_METHOD",
@@ -34,4 +37,5 @@ __all__ = [
     "quality",
     "quality_many",
     "sampled_quality",
+    "signed_quality",
 ]

@@ -16,6 +16,7 @@ from .hull import hull_quality
 from .polytope_step import DEFAULT_KERNEL
 from .result import QualityResult
 from .sampled import sampled_quality
+from .signed import signed_result
 
 Method = Callable[..., QualityResult]
 
@@ -46,7 +47,12 @@ _OPTIONS = {
 
 
 def quality(
-    grasp: Grasp, norm: str | ForceSet = "l1", method: str = DEFAULT_METHOD, **options: Any
+    grasp: Grasp,
+    norm: str | ForceSet = "l1",
+    method: str = DEFAULT_METHOD,
+    *,
+    signed: bool = False,
+    **options: Any,
 ) -> QualityResult:
     r"""The quality Q of a grasp: the radius of the largest origin-centred ball in its wrench set.
 
@@ -63,6 +69,9 @@ def quality(
     method : {"exact", "sampled", "hull"}
         ``"exact"`` (default) is certified (``lower <= Q <= upper`` within ``tol``);
         ``"sampled"`` an upper bound from ``directions`` LQ programs; ``"hull"`` the reference.
+    signed : bool
+        Report a grasp that is certified not force closure with minus the distance by which it
+        misses (:mod:`graspopt.methods.signed`; L1, L∞ and Weighted force sets) instead of 0.
     **options
         ``exact``: ``tol``, ``max_iterations``, ``solver`` (evaluate the support function by a
         program on that backend instead of the closed form); ``sampled``: ``directions``,
@@ -76,6 +85,9 @@ def quality(
     0.333333
     >>> quality(g, "linf", method="hull").value >= quality(g, "l1").value
     True
+    >>> one_side = Grasp([[1, 0], [0.8, 0.6]], [[-1, 0], [-0.8, -0.6]], mu=0.2)
+    >>> quality(one_side, "l1").value, round(quality(one_side, "l1", signed=True).value, 6)
+    (0.0, -0.885438)
     """
     g = as_grasp(grasp)
     force_set = as_force_set(norm)
@@ -83,7 +95,7 @@ def quality(
     result = METHODS[method](g, force_set, **options)
     if isinstance(force_set, LInf) and result.status != "error":
         result = _verdict_of_l1(result, g, method, options)
-    return result
+    return signed_result(result, g, force_set) if signed else result
 
 
 def _verdict_of_l1(
