@@ -22,6 +22,7 @@ import math
 import time
 import warnings
 from dataclasses import dataclass, replace
+from typing import Any
 
 import numpy as np
 import scipy.sparse as sp
@@ -121,6 +122,12 @@ QPSOLVERS_PREFIX = "qpsolvers:"
 """``solver="qpsolvers:NAME"`` solves the ``"l2"`` program of a pyramid grasp with qpsolvers."""
 
 
+QPSOLVERS_OPTIONS: dict[str, dict[str, Any]] = {
+    "osqp": {"eps_abs": 1e-10, "eps_rel": 1e-10, "polishing": True},
+}
+"""Settings handed to a qpsolvers solver (OSQP's default tolerance, 1e-3, is far too loose)."""
+
+
 def _solve_l2_qpsolvers(program: ConicProgram, solver: str) -> FloatArray | None:
     """The minimiser from qpsolvers' ``solver``, or ``None`` when it finds none."""
     import qpsolvers
@@ -138,10 +145,11 @@ def _solve_l2_qpsolvers(program: ConicProgram, solver: str) -> FloatArray | None
         A=program.A[zero],
         b=program.b[zero],
     )
+    options = QPSOLVERS_OPTIONS.get(solver, {})
     with warnings.catch_warnings():  # an infeasible wrench is a result here, not a warning
         warnings.simplefilter("ignore", UserWarning)
         try:
-            solution = qpsolvers.solve_problem(problem, solver=solver)
+            solution = qpsolvers.solve_problem(problem, solver=solver, **options)
         except Exception as exc:  # each QP solver raises its own error types
             raise SolverError(
                 f"qpsolvers:{solver} failed on the least-squares resist program: "
