@@ -9,7 +9,7 @@ short *proximal-point* iteration,
 .. math::
 
     x_{k+1} = \arg\min_x\ \tfrac12 x^\top P x + c^\top x + \tfrac{\varepsilon_k}{2}\|x - x_k\|^2
-    \quad\text{s.t.}\quad l \le A x \le u, \qquad x_0 = 0 ,
+    \quad\text{s.t.}\quad l \le A x \le u, \qquad x_0 = 0 \text{ (or the previous solution)},
 
 a strongly convex QP at every step, which ADMM solves in a few hundred iterations and polishes
 reliably. For an LP the first step is the *exact regularisation* of Mangasarian and Meyer: for
@@ -26,8 +26,10 @@ steps along a face that the objective is almost parallel to. A program that stil
 certificate after :data:`MAX_PROX_STEPS` steps is ``"inaccurate"`` if its residuals are below
 :data:`INACCURATE_KKT` and ``"failed"`` otherwise: the status is the certificate's, not ADMM's.
 
-ADMM itself warm-starts every solve from the previous solution (OSQP's ``warm_starting``: the
-previous direction's primal and dual iterate when a program is re-solved along a new direction).
+A re-solved program (a new direction, wrench or objective) starts warm twice: the proximal
+iteration is centred at the previous certified solution instead of 0, and ADMM starts from its
+previous primal and dual iterate (OSQP's ``warm_starting``). On a sweep of nearby directions this
+halves the ADMM iterations (``benchmarks/bench_osqp.py``).
 The dual values returned are the certificate's multipliers, exact in sign and support. Second-order
 cones are not supported (a clear :class:`~graspopt.SolverError`).
 """
@@ -100,8 +102,12 @@ INACCURATE_KKT = 1e-6
 class OSQPSession(Session):
     """One program in OSQP, solved by certified proximal steps (see the module docstring)."""
 
+    warm_centre: bool = True
+    """Start each solve's proximal iteration at the previous certified solution (else at 0)."""
+
     def __init__(self, program: ConicProgram) -> None:
         self.program = program
+        self.centre: FloatArray | None = None
         self.zero = program.rows("zero")
         self.b = program.b.copy()
         self.A = program.A
@@ -201,6 +207,8 @@ class OSQPSession(Session):
         eps = self._weight()
         floor = eps * PROX_FLOOR / PROX_WEIGHT
         x = np.zeros(self.program.n_variables)
+        if self.warm_centre and self.centre is not None:
+            x = self.centre.copy()
         iterations, steps = 0, 0
         best: tuple[float, FloatArray] | None = None  # the point nearest to a certificate so far
         while steps < MAX_PROX_STEPS and iterations < MAX_ITERATIONS:
@@ -220,6 +228,7 @@ class OSQPSession(Session):
             for point in (step,) if further is step else (step, further):
                 cert = self._certify(point)
                 if cert.residual <= OPTIMAL_KKT:
+                    self.centre = point
                     return self._finish(point, OPTIMAL, iterations, start, cert)
                 if best is None or cert.residual < best[0]:
                     best = (cert.residual, point)
