@@ -162,3 +162,21 @@ def test_osqp_has_no_second_order_cones() -> None:
         resist(
             graspopt.examples.sphere_tetrahedron().replace(cone="exact"), np.ones(6), "l2", "osqp"
         )
+
+
+def test_direction_study_rates_each_backend_on_the_lps_themselves() -> None:
+    s = study.suite("spatial-4x8-mu0.5", count=2)
+    table = study.run_direction_study(s, norms="l1,linf", solvers="clarabel,osqp", directions=12)
+    assert list(table.columns) == list(study.LP_COLUMNS)
+    assert len(table) == 2 * 2 * 2 * 12 and set(table["method"]) == {"lq"}
+    summary = study.summarize(table)
+    for norm in ("l1", "linf"):
+        assert summary.loc[(norm, "lq", "osqp", "-"), "success_rate"] >= 100 * OSQP_LP_SUCCESS
+    # every row's value is compared with HiGHS's, and the duals with the closed form
+    assert np.allclose(table["error"], table["value"] - table["reference"], equal_nan=True)
+    assert (table["support_error"].dropna() <= 1e-6).all()
+
+
+def test_direction_study_refuses_unknown_solvers_before_running() -> None:
+    with pytest.raises(graspopt.SolverNotFoundError, match="not available"):
+        study.run_direction_study("spatial-4x8", solvers="clarabel,gurobi")

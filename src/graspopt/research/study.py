@@ -38,6 +38,16 @@ The **summary** (:func:`summarize`) follows qpbenchmark: per (norm, method, solv
 * ``error_p50``, ``error_p90``, ``error_p99``, ``error_max``: percentiles of the relative error
   :math:`|Q - Q_\text{ref}| / \max(Q_\text{ref}, \text{tiny})` over the runs that returned.
 
+A **direction-LP study** (:func:`run_direction_study`) looks one level down, at the programs a
+backend is given: for every grasp, norm and solver it solves the paper's LQ program
+(:class:`~graspopt.programs.DirectionProgram`) along :func:`~graspopt.methods.sampled.direction_set`
+directions and compares each value with HiGHS's simplex answer, one row per program (method
+``"lq"``), so that :func:`summarize` gives each backend's success rate on the LPs themselves. A
+program counts as solved within :data:`LP_RTOL` of the reference plus :data:`LP_ATOL` times the
+grasp's largest primitive wrench (an LQ of 0, along a direction outside the cone of W, has no
+relative error); ``support_error`` checks the dual's supporting hyperplane against the closed-form
+support function.
+
 Examples
 --------
 >>> from graspopt.study import suite, run_study, summarize
@@ -515,6 +525,133 @@ def run_study(
     return pd.DataFrame(rows, columns=list(COLUMNS))
 
 
+# -- direction-LP studies ------------------------------------------------------------------------
+
+LP_RTOL = SUCCESS_RTOL
+"""Relative tolerance within which a direction LP counts as solved."""
+
+LP_ATOL = 1e-9
+"""Absolute tolerance (times the grasp's largest primitive wrench) added to :data:`LP_RTOL`."""
+
+DEFAULT_LP_DIRECTIONS = 50
+"""Directions per grasp of a direction-LP study."""
+
+LP_REFERENCE = "highs"
+"""The backend whose answers are the reference (a simplex method: vertex solutions)."""
+
+LP_COLUMNS = (*COLUMNS, "direction", "support_value", "support_error")
+"""Columns of a direction-LP study table (the study columns plus the direction's index, the dual
+bound :math:`h(u)` and its relative error against the closed form)."""
+
+
+@dataclass(frozen=True)
+class DirectionRuns:
+    """Every direction LP of one grasp and norm, for each solver."""
+
+    suite: str
+    grasp_id: str
+    grasp: Grasp
+    norm: str
+    solvers: tuple[str, ...]
+    directions: int
+    reference: str = LP_REFERENCE
+
+
+def evaluate_directions(unit: DirectionRuns) -> list[dict[str, Any]]:
+    """The rows of one :class:`DirectionRuns` (see the module docstring)."""
+    from ..core.support_function import support
+    from ..core.wrench import primitive_wrenches
+    from ..methods.sampled import direction_set
+    from ..programs.direction import DirectionProgram
+
+    g = unit.grasp
+    D = direction_set(g.wrench_dim, unit.directions)
+    scale = float(np.max(np.linalg.norm(primitive_wrenches(g), axis=2)))
+    floor = LP_ATOL * scale / LP_RTOL  # |error| / max(|ref|, floor) <= LP_RTOL: the success test
+    exact = DirectionProgram(g, unit.norm, unit.reference)
+    references = [exact.solve(d).value for d in D]
+    base = {
+        "suite": unit.suite,
+        "grasp": unit.grasp_id,
+        "dim": g.dim,
+        "n_contacts": g.n_contacts,
+        "edges": g.edges if g.dim == 3 else 2,
+        "mu": float(np.mean(g.mu)),
+        "norm": unit.norm,
+        "method": "lq",
+        "tol": "-",
+        "force_closure": None,
+    }
+    rows = []
+    for solver in unit.solvers:
+        program = DirectionProgram(g, unit.norm, solver)
+        for k, (d, ref) in enumerate(zip(D, references, strict=True)):
+            r = program.solve(d)
+            h = math.nan
+            if r.support_normal is not None:
+                h = float(support(g, r.support_normal, unit.norm)[0])
+            error = r.value - ref
+            rows.append(
+                {
+                    **base,
+                    "solver": solver,
+                    "value": r.value,
+                    "lower": r.value,
+                    "upper": r.value,
+                    "seconds": r.seconds,
+                    "iterations": r.iterations,
+                    "status": r.status,
+                    "reference": ref,
+                    "error": error,
+                    "rel_error": abs(error) / max(abs(ref), floor),
+                    "message": "",
+                    "direction": k,
+                    "support_value": r.support_value,
+                    "support_error": abs(r.support_value - h) / max(abs(h), floor),
+                }
+            )
+    return rows
+
+
+def run_direction_study(
+    the_suite: Suite | str,
+    *,
+    norms: str | Sequence[str] = ("l1",),
+    solvers: str | Sequence[str] = ("clarabel", "osqp"),
+    directions: int = DEFAULT_LP_DIRECTIONS,
+    reference: str = LP_REFERENCE,
+    client: Any = None,
+    processes: int | None = None,
+    progress: bool = False,
+) -> Any:
+    """Solve every grasp's LQ program along ``directions`` directions on each solver.
+
+    Returns a :class:`pandas.DataFrame` with the columns of :data:`LP_COLUMNS`, one row per
+    program; :func:`summarize` turns it into per-solver success rates and times.
+
+    Examples
+    --------
+    >>> table = run_direction_study(suite("spatial-4x8-mu0.5", count=1), directions=12)
+    >>> summary = summarize(table)
+    >>> summary["success_rate"].tolist(), summary.index.get_level_values("solver").tolist()
+    ([100.0, 100.0], ['clarabel', 'osqp'])
+    """
+    import pandas as pd
+
+    s = suite(the_suite) if isinstance(the_suite, str) else the_suite
+    solver_list = tuple(str(v) for v in _split(solvers))
+    check_solvers([*solver_list, reference])
+    units = [
+        DirectionRuns(s.name, i, g, str(n), solver_list, int(directions), reference)
+        for i, g in s
+        for n in _split(norms)
+    ]
+    chunks = parallel_map(
+        evaluate_directions, units, client=client, processes=processes, progress=progress
+    )
+    return pd.DataFrame([row for chunk in chunks for row in chunk], columns=list(LP_COLUMNS))
+
+
 # -- summary ------------------------------------------------------------------------------------
 
 
@@ -644,12 +781,19 @@ def export(table: Any, path: str | Path) -> Path:
 
 __all__ = [
     "COLUMNS",
+    "DEFAULT_LP_DIRECTIONS",
+    "LP_ATOL",
+    "LP_COLUMNS",
+    "LP_REFERENCE",
+    "LP_RTOL",
     "MU_VALUES",
     "PLANNER_POLYGONS",
+    "DirectionRuns",
     "Run",
     "Suite",
     "check_export_path",
     "check_solvers",
+    "evaluate_directions",
     "evaluate_run",
     "export",
     "format_summary",
@@ -657,6 +801,7 @@ __all__ = [
     "plan_runs",
     "random_family",
     "random_grasp",
+    "run_direction_study",
     "run_study",
     "shifted_geometric_mean",
     "suite",
