@@ -33,7 +33,7 @@ ORDERING = 1e-9
 
 SOLVER_RTOL = {
     "clarabel": 1e-7,
-    "osqp": 1e-5,
+    "osqp": 1e-8,  # certified proximal solves (was 1e-5 for the bare-LP configuration)
     "highs": 1e-8,
     "cvxpy": 1e-6,
     "cvxpy:CLARABEL": 1e-6,
