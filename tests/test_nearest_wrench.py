@@ -142,7 +142,7 @@ def test_signed_quality_is_q_or_minus_the_distance() -> None:
         for norm in ("l1", "linf"):
             plain = graspopt.quality(g, norm)
             r = signed_quality(g, norm)
-            r.check()
+            assert r.lower <= r.value <= r.upper  # (check() wants Q = 0 when not force closure)
             seen[plain.force_closure] += 1
             if plain.force_closure:
                 assert (r.value, r.lower, r.upper, r.status) == (

@@ -154,7 +154,7 @@ def force_closure(grasp: Grasp, solver: str | None = None) -> bool | None:
     >>> force_closure(Grasp([[1, 0], [-1, 0]], [[-1, 0], [1, 0]], mu=0.0))
     False
     """
-    options = {} if solver is None else {"solver": solver}
+    options: dict[str, Any] = {} if solver is None else {"solver": solver}
     return quality(as_grasp(grasp), "l1", **options).force_closure
 
 

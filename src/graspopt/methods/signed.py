@@ -28,7 +28,6 @@ from ..core.forcesets import ForceSet, as_force_set
 from ..core.grasp import Grasp, as_grasp
 from ..programs.nearest_wrench import closure_distance
 from ..solvers import Backend
-from .exact import exact_quality
 from .result import QualityResult
 
 MISSED_STATUSES = ("not_force_closure", "degenerate")
@@ -67,22 +66,25 @@ def signed_result(
 def signed_quality(
     grasp: Grasp,
     norm: str | ForceSet = "l1",
+    method: str = "exact",
     *,
-    tol: float | None = None,
-    max_iterations: int | None = None,
-    solver: str | None = None,
     distance_solver: str | Backend | None = None,
+    **options: Any,
 ) -> QualityResult:
-    r"""The signed quality :math:`Q_\pm` by the exact method (see the module docstring).
+    r"""The signed quality :math:`Q_\pm` (see the module docstring).
+
+    ``quality(grasp, norm, method, signed=True, **options)``, with a choice of backend for the
+    distance program.
 
     Parameters
     ----------
     grasp : Grasp
     norm : {"l1", "linf"} or Weighted
-    tol, max_iterations, solver
-        Options of the exact method (:func:`~graspopt.methods.exact_quality`).
+    method : {"exact", "sampled", "hull"}
     distance_solver : str or Backend, optional
         The backend of the distance program (default: OSQP for pyramids, Clarabel for exact cones).
+    **options
+        The method's options (see :func:`~graspopt.methods.quality`).
 
     Examples
     --------
@@ -97,12 +99,11 @@ def signed_quality(
     >>> signed_quality(Grasp([[1, 0], [-1, 0]], [[-1, 0], [1, 0]], mu=0.5)).value > 0
     True
     """
+    from .evaluation import quality  # (evaluation imports this module for quality(signed=True))
+
     g = as_grasp(grasp)
     force_set = as_force_set(norm)
-    options: dict[str, Any] = {"tol": tol, "solver": solver}
-    if max_iterations is not None:
-        options["max_iterations"] = max_iterations
-    return signed_result(exact_quality(g, force_set, **options), g, force_set, distance_solver)
+    return signed_result(quality(g, force_set, method, **options), g, force_set, distance_solver)
 
 
 __all__ = ["MISSED_STATUSES", "signed_quality", "signed_result"]
