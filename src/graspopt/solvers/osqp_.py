@@ -2,8 +2,8 @@ r"""OSQP through its own API, made to solve linear programs well: proximal steps
 
 OSQP is an ADMM method for convex QPs. Given an LP as a QP with :math:`P = 0` it converges slowly
 and its solution polishing, which needs the right active set, often fails: on the LQ programs of
-the ``spatial-4x8`` suite only 46 % of the direction LPs came back within 1e-6 of the exact value,
-with thousands of iterations each. graspopt therefore never hands OSQP a bare LP. Each solve is a
+the ``spatial-4x8`` suite only 41 % of the direction LPs came back within 1e-6 of the exact value
+(17 % polished), most after the 20,000 iterations allowed (``benchmarks/bench_osqp.py``). graspopt therefore never hands OSQP a bare LP. Each solve is a
 short *proximal-point* iteration,
 
 .. math::
