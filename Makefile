@@ -5,7 +5,7 @@ BIN    := $(VENV)/bin
 STAMP_RUN  := $(VENV)/.installed-run
 STAMP_TEST := $(VENV)/.installed-test
 
-.PHONY: demo test lint typecheck architecture check bench clean
+.PHONY: demo test fuzz lint typecheck architecture check bench clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -31,6 +31,12 @@ test: $(STAMP_TEST)
 	$(BIN)/mypy
 	$(BIN)/lint-imports
 	GRASPOPT_REQUIRE_COMPILED=1 $(BIN)/python -m pytest -q
+
+# the fuzz suite, FUZZ_EXAMPLES cases per property (about two minutes here), with statistics
+FUZZ_EXAMPLES ?= 2000
+fuzz: $(STAMP_TEST)
+	HYPOTHESIS_PROFILE=fuzz FUZZ_EXAMPLES=$(FUZZ_EXAMPLES) $(BIN)/python -m pytest -q -m fuzz \
+		--hypothesis-show-statistics tests
 
 lint: $(STAMP_TEST)
 	$(BIN)/ruff check src tests benchmarks setup.py

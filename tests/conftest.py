@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import sys
 from collections.abc import Iterator
 from pathlib import Path
@@ -13,6 +14,21 @@ import pytest
 sys.path.insert(0, str(Path(__file__).parent))
 
 import graspopt
+from hypothesis import HealthCheck, settings
+
+# Hypothesis profiles: a few examples of each property in `make test`, minutes of them in
+# `make fuzz` (HYPOTHESIS_PROFILE=fuzz, FUZZ_EXAMPLES per property); no deadline (the machine
+# is shared and noisy).
+settings.register_profile(
+    "default", max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow]
+)
+settings.register_profile(
+    "fuzz",
+    max_examples=int(os.environ.get("FUZZ_EXAMPLES", "2000")),
+    deadline=None,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much],
+)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))
 
 
 def random_grasp(

@@ -28,7 +28,7 @@ def assert_sound(r: graspopt.QualityResult) -> None:
     assert r.lower <= r.value <= r.upper, r
     assert r.status in STATUSES or r.method != "exact", r.status
     if r.force_closure is True:
-        assert r.lower > r.details["tau"]
+        assert r.lower > 0 and r.details["scaled_lower"] > r.details["tau"]
     if r.force_closure is False:
         assert r.value == 0.0 and r.lower == 0.0
 
@@ -202,3 +202,14 @@ def test_a_batch_of_mixed_shapes_comes_back_in_order() -> None:
         assert r.value == pytest.approx(
             quality(g, "l1", kernel="numpy").value, rel=1e-12, abs=1e-14
         )
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_too_few_generators_are_decided_up_front_with_a_certificate(seed: int) -> None:
+    """p frictionless contacts in 3-D (p = 6 generators) cannot positively span R^6."""
+    rng = np.random.default_rng(seed)
+    g = Grasp(rng.normal(size=(6, 3)), rng.normal(size=(6, 3)), contact="frictionless")
+    r = quality(g, "l1")
+    assert r.force_closure is False and r.iterations == 0 and r.details["loop"] is None
+    assert graspopt.core.support(g, r.worst_direction, "l1")[0] <= 1e-12
+    assert quality(g, "l1", "hull").force_closure is False

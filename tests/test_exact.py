@@ -246,7 +246,8 @@ def test_not_force_closure_with_curved_cones_ends_at_once() -> None:
         u = r.worst_direction
         assert u is not None and np.isclose(np.linalg.norm(u), 1.0)
         h = graspopt.core.support(g, u, norm)[0]
-        assert h <= r.details["tau"] and r.upper == pytest.approx(max(h, 0.0), abs=1e-12)
+        assert r.details["scaled_upper"] <= r.details["tau"]
+        assert r.upper == pytest.approx(max(h, 0.0), abs=1e-12)
 
 
 def test_degenerate_grasps_give_zero_without_errors() -> None:

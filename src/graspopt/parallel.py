@@ -20,6 +20,7 @@ gives each worker about four chunks, which amortises the per-task overhead and s
 
 from __future__ import annotations
 
+import atexit
 import math
 import multiprocessing
 import os
@@ -27,6 +28,7 @@ import pickle
 import sys
 from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
 from typing import Any, TypeVar
 
 from .errors import InvalidGraspError, ParallelError
@@ -119,16 +121,45 @@ def _serial(func: Callable[[T], R], items: Sequence[T], progress: bool) -> list[
         bar.close()
 
 
+_POOLS: dict[int, ProcessPoolExecutor] = {}
+"""The local process pools, one per worker count, started on first use and reused (a worker
+process imports graspopt once, not once per call)."""
+
+
+def shared_pool(workers: int) -> ProcessPoolExecutor:
+    """The shared pool of ``workers`` spawned worker processes (started on first use)."""
+    pool = _POOLS.get(workers)
+    if pool is None:
+        context = multiprocessing.get_context("spawn")
+        pool = ProcessPoolExecutor(max_workers=workers, mp_context=context)
+        _POOLS[workers] = pool
+    return pool
+
+
+def shutdown_pools() -> None:
+    """Stop the shared pools' worker processes (also done at exit)."""
+    while _POOLS:
+        _, pool = _POOLS.popitem()
+        pool.shutdown(wait=True, cancel_futures=True)
+
+
+atexit.register(shutdown_pools)
+
+
 def _local_pool(
     func: Callable[[T], R], items: Sequence[T], processes: int, chunksize: int, progress: bool
 ) -> list[R]:
     chunks = chunked(items, chunksize)
-    context = multiprocessing.get_context("spawn")
     try:
-        workers = min(processes, len(chunks))
-        with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
+        pool = shared_pool(processes)
+        try:
             futures = [pool.submit(_run_chunk, func, chunk) for chunk in chunks]
             results: list[R] = _collect(futures, [len(c) for c in chunks], progress)
+        except BrokenProcessPool:  # a worker died (killed, out of memory): start afresh once
+            _POOLS.pop(processes, None)
+            pool = shared_pool(processes)
+            futures = [pool.submit(_run_chunk, func, chunk) for chunk in chunks]
+            results = _collect(futures, [len(c) for c in chunks], progress)
     except (pickle.PicklingError, AttributeError, TypeError) as exc:
         if isinstance(exc, pickle.PicklingError) or "pickle" in str(exc).lower():
             raise ParallelError(
@@ -136,8 +167,9 @@ def _local_pool(
                 f"top-level function of an importable module ({exc})"
             ) from exc
         raise
-    except OSError as exc:  # could not start processes
-        raise ParallelError(f"the local process pool failed to start: {exc}") from exc
+    except (OSError, BrokenProcessPool) as exc:  # could not start processes, or they died
+        _POOLS.pop(processes, None)
+        raise ParallelError(f"the local process pool failed: {exc}") from exc
     return results
 
 
@@ -190,6 +222,7 @@ def parallel_map(
     processes: int | None = None,
     chunksize: int | None = None,
     progress: bool = False,
+    min_items: int = SERIAL_BELOW,
 ) -> list[R]:
     """``[func(x) for x in items]``, in order, possibly on a process pool or a Dask cluster.
 
@@ -204,7 +237,9 @@ def parallel_map(
         opens a client that is closed at the end). Takes precedence over ``processes``.
     processes : int, optional
         Number of local worker processes. ``None`` or 1 runs in-process; so does a batch of fewer
-        than :data:`SERIAL_BELOW` items. ``-1`` uses every CPU (``os.cpu_count()``).
+        than ``min_items`` items (default :data:`SERIAL_BELOW`). ``-1`` uses every CPU
+        (``os.cpu_count()``). The pool is started on first use and reused by later calls
+        (:func:`shared_pool`).
     chunksize : int, optional
         Items per task; default from :func:`default_chunksize`.
     progress : bool
@@ -232,7 +267,7 @@ def parallel_map(
         return []
     if client is not None:
         return _dask(func, seq, client, chunksize, progress)
-    if processes is None or processes == 1 or len(seq) < SERIAL_BELOW:
+    if processes is None or processes == 1 or len(seq) < min_items:
         return _serial(func, seq, progress)
     size = chunksize or default_chunksize(len(seq), processes)
     return _local_pool(func, seq, processes, size, progress)
@@ -245,4 +280,6 @@ __all__ = [
     "default_chunksize",
     "parallel_map",
     "progress_bar",
+    "shared_pool",
+    "shutdown_pools",
 ]

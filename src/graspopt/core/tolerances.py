@@ -7,8 +7,9 @@ import numpy as np
 from .arrays import FloatArray
 
 FORCE_CLOSURE_RTOL = 1e-10
-"""A grasp is force closure when Q exceeds this fraction of the wrench set's scale
-(:func:`closure_tolerance`), in every method and entry point."""
+"""A grasp is force closure when its wrench set, in the coordinates of :func:`scaling_metric`
+(force and torque parts scaled to unit size), contains the ball of this radius around the origin:
+the same verdict in every method and entry point, at any units and torque weight."""
 
 RANK_RTOL = 1e-10
 """Singular values below this fraction of the largest count as zero when finding a set's span."""
@@ -49,14 +50,3 @@ def scaling_metric(wrenches: FloatArray) -> FloatArray:
         if size > 0:
             metric[part] = 1.0 / size
     return metric
-
-
-def closure_tolerance(wrenches: FloatArray) -> float:
-    r"""The force-closure tolerance :math:`\tau`: :data:`FORCE_CLOSURE_RTOL` times the smaller of
-    the largest force and torque norms of ``wrenches`` (the set's shorter extent, which bounds Q).
-
-    A grasp is force closure when :math:`Q > \tau`, not force closure when :math:`Q \le \tau`;
-    scaling the grasp (with :math:`\lambda` scaled to match) leaves :math:`\tau` unchanged.
-    """
-    sizes = [s for s in part_scales(wrenches) if s > 0]
-    return FORCE_CLOSURE_RTOL * min(sizes) if sizes else 0.0

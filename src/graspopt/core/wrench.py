@@ -12,6 +12,7 @@ finger's torsional moment :math:`\tau_n` adds :math:`\sqrt\lambda\,\tau_n n` to 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -72,30 +73,89 @@ def _basis(
     return np.ascontiguousarray(np.swapaxes(basis, 1, 2))
 
 
+@dataclass(frozen=True, eq=False)
+class GraspStack:
+    """Grasps of one shape (:func:`wrench_shape`) as stacked arrays, G grasps of n contacts: all
+    :func:`primitive_wrenches_many` needs, and cheap to send to another process.
+
+    ``arms`` are the lever arms p - c (G, n, d); ``tangents`` is ``None`` when every grasp uses
+    the default tangent basis; ``torsion`` is ``None`` without soft contacts.
+    """
+
+    contact: str
+    edges: int
+    arms: FloatArray
+    normals: FloatArray
+    tangents: FloatArray | None
+    mu: FloatArray
+    torsion: FloatArray | None
+    lam: FloatArray
+
+    @classmethod
+    def of(cls, grasps: Sequence[Grasp]) -> GraspStack:
+        first = grasps[0]
+        shape = wrench_shape(first)
+        if any(wrench_shape(g) != shape for g in grasps):
+            raise InvalidGraspError("a grasp stack needs grasps of one shape")
+        tangents = None
+        if any(g.tangent is not None for g in grasps):
+            tangents = np.stack([g.tangents for g in grasps])
+        torsion = (
+            None
+            if first.torsion is None
+            else np.stack([g.torsion for g in grasps if g.torsion is not None])
+        )
+        return cls(
+            first.contact,
+            first.edges,
+            np.stack([g.points - g.center for g in grasps]),
+            np.stack([g.normals for g in grasps]),
+            tangents,
+            np.stack([g.mu for g in grasps]),
+            torsion,
+            np.array([g.lam for g in grasps]),
+        )
+
+    def __len__(self) -> int:
+        return int(self.arms.shape[0])
+
+    def __getitem__(self, rows: slice) -> GraspStack:
+        """The grasps ``rows`` (a slice) of the stack."""
+        return GraspStack(
+            self.contact,
+            self.edges,
+            self.arms[rows],
+            self.normals[rows],
+            None if self.tangents is None else self.tangents[rows],
+            self.mu[rows],
+            None if self.torsion is None else self.torsion[rows],
+            self.lam[rows],
+        )
+
+    def wrenches(self) -> FloatArray:
+        """The primitive wrenches of every grasp, shape (G, n, m, p)."""
+        G, n, d = self.arms.shape
+        normals = self.normals.reshape(-1, d)
+        if self.tangents is None:
+            tangents = tangent_basis(normals)
+        else:
+            tangents = self.tangents.reshape(G * n, d - 1, d)
+        torsion = np.zeros(G * n) if self.torsion is None else self.torsion.reshape(-1)
+        gens = local_generators(self.contact, self.mu.reshape(-1), self.edges, d, torsion)
+        root_lam = np.repeat(np.sqrt(self.lam), n)
+        basis = _basis(self.arms.reshape(-1, d), normals, tangents, root_lam, self.contact)
+        w = np.matmul(basis, gens).transpose(0, 2, 1)  # (N, m, p)
+        return w.reshape(G, n, *w.shape[1:])
+
+
 def primitive_wrenches_many(grasps: Sequence[Grasp]) -> FloatArray:
     """:func:`primitive_wrenches` of many grasps of one shape at once, shape (G, n, m, p).
 
     The grasps must share their number of contacts, dimension, contact model and number of
-    generators (:func:`wrench_shape`); the computation is one vectorised pass over all contacts.
+    generators (:func:`wrench_shape`); the computation is one vectorised pass over all contacts
+    (:class:`GraspStack`).
     """
-    first = grasps[0]
-    shape = wrench_shape(first)
-    if any(wrench_shape(g) != shape for g in grasps):
-        raise InvalidGraspError("primitive_wrenches_many needs grasps of one shape")
-    n, G = first.n_contacts, len(grasps)
-    normals = np.concatenate([g.normals for g in grasps])
-    if all(g.tangent is None for g in grasps):
-        tangents = tangent_basis(normals)
-    else:
-        tangents = np.concatenate([g.tangents for g in grasps])
-    arms = np.concatenate([g.points - g.center for g in grasps])
-    root_lam = np.repeat(np.sqrt([g.lam for g in grasps]), n)
-    mu = np.concatenate([g.mu for g in grasps])
-    torsion = np.concatenate([g.torsion if g.torsion is not None else np.zeros(n) for g in grasps])
-    gens = local_generators(first.contact, mu, first.edges, first.dim, torsion)
-    basis = _basis(arms, normals, tangents, root_lam, first.contact)
-    w = np.matmul(basis, gens).transpose(0, 2, 1)  # (N, m, p)
-    return w.reshape(G, n, *w.shape[1:])
+    return GraspStack.of(grasps).wrenches()
 
 
 def wrench_shape(grasp: Grasp) -> tuple[int, int, str, int]:

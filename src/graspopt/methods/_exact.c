@@ -589,6 +589,7 @@ typedef struct { /* the loop's settings (graspopt.methods.exact and .polytope) *
 typedef struct { /* what the loop ends with */
     int status;
     double lower, upper, seconds;
+    double scaled_lower, scaled_upper; /* the scaled set's inradius bounds (force closure) */
     double *direction; /* (p,) */
     Py_ssize_t iterations, vertices, facets;
 } Outcome;
@@ -918,9 +919,10 @@ static void solve_one(const WrenchSet *S, const double *metric, double tau, cons
     double u[MAX_DIMENSION], point[MAX_DIMENSION], y[MAX_DIMENSION];
     double started = now(), deadline = started + cfg->time_limit;
     out->lower = 0.0, out->upper = INFINITY, out->iterations = 0, out->vertices = 0, out->facets = 0;
-    out->seconds = 0.0;
+    out->seconds = 0.0, out->scaled_lower = 0.0, out->scaled_upper = INFINITY;
     if (!starting_simplex(S, metric, cfg, simplex, out->direction)) {
         out->status = S_DEGENERATE, out->upper = 0.0, out->seconds = now() - started;
+        out->scaled_upper = 0.0;
         return;
     }
     Poly P;
@@ -959,12 +961,14 @@ static void solve_one(const WrenchSet *S, const double *metric, double tau, cons
         for (Py_ssize_t k = 0; k < p; k++) u[k] /= len;
         double distance = P.distances[f];
         if (distance > out->lower) out->lower = distance;
-        double h = support_point(S, u, point);
+        double h = support_point(S, u, point), stretch = 0.0;
         if (h < out->upper) {
             out->upper = h;
             memcpy(out->direction, u, sizeof(double) * p);
         }
-        if (out->upper <= tau) {
+        for (Py_ssize_t k = 0; k < p; k++) stretch += (u[k] / metric[k]) * (u[k] / metric[k]);
+        if (h / sqrt(stretch) < out->scaled_upper) out->scaled_upper = h / sqrt(stretch);
+        if (out->scaled_upper <= tau) {
             status = S_NOT_FORCE_CLOSURE;
             break;
         }
@@ -1038,23 +1042,29 @@ static void solve_one(const WrenchSet *S, const double *metric, double tau, cons
     scratch_free(&scratch);
     free(heap.items);
     out->status = status, out->vertices = P.n_vertices, out->facets = n_facets;
+    if (status != S_NOT_FORCE_CLOSURE) { /* the scaled inradius of the final polytope */
+        double least = INFINITY;
+        for (Py_ssize_t f = 0; f < P.n_slots; f++)
+            if (isfinite(P.offsets[f]) && P.offsets[f] < least) least = P.offsets[f];
+        out->scaled_lower = least > 0 && isfinite(least) ? least : 0.0;
+    }
     out->seconds = now() - started;
     poly_free(&P);
 }
 
 static PyObject *py_solve(PyObject *self, PyObject *args) {
-    PyObject *wo, *lo, *mo, *to, *so, *lowo, *upo, *dio, *ito, *vo, *fo, *seco;
+    PyObject *wo, *lo, *mo, *to, *so, *lowo, *upo, *dio, *ito, *vo, *fo, *seco, *slo, *suo;
     Py_ssize_t n, m, max_iterations, retries, initial_rows;
     int kind;
     double tol, time_limit, rank_rtol, visible_rtol, noise_rtol, retry_factor;
     (void)self;
-    if (!PyArg_ParseTuple(args, "OnniOOOddnddddnnOOOOOOOO", &wo, &n, &m, &kind, &lo, &mo, &to, &tol,
-                          &time_limit, &max_iterations, &rank_rtol, &visible_rtol, &noise_rtol,
+    if (!PyArg_ParseTuple(args, "OnniOOOddnddddnnOOOOOOOOOO", &wo, &n, &m, &kind, &lo, &mo, &to,
+                          &tol, &time_limit, &max_iterations, &rank_rtol, &visible_rtol, &noise_rtol,
                           &retry_factor, &retries, &initial_rows, &so, &lowo, &upo, &dio, &ito, &vo,
-                          &fo, &seco))
+                          &fo, &seco, &slo, &suo))
         return NULL;
     Py_buffer wb = {0}, lb = {0}, mb = {0}, tb = {0}, sb = {0}, lowb = {0}, upb = {0}, dib = {0};
-    Py_buffer itb = {0}, vb = {0}, fb = {0}, secb = {0};
+    Py_buffer itb = {0}, vb = {0}, fb = {0}, secb = {0}, slb = {0}, sub = {0};
     PyObject *result = NULL;
     if (!get_buffer(mo, &mb, 'd', -1, 0, "metric")) goto done;
     Py_ssize_t G = mb.shape[0], p = mb.shape[1];
@@ -1062,13 +1072,15 @@ static PyObject *py_solve(PyObject *self, PyObject *args) {
         !get_buffer(so, &sb, 'l', 0, 1, "status") || !get_buffer(lowo, &lowb, 'd', 0, 1, "lower") ||
         !get_buffer(upo, &upb, 'd', 0, 1, "upper") || !get_buffer(dio, &dib, 'd', p, 1, "direction") ||
         !get_buffer(ito, &itb, 'l', 0, 1, "iterations") || !get_buffer(vo, &vb, 'l', 0, 1, "vertices") ||
-        !get_buffer(fo, &fb, 'l', 0, 1, "facets") || !get_buffer(seco, &secb, 'd', 0, 1, "seconds"))
+        !get_buffer(fo, &fb, 'l', 0, 1, "facets") || !get_buffer(seco, &secb, 'd', 0, 1, "seconds") ||
+        !get_buffer(slo, &slb, 'd', 0, 1, "scaled_lower") ||
+        !get_buffer(suo, &sub, 'd', 0, 1, "scaled_upper"))
         goto done;
     if (kind == SET_WEIGHTED && !get_buffer(lo, &lb, 'd', n, 0, "limits")) goto done;
     if (p < 2 || p > MAX_DIMENSION || n < 1 || m < 1 || wb.shape[0] != G * n * m ||
         tb.shape[0] != G || sb.shape[0] != G || lowb.shape[0] != G || upb.shape[0] != G ||
         dib.shape[0] != G || itb.shape[0] != G || vb.shape[0] != G || fb.shape[0] != G ||
-        secb.shape[0] != G ||
+        secb.shape[0] != G || slb.shape[0] != G || sub.shape[0] != G ||
         (kind == SET_WEIGHTED && lb.shape[0] != G) || kind < SET_L1 || kind > SET_WEIGHTED ||
         max_iterations < 1 || !(time_limit > 0) || !(tol >= 0)) {
         PyErr_SetString(PyExc_ValueError, "solve: inconsistent arrays or settings");
@@ -1090,6 +1102,8 @@ static PyObject *py_solve(PyObject *self, PyObject *args) {
         ((int64_t *)vb.buf)[g] = out.vertices;
         ((int64_t *)fb.buf)[g] = out.facets;
         ((double *)secb.buf)[g] = out.seconds;
+        ((double *)slb.buf)[g] = out.scaled_lower;
+        ((double *)sub.buf)[g] = out.scaled_upper;
     }
     Py_END_ALLOW_THREADS
     Py_INCREF(Py_None);
@@ -1097,6 +1111,7 @@ static PyObject *py_solve(PyObject *self, PyObject *args) {
 done:
     release(&wb), release(&lb), release(&mb), release(&tb), release(&sb), release(&lowb);
     release(&upb), release(&dib), release(&itb), release(&vb), release(&fb), release(&secb);
+    release(&slb), release(&sub);
     return result;
 }
 
@@ -1115,7 +1130,7 @@ static PyMethodDef methods[] = {
     {"solve", py_solve, METH_VARARGS,
      "solve(wrenches, n, m, kind, limits, metric, tau, tol, time_limit, max_iterations, rank_rtol, "
      "visible_rtol, noise_rtol, retry_factor, retries, initial_rows, status, lower, upper, "
-     "direction, iterations, vertices, facets, seconds) -> None\n\nThe exact method for a batch of grasps "
+     "direction, iterations, vertices, facets, seconds, scaled_lower, scaled_upper) -> None\n\nThe exact method for a batch of grasps "
      "(outputs written in place); see graspopt.methods.compiled."},
     {"vertex_limit", py_vertex_limit, METH_O,
      "vertex_limit(p) -> int: vertex indices below it fit a sub-ridge key (0: no limit)."},

@@ -67,6 +67,8 @@ def solve(
     vertices: NDArray[np.int64],
     facets: NDArray[np.int64],
     seconds: NDArray[np.float64],
+    scaled_lower: NDArray[np.float64],
+    scaled_upper: NDArray[np.float64],
     /,
 ) -> None: ...
 def vertex_limit(p: int, /) -> int: ...

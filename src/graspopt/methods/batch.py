@@ -12,7 +12,10 @@ from ..core.forcesets import ForceSet, as_force_set
 from ..core.grasp import Grasp, as_grasp
 from ..errors import GraspOptError, InvalidGraspError
 from ..parallel import parallel_map
+from .compiled import handles, results_of, run_stack_job, stack_jobs
 from .evaluation import DEFAULT_METHOD, check_method_options, quality
+from .exact import MAX_ITERATIONS, TIME_LIMIT, check_exact_options
+from .polytope_step import DEFAULT_KERNEL
 from .result import QualityResult
 
 
@@ -71,6 +74,64 @@ def failed_result(norm: str | ForceSet, method: str, message: str) -> QualityRes
     return QualityResult(
         nan, nan, nan, False, name, method, status="error", details={"error": message}
     )
+
+
+SERIAL_CHUNK = 4096
+"""Grasps per call of the compiled loop in-process (bounds the arrays, paces the progress bar)."""
+
+CHUNKS_PER_WORKER = 4
+"""Calls of the compiled loop per worker process or Dask worker (load balance against the cost of
+sending each one)."""
+
+
+def _compiled_loop(grasp: Grasp, force_set: ForceSet, method: str, options: dict[str, Any]) -> bool:
+    """Whether ``quality`` would run this grasp on the compiled loop (see ``exact_method``)."""
+    kernel = options.get("kernel") or DEFAULT_KERNEL
+    return (
+        method == "exact"
+        and kernel == "compiled"
+        and options.get("solver") is None
+        and handles(grasp, force_set)
+    )
+
+
+def _compiled_batch(
+    grasps: list[Grasp],
+    force_set: ForceSet,
+    options: dict[str, Any],
+    processes: int | None,
+    client: Any,
+    progress: bool,
+) -> list[QualityResult]:
+    """The compiled loop over many grasps: stacked by shape into jobs, run in-process, on the
+    shared process pool or on Dask; each job is a :class:`~.compiled.StackJob` (arrays only, cheap
+    to send), and the results are built here."""
+    start = time.perf_counter()
+    tol, max_iterations, time_limit = check_exact_options(
+        options.get("tol"),
+        options.get("max_iterations", MAX_ITERATIONS),
+        options.get("time_limit", TIME_LIMIT),
+    )
+    workers = 1 if client is None and not processes else max(1, processes or 2)
+    chunk = (
+        SERIAL_CHUNK if workers == 1 else max(64, -(-len(grasps) // (CHUNKS_PER_WORKER * workers)))
+    )
+    jobs = stack_jobs(grasps, force_set, tol, max_iterations, time_limit, chunk)
+    outcomes = parallel_map(
+        run_stack_job,
+        [job for _, job in jobs],
+        client=client,
+        processes=processes,
+        chunksize=1,
+        progress=progress,
+        min_items=2,
+    )
+    results: list[QualityResult | None] = [None] * len(grasps)
+    for (members, job), out in zip(jobs, outcomes, strict=True):
+        chosen = [grasps[k] for k in members]
+        for k, r in zip(members, results_of(chosen, force_set, out, job, start), strict=True):
+            results[k] = r
+    return [r for r in results if r is not None]
 
 
 @dataclass(frozen=True)
@@ -151,11 +212,31 @@ def quality_many(
     check_method_options(method, options)
     check_option("errors", errors, ERROR_MODES)
     start = time.perf_counter()
-    task = _Evaluation(norm, method, options, errors)
-    results = parallel_map(
-        task, items, client=client, processes=processes, chunksize=chunksize, progress=progress
-    )
-    batch = QualityBatch(results)
+    force_set = as_force_set(norm)
+    results: list[QualityResult | None] = [None] * len(items)
+    compiled = [k for k, g in enumerate(items) if _compiled_loop(g, force_set, method, options)]
+    if compiled:
+        chosen = [items[k] for k in compiled]
+        for k, r in zip(
+            compiled,
+            _compiled_batch(chosen, force_set, options, processes, client, progress),
+            strict=True,
+        ):
+            results[k] = r
+    rest = [k for k in range(len(items)) if results[k] is None]
+    if rest:
+        task = _Evaluation(norm, method, options, errors)
+        evaluated = parallel_map(
+            task,
+            [items[k] for k in rest],
+            client=client,
+            processes=processes,
+            chunksize=chunksize,
+            progress=progress,
+        )
+        for k, r in zip(rest, evaluated, strict=True):
+            results[k] = r
+    batch = QualityBatch(r for r in results if r is not None)
     batch.seconds = time.perf_counter() - start
     batch.workers = 1 if client is None and not processes else (processes or 0)
     batch.ids = None if ids is None else [str(i) for i in ids]

@@ -17,15 +17,16 @@ from __future__ import annotations
 
 import time
 from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from ..core.arrays import FloatArray
+from ..core.arrays import FloatArray, IntArray
 from ..core.forcesets import L1, ForceSet, LInf, Weighted
 from ..core.grasp import Grasp
 from ..core.tolerances import FORCE_CLOSURE_RTOL, RANK_RTOL, wrench_parts
-from ..core.wrench import primitive_wrenches_many, wrench_shape
+from ..core.wrench import GraspStack, wrench_shape
 from . import exact
 from .polytope import INITIAL_ROWS, VISIBILITY_RETRIES, VISIBILITY_RETRY_FACTOR, VISIBLE_RTOL
 from .polytope_step import compiled_module
@@ -57,30 +58,139 @@ def compiled_kind(force_set: ForceSet) -> int | None:
 
 
 def handles(grasp: Grasp, force_set: ForceSet) -> bool:
-    """Whether the compiled loop can evaluate this grasp under this force set."""
-    return grasp.is_polyhedral and compiled_kind(force_set) is not None
+    """Whether the compiled loop can evaluate this grasp under this force set (a grasp with too
+    few generators to be force closure is decided up front, by :func:`.exact.too_few_generators`)."""
+    return (
+        grasp.is_polyhedral
+        and compiled_kind(force_set) is not None
+        and grasp.n_contacts * grasp.n_generators > grasp.wrench_dim
+    )
 
 
-def batch_scales(wrenches: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """The scaling metric and force-closure tolerance of each grasp of a stack (G, n, m, p), as
-    :func:`~graspopt.core.tolerances.scaling_metric` and ``closure_tolerance`` give them."""
+def batch_metric(wrenches: FloatArray) -> FloatArray:
+    """The scaling metric of each grasp of a stack (G, n, m, p), as
+    :func:`~graspopt.core.tolerances.scaling_metric` gives it for one grasp."""
     G, _, _, p = wrenches.shape
     flat = wrenches.reshape(G, -1, p)
-    force, torque = wrench_parts(p)
-    sizes = np.stack(
-        [
-            np.sqrt(np.einsum("gkp,gkp->gk", flat[..., force], flat[..., force])).max(axis=1),
-            np.sqrt(np.einsum("gkp,gkp->gk", flat[..., torque], flat[..., torque])).max(axis=1),
-        ],
-        axis=1,
-    )  # (G, 2)
     metric = np.ones((G, p))
-    inverse = np.where(sizes > 0, 1.0 / np.where(sizes > 0, sizes, 1.0), 1.0)
-    metric[:, force] = inverse[:, :1]
-    metric[:, torque] = inverse[:, 1:]
-    positive = np.where(sizes > 0, sizes, np.inf).min(axis=1)
-    tau = np.where(np.isfinite(positive), FORCE_CLOSURE_RTOL * positive, 0.0)
-    return metric, tau
+    for part in wrench_parts(p):
+        size = np.sqrt(np.einsum("gkp,gkp->gk", flat[..., part], flat[..., part])).max(axis=1)
+        metric[:, part] = np.where(size > 0, 1.0 / np.where(size > 0, size, 1.0), 1.0)[:, None]
+    return metric
+
+
+@dataclass(frozen=True, eq=False)
+class Outcomes:
+    """What the compiled loop wrote for a stack of grasps: one row per grasp."""
+
+    status: IntArray
+    lower: FloatArray
+    upper: FloatArray
+    direction: FloatArray
+    iterations: IntArray
+    vertices: IntArray
+    facets: IntArray
+    seconds: FloatArray
+    scaled_lower: FloatArray
+    scaled_upper: FloatArray
+
+    @classmethod
+    def empty(cls, G: int, p: int) -> Outcomes:
+        i64 = np.int64
+        return cls(
+            np.zeros(G, dtype=i64),
+            np.zeros(G),
+            np.zeros(G),
+            np.zeros((G, p)),
+            np.zeros(G, dtype=i64),
+            np.zeros(G, dtype=i64),
+            np.zeros(G, dtype=i64),
+            np.zeros(G),
+            np.zeros(G),
+            np.zeros(G),
+        )
+
+
+@dataclass(frozen=True, eq=False)
+class StackJob:
+    """One call of the compiled loop: a stack of grasps and the settings (picklable, so a worker
+    process can run it: :func:`run_stack_job`)."""
+
+    stack: GraspStack
+    kind: int
+    limits: FloatArray | None  # (n,) for a weighted set
+    tol: float
+    max_iterations: int
+    time_limit: float
+
+
+def run_stack_job(job: StackJob) -> Outcomes:
+    """Primitive wrenches, scales and the compiled loop for every grasp of ``job.stack``."""
+    assert compiled_module is not None
+    wrenches = job.stack.wrenches()  # (G, n, m, p)
+    G, n, m, p = wrenches.shape
+    metric = batch_metric(wrenches)
+    tau = np.full(G, FORCE_CLOSURE_RTOL)  # (the force-closure tolerance, in scaled coordinates)
+    limits = None if job.limits is None else np.ascontiguousarray(np.tile(job.limits, (G, 1)))
+    out = Outcomes.empty(G, p)
+    compiled_module.solve(
+        np.ascontiguousarray(wrenches.reshape(-1, p)),
+        n,
+        m,
+        job.kind,
+        limits,
+        metric,
+        tau,
+        job.tol,
+        job.time_limit,
+        job.max_iterations,
+        RANK_RTOL,
+        VISIBLE_RTOL,
+        exact.NOISE_RTOL,
+        VISIBILITY_RETRY_FACTOR,
+        VISIBILITY_RETRIES,
+        INITIAL_ROWS,
+        out.status,
+        out.lower,
+        out.upper,
+        out.direction,
+        out.iterations,
+        out.vertices,
+        out.facets,
+        out.seconds,
+        out.scaled_lower,
+        out.scaled_upper,
+    )
+    return out
+
+
+def stack_jobs(
+    grasps: Sequence[Grasp],
+    force_set: ForceSet,
+    tol: float | None,
+    max_iterations: int,
+    time_limit: float,
+    chunk: int,
+) -> list[tuple[list[int], StackJob]]:
+    """The compiled-loop jobs for ``grasps``: grouped by shape, at most ``chunk`` grasps each,
+    with the indices (into ``grasps``) of the grasps of each job."""
+    kind = compiled_kind(force_set)
+    assert kind is not None
+    groups: dict[tuple[int, int, str, int], list[int]] = {}
+    for k, g in enumerate(grasps):
+        groups.setdefault(wrench_shape(g), []).append(k)
+    gap = exact.POLYHEDRAL_TOL if tol is None else tol
+    jobs = []
+    for members in groups.values():
+        stack = GraspStack.of([grasps[k] for k in members])
+        n = grasps[members[0]].n_contacts
+        limits = force_set.contact_limits(n) if isinstance(force_set, Weighted) else None
+        for begin in range(0, len(members), chunk):
+            job = StackJob(
+                stack[begin : begin + chunk], kind, limits, gap, max_iterations, time_limit
+            )
+            jobs.append((members[begin : begin + chunk], job))
+    return jobs
 
 
 def solve_compiled(
@@ -97,132 +207,75 @@ def solve_compiled(
     dimension, contact model, generators) go to C in one call.
     """
     tol, max_iterations, time_limit = exact.check_exact_options(tol, max_iterations, time_limit)
-    kind = compiled_kind(force_set)
-    assert kind is not None and compiled_module is not None
+    start = time.perf_counter()
     results: list[QualityResult | None] = [None] * len(grasps)
-    groups: dict[tuple[int, int, str, int], list[int]] = {}
-    for k, g in enumerate(grasps):
-        groups.setdefault(wrench_shape(g), []).append(k)
-    for members in groups.values():
-        batch = [grasps[k] for k in members]
-        for k, result in zip(
-            members,
-            _solve_group(batch, force_set, kind, tol, max_iterations, time_limit),
-            strict=True,
-        ):
-            results[k] = result
+    for members, job in stack_jobs(grasps, force_set, tol, max_iterations, time_limit, len(grasps)):
+        chosen = [grasps[k] for k in members]
+        outcome = run_stack_job(job)
+        for k, r in zip(members, results_of(chosen, force_set, outcome, job, start), strict=True):
+            results[k] = r
     return [r for r in results if r is not None]
 
 
-def _solve_group(
-    grasps: list[Grasp],
+def results_of(
+    grasps: Sequence[Grasp],
     force_set: ForceSet,
-    kind: int,
-    tol: float | None,
-    max_iterations: int,
-    time_limit: float,
-) -> list[QualityResult]:
-    assert compiled_module is not None
-    start = time.perf_counter()
-    wrenches = primitive_wrenches_many(grasps)  # (G, n, m, p)
-    G, n, m, p = wrenches.shape
-    metric, tau = batch_scales(wrenches)
-    limits = None
-    if kind == compiled_module.SET_WEIGHTED:
-        bounds = force_set.contact_limits(n)
-        assert bounds is not None
-        limits = np.ascontiguousarray(np.tile(bounds, (G, 1)))
-    gap = tol if tol is not None else exact.POLYHEDRAL_TOL
-    out = _Outputs(G, p)
-    compiled_module.solve(
-        np.ascontiguousarray(wrenches.reshape(-1, p)),
-        n,
-        m,
-        kind,
-        limits,
-        metric,
-        tau,
-        gap,
-        time_limit,
-        max_iterations,
-        RANK_RTOL,
-        VISIBLE_RTOL,
-        exact.NOISE_RTOL,
-        VISIBILITY_RETRY_FACTOR,
-        VISIBILITY_RETRIES,
-        INITIAL_ROWS,
-        *out.arrays(),
-    )
-    return [
-        _result(
-            grasps[g], force_set, out, g, float(tau[g]), gap, start, tol, max_iterations, time_limit
-        )
-        for g in range(G)
-    ]
-
-
-class _Outputs:
-    """The arrays the compiled loop writes its outcomes into, one row per grasp."""
-
-    def __init__(self, G: int, p: int) -> None:
-        self.status = np.zeros(G, dtype=np.int64)
-        self.lower = np.zeros(G)
-        self.upper = np.zeros(G)
-        self.direction = np.zeros((G, p))
-        self.iterations = np.zeros(G, dtype=np.int64)
-        self.vertices = np.zeros(G, dtype=np.int64)
-        self.facets = np.zeros(G, dtype=np.int64)
-        self.seconds = np.zeros(G)
-
-    def arrays(self) -> tuple[Any, ...]:
-        return (
-            self.status,
-            self.lower,
-            self.upper,
-            self.direction,
-            self.iterations,
-            self.vertices,
-            self.facets,
-            self.seconds,
-        )
-
-
-def _result(
-    grasp: Grasp,
-    force_set: ForceSet,
-    out: _Outputs,
-    g: int,
-    tau: float,
-    gap: float,
+    out: Outcomes,
+    job: StackJob,
     start: float,
-    tol: float | None,
-    max_iterations: int,
-    time_limit: float,
-) -> QualityResult:
-    status = STATUS_NAMES[int(out.status[g])]
-    if status in ("fallback", "no_memory"):  # (the Python loop can rebuild with qhull)
-        return exact.exact_quality(
-            grasp,
-            force_set,
-            tol=tol,
-            max_iterations=max_iterations,
-            time_limit=time_limit,
-            kernel="numpy",
+) -> list[QualityResult]:
+    """The :class:`QualityResult` of each grasp of a job from what the compiled loop wrote; a
+    grasp it handed back (``fallback``, ``no_memory``) is run by the Python loop."""
+    results = []
+    for g, grasp in enumerate(grasps):
+        status = STATUS_NAMES[int(out.status[g])]
+        if status in ("fallback", "no_memory"):  # (the Python loop can rebuild with qhull)
+            results.append(
+                exact.exact_quality(
+                    grasp,
+                    force_set,
+                    tol=job.tol,
+                    max_iterations=job.max_iterations,
+                    time_limit=job.time_limit,
+                    kernel="numpy",
+                )
+            )
+            continue
+        bracket = exact.Bracket(
+            lower=float(out.lower[g]),
+            upper=float(out.upper[g]),
+            direction=out.direction[g].copy(),
+            iterations=int(out.iterations[g]),
+            scaled_lower=float(out.scaled_lower[g]),
+            scaled_upper=float(out.scaled_upper[g]),
         )
-    bracket = exact.Bracket(
-        lower=float(out.lower[g]),
-        upper=float(out.upper[g]),
-        direction=out.direction[g].copy(),
-        iterations=int(out.iterations[g]),
-    )
-    details: dict[str, Any] = {"kernel": "compiled", "loop": "compiled", "tol": gap, "tau": tau}
-    if status == "degenerate":
-        details["reason"] = exact.STATUSES["degenerate"]
-    else:
-        details.update(vertices=int(out.vertices[g]), facets=int(out.facets[g]), rebuilds=0)
-    return exact.bracket_result(
-        bracket, status, force_set, tau, start, details, seconds=float(out.seconds[g])
-    )
+        details: dict[str, Any] = {
+            "kernel": "compiled",
+            "loop": "compiled",
+            "tol": job.tol,
+            "tau": FORCE_CLOSURE_RTOL,
+        }
+        if status == "degenerate":
+            details["reason"] = exact.STATUSES["degenerate"]
+        else:
+            details.update(vertices=int(out.vertices[g]), facets=int(out.facets[g]), rebuilds=0)
+        results.append(
+            exact.bracket_result(
+                bracket, status, force_set, start, details, seconds=float(out.seconds[g])
+            )
+        )
+    return results
 
 
-__all__ = ["STATUS_NAMES", "batch_scales", "compiled_kind", "handles", "solve_compiled"]
+__all__ = [
+    "STATUS_NAMES",
+    "Outcomes",
+    "StackJob",
+    "batch_metric",
+    "compiled_kind",
+    "handles",
+    "results_of",
+    "run_stack_job",
+    "solve_compiled",
+    "stack_jobs",
+]

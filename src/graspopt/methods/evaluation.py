@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import replace
 from typing import Any
@@ -9,6 +10,7 @@ from typing import Any
 from ..core.arrays import check_option
 from ..core.forcesets import ForceSet, LInf, as_force_set
 from ..core.grasp import Grasp, as_grasp
+from ..core.tolerances import FORCE_CLOSURE_RTOL
 from ..errors import InvalidGraspError
 from .compiled import handles, solve_compiled
 from .exact import exact_quality
@@ -108,8 +110,10 @@ def _verdict_of_l1(
     Q_\infty`: an L∞ bracket with ``lower / n > tau`` or ``upper <= tau`` decides the verdict as
     L1 would; in between (a grasp within a factor n of the tolerance) L1 is asked.
     """
-    tau = float(result.details.get("tau", 0.0))
-    decided = result.lower / grasp.n_contacts > tau or result.upper <= tau
+    tau = FORCE_CLOSURE_RTOL
+    scaled_lower = float(result.details.get("scaled_lower", 0.0))
+    scaled_upper = float(result.details.get("scaled_upper", math.inf))
+    decided = scaled_lower / grasp.n_contacts > tau or scaled_upper <= tau
     if decided or result.status != "optimal":  # (a run stopped early stays undecided)
         return result
     l1_options = {k: v for k, v in options.items() if k in ("solver",)}
@@ -141,7 +145,7 @@ def force_closure(grasp: Grasp, solver: str | None = None) -> bool | None:
 
     The verdict of the exact L1 quality, ``quality(grasp, "l1", solver=solver).force_closure``:
     ``True`` when :math:`Q_1` is certified above the force-closure tolerance :math:`\tau`
-    (:func:`graspopt.core.tolerances.closure_tolerance`), ``False`` when it is not, ``None`` in the
+    (:data:`graspopt.core.tolerances.FORCE_CLOSURE_RTOL`, on the scaled set), ``False`` when it is not, ``None`` in the
     rare case a run stops early with a bracket across :math:`\tau`. :func:`quality` with any norm
     gives the same verdict. (The interiority program of :mod:`graspopt.programs.closure` measures
     another margin; it serves the exact method on curved sets.)

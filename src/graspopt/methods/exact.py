@@ -31,11 +31,13 @@ and the same grasp scaled by :math:`s` with :math:`\lambda / s^2` have the same 
 same Q; a grasp whose torques dwarf its forces (contacts at 10¹² with :math:`\lambda = 1`) is
 handled like any other.
 
-**Force closure** has three values: ``True`` when ``lower`` exceeds the force-closure tolerance
-:math:`\tau` (:func:`~graspopt.core.tolerances.closure_tolerance`), ``False`` when ``upper`` does
-not, and ``None`` (undecided) when the bracket straddles :math:`\tau` — only when a run stops
-early. A grasp that is not force closure stops as soon as some :math:`h(u) \le \tau`, and that
-:math:`u` is the certificate. A curved W (exact cones, soft fingers) that still has the origin
+**Force closure** is decided in the scaled coordinates, where "a ball around the origin" means the
+same at any units: the grasp is force closure when the scaled wrench set :math:`DW` certainly
+contains a ball of radius :math:`\tau` = :data:`~graspopt.core.tolerances.FORCE_CLOSURE_RTOL`
+(its inradius ``details["scaled_lower"]`` > :math:`\tau`), not force closure when some scaled
+support value certainly is at most :math:`\tau` (``details["scaled_upper"]`` ≤ :math:`\tau`),
+and undecided (``None``) in between — only when a run stops early. A grasp that is not force
+closure stops as soon as such a direction is found, and it is the certificate. A curved W (exact cones, soft fingers) that still has the origin
 outside the polytope after :data:`CLOSURE_CHECK_AFTER` steps is put to the force-closure program
 once, whose dual gives that u where the loop would only creep towards it.
 
@@ -59,7 +61,8 @@ from ..core.arrays import FloatArray
 from ..core.forcesets import L1, ForceSet
 from ..core.grasp import Grasp
 from ..core.support_function import SupportOracle
-from ..core.tolerances import RANK_RTOL, closure_tolerance, scaling_metric
+from ..core.tolerances import FORCE_CLOSURE_RTOL, RANK_RTOL, scaling_metric
+from ..core.wrench import primitive_wrenches
 from ..errors import InvalidGraspError
 from ..programs.closure import CLOSURE_LP_TOL, closure_certificate
 from ..programs.support_program import SupportProgram
@@ -80,7 +83,9 @@ TIME_LIMIT = 10.0
 """Default wall-time bound of one evaluation, in seconds: a run that reaches it stops with
 ``status="time_limit"`` and the certified bracket it has."""
 
-SEPARATED = "a direction u with h(u) <= tau: every achievable wrench has u.w <= tau"
+SEPARATED = (
+    "a direction u with h(u) at most tau in the scaled coordinates: no ball of radius tau fits"
+)
 
 CLOSURE_CHECK_AFTER = 50
 """A curved wrench set (exact cones, soft fingers) whose polytope still has the origin on or
@@ -108,7 +113,8 @@ in three dimensions qhull on a few dozen points is the cheapest exact method the
 
 STATUSES = {
     "optimal": "the bracket closed to tol (or to the method's resolution, for a tiny Q)",
-    "not_force_closure": "a certified direction u with h(u) <= tau: Q <= tau, reported as 0",
+    "not_force_closure": "a certified direction u along which the scaled set reaches at most tau: "
+    "reported as Q = 0 (upper keeps the bound on Q)",
     "degenerate": "the wrench set lies in a hyperplane (u = worst_direction is normal to it): Q = 0",
     "max_iterations": "stopped after max_iterations steps; the bracket is certified",
     "time_limit": "stopped after time_limit seconds; the bracket is certified",
@@ -160,6 +166,29 @@ def _via_hull(grasp: Grasp, force_set: ForceSet, start: float) -> QualityResult:
         seconds=time.perf_counter() - start,
         details={**reference.details, "via": "full hull (small planar wrench set)", "kernel": None},
     )
+
+
+def too_few_generators(grasp: Grasp, force_set: ForceSet, start: float) -> QualityResult | None:
+    r"""The answer, without building anything, for a grasp with fewer than p + 1 generators
+    (e.g. frictionless contacts, fewer than p + 1 of them): they cannot positively span
+    :math:`\mathbb R^p`, so the grasp is not force closure. The certificate is a u with
+    :math:`u^\top w_k \le 0` for every generator: a normal to their span when they do not span
+    :math:`\mathbb R^p`, else :math:`u = -G^{-1}\mathbf 1` with the generators as the rows of G
+    (then :math:`u^\top w_k = -1`)."""
+    if not grasp.is_polyhedral or grasp.n_contacts * grasp.n_generators > grasp.wrench_dim:
+        return None
+    G = primitive_wrenches(grasp).reshape(-1, grasp.wrench_dim)  # (K, p), K <= p
+    p = grasp.wrench_dim
+    padded = np.vstack([G, np.zeros((p - G.shape[0], p))])
+    _, sv, vt = np.linalg.svd(padded)
+    if sv[-1] > RANK_RTOL * max(float(sv[0]), 1e-300):  # K = p independent generators
+        u = -np.linalg.solve(G, np.ones(p))  # (rows of G are the generators: G u = -1)
+        status, reason = "not_force_closure", "p generators cannot positively span R^p"
+    else:
+        u, status, reason = vt[-1], "degenerate", STATUSES["degenerate"]
+    bracket = Bracket(lower=0.0, upper=0.0, direction=u / np.linalg.norm(u), scaled_upper=0.0)
+    details = {"kernel": None, "loop": None, "tau": FORCE_CLOSURE_RTOL, "reason": reason}
+    return bracket_result(bracket, status, force_set, start, details)
 
 
 @cache
@@ -226,17 +255,22 @@ def initial_simplex(oracle: Oracle, metric: FloatArray) -> tuple[FloatArray | No
 
 @dataclass
 class Bracket:
-    """The certified bracket of one run, and how it ended."""
+    """The certified bracket of one run: Q's (original metric), and the scaled set's inradius
+    bounds that decide force closure (``scaled_lower`` is the scaled inradius of the final inner
+    polytope, ``scaled_upper`` the least scaled support value asked)."""
 
     lower: float = 0.0
     upper: float = math.inf
     direction: FloatArray | None = None
-    status: str = "optimal"
     iterations: int = 0
+    scaled_lower: float = 0.0
+    scaled_upper: float = math.inf
 
-    def bound_above(self, h: float, u: FloatArray) -> None:
+    def bound_above(self, h: float, u: FloatArray, metric: FloatArray) -> None:
+        """Q <= h(u); and the scaled set reaches h(u) / |D^-1 u| along D^-1 u (normalised)."""
         if h < self.upper:
             self.upper, self.direction = h, u
+        self.scaled_upper = min(self.scaled_upper, h / float(np.linalg.norm(u / metric)))
 
     def bound_below(self, distance: float) -> None:
         self.lower = max(self.lower, distance)
@@ -276,10 +310,13 @@ def exact_quality(
     """
     start = time.perf_counter()
     tol, max_iterations, time_limit = check_exact_options(tol, max_iterations, time_limit)
-    if kernel is not None and kernel not in KERNELS:
+    if kernel is not None and (not isinstance(kernel, str) or kernel not in KERNELS):
         raise InvalidGraspError(f"kernel={kernel!r}: choose one of {', '.join(map(repr, KERNELS))}")
     if solver is None and _small_planar(grasp, force_set):
         return _via_hull(grasp, force_set, start)
+    few = too_few_generators(grasp, force_set, start)
+    if few is not None:
+        return few
     oracle: Oracle = (
         SupportOracle.of(grasp, force_set)
         if solver is None
@@ -307,7 +344,7 @@ class _Run:
         self.solver, self.tol, self.start = solver, tol, start
         sample = np.asarray(oracle.sample_wrenches)
         self.metric = scaling_metric(sample)
-        self.tau = closure_tolerance(sample)
+        self.tau = FORCE_CLOSURE_RTOL  # (in the scaled coordinates)
         self.bracket = Bracket()
         self.details: dict[str, Any] = {"kernel": None, "tol": tol, "tau": self.tau}
 
@@ -329,8 +366,8 @@ class _Run:
             u, distance = poly.direction(f)
             b.bound_below(distance)  # (every facet's plane from its vertices: certified)
             point = self.oracle.support_point(u)
-            b.bound_above(float(u @ point), u)
-            if b.upper <= self.tau:
+            b.bound_above(float(u @ point), u, self.metric)
+            if b.scaled_upper <= self.tau:
                 return self._zero(b.direction, "not_force_closure", reason=SEPARATED, poly=poly)
             if b.lower > 0 and b.upper - b.lower <= self.tol * b.upper:
                 return self._result("optimal", poly)
@@ -338,10 +375,10 @@ class _Run:
             if poly.beyond(f, y) <= NOISE_RTOL * max(poly.scale, 1.0):
                 # the facet supports W to rounding: nothing more to learn along u
                 return self._result("optimal", poly)
-            if it == CLOSURE_CHECK_AFTER and b.lower <= self.tau and not self.grasp.is_polyhedral:
+            if it == CLOSURE_CHECK_AFTER and b.lower <= 0 and not self.grasp.is_polyhedral:
                 separated = self._separating_direction()
                 if separated is not None:
-                    b.bound_above(separated[1], separated[0])
+                    b.bound_above(separated[1], separated[0], self.metric)
                     return self._zero(
                         separated[0],
                         "not_force_closure",
@@ -369,12 +406,13 @@ class _Run:
         signed = np.vstack([direction, -direction])
         values = np.array([float(u @ self.oracle.support_point(u)) for u in signed])
         k = int(np.argmin(values))
-        if values[k] > self.tau:
+        if values[k] / float(np.linalg.norm(signed[k] / self.metric)) > self.tau:
             return None  # (the dual is not accurate enough to certify: let the polytope go on)
         return signed[k], float(values[k])
 
     def _result(self, status: str, poly: InnerPolytope) -> QualityResult:
         self.details.update(vertices=poly.n_vertices, facets=poly.n_facets, rebuilds=poly.rebuilds)
+        self.bracket.scaled_lower = max(0.0, float(poly.offsets[poly.alive].min()))
         return self._finish(status)
 
     def _zero(
@@ -395,13 +433,7 @@ class _Run:
     def _finish(self, status: str) -> QualityResult:
         solver = None if self.solver is None else self.oracle.backend.name  # type: ignore[union-attr]
         return bracket_result(
-            self.bracket,
-            status,
-            self.force_set,
-            self.tau,
-            self.start,
-            self.details,
-            solver=solver,
+            self.bracket, status, self.force_set, self.start, self.details, solver=solver
         )
 
 
@@ -409,7 +441,6 @@ def bracket_result(
     bracket: Bracket,
     status: str,
     force_set: ForceSet,
-    tau: float,
     start: float,
     details: dict[str, Any],
     *,
@@ -418,17 +449,25 @@ def bracket_result(
 ) -> QualityResult:
     """The :class:`QualityResult` of a finished run (the Python loop's and the compiled one's).
 
-    The force-closure verdict is ``True`` when ``lower > tau``, ``False`` when ``upper <= tau``
-    (then Q is reported as 0, with the certified ``upper`` kept) and ``None`` otherwise; a
-    degenerate set has Q = 0 with ``upper = 0``. Where the two bounds cross — by a few units in
+    The force-closure verdict is ``True`` when the scaled inradius exceeds :math:`\tau` =
+    :data:`~graspopt.core.tolerances.FORCE_CLOSURE_RTOL`, ``False`` when a scaled support value
+    is at most :math:`\tau` (then Q is reported as 0, with the certified ``upper`` kept) and
+    ``None`` otherwise; a degenerate set has Q = 0 with ``upper = 0``. Where the two bounds cross — by a few units in
     the last place when the nearest facet supports W exactly, or by a solver's error — they are
     put back in order. With a solver the bracket is only as good as the solver's answers
     (``certified=False``).
     """
     lower, upper = bracket.lower, bracket.upper
+    tau = FORCE_CLOSURE_RTOL
     if status == "degenerate":
         lower = upper = 0.0
-    closure = True if lower > tau else False if upper <= tau or status == "degenerate" else None
+    if bracket.scaled_lower > tau and lower > 0:
+        closure: bool | None = True
+    elif bracket.scaled_upper <= tau or status == "degenerate":
+        closure = False
+    else:
+        closure = None
+    details["scaled_lower"], details["scaled_upper"] = bracket.scaled_lower, bracket.scaled_upper
     if closure is False:
         if status != "degenerate":
             status = "not_force_closure"

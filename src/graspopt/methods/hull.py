@@ -24,7 +24,7 @@ from scipy.spatial import ConvexHull, QhullError, cKDTree
 from ..core.arrays import FloatArray
 from ..core.forcesets import L1, ForceSet
 from ..core.grasp import Grasp
-from ..core.tolerances import RANK_RTOL, closure_tolerance, null_direction, scaling_metric
+from ..core.tolerances import FORCE_CLOSURE_RTOL, RANK_RTOL, null_direction, scaling_metric
 from ..core.wrench import primitive_wrenches
 from ..errors import InvalidGraspError, ProblemTooLargeError, SolverError
 from .result import QualityResult
@@ -140,6 +140,7 @@ def nearest_facet(
     if rank < p:
         info["reason"] = f"the wrench set spans only {rank} of {p} dimensions"
         info["degenerate"] = True
+        info["scaled_lower"] = info["scaled_upper"] = 0.0
         normal = null_direction(scaled) * d
         return 0.0, normal / np.linalg.norm(normal), info
     hull = _qhull(scaled, info)
@@ -147,6 +148,7 @@ def nearest_facet(
     length = np.linalg.norm(normals, axis=1)
     distances = -hull.equations[:, -1] / length
     k = int(np.argmin(distances))
+    info["scaled_lower"] = info["scaled_upper"] = float((-hull.equations[:, -1]).min())
     info["facets"] = int(distances.size)
     info["vertices"] = int(hull.vertices.size)
     return float(distances[k]), normals[k] / length[k], info
@@ -201,14 +203,18 @@ def hull_quality(
     metric = scaling_metric(flat)  # (the Minkowski pruning is done in scaled coordinates too)
     points = hull_points(force_set, wrenches * metric, int(limit)) / metric
     q, normal, info = nearest_facet(points, metric)
-    tau = closure_tolerance(flat)
+    tau = FORCE_CLOSURE_RTOL  # (on the inradius in the scaled coordinates, as the exact method)
     info["tau"] = tau
-    closure = q > tau
+    closure = info["scaled_lower"] > tau and q > 0
     status = (
         "optimal" if closure else "degenerate" if info.get("degenerate") else "not_force_closure"
     )
     if not closure:
-        info.setdefault("reason", f"Q = {q:.3g} is not above the force-closure tolerance {tau:.3g}")
+        info.setdefault(
+            "reason",
+            f"the scaled inradius {info['scaled_lower']:.3g} is not above the force-closure "
+            f"tolerance {tau:.3g} (Q = {q:.3g})",
+        )
     value = q if closure else 0.0
     return QualityResult(
         value=value,

@@ -23,7 +23,7 @@ class QualityResult:
         rounding; a sampled upper bound gives ``lower = 0`` unless a bound is known.
     force_closure : bool or None
         ``True`` when the bracket certifies Q above the force-closure tolerance
-        :math:`\tau` (:func:`graspopt.core.tolerances.closure_tolerance`), ``False`` when it
+        :math:`\tau` (:data:`graspopt.core.tolerances.FORCE_CLOSURE_RTOL`, on the scaled set), ``False`` when it
         certifies Q at or below it, ``None`` when the bracket straddles :math:`\tau` (undecided:
         a run stopped early, or a grasp within rounding of the tolerance).
     norm : str
@@ -69,7 +69,7 @@ class QualityResult:
         return self.upper - self.lower
 
     def __post_init__(self) -> None:
-        if not isinstance(self.details, Details):
+        if type(self.details) is not Details:
             object.__setattr__(self, "details", Details(self.details))
 
     def check(self, rtol: float = 1e-9) -> None:
