@@ -13,8 +13,9 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).parent))
 
-import graspopt
 from hypothesis import HealthCheck, settings
+
+import graspopt
 
 # Hypothesis profiles: a few examples of each property in `make test`, minutes of them in
 # `make fuzz` (HYPOTHESIS_PROFILE=fuzz, FUZZ_EXAMPLES per property); no deadline (the machine
