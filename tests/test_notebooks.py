@@ -61,7 +61,9 @@ def test_notebook_is_stored_without_outputs(path: Path) -> None:
             assert not cell.outputs and cell.execution_count is None, f"{path.name}: clear outputs"
 
 
-@pytest.mark.parametrize("name", ["01-paper-figures", "02-solver-comparison", "04-planning"])
+@pytest.mark.parametrize(
+    "name", ["01-paper-figures", "02-solver-comparison", "04-planning", "05-meshes"]
+)
 def test_notebooks_with_figures_mark_them(name: str) -> None:
     nbformat = pytest.importorskip("nbformat")
     book = nbformat.read(next(p for p in NOTEBOOKS if p.stem == name), as_version=4)
