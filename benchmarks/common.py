@@ -10,16 +10,13 @@ from typing import Any
 import numpy as np
 
 import graspopt
+from graspopt.examples import random_grasp
 
 
 def sphere_grasp(n: int, edges: int, seed: int, mu: float = 0.6, **options: Any) -> graspopt.Grasp:
     """n contacts on the unit sphere, normals tilted inwards at random (force closure for n >= 3
     in almost every seed), torques about the centre with lam = 1."""
-    rng = np.random.default_rng(seed)
-    points = rng.normal(size=(n, 3))
-    points /= np.linalg.norm(points, axis=1, keepdims=True)
-    normals = -points + 0.3 * rng.normal(size=(n, 3))
-    return graspopt.Grasp(points, normals, mu, edges=edges, **options)
+    return random_grasp(np.random.default_rng(seed), n, 3, mu, edges, tilt=0.3, **options)
 
 
 def median_seconds(func: Callable[[], object], repeat: int = 5, min_time: float = 0.05) -> float:

@@ -12,16 +12,12 @@ from __future__ import annotations
 
 import argparse
 import collections
-import sys
 import time
-from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).parent.parent / "tests"))
-
 import graspopt
-from conftest import random_grasp
+from graspopt.examples import random_grasp
 from graspopt.methods import polytope
 
 HULL_POINTS = 3000

@@ -15,8 +15,6 @@ sys.path.insert(0, str(Path(__file__).parent))
 
 from hypothesis import HealthCheck, settings
 
-import graspopt
-
 # Hypothesis profiles: a few examples of each property in `make test`, minutes of them in
 # `make fuzz` (HYPOTHESIS_PROFILE=fuzz, FUZZ_EXAMPLES per property); no deadline (the machine
 # is shared and noisy).
@@ -30,22 +28,6 @@ settings.register_profile(
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much],
 )
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))
-
-
-def random_grasp(
-    rng: np.random.Generator,
-    n: int,
-    dim: int = 3,
-    edges: int = 8,
-    mu: float | tuple[float, float] = (0.2, 1.0),
-    **options: object,
-) -> graspopt.Grasp:
-    """Contacts on the unit sphere (or circle) with normals tilted inwards at random."""
-    points = rng.normal(size=(n, dim))
-    points /= np.linalg.norm(points, axis=1, keepdims=True)
-    normals = -points + 0.4 * rng.normal(size=(n, dim))
-    mus = rng.uniform(*mu, size=n) if isinstance(mu, tuple) else mu
-    return graspopt.Grasp(points, normals, mus, edges=edges, **options)  # type: ignore[arg-type]
 
 
 def random_rotation(rng: np.random.Generator, dim: int) -> np.ndarray:

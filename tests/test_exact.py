@@ -15,10 +15,10 @@ from closed_forms import (
     disc_three_grasp,
     disc_three_q1,
 )
-from conftest import random_grasp, random_rotation
+from conftest import random_rotation
 from graspopt import Grasp, Polyhedral, Weighted, quality, quality_many
 from graspopt.core.tolerances import FORCE_CLOSURE_RTOL
-from graspopt.examples import sphere_tetrahedron
+from graspopt.examples import random_grasp, sphere_tetrahedron
 from graspopt.methods import exact
 from graspopt.methods.polytope_step import KERNELS
 from suites import accuracy_suite

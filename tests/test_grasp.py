@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 import graspopt
-from conftest import random_grasp
 from graspopt import Contact, Grasp, InvalidGraspError, edge_contact, face_contact
+from graspopt.examples import random_grasp
 
 
 def test_normals_are_normalised_and_arrays_read_only() -> None:

@@ -15,8 +15,9 @@ from closed_forms import (
     disc_three_grasp,
     disc_three_q1,
 )
-from conftest import random_grasp, random_rotation
+from conftest import random_rotation
 from graspopt import Grasp, InvalidGraspError, ProblemTooLargeError, quality
+from graspopt.examples import random_grasp
 from tolerances import CLOSED_FORM, INVARIANCE, ORDERING
 
 CASES = [(0.2, 1.0, 1.0), (0.5, 1.0, 1.0), (1.3, 2.0, 0.5), (0.7, 0.3, 4.0)]

@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 
 import graspopt
-from conftest import random_grasp
 from graspopt import Grasp, InvalidGraspError, SolverError
 from graspopt.core.wrench import primitive_wrenches
+from graspopt.examples import random_grasp
 from graspopt.methods.hull import minkowski_points
 from graspopt.programs.nearest_wrench import closure_distance
 from graspopt.research import study

@@ -7,9 +7,9 @@ import pytest
 import scipy.sparse as sp
 
 import graspopt
-from conftest import random_grasp
 from graspopt import SolverError
 from graspopt.core import support
+from graspopt.examples import random_grasp
 from graspopt.methods.sampled import direction_set
 from graspopt.programs import DirectionProgram, ResistProgram, resist
 from graspopt.research import study

@@ -7,9 +7,9 @@ import pytest
 
 import graspopt
 import graspopt.examples
-from conftest import random_grasp
 from graspopt import Grasp, SolverError, SolverNotFoundError, quality, resist
 from graspopt.core import support
+from graspopt.examples import random_grasp
 from graspopt.programs import DirectionProgram, SupportProgram
 from graspopt.solvers import get_backend
 from tolerances import CLOSED_FORM, CONE_BRACKET, ORDERING, solver_tolerance

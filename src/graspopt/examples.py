@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
@@ -54,6 +55,48 @@ EXAMPLES: dict[str, Callable[[], Grasp]] = {
     "antipodal-pair": antipodal_pair,
     "box-pinch": box_pinch,
 }
+
+
+NORMAL_TILT = 0.4
+"""Spread of :func:`random_grasp`'s normals about the inward radius."""
+
+
+def random_grasp(
+    rng: np.random.Generator,
+    n: int,
+    dim: int = 3,
+    mu: float | tuple[float, float] = (0.2, 1.0),
+    edges: int = 8,
+    *,
+    tilt: float = NORMAL_TILT,
+    **options: Any,
+) -> Grasp:
+    r"""``n`` random contacts on the unit sphere (``dim=3``) or circle, normals tilted inwards.
+
+    Points :math:`p_i = z_i/\|z_i\|` and normals :math:`n_i = -p_i + t\,\xi_i` with
+    :math:`z_i, \xi_i \sim N(0, I)` and :math:`t` = ``tilt``, so most grasps of three or more
+    contacts are force closure and their torques are about the centre with :math:`\lambda = 1`.
+
+    Parameters
+    ----------
+    rng
+        The generator the contacts are drawn from (seed it for a reproducible grasp).
+    n, dim
+        Number of contacts; 2 (planar) or 3 (spatial).
+    mu
+        One friction coefficient for every contact, or a range ``(low, high)`` drawn per contact.
+    edges
+        Friction-pyramid edges.
+    tilt
+        How far the normals stray from the inward radius.
+    **options
+        Passed to :class:`~graspopt.Grasp` (``cone=``, ``contact=``, ``torsion=`` ...).
+    """
+    points = rng.normal(size=(n, dim))
+    points /= np.linalg.norm(points, axis=1, keepdims=True)
+    normals = -points + tilt * rng.normal(size=(n, dim))
+    mus = rng.uniform(*mu, size=n) if isinstance(mu, tuple) else mu
+    return Grasp(points, normals, mus, edges=edges, **options)
 
 
 def example(name: str) -> Grasp:

@@ -75,6 +75,7 @@ import numpy as np
 
 from ..core.grasp import Grasp
 from ..errors import GraspOptError, InvalidGraspError
+from ..examples import random_grasp
 from ..optional import optional_import
 from ..parallel import parallel_map
 
@@ -83,9 +84,6 @@ MU_VALUES = (0.3, 0.6, 1.0)
 
 DEFAULT_COUNT = 10
 """Grasps per friction value in a random family."""
-
-NORMAL_TILT = 0.4
-"""Standard deviation of the random tilt added to the inward normals of random grasps."""
 
 TIME_SHIFT = 1e-3
 """Shift (seconds) of the shifted geometric mean of times."""
@@ -158,14 +156,6 @@ class Suite:
 def _seed(name: str) -> int:
     """A stable seed from a suite name (not Python's salted ``hash``)."""
     return int.from_bytes(name.encode(), "little") % (2**32)
-
-
-def random_grasp(rng: np.random.Generator, n: int, dim: int, mu: float, edges: int = 8) -> Grasp:
-    """Contacts on the unit sphere (circle) with normals pointing inwards, tilted at random."""
-    points = rng.normal(size=(n, dim))
-    points /= np.linalg.norm(points, axis=1, keepdims=True)
-    normals = -points + NORMAL_TILT * rng.normal(size=(n, dim))
-    return Grasp(points, normals, mu, edges=edges)
 
 
 def random_family(
