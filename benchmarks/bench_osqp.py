@@ -8,7 +8,8 @@ Run:  .venv/bin/python benchmarks/bench_osqp.py [--directions 50] [--count 10]
    supporting hyperplane against the closed-form support function, and the median time per
    program. Rows: Clarabel; OSQP as graspopt runs it (certified proximal steps,
    :mod:`graspopt.solvers.osqp_`); the previous configuration, OSQP on the bare LP (P = 0,
-   eps 1e-7, polishing), as the baseline; and OSQP without each ingredient in turn.
+   eps 1e-7, polishing), as the baseline; and OSQP without each ingredient in turn (the
+   later proximal steps, the ratio-test extrapolation, the active-set finish, the warm starts).
 2. **The distance to force closure** (:func:`graspopt.programs.closure_distance`) of the suite's
    grasps that miss it, on OSQP and Clarabel, against two independent computations: qhull's facets
    with exact face projections (``tests/hull_distance.py``) and the non-negative least-squares
@@ -154,6 +155,10 @@ CONFIGS = {
     "OSQP, no ratio-test extrapolation": (
         lambda: "osqp",
         lambda: patched(osqp_.OSQPSession, "_extrapolated", no_extrapolation),
+    ),
+    "OSQP, no active-set finish": (
+        lambda: "osqp",
+        lambda: patched(osqp_, "ACTIVE_SET_SOLVE", False),
     ),
     "OSQP, no warm start": (lambda: "osqp", lambda: cold()),
 }

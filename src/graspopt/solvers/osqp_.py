@@ -1,10 +1,10 @@
-r"""OSQP through its own API, made to solve linear programs well: proximal steps and a KKT certificate.
+r"""OSQP through its own API, made to solve LPs and QPs well: proximal steps and a KKT certificate.
 
 OSQP is an ADMM method for convex QPs. Given an LP as a QP with :math:`P = 0` it converges slowly
 and its solution polishing, which needs the right active set, often fails: on the LQ programs of
 the ``spatial-4x8`` suite only 41 % of the direction LPs came back within 1e-6 of the exact value
-(17 % polished), most after the 20,000 iterations allowed (``benchmarks/bench_osqp.py``). graspopt therefore never hands OSQP a bare LP. Each solve is a
-short *proximal-point* iteration,
+(17 % polished), most after the 20,000 iterations allowed (``benchmarks/bench_osqp.py``). graspopt
+therefore never hands OSQP a bare LP. Each solve is a short *proximal-point* iteration,
 
 .. math::
 
@@ -16,26 +16,28 @@ reliably. For an LP the first step is the *exact regularisation* of Mangasarian 
 :math:`\varepsilon` below a threshold that depends on the program its solution is the least-norm
 optimum of the LP itself, and the proximal-point method ends in finitely many steps whatever
 :math:`\varepsilon` is (Rockafellar 1976; Ferris 1991). After every step
-:func:`~graspopt.solvers.kkt.certify` checks the KKT conditions of the *original* program at
-:math:`x_{k+1}` with exact multipliers on its active set; the iteration stops as soon as they hold
-to :data:`OPTIMAL_KKT` (status ``"optimal"``), else :math:`\varepsilon` shrinks by
-:data:`PROX_SHRINK` and the step repeats from :math:`x_{k+1}`. Between steps, a step that
-descends is continued along its own direction to the edge of the feasible set (the simplex
-method's ratio test, :meth:`OSQPSession._extrapolated`), which ends the slow crawl of proximal
-steps along a face that the objective is almost parallel to. A program that still misses the
+:func:`~graspopt.solvers.kkt.certify` checks the KKT conditions of the *original* program with
+exact multipliers on the active set, at three points in turn: the step itself; the step continued
+along its own direction to the edge of the feasible set (the simplex method's ratio test,
+:meth:`OSQPSession._extrapolated`, which ends the crawl of proximal steps along a face the objective
+is almost parallel to); and, if neither passes, the end of a few primal active-set steps from it
+(:meth:`OSQPSession._active_set_solution`: with P bending the objective, proximal steps approach the
+optimum only linearly, long after they have found its active set). The iteration stops at the
+first point that holds to :data:`OPTIMAL_KKT` (status ``"optimal"``); else :math:`\varepsilon`
+shrinks by :data:`PROX_SHRINK` and the next step starts. A program that still misses the
 certificate after :data:`MAX_PROX_STEPS` steps is ``"inaccurate"`` if its residuals are below
 :data:`INACCURATE_KKT` and ``"failed"`` otherwise: the status is the certificate's, not ADMM's.
 
 A re-solved program (a new direction, wrench or objective) starts warm twice: the proximal
 iteration is centred at the previous certified solution instead of 0, and ADMM starts from its
-previous primal and dual iterate (OSQP's ``warm_starting``). On a sweep of nearby directions this
-halves the ADMM iterations (``benchmarks/bench_osqp.py``).
-The dual values returned are the certificate's multipliers, exact in sign and support. Second-order
-cones are not supported (a clear :class:`~graspopt.SolverError`).
+previous primal and dual iterate (OSQP's ``warm_starting``); on a sweep of nearby directions this
+halves the ADMM iterations. The dual values returned are the certificate's multipliers, exact in
+sign and support. Second-order cones are not supported (a clear :class:`~graspopt.SolverError`).
 """
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from typing import Any
 
 import numpy as np
@@ -53,7 +55,7 @@ from .base import (
     Session,
     Solution,
 )
-from .kkt import KKTCertificate, certify
+from .kkt import ACTIVE_RTOL, KKTCertificate, certify
 
 SETTINGS: dict[str, Any] = {
     "eps_abs": 1e-6,
@@ -87,6 +89,12 @@ MAX_PROX_STEPS = 12
 MAX_ITERATIONS = 20_000
 """ADMM iterations over all steps of one solve before it gives up."""
 
+ACTIVE_SET_SOLVE = True
+"""Finish an uncertified step with primal active-set steps (:meth:`OSQPSession._active_set_solution`)."""
+
+MAX_ACTIVE_SET_STEPS = 10
+"""Rows an active-set finish may add to its working set before it gives up (to the next step)."""
+
 EXTRAPOLATION_RTOL = 1e-9
 """A row moves along a step when :math:`|A_r\\delta|` exceeds this fraction of
 :math:`\\|A_r\\|_\\infty \\|\\delta\\|_\\infty` (smaller changes are rounding of rows the step keeps
@@ -115,6 +123,7 @@ class OSQPSession(Session):
         n = program.n_variables
         self.P = program.P if program.P is not None else sp.csc_matrix((n, n))
         self.P = sp.csc_matrix(self.P)
+        self.dense_P = self.P.toarray()
         self._set_dense(self.A)
         regularised = sp.triu(
             self.P + sp.eye(n), format="csc"
@@ -199,6 +208,63 @@ class OSQPSession(Session):
             return x
         return x + max(tau, 0.0) * delta
 
+    def _candidates(self, step: FloatArray, further: FloatArray) -> Iterator[FloatArray]:
+        """The points to certify after a step: the step, its extrapolation, the active-set finish."""
+        yield step
+        if further is not step:
+            yield further
+        if ACTIVE_SET_SOLVE:
+            exact = self._active_set_solution(step)
+            if exact is not None:
+                yield exact
+
+    def _active_set_solution(self, x: FloatArray) -> FloatArray | None:
+        r"""The optimum by a few primal active-set steps from ``x`` (``None`` if they stall).
+
+        On a working set of rows W (first: the rows ``x`` makes active),
+        :math:`\min \tfrac12 z^\top P z + c^\top z` s.t. :math:`A_W z = b_W` is one linear (KKT)
+        system (:meth:`_equality_solution`). If its solution z is infeasible, the step from x
+        towards z stops at the first row it would cross (the ratio test), which joins W, and the
+        system is solved again. A proximal step finds the active set long before its iterates
+        settle (when P bends the objective they approach the optimum only linearly in the steps);
+        these steps land on the optimum itself, for the certificate to check.
+        """
+        Ax = self.dense_A @ x
+        tol = ACTIVE_RTOL * max(1.0, float(np.max(np.abs(Ax), initial=0.0)))
+        working = (np.isfinite(self.upper) & (self.upper - Ax <= tol)) | (
+            np.isfinite(self.lower) & (Ax - self.lower <= tol)
+        )
+        for _ in range(MAX_ACTIVE_SET_STEPS):
+            z = self._equality_solution(working, self.dense_A @ x)
+            if z is None:
+                return None
+            delta = z - x
+            Ax, Ad = self.dense_A @ x, self.dense_A @ delta
+            size = float(np.max(np.abs(delta), initial=0.0))
+            moving = ~working & (np.abs(Ad) > EXTRAPOLATION_RTOL * self.row_norms * size)
+            slack = np.where(Ad > 0, self.upper - Ax, Ax - self.lower)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                room = np.where(moving, np.maximum(slack, 0.0) / np.abs(Ad), np.inf)
+            blocking = int(np.argmin(room))
+            if not room[blocking] < 1.0:
+                return z  # the whole step is feasible
+            x = x + room[blocking] * delta
+            working[blocking] = True
+        return None
+
+    def _equality_solution(self, working: FloatArray, Ax: FloatArray) -> FloatArray | None:
+        """The stationary point of the objective on the rows ``working`` held at the bound each
+        is nearer to, in the least-squares sense (P may be singular, the rows dependent)."""
+        rows = self.dense_A[working]
+        m = rows.shape[0]
+        near_upper = np.abs(self.upper - Ax) <= np.abs(Ax - self.lower)
+        bounds = np.where(near_upper, self.upper, self.lower)[working]
+        kkt = np.block([[self.dense_P, rows.T], [rows, np.zeros((m, m))]])
+        z = np.linalg.lstsq(kkt, np.concatenate([-self.c, bounds]), rcond=None)[0][
+            : self.dense_P.shape[0]
+        ]
+        return z if np.all(np.isfinite(z)) else None
+
     def _certify(self, x: FloatArray, active_rtol: float | None = None) -> KKTCertificate:
         options = {} if active_rtol is None else {"active_rtol": active_rtol}
         return certify(self.dense_A, self.lower, self.upper, self.c, x, self.P, **options)
@@ -225,14 +291,14 @@ class OSQPSession(Session):
                 break
             x_prev, x = x, step
             further = self._extrapolated(x_prev, step)
-            for point in (step,) if further is step else (step, further):
+            for point in self._candidates(step, further):  # (lazily: the cheap ones first)
                 cert = self._certify(point)
                 if cert.residual <= OPTIMAL_KKT:
                     self.centre = point
                     return self._finish(point, OPTIMAL, iterations, start, cert)
                 if best is None or cert.residual < best[0]:
                     best = (cert.residual, point)
-                x = point
+            x = further  # the next step's centre
             eps = max(eps * PROX_SHRINK, floor)
         if best is None:
             return self._finish(None, FAILED, iterations, start)
