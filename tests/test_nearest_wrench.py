@@ -84,6 +84,7 @@ def test_distance_on_the_spatial_suite(solver: str) -> None:
         ref = hull_distance(zero_less_points(g, "l1"))
         CLOSURE_DISTANCE.assert_close(r.distance, ref, f"spatial-4x8 distance on {solver}")
         check_certificate(g, "l1", r)
+        assert r.status == "optimal"  # the bracket closed
     assert missing >= 3
 
 

@@ -92,6 +92,11 @@ MAX_ITERATIONS = 20_000
 ACTIVE_SET_SOLVE = True
 """Finish an uncertified step with primal active-set steps (:meth:`OSQPSession._active_set_solution`)."""
 
+ACTIVE_SET_LP_STEPS = 3
+"""An LP gets the active-set finish only from this proximal step on (a QP from the first): an LP's
+first steps are usually certified as they are or by the ratio test, and a finish that fails there
+costs more than it saves."""
+
 MAX_ACTIVE_SET_STEPS = 10
 """Rows an active-set finish may add to its working set before it gives up (to the next step)."""
 
@@ -124,6 +129,7 @@ class OSQPSession(Session):
         self.P = program.P if program.P is not None else sp.csc_matrix((n, n))
         self.P = sp.csc_matrix(self.P)
         self.dense_P = self.P.toarray()
+        self.curved = bool(self.P.nnz and np.any(self.P.data != 0))  # a QP, not an LP
         self._set_dense(self.A)
         regularised = sp.triu(
             self.P + sp.eye(n), format="csc"
@@ -208,12 +214,14 @@ class OSQPSession(Session):
             return x
         return x + max(tau, 0.0) * delta
 
-    def _candidates(self, step: FloatArray, further: FloatArray) -> Iterator[FloatArray]:
+    def _candidates(
+        self, step: FloatArray, further: FloatArray, finish: bool
+    ) -> Iterator[FloatArray]:
         """The points to certify after a step: the step, its extrapolation, the active-set finish."""
         yield step
         if further is not step:
             yield further
-        if ACTIVE_SET_SOLVE:
+        if finish:
             exact = self._active_set_solution(step)
             if exact is not None:
                 yield exact
@@ -291,7 +299,8 @@ class OSQPSession(Session):
                 break
             x_prev, x = x, step
             further = self._extrapolated(x_prev, step)
-            for point in self._candidates(step, further):  # (lazily: the cheap ones first)
+            finish = ACTIVE_SET_SOLVE and (self.curved or steps >= ACTIVE_SET_LP_STEPS)
+            for point in self._candidates(step, further, finish):  # (lazily: cheap ones first)
                 cert = self._certify(point)
                 if cert.residual <= OPTIMAL_KKT:
                     self.centre = point
