@@ -12,7 +12,7 @@ Run:  .venv/bin/python benchmarks/bench_osqp.py [--directions 50] [--count 10]
    later proximal steps, the ratio-test extrapolation, the active-set finish, the warm starts).
 2. **The distance to force closure** (:func:`graspopt.programs.closure_distance`) of the suite's
    grasps that miss it, on OSQP and Clarabel, against two independent computations: qhull's facets
-   with exact face projections (``tests/hull_distance.py``) and the non-negative least-squares
+   with exact face projections (:mod:`graspopt.research.hull_reference`) and the non-negative least-squares
    nearest point (``graspopt.research.conventions.point_sets``).
 3. **The least-squares contact forces** (``resist(..., "l2")``) on OSQP directly, through qpsolvers'
    OSQP, and on Clarabel: agreement with Clarabel and time per wrench.
@@ -36,7 +36,6 @@ import osqp
 import scipy.sparse as sp
 
 sys.path.insert(0, str(Path(__file__).parent))
-sys.path.insert(0, str(Path(__file__).parent.parent / "tests"))
 
 from common import fmt_time, markdown_table
 
@@ -47,6 +46,7 @@ from graspopt.methods.sampled import direction_set
 from graspopt.programs import DirectionProgram, ResistProgram, closure_distance
 from graspopt.research import study
 from graspopt.research.conventions.point_sets import outside_distance
+from graspopt.research.hull_reference import hull_distance
 from graspopt.solvers import osqp_
 from graspopt.solvers.base import (
     FAILED,
@@ -58,7 +58,6 @@ from graspopt.solvers.base import (
     Session,
     Solution,
 )
-from hull_distance import hull_distance
 
 BARE_SETTINGS = {
     "eps_abs": 1e-7,

@@ -1,5 +1,5 @@
 """The distance to force closure (graspopt.programs.nearest_wrench) and the signed quality, against
-an independent facet computation (tests/hull_distance.py) and across solvers."""
+an independent facet computation (graspopt.research.hull_reference) and across solvers."""
 
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ from graspopt.examples import random_grasp
 from graspopt.methods.hull import minkowski_points
 from graspopt.programs.nearest_wrench import closure_distance
 from graspopt.research import study
-from hull_distance import hull_distance
+from graspopt.research.hull_reference import hull_distance
 from tolerances import CLOSURE_DISTANCE, DISTANCE_BRACKET
 
 SOLVERS = [s for s in graspopt.available_solvers() if s in ("osqp", "clarabel")]

@@ -1,5 +1,9 @@
-"""An independent reference for the distance from a point to the convex hull of points: qhull's
-facets and exact projections onto every face of the visible ones (no optimisation solver).
+"""A reference for the distance from a point to the convex hull of points that uses no
+optimisation solver: qhull's facets and exact projections onto every face of the visible ones.
+
+It checks :func:`graspopt.programs.closure_distance` (``tests/test_nearest_wrench.py``,
+``benchmarks/bench_osqp.py``); like the hull method, it is for small point sets only (every face
+of every visible facet is tried).
 
 The nearest point of a polytope to a point y outside it lies in the relative interior of a face of
 a facet that y sees. Each facet of qhull's triangulated hull is a simplex; projecting y onto the
@@ -15,6 +19,9 @@ import itertools
 
 import numpy as np
 import scipy.spatial
+from numpy.typing import ArrayLike
+
+from ..core.arrays import FloatArray
 
 BARYCENTRIC_SLACK = 1e-12
 """Barycentric coordinates this far below 0 still count as inside a face (rounding)."""
@@ -23,15 +30,23 @@ RANK_RTOL = 1e-10
 """Singular values below this fraction of the largest do not span the point set."""
 
 
-def hull_distance(points: np.ndarray, y: np.ndarray | None = None) -> float:
-    """Euclidean distance from ``y`` (default the origin) to the convex hull of ``points`` (K, p)."""
+def hull_distance(points: ArrayLike, y: ArrayLike | None = None) -> float:
+    """Euclidean distance from ``y`` (default the origin) to the convex hull of ``points`` (K, p).
+
+    Examples
+    --------
+    >>> round(hull_distance([[1.0, 1.0], [1.0, -1.0], [2.0, 0.0]]), 12)
+    1.0
+    >>> round(hull_distance([[1.0, 1.0, 0.0], [1.0, -1.0, 0.0]], [0.0, 0.0, 1.0]), 12)  # across
+    1.414213562373
+    """
     X = np.asarray(points, dtype=float)
-    y = np.zeros(X.shape[1]) if y is None else np.asarray(y, dtype=float)
+    target = np.zeros(X.shape[1]) if y is None else np.asarray(y, dtype=float)
     centre = X.mean(axis=0)
     _, sv, vt = np.linalg.svd(X - centre, full_matrices=False)
     rank = int(np.sum(sv > RANK_RTOL * max(sv[0], 1e-300))) if sv.size else 0
     basis = vt[:rank].T  # (p, r)
-    offset = y - centre
+    offset = target - centre
     inside = basis.T @ offset
     across = float(np.linalg.norm(offset - basis @ inside))
     if rank == 0:
@@ -41,11 +56,11 @@ def hull_distance(points: np.ndarray, y: np.ndarray | None = None) -> float:
     return float(np.hypot(across, within))
 
 
-def _distance_interval(values: np.ndarray, y: float) -> float:
+def _distance_interval(values: FloatArray, y: float) -> float:
     return float(max(values.min() - y, y - values.max(), 0.0))
 
 
-def _distance_full(Y: np.ndarray, y: np.ndarray) -> float:
+def _distance_full(Y: FloatArray, y: FloatArray) -> float:
     hull = scipy.spatial.ConvexHull(Y)
     heights = hull.equations[:, :-1] @ y + hull.equations[:, -1]
     if np.all(heights <= 0):
@@ -62,7 +77,7 @@ def _distance_full(Y: np.ndarray, y: np.ndarray) -> float:
     return float(best)
 
 
-def _face_distance(V: np.ndarray, y: np.ndarray) -> float:
+def _face_distance(V: FloatArray, y: FloatArray) -> float:
     """Distance to the projection of y on the affine hull of the rows of V, if it lies in their
     convex hull (else infinity)."""
     if V.shape[0] == 1:
@@ -73,3 +88,6 @@ def _face_distance(V: np.ndarray, y: np.ndarray) -> float:
     if np.any(bary < -BARYCENTRIC_SLACK):
         return np.inf
     return float(np.linalg.norm(V[0] + D @ coef - y))
+
+
+__all__ = ["hull_distance"]
