@@ -17,7 +17,7 @@ from hypothesis.extra import numpy as hnp
 import graspopt
 from graspopt import GraspOptError, ProblemTooLargeError, quality
 from graspopt.methods import STATUSES, exact
-from tolerances import EXACT_VS_HULL, INVARIANCE
+from tolerances import EXACT_VS_HULL, INVARIANCE, JOGGLED_HULL
 
 pytestmark = pytest.mark.fuzz
 
@@ -93,7 +93,8 @@ def test_the_bracket_is_sound_and_agrees_with_the_hull(g: graspopt.Grasp, norm: 
         except (ProblemTooLargeError, graspopt.SolverError):
             return  # (the reference could not answer: nothing to compare with)
         scale = float(np.max(np.linalg.norm(graspopt.core.primitive_wrenches(g), axis=2)))
-        EXACT_VS_HULL.assert_close(r.value / scale, h.value / scale, "exact / hull")
+        reference = JOGGLED_HULL if "qhull" in h.details else EXACT_VS_HULL
+        reference.assert_close(r.value / scale, h.value / scale, "exact / hull")
         assert r.force_closure in (h.force_closure, None)
 
 

@@ -28,6 +28,11 @@ class Tolerance:
 CLOSED_FORM = Tolerance("hull against a derived closed form", rtol=1e-9, atol=1e-12)
 INVARIANCE = Tolerance("same quality after a rigid motion or rescaling", rtol=1e-7, atol=1e-10)
 EXACT_VS_HULL = Tolerance("exact method against the hull on polyhedral sets", rtol=1e-9, atol=1e-11)
+JOGGLED_HULL = Tolerance(
+    "exact method against a hull qhull built from joggled input (QJ): the joggle moves the points",
+    rtol=1e-6,
+    atol=1e-8,
+)
 ORDERING = 1e-9
 """Slack allowed in inequalities such as Q_inf >= Q1 (relative to the larger value)."""
 

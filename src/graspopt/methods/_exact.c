@@ -110,6 +110,21 @@ static int compare_index(const void *a, const void *b) {
     return (x > y) - (x < y);
 }
 
+/* Ascending order: insertion sort for the short lists a step makes (a seen region is a few dozen
+ * facets), qsort past that. */
+static ALWAYS_INLINE void sort_indices(int64_t *x, Py_ssize_t count) {
+    if (count > 64) {
+        qsort(x, (size_t)count, sizeof(int64_t), compare_index);
+        return;
+    }
+    for (Py_ssize_t i = 1; i < count; i++) {
+        int64_t v = x[i];
+        Py_ssize_t j = i;
+        for (; j > 0 && x[j - 1] > v; j--) x[j] = x[j - 1];
+        x[j] = v;
+    }
+}
+
 /* Mark the seen region (state is all UNVISITED on entry; every entry set is listed in touched).
  * From a seed, a breadth-first search through seen facets: only they and their neighbours are
  * measured. The region is then sorted, as the NumPy kernel lists it. */
@@ -142,7 +157,7 @@ static ALWAYS_INLINE Py_ssize_t mark_seen(const Py_ssize_t p, Step *s, Py_ssize_
             if (s->state[g] == SEEN) s->region[count++] = g;
         }
     }
-    qsort(s->region, (size_t)count, sizeof(int64_t), compare_index);
+    sort_indices(s->region, count);
     return s->n_region = count;
 }
 
@@ -911,9 +926,47 @@ static int heap_fill(Heap *H, const Poly *P, Py_ssize_t from) {
     return 1;
 }
 
-/* One grasp, the whole loop. `out->direction` must have room for p doubles. */
+/* The memory of the loop, allocated by the first grasp of a batch and reused by the others: the
+ * polytope's arrays (grown, never shrunk), the step's scratch and the heap. Between grasps every
+ * row the last one used is reset, so a row past n_slots always reads as a fresh one. */
+typedef struct {
+    Poly P;
+    Scratch scratch;
+    Heap heap;
+    int allocated;
+} Workspace;
+
+static int workspace_ready(Workspace *ws, Py_ssize_t p, const Settings *cfg) {
+    if (ws->allocated) return 1;
+    Py_ssize_t rows = cfg->initial_rows > 4 * (p + 1) ? cfg->initial_rows : 4 * (p + 1);
+    Py_ssize_t vrows = rows / 8 > 2 * (p + 1) ? rows / 8 : 2 * (p + 1);
+    if (poly_alloc(&ws->P, p, rows, vrows)) return ws->allocated = 1;
+    poly_free(&ws->P);
+    memset(&ws->P, 0, sizeof(ws->P));
+    return 0;
+}
+
+static void workspace_reset(Workspace *ws) {
+    Poly *P = &ws->P;
+    for (Py_ssize_t f = 0; f < P->n_slots; f++) {
+        for (Py_ssize_t k = 0; k < P->p; k++) P->normals[f * P->p + k] = 0.0;
+        P->offsets[f] = P->distances[f] = INFINITY;
+        P->errors[f] = 0.0;
+    }
+    P->n_slots = 0, P->n_vertices = 0;
+    ws->heap.size = 0;
+}
+
+static void workspace_free(Workspace *ws) {
+    if (ws->allocated) poly_free(&ws->P);
+    scratch_free(&ws->scratch);
+    free(ws->heap.items);
+    memset(ws, 0, sizeof(*ws));
+}
+
+/* One grasp, the whole loop, in the workspace. `out->direction` must have room for p doubles. */
 static void solve_one(const WrenchSet *S, const double *metric, double tau, const Settings *cfg,
-                      Outcome *out) {
+                      Workspace *ws, Outcome *out) {
     Py_ssize_t p = S->p;
     double simplex[(MAX_DIMENSION + 1) * MAX_DIMENSION], interior[MAX_DIMENSION];
     double u[MAX_DIMENSION], point[MAX_DIMENSION], y[MAX_DIMENSION];
@@ -925,23 +978,20 @@ static void solve_one(const WrenchSet *S, const double *metric, double tau, cons
         out->scaled_upper = 0.0;
         return;
     }
-    Poly P;
-    Py_ssize_t rows = cfg->initial_rows > 4 * (p + 1) ? cfg->initial_rows : 4 * (p + 1);
-    Py_ssize_t vrows = rows / 8 > 2 * (p + 1) ? rows / 8 : 2 * (p + 1);
-    if (!poly_alloc(&P, p, rows, vrows)) {
-        poly_free(&P);
+    if (!workspace_ready(ws, p, cfg)) {
         out->status = S_NO_MEMORY;
         return;
     }
+    Poly P = ws->P; /* (a copy of the handles: grown arrays are handed back at the end) */
+    Scratch scratch = ws->scratch;
+    Heap heap = ws->heap;
     P.metric = metric, P.interior = interior;
     if (!simplex_polytope(&P, simplex)) {
-        poly_free(&P);
+        P.n_slots = p + 1, ws->P = P, workspace_reset(ws);
         out->status = S_DEGENERATE, out->upper = 0.0;
         return;
     }
     double scale = max_abs(simplex, (p + 1) * p);
-    Scratch scratch = {0};
-    Heap heap = {0};
     Py_ssize_t n_facets = P.n_slots;
     int status = S_MAX_ITERATIONS;
     if (!heap_fill(&heap, &P, 0)) status = S_NO_MEMORY;
@@ -1039,8 +1089,6 @@ static void solve_one(const WrenchSet *S, const double *metric, double tau, cons
             break;
         }
     }
-    scratch_free(&scratch);
-    free(heap.items);
     out->status = status, out->vertices = P.n_vertices, out->facets = n_facets;
     if (status != S_NOT_FORCE_CLOSURE) { /* the scaled inradius of the final polytope */
         double least = INFINITY;
@@ -1049,7 +1097,8 @@ static void solve_one(const WrenchSet *S, const double *metric, double tau, cons
         out->scaled_lower = least > 0 && isfinite(least) ? least : 0.0;
     }
     out->seconds = now() - started;
-    poly_free(&P);
+    ws->P = P, ws->scratch = scratch, ws->heap = heap;
+    workspace_reset(ws);
 }
 
 static PyObject *py_solve(PyObject *self, PyObject *args) {
@@ -1088,13 +1137,14 @@ static PyObject *py_solve(PyObject *self, PyObject *args) {
     }
     Settings cfg = {tol, time_limit, rank_rtol, visible_rtol, noise_rtol, retry_factor,
                     max_iterations, retries, initial_rows};
+    Workspace ws = {0};
     Py_BEGIN_ALLOW_THREADS
     for (Py_ssize_t g = 0; g < G; g++) {
         WrenchSet S = {n, m, p, (const double *)wb.buf + g * n * m * p, kind,
                        kind == SET_WEIGHTED ? (const double *)lb.buf + g * n : NULL};
         Outcome out = {0};
         out.direction = (double *)dib.buf + g * p;
-        solve_one(&S, (const double *)mb.buf + g * p, ((const double *)tb.buf)[g], &cfg, &out);
+        solve_one(&S, (const double *)mb.buf + g * p, ((const double *)tb.buf)[g], &cfg, &ws, &out);
         ((int64_t *)sb.buf)[g] = out.status;
         ((double *)lowb.buf)[g] = out.lower;
         ((double *)upb.buf)[g] = out.upper;
@@ -1105,6 +1155,7 @@ static PyObject *py_solve(PyObject *self, PyObject *args) {
         ((double *)slb.buf)[g] = out.scaled_lower;
         ((double *)sub.buf)[g] = out.scaled_upper;
     }
+    workspace_free(&ws);
     Py_END_ALLOW_THREADS
     Py_INCREF(Py_None);
     result = Py_None;

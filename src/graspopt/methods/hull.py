@@ -129,8 +129,10 @@ def nearest_facet(
     The hull is built in the scaled coordinates ``y = metric * x`` (see
     :func:`~graspopt.core.tolerances.scaling_metric`), where rank and duplicate tests do not depend
     on units, and its facets are measured in the original ones. qhull is asked once more with
-    joggled input (option ``QJ``) when it fails; if it fails again a
-    :class:`~graspopt.SolverError` says so — a qhull failure is never reported as a verdict.
+    joggled input (option ``QJ``) when it fails — then the answer is the hull of slightly moved
+    points, accurate to the joggle rather than to rounding, and ``info["qhull"]`` says so; if it
+    fails again a :class:`~graspopt.SolverError` says so — a qhull failure is never reported as a
+    verdict.
     """
     p = points.shape[1]
     d = np.ones(p) if metric is None else metric
