@@ -19,7 +19,7 @@ from numpy.typing import ArrayLike
 
 from ..errors import InvalidGraspError
 from .arrays import FloatArray, numeric_array, real_number
-from .contacts import local_generators, tangent_basis
+from .contacts import generator_count, local_generators, tangent_basis
 from .grasp import Grasp
 
 LEVI_CIVITA = np.zeros((3, 3, 3))
@@ -105,13 +105,16 @@ class GraspStack:
             if first.torsion is None
             else np.stack([g.torsion for g in grasps if g.torsion is not None])
         )
+        # (np.array of same-shape rows: faster than np.stack, which checks each one again)
+        points = np.array([g.points for g in grasps])
+        centers = np.array([g.center for g in grasps])
         return cls(
             first.contact,
             first.edges,
-            np.stack([g.points - g.center for g in grasps]),
-            np.stack([g.normals for g in grasps]),
+            points - centers[:, None, :],
+            np.array([g.normals for g in grasps]),
             tangents,
-            np.stack([g.mu for g in grasps]),
+            np.array([g.mu for g in grasps]),
             torsion,
             np.array([g.lam for g in grasps]),
         )
@@ -160,7 +163,8 @@ def primitive_wrenches_many(grasps: Sequence[Grasp]) -> FloatArray:
 
 def wrench_shape(grasp: Grasp) -> tuple[int, int, str, int]:
     """What must agree for grasps to be stacked: contacts, dimension, contact model, generators."""
-    return grasp.n_contacts, grasp.dim, grasp.contact, grasp.n_generators
+    n, dim = grasp.points.shape
+    return n, dim, grasp.contact, generator_count(grasp.contact, dim, grasp.edges)
 
 
 def primitive_wrenches(grasp: Grasp) -> FloatArray:

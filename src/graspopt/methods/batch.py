@@ -76,7 +76,7 @@ def failed_result(norm: str | ForceSet, method: str, message: str) -> QualityRes
     )
 
 
-SERIAL_CHUNK = 4096
+SERIAL_CHUNK = 1024
 """Grasps per call of the compiled loop in-process (bounds the arrays, paces the progress bar)."""
 
 CHUNKS_PER_WORKER = 4

@@ -45,26 +45,30 @@ STATUS_NAMES = (
 ``fallback`` and ``no_memory`` send the grasp to the Python loop."""
 
 
-def compiled_kind(force_set: ForceSet) -> int | None:
-    """The compiled loop's code for a force set, or ``None`` if it is not one it handles."""
-    if compiled_module is None:
-        return None
-    kinds: dict[type, int] = {
+SET_KINDS: dict[type, int] = (
+    {}
+    if compiled_module is None
+    else {
         L1: compiled_module.SET_L1,
         LInf: compiled_module.SET_LINF,
         Weighted: compiled_module.SET_WEIGHTED,
     }
-    return kinds.get(type(force_set))
+)
+"""The compiled loop's code of each force set it handles (none without the extension)."""
+
+
+def compiled_kind(force_set: ForceSet) -> int | None:
+    """The compiled loop's code for a force set, or ``None`` if it is not one it handles."""
+    return SET_KINDS.get(type(force_set))
 
 
 def handles(grasp: Grasp, force_set: ForceSet) -> bool:
     """Whether the compiled loop can evaluate this grasp under this force set (a grasp with too
     few generators to be force closure is decided up front, by :func:`.exact.too_few_generators`)."""
-    return (
-        grasp.is_polyhedral
-        and compiled_kind(force_set) is not None
-        and grasp.n_contacts * grasp.n_generators > grasp.wrench_dim
-    )
+    if type(force_set) not in SET_KINDS or not grasp.is_polyhedral:
+        return False
+    n, dim, _, m = wrench_shape(grasp)
+    return n * m > (3 if dim == 2 else 6)
 
 
 def batch_metric(wrenches: FloatArray) -> FloatArray:
@@ -226,9 +230,24 @@ def results_of(
 ) -> list[QualityResult]:
     """The :class:`QualityResult` of each grasp of a job from what the compiled loop wrote; a
     grasp it handed back (``fallback``, ``no_memory``) is run by the Python loop."""
+    columns = zip(
+        out.status.tolist(),
+        out.lower.tolist(),
+        out.upper.tolist(),
+        list(out.direction),  # (rows of the job's own array: views, not copies)
+        out.iterations.tolist(),
+        out.vertices.tolist(),
+        out.facets.tolist(),
+        out.seconds.tolist(),
+        out.scaled_lower.tolist(),
+        out.scaled_upper.tolist(),
+        strict=True,
+    )
     results = []
-    for g, grasp in enumerate(grasps):
-        status = STATUS_NAMES[int(out.status[g])]
+    for grasp, (code, lower, upper, u, its, vertices, facets, seconds, s_low, s_up) in zip(
+        grasps, columns, strict=True
+    ):
+        status = STATUS_NAMES[code]
         if status in ("fallback", "no_memory"):  # (the Python loop can rebuild with qhull)
             results.append(
                 exact.exact_quality(
@@ -241,14 +260,6 @@ def results_of(
                 )
             )
             continue
-        bracket = exact.Bracket(
-            lower=float(out.lower[g]),
-            upper=float(out.upper[g]),
-            direction=out.direction[g].copy(),
-            iterations=int(out.iterations[g]),
-            scaled_lower=float(out.scaled_lower[g]),
-            scaled_upper=float(out.scaled_upper[g]),
-        )
         details: dict[str, Any] = {
             "kernel": "compiled",
             "loop": "compiled",
@@ -258,16 +269,16 @@ def results_of(
         if status == "degenerate":
             details["reason"] = exact.STATUSES["degenerate"]
         else:
-            details.update(vertices=int(out.vertices[g]), facets=int(out.facets[g]), rebuilds=0)
+            details.update(vertices=vertices, facets=facets, rebuilds=0)
+        bracket = exact.Bracket(lower, upper, u, its, s_low, s_up)
         results.append(
-            exact.bracket_result(
-                bracket, status, force_set, start, details, seconds=float(out.seconds[g])
-            )
+            exact.bracket_result(bracket, status, force_set, start, details, seconds=seconds)
         )
     return results
 
 
 __all__ = [
+    "SET_KINDS",
     "STATUS_NAMES",
     "Outcomes",
     "StackJob",
