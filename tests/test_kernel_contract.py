@@ -22,6 +22,15 @@ def test_the_compiled_module_exports_the_twins_constants() -> None:
         assert getattr(compiled, name) == getattr(polytope_step, name), name
 
 
+def test_the_compiled_contact_codes_are_named() -> None:
+    from graspopt.core.contacts import CONTACT_MODELS
+    from graspopt.methods.compiled import CONTACT_CODES
+
+    assert sorted(CONTACT_CODES) == sorted(CONTACT_MODELS)
+    for code, name in enumerate(CONTACT_CODES):
+        assert getattr(compiled, f"CONTACT_{name.upper()}") == code
+
+
 def test_the_compiled_loop_statuses_are_named() -> None:
     from graspopt.methods.compiled import STATUS_NAMES
 
@@ -158,3 +167,68 @@ def test_a_result_says_which_kernel_and_loop_ran(kernel: str) -> None:
     cones = graspopt.examples.sphere_tetrahedron().replace(cone="exact")  # (no compiled loop)
     curved = graspopt.quality(cones, "l1", kernel=kernel)
     assert curved.details["kernel"] == kernel and curved.details["loop"] == "python"
+
+
+def _stack_of(contact: str, dim: int, explicit_tangents: bool) -> graspopt.core.wrench.GraspStack:
+    from graspopt.core.wrench import GraspStack
+    from graspopt.examples import random_grasp
+
+    rng = np.random.default_rng(dim * 10 + len(contact))
+    grasps = []
+    for _ in range(12):
+        torsion = rng.uniform(0.01, 0.2, 4) if contact == "soft" else None
+        g = random_grasp(
+            rng, 4, dim, contact=contact, edges=5, torsion=torsion, center=rng.normal(size=dim)
+        )
+        if explicit_tangents:
+            tangent = np.cross(g.normals, rng.normal(size=(4, 3)))
+            g = g.replace(tangent=tangent, lam=float(rng.uniform(0.1, 3.0)))
+        grasps.append(g)
+    return GraspStack.of(grasps)
+
+
+@pytest.mark.parametrize(
+    ("contact", "dim", "explicit_tangents"),
+    [
+        ("hard", 3, False),
+        ("hard", 3, True),
+        ("soft", 3, False),
+        ("frictionless", 3, False),
+        ("hard", 2, False),
+        ("frictionless", 2, False),
+    ],
+)
+def test_the_compiled_wrenches_are_the_stacks_wrenches(
+    contact: str, dim: int, explicit_tangents: bool
+) -> None:
+    from graspopt.methods.compiled import batch_metric, stack_wrenches
+
+    stack = _stack_of(contact, dim, explicit_tangents)
+    wrenches, metric = stack_wrenches(stack)
+    reference = stack.wrenches()
+    scale = np.abs(reference).max()
+    np.testing.assert_allclose(wrenches / scale, reference / scale, rtol=0, atol=KERNEL_RTOL)
+    np.testing.assert_allclose(metric, batch_metric(reference), rtol=KERNEL_RTOL)
+
+
+def test_the_compiled_wrenches_refuse_inconsistent_arrays() -> None:
+    from graspopt.core.contacts import edge_directions
+
+    arms = np.zeros((8, 3))
+    normals = np.tile([0.0, 0.0, 1.0], (8, 1))
+    mu, lam = np.full(8, 0.5), np.ones(2)
+    out, metric = np.empty((8 * 4, 6)), np.empty((2, 6))
+    args = [arms, normals, None, mu, None, lam, edge_directions(4), 4, 1, 4, out, metric]
+    compiled.wrenches(*args)  # (consistent: 2 grasps of 4 contacts)
+    for position, wrong in (
+        (7, 3),
+        (8, 2),
+        (8, 7),
+        (9, 0),
+        (10, np.empty((5, 6))),
+        (5, np.ones(3)),
+    ):
+        bad = list(args)
+        bad[position] = wrong
+        with pytest.raises(ValueError, match="wrenches"):
+            compiled.wrenches(*bad)

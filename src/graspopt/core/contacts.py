@@ -36,6 +36,7 @@ Pyramid generators (the paper's §4.1 normalisation: unit normal component)
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -69,11 +70,19 @@ def tangent_basis(normals: ArrayLike) -> FloatArray:
     n = np.asarray(normals, dtype=float)
     if n.shape[1] == 2:
         return np.stack([-n[:, 1], n[:, 0]], axis=1)[:, None, :]
-    axis = np.eye(3)[np.argmin(np.abs(n), axis=1)]
-    t1 = axis - np.sum(axis * n, axis=1, keepdims=True) * n
-    t1 /= np.linalg.norm(t1, axis=1, keepdims=True)
-    t2 = np.cross(n, t1)
-    return np.stack([t1, t2], axis=1)
+    axis = _AXES[np.argmin(np.abs(n), axis=1)]
+    basis = np.empty((n.shape[0], 2, 3))
+    t1 = axis - (axis * n).sum(axis=1, keepdims=True) * n
+    t1 /= np.sqrt((t1 * t1).sum(axis=1, keepdims=True))
+    basis[:, 0] = t1
+    basis[:, 1] = n[:, _NEXT] * t1[:, _AFTER] - n[:, _AFTER] * t1[:, _NEXT]  # n x t1
+    return basis
+
+
+_AXES = np.eye(3)
+_NEXT, _AFTER = [1, 2, 0], [2, 0, 1]
+"""(Index lists for the cross product (a x b)_k = a_(k+1) b_(k+2) - a_(k+2) b_(k+1): np.cross
+costs more than the whole tangent basis of a few contacts.)"""
 
 
 def local_dimension(contact: str, dim: int) -> int:
@@ -94,6 +103,17 @@ def generator_count(contact: str, dim: int, edges: int) -> int:
     return edges if contact == "hard" else 2 * edges
 
 
+@functools.lru_cache(maxsize=64)
+def edge_directions(edges: int) -> FloatArray:
+    r"""The unit tangent directions :math:`(\cos\theta_j, \sin\theta_j)`, :math:`\theta_j = 2\pi
+    j/m`, of a spatial pyramid's ``edges`` generators, shape (m, 2) (computed once per m, read-only:
+    the compiled wrenches take the same table)."""
+    theta = 2.0 * np.pi * np.arange(edges) / edges
+    table = np.stack([np.cos(theta), np.sin(theta)], axis=1)
+    table.setflags(write=False)
+    return table
+
+
 def local_generators(
     contact: str, mu: FloatArray, edges: int, dim: int, torsion: FloatArray
 ) -> FloatArray:
@@ -108,9 +128,10 @@ def local_generators(
     if dim == 2:
         signs = np.array([1.0, -1.0])
         return np.stack([np.ones((n, 2)), mu[:, None] * signs], axis=1)
-    theta = 2.0 * np.pi * np.arange(edges) / edges
+    directions = edge_directions(edges)
     cone = np.stack(
-        [np.ones((n, edges)), mu[:, None] * np.cos(theta), mu[:, None] * np.sin(theta)], axis=1
+        [np.ones((n, edges)), mu[:, None] * directions[:, 0], mu[:, None] * directions[:, 1]],
+        axis=1,
     )
     if contact == "hard":
         return cone

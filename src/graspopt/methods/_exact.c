@@ -146,6 +146,7 @@ static ALWAYS_INLINE Py_ssize_t mark_seen(const Py_ssize_t p, Step *s, Py_ssize_
     s->touched[s->n_touched++] = seed;
     if (s->state[seed] != SEEN) return s->n_region = 0;
     s->region[count++] = seed;
+    int64_t low = seed, high = seed;
     for (Py_ssize_t i = 0; i < count; i++) {
         int64_t f = s->region[i];
         for (Py_ssize_t j = 0; j < p; j++) {
@@ -154,10 +155,20 @@ static ALWAYS_INLINE Py_ssize_t mark_seen(const Py_ssize_t p, Step *s, Py_ssize_
             s->beyond[g] = beyond_of(p, s, g);
             s->state[g] = s->beyond[g] > eps ? SEEN : VISITED;
             s->touched[s->n_touched++] = g;
-            if (s->state[g] == SEEN) s->region[count++] = g;
+            if (s->state[g] == SEEN) {
+                s->region[count++] = g;
+                if (g < low) low = g;
+                if (g > high) high = g;
+            }
         }
     }
-    sort_indices(s->region, count);
+    if (high - low < 16 * count) { /* (dense: read the marks in order rather than sort) */
+        Py_ssize_t k = 0;
+        for (int64_t f = low; f <= high; f++)
+            if (s->state[f] == SEEN) s->region[k++] = f;
+    } else {
+        sort_indices(s->region, count);
+    }
     return s->n_region = count;
 }
 
@@ -584,6 +595,143 @@ done:
     scratch_free(&scratch);
     release(&vb), release(&fb), release(&nb), release(&ub), release(&ob), release(&db);
     release(&eb), release(&ib), release(&mb);
+    return result;
+}
+
+/* -- primitive wrenches ----------------------------------------------------------------------------- */
+
+/* contact models (graspopt.core.contacts.CONTACT_MODELS) */
+enum { CONTACT_FRICTIONLESS = 0, CONTACT_HARD = 1, CONTACT_SOFT = 2 };
+
+/* The default spatial tangents of a unit normal n (graspopt.core.contacts.tangent_basis): t1 the
+ * coordinate axis least aligned with n (the first on ties) made orthogonal to n and normalised,
+ * t2 = n x t1. */
+static void default_tangents(const double *n, double *t1, double *t2) {
+    int k = 0;
+    for (int j = 1; j < 3; j++)
+        if (fabs(n[j]) < fabs(n[k])) k = j;
+    double along = n[k], length = 0.0;
+    for (int j = 0; j < 3; j++) {
+        t1[j] = (j == k ? 1.0 : 0.0) - along * n[j];
+        length += t1[j] * t1[j];
+    }
+    length = sqrt(length);
+    for (int j = 0; j < 3; j++) t1[j] /= length;
+    for (int j = 0; j < 3; j++) t2[j] = n[(j + 1) % 3] * t1[(j + 2) % 3] - n[(j + 2) % 3] * t1[(j + 1) % 3];
+}
+
+/* One contact's m primitive wrenches (graspopt.core.wrench.GraspStack.wrenches): the columns of
+ * its wrench basis B -- each local force direction with its torque sqrt(lam) r x f, and for a soft
+ * finger the twist (0, sqrt(lam) n) -- combined with the generators e_j = (1, mu cos, mu sin
+ * [, +-gamma]) (planar: (1, +-mu)), summed in the order of the basis columns. */
+static void contact_wrenches(Py_ssize_t d, int contact, Py_ssize_t edges, const double *r,
+                             const double *n, const double *tangents, double mu, double gamma,
+                             double root_lam, const double *cos_sin, double *out) {
+    Py_ssize_t p = d == 2 ? 3 : 6, k_count = contact == CONTACT_FRICTIONLESS ? 1 : d;
+    double B[4][6] = {{0}}, t[2][3];
+    if (d == 2) {
+        t[0][0] = -n[1], t[0][1] = n[0];
+    } else if (tangents) {
+        memcpy(t[0], tangents, sizeof(double) * 3), memcpy(t[1], tangents + 3, sizeof(double) * 3);
+    } else {
+        default_tangents(n, t[0], t[1]);
+    }
+    for (Py_ssize_t k = 0; k < k_count; k++) {
+        const double *f = k == 0 ? n : t[k - 1];
+        for (Py_ssize_t j = 0; j < d; j++) B[k][j] = f[j];
+        if (d == 2) {
+            B[k][2] = root_lam * (r[0] * f[1] - r[1] * f[0]);
+        } else {
+            B[k][3] = root_lam * (r[1] * f[2] - r[2] * f[1]);
+            B[k][4] = root_lam * (r[2] * f[0] - r[0] * f[2]);
+            B[k][5] = root_lam * (r[0] * f[1] - r[1] * f[0]);
+        }
+    }
+    if (contact == CONTACT_SOFT) {
+        for (Py_ssize_t j = 0; j < 3; j++) B[3][3 + j] = root_lam * n[j];
+        k_count = 4;
+    }
+    Py_ssize_t m = contact == CONTACT_FRICTIONLESS ? 1 : d == 2 ? 2 : contact == CONTACT_SOFT ? 2 * edges : edges;
+    for (Py_ssize_t j = 0; j < m; j++) {
+        double e[4] = {1.0, 0.0, 0.0, 0.0};
+        if (d == 2 && contact != CONTACT_FRICTIONLESS) {
+            e[1] = j == 0 ? mu : mu * -1.0;
+        } else if (contact != CONTACT_FRICTIONLESS) {
+            Py_ssize_t a = j % edges;
+            e[1] = mu * cos_sin[2 * a], e[2] = mu * cos_sin[2 * a + 1];
+            e[3] = j < edges ? gamma : gamma * -1.0;
+        }
+        double *w = out + j * p;
+        for (Py_ssize_t q = 0; q < p; q++) {
+            double v = 0.0;
+            for (Py_ssize_t k = 0; k < k_count; k++) v += B[k][q] * e[k];
+            w[q] = v;
+        }
+    }
+}
+
+/* The scaling metric of one grasp's wrenches (rows, p): 1 / the largest force-part and
+ * torque-part norms, 1 for a part that is zero (graspopt.core.tolerances.scaling_metric). */
+static void wrench_metric(const double *W, Py_ssize_t rows, Py_ssize_t p, double *metric) {
+    Py_ssize_t split = p == 3 ? 2 : p / 2;
+    double top[2] = {0.0, 0.0};
+    for (Py_ssize_t i = 0; i < rows; i++)
+        for (int part = 0; part < 2; part++) {
+            double v = 0.0;
+            for (Py_ssize_t k = part ? split : 0; k < (part ? p : split); k++) v += W[i * p + k] * W[i * p + k];
+            if (v > top[part]) top[part] = v;
+        }
+    for (int part = 0; part < 2; part++) {
+        double size = sqrt(top[part]);
+        for (Py_ssize_t k = part ? split : 0; k < (part ? p : split); k++) metric[k] = size > 0 ? 1.0 / size : 1.0;
+    }
+}
+
+static PyObject *py_wrenches(PyObject *self, PyObject *args) {
+    PyObject *ao, *no, *to, *mo, *go, *lo, *co, *wo, *so;
+    Py_ssize_t n, edges;
+    int contact;
+    (void)self;
+    if (!PyArg_ParseTuple(args, "OOOOOOOninOO", &ao, &no, &to, &mo, &go, &lo, &co, &n, &contact,
+                          &edges, &wo, &so))
+        return NULL;
+    Py_buffer ab = {0}, nb = {0}, tb = {0}, mb = {0}, gb = {0}, lb = {0}, cb = {0}, wb = {0}, sb = {0};
+    PyObject *result = NULL;
+    if (!get_buffer(ao, &ab, 'd', -1, 0, "arms")) goto done;
+    Py_ssize_t N = ab.shape[0], d = ab.shape[1], p = d == 2 ? 3 : 6;
+    if (!get_buffer(no, &nb, 'd', d, 0, "normals") || !get_buffer(mo, &mb, 'd', 0, 0, "mu") ||
+        !get_buffer(lo, &lb, 'd', 0, 0, "lam") || !get_buffer(co, &cb, 'd', 2, 0, "cos_sin") ||
+        !get_buffer(wo, &wb, 'd', p, 1, "wrenches") || !get_buffer(so, &sb, 'd', p, 1, "metric") ||
+        (to != Py_None && !get_buffer(to, &tb, 'd', d, 0, "tangents")) ||
+        (go != Py_None && !get_buffer(go, &gb, 'd', 0, 0, "torsion")))
+        goto done;
+    Py_ssize_t G = n > 0 ? N / n : 0;
+    Py_ssize_t m = contact == CONTACT_FRICTIONLESS ? 1 : d == 2 ? 2 : contact == CONTACT_SOFT ? 2 * edges : edges;
+    if ((d != 2 && d != 3) || n < 1 || G * n != N || edges < 1 || contact < CONTACT_FRICTIONLESS ||
+        contact > CONTACT_SOFT || (contact == CONTACT_SOFT && (d != 3 || !gb.obj)) ||
+        nb.shape[0] != N || mb.shape[0] != N || lb.shape[0] != G || (gb.obj && gb.shape[0] != N) ||
+        (tb.obj && (d != 3 || tb.shape[0] != 2 * N)) || (d == 3 && contact != CONTACT_FRICTIONLESS && cb.shape[0] < edges) ||
+        wb.shape[0] != N * m || sb.shape[0] != G) {
+        PyErr_SetString(PyExc_ValueError, "wrenches: inconsistent arrays or settings");
+        goto done;
+    }
+    const double *A = ab.buf, *Nr = nb.buf, *T = tb.obj ? tb.buf : NULL, *Mu = mb.buf;
+    const double *Ga = gb.obj ? gb.buf : NULL, *L = lb.buf, *CS = cb.buf;
+    double *W = wb.buf, *S = sb.buf;
+    Py_BEGIN_ALLOW_THREADS
+    for (Py_ssize_t g = 0; g < G; g++) {
+        double root_lam = sqrt(L[g]);
+        for (Py_ssize_t i = g * n; i < (g + 1) * n; i++)
+            contact_wrenches(d, contact, edges, A + i * d, Nr + i * d, T ? T + i * 2 * d : NULL, Mu[i],
+                             Ga ? Ga[i] : 0.0, root_lam, CS, W + i * m * p);
+        wrench_metric(W + g * n * m * p, n * m, p, S + g * p);
+    }
+    Py_END_ALLOW_THREADS
+    Py_INCREF(Py_None);
+    result = Py_None;
+done:
+    release(&ab), release(&nb), release(&tb), release(&mb), release(&gb), release(&lb);
+    release(&cb), release(&wb), release(&sb);
     return result;
 }
 
@@ -1183,6 +1331,10 @@ static PyMethodDef methods[] = {
      "visible_rtol, noise_rtol, retry_factor, retries, initial_rows, status, lower, upper, "
      "direction, iterations, vertices, facets, seconds, scaled_lower, scaled_upper) -> None\n\nThe exact method for a batch of grasps "
      "(outputs written in place); see graspopt.methods.compiled."},
+    {"wrenches", py_wrenches, METH_VARARGS,
+     "wrenches(arms, normals, tangents, mu, torsion, lam, cos_sin, n, contact, edges, wrenches, "
+     "metric) -> None\n\nThe primitive wrenches and scaling metric of a stack of grasps (written in "
+     "place); see graspopt.methods.compiled.stack_wrenches."},
     {"vertex_limit", py_vertex_limit, METH_O,
      "vertex_limit(p) -> int: vertex indices below it fit a sub-ridge key (0: no limit)."},
     {NULL, NULL, 0, NULL},
@@ -1203,7 +1355,8 @@ PyMODINIT_FUNC PyInit__exact(void) {
         {"SOLVE_DEGENERATE", S_DEGENERATE}, {"SOLVE_MAX_ITERATIONS", S_MAX_ITERATIONS},
         {"SOLVE_TIME_LIMIT", S_TIME_LIMIT}, {"SOLVE_FALLBACK", S_FALLBACK},
         {"SOLVE_NO_MEMORY", S_NO_MEMORY}, {"SET_L1", SET_L1}, {"SET_LINF", SET_LINF},
-        {"SET_WEIGHTED", SET_WEIGHTED},
+        {"SET_WEIGHTED", SET_WEIGHTED}, {"CONTACT_FRICTIONLESS", CONTACT_FRICTIONLESS},
+        {"CONTACT_HARD", CONTACT_HARD}, {"CONTACT_SOFT", CONTACT_SOFT},
     };
     for (size_t k = 0; k < sizeof(ints) / sizeof(ints[0]); k++)
         if (PyModule_AddIntConstant(m, ints[k].name, ints[k].value)) {

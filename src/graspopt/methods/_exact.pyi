@@ -1,5 +1,5 @@
 """Type stub of the compiled exact method (``_exact.c``); the contracts are in ``polytope_step``
-(``step``) and ``compiled`` (``solve``)."""
+(``step``) and ``compiled`` (``solve``, ``wrenches``)."""
 
 import numpy as np
 from numpy.typing import NDArray
@@ -24,6 +24,9 @@ SOLVE_NO_MEMORY: int
 SET_L1: int
 SET_LINF: int
 SET_WEIGHTED: int
+CONTACT_FRICTIONLESS: int
+CONTACT_HARD: int
+CONTACT_SOFT: int
 
 def step(
     vertices: NDArray[np.float64],
@@ -69,6 +72,21 @@ def solve(
     seconds: NDArray[np.float64],
     scaled_lower: NDArray[np.float64],
     scaled_upper: NDArray[np.float64],
+    /,
+) -> None: ...
+def wrenches(
+    arms: NDArray[np.float64],
+    normals: NDArray[np.float64],
+    tangents: NDArray[np.float64] | None,
+    mu: NDArray[np.float64],
+    torsion: NDArray[np.float64] | None,
+    lam: NDArray[np.float64],
+    cos_sin: NDArray[np.float64],
+    n: int,
+    contact: int,
+    edges: int,
+    wrenches: NDArray[np.float64],
+    metric: NDArray[np.float64],
     /,
 ) -> None: ...
 def vertex_limit(p: int, /) -> int: ...

@@ -23,6 +23,7 @@ from typing import Any
 import numpy as np
 
 from ..core.arrays import FloatArray, IntArray
+from ..core.contacts import edge_directions, generator_count
 from ..core.forcesets import L1, ForceSet, LInf, Weighted
 from ..core.grasp import Grasp
 from ..core.tolerances import FORCE_CLOSURE_RTOL, RANK_RTOL, wrench_parts
@@ -75,11 +76,12 @@ def batch_metric(wrenches: FloatArray) -> FloatArray:
     """The scaling metric of each grasp of a stack (G, n, m, p), as
     :func:`~graspopt.core.tolerances.scaling_metric` gives it for one grasp."""
     G, _, _, p = wrenches.shape
-    flat = wrenches.reshape(G, -1, p)
+    squares = np.square(wrenches.reshape(G, -1, p))
     metric = np.ones((G, p))
     for part in wrench_parts(p):
-        size = np.sqrt(np.einsum("gkp,gkp->gk", flat[..., part], flat[..., part])).max(axis=1)
-        metric[:, part] = np.where(size > 0, 1.0 / np.where(size > 0, size, 1.0), 1.0)[:, None]
+        size = np.sqrt(squares[..., part].sum(axis=2).max(axis=1))
+        positive = size > 0
+        metric[positive, part] = 1.0 / size[positive, None]
     return metric
 
 
@@ -128,12 +130,45 @@ class StackJob:
     time_limit: float
 
 
+CONTACT_CODES = ("frictionless", "hard", "soft")
+"""The compiled wrenches' contact-model codes (``CONTACT_FRICTIONLESS`` = 0, ...)."""
+
+
+def stack_wrenches(stack: GraspStack) -> tuple[FloatArray, FloatArray]:
+    """The primitive wrenches (G, n, m, p) and scaling metrics (G, p) of a stack, computed in C:
+    :meth:`GraspStack.wrenches <graspopt.core.wrench.GraspStack.wrenches>` and
+    :func:`batch_metric`, to rounding, without their NumPy calls (which cost more than the whole
+    loop for a single grasp)."""
+    assert compiled_module is not None
+    G, n, d = stack.arms.shape
+    p = 3 if d == 2 else 6
+    m = generator_count(stack.contact, d, stack.edges)
+    wrenches = np.empty((G, n, m, p))
+    metric = np.empty((G, p))
+    tangents = None if stack.tangents is None else stack.tangents.reshape(-1, d)
+    torsion = None if stack.torsion is None else stack.torsion.reshape(-1)
+    compiled_module.wrenches(
+        np.ascontiguousarray(stack.arms.reshape(-1, d)),
+        np.ascontiguousarray(stack.normals.reshape(-1, d)),
+        None if tangents is None else np.ascontiguousarray(tangents),
+        np.ascontiguousarray(stack.mu.reshape(-1)),
+        None if torsion is None else np.ascontiguousarray(torsion),
+        np.ascontiguousarray(stack.lam, dtype=float),
+        edge_directions(stack.edges),
+        n,
+        CONTACT_CODES.index(stack.contact),
+        stack.edges,
+        wrenches.reshape(-1, p),
+        metric,
+    )
+    return wrenches, metric
+
+
 def run_stack_job(job: StackJob) -> Outcomes:
     """Primitive wrenches, scales and the compiled loop for every grasp of ``job.stack``."""
     assert compiled_module is not None
-    wrenches = job.stack.wrenches()  # (G, n, m, p)
+    wrenches, metric = stack_wrenches(job.stack)
     G, n, m, p = wrenches.shape
-    metric = batch_metric(wrenches)
     tau = np.full(G, FORCE_CLOSURE_RTOL)  # (the force-closure tolerance, in scaled coordinates)
     limits = None if job.limits is None else np.ascontiguousarray(np.tile(job.limits, (G, 1)))
     out = Outcomes.empty(G, p)
@@ -278,6 +313,7 @@ def results_of(
 
 
 __all__ = [
+    "CONTACT_CODES",
     "SET_KINDS",
     "STATUS_NAMES",
     "Outcomes",
@@ -289,4 +325,5 @@ __all__ = [
     "run_stack_job",
     "solve_compiled",
     "stack_jobs",
+    "stack_wrenches",
 ]
