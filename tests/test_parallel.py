@@ -4,13 +4,21 @@ from __future__ import annotations
 
 import os
 import sys
+from pathlib import Path
 
 import pytest
 
 import graspopt
 from graspopt import examples, parallel
-from graspopt.errors import MissingDependencyError, ParallelError
-from graspopt.parallel import SERIAL_BELOW, chunked, default_chunksize, parallel_map, progress_bar
+from graspopt.errors import InvalidGraspError, MissingDependencyError, ParallelError
+from graspopt.parallel import (
+    SERIAL_BELOW,
+    chunked,
+    default_chunksize,
+    parallel_imap,
+    parallel_map,
+    progress_bar,
+)
 
 
 def square_with_pid(x: int) -> tuple[int, int]:
@@ -64,6 +72,32 @@ def test_function_errors_propagate_from_the_pool() -> None:
         parallel_map(fail_on_seven, range(20), processes=2)
     with pytest.raises(ValueError, match="item 7 is bad"):
         parallel_map(fail_on_seven, range(20))
+
+
+def exit_once(item: tuple[int, str]) -> int:
+    """Kill the worker the first time item 5 is seen (the marker file remembers), else square."""
+    x, marker = item
+    if x == 5 and not os.path.exists(marker):
+        open(marker, "w").close()
+        os._exit(1)
+    return x * x
+
+
+def test_a_dead_worker_is_replaced_and_every_result_arrives_once(tmp_path: Path) -> None:
+    marker = str(tmp_path / "died")
+    items = [(x, marker) for x in range(12)]
+    out = list(parallel_imap(exit_once, items, processes=2, chunksize=2))
+    assert out == [x * x for x in range(12)]
+    assert os.path.exists(marker)  # (a worker did die)
+
+
+def test_imap_is_lazy_ordered_and_checks_its_arguments_at_once() -> None:
+    items = list(range(-10, 30))
+    stream = parallel_imap(square_with_pid, items, processes=2, chunksize=4)
+    assert not isinstance(stream, list)
+    assert [v for v, _ in stream] == [x * x for x in items]
+    with pytest.raises(InvalidGraspError, match="processes"):
+        parallel_imap(square_with_pid, items, processes=0)  # (raised before any next())
 
 
 def test_unpicklable_function_is_a_clear_error() -> None:

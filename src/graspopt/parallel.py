@@ -26,7 +26,7 @@ import multiprocessing
 import os
 import pickle
 import sys
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any, TypeVar
@@ -92,33 +92,16 @@ def _check_positive(name: str, value: int | None) -> None:
         raise InvalidGraspError(f"{name} must be a positive integer or None, got {value!r}")
 
 
-def _collect(futures: Sequence[Any], sizes: Sequence[int], progress: bool) -> list[Any]:
-    """Concatenate the chunk results of ``futures`` in order, advancing a bar per chunk."""
-    bar = progress_bar(sum(sizes), progress)
-    results: list[Any] = []
+def _serial(func: Callable[[T], R], items: Sequence[T], progress: bool) -> Iterator[R]:
+    bar = progress_bar(len(items), progress)
     try:
-        for future, size in zip(futures, sizes, strict=True):
-            results.extend(future.result())
+        for item in items:
+            yield func(item)
             if bar is not None:
-                bar.update(size)
+                bar.update()
     finally:
         if bar is not None:
             bar.close()
-    return results
-
-
-def _serial(func: Callable[[T], R], items: Sequence[T], progress: bool) -> list[R]:
-    bar = progress_bar(len(items), progress)
-    if bar is None:
-        return [func(item) for item in items]
-    try:
-        results = []
-        for item in items:
-            results.append(func(item))
-            bar.update()
-        return results
-    finally:
-        bar.close()
 
 
 _POOLS: dict[int, ProcessPoolExecutor] = {}
@@ -148,29 +131,48 @@ atexit.register(shutdown_pools)
 
 def _local_pool(
     func: Callable[[T], R], items: Sequence[T], processes: int, chunksize: int, progress: bool
-) -> list[R]:
+) -> Iterator[R]:
     chunks = chunked(items, chunksize)
-    try:
-        pool = shared_pool(processes)
+    done = 0  # chunks already handed to the caller
+    retried = False
+    while True:
         try:
-            futures = [pool.submit(_run_chunk, func, chunk) for chunk in chunks]
-            results: list[R] = _collect(futures, [len(c) for c in chunks], progress)
-        except BrokenProcessPool:  # a worker died (killed, out of memory): start afresh once
-            _POOLS.pop(processes, None)
             pool = shared_pool(processes)
-            futures = [pool.submit(_run_chunk, func, chunk) for chunk in chunks]
-            results = _collect(futures, [len(c) for c in chunks], progress)
-    except (pickle.PicklingError, AttributeError, TypeError) as exc:
-        if isinstance(exc, pickle.PicklingError) or "pickle" in str(exc).lower():
-            raise ParallelError(
-                f"cannot send {getattr(func, '__name__', func)!r} to worker processes: give a "
-                f"top-level function of an importable module ({exc})"
-            ) from exc
-        raise
-    except (OSError, BrokenProcessPool) as exc:  # could not start processes, or they died
-        _POOLS.pop(processes, None)
-        raise ParallelError(f"the local process pool failed: {exc}") from exc
-    return results
+            futures = [pool.submit(_run_chunk, func, chunk) for chunk in chunks[done:]]
+            for chunk_results in _chunk_results(futures, chunks[done:], progress and not retried):
+                yield from chunk_results
+                done += 1
+            return
+        except BrokenProcessPool as exc:  # a worker died (killed, out of memory)
+            _POOLS.pop(processes, None)
+            if retried:
+                raise ParallelError(f"the local process pool failed: {exc}") from exc
+            retried = True  # (start afresh once, with the chunks not yet delivered)
+        except (pickle.PicklingError, AttributeError, TypeError) as exc:
+            if isinstance(exc, pickle.PicklingError) or "pickle" in str(exc).lower():
+                raise ParallelError(
+                    f"cannot send {getattr(func, '__name__', func)!r} to worker processes: give "
+                    f"a top-level function of an importable module ({exc})"
+                ) from exc
+            raise
+        except OSError as exc:  # could not start processes
+            _POOLS.pop(processes, None)
+            raise ParallelError(f"the local process pool failed: {exc}") from exc
+
+
+def _chunk_results(
+    futures: Sequence[Any], chunks: Sequence[Sequence[Any]], progress: bool
+) -> Iterator[list[Any]]:
+    """Each future's chunk of results, in order, advancing a bar per chunk."""
+    bar = progress_bar(sum(len(c) for c in chunks), progress)
+    try:
+        for future, chunk in zip(futures, chunks, strict=True):
+            yield future.result()
+            if bar is not None:
+                bar.update(len(chunk))
+    finally:
+        if bar is not None:
+            bar.close()
 
 
 def _dask_client(client: Any) -> tuple[Any, bool]:
@@ -201,14 +203,14 @@ def _dask_workers(client: Any) -> int:
 
 def _dask(
     func: Callable[[T], R], items: Sequence[T], client: Any, chunksize: int | None, progress: bool
-) -> list[R]:
+) -> Iterator[R]:
     dask_client, owned = _dask_client(client)
     try:
         size = chunksize or default_chunksize(len(items), _dask_workers(dask_client))
         chunks = chunked(items, size)
         futures = [dask_client.submit(_run_chunk, func, chunk, pure=False) for chunk in chunks]
-        results: list[R] = _collect(futures, [len(c) for c in chunks], progress)
-        return results
+        for chunk_results in _chunk_results(futures, chunks, progress):
+            yield from chunk_results
     finally:
         if owned:
             dask_client.close()
@@ -258,13 +260,45 @@ def parallel_map(
     >>> parallel_map(abs, range(-20, 0), processes=2)[:3]
     [20, 19, 18]
     """
+    return list(
+        parallel_imap(
+            func,
+            items,
+            client=client,
+            processes=processes,
+            chunksize=chunksize,
+            progress=progress,
+            min_items=min_items,
+        )
+    )
+
+
+def parallel_imap(
+    func: Callable[[T], R],
+    items: Iterable[T],
+    *,
+    client: Any = None,
+    processes: int | None = None,
+    chunksize: int | None = None,
+    progress: bool = False,
+    min_items: int = SERIAL_BELOW,
+) -> Iterator[R]:
+    """:func:`parallel_map` as an iterator: the results in order, each chunk's as soon as it is
+    done, so the caller can work on them while the workers compute the rest. The arguments are
+    checked when it is called; the work starts when it is first advanced.
+
+    Examples
+    --------
+    >>> next(parallel_imap(abs, [-4, 5]))
+    4
+    """
     seq = list(items)
     if processes == -1:
         processes = os.cpu_count() or 1
     _check_positive("processes", processes)
     _check_positive("chunksize", chunksize)
     if not seq:
-        return []
+        return iter(())
     if client is not None:
         return _dask(func, seq, client, chunksize, progress)
     if processes is None or processes == 1 or len(seq) < min_items:
@@ -278,6 +312,7 @@ __all__ = [
     "SERIAL_BELOW",
     "chunked",
     "default_chunksize",
+    "parallel_imap",
     "parallel_map",
     "progress_bar",
     "shared_pool",

@@ -504,6 +504,13 @@ class Grasp:
         ``2 * edges`` soft)."""
         return generator_count(self.contact, self.dim, self.edges)
 
+    @cached_property
+    def wrench_shape(self) -> tuple[int, int, str, int]:
+        """What must agree for grasps to be stacked into one array computation: contacts,
+        dimension, contact model, generators per contact."""
+        n, dim = self.points.shape
+        return n, dim, self.contact, generator_count(self.contact, dim, self.edges)
+
     @property
     def is_polyhedral(self) -> bool:
         """True when the friction cones are polyhedral (a pyramid, a planar or a frictionless cone)."""

@@ -19,7 +19,7 @@ from numpy.typing import ArrayLike
 
 from ..errors import InvalidGraspError
 from .arrays import FloatArray, numeric_array, real_number
-from .contacts import generator_count, local_generators, tangent_basis
+from .contacts import local_generators, tangent_basis
 from .grasp import Grasp
 
 LEVI_CIVITA = np.zeros((3, 3, 3))
@@ -75,8 +75,9 @@ def _basis(
 
 @dataclass(frozen=True, eq=False)
 class GraspStack:
-    """Grasps of one shape (:func:`wrench_shape`) as stacked arrays, G grasps of n contacts: all
-    :func:`primitive_wrenches_many` needs, and cheap to send to another process.
+    """Grasps of one shape (:attr:`Grasp.wrench_shape <graspopt.Grasp.wrench_shape>`) as stacked
+    arrays, G grasps of n contacts: all :func:`primitive_wrenches_many` needs, and cheap to send
+    to another process.
 
     ``arms`` are the lever arms p - c (G, n, d); ``tangents`` is ``None`` when every grasp uses
     the default tangent basis; ``torsion`` is ``None`` without soft contacts.
@@ -94,8 +95,8 @@ class GraspStack:
     @classmethod
     def of(cls, grasps: Sequence[Grasp]) -> GraspStack:
         first = grasps[0]
-        shape = wrench_shape(first)
-        if any(wrench_shape(g) != shape for g in grasps):
+        shape = first.wrench_shape
+        if any(g.wrench_shape != shape for g in grasps):
             raise InvalidGraspError("a grasp stack needs grasps of one shape")
         tangents = None
         if any(g.tangent is not None for g in grasps):
@@ -155,16 +156,10 @@ def primitive_wrenches_many(grasps: Sequence[Grasp]) -> FloatArray:
     """:func:`primitive_wrenches` of many grasps of one shape at once, shape (G, n, m, p).
 
     The grasps must share their number of contacts, dimension, contact model and number of
-    generators (:func:`wrench_shape`); the computation is one vectorised pass over all contacts
-    (:class:`GraspStack`).
+    generators (:attr:`Grasp.wrench_shape <graspopt.Grasp.wrench_shape>`); the computation is one
+    vectorised pass over all contacts (:class:`GraspStack`).
     """
     return GraspStack.of(grasps).wrenches()
-
-
-def wrench_shape(grasp: Grasp) -> tuple[int, int, str, int]:
-    """What must agree for grasps to be stacked: contacts, dimension, contact model, generators."""
-    n, dim = grasp.points.shape
-    return n, dim, grasp.contact, generator_count(grasp.contact, dim, grasp.edges)
 
 
 def primitive_wrenches(grasp: Grasp) -> FloatArray:

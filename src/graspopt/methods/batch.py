@@ -11,7 +11,7 @@ from ..core.arrays import check_option
 from ..core.forcesets import ForceSet, as_force_set
 from ..core.grasp import Grasp, as_grasp
 from ..errors import GraspOptError, InvalidGraspError
-from ..parallel import parallel_map
+from ..parallel import parallel_imap, parallel_map
 from .compiled import handles, results_of, run_stack_job, stack_jobs
 from .evaluation import DEFAULT_METHOD, check_method_options, quality
 from .exact import MAX_ITERATIONS, TIME_LIMIT, check_exact_options
@@ -84,15 +84,11 @@ CHUNKS_PER_WORKER = 4
 sending each one)."""
 
 
-def _compiled_loop(grasp: Grasp, force_set: ForceSet, method: str, options: dict[str, Any]) -> bool:
-    """Whether ``quality`` would run this grasp on the compiled loop (see ``exact_method``)."""
+def _compiled_loop_asked(method: str, options: dict[str, Any]) -> bool:
+    """Whether ``quality`` would run the grasps the compiled loop :func:`~.compiled.handles` on
+    it with these settings (see ``exact_method``)."""
     kernel = options.get("kernel") or DEFAULT_KERNEL
-    return (
-        method == "exact"
-        and kernel == "compiled"
-        and options.get("solver") is None
-        and handles(grasp, force_set)
-    )
+    return method == "exact" and kernel == "compiled" and options.get("solver") is None
 
 
 def _compiled_batch(
@@ -117,7 +113,7 @@ def _compiled_batch(
         SERIAL_CHUNK if workers == 1 else max(64, -(-len(grasps) // (CHUNKS_PER_WORKER * workers)))
     )
     jobs = stack_jobs(grasps, force_set, tol, max_iterations, time_limit, chunk)
-    outcomes = parallel_map(
+    outcomes = parallel_imap(  # (the results of one job are built while the next one runs)
         run_stack_job,
         [job for _, job in jobs],
         client=client,
@@ -208,13 +204,16 @@ def quality_many(
         raise InvalidGraspError(f"ids must be a sequence of names, got {type(ids).__name__}")
     if ids is not None and len(ids) != len(items):
         raise InvalidGraspError(f"{len(ids)} ids for {len(items)} grasps")
-    as_force_set(norm)
+    force_set = as_force_set(norm)
     check_method_options(method, options)
     check_option("errors", errors, ERROR_MODES)
     start = time.perf_counter()
-    force_set = as_force_set(norm)
     results: list[QualityResult | None] = [None] * len(items)
-    compiled = [k for k, g in enumerate(items) if _compiled_loop(g, force_set, method, options)]
+    compiled = (
+        [k for k, g in enumerate(items) if handles(g, force_set)]
+        if _compiled_loop_asked(method, options)
+        else []
+    )
     if compiled:
         chosen = [items[k] for k in compiled]
         for k, r in zip(

@@ -18,7 +18,6 @@ from __future__ import annotations
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
@@ -27,11 +26,11 @@ from ..core.contacts import edge_directions, generator_count
 from ..core.forcesets import L1, ForceSet, LInf, Weighted
 from ..core.grasp import Grasp
 from ..core.tolerances import FORCE_CLOSURE_RTOL, RANK_RTOL, wrench_parts
-from ..core.wrench import GraspStack, wrench_shape
+from ..core.wrench import GraspStack
 from . import exact
 from .polytope import INITIAL_ROWS, VISIBILITY_RETRIES, VISIBILITY_RETRY_FACTOR, VISIBLE_RTOL
 from .polytope_step import compiled_module
-from .result import QualityResult
+from .result import Details, QualityResult
 
 STATUS_NAMES = (
     "optimal",
@@ -68,7 +67,7 @@ def handles(grasp: Grasp, force_set: ForceSet) -> bool:
     few generators to be force closure is decided up front, by :func:`.exact.too_few_generators`)."""
     if type(force_set) not in SET_KINDS or not grasp.is_polyhedral:
         return False
-    n, dim, _, m = wrench_shape(grasp)
+    n, dim, _, m = grasp.wrench_shape
     return n * m > (3 if dim == 2 else 6)
 
 
@@ -217,7 +216,7 @@ def stack_jobs(
     assert kind is not None
     groups: dict[tuple[int, int, str, int], list[int]] = {}
     for k, g in enumerate(grasps):
-        groups.setdefault(wrench_shape(g), []).append(k)
+        groups.setdefault(g.wrench_shape, []).append(k)
     gap = exact.POLYHEDRAL_TOL if tol is None else tol
     jobs = []
     for members in groups.values():
@@ -295,12 +294,7 @@ def results_of(
                 )
             )
             continue
-        details: dict[str, Any] = {
-            "kernel": "compiled",
-            "loop": "compiled",
-            "tol": job.tol,
-            "tau": FORCE_CLOSURE_RTOL,
-        }
+        details = Details(kernel="compiled", loop="compiled", tol=job.tol, tau=FORCE_CLOSURE_RTOL)
         if status == "degenerate":
             details["reason"] = exact.STATUSES["degenerate"]
         else:
