@@ -53,6 +53,7 @@ check: lint typecheck test
 bench: $(STAMP_TEST)
 	$(BIN)/python benchmarks/bench_programs.py
 	$(BIN)/python benchmarks/bench_exact.py
+	$(BIN)/python benchmarks/bench_osqp.py
 	$(BIN)/python benchmarks/bench_planning.py
 	$(BIN)/python benchmarks/bench_mesh.py
 
