@@ -11,6 +11,7 @@ import json
 import sys
 from typing import Any
 
+from ..core.grasp import GRASP_FIELDS
 from ..errors import InvalidGraspError
 from ..io import check_output_path, read_grasps, write_records
 from ..io.grasp_files import GraspTable, grasp_from_record
@@ -20,19 +21,8 @@ from ..research.validation.scoring import needs_conventions, score_records
 from ..research.validation.tables import read_table
 from .output import print_table, progress_wanted
 
-INLINE_FIELDS = (
-    "points",
-    "normals",
-    "mu",
-    "contact",
-    "cone",
-    "edges",
-    "lam",
-    "center",
-    "torsion",
-    "tangent",
-)
-"""The grasp fields that can be given inline (``--points '[[1, 0], [-1, 0]]'`` ...)."""
+INLINE_FIELDS = GRASP_FIELDS
+"""The grasp fields that can be given inline (``--points '[[1, 0], [-1, 0]]'`` ...): all of them."""
 
 
 def _inline_grasp(args: argparse.Namespace) -> GraspTable:
