@@ -404,3 +404,14 @@ def test_many_objects_in_parallel_give_one_tidy_table():
     np.testing.assert_array_equal(serial.q1.to_numpy(), pooled.q1.to_numpy())
     assert serial.attrs["throughput"] > 0
     assert {"q1", "qinf", "mu_star", "force_closure", "p1_x", "n2_z", "t_q1"} <= set(serial.columns)
+
+
+def test_many_objects_on_a_dask_cluster_give_the_local_table(dask_client):  # type: ignore[no-untyped-def]
+    from graspopt.mesh import label_objects
+
+    meshes = [MESHES / "angle_block.STL", MESHES / "soup.stl"]
+    local = label_objects(meshes, 4, scale=0.05)
+    remote = label_objects(meshes, 4, scale=0.05, client=dask_client)
+    assert remote.object.tolist() == local.object.tolist()
+    for column in ("q1", "qinf", "mu_star", "force_closure", "width"):
+        np.testing.assert_array_equal(remote[column].to_numpy(), local[column].to_numpy())
