@@ -213,3 +213,25 @@ def test_too_few_generators_are_decided_up_front_with_a_certificate(seed: int) -
     assert r.force_closure is False and r.iterations == 0 and r.details["loop"] is None
     assert graspopt.core.support(g, r.worst_direction, "l1")[0] <= 1e-12
     assert quality(g, "l1", "hull").force_closure is False
+
+
+@pytest.mark.parametrize("kernel", ["compiled", "numpy"])
+def test_a_thin_wrench_set_is_full_dimensional_not_degenerate(kernel: str) -> None:
+    """Found by the fuzz suite: contacts and normals in one plane with mu = 1e-8 give a wrench set
+    of extent 1e-8 in three of its six directions. One pass of Gram-Schmidt left rounding of the
+    large directions in those basis vectors, so the compiled loop's starting simplex found rank 5
+    and called the grasp degenerate; the basis is now orthogonalised twice, in both loops."""
+    g = Grasp(
+        [[1.25, 2.5, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0]],
+        [
+            [-0.2873478855663454, -0.9578262852211513, 0.0],
+            [-0.2873478855663454, 0.9578262852211513, 0.0],
+            [0.6689647316224497, 0.7432941462471664, 0.0],
+        ],
+        1e-8,
+        edges=3,
+    )
+    r = quality(g, "l1", kernel=kernel)
+    h = quality(g, "l1", "hull")
+    assert r.status == "optimal" and r.force_closure is True, r
+    EXACT_VS_HULL.assert_close(r.value, h.value, "exact / hull on a thin set")

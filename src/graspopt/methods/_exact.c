@@ -808,7 +808,8 @@ static double support_point(const WrenchSet *S, const double *u, double *point) 
 
 /* Greedy pivoted Gram-Schmidt over the rows of C (count, p): the indices picked, farthest first
  * from the span of those before (ties: the first); stops below tol. Returns the rank; Q gets the
- * orthonormal rows. Same as graspopt.methods.exact.greedy_span. */
+ * orthonormal rows, each orthogonalised twice against those before. Same as
+ * graspopt.methods.exact.greedy_span. */
 static Py_ssize_t greedy_span(const double *C, Py_ssize_t count, Py_ssize_t p, double tol,
                               Py_ssize_t *picked, double *Q, double *R) {
     memcpy(R, C, sizeof(double) * count * p);
@@ -824,8 +825,16 @@ static Py_ssize_t greedy_span(const double *C, Py_ssize_t count, Py_ssize_t p, d
         }
         if (!(top > tol)) break;
         picked[rank] = best;
-        double *q = Q + rank * p;
+        double *q = Q + rank * p, length = 0.0;
         for (Py_ssize_t k = 0; k < p; k++) q[k] = R[best * p + k] / top;
+        for (Py_ssize_t r = 0; r < rank; r++) { /* (the second pass: twice is enough) */
+            double d = 0.0;
+            for (Py_ssize_t k = 0; k < p; k++) d += Q[r * p + k] * q[k];
+            for (Py_ssize_t k = 0; k < p; k++) q[k] -= d * Q[r * p + k];
+        }
+        for (Py_ssize_t k = 0; k < p; k++) length += q[k] * q[k];
+        length = sqrt(length);
+        for (Py_ssize_t k = 0; k < p; k++) q[k] /= length;
         for (Py_ssize_t i = 0; i < count; i++) {
             double d = 0.0;
             for (Py_ssize_t k = 0; k < p; k++) d += R[i * p + k] * q[k];
@@ -842,11 +851,12 @@ static void normal_to_span(const double *Q, Py_ssize_t rank, Py_ssize_t p, doubl
     for (Py_ssize_t j = 0; j < p; j++) {
         double e[MAX_DIMENSION] = {0};
         e[j] = 1.0;
-        for (Py_ssize_t r = 0; r < rank; r++) {
-            double d = 0.0;
-            for (Py_ssize_t k = 0; k < p; k++) d += e[k] * Q[r * p + k];
-            for (Py_ssize_t k = 0; k < p; k++) e[k] -= d * Q[r * p + k];
-        }
+        for (int pass = 0; pass < 2; pass++) /* (twice, as in greedy_span) */
+            for (Py_ssize_t r = 0; r < rank; r++) {
+                double d = 0.0;
+                for (Py_ssize_t k = 0; k < p; k++) d += e[k] * Q[r * p + k];
+                for (Py_ssize_t k = 0; k < p; k++) e[k] -= d * Q[r * p + k];
+            }
         double v = 0.0;
         for (Py_ssize_t k = 0; k < p; k++) v += e[k] * e[k];
         if (v > top) top = v, memcpy(best, e, sizeof(double) * p);

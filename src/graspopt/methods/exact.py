@@ -200,26 +200,36 @@ def axis_directions(p: int) -> FloatArray:
 def greedy_span(candidates: FloatArray, tol: float) -> tuple[list[int], FloatArray]:
     """The rows a pivoted Gram–Schmidt picks, each the farthest from the span of those before (the
     first on ties), until none is farther than ``tol``; and the orthonormal basis of their span.
-    The compiled twin picks the same rows."""
+    The compiled twin picks the same rows.
+
+    Each basis vector is orthogonalised twice against those before ("twice is enough"): a row
+    whose residual is 1e-8 of its size (a nearly frictionless contact, say) carries the rounding
+    of the large components it lost, 1e-8 of the residual, and one more pass removes it.
+    """
     residual = candidates.copy()
+    p = candidates.shape[1]
     picked: list[int] = []
-    basis: list[FloatArray] = []
-    for _ in range(candidates.shape[1]):
+    basis = np.zeros((0, p))
+    for _ in range(p):
         norms = np.sqrt(np.einsum("ip,ip->i", residual, residual))
         best = int(np.argmax(norms))
         if not norms[best] > tol:
             break
         q = residual[best] / norms[best]
+        q = q - basis.T @ (basis @ q)
+        q /= np.linalg.norm(q)
         picked.append(best)
-        basis.append(q)
+        basis = np.vstack([basis, q])
         residual -= np.outer(residual @ q, q)
-    return picked, np.array(basis).reshape(len(basis), candidates.shape[1])
+    return picked, basis
 
 
 def normal_to_span(basis: FloatArray, p: int) -> FloatArray:
     """A unit vector orthogonal to the rows of ``basis``: the coordinate axis with the largest
-    residual, made orthogonal to them."""
-    residual = np.eye(p) - (np.eye(p) @ basis.T) @ basis if basis.size else np.eye(p)
+    residual, made orthogonal to them (twice, as in :func:`greedy_span`)."""
+    residual = np.eye(p)
+    for _ in range(2):
+        residual = residual - (residual @ basis.T) @ basis
     norms = np.einsum("ip,ip->i", residual, residual)
     best = int(np.argmax(norms))
     return residual[best] / np.sqrt(norms[best])
