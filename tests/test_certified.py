@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import math
+import time
 
 import numpy as np
 import pytest
@@ -13,6 +14,7 @@ from graspopt import Grasp, InvalidGraspError, quality
 from graspopt.core import L1, LInf
 from graspopt.methods import STATUSES, exact
 from graspopt.methods.compiled import handles, solve_compiled
+from graspopt.methods.polytope_step import TORN
 from suites import accuracy_suite
 from tolerances import CLOSED_FORM, EXACT_VS_HULL, INVARIANCE, ROUNDING
 
@@ -235,3 +237,21 @@ def test_a_thin_wrench_set_is_full_dimensional_not_degenerate(kernel: str) -> No
     h = quality(g, "l1", "hull")
     assert r.status == "optimal" and r.force_closure is True, r
     EXACT_VS_HULL.assert_close(r.value, h.value, "exact / hull on a thin set")
+
+
+def test_no_rebuild_is_started_that_would_end_after_the_deadline(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """Found by the robustness sweep: a rebuild of a 300-vertex polytope takes 0.4 s, and one
+    started just before the deadline overran ``time_limit=10`` by 0.8 s."""
+    from graspopt.methods import polytope
+
+    poly = polytope.InnerPolytope(np.vstack([np.zeros(3), np.eye(3)]), kernel="numpy")
+    poly.rebuild_seconds = 5.0  # (the last rebuild took 5 s)
+    monkeypatch.setattr(poly, "_step", lambda *args: (TORN, 0, 0, -1))
+    before = poly.n_vertices
+    with pytest.raises(polytope.PolytopeTimeout):
+        poly.add(np.array([1.0, 1.0, 1.0]), seed=0, deadline=time.perf_counter() + 1.0)
+    assert poly.n_vertices == before  # (no change)
+    poly.add(np.array([1.0, 1.0, 1.0]), seed=0, deadline=time.perf_counter() + 60.0)
+    assert poly.n_vertices == before + 1 and poly.rebuilds == 1

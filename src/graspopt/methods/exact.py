@@ -67,7 +67,7 @@ from ..errors import InvalidGraspError
 from ..programs.closure import CLOSURE_LP_TOL, closure_certificate
 from ..programs.support_program import SupportProgram
 from .hull import hull_quality
-from .polytope import VISIBLE_RTOL, InnerPolytope, PolytopeError
+from .polytope import VISIBLE_RTOL, InnerPolytope, PolytopeError, PolytopeTimeout
 from .polytope_step import KERNELS
 from .result import QualityResult
 
@@ -397,7 +397,9 @@ class _Run:
                         certificate="the dual of the force-closure program",
                     )
             try:
-                poly.add(y, seed=f)
+                poly.add(y, seed=f, deadline=deadline)
+            except PolytopeTimeout:
+                return self._result("time_limit", poly)
             except PolytopeError as exc:
                 self.details["reason"] = str(exc).splitlines()[0]
                 return self._result("stalled", poly)

@@ -19,6 +19,7 @@ their planes.
 
 from __future__ import annotations
 
+import time
 from functools import cache
 from itertools import combinations
 
@@ -100,6 +101,7 @@ class InnerPolytope:
             raise PolytopeError("the starting simplex is flat")
         self._set(facets, p - facets, *planes)
         self.rebuilds = 0
+        self.rebuild_seconds = 0.0  # (how long the last rebuild took)
 
     def _set(
         self, facets: IntArray, neighbors: IntArray, normals: FloatArray, offsets: FloatArray
@@ -166,12 +168,14 @@ class InnerPolytope:
         """How far the scaled point ``y`` lies beyond a facet's plane (scaled coordinates)."""
         return float(self._normals[facet] @ y - self._offsets[facet])
 
-    def add(self, y: FloatArray, seed: int | None = None) -> bool:
+    def add(self, y: FloatArray, seed: int | None = None, deadline: float | None = None) -> bool:
         """Add the scaled point ``y``; ``False`` (and no change) when no facet sees it.
 
         ``seed`` is a facet known to see y; the seen region is grown from it (see
         :func:`~.polytope_step.step_numpy`). A torn horizon is retried with stricter visibility,
-        then the polytope is rebuilt.
+        then the polytope is rebuilt — unless a ``deadline`` (``time.perf_counter()``) would pass
+        before a rebuild as long as the last one ended: then :class:`PolytopeTimeout`, and no
+        change.
         """
         size = float(np.abs(y).max())
         eps = VISIBLE_RTOL * max(self.scale, size)
@@ -198,6 +202,8 @@ class InnerPolytope:
                 break
             # nearly coplanar facets tore the horizon: count only clearly seen ones
             eps = min(eps * VISIBILITY_RETRY_FACTOR, 0.5 * self.beyond(seed, y))
+        if deadline is not None and time.perf_counter() + self.rebuild_seconds > deadline:
+            raise PolytopeTimeout("no time left for a rebuild of the inner polytope")
         self.n_vertices += 1
         self.scale = max(self.scale, size)
         self.rebuild()
@@ -256,10 +262,13 @@ class InnerPolytope:
         plane would not be.
         """
         self.rebuilds += 1
+        started = time.perf_counter()
         try:
             hull = ConvexHull(self.vertices, qhull_options="Qt Q12")
         except QhullError as exc:
             raise PolytopeError(f"qhull could not rebuild the inner polytope: {exc}") from exc
+        finally:
+            self.rebuild_seconds = time.perf_counter() - started
         order = np.argsort(hull.simplices, axis=1)
         facets = np.take_along_axis(hull.simplices.astype(np.int64), order, axis=1)
         neighbors = np.take_along_axis(hull.neighbors.astype(np.int64), order, axis=1)
@@ -279,3 +288,7 @@ def _grown(array: np.ndarray, fill: float) -> np.ndarray:
 
 class PolytopeError(RuntimeError):
     """The polytope could not be updated or rebuilt (internal; the exact method handles it)."""
+
+
+class PolytopeTimeout(PolytopeError):
+    """A rebuild was not started: it would not have ended before the deadline."""
