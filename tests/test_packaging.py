@@ -47,8 +47,8 @@ def wheel(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 def test_the_wheel_carries_the_compiled_kernel(wheel: Path) -> None:
     names = zipfile.ZipFile(wheel).namelist()
-    assert any(n.startswith("graspopt/methods/_polytope_step") and n.endswith(".so") for n in names)
-    assert "graspopt/methods/_polytope_step.pyi" in names
+    assert any(n.startswith("graspopt/methods/_exact") and n.endswith(".so") for n in names)
+    assert "graspopt/methods/_exact.pyi" in names
     assert "graspopt/py.typed" in names
 
 

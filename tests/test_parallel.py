@@ -134,7 +134,9 @@ def test_progress_goes_to_stderr(capsys: pytest.CaptureFixture[str]) -> None:
 
 
 def test_missing_dask_names_the_extra(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Both names are hidden: once another test imported dask.distributed, hiding dask alone is not enough."""
     monkeypatch.setitem(sys.modules, "dask", None)
+    monkeypatch.setitem(sys.modules, "dask.distributed", None)
     with pytest.raises(MissingDependencyError, match=r"graspopt\[dask\]"):
         parallel_map(abs, [1, 2], client="tcp://127.0.0.1:1")
 
