@@ -175,10 +175,33 @@ def _chunk_results(
             bar.close()
 
 
+def check_scheduler_address(address: str) -> str:
+    """``address`` if it is a Dask scheduler address (``tcp://HOST:PORT``, ``HOST:PORT``, or
+    another scheme Dask knows); otherwise an :class:`~graspopt.InvalidGraspError` saying why.
+    Nothing is contacted: call it before long work, so a typo fails at once."""
+    addressing = optional_import("distributed.comm.addressing", "running on a Dask cluster")
+    if not isinstance(address, str) or not address.strip():
+        raise InvalidGraspError(
+            f"a Dask scheduler address is text like tcp://HOST:8786, got {address!r}"
+        )
+    try:
+        scheme, _ = addressing.parse_address(address)
+        if scheme != "inproc":
+            host, port = addressing.get_address_host_port(address)
+            if not host or not 0 < int(port) < 2**16:
+                raise ValueError("a host and a port in 1..65535 are needed")
+    except (ValueError, TypeError) as exc:
+        raise InvalidGraspError(
+            f"{address!r} is not a Dask scheduler address like tcp://HOST:8786 ({exc})"
+        ) from None
+    return address
+
+
 def _dask_client(client: Any) -> tuple[Any, bool]:
     """A ``dask.distributed.Client`` for ``client`` and whether we created it (then we close it)."""
     distributed = optional_import("dask.distributed", "running on a Dask cluster")
     if isinstance(client, str):
+        check_scheduler_address(client)
         try:
             return distributed.Client(client, timeout=CONNECT_TIMEOUT), True
         except (OSError, TimeoutError) as exc:
@@ -310,6 +333,7 @@ def parallel_imap(
 __all__ = [
     "CHUNKS_PER_WORKER",
     "SERIAL_BELOW",
+    "check_scheduler_address",
     "chunked",
     "default_chunksize",
     "parallel_imap",

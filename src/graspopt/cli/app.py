@@ -7,6 +7,7 @@ import os
 import sys
 from collections.abc import Sequence
 from importlib.metadata import version
+from typing import NoReturn
 
 from ..errors import GraspOptError
 from .demo_command import add_demo_command
@@ -16,9 +17,17 @@ from .quality_command import add_quality_command
 from .research_commands import add_research_commands
 
 
+class OneLineErrors(argparse.ArgumentParser):
+    """An argument parser whose usage errors are one line on stderr (exit status 2), naming the
+    command and pointing at its ``-h``, instead of the usage block followed by the error."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(EXIT_USAGE, f"{self.prog}: error: {message} (see '{self.prog} -h')\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``graspopt``."""
-    parser = argparse.ArgumentParser(
+    parser: argparse.ArgumentParser = OneLineErrors(
         prog="graspopt", description="Grasp quality by linear and conic programming."
     )
     parser.add_argument("--version", action="version", version=f"graspopt {version('graspopt')}")
@@ -43,7 +52,10 @@ graspopt (the message asks for ``--debug``); the reader of standard output went 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``graspopt`` console script (see :data:`EXIT_OK` and the others)."""
-    args = build_parser().parse_args(argv)
+    try:
+        args = build_parser().parse_args(argv)
+    except SystemExit as exc:  # (a usage error, -h or --version: argparse has said why)
+        return exc.code if isinstance(exc.code, int) else EXIT_USAGE if exc.code else EXIT_OK
     try:
         return int(args.run(args))
     except BrokenPipeError:

@@ -12,6 +12,7 @@ from ..methods.evaluation import METHODS, quality
 from ..planning.grippers import ThreeJawGripper
 from ..planning.planner import plan
 from ..plot.plans import plot_plan
+from .arguments import optional_figure_path
 from .output import print_table
 from .plan_command import format_plan
 
@@ -19,6 +20,8 @@ DEMO_SHAPE = [(0.0, 0.0), (4.0, 0.0), (5.0, 2.0), (2.0, 1.2), (0.5, 3.0)]
 """A non-convex pentagon for the planning part of the demo (planned on its convex hull)."""
 
 DEMO_FIGURE = "graspopt-plan-demo.png"
+
+DEMO_EXAMPLES = ["paper-triangle", "sphere-tetrahedron"]
 
 DEMO_METHODS = ["exact", "hull"]
 DEMO_HULL_POINTS = 2000
@@ -39,11 +42,23 @@ def _demo_row(name: str, grasp: Grasp, norm: str, method: str) -> tuple[str, ...
     return (name, norm, method, f"{result.value:.6f}", closure, f"{result.seconds * 1e3:.2f}")
 
 
+def _methods(text: str) -> list[str]:
+    """Comma-separated quality methods, each checked (an argparse type)."""
+    names = [m.strip() for m in text.split(",") if m.strip()]
+    for name in names or [text]:
+        if name not in METHODS:
+            raise argparse.ArgumentTypeError(
+                f"method {name!r} is unknown; choose among {', '.join(METHODS)}"
+            )
+    return names
+
+
 def run_demo(args: argparse.Namespace) -> int:
     """Print the quality table of the examples, then plan a polygon."""
+    grasps = {name: example(name) for name in args.examples or DEMO_EXAMPLES}  # (all checked first)
     rows = [
-        _demo_row(name, example(name), norm, method)
-        for name in args.examples or ["paper-triangle", "sphere-tetrahedron"]
+        _demo_row(name, grasp, norm, method)
+        for name, grasp in grasps.items()
         for norm in ("l1", "linf")
         for method in args.methods
     ]
@@ -76,12 +91,13 @@ def add_demo_command(subparsers: Any) -> argparse.ArgumentParser:
     )
     demo.add_argument(
         "--methods",
-        type=lambda s: s.split(","),
+        type=_methods,
         default=DEMO_METHODS,
         help=f"comma-separated methods among {', '.join(METHODS)} (default: {','.join(DEMO_METHODS)})",
     )
     demo.add_argument(
         "--plan-figure",
+        type=optional_figure_path,
         default=DEMO_FIGURE,
         metavar="PATH",
         help=f"where the planning example writes its figure (default {DEMO_FIGURE}; '' for none)",

@@ -9,6 +9,7 @@ from typing import Any
 from ..planning.grippers import Gripper, ThreeJawGripper, TwoJawGripper
 from ..planning.planner import SEARCHES, Plan, plan
 from ..plot.plans import plot_plan
+from .arguments import figure_path, nonnegative_number, positive_integer, positive_number
 
 
 def _gripper(args: argparse.Namespace) -> Gripper:
@@ -88,14 +89,30 @@ def add_plan_command(subparsers: Any) -> argparse.ArgumentParser:
     cmd.add_argument(
         "--method", default=None, help="quality method (default: the library's default)"
     )
-    cmd.add_argument("--mu", type=float, default=0.5, help="friction coefficient (default 0.5)")
-    cmd.add_argument("--lam", type=float, default=None, help="torque weight (default 1/rho^2)")
-    cmd.add_argument("--max-opening", type=float, default=None, help="two-jaw: widest opening")
-    cmd.add_argument("--jaw-width", type=float, default=None, help="two-jaw: extent of each jaw")
-    cmd.add_argument("--finger-length", type=float, default=None, help="three-jaw: jaw length")
-    cmd.add_argument("--top", type=int, default=None, help="show only the best N candidates")
     cmd.add_argument(
-        "--plot", metavar="OUT.png", default=None, help="draw the best grasp into this file"
+        "--mu", type=nonnegative_number, default=0.5, help="friction coefficient (default 0.5)"
+    )
+    cmd.add_argument(
+        "--lam", type=nonnegative_number, default=None, help="torque weight (default 1/rho^2)"
+    )
+    cmd.add_argument(
+        "--max-opening", type=positive_number, default=None, help="two-jaw: widest opening"
+    )
+    cmd.add_argument(
+        "--jaw-width", type=positive_number, default=None, help="two-jaw: extent of each jaw"
+    )
+    cmd.add_argument(
+        "--finger-length", type=positive_number, default=None, help="three-jaw: jaw length"
+    )
+    cmd.add_argument(
+        "--top", type=positive_integer, default=None, help="show only the best N candidates"
+    )
+    cmd.add_argument(
+        "--plot",
+        metavar="OUT.png",
+        type=figure_path,
+        default=None,
+        help="draw the best grasp into this file (any format matplotlib saves)",
     )
     cmd.add_argument("--json", action="store_true", help="print the plan as JSON")
     cmd.set_defaults(run=_run_plan)

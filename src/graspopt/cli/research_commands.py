@@ -9,27 +9,31 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 from typing import Any
 
+from ..core.forcesets import as_force_set
+from ..io.rows import FORMATS, read_records
 from ..research.study import (
     SUCCESS_RTOL,
     SUITE_PATTERNS,
-    check_export_path,
     export,
     format_summary,
     run_study,
     suite,
     summarize,
 )
+from .arguments import (
+    nonnegative_number,
+    positive_integer,
+    positive_numbers,
+    scheduler_address,
+    seed_value,
+    study_table,
+    worker_count,
+)
 from .output import progress_wanted
 from .validate_command import add_validate_command
-
-
-def _floats(text: str) -> list[float]:
-    try:
-        return [float(t) for t in text.split(",") if t.strip()]
-    except ValueError as exc:
-        raise argparse.ArgumentTypeError(f"expected comma-separated numbers, got {text!r}") from exc
 
 
 def _scale_out(args: argparse.Namespace) -> dict[str, Any]:
@@ -39,11 +43,12 @@ def _scale_out(args: argparse.Namespace) -> dict[str, Any]:
 def _run_compare(args: argparse.Namespace) -> int:
     from ..research.study import plan_runs
 
-    for path in (args.out, args.summary_out):
-        if path:
-            check_export_path(path)
+    if Path(args.suite.strip()).suffix.lower() in FORMATS:
+        read_records(args.suite.strip())  # (an unreadable file fails before any work)
+    norms = [n.strip() for n in args.norms.split(",")]
+    for norm in norms:
+        as_force_set(norm)
     the_suite = suite(args.suite, count=args.count, seed=args.seed)
-    norms = args.norms.split(",")
     methods = args.methods.split(",")
     solvers = args.solvers.split(",") if args.solvers else None
     runs = plan_runs(
@@ -80,19 +85,20 @@ def _run_compare(args: argparse.Namespace) -> int:
         print(f"results: {export(table, args.out)}", file=sys.stderr)
     if args.summary_out:
         print(f"summary: {export(summary, args.summary_out)}", file=sys.stderr)
-    return 0
+    return 1 if errors else 0
 
 
 def _add_scale_out(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--processes",
-        type=int,
+        type=worker_count,
         default=None,
         metavar="N",
         help="local worker processes (-1: all CPUs; default: in-process)",
     )
     parser.add_argument(
         "--scheduler",
+        type=scheduler_address,
         default=None,
         metavar="tcp://HOST:8786",
         help='run on this Dask scheduler (pip install "graspopt[dask]")',
@@ -113,8 +119,10 @@ def add_compare_command(subparsers: Any) -> argparse.ArgumentParser:
         default="default",
         help=f"suite name or grasp file: {', '.join(SUITE_PATTERNS)} (default: default, seconds)",
     )
-    p.add_argument("--count", type=int, default=None, help="grasps per μ in random families")
-    p.add_argument("--seed", type=int, default=None, help="override the suite's seed")
+    p.add_argument(
+        "--count", type=positive_integer, default=None, help="grasps per μ in random families"
+    )
+    p.add_argument("--seed", type=seed_value, default=None, help="override the suite's seed")
     p.add_argument("--methods", default="exact,sampled", help="comma-separated (exact,sampled)")
     p.add_argument(
         "--solvers",
@@ -123,9 +131,14 @@ def add_compare_command(subparsers: Any) -> argparse.ArgumentParser:
     )
     p.add_argument("--norms", default="l1", help="comma-separated among l1,linf (default l1)")
     p.add_argument(
-        "--tol", type=_floats, default=None, help="exact-method tolerances, e.g. 1e-9,1e-6"
+        "--tol", type=positive_numbers, default=None, help="exact-method tolerances, e.g. 1e-9,1e-6"
     )
-    p.add_argument("--directions", type=int, default=None, help="directions of the sampled method")
+    p.add_argument(
+        "--directions",
+        type=positive_integer,
+        default=None,
+        help="directions of the sampled method",
+    )
     p.add_argument(
         "--reference",
         default="exact",
@@ -134,12 +147,19 @@ def add_compare_command(subparsers: Any) -> argparse.ArgumentParser:
     )
     p.add_argument(
         "--rtol",
-        type=float,
+        type=nonnegative_number,
         default=SUCCESS_RTOL,
         help=f"relative error of a successful run (default {SUCCESS_RTOL:g})",
     )
-    p.add_argument("--out", default=None, help="write the results table (.csv or .parquet)")
-    p.add_argument("--summary-out", default=None, help="write the summary (.csv or .parquet)")
+    p.add_argument(
+        "--out", type=study_table, default=None, help="write the results table (.csv or .parquet)"
+    )
+    p.add_argument(
+        "--summary-out",
+        type=study_table,
+        default=None,
+        help="write the summary (.csv or .parquet)",
+    )
     bar = p.add_mutually_exclusive_group()
     bar.add_argument("--progress", dest="progress", action="store_true", default=None)
     bar.add_argument("--no-progress", dest="progress", action="store_false")

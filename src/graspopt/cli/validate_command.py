@@ -11,7 +11,6 @@ import json
 import sys
 from typing import Any
 
-from ..io import check_output_path
 from ..research.conventions import ATOL, CONVENTIONS, RTOL
 from ..research.validation import (
     SECOND_OPINION_POINTS,
@@ -21,13 +20,18 @@ from ..research.validation import (
     validate,
     write_report,
 )
+from .arguments import (
+    nonnegative_integer,
+    nonnegative_number,
+    output_table,
+    scheduler_address,
+    worker_count,
+)
 from .output import progress_wanted
 
 
 def run_validate(args: argparse.Namespace) -> int:
     """Validate the table and print (and write) the report."""
-    if args.out:
-        check_output_path(args.out)
     records = read_table(args.table)
     results = validate(
         records,
@@ -70,8 +74,12 @@ def add_validate_command(subparsers: Any) -> argparse.ArgumentParser:
         choices=sorted(CONVENTIONS),
         help="read every row with this tool's preset (default: each row's source, else graspopt)",
     )
-    p.add_argument("--rtol", type=float, default=RTOL, help=f"match tolerance (default {RTOL:g})")
-    p.add_argument("--atol", type=float, default=ATOL, help=f"absolute tolerance ({ATOL:g})")
+    p.add_argument(
+        "--rtol", type=nonnegative_number, default=RTOL, help=f"match tolerance (default {RTOL:g})"
+    )
+    p.add_argument(
+        "--atol", type=nonnegative_number, default=ATOL, help=f"absolute tolerance ({ATOL:g})"
+    )
     p.add_argument("--method", default="exact", help="graspopt's method for ours (default exact)")
     p.add_argument(
         "--no-hypotheses",
@@ -81,7 +89,7 @@ def add_validate_command(subparsers: Any) -> argparse.ArgumentParser:
     p.add_argument("--no-pairs", action="store_true", help="do not try pairs of hypotheses")
     p.add_argument(
         "--second-opinion",
-        type=int,
+        type=nonnegative_integer,
         default=SECOND_OPINION_POINTS,
         metavar="N",
         help="largest independent hull (points) computed on every row; 0: none "
@@ -89,11 +97,18 @@ def add_validate_command(subparsers: Any) -> argparse.ArgumentParser:
     )
     p.add_argument("--json", action="store_true", help="print the report as JSON")
     p.add_argument(
-        "--out", default=None, metavar="FILE", help="write the report (.csv, .json, .parquet)"
+        "--out",
+        type=output_table,
+        default=None,
+        metavar="FILE",
+        help="write the report (.csv, .json, .parquet)",
     )
-    p.add_argument("--processes", type=int, default=None, metavar="N", help="worker processes")
+    p.add_argument(
+        "--processes", type=worker_count, default=None, metavar="N", help="worker processes"
+    )
     p.add_argument(
         "--scheduler",
+        type=scheduler_address,
         default=None,
         metavar="tcp://HOST:8786",
         help='run on this Dask scheduler (pip install "graspopt[dask]")',

@@ -27,7 +27,7 @@ from typing import Any
 
 from ..core.grasp import GRASP_FIELDS, Grasp
 from ..errors import GraspOptError, InvalidGraspError
-from .rows import cell_value, read_records, write_records
+from .rows import EXTRA_CELLS, cell_value, read_records, write_records
 
 ROW_FIELDS = ("id", "normals_point", *GRASP_FIELDS)
 """The fields a grasp record may have."""
@@ -52,6 +52,12 @@ class GraspTable:
 
 def grasp_from_record(record: Mapping[str, Any], where: str = "record") -> Grasp:
     """The grasp of one record (schema fields only; a bad value raises, naming ``where``)."""
+    if EXTRA_CELLS in record:
+        extra = record[EXTRA_CELLS]
+        count = len(extra) if isinstance(extra, list) else 1
+        raise InvalidGraspError(
+            f"{where}: {count} more cell(s) than the header has columns (a stray comma?)"
+        )
     data = {k: cell_value(v, f"{where} {k}") for k, v in record.items() if k in GRASP_FIELDS}
     direction = str(cell_value(record.get("normals_point", "in"), where)).lower()
     if direction not in ("in", "out"):

@@ -45,6 +45,9 @@ MAX_JSON_DEPTH = 64
 
 Record = dict[str, Any]
 
+EXTRA_CELLS = "__extra__"
+"""The key under which a CSV row keeps the cells it has beyond the header's columns."""
+
 
 def table_format(path: str | Path) -> str:
     """``"json"``, ``"csv"`` or ``"parquet"`` from the suffix; an error names the supported ones."""
@@ -130,12 +133,12 @@ def _json_records(text: str, where: str) -> list[Record]:
 def _csv_records(text: str, where: str) -> list[Record]:
     csv.field_size_limit(MAX_CELL_BYTES)
     try:
-        reader = csv.DictReader(io.StringIO(text, newline=""), restkey="__extra__")
+        reader = csv.DictReader(io.StringIO(text, newline=""), restkey=EXTRA_CELLS)
         rows = list(reader)
     except csv.Error as exc:
         raise InvalidGraspError(f"{where}: not a readable CSV table ({exc})") from exc
     return [
-        {k: v for k, v in row.items() if v not in ("", None) or k == "__extra__"} for row in rows
+        {k: v for k, v in row.items() if v not in ("", None) or k == EXTRA_CELLS} for row in rows
     ]
 
 
@@ -228,6 +231,7 @@ def write_records(records: Sequence[Mapping[str, Any]], path: str | Path) -> Pat
 
 
 __all__ = [
+    "EXTRA_CELLS",
     "FORMATS",
     "MAX_CELL_BYTES",
     "MAX_JSON_DEPTH",
