@@ -52,17 +52,24 @@ def refuse_work(monkeypatch: pytest.MonkeyPatch, module: Any, *names: str) -> No
         monkeypatch.setattr(module, name, work)
 
 
-@pytest.mark.parametrize("kind", sorted(HOSTILE_FILES))
+COMMANDS_READING_FILES = [
+    (["quality"], ".json"),
+    (["quality"], ".csv"),
+    (["plan"], ".json"),
+    (["validate"], ".json"),
+    (["validate"], ".csv"),
+    (["compare", "--suite"], ".json"),
+    (["compare", "--suite"], ".csv"),
+]
+
+
 @pytest.mark.parametrize(
-    ("command", "suffix"),
+    ("command", "suffix", "kind"),
     [
-        (["quality"], ".json"),
-        (["quality"], ".csv"),
-        (["plan"], ".json"),
-        (["validate"], ".json"),
-        (["validate"], ".csv"),
-        (["compare", "--suite"], ".json"),
-        (["compare", "--suite"], ".csv"),
+        (command, suffix, kind)
+        for command, suffix in COMMANDS_READING_FILES
+        for kind in sorted(HOSTILE_FILES)
+        if not (kind == "deep JSON cell" and suffix == ".csv")  # (a CSV case of its own, below)
     ],
 )
 def test_hostile_files_are_usage_errors(
@@ -73,8 +80,6 @@ def test_hostile_files_are_usage_errors(
     kind: str,
 ) -> None:
     path = write(tmp_path / f"input{suffix}", HOSTILE_FILES[kind])
-    if kind == "deep JSON cell" and suffix == ".csv":
-        pytest.skip("a JSON cell is a CSV case of its own (below)")
     assert main([*command, str(path)]) == EXIT_USAGE
     assert_one_line_usage_error(capsys, str(path))
 
@@ -159,10 +164,12 @@ def test_bad_options_fail_before_any_work(
     import graspopt.cli.plan_command as plan_command
     import graspopt.cli.quality_command as quality_command
     import graspopt.cli.research_commands as research
+    import graspopt.cli.validate_command as validate_command
 
     refuse_work(monkeypatch, demo, "quality", "plan")
     refuse_work(monkeypatch, plan_command, "plan")
-    refuse_work(monkeypatch, research, "run_study", "validate")
+    refuse_work(monkeypatch, research, "run_study")
+    refuse_work(monkeypatch, validate_command, "validate")
     refuse_work(monkeypatch, quality_command, "quality_many")
     table = tmp_path / "table.json"
     table.write_text(json.dumps([{"reported_q": 0.5, **examples.antipodal_pair().to_dict()}]))

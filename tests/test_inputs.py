@@ -247,3 +247,91 @@ def test_every_top_level_error_is_a_graspopt_error() -> None:
         value = getattr(graspopt, name)
         if isinstance(value, type) and issubclass(value, Exception):
             assert issubclass(value, GraspOptError), name
+
+
+def _deep(depth: int) -> object:
+    value: object = 1.0
+    for _ in range(depth):
+        value = [value]
+    return value
+
+
+FUZZ_FINDINGS: list[tuple[str, Any, str]] = [
+    ("from_contacts(0-d array)", lambda: Grasp.from_contacts(np.array(np.nan)), "contacts must"),
+    ("quality_many(0-d array)", lambda: quality_many(np.array(np.nan)), "list of grasps"),
+    (
+        "tangent_basis(text array)",
+        lambda: graspopt.core.tangent_basis(np.zeros((1, 3), dtype="U3")),
+        "normals must be",
+    ),
+    ("contact_wrench_basis(None)", lambda: graspopt.core.contact_wrench_basis(None), "expected a"),
+    ("support(g, 'abc')", lambda: graspopt.core.support(tetrahedron(), "abc"), "directions"),
+    ("support(g, NaN)", lambda: graspopt.core.support(tetrahedron(), [np.nan] * 6), "finite"),
+    (
+        "plan(gripper=array)",
+        lambda: graspopt.plan(PAIR[0] + [[0.0, 1.0]], np.array([])),
+        "gripper=",
+    ),
+    (
+        "TwoJawGripper(10**400)",
+        lambda: graspopt.TwoJawGripper(max_opening=10**400),
+        "max_opening must be",
+    ),
+    (
+        "ThreeJawGripper(deep)",
+        lambda: graspopt.ThreeJawGripper(jaw_directions=_deep(3000)),
+        "jaw_directions must be",
+    ),
+    ("as_force_set(deep)", lambda: as_force_set(_deep(3000)), "norm="),
+    ("example(array)", lambda: graspopt.examples.example(np.array([])), "unknown example"),
+    ("resist(solver=[])", lambda: resist(tetrahedron(), [0.1] * 6, "l2", []), "solver must be"),
+    ("force_closure(solver=[1])", lambda: force_closure(tetrahedron(), [1]), "a solver is"),
+    ("read_records(5)", lambda: graspopt.io.read_records(5), "a file path is"),
+    ("read_records(NUL)", lambda: graspopt.io.read_records("a\x00.csv"), "not a usable"),
+    (
+        "grasp_from_record(5)",
+        lambda: graspopt.io.grasp_from_record(5),
+        "a record is a mapping",
+    ),
+    (
+        "grasp_from_record(normals_point=deep)",
+        lambda: graspopt.io.grasp_from_record(
+            {**tetrahedron().to_dict(), "normals_point": _deep(3000)}, where=_deep(3000)
+        ),
+        "normals_point",
+    ),
+    (
+        "torques overflow",
+        lambda: Grasp([[1.79e308, 1.79e308]], [[1.0, 0.0]]),
+        "torques of this grasp overflow",
+    ),
+    (
+        "torques overflow (mu)",
+        lambda: Grasp([[1e300, 0.0]], [[1.0, 0.0]], mu=1e10, lam=0.0),
+        "torques of this grasp overflow",
+    ),
+]
+
+
+@pytest.mark.parametrize(
+    ("call", "message"),
+    [pytest.param(call, message, id=name) for name, call, message in FUZZ_FINDINGS],
+)
+def test_what_the_fuzz_sweep_found_raises_typed_errors(call: Any, message: str) -> None:
+    with pytest.raises(GraspOptError, match=message):
+        call()
+
+
+def test_records_that_are_not_json_are_refused(tmp_path: Any) -> None:
+    with pytest.raises(InvalidGraspError, match="cannot be written as JSON"):
+        graspopt.io.write_records([{"a": object()}], tmp_path / "r.json")
+    with pytest.raises(InvalidGraspError, match="list of mappings"):
+        graspopt.io.write_records(5, tmp_path / "r.csv")  # type: ignore[arg-type]
+    out = graspopt.io.write_records([{"a": np.arange(2)}], tmp_path / "r.csv")
+    assert graspopt.io.read_records(out) == [{"a": "[0, 1]"}]
+
+
+def test_a_csv_without_a_header_is_refused(tmp_path: Any) -> None:
+    (tmp_path / "t.csv").write_bytes(b"\n\x01")
+    with pytest.raises(InvalidGraspError, match="no header"):
+        graspopt.io.read_records(tmp_path / "t.csv")

@@ -212,3 +212,9 @@ def test_sweep_reports_in_the_users_frame() -> None:
     for a, b in zip(far, near, strict=True):
         assert math.isclose(a.value, b.value, rel_tol=SAME_PLAN)
         assert np.allclose(a.contacts[0].points, b.contacts[0].points + 1e15, rtol=1e-15)
+
+
+def test_sweep_takes_huge_angles_modulo_a_turn() -> None:
+    (far,) = sweep_orientations(PENTAGON, orientations=[1e154])
+    (near,) = sweep_orientations(PENTAGON, orientations=[math.fmod(1e154, 2 * math.pi)])
+    assert far.value == near.value and far.kind == near.kind

@@ -7,6 +7,7 @@ from typing import Any
 
 import numpy as np
 
+from .core.arrays import bounded_repr
 from .core.grasp import Grasp, characteristic_length, torque_weight
 from .errors import InvalidGraspError
 
@@ -103,7 +104,7 @@ def example(name: str) -> Grasp:
     """A built-in example grasp by name (see :data:`EXAMPLES`)."""
     try:
         return EXAMPLES[name]()
-    except KeyError:
+    except (KeyError, TypeError):  # (TypeError: an unhashable name)
         raise InvalidGraspError(
-            f"unknown example {name!r}; choose one of {', '.join(map(repr, EXAMPLES))}"
+            f"unknown example {bounded_repr(name)}; choose one of {', '.join(map(repr, EXAMPLES))}"
         ) from None

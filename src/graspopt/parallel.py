@@ -25,6 +25,7 @@ import math
 import multiprocessing
 import os
 import pickle
+import reprlib
 import sys
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor
@@ -89,7 +90,9 @@ def _check_positive(name: str, value: int | None) -> None:
     if value is None:
         return
     if isinstance(value, bool) or not isinstance(value, int) or value < 1:
-        raise InvalidGraspError(f"{name} must be a positive integer or None, got {value!r}")
+        raise InvalidGraspError(
+            f"{name} must be a positive integer or None, got {reprlib.repr(value)}"
+        )
 
 
 def _serial(func: Callable[[T], R], items: Sequence[T], progress: bool) -> Iterator[R]:

@@ -10,7 +10,8 @@ from __future__ import annotations
 
 import math
 import numbers
-from collections.abc import Sequence
+import reprlib
+from collections.abc import Iterable, Mapping, Sequence
 
 import numpy as np
 from numpy.typing import NDArray
@@ -25,14 +26,35 @@ def check_option(name: str, value: object, valid: Sequence[str]) -> str:
     """Return ``value`` if it is one of ``valid``; otherwise raise a message listing the valid ones."""
     if not isinstance(value, str) or value not in valid:
         raise InvalidGraspError(
-            f"{name}={value!r} is not a valid option; choose one of {', '.join(map(repr, valid))}"
+            f"{name}={bounded_repr(value)} is not a valid option; choose one of "
+            f"{', '.join(map(repr, valid))}"
         )
     return value
 
 
+_SHORT = reprlib.Repr()
+_SHORT.maxlevel, _SHORT.maxstring, _SHORT.maxother, _SHORT.maxlist = 3, 40, 40, 6
+
+
+def bounded_repr(value: object) -> str:
+    """A ``repr`` of bounded length and nesting, safe for any value (a list nested 10,000 deep, a
+    huge array), for error messages.
+
+    Examples
+    --------
+    >>> bounded_repr([[[[[1]]]]])
+    '[[[[...]]]]'
+    """
+    try:
+        if isinstance(value, np.ndarray):
+            return f"array(shape={value.shape}, dtype={value.dtype})"
+        return _SHORT.repr(value)
+    except Exception:  # a broken __repr__ must not hide the real error
+        return f"<{type(value).__name__}>"
+
+
 def _describe(value: object) -> str:
-    text = repr(value)
-    return f"{type(value).__name__} {text if len(text) <= 60 else text[:57] + '...'}"
+    return f"{type(value).__name__} {bounded_repr(value)}"
 
 
 def numeric_array(value: object, name: str, *, max_size: int | None = None) -> FloatArray:
@@ -139,6 +161,30 @@ def whole_number(value: object, name: str, *, minimum: int, maximum: int) -> int
             f"{name} must be a whole number in [{minimum}, {maximum:,}], got {number:,}"
         )
     return number
+
+
+def id_strings(ids: object, count: int, what: str = "grasps") -> list[str]:
+    """``ids`` as one string per item: ``count`` names (text or integers) in a list, tuple,
+    array or pandas index.
+
+    Examples
+    --------
+    >>> id_strings(["a", 7], 2)
+    ['a', '7']
+    """
+    bad_kind = f"ids must be a sequence of names, got {type(ids).__name__}"
+    if isinstance(ids, (str, bytes, Mapping)) or not isinstance(ids, Iterable):
+        raise InvalidGraspError(bad_kind)
+    try:
+        items = list(ids)
+    except TypeError:  # (a 0-d array)
+        raise InvalidGraspError(bad_kind) from None
+    if len(items) != count:
+        raise InvalidGraspError(f"{len(items)} ids for {count} {what}")
+    bad = [i for i in items if not isinstance(i, (str, int, np.integer)) or isinstance(i, bool)]
+    if bad:
+        raise InvalidGraspError(f"an id is text or an integer, got {bounded_repr(bad[0])}")
+    return [str(i) for i in items]
 
 
 UNIT_RTOL = 4 * float(np.finfo(float).eps)

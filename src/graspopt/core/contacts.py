@@ -67,7 +67,14 @@ def tangent_basis(normals: ArrayLike) -> FloatArray:
     >>> tangent_basis([[0.0, 0.0, 1.0]]).round(3).tolist()
     [[[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]]
     """
-    n = np.asarray(normals, dtype=float)
+    if isinstance(normals, np.ndarray) and normals.dtype == np.float64:
+        n: FloatArray = normals  # (the grasp's own unit normals: no copy, no finiteness pass)
+    else:
+        n = numeric_array(normals, "normals")
+        if not np.all(np.isfinite(n)):
+            raise InvalidGraspError("normals must be finite unit vectors")
+    if n.ndim != 2 or n.shape[1] not in (2, 3):
+        raise InvalidGraspError(f"normals must have shape (n, 2) or (n, 3), got {n.shape}")
     if n.shape[1] == 2:
         return np.stack([-n[:, 1], n[:, 0]], axis=1)[:, None, :]
     axis = _AXES[np.argmin(np.abs(n), axis=1)]

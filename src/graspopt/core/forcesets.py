@@ -28,7 +28,7 @@ import scipy.optimize
 from numpy.typing import ArrayLike
 
 from ..errors import InvalidGraspError, SolverError
-from .arrays import FloatArray, numeric_array
+from .arrays import FloatArray, bounded_repr, numeric_array
 
 
 class ForceSet(ABC):
@@ -202,6 +202,6 @@ def as_force_set(norm: str | ForceSet) -> ForceSet:
     if isinstance(norm, str) and norm.lower() in aliases:
         return aliases[norm.lower()]()
     raise InvalidGraspError(
-        f"norm={norm!r} is not valid; use 'l1', 'linf' or a graspopt.ForceSet "
+        f"norm={bounded_repr(norm)} is not valid; use 'l1', 'linf' or a graspopt.ForceSet "
         "(L1(), LInf(), Weighted(limits), Polyhedral(A, b))"
     )

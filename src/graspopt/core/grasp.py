@@ -14,6 +14,7 @@ length of the object (see :func:`torque_weight`).
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from functools import cached_property
@@ -53,6 +54,10 @@ r"""Largest number of friction-cone generators of one grasp, :math:`n` contacts 
 generators per contact (1 frictionless, 2 planar, ``edges`` hard spatial, ``2 * edges`` soft).
 It bounds the memory of a grasp's arrays before any is allocated: the primitive wrenches
 (:func:`~graspopt.core.wrench.primitive_wrenches`, 6 floats per generator) take at most 48 MiB."""
+
+MAX_FRICTION = 1e150
+r"""Largest friction or torsion coefficient: a generator :math:`(1, \mu)` then has a squared length
+that is still a float (the quality metric is Euclidean)."""
 
 GRASP_FIELDS = (
     "points",
@@ -165,10 +170,11 @@ def _per_contact(value: ArrayLike, n: int, name: str) -> FloatArray:
         raise InvalidGraspError(
             f"{name} must be a scalar or one value per contact ({n}), got {arr.shape}"
         )
-    bad = np.flatnonzero(~np.isfinite(arr) | (arr < 0))
+    bad = np.flatnonzero(~np.isfinite(arr) | (arr < 0) | (arr > MAX_FRICTION))
     if bad.size:
         raise InvalidGraspError(
-            f"{name} of contact {bad[0]} is {arr[bad[0]]}: it must be finite and >= 0"
+            f"{name} of contact {bad[0]} is {arr[bad[0]]}: it must be finite, >= 0 and at most "
+            f"MAX_FRICTION = {MAX_FRICTION:g}"
         )
     return arr
 
@@ -193,6 +199,24 @@ def _tangent_array(tangent: ArrayLike, normals: FloatArray) -> FloatArray:
         raise InvalidGraspError(f"tangent of contact {bad[0]} is parallel to its normal")
     t.setflags(write=False)
     return t
+
+
+def _check_torques(
+    points: FloatArray, center: FloatArray, lam: float, mu: FloatArray, torsion: FloatArray | None
+) -> None:
+    r"""Refuse a grasp whose wrenches overflow a float: every entry of a primitive wrench is at
+    most :math:`\max(1, \sqrt\lambda)\,(\|p - c\|\,(1 + \mu) + \gamma)`, which must be finite."""
+    with np.errstate(over="ignore", invalid="ignore"):
+        offsets = points - center
+        reach = float(np.max(np.max(np.abs(offsets), axis=1) * unit_rows(offsets)[1]))
+        twist = 0.0 if torsion is None else float(np.max(torsion))
+        bound = max(1.0, math.sqrt(lam)) * (reach * (1.0 + float(np.max(mu))) + twist)
+    if not math.isfinite(bound):
+        raise InvalidGraspError(
+            f"the torques of this grasp overflow a float (contacts up to {reach:g} from the "
+            f"centre, mu up to {float(np.max(mu)):g}, lam = {lam:g}); express it in a unit of "
+            "length nearer its size"
+        )
 
 
 def generators_per_contact(contact: str, dim: int, edges: int) -> int:
@@ -344,6 +368,7 @@ class Grasp:
                     f"torsion= is only used with contact='soft', not {contact!r}"
                 )
             tors = None
+        _check_torques(pts, c, lam_value, mu_arr, tors)
         t1 = None if tangent is None else _tangent_array(tangent, nrm)
         object.__setattr__(self, "tangent", t1)
         for name, value in (("points", pts), ("normals", nrm), ("mu", mu_arr), ("center", c)):
@@ -373,11 +398,13 @@ class Grasp:
         >>> g.n_contacts
         3
         """
+        bad = f"contacts must be an iterable of graspopt.Contact, got {type(contacts).__name__}"
         if isinstance(contacts, (str, bytes, Contact)) or not isinstance(contacts, Iterable):
-            raise InvalidGraspError(
-                f"contacts must be an iterable of graspopt.Contact, got {type(contacts).__name__}"
-            )
-        items = list(contacts)
+            raise InvalidGraspError(bad)
+        try:
+            items = list(contacts)
+        except TypeError:  # (a 0-d array is Iterable but cannot be iterated)
+            raise InvalidGraspError(bad) from None
         if not items:
             raise InvalidGraspError("a grasp needs at least one contact")
         for k, item in enumerate(items):
@@ -554,4 +581,13 @@ def as_grasp(value: Grasp | Sequence[Any]) -> Grasp:
     raise InvalidGraspError(f"expected a graspopt.Grasp, got {type(value).__name__}")
 
 
-__all__ = ["GRASP_FIELDS", "Grasp", "as_grasp", "characteristic_length", "torque_weight"]
+__all__ = [
+    "GRASP_FIELDS",
+    "MAX_EDGES",
+    "MAX_FRICTION",
+    "MAX_GENERATORS",
+    "Grasp",
+    "as_grasp",
+    "characteristic_length",
+    "torque_weight",
+]

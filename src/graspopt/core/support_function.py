@@ -20,9 +20,9 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..errors import InvalidGraspError
-from .arrays import FloatArray
+from .arrays import FloatArray, numeric_array
 from .forcesets import L1, ForceSet, as_force_set
-from .grasp import Grasp
+from .grasp import Grasp, as_grasp
 from .wrench import contact_wrench_basis
 
 IntArray = np.ndarray
@@ -79,6 +79,7 @@ class SupportOracle:
 
     @classmethod
     def of(cls, grasp: Grasp, force_set: ForceSet | str = "l1") -> SupportOracle:
+        grasp = as_grasp(grasp)
         fs = as_force_set(force_set)
         fs.check(grasp.n_contacts)
         basis = contact_wrench_basis(grasp)
@@ -92,8 +93,13 @@ class SupportOracle:
         return int(self.basis.shape[1])
 
     def _directions(self, directions: ArrayLike) -> FloatArray:
-        U = np.atleast_2d(np.asarray(directions, dtype=float))
-        if U.shape[-1] != self.wrench_dim:
+        if isinstance(directions, np.ndarray) and directions.dtype == np.float64:
+            U = np.atleast_2d(directions)  # (the methods' own calls: no copy, no check)
+        else:
+            U = np.atleast_2d(numeric_array(directions, "directions"))
+            if not np.all(np.isfinite(U)):
+                raise InvalidGraspError("directions must be finite")
+        if U.ndim != 2 or U.shape[-1] != self.wrench_dim:
             raise InvalidGraspError(
                 f"directions must have {self.wrench_dim} components, got shape {U.shape}"
             )

@@ -20,7 +20,7 @@ from numpy.typing import ArrayLike
 from ..errors import InvalidGraspError
 from .arrays import FloatArray, numeric_array, real_number
 from .contacts import local_generators, tangent_basis
-from .grasp import Grasp
+from .grasp import Grasp, as_grasp
 
 LEVI_CIVITA = np.zeros((3, 3, 3))
 LEVI_CIVITA[[0, 1, 2], [1, 2, 0], [2, 0, 1]] = 1.0  # even permutations of (0, 1, 2)
@@ -47,6 +47,7 @@ def contact_wrench_basis(grasp: Grasp) -> FloatArray:
         column 0 is the wrench of the unit normal force, the next ones those of the unit tangent
         forces, and a soft finger's last column is :math:`(0, \sqrt\lambda\, n_i)`.
     """
+    grasp = as_grasp(grasp)
     n = grasp.n_contacts
     return _basis(
         grasp.points - grasp.center,

@@ -25,7 +25,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ..core.grasp import GRASP_FIELDS, Grasp
+from ..core.arrays import bounded_repr, id_strings
+from ..core.grasp import GRASP_FIELDS, Grasp, as_grasp
 from ..errors import GraspOptError, InvalidGraspError
 from .rows import EXTRA_CELLS, cell_value, read_records, write_records
 
@@ -52,6 +53,11 @@ class GraspTable:
 
 def grasp_from_record(record: Mapping[str, Any], where: str = "record") -> Grasp:
     """The grasp of one record (schema fields only; a bad value raises, naming ``where``)."""
+    where = where if isinstance(where, str) else bounded_repr(where)
+    if not isinstance(record, Mapping):
+        raise InvalidGraspError(
+            f"{where}: a record is a mapping of fields, got {type(record).__name__}"
+        )
     if EXTRA_CELLS in record:
         extra = record[EXTRA_CELLS]
         count = len(extra) if isinstance(extra, list) else 1
@@ -59,9 +65,12 @@ def grasp_from_record(record: Mapping[str, Any], where: str = "record") -> Grasp
             f"{where}: {count} more cell(s) than the header has columns (a stray comma?)"
         )
     data = {k: cell_value(v, f"{where} {k}") for k, v in record.items() if k in GRASP_FIELDS}
-    direction = str(cell_value(record.get("normals_point", "in"), where)).lower()
-    if direction not in ("in", "out"):
-        raise InvalidGraspError(f"{where} normals_point: 'in' or 'out', got {direction!r}")
+    direction = cell_value(record.get("normals_point", "in"), where)
+    if not isinstance(direction, str) or direction.lower() not in ("in", "out"):
+        raise InvalidGraspError(
+            f"{where} normals_point: 'in' or 'out', got {bounded_repr(direction)}"
+        )
+    direction = direction.lower()
     try:
         grasp = Grasp.from_dict(data)
     except InvalidGraspError as exc:
@@ -97,9 +106,12 @@ def write_grasps(
     grasps: Sequence[Grasp], path: str | Path, *, ids: Sequence[str] | None = None
 ) -> Path:
     """Write grasps (with ``ids``, default their index) as ``.json``, ``.csv`` or ``.parquet``."""
-    names = [str(k) for k in range(len(grasps))] if ids is None else [str(i) for i in ids]
-    if len(names) != len(grasps):
-        raise InvalidGraspError(f"{len(names)} ids for {len(grasps)} grasps")
+    if isinstance(grasps, Grasp) or not isinstance(grasps, Sequence):
+        raise InvalidGraspError(
+            f"grasps must be a list of graspopt.Grasp, got {type(grasps).__name__}"
+        )
+    grasps = [as_grasp(g) for g in grasps]
+    names = [str(k) for k in range(len(grasps))] if ids is None else id_strings(ids, len(grasps))
     records = [{"id": name, **g.to_dict()} for name, g in zip(names, grasps, strict=True)]
     return write_records(records, path)
 

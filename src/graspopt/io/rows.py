@@ -22,12 +22,14 @@ import csv
 import io
 import json
 import math
+import os
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from ..core.arrays import bounded_repr
 from ..errors import InvalidGraspError
 from ..optional import optional_import
 
@@ -49,9 +51,19 @@ EXTRA_CELLS = "__extra__"
 """The key under which a CSV row keeps the cells it has beyond the header's columns."""
 
 
+def file_path(path: str | os.PathLike[str]) -> Path:
+    """``path`` as a :class:`~pathlib.Path`: text or a path object without NUL characters."""
+    if not isinstance(path, (str, os.PathLike)):
+        raise InvalidGraspError(f"a file path is text or a pathlib.Path, got {type(path).__name__}")
+    p = Path(path)
+    if "\x00" in str(p) or not str(p).strip():
+        raise InvalidGraspError(f"{str(p)!r} is not a usable file path")
+    return p
+
+
 def table_format(path: str | Path) -> str:
     """``"json"``, ``"csv"`` or ``"parquet"`` from the suffix; an error names the supported ones."""
-    suffix = Path(path).suffix.lower()
+    suffix = file_path(path).suffix.lower()
     if suffix not in FORMATS:
         raise InvalidGraspError(
             f"{path}: a table is {', '.join(FORMATS)}; got {suffix or 'no suffix'!r}"
@@ -65,7 +77,7 @@ def check_output_path(path: str | Path) -> str:
     Call it before long work, so a bad ``--out`` fails at once (the folder must exist, the file
     must not be a folder, Parquet needs pyarrow).
     """
-    p = Path(path)
+    p = file_path(path)
     kind = table_format(p)
     if not p.parent.is_dir():
         raise InvalidGraspError(f"{p}: the folder {str(p.parent)!r} does not exist")
@@ -137,6 +149,9 @@ def _csv_records(text: str, where: str) -> list[Record]:
         rows = list(reader)
     except csv.Error as exc:
         raise InvalidGraspError(f"{where}: not a readable CSV table ({exc})") from exc
+    names = reader.fieldnames or []
+    if not any(name.strip() for name in names):
+        raise InvalidGraspError(f"{where}: the CSV table has no header row of field names")
     return [
         {k: v for k, v in row.items() if v not in ("", None) or k == EXTRA_CELLS} for row in rows
     ]
@@ -159,7 +174,7 @@ def read_records(path: str | Path) -> list[Record]:
     with more cells than the header has them under the key ``"__extra__"``. Missing values are
     left out of a record.
     """
-    p = Path(path)
+    p = file_path(path)
     kind = table_format(p)
     if not p.is_file():
         raise InvalidGraspError(f"table {str(p)!r} does not exist")
@@ -179,6 +194,7 @@ def read_records(path: str | Path) -> list[Record]:
 def cell_value(value: Any, where: str) -> Any:
     """A field's value as data: CSV text cells holding JSON arrays or numbers are parsed
     (``"8"`` gives the integer 8, ``"0.5"`` the float, ``"[[1, 0]]"`` the list)."""
+    where = where if isinstance(where, str) else bounded_repr(where)
     if isinstance(value, np.ndarray):
         return value.tolist()
     if not isinstance(value, str):
@@ -194,28 +210,46 @@ def cell_value(value: Any, where: str) -> Any:
     return text
 
 
-def _csv_cell(value: Any) -> Any:
+def _plain(value: Any) -> Any:
+    """numpy arrays and scalars as the lists and numbers JSON has."""
+    if isinstance(value, (np.ndarray, np.generic)):
+        return value.tolist()
+    raise TypeError(f"{type(value).__name__} is not JSON data")
+
+
+def _json_text(value: Any, where: Path, indent: int | None = 1) -> str:
+    try:
+        return json.dumps(value, indent=indent, default=_plain)
+    except (TypeError, ValueError, RecursionError) as exc:
+        raise InvalidGraspError(f"{where}: a value cannot be written as JSON ({exc})") from None
+
+
+def _csv_cell(value: Any, where: Path) -> Any:
     if value is None or (isinstance(value, float) and math.isnan(value)):
         return ""
-    if isinstance(value, (list, tuple, dict, bool)):
-        return json.dumps(value)
+    if isinstance(value, (list, tuple, dict, bool, np.ndarray)):
+        return _json_text(value, where, indent=None)
     return value
 
 
 def write_records(records: Sequence[Mapping[str, Any]], path: str | Path) -> Path:
     """Write records as ``.json``, ``.csv`` or ``.parquet`` (the format from the suffix)."""
-    p = Path(path)
+    p = file_path(path)
     kind = check_output_path(p)
+    if isinstance(records, (str, bytes, Mapping)) or not isinstance(records, Sequence):
+        raise InvalidGraspError(f"records must be a list of mappings, got {type(records).__name__}")
+    if not all(isinstance(r, Mapping) for r in records):
+        raise InvalidGraspError("records must be a list of mappings (one per row)")
     rows = [dict(r) for r in records]
     fields = list(dict.fromkeys(k for r in rows for k in r))
     if kind == "json":
-        p.write_text(json.dumps(rows, indent=1) + "\n", encoding="utf-8")
+        p.write_text(_json_text(rows, p) + "\n", encoding="utf-8")
     elif kind == "csv":
+        cells = [{k: _csv_cell(v, p) for k, v in row.items()} for row in rows]
         with p.open("w", newline="", encoding="utf-8") as handle:
             writer = csv.DictWriter(handle, fieldnames=fields)
             writer.writeheader()
-            for row in rows:
-                writer.writerow({k: _csv_cell(v) for k, v in row.items()})
+            writer.writerows(cells)
     else:
         pa = optional_import("pyarrow", "writing Parquet")
         pq = optional_import("pyarrow.parquet", "writing Parquet")
@@ -239,6 +273,7 @@ __all__ = [
     "cell_value",
     "check_output_path",
     "decode_text",
+    "file_path",
     "parse_json",
     "read_records",
     "table_format",

@@ -7,7 +7,7 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from ..core.arrays import check_option
+from ..core.arrays import check_option, id_strings
 from ..core.forcesets import ForceSet, as_force_set
 from ..core.grasp import Grasp, as_grasp
 from ..errors import GraspOptError, InvalidGraspError
@@ -199,11 +199,13 @@ def quality_many(
             f"quality_many takes a list of grasps, got a {type(grasps).__name__}; "
             "use quality(grasp) for one grasp, or quality_many([grasp])"
         )
-    items: Sequence[Grasp] = [as_grasp(g) for g in grasps]
-    if ids is not None and (isinstance(ids, str) or not isinstance(ids, Sequence)):
-        raise InvalidGraspError(f"ids must be a sequence of names, got {type(ids).__name__}")
-    if ids is not None and len(ids) != len(items):
-        raise InvalidGraspError(f"{len(ids)} ids for {len(items)} grasps")
+    try:
+        items: Sequence[Grasp] = [as_grasp(g) for g in grasps]
+    except TypeError:  # (a 0-d array is Iterable but cannot be iterated)
+        raise InvalidGraspError(
+            f"quality_many takes a list of grasps, got a {type(grasps).__name__}"
+        ) from None
+    names = None if ids is None else id_strings(ids, len(items))
     force_set = as_force_set(norm)
     check_method_options(method, options)
     check_option("errors", errors, ERROR_MODES)
@@ -238,5 +240,5 @@ def quality_many(
     batch = QualityBatch(r for r in results if r is not None)
     batch.seconds = time.perf_counter() - start
     batch.workers = 1 if client is None and not processes else (processes or 0)
-    batch.ids = None if ids is None else [str(i) for i in ids]
+    batch.ids = names
     return batch

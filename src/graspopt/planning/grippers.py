@@ -21,26 +21,39 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..core.arrays import FloatArray
+from ..core.arrays import FloatArray, bounded_repr, numeric_array, real_number
+from ..core.grasp import MAX_FRICTION
 from ..errors import InvalidGraspError
 
 GRIPPER_NAMES = ("two-jaw", "three-jaw")
 
 
-def _check_positive(name: str, value: float | None) -> None:
+def _positive_length(name: str, value: float | None) -> float | None:
+    """``value`` as a positive finite float, or ``None``."""
     if value is None:
-        return
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
-        raise InvalidGraspError(f"{name} must be a number or None, got {value!r}")
-    if not math.isfinite(value) or value <= 0:
-        raise InvalidGraspError(f"{name} must be positive and finite (or None), got {value}")
+        return None
+    try:
+        return real_number(value, name, positive=True)
+    except InvalidGraspError:
+        raise InvalidGraspError(
+            f"{name} must be positive and finite (or None), got {bounded_repr(value)}"
+        ) from None
 
 
-def _check_mu(mu: float) -> None:
-    if isinstance(mu, bool) or not isinstance(mu, (int, float, np.floating, np.integer)):
-        raise InvalidGraspError(f"mu must be a number, got {mu!r}")
-    if not math.isfinite(mu) or mu < 0:
-        raise InvalidGraspError(f"mu must be finite and >= 0, got {mu}")
+def _friction_coefficient(mu: float) -> float:
+    if isinstance(mu, (bool, np.bool_)) or not isinstance(
+        mu, (int, float, np.floating, np.integer)
+    ):
+        raise InvalidGraspError(f"mu must be a number, got {bounded_repr(mu)}")
+    try:
+        value = real_number(mu, "mu", minimum=0.0)
+    except InvalidGraspError:
+        raise InvalidGraspError(f"mu must be finite and >= 0, got {bounded_repr(mu)}") from None
+    if value > MAX_FRICTION:
+        raise InvalidGraspError(
+            f"mu must be at most MAX_FRICTION = {MAX_FRICTION:g}, got {value:g}"
+        )
+    return value
 
 
 @dataclass(frozen=True)
@@ -78,9 +91,9 @@ class TwoJawGripper:
     name: str = field(default="two-jaw", init=False)
 
     def __post_init__(self) -> None:
-        _check_positive("max_opening", self.max_opening)
-        _check_positive("jaw_width", self.jaw_width)
-        _check_mu(self.mu)
+        object.__setattr__(self, "max_opening", _positive_length("max_opening", self.max_opening))
+        object.__setattr__(self, "jaw_width", _positive_length("jaw_width", self.jaw_width))
+        object.__setattr__(self, "mu", _friction_coefficient(self.mu))
 
     @property
     def jaw_angles(self) -> FloatArray:
@@ -144,17 +157,13 @@ class ThreeJawGripper:
     name: str = field(default="three-jaw", init=False)
 
     def __post_init__(self) -> None:
-        try:
-            dirs = tuple(float(d) for d in self.jaw_directions)
-        except (TypeError, ValueError) as exc:
-            raise InvalidGraspError(
-                f"jaw_directions must be three angles in degrees: {exc}"
-            ) from exc
-        if len(dirs) != 3 or not all(math.isfinite(d) for d in dirs):
+        angles = numeric_array(self.jaw_directions, "jaw_directions", max_size=3)
+        if angles.shape != (3,) or not np.all(np.isfinite(angles)):
             raise InvalidGraspError(
                 "jaw_directions must be three finite angles in degrees, "
-                f"got {self.jaw_directions!r}"
+                f"got {bounded_repr(self.jaw_directions)}"
             )
+        dirs = (float(angles[0]), float(angles[1]), float(angles[2]))
         gaps = np.diff(np.sort(np.mod(dirs, 360.0)), append=np.min(np.mod(dirs, 360.0)) + 360.0)
         if np.max(gaps) >= 180.0 - 1e-9 or np.min(gaps) <= 1e-9:
             raise InvalidGraspError(
@@ -163,8 +172,10 @@ class ThreeJawGripper:
                 "and every gap between consecutive directions below 180 degrees"
             )
         object.__setattr__(self, "jaw_directions", dirs)
-        _check_positive("finger_length", self.finger_length)
-        _check_mu(self.mu)
+        object.__setattr__(
+            self, "finger_length", _positive_length("finger_length", self.finger_length)
+        )
+        object.__setattr__(self, "mu", _friction_coefficient(self.mu))
 
     @property
     def jaw_angles(self) -> FloatArray:
@@ -239,13 +250,13 @@ def as_gripper(gripper: str | Gripper, mu: float | None = None) -> Gripper:
     """A gripper from ``"two-jaw"``, ``"three-jaw"`` or an instance; ``mu`` overrides friction."""
     if isinstance(gripper, (TwoJawGripper, ThreeJawGripper)):
         obj = gripper
-    elif gripper == "two-jaw":
+    elif isinstance(gripper, str) and gripper == "two-jaw":
         obj = TwoJawGripper()
-    elif gripper == "three-jaw":
+    elif isinstance(gripper, str) and gripper == "three-jaw":
         obj = ThreeJawGripper()
     else:
         raise InvalidGraspError(
-            f"gripper={gripper!r} is not valid; use 'two-jaw', 'three-jaw', a TwoJawGripper "
+            f"gripper={bounded_repr(gripper)} is not valid; use 'two-jaw', 'three-jaw', a TwoJawGripper "
             "or a ThreeJawGripper"
         )
     if mu is None:

@@ -264,7 +264,7 @@ def sweep_orientations(
     ----------
     orientations : int or sequence of float
         A number of orientations spread evenly over the gripper's period, or the orientations
-        (radians) themselves. The touched features are found directly at each one.
+        (radians) themselves (taken modulo a whole turn). The touched features are found directly at each one.
 
     Returns
     -------
@@ -299,7 +299,7 @@ def _orientations(orientations: int | Sequence[float], period: float) -> list[fl
         raise InvalidGraspError(
             "orientations must be a count or a non-empty list of finite angles (radians)"
         )
-    return [float(t) for t in thetas]
+    return [float(t) for t in np.mod(thetas, 2 * np.pi)]  # (a whole turn is the same grasp)
 
 
 __all__ = ["BOUNDARY_TOL", "SEARCHES", "Plan", "plan", "sweep_orientations"]

@@ -36,7 +36,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..core.arrays import FloatArray, IntArray, numeric_array, real_number
+from ..core.arrays import FloatArray, IntArray, bounded_repr, numeric_array, real_number
 from ..core.grasp import TORQUE_WEIGHT_RANGE, characteristic_length, torque_weight
 from ..errors import InvalidGeometryError, InvalidGraspError
 from ..io.rows import MAX_TABLE_BYTES, decode_text, parse_json
@@ -377,7 +377,7 @@ def _torque_weights(lam: float | str | None, rho: float, scale: float) -> tuple[
     if lam is None or (isinstance(lam, str) and lam == "auto"):
         return torque_weight(rho * scale), torque_weight(rho)
     if isinstance(lam, str):
-        raise InvalidGraspError(f"lam={lam!r}: give a number >= 0, 'auto' or None")
+        raise InvalidGraspError(f"lam={bounded_repr(lam)}: give a number >= 0, 'auto' or None")
     user = real_number(lam, "lam", minimum=0.0)
     local = user * scale * scale
     if not math.isfinite(local) or (user > 0 and local < TORQUE_WEIGHT_RANGE[0]):

@@ -93,7 +93,11 @@ def get_backend(name: str | Backend | None = None) -> Backend:
     """
     if isinstance(name, Backend):
         return name
-    name = DEFAULT_SOLVER if name is None else str(name)
+    if name is not None and not isinstance(name, str):
+        raise SolverNotFoundError(
+            f"a solver is a name such as {DEFAULT_SOLVER!r} or None, got {type(name).__name__}"
+        )
+    name = DEFAULT_SOLVER if name is None else name
     base, _, sub = name.partition(":")
     base = base.lower()
     if base not in _FACTORIES or (sub and base != "cvxpy"):
