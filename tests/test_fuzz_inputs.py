@@ -270,6 +270,11 @@ def test_the_sweep_covers_the_top_level_functions() -> None:
 # -- grasps drawn as arrays --------------------------------------------------------------------
 
 
+METHOD_SCALE = 1e100
+"""Grasps with larger wrench entries are checked at the boundary only (their squared lengths
+overflow: the methods normalise them, which is tested with the methods)."""
+
+
 @given(args=grasp_arguments(), norm=st.sampled_from(["l1", "linf"]))
 def test_grasps_from_hostile_arrays_build_or_refuse(args: dict[str, Any], norm: str) -> None:
     grasp = returns_or_raises_a_graspopt_error(lambda: Grasp(**args))
@@ -278,7 +283,10 @@ def test_grasps_from_hostile_arrays_build_or_refuse(args: dict[str, Any], norm: 
     assert np.all(np.isfinite(grasp.points)) and np.all(np.isfinite(grasp.normals))
     assert np.allclose(np.linalg.norm(grasp.normals, axis=1), 1.0)
     assert math.isfinite(grasp.lam) and grasp.lam >= 0
-    assert np.all(np.isfinite(primitive_wrenches(grasp)))  # (the torques are representable)
+    wrenches = primitive_wrenches(grasp)
+    assert np.all(np.isfinite(wrenches))  # (the torques are representable)
+    if np.max(np.abs(wrenches)) > METHOD_SCALE:
+        return  # (the methods' scale-free numerics are the lead's part of issue 11: test_fuzz.py)
     result = returns_or_raises_a_graspopt_error(lambda: quality(grasp, norm, "hull"))
     if result is not None:
         assert result.value >= 0 or math.isnan(result.value)

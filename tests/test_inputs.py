@@ -284,7 +284,7 @@ FUZZ_FINDINGS: list[tuple[str, Any, str]] = [
     ),
     ("as_force_set(deep)", lambda: as_force_set(_deep(3000)), "norm="),
     ("example(array)", lambda: graspopt.examples.example(np.array([])), "unknown example"),
-    ("resist(solver=[])", lambda: resist(tetrahedron(), [0.1] * 6, "l2", []), "solver must be"),
+    ("resist(solver=[])", lambda: resist(tetrahedron(), [0.1] * 6, "l2", []), "a solver is"),
     ("force_closure(solver=[1])", lambda: force_closure(tetrahedron(), [1]), "a solver is"),
     ("read_records(5)", lambda: graspopt.io.read_records(5), "a file path is"),
     ("read_records(NUL)", lambda: graspopt.io.read_records("a\x00.csv"), "not a usable"),
