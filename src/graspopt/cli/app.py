@@ -22,7 +22,12 @@ class OneLineErrors(argparse.ArgumentParser):
     command and pointing at its ``-h``, instead of the usage block followed by the error."""
 
     def error(self, message: str) -> NoReturn:
-        self.exit(EXIT_USAGE, f"{self.prog}: error: {message} (see '{self.prog} -h')\n")
+        self.exit(EXIT_USAGE, f"{self.prog}: error: {one_line(message)} (see '{self.prog} -h')\n")
+
+
+def one_line(message: str) -> str:
+    """A message on one line: line breaks inside it (from a file name, a cell) are escaped."""
+    return "".join(c if c.isprintable() or c == " " else repr(c)[1:-1] for c in message)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -64,13 +69,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     except GraspOptError as exc:
         if args.debug:
             raise
-        print(f"graspopt: error: {exc}", file=sys.stderr)
+        print(f"graspopt: error: {one_line(str(exc))}", file=sys.stderr)
         return EXIT_USAGE
     except Exception as exc:
         if args.debug:
             raise
         print(
-            f"graspopt: internal error: {type(exc).__name__}: {exc} "
+            f"graspopt: internal error: {type(exc).__name__}: {one_line(str(exc))} "
             "(run again with --debug for the traceback, and please report it)",
             file=sys.stderr,
         )

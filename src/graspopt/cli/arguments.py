@@ -48,7 +48,7 @@ def nonnegative_number(text: str) -> float:
     """A finite number >= 0 (a tolerance)."""
     value = _number(text)
     if value < 0:
-        raise argparse.ArgumentTypeError(f"must be >= 0, got {text}")
+        raise argparse.ArgumentTypeError(f"must be >= 0, got {value:g}")
     return value
 
 
@@ -56,7 +56,7 @@ def positive_number(text: str) -> float:
     """A finite number > 0 (a length, a relative gap)."""
     value = _number(text)
     if value <= 0:
-        raise argparse.ArgumentTypeError(f"must be > 0, got {text}")
+        raise argparse.ArgumentTypeError(f"must be > 0, got {value:g}")
     return value
 
 
