@@ -286,17 +286,12 @@ def test_grasps_from_hostile_arrays_build_or_refuse(args: dict[str, Any], norm: 
     wrenches = primitive_wrenches(grasp)
     assert np.all(np.isfinite(wrenches))  # (the torques are representable)
     if np.max(np.abs(wrenches)) > METHOD_SCALE:
-        return  # (the methods' scale-free numerics are the lead's part of issue 11: test_fuzz.py)
+        return  # (the methods' scale-free numerics are tested in test_fuzz.py)
     result = returns_or_raises_a_graspopt_error(lambda: quality(grasp, norm, "hull"))
     if result is not None:
         assert result.value >= 0 or math.isnan(result.value)
 
 
-@pytest.mark.xfail(
-    strict=False,
-    reason="the methods' options (tol, max_iterations, directions, limit) are validated by the "
-    "lead's part of issue 11; 10**400, text and 3000-deep lists still escape there",
-)
 @given(
     option=st.sampled_from(["tol", "max_iterations", "solver", "directions", "limit"]),
     value=scalar_junk,

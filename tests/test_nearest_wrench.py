@@ -171,6 +171,7 @@ def test_quality_signed_keyword_on_every_method() -> None:
     for method in ("exact", "hull", "sampled"):
         r = graspopt.quality(g, "l1", method=method, signed=True)
         CLOSURE_DISTANCE.assert_close(-r.value, ref, f"signed {method}")
+        r.check()  # a signed result's bracket [-D, -lower(D)] holds its value
         assert graspopt.quality(g, "l1", method=method).value == 0.0
     fc = Grasp([[1, 0], [-1, 0]], [[-1, 0], [1, 0]], mu=0.5)
     a, b = graspopt.quality(fc, signed=True), graspopt.quality(fc)

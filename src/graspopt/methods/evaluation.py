@@ -29,7 +29,7 @@ def exact_method(grasp: Grasp, force_set: ForceSet, **options: Any) -> QualityRe
     Python loop of :func:`~.exact.exact_quality`."""
     kernel = options.get("kernel") or DEFAULT_KERNEL
     if kernel == "compiled" and options.get("solver") is None and handles(grasp, force_set):
-        loop_options = {k: v for k, v in options.items() if k != "kernel"}
+        loop_options = {k: v for k, v in options.items() if k not in ("kernel", "solver")}
         return solve_compiled([grasp], force_set, **loop_options)[0]
     return exact_quality(grasp, force_set, **options)
 

@@ -57,7 +57,7 @@ from typing import Any
 
 import numpy as np
 
-from ..core.arrays import FloatArray
+from ..core.arrays import FloatArray, real_number, whole_number
 from ..core.forcesets import L1, ForceSet
 from ..core.grasp import Grasp
 from ..core.support_function import SupportOracle
@@ -123,29 +123,29 @@ STATUSES = {
 """Every status the exact method returns, and what it means."""
 
 
+MAX_ITERATIONS_LIMIT = 2**31 - 1
+"""The largest ``max_iterations`` (the compiled loop counts steps in a C ``int``)."""
+
+
 def check_exact_options(
     tol: float | None, max_iterations: int, time_limit: float
 ) -> tuple[float | None, int, float]:
-    """The exact method's options, validated (an :class:`~graspopt.InvalidGraspError` names a bad one)."""
+    """The exact method's options, validated (an :class:`~graspopt.InvalidGraspError` names a bad one).
+
+    ``tol`` is ``None`` or a number in :math:`[0, 1)`, ``max_iterations`` a whole number in
+    :math:`[1, 2^{31} - 1]`, ``time_limit`` a positive number of seconds (``math.inf``: none).
+    """
     if tol is not None:
-        if isinstance(tol, bool) or not isinstance(tol, (int, float, np.floating, np.integer)):
-            raise InvalidGraspError(f"tol must be a number in [0, 1), got {tol!r}")
-        if not 0.0 <= float(tol) < 1.0:
+        tol = real_number(tol, "tol", minimum=0.0)
+        if not tol < 1.0:
             raise InvalidGraspError(
                 f"tol={tol}: the relative gap (upper - lower) / upper must be in [0, 1)"
             )
-        tol = float(tol)
-    if isinstance(max_iterations, bool) or not isinstance(max_iterations, (int, np.integer)):
-        raise InvalidGraspError(
-            f"max_iterations must be a positive integer, got {max_iterations!r}"
-        )
-    if max_iterations < 1:
-        raise InvalidGraspError(f"max_iterations={max_iterations}: at least 1 step is needed")
-    if isinstance(time_limit, bool) or not isinstance(time_limit, (int, float, np.number)):
-        raise InvalidGraspError(f"time_limit must be a number of seconds, got {time_limit!r}")
-    if not float(time_limit) > 0:
-        raise InvalidGraspError(f"time_limit={time_limit}: it must be positive (math.inf: none)")
-    return tol, int(max_iterations), float(time_limit)
+    max_iterations = whole_number(
+        max_iterations, "max_iterations", minimum=1, maximum=MAX_ITERATIONS_LIMIT
+    )
+    time_limit = real_number(time_limit, "time_limit", positive=True, finite=False)
+    return tol, max_iterations, time_limit
 
 
 def _small_planar(grasp: Grasp, force_set: ForceSet) -> bool:

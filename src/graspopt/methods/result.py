@@ -73,14 +73,21 @@ class QualityResult:
             object.__setattr__(self, "details", Details(self.details))
 
     def check(self, rtol: float = 1e-9) -> None:
-        """Raise ``AssertionError`` unless the bracket is ordered and contains the value."""
+        r"""Raise ``AssertionError`` unless the bracket is ordered and contains the value.
+
+        A grasp that misses force closure has ``value`` 0, or, for a signed result (one whose
+        ``details`` carry ``"closure_distance"``), :math:`-D \le 0`.
+        """
         slack = rtol * max(1.0, abs(self.upper))
         assert self.lower <= self.value + slack, (self.lower, self.value)
         assert self.value <= self.upper + slack, (self.value, self.upper)
         if self.force_closure is True:
             assert self.lower > 0, (self.force_closure, self.lower)
         if self.force_closure is False:
-            assert self.value == 0, (self.force_closure, self.value)
+            if "closure_distance" in self.details:
+                assert self.value <= 0, (self.force_closure, self.value)
+            else:
+                assert self.value == 0, (self.force_closure, self.value)
 
     def summary(self) -> dict[str, Any]:
         """The scalar fields as a flat dict (a row of :meth:`QualityBatch.to_frame`)."""

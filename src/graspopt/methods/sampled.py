@@ -21,7 +21,7 @@ import numpy as np
 import scipy.stats.qmc
 from numpy.typing import ArrayLike
 
-from ..core.arrays import FloatArray
+from ..core.arrays import FloatArray, numeric_array, whole_number
 from ..core.forcesets import ForceSet
 from ..core.grasp import Grasp
 from ..core.tolerances import FORCE_CLOSURE_RTOL
@@ -31,6 +31,8 @@ from .hull import nearest_facet
 from .result import QualityResult
 
 DEFAULT_DIRECTIONS = 200
+MAX_DIRECTIONS = 1_000_000
+"""The most directions ``sampled`` accepts (each is one program)."""
 
 
 def direction_set(p: int, count: int) -> FloatArray:
@@ -75,12 +77,15 @@ def sampled_quality(
     """
     start = time.perf_counter()
     p = grasp.wrench_dim
-    if isinstance(directions, (int, np.integer)):
-        D = direction_set(p, int(directions))
+    if isinstance(directions, (int, np.integer)) and not isinstance(directions, bool):
+        count = whole_number(directions, "directions", minimum=2 * p, maximum=MAX_DIRECTIONS)
+        D = direction_set(p, count)
     else:
-        D = np.atleast_2d(np.asarray(directions, dtype=float))
+        D = np.atleast_2d(numeric_array(directions, "directions", max_size=MAX_DIRECTIONS * p))
         if D.ndim != 2 or D.shape[1] != p or D.shape[0] == 0:
             raise InvalidGraspError(f"directions must have shape (K, {p}), got {D.shape}")
+        if not np.all(np.isfinite(D)) or not np.all(np.linalg.norm(D, axis=1) > 0):
+            raise InvalidGraspError("directions must be finite and nonzero")
     program = DirectionProgram(grasp, force_set, solver)
     rows = [program.solve(d) for d in D]
     values = np.array([r.value for r in rows])
