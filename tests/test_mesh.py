@@ -312,6 +312,32 @@ def test_torsion_can_beat_the_antipodal_criterion():
     assert soft_pair_mu_star(pts, nrm, np.zeros((1, 2)))[0][0] == np.inf  # hard fingers never close
 
 
+def soft_pair_off_the_line() -> tuple[Grasp, float]:
+    """Two soft fingers whose normals tilt 30° out of the line, and their closed-form μ*."""
+    b = np.radians(30)
+    pts = np.array([[0, 0, 0], [0, 0, 0.05]])
+    nrm = np.array([[np.sin(b), 0, np.cos(b)], [0, np.sin(b), -np.cos(b)]])
+    mu, _ = soft_pair_mu_star(pts[None], nrm[None], np.array([[0.01, 0.01]]))
+    return Grasp(pts, nrm, mu=1.0, contact="soft", torsion=0.01, cone="exact"), float(mu[0])
+
+
+def test_the_exact_cone_bisection_brackets_the_closed_form():
+    g, mu = soft_pair_off_the_line()
+    lo, hi = bisection_mu_star(g)
+    assert lo <= mu * (1 + 1e-12) and mu <= hi * (1 + 1e-12)
+    assert hi - lo <= MU_BRACKET * hi  # the sandwich pyramids pin it well inside 1e-6
+
+
+def test_an_undecided_probe_ends_the_bisection_with_a_certified_bracket(monkeypatch):
+    import graspopt.mesh.critical_friction as critical_friction
+
+    monkeypatch.setattr(critical_friction, "SANDWICH_EDGES", (16,))  # a band of 2 % of μ
+    g, mu = soft_pair_off_the_line()
+    lo, hi = bisection_mu_star(g)
+    assert lo <= mu <= hi
+    assert 1e-6 * hi < hi - lo < 0.05 * hi
+
+
 def test_rigid_motion_keeps_the_labels(bunny, bunny_sample):
     from scipy.spatial.transform import Rotation
 

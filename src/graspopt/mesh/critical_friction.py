@@ -25,12 +25,22 @@ empty and :math:`\mu^* = \infty`. The antipodal test (the line :math:`p_1p_2` in
 Nguyen's criterion used by Dex-Net and GraspNet) is the value at :math:`\psi = 0`, an upper bound:
 with torsion, tilting :math:`f` out of the line can lower the friction needed.
 
-**Anything else** (face contacts, pyramids): a bisection on the force-closure program
+**Anything else** (face contacts, pyramids): a bisection on the certified force-closure verdict
 (:func:`graspopt.force_closure`), which returns the bracket ``lower < μ* <= upper`` it certified:
-not force closure at ``lower``, force closure at ``upper``.
+not force closure at ``lower``, force closure at ``upper``. Exact cones are decided through the
+pyramids that sandwich them (:func:`sandwich_verdict`): the regular :math:`E`-edge pyramid of
+friction :math:`\mu` lies inside the cone of :math:`\mu` and the one of friction
+:math:`\mu / \cos(\pi/E)` contains it, so force closure of the inner pyramid proves it for the
+cone and its failure on the outer pyramid disproves it — each a compiled, certified run of a few
+milliseconds, where deciding the curved set itself near the boundary can take the exact loop's
+whole time limit. With :math:`E` up to :data:`SANDWICH_EDGES` ``[-1]`` = 4,096 the undecided band
+is :math:`1/\cos(\pi/E) - 1 \approx 3 \cdot 10^{-7}` of :math:`\mu`; a probe inside it
+ends the bisection with the bracket certified so far.
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
@@ -42,6 +52,8 @@ MU_MAX = 1e3
 BISECTION_RTOL = 1e-9
 """The bisection stops when upper - lower <= BISECTION_RTOL * upper."""
 PARALLEL_TOL = 1e-12
+SANDWICH_EDGES = (16, 128, 1024, 4096)
+"""The pyramids tried in turn to decide an exact cone's force closure, coarse first."""
 
 
 def _arc_intersection(P: np.ndarray, Q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -172,28 +184,47 @@ def antipodal_mu(points: np.ndarray, normals: np.ndarray) -> np.ndarray:
         return np.where(c > 0, np.sqrt(np.maximum(1 - c**2, 0)) / c, np.inf)
 
 
-def bisection_mu_star(
-    grasp: Grasp, *, rtol: float = BISECTION_RTOL, solver: str | None = None
-) -> tuple[float, float]:
-    """A certified bracket ``(lower, upper]`` of μ* from the force-closure program.
+def sandwich_verdict(grasp: Grasp, mu: float) -> bool | None:
+    """Force closure of ``grasp`` at friction ``mu``: ``True`` or ``False`` certified, else ``None``.
 
-    ``force_closure(grasp with μ = upper)`` is true and with ``μ = lower`` false (``lower = 0``
-    included: a grasp force closure without friction has ``upper = 0``).
+    Pyramid grasps get the exact method's verdict. An exact cone is decided by the pyramids that
+    sandwich it (see the module docstring), from :data:`SANDWICH_EDGES` ``[0]`` edges up, each
+    finer one only when the coarser could not tell.
     """
+    if grasp.cone != "exact" or mu == 0.0:
+        return force_closure(grasp.replace(mu=mu))
+    for edges in SANDWICH_EDGES:
+        if force_closure(grasp.replace(mu=mu, cone="pyramid", edges=edges)) is True:
+            return True
+        outer = grasp.replace(mu=mu / math.cos(math.pi / edges), cone="pyramid", edges=edges)
+        if force_closure(outer) is False:
+            return False
+    return None
 
-    def closes(mu: float) -> bool:
-        return bool(force_closure(grasp.replace(mu=mu), solver))
 
-    if closes(0.0):
+def bisection_mu_star(grasp: Grasp, *, rtol: float = BISECTION_RTOL) -> tuple[float, float]:
+    """A certified bracket ``(lower, upper]`` of μ* from the force-closure verdicts.
+
+    Force closure (:func:`sandwich_verdict`) is certified true with ``μ = upper`` and false with
+    ``μ = lower`` (``lower = 0`` included: a grasp force closure without friction has
+    ``upper = 0``). The bracket narrows until ``upper - lower <= rtol * upper`` or until a probe
+    cannot be decided (then it is as narrow as the verdicts could certify).
+    """
+    if sandwich_verdict(grasp, 0.0):
         return 0.0, 0.0
     lo, hi = 0.0, 1.0
-    while not closes(hi):
-        lo, hi = hi, 2.0 * hi
+    while (verdict := sandwich_verdict(grasp, hi)) is not True:
+        if verdict is False:
+            lo = hi
+        hi *= 2.0
         if hi > MU_MAX:
             return lo, float("inf")
     while hi - lo > rtol * hi:
         mid = 0.5 * (lo + hi)
-        if closes(mid):
+        verdict = sandwich_verdict(grasp, mid)
+        if verdict is None:
+            break
+        if verdict:
             hi = mid
         else:
             lo = mid
