@@ -12,6 +12,7 @@ import pytest
 import graspopt
 from graspopt import Grasp, InvalidGraspError, quality
 from graspopt.core import L1, LInf
+from graspopt.core.support_function import SupportOracle
 from graspopt.methods import STATUSES, exact
 from graspopt.methods.compiled import handles, solve_compiled
 from graspopt.methods.polytope_step import TORN
@@ -255,3 +256,42 @@ def test_no_rebuild_is_started_that_would_end_after_the_deadline(
     assert poly.n_vertices == before  # (no change)
     poly.add(np.array([1.0, 1.0, 1.0]), seed=0, deadline=time.perf_counter() + 60.0)
     assert poly.n_vertices == before + 1 and poly.rebuilds == 1
+
+
+def pad_against_a_point(mu: float) -> Grasp:
+    """A five-contact pad on a face tilted 15° against one point contact (from a mesh table of
+    ``angle_block.STL``): with exact cones below its μ* ≈ 0.1317 the origin sits on W's curved
+    boundary, where the polytope only creeps towards a separating direction."""
+    points = [
+        [0.0033829115331172888, 0.032874235510826105, -0.05485866665840149],
+        [0.023230800487030447, 0.032860884574376005, -0.05490849129091672],
+        [0.0272145688533783, 0.035850153053781884, -0.0437523893887573],
+        [0.0272145688533783, 0.03763556210449294, -0.03708915227215755],
+        [0.01531914049421695, 0.03869750659933438, -0.03312592260790378],
+        [0.013366064541313696, 0.0, -0.043962150768783986],
+    ]
+    pad = [-2.2681375104131905e-08, -0.965925824609628, 0.25881905137027666]
+    normals = [pad] * 5 + [[3.528972480433008e-17, 1.0, 1.554321444732239e-17]]
+    center = [1.546888544513847e-07, 0.021802944261774666, -0.02994769735060263]
+    return Grasp(points, normals, mu, cone="exact", lam=355.64075118907607, center=center)
+
+
+def test_a_curved_miss_is_certified_where_the_polytope_only_creeps() -> None:
+    """This grasp ran into the 10 s time limit (undecided) before the verdict asked the
+    force-closure program as soon as the scaled inradius was not above tau."""
+    r = graspopt.quality(pad_against_a_point(0.12), "l1", time_limit=5.0)
+    assert (r.status, r.force_closure, r.value) == ("not_force_closure", False, 0.0)
+    assert r.iterations <= exact.CLOSURE_CHECK_AFTER
+
+
+def test_an_outer_pyramid_certifies_a_miss_when_the_dual_cannot(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    monkeypatch.setattr(exact, "closure_certificate", lambda grasp, solver: (0.0, None))
+    r = graspopt.quality(pad_against_a_point(0.12), "l1", time_limit=5.0)
+    assert (r.status, r.force_closure) == ("not_force_closure", False)
+    assert "pyramid around the cones" in r.details["certificate"]
+    u = r.worst_direction
+    assert float(u @ SupportOracle.of(pad_against_a_point(0.12), L1()).support_point(u)) <= 1e-12
+    monkeypatch.setattr(exact, "OUTER_PYRAMID_EDGES", ())
+    assert graspopt.quality(pad_against_a_point(0.12), "l1", time_limit=1.0).status == "time_limit"

@@ -37,9 +37,11 @@ contains a ball of radius :math:`\tau` = :data:`~graspopt.core.tolerances.FORCE_
 (its inradius ``details["scaled_lower"]`` > :math:`\tau`), not force closure when some scaled
 support value certainly is at most :math:`\tau` (``details["scaled_upper"]`` ≤ :math:`\tau`),
 and undecided (``None``) in between — only when a run stops early. A grasp that is not force
-closure stops as soon as such a direction is found, and it is the certificate. A curved W (exact cones, soft fingers) that still has the origin
-outside the polytope after :data:`CLOSURE_CHECK_AFTER` steps is put to the force-closure program
-once, whose dual gives that u where the loop would only creep towards it.
+closure stops as soon as such a direction is found, and it is the certificate. A curved W (exact cones, soft fingers) whose polytope does not yet
+contain the ball of radius :math:`\tau` after :data:`CLOSURE_CHECK_AFTER` steps is put to the
+force-closure program once, whose dual gives that u where the loop would only creep towards it;
+when the dual is not accurate enough to certify :math:`h(u) \le \tau`, the pyramids that
+contain the cones (:data:`OUTER_PYRAMID_EDGES`) give it instead.
 
 Only the support function is needed: closed forms for L1, L∞ and weighted sets with pyramids,
 exact cones and soft fingers, and a small LP in the normal forces for general polyhedral sets.
@@ -93,6 +95,13 @@ outside its surface after this many iterations is put to the force-closure progr
 the origin lies on the boundary of a curved W, the support values only creep towards 0 (1e-3,
 1e-4, 1e-5 after 100, 300, 1000 iterations on a measured grasp) and no h(u) <= 0 would be found;
 the program decides at once, and its dual gives the separating direction."""
+
+OUTER_PYRAMID_EDGES = (16, 128, 1024)
+r"""When the force-closure program's dual cannot certify a miss, the regular pyramids with these
+many edges and friction :math:`\mu / \cos(\pi/E)`, which contain the exact cones, are tried in
+turn: if such a pyramid grasp is not force closure, neither is the cone grasp, and the pyramid's
+separating direction is checked against the cone's own support function. The band this cannot
+decide is :math:`1/\cos(\pi/E) - 1` of μ (5e-6 at 1,024 edges)."""
 
 MAX_REBUILDS = 100
 """Stop (status ``"stalled"``, bracket kept) once the polytope has needed this many qhull rebuilds."""
@@ -385,16 +394,14 @@ class _Run:
             if poly.beyond(f, y) <= NOISE_RTOL * max(poly.scale, 1.0):
                 # the facet supports W to rounding: nothing more to learn along u
                 return self._result("optimal", poly)
-            if it == CLOSURE_CHECK_AFTER and b.lower <= 0 and not self.grasp.is_polyhedral:
-                separated = self._separating_direction()
+            undecided = float(poly.offsets[f]) <= self.tau  # (f is the nearest facet, scaled)
+            if it == CLOSURE_CHECK_AFTER and undecided and not self.grasp.is_polyhedral:
+                separated = self._separating_direction(deadline)
                 if separated is not None:
-                    b.bound_above(separated[1], separated[0], self.metric)
+                    u, value, certificate = separated
+                    b.bound_above(value, u, self.metric)
                     return self._zero(
-                        separated[0],
-                        "not_force_closure",
-                        reason=SEPARATED,
-                        poly=poly,
-                        certificate="the dual of the force-closure program",
+                        u, "not_force_closure", reason=SEPARATED, poly=poly, certificate=certificate
                     )
             try:
                 poly.add(y, seed=f, deadline=deadline)
@@ -410,17 +417,39 @@ class _Run:
                 return self._result("time_limit", poly)
         return self._result("max_iterations", poly)
 
-    def _separating_direction(self) -> tuple[FloatArray, float] | None:
-        """``(u, h(u))`` with ``h(u) <= tau`` from the force-closure program's dual, or ``None``."""
+    def _separating_direction(self, deadline: float) -> tuple[FloatArray, float, str] | None:
+        """``(u, h(u), how)`` with ``h(u) <= tau`` certified by the cone's own support function,
+        from the force-closure program's dual or else from an outer pyramid; or ``None``."""
         margin, direction = closure_certificate(self.grasp, self.solver)
-        if margin > CLOSURE_LP_TOL or direction is None:
+        if margin <= CLOSURE_LP_TOL and direction is not None:
+            found = self._certified_miss(np.vstack([direction, -direction]))
+            if found is not None:
+                return (*found, "the dual of the force-closure program")
+        if self.solver is not None or self.grasp.cone != "exact":
             return None
-        signed = np.vstack([direction, -direction])
-        values = np.array([float(u @ self.oracle.support_point(u)) for u in signed])
+        for edges in OUTER_PYRAMID_EDGES:
+            outer = self.grasp.replace(
+                cone="pyramid", edges=edges, mu=self.grasp.mu / math.cos(math.pi / edges)
+            )
+            left = deadline - time.perf_counter()
+            if left <= 0:
+                return None
+            r = exact_quality(outer, self.force_set, tol=0.5, time_limit=left)
+            if r.force_closure is False and r.worst_direction is not None:
+                found = self._certified_miss(r.worst_direction[None, :])
+                if found is not None:
+                    return (*found, f"the {edges}-edge pyramid around the cones misses too")
+            if r.force_closure is None:
+                return None
+        return None
+
+    def _certified_miss(self, candidates: FloatArray) -> tuple[FloatArray, float] | None:
+        """The candidate u with the least :math:`h(u)`, if that is at most tau once scaled."""
+        values = np.array([float(u @ self.oracle.support_point(u)) for u in candidates])
         k = int(np.argmin(values))
-        if values[k] / float(np.linalg.norm(signed[k] / self.metric)) > self.tau:
-            return None  # (the dual is not accurate enough to certify: let the polytope go on)
-        return signed[k], float(values[k])
+        if values[k] / float(np.linalg.norm(candidates[k] / self.metric)) > self.tau:
+            return None  # (not accurate enough to certify: let the polytope go on)
+        return candidates[k], float(values[k])
 
     def _result(self, status: str, poly: InnerPolytope) -> QualityResult:
         self.details.update(vertices=poly.n_vertices, facets=poly.n_facets, rebuilds=poly.rebuilds)
