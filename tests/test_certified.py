@@ -295,3 +295,23 @@ def test_an_outer_pyramid_certifies_a_miss_when_the_dual_cannot(
     assert float(u @ SupportOracle.of(pad_against_a_point(0.12), L1()).support_point(u)) <= 1e-12
     monkeypatch.setattr(exact, "OUTER_PYRAMID_EDGES", ())
     assert graspopt.quality(pad_against_a_point(0.12), "l1", time_limit=1.0).status == "time_limit"
+
+
+def test_a_small_planar_set_that_qhull_must_joggle_runs_the_loop() -> None:
+    """The Python loop hands small planar sets to the hull; a contact 1e-14 from another made qhull
+    joggle, and the answer was off by 1e-8 (found by make fuzz). Now the loop decides there."""
+    pair = Grasp(
+        [[-2.0, 0.0], [0.0, 0.0]], [[1.0, 0.0], [-1.0, 0.0]], mu=2**-8, lam=1.0, center=[0.0, 0.0]
+    )
+    near_duplicate = Grasp(
+        [[-2.0, 0.0], [0.0, 0.0], [-2.0, 1e-14]],
+        [[1.0, 0.0], [-1.0, 0.0], [1.0, 0.0]],
+        mu=2**-8,
+        edges=3,
+        lam=1.0,
+        center=[0.0, 0.0],
+    )
+    python = quality(near_duplicate, "l1", kernel="numpy")
+    assert "qhull" in quality(near_duplicate, "l1", "hull").details
+    assert python.details["loop"] == "python"
+    assert python.value == pytest.approx(quality(pair, "l1").value, rel=ROUNDING)

@@ -128,8 +128,15 @@ class SupportOracle:
         scores, tangential = self._cone_scores(local)
         forces = np.empty_like(local)
         forces[..., 0] = 1.0
-        lean = self.mu / np.where(tangential > 0, tangential, 1.0)
-        forces[..., 1:3] = local[..., 1:3] * lean[..., None]
+        # the unit tangential direction first (each component is at most |u_t|: no overflow even
+        # when |u_t| is subnormal), then mu along it
+        unit = np.divide(
+            local[..., 1:3],
+            tangential[..., None],
+            out=np.zeros_like(local[..., 1:3]),
+            where=tangential[..., None] > 0,
+        )
+        forces[..., 1:3] = unit * self.mu[:, None]
         if local.shape[2] == 4:
             forces[..., 3] = self.torsion * np.sign(local[..., 3])
         weighted = self.force_set.maximizer(scores)[..., None] * forces  # (K, n, k)

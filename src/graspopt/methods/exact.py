@@ -65,7 +65,7 @@ from ..core.grasp import Grasp
 from ..core.support_function import SupportOracle
 from ..core.tolerances import FORCE_CLOSURE_RTOL, RANK_RTOL, scaling_metric
 from ..core.wrench import primitive_wrenches
-from ..errors import InvalidGraspError
+from ..errors import InvalidGraspError, SolverError
 from ..programs.closure import CLOSURE_LP_TOL, closure_certificate
 from ..programs.support_program import SupportProgram
 from .hull import hull_quality
@@ -167,8 +167,15 @@ def _small_planar(grasp: Grasp, force_set: ForceSet) -> bool:
     )
 
 
-def _via_hull(grasp: Grasp, force_set: ForceSet, start: float) -> QualityResult:
-    reference = hull_quality(grasp, force_set)
+def _via_hull(grasp: Grasp, force_set: ForceSet, start: float) -> QualityResult | None:
+    """The hull's answer for a small planar set, or ``None`` when qhull could only build it on
+    joggled input (accurate to the joggle, not to rounding) or not at all: the loop decides then."""
+    try:
+        reference = hull_quality(grasp, force_set)
+    except SolverError:
+        return None
+    if "qhull" in reference.details:
+        return None
     return replace(
         reference,
         method="exact",
@@ -332,7 +339,9 @@ def exact_quality(
     if kernel is not None and (not isinstance(kernel, str) or kernel not in KERNELS):
         raise InvalidGraspError(f"kernel={kernel!r}: choose one of {', '.join(map(repr, KERNELS))}")
     if solver is None and _small_planar(grasp, force_set):
-        return _via_hull(grasp, force_set, start)
+        via_hull = _via_hull(grasp, force_set, start)
+        if via_hull is not None:
+            return via_hull
     few = too_few_generators(grasp, force_set, start)
     if few is not None:
         return few
