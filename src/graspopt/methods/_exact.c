@@ -1091,6 +1091,8 @@ typedef struct {
     Poly P;
     Scratch scratch;
     Heap heap;
+    double *origin_keys; /* per row: the scaled support value along its normal (NaN: not yet) */
+    Py_ssize_t origin_room;
     int allocated;
 } Workspace;
 
@@ -1119,7 +1121,46 @@ static void workspace_free(Workspace *ws) {
     if (ws->allocated) poly_free(&ws->P);
     scratch_free(&ws->scratch);
     free(ws->heap.items);
+    free(ws->origin_keys);
     memset(ws, 0, sizeof(*ws));
+}
+
+/* Room for a key per facet row (at least `rows`); rows from .. to - 1 are marked not computed. */
+static int origin_keys_ready(Workspace *ws, Py_ssize_t rows, Py_ssize_t from, Py_ssize_t to) {
+    if (rows > ws->origin_room) {
+        double *keys = realloc(ws->origin_keys, sizeof(double) * rows);
+        if (!keys) return 0;
+        ws->origin_keys = keys, ws->origin_room = rows;
+    }
+    for (Py_ssize_t f = from; f < to; f++) ws->origin_keys[f] = NAN;
+    return 1;
+}
+
+/* While the origin (vertex 0 of the starting simplex) is a vertex of P, the facet the loop expands
+ * is not the nearest (they all pass through the origin, at distance 0) but, of the live facets
+ * through the origin, the one whose normal a has the least scaled support value a.(D w*(u)) (the
+ * first on ties): the direction in which the set is thinnest at the origin, where a separating
+ * direction is found, or the origin buried, soonest (graspopt.methods.exact.expanded_facet). The
+ * values are cached per row. Returns -1 when no live facet passes through the origin. */
+static Py_ssize_t origin_facet(const WrenchSet *S, const Poly *P, double *keys) {
+    Py_ssize_t p = P->p, best = -1;
+    double top = INFINITY, u[MAX_DIMENSION], point[MAX_DIMENSION];
+    for (Py_ssize_t f = 0; f < P->n_slots; f++) {
+        if (P->facets[f * p] != 0 || !isfinite(P->offsets[f])) continue;
+        double key = keys[f];
+        if (isnan(key)) {
+            double len = 0.0;
+            for (Py_ssize_t k = 0; k < p; k++) u[k] = P->normals[f * p + k] * P->metric[k], len += u[k] * u[k];
+            len = sqrt(len);
+            for (Py_ssize_t k = 0; k < p; k++) u[k] /= len;
+            support_point(S, u, point);
+            key = 0.0;
+            for (Py_ssize_t k = 0; k < p; k++) key += P->normals[f * p + k] * (point[k] * P->metric[k]);
+            keys[f] = key;
+        }
+        if (best < 0 || key < top) top = key, best = f;
+    }
+    return best;
 }
 
 /* One grasp, the whole loop, in the workspace. `out->direction` must have room for p doubles. */
@@ -1154,6 +1195,8 @@ static void solve_one(const WrenchSet *S, const double *metric, double tau, cons
     int status = S_MAX_ITERATIONS;
     if (!heap_fill(&heap, &P, 0)) status = S_NO_MEMORY;
     Py_ssize_t nearest = heap_nearest(&heap, &P);
+    int origin_phase = origin_keys_ready(ws, P.capacity, 0, P.n_slots);
+    if (!origin_phase) status = S_NO_MEMORY;
     { /* the direction of the first nearest facet, as the Python loop starts with */
         double len = 0.0;
         for (Py_ssize_t k = 0; k < p; k++) u[k] = P.normals[nearest * p + k] * metric[k], len += u[k] * u[k];
@@ -1163,11 +1206,16 @@ static void solve_one(const WrenchSet *S, const double *metric, double tau, cons
     for (Py_ssize_t it = 1; it <= cfg->max_iterations && status != S_NO_MEMORY; it++) {
         out->iterations = it;
         Py_ssize_t f = nearest;
+        double distance = P.distances[nearest];
+        if (origin_phase) {
+            Py_ssize_t g = origin_facet(S, &P, ws->origin_keys);
+            if (g >= 0) f = g;
+            else origin_phase = 0;
+        }
         double len = 0.0;
         for (Py_ssize_t k = 0; k < p; k++) u[k] = P.normals[f * p + k] * metric[k], len += u[k] * u[k];
         len = sqrt(len);
         for (Py_ssize_t k = 0; k < p; k++) u[k] /= len;
-        double distance = P.distances[f];
         if (distance > out->lower) out->lower = distance;
         double h = support_point(S, u, point), stretch = 0.0;
         if (h < out->upper) {
@@ -1226,6 +1274,7 @@ static void solve_one(const WrenchSet *S, const double *metric, double tau, cons
                     heap.size = 0;
                     first = 0;
                 }
+                if (origin_phase && !origin_keys_ready(ws, P.capacity, first, P.n_slots)) step = NO_MEMORY;
                 if (!heap_fill(&heap, &P, first)) step = NO_MEMORY;
                 nearest = heap_nearest(&heap, &P);
                 break;

@@ -7,8 +7,9 @@ scheme for grasp quality):
 1. Start from the simplex spanned by :math:`0 \in W` and support points :math:`w^*(u)` chosen so
    that each adds a new dimension; if none does, W is lower-dimensional and :math:`Q = 0`.
 2. Take the facet of P nearest the origin, with outward unit normal :math:`u` and distance
-   :math:`b`. Since :math:`P \subset W`, the ball of radius :math:`\min_f b_f` lies in W, and any
-   direction bounds Q from above:
+   :math:`b` (for a polyhedral W, while the origin is still a vertex of P, the facet through it
+   along which W is thinnest instead: :func:`expanded_facet`). Since :math:`P \subset W`, the
+   ball of radius :math:`\min_f b_f` lies in W, and any direction bounds Q from above:
 
    .. math:: \text{lower} = \max_k \min_f b_f^{(k)} \;\le\; Q \;\le\;
              \text{upper} = \min_{\text{queried } u} h_W(u).
@@ -279,6 +280,30 @@ def initial_simplex(oracle: Oracle, metric: FloatArray) -> tuple[FloatArray | No
     return None, normal  # (rounding: the rank did not grow; report the last normal)
 
 
+def expanded_facet(poly: InnerPolytope, nearest: int, oracle: Oracle) -> int:
+    r"""The facet whose support point the loop adds next: the ``nearest``, except while the origin
+    (vertex 0 of the starting simplex) is still a vertex of the polytope.
+
+    Then the nearest facets all pass through the origin, at distance 0, and which of them is
+    expanded decides how soon the run learns anything: of the live facets through the origin, the
+    one with the least scaled support value :math:`a_f^\top D\,w^*(u_f)` (the first row on ties)
+    is the direction in which the set is thinnest at the origin — where a separating direction
+    (not force closure) is found soonest, and the support point that most helps bury the origin.
+    Any facet's support point is a point of W, so the polytope stays inside W, and the bounds are
+    unchanged: ``lower`` is still the nearest facet's distance, every ``h(u)`` asked bounds Q from
+    above. The compiled loop makes the same choice (``origin_facet`` in ``_exact.c``). The Python
+    loop asks it for polyhedral sets with closed-form support (those the compiled loop runs).
+    """
+    through = np.flatnonzero(poly.alive & (poly.facets[:, 0] == 0))
+    if through.size == 0:
+        return nearest
+    normals = poly.normals[through]
+    scaled = normals * poly.metric
+    directions = scaled / np.sqrt(np.einsum("fp,fp->f", scaled, scaled))[:, None]
+    points = oracle.support_points(directions) * poly.metric
+    return int(through[int(np.argmin(np.einsum("fp,fp->f", normals, points)))])
+
+
 @dataclass
 class Bracket:
     """The certified bracket of one run: Q's (original metric), and the scaled set's inradius
@@ -375,6 +400,9 @@ class _Run:
         self.tau = FORCE_CLOSURE_RTOL  # (in the scaled coordinates)
         self.bracket = Bracket()
         self.details: dict[str, Any] = {"kernel": None, "tol": tol, "tau": self.tau}
+        # (closed-form polyhedral support, as in the compiled loop: a support value from a solver
+        # is a solve, and curved sets keep their own force-closure check at CLOSURE_CHECK_AFTER)
+        self._by_origin = solver is None and grasp.is_polyhedral
 
     def solve(self, max_iterations: int, time_limit: float, kernel: str | None) -> QualityResult:
         simplex, normal = initial_simplex(self.oracle, self.metric)
@@ -390,9 +418,10 @@ class _Run:
         b.direction = poly.direction(poly.nearest())[0]
         for it in range(1, max_iterations + 1):
             b.iterations = it
-            f = poly.nearest()
-            u, distance = poly.direction(f)
-            b.bound_below(distance)  # (every facet's plane from its vertices: certified)
+            nearest = poly.nearest()
+            b.bound_below(poly.direction(nearest)[1])  # (every plane from its vertices: certified)
+            f = expanded_facet(poly, nearest, self.oracle) if self._by_origin else nearest
+            u = poly.direction(f)[0]
             point = self.oracle.support_point(u)
             b.bound_above(float(u @ point), u, self.metric)
             if b.scaled_upper <= self.tau:
@@ -403,7 +432,7 @@ class _Run:
             if poly.beyond(f, y) <= NOISE_RTOL * max(poly.scale, 1.0):
                 # the facet supports W to rounding: nothing more to learn along u
                 return self._result("optimal", poly)
-            undecided = float(poly.offsets[f]) <= self.tau  # (f is the nearest facet, scaled)
+            undecided = float(poly.offsets[nearest]) <= self.tau  # (the nearest facet, scaled)
             if it == CLOSURE_CHECK_AFTER and undecided and not self.grasp.is_polyhedral:
                 separated = self._separating_direction(deadline)
                 if separated is not None:
