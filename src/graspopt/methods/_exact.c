@@ -25,6 +25,9 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 /* step statuses (graspopt.methods.polytope_step) */
 enum { OK = 0, NOT_SEEN = 1, TORN = 2, FULL = 3, TOO_MANY_VERTICES = 4, NO_MEMORY = -1, CORRUPT = -2 };
@@ -68,6 +71,12 @@ typedef struct {
     const double *interior, *metric;
 } Poly;
 
+/* An entry of the sub-ridge hash table: the key, the sub-ridge it came from (-1 once paired). */
+struct TableEntry {
+    uint64_t key, stamp;
+    int64_t index, owner;
+};
+
 /* Scratch memory of the steps, kept between them (the whole loop) or made for one (py_step). */
 typedef struct {
     Py_ssize_t facet_room, horizon_room;
@@ -75,9 +84,9 @@ typedef struct {
     char *state;
     int64_t *region, *touched;
     char *horizon_block;
-    int64_t *table;   /* the sub-ridge hash table: an entry is in use when its stamp is current */
-    uint64_t *stamps;
+    struct TableEntry *table; /* the sub-ridge hash table: an entry is in use when its stamp is current */
     size_t table_size;
+    int table_bits;
     uint64_t stamp;
 } Scratch;
 
@@ -89,32 +98,58 @@ typedef struct {
     char *state; /* UNVISITED, SEEN or VISITED (beyond computed, not seen); reset after use */
     int64_t *region, *touched;
     Py_ssize_t n_region, n_touched;
-    int64_t *inner, *outer, *slot, *outer_slot, *ridges, *owner;
+    int64_t *inner, *outer, *slot, *outer_slot, *ridges;
     double *new_normals, *new_offsets, *new_errors;
-    uint64_t *keys;
     int64_t *partner;
     Scratch *scratch;
 } Step;
 
 enum { UNVISITED = 0, SEEN = 1, VISITED = 2 };
 
-static ALWAYS_INLINE double beyond_of(const Py_ssize_t p, const Step *s, int64_t f) {
-    const Poly *P = s->P;
-    double d = -P->offsets[f];
-    for (Py_ssize_t k = 0; k < p; k++) d += P->normals[f * p + k] * s->x[k];
-    return d;
+/* a.b as two interleaved sums, of the even and of the odd terms, added at the end: with SSE2 the
+ * two run side by side in one register, without it the same sums in the same order (the NumPy twin
+ * sums in its own order: the twins agree to rounding). */
+static ALWAYS_INLINE double dot(const Py_ssize_t p, const double *a, const double *b) {
+    Py_ssize_t k = 0;
+#if defined(__SSE2__)
+    __m128d sum = _mm_setzero_pd();
+    for (; k + 1 < p; k += 2) sum = _mm_add_pd(sum, _mm_mul_pd(_mm_loadu_pd(a + k), _mm_loadu_pd(b + k)));
+    double even = _mm_cvtsd_f64(sum), odd = _mm_cvtsd_f64(_mm_unpackhi_pd(sum, sum));
+#else
+    double even = 0.0, odd = 0.0;
+    for (; k + 1 < p; k += 2) even += a[k] * b[k], odd += a[k + 1] * b[k + 1];
+#endif
+    if (k < p) even += a[k] * b[k];
+    return even + odd;
 }
 
-static int compare_index(const void *a, const void *b) {
-    int64_t x = *(const int64_t *)a, y = *(const int64_t *)b;
-    return (x > y) - (x < y);
+static ALWAYS_INLINE double beyond_of(const Py_ssize_t p, const Step *s, int64_t f) {
+    const Poly *P = s->P;
+    return dot(p, P->normals + f * p, s->x) - P->offsets[f];
 }
 
 /* Ascending order: insertion sort for the short lists a step makes (a seen region is a few dozen
- * facets), qsort past that. */
+ * facets), heap sort past that. */
 static ALWAYS_INLINE void sort_indices(int64_t *x, Py_ssize_t count) {
-    if (count > 64) {
-        qsort(x, (size_t)count, sizeof(int64_t), compare_index);
+    if (count > 32) {
+        for (Py_ssize_t start = count / 2 - 1, end = count;;) {
+            int64_t v;
+            Py_ssize_t i;
+            if (start >= 0) {
+                i = start--;
+            } else {
+                if (--end <= 0) break;
+                v = x[end], x[end] = x[0], x[0] = v;
+                i = 0;
+            }
+            v = x[i];
+            for (Py_ssize_t c = 2 * i + 1; c < end; i = c, c = 2 * i + 1) {
+                if (c + 1 < end && x[c + 1] > x[c]) c++;
+                if (x[c] <= v) break;
+                x[i] = x[c];
+            }
+            x[i] = v;
+        }
         return;
     }
     for (Py_ssize_t i = 1; i < count; i++) {
@@ -162,9 +197,18 @@ static ALWAYS_INLINE Py_ssize_t mark_seen(const Py_ssize_t p, Step *s, Py_ssize_
             }
         }
     }
-    if (high - low < 16 * count) { /* (dense: read the marks in order rather than sort) */
+    if (high - low < 64 * count) { /* (dense: read the marks in order rather than sort) */
         Py_ssize_t k = 0;
-        for (int64_t f = low; f <= high; f++)
+        int64_t f = low;
+#if defined(__GNUC__) && defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+        for (; f + 8 <= high + 1; f += 8) { /* eight marks a word: the bytes that are SEEN (1) */
+            uint64_t word;
+            memcpy(&word, s->state + f, 8);
+            for (uint64_t bits = word & 0x0101010101010101ULL; bits; bits &= bits - 1)
+                s->region[k++] = f + (__builtin_ctzll(bits) >> 3);
+        }
+#endif
+        for (; f <= high; f++)
             if (s->state[f] == SEEN) s->region[k++] = f;
     } else {
         sort_indices(s->region, count);
@@ -177,14 +221,6 @@ static void reset_state(Step *s) {
     s->n_touched = 0;
 }
 
-static ALWAYS_INLINE Py_ssize_t count_horizon(const Py_ssize_t p, const Step *s) {
-    Py_ssize_t h = 0;
-    for (Py_ssize_t i = 0; i < s->n_region; i++)
-        for (Py_ssize_t j = 0; j < p; j++)
-            h += s->state[s->P->neighbors[s->region[i] * p + j]] != SEEN;
-    return h;
-}
-
 static int neighbors_in_range(const Poly *P) {
     for (Py_ssize_t k = 0; k < P->n_slots * P->p; k++)
         if (P->neighbors[k] < 0 || P->neighbors[k] >= P->n_slots) return 0;
@@ -192,8 +228,9 @@ static int neighbors_in_range(const Poly *P) {
 }
 
 /* The horizon ridges (seen facet, slot, unseen facet), seen facets in index order, and each
- * ridge's vertices: the seen facet's without the one at the slot (sorted, as the facet's are). */
-static ALWAYS_INLINE void find_horizon(const Py_ssize_t p, Step *s) {
+ * ridge's vertices: the seen facet's without the one at the slot (sorted, as the facet's are).
+ * Returns their number (the scratch has room for one per slot of the region). */
+static ALWAYS_INLINE Py_ssize_t find_horizon(const Py_ssize_t p, Step *s) {
     Py_ssize_t h = 0;
     for (Py_ssize_t i = 0; i < s->n_region; i++) {
         int64_t f = s->region[i];
@@ -203,11 +240,11 @@ static ALWAYS_INLINE void find_horizon(const Py_ssize_t p, Step *s) {
             if (s->state[g] == SEEN) continue;
             s->inner[h] = f, s->slot[h] = j, s->outer[h] = g;
             int64_t *ridge = s->ridges + h * (p - 1);
-            for (Py_ssize_t k = 0, r = 0; k < p; k++)
-                if (k != j) ridge[r++] = vertices[k];
+            for (Py_ssize_t k = 0; k < p - 1; k++) ridge[k] = vertices[k + (k >= j)];
             h++;
         }
     }
+    return h;
 }
 
 /* Scratch for h horizon ridges, in one block kept in the scratch (grown when short). */
@@ -215,7 +252,7 @@ static ALWAYS_INLINE int alloc_horizon(const Py_ssize_t p, Step *s, Scratch *scr
     if (h > scratch->horizon_room) {
         Py_ssize_t room = 2 * h;
         size_t bytes = sizeof(int64_t) * 4 * room + sizeof(double) * (p + 2) * room +
-                       4 * sizeof(int64_t) * room * (p - 1);
+                       2 * sizeof(int64_t) * room * (p - 1);
         char *block = realloc(scratch->horizon_block, bytes);
         if (!block) return 0;
         scratch->horizon_block = block, scratch->horizon_room = room;
@@ -225,8 +262,8 @@ static ALWAYS_INLINE int alloc_horizon(const Py_ssize_t p, Step *s, Scratch *scr
     s->slot = s->outer + room, s->outer_slot = s->slot + room;
     s->new_normals = (double *)(s->outer_slot + room), s->new_offsets = s->new_normals + room * p;
     s->new_errors = s->new_offsets + room;
-    s->keys = (uint64_t *)(s->new_errors + room), s->partner = (int64_t *)(s->keys + room * (p - 1));
-    s->ridges = s->partner + room * (p - 1), s->owner = s->ridges + room * (p - 1);
+    s->partner = (int64_t *)(s->new_errors + room);
+    s->ridges = s->partner + room * (p - 1);
     return 1;
 }
 
@@ -326,18 +363,9 @@ static ALWAYS_INLINE int new_planes(const Py_ssize_t p, Step *s, Py_ssize_t h_co
     for (Py_ssize_t h = 0; h < h_count; h++) { /* convex at the ridge: O's far vertex inside */
         int64_t O = s->outer[h];
         const double *far = P->vertices + P->facets[O * p + s->outer_slot[h]] * p;
-        const double *a = s->new_normals + h * p;
-        double d = -s->new_offsets[h];
-        for (Py_ssize_t k = 0; k < p; k++) d += a[k] * far[k];
-        if (d > eps) return TORN;
+        if (dot(p, s->new_normals + h * p, far) - s->new_offsets[h] > eps) return TORN;
     }
     return OK;
-}
-
-static uint64_t mix(uint64_t key) { /* splitmix64's finaliser */
-    key = (key ^ (key >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    key = (key ^ (key >> 27)) * 0x94d049bb133111ebULL;
-    return key ^ (key >> 31);
 }
 
 /* Room in the scratch's hash table for n_subs keys (a power of two at least twice that). */
@@ -345,67 +373,67 @@ static int table_room(Scratch *scratch, Py_ssize_t n_subs) {
     size_t size = scratch->table_size ? scratch->table_size : 64;
     while (size < 2 * (size_t)n_subs) size *= 2;
     if (size == scratch->table_size) return 1;
-    free(scratch->table), free(scratch->stamps);
-    scratch->table = malloc(sizeof(int64_t) * size);
-    scratch->stamps = calloc(size, sizeof(uint64_t));
+    free(scratch->table);
+    scratch->table = calloc(size, sizeof(struct TableEntry));
     scratch->table_size = size, scratch->stamp = 0;
-    return scratch->table && scratch->stamps;
+    for (scratch->table_bits = 0; ((size_t)1 << scratch->table_bits) < size; scratch->table_bits++) {}
+    return scratch->table != NULL;
 }
 
 /* Pair the new facets across their sub-ridges, each of which must occur exactly twice: a hash
- * table of the keys (vertex indices packed into 64 bits), linear probing. */
-static ALWAYS_INLINE int pair_subridges(const Py_ssize_t p, Step *s, Py_ssize_t h_count, Py_ssize_t n_vertices) {
-    Py_ssize_t m = p - 1, n_subs = h_count * m;
+ * table of the keys (vertex indices packed into 64 bits; Fibonacci hashing), linear probing. The
+ * sub-ridge i = h (p - 1) + k of new facet h is its ridge without ridge vertex k; `partner[i]`
+ * becomes the new facet across it. As each pair is found, the ridge they share must be convex:
+ * the vertex each one has and the other has not (the ridge vertex it dropped for the sub-ridge)
+ * lies inside the other's plane (graspopt.methods.polytope_step.step_numpy's `bend`). */
+static ALWAYS_INLINE int pair_subridges(const Py_ssize_t p, Step *s, Py_ssize_t h_count, Py_ssize_t n_vertices,
+                                        double eps) {
+    const Poly *P = s->P;
+    Py_ssize_t m = p - 1, n_subs = h_count * m, matched = 0;
     int bits = key_bits(p);
     long long limit = vertex_limit(p);
     if (limit > 0 && n_vertices > limit) return TOO_MANY_VERTICES;
     if (n_subs % 2) return TORN;
-    for (Py_ssize_t h = 0; h < h_count; h++) {
-        const int64_t *ridge = ridge_of(p, s, h);
-        for (Py_ssize_t k = 0; k < m; k++) {
-            uint64_t key = 0;
-            for (Py_ssize_t i = 0; i < m; i++)
-                if (i != k) key = (bits < 64 ? key << bits : 0) | (uint64_t)ridge[i];
-            s->keys[h * m + k] = key;
-            s->owner[h * m + k] = h;
-        }
-    }
     Scratch *scratch = s->scratch;
     if (!table_room(scratch, n_subs)) return NO_MEMORY;
     size_t mask = scratch->table_size - 1;
+    int shift = 64 - scratch->table_bits;
     uint64_t stamp = ++scratch->stamp;
-    int64_t *table = scratch->table;
-    uint64_t *stamps = scratch->stamps;
-    for (Py_ssize_t i = 0; i < n_subs; i++) {
-        s->partner[i] = -1;
-        size_t slot = mix(s->keys[i]) & mask;
-        while (stamps[slot] == stamp && s->keys[table[slot]] != s->keys[i]) slot = (slot + 1) & mask;
-        if (stamps[slot] != stamp) {
-            stamps[slot] = stamp, table[slot] = i;
-            continue;
+    struct TableEntry *table = scratch->table;
+    for (Py_ssize_t h = 0; h < h_count; h++) {
+        const int64_t *ridge = ridge_of(p, s, h);
+        /* sub-ridge k lists the ridge's vertices but vertex k, packed first to last: vertex i < k
+         * is shifted by bits (m - 2 - i), vertex i > k by bits (m - 1 - i) */
+        uint64_t keys[MAX_DIMENSION], low = 0;
+        for (Py_ssize_t k = m - 1; k >= 0; k--) {
+            keys[k] = low;
+            if (k > 0) low |= (uint64_t)ridge[k] << (bits * (m - 1 - k));
         }
-        int64_t j = table[slot];
-        if (s->partner[j] >= 0) return TORN; /* a third facet on one sub-ridge */
-        s->partner[j] = i, s->partner[i] = j;
+        uint64_t high = 0;
+        for (Py_ssize_t k = 0; k < m; k++) {
+            keys[k] |= high;
+            if (k < m - 1) high |= (uint64_t)ridge[k] << (bits * (m - 2 - k));
+        }
+        for (Py_ssize_t k = 0; k < m; k++) {
+            uint64_t key = keys[k];
+            Py_ssize_t i = h * m + k;
+            size_t slot = (size_t)((key * 0x9e3779b97f4a7c15ULL) >> shift);
+            struct TableEntry *e = table + slot;
+            while (e->stamp == stamp && e->key != key) slot = (slot + 1) & mask, e = table + slot;
+            if (e->stamp != stamp) {
+                e->stamp = stamp, e->key = key, e->index = i, e->owner = h;
+                continue;
+            }
+            if (e->index < 0) return TORN; /* a third facet on one sub-ridge */
+            Py_ssize_t j = e->index, g = e->owner;
+            e->index = -1, matched++;
+            s->partner[i] = g, s->partner[j] = h;
+            if (dot(p, s->new_normals + h * p, P->vertices + s->ridges[j] * p) - s->new_offsets[h] > eps ||
+                dot(p, s->new_normals + g * p, P->vertices + ridge[k] * p) - s->new_offsets[g] > eps)
+                return TORN;
+        }
     }
-    for (Py_ssize_t i = 0; i < n_subs; i++)
-        if (s->partner[i] < 0) return TORN; /* a sub-ridge on one new facet only */
-    return OK;
-}
-
-/* Convex across every ridge between two new facets: the vertex each one has and the other has not
- * (the ridge vertex it dropped for the shared sub-ridge) lies inside the other's plane. */
-static ALWAYS_INLINE int convex_between_new(const Py_ssize_t p, const Step *s, Py_ssize_t h_count, double eps) {
-    const Poly *P = s->P;
-    Py_ssize_t m = p - 1;
-    for (Py_ssize_t i = 0; i < h_count * m; i++) {
-        Py_ssize_t j = s->partner[i], own = s->owner[i];
-        const double *far = P->vertices + s->ridges[j] * p; /* ridge (j / m), vertex (j % m) */
-        const double *a = s->new_normals + own * p;
-        double d = -s->new_offsets[own];
-        for (Py_ssize_t k = 0; k < p; k++) d += a[k] * far[k];
-        if (d > eps) return TORN;
-    }
+    if (2 * matched != n_subs) return TORN; /* a sub-ridge on one new facet only */
     return OK;
 }
 
@@ -426,7 +454,7 @@ static ALWAYS_INLINE void commit(const Py_ssize_t p, Step *s, Py_ssize_t h_count
     }
     for (Py_ssize_t h = 0, a = 0; h < h_count; h++)
         for (Py_ssize_t k = 0; k < m; k++, a++) /* (the sub-ridge without ridge vertex k) */
-            P->neighbors[(first + h) * p + k] = first + s->owner[s->partner[a]];
+            P->neighbors[(first + h) * p + k] = first + s->partner[a];
     for (Py_ssize_t i = 0; i < s->n_region; i++) {
         int64_t f = s->region[i];
         P->offsets[f] = INFINITY;
@@ -444,7 +472,7 @@ static Py_ssize_t least_distance(const Poly *P, Py_ssize_t rows) {
 
 static void scratch_free(Scratch *scratch) {
     free(scratch->beyond), free(scratch->state), free(scratch->region), free(scratch->touched);
-    free(scratch->horizon_block), free(scratch->table), free(scratch->stamps);
+    free(scratch->horizon_block), free(scratch->table);
     memset(scratch, 0, sizeof(*scratch));
 }
 
@@ -483,17 +511,14 @@ static ALWAYS_INLINE int poly_step_impl(const Py_ssize_t p, Poly *P, Scratch *sc
     if (*n_seen == 0) status = NOT_SEEN;
     Py_ssize_t h_count = 0;
     if (status == OK) {
-        h_count = count_horizon(p, &s);
-        *n_new = h_count;
-        if (h_count < p) status = TORN;
-        else if (P->n_slots + h_count > P->capacity) status = FULL;
-        else if (!alloc_horizon(p, &s, scratch, h_count)) status = NO_MEMORY;
+        if (!alloc_horizon(p, &s, scratch, s.n_region * p)) status = NO_MEMORY;
+        else h_count = *n_new = find_horizon(p, &s);
+        if (status == OK && h_count < p) status = TORN;
+        else if (status == OK && P->n_slots + h_count > P->capacity) status = FULL;
     }
     if (status == OK) {
-        find_horizon(p, &s);
         status = new_planes(p, &s, h_count, eps);
-        if (status == OK) status = pair_subridges(p, &s, h_count, index + 1);
-        if (status == OK) status = convex_between_new(p, &s, h_count, eps);
+        if (status == OK) status = pair_subridges(p, &s, h_count, index + 1, eps);
         if (status == OK) commit(p, &s, h_count, index);
     }
     reset_state(&s);
@@ -742,7 +767,18 @@ typedef struct { /* one grasp's wrench set */
     const double *W;      /* (n m, p) generator wrenches, contact-major */
     int kind;             /* SET_L1, SET_LINF, SET_WEIGHTED */
     const double *limits; /* (n,) for SET_WEIGHTED */
+    double *columns;      /* (n, p, m) the same wrenches, each contact's by component */
 } WrenchSet;
+
+/* Each contact's wrenches by component (columns[(i p + k) m + j] = W[(i m + j) p + k]), so that
+ * the support point's products u.w run over the generators side by side (each sum in the same
+ * order as one row's: bit for bit the same scores). */
+static void wrench_columns(WrenchSet *S) {
+    Py_ssize_t n = S->n, m = S->m, p = S->p;
+    for (Py_ssize_t i = 0; i < n; i++)
+        for (Py_ssize_t j = 0; j < m; j++)
+            for (Py_ssize_t k = 0; k < p; k++) S->columns[(i * p + k) * m + j] = S->W[(i * m + j) * p + k];
+}
 
 typedef struct { /* the loop's settings (graspopt.methods.exact and .polytope) */
     double tol, time_limit, rank_rtol, visible_rtol, noise_rtol, retry_factor;
@@ -757,6 +793,35 @@ typedef struct { /* what the loop ends with */
     Py_ssize_t iterations, vertices, facets;
 } Outcome;
 
+/* The best generator of contact i along u (the first of the largest u.w) and its score; the
+ * scores are summed over the components in order, as one row's dot product would be, four
+ * generators side by side. */
+static ALWAYS_INLINE Py_ssize_t best_generator(const Py_ssize_t p, const WrenchSet *S, Py_ssize_t i,
+                                               const double *u, double *score) {
+    Py_ssize_t m = S->m, best = 0, j = 0;
+    const double *column = S->columns + i * p * m;
+    double top = -INFINITY;
+    for (; j + 4 <= m; j += 4) {
+        double v0 = 0.0, v1 = 0.0, v2 = 0.0, v3 = 0.0;
+        for (Py_ssize_t k = 0; k < p; k++) {
+            const double *c = column + k * m + j;
+            double uk = u[k];
+            v0 += c[0] * uk, v1 += c[1] * uk, v2 += c[2] * uk, v3 += c[3] * uk;
+        }
+        if (v0 > top) top = v0, best = j;
+        if (v1 > top) top = v1, best = j + 1;
+        if (v2 > top) top = v2, best = j + 2;
+        if (v3 > top) top = v3, best = j + 3;
+    }
+    for (; j < m; j++) {
+        double v = 0.0;
+        for (Py_ssize_t k = 0; k < p; k++) v += column[k * m + j] * u[k];
+        if (v > top) top = v, best = j;
+    }
+    *score = top;
+    return best;
+}
+
 /* A support point w*(u) of the set, and h(u) = u.w*. */
 static ALWAYS_INLINE double support_point_impl(const Py_ssize_t p, const WrenchSet *S,
                                                const double *u, double *point) {
@@ -765,23 +830,17 @@ static ALWAYS_INLINE double support_point_impl(const Py_ssize_t p, const WrenchS
     if (S->kind == SET_L1) {
         Py_ssize_t best = 0;
         double top = -INFINITY;
-        for (Py_ssize_t g = 0; g < S->n * m; g++) {
-            double v = 0.0;
-            for (Py_ssize_t k = 0; k < p; k++) v += S->W[g * p + k] * u[k];
-            if (v > top) top = v, best = g;
+        for (Py_ssize_t i = 0; i < S->n; i++) {
+            double score;
+            Py_ssize_t j = best_generator(p, S, i, u, &score);
+            if (score > top) top = score, best = i * m + j;
         }
         if (top > 0)
             for (Py_ssize_t k = 0; k < p; k++) point[k] = S->W[best * p + k];
     } else {
         for (Py_ssize_t i = 0; i < S->n; i++) {
-            Py_ssize_t best = 0;
-            double top = -INFINITY;
-            for (Py_ssize_t j = 0; j < m; j++) {
-                const double *w = S->W + (i * m + j) * p;
-                double v = 0.0;
-                for (Py_ssize_t k = 0; k < p; k++) v += w[k] * u[k];
-                if (v > top) top = v, best = j;
-            }
+            double top;
+            Py_ssize_t best = best_generator(p, S, i, u, &top);
             double weight = top > 0 ? (S->kind == SET_WEIGHTED ? S->limits[i] : 1.0) : 0.0;
             if (weight != 0.0)
                 for (Py_ssize_t k = 0; k < p; k++) point[k] += weight * S->W[(i * m + best) * p + k];
@@ -981,10 +1040,7 @@ static int compact(Poly *P, Py_ssize_t *n_facets) {
         P->offsets[to] = P->offsets[f], P->distances[to] = P->distances[f];
         P->errors[to] = P->errors[f];
     }
-    for (Py_ssize_t f = live; f < P->n_slots; f++) {
-        for (Py_ssize_t k = 0; k < p; k++) P->normals[f * p + k] = 0.0;
-        P->offsets[f] = P->distances[f] = INFINITY;
-    }
+    for (Py_ssize_t f = live; f < P->n_slots; f++) P->offsets[f] = P->distances[f] = INFINITY;
     P->n_slots = *n_facets = live;
     free(renumber);
     return 1;
@@ -1054,18 +1110,21 @@ static int heap_push(Heap *H, double distance, int64_t row) {
     return 1;
 }
 
+/* Remove the top: its hole goes down to a leaf along the lesser children, where the last item
+ * takes it and rises (bottom-up: one comparison a level on the way down instead of two). */
 static void heap_pop(Heap *H) {
     Entry last = H->items[--H->size];
-    Py_ssize_t i = 0;
-    for (;;) {
-        Py_ssize_t c = 2 * i + 1;
-        if (c >= H->size) break;
-        if (c + 1 < H->size && entry_less(H->items[c + 1], H->items[c])) c++;
-        if (!entry_less(H->items[c], last)) break;
+    Py_ssize_t n = H->size, i = 0;
+    if (n == 0) return;
+    for (Py_ssize_t c = 1; c < n; i = c, c = 2 * i + 1) {
+        if (c + 1 < n && entry_less(H->items[c + 1], H->items[c])) c++;
         H->items[i] = H->items[c];
-        i = c;
     }
-    if (H->size > 0) H->items[i] = last;
+    while (i > 0 && entry_less(last, H->items[(i - 1) / 2])) {
+        H->items[i] = H->items[(i - 1) / 2];
+        i = (i - 1) / 2;
+    }
+    H->items[i] = last;
 }
 
 /* The nearest live row (-1 if none). */
@@ -1085,8 +1144,10 @@ static int heap_fill(Heap *H, const Poly *P, Py_ssize_t from) {
 }
 
 /* The memory of the loop, allocated by the first grasp of a batch and reused by the others: the
- * polytope's arrays (grown, never shrunk), the step's scratch and the heap. Between grasps every
- * row the last one used is reset, so a row past n_slots always reads as a fresh one. */
+ * polytope's arrays (grown, never shrunk), the step's scratch and the heap. Between grasps (and past
+ * the live rows after a compaction) every row the last one used is marked dead (offset and
+ * distance +inf); nothing reads the rest of a row past n_slots, which the step that makes the row
+ * writes in full. */
 typedef struct {
     Poly P;
     Scratch scratch;
@@ -1108,11 +1169,7 @@ static int workspace_ready(Workspace *ws, Py_ssize_t p, const Settings *cfg) {
 
 static void workspace_reset(Workspace *ws) {
     Poly *P = &ws->P;
-    for (Py_ssize_t f = 0; f < P->n_slots; f++) {
-        for (Py_ssize_t k = 0; k < P->p; k++) P->normals[f * P->p + k] = 0.0;
-        P->offsets[f] = P->distances[f] = INFINITY;
-        P->errors[f] = 0.0;
-    }
+    for (Py_ssize_t f = 0; f < P->n_slots; f++) P->offsets[f] = P->distances[f] = INFINITY;
     P->n_slots = 0, P->n_vertices = 0;
     ws->heap.size = 0;
 }
@@ -1345,10 +1402,16 @@ static PyObject *py_solve(PyObject *self, PyObject *args) {
     Settings cfg = {tol, time_limit, rank_rtol, visible_rtol, noise_rtol, retry_factor,
                     max_iterations, retries, initial_rows};
     Workspace ws = {0};
+    double *columns = malloc(sizeof(double) * (size_t)(n * m * p));
+    if (!columns) {
+        PyErr_NoMemory();
+        goto done;
+    }
     Py_BEGIN_ALLOW_THREADS
     for (Py_ssize_t g = 0; g < G; g++) {
         WrenchSet S = {n, m, p, (const double *)wb.buf + g * n * m * p, kind,
-                       kind == SET_WEIGHTED ? (const double *)lb.buf + g * n : NULL};
+                       kind == SET_WEIGHTED ? (const double *)lb.buf + g * n : NULL, columns};
+        wrench_columns(&S);
         Outcome out = {0};
         out.direction = (double *)dib.buf + g * p;
         solve_one(&S, (const double *)mb.buf + g * p, ((const double *)tb.buf)[g], &cfg, &ws, &out);
@@ -1364,6 +1427,7 @@ static PyObject *py_solve(PyObject *self, PyObject *args) {
     }
     workspace_free(&ws);
     Py_END_ALLOW_THREADS
+    free(columns);
     Py_INCREF(Py_None);
     result = Py_None;
 done:
