@@ -68,37 +68,31 @@ def positive_numbers(text: str) -> list[float]:
     return values
 
 
-def positive_integer(text: str) -> int:
-    """A whole number >= 1 (a count)."""
+def whole_number_at_least(text: str, minimum: int, *, below: int | None = None) -> int:
+    """A whole number ``>= minimum`` (and ``< below`` when given), or a usage error saying so."""
     try:
         value = int(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be >= 1, got {value}")
+    if value < minimum or (below is not None and value >= below):
+        bound = f">= {minimum}" if below is None else f"in [{minimum}, {below})"
+        raise argparse.ArgumentTypeError(f"must be {bound}, got {value}")
     return value
+
+
+def positive_integer(text: str) -> int:
+    """A whole number >= 1 (a count)."""
+    return whole_number_at_least(text, 1)
 
 
 def nonnegative_integer(text: str) -> int:
     """A whole number >= 0 (a size where 0 means none)."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"must be >= 0, got {value}")
-    return value
+    return whole_number_at_least(text, 0)
 
 
 def seed_value(text: str) -> int:
     """A random seed: a whole number in [0, 2**63)."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
-    if not 0 <= value < 2**63:
-        raise argparse.ArgumentTypeError(f"a seed is in [0, 2**63), got {value}")
-    return value
+    return whole_number_at_least(text, 0, below=2**63)
 
 
 def worker_count(text: str) -> int:
