@@ -205,3 +205,15 @@ def test_distance_agrees_with_the_validation_nnls_reference() -> None:
     for _, g in study.suite("spatial-4x8", count=2):
         d, _ = outside_distance(zero_less_points(g, "l1"))
         CLOSURE_DISTANCE.assert_close(closure_distance(g, "l1").distance, d, "against NNLS")
+
+
+def test_quality_many_signed_equals_quality_signed_grasp_by_grasp() -> None:
+    one_side = Grasp([[1, 0], [0.8, 0.6]], [[-1, 0], [-0.8, -0.6]], mu=0.2)
+    grasps = [one_side, Grasp([[1, 0], [-1, 0]], [[-1, 0], [1, 0]], mu=0.5), one_side]
+    batch = graspopt.quality_many(grasps, "l1", signed=True)
+    assert [r.value for r in batch] == [
+        graspopt.quality(g, "l1", signed=True).value for g in grasps
+    ]
+    assert batch[0].value < 0 < batch[1].value
+    with pytest.raises(InvalidGraspError, match="L1, L∞ and Weighted"):
+        graspopt.quality_many(grasps, graspopt.Polyhedral([[1, 1]], [1.0]), signed=True)

@@ -12,11 +12,13 @@ from ..core.forcesets import ForceSet, as_force_set
 from ..core.grasp import Grasp, as_grasp
 from ..errors import GraspOptError, InvalidGraspError
 from ..parallel import parallel_imap, parallel_map
+from ..programs.nearest_wrench import normal_force_rows
 from .compiled import handles, results_of, run_stack_job, stack_jobs
 from .evaluation import DEFAULT_METHOD, check_method_options, quality
 from .exact import MAX_ITERATIONS, TIME_LIMIT, check_exact_options
 from .polytope_step import DEFAULT_KERNEL
 from .result import QualityResult
+from .signed import signed_result
 
 
 class QualityBatch(list[QualityResult]):
@@ -130,6 +132,16 @@ def _compiled_batch(
     return [r for r in results if r is not None]
 
 
+def _signed(result: QualityResult, grasp: Grasp, force_set: ForceSet, errors: str) -> QualityResult:
+    """:func:`~.signed.signed_result`, or with ``errors="record"`` a failed distance recorded."""
+    if errors == "raise":
+        return signed_result(result, grasp, force_set)
+    try:
+        return signed_result(result, grasp, force_set)
+    except GraspOptError as exc:
+        return failed_result(result.norm, result.method, str(exc))
+
+
 @dataclass(frozen=True)
 class _Evaluation:
     """A picklable task: :func:`quality` of one grasp under fixed settings."""
@@ -159,6 +171,7 @@ def quality_many(
     progress: bool = False,
     ids: Sequence[str] | None = None,
     errors: str = "raise",
+    signed: bool = False,
     **options: Any,
 ) -> QualityBatch:
     """:func:`quality` over many grasps, in-process, on a local process pool, or on Dask.
@@ -181,6 +194,9 @@ def quality_many(
     errors : {"raise", "record"}
         ``"record"`` turns a grasp whose evaluation raises a graspopt error into a result with
         ``status="error"``, NaN values and the message in ``details["error"]``; the others go on.
+    signed : bool
+        As for :func:`quality`: a grasp certified not force closure gets minus the distance by
+        which it misses (one distance program each, in this process, after the batch).
 
     Returns
     -------
@@ -209,6 +225,8 @@ def quality_many(
     force_set = as_force_set(norm)
     check_method_options(method, options)
     check_option("errors", errors, ERROR_MODES)
+    if signed:
+        normal_force_rows(force_set, 1)  # (a set without a distance is refused before any work)
     start = time.perf_counter()
     results: list[QualityResult | None] = [None] * len(items)
     compiled = (
@@ -237,6 +255,11 @@ def quality_many(
         )
         for k, r in zip(rest, evaluated, strict=True):
             results[k] = r
+    if signed:
+        results = [
+            _signed(r, g, force_set, errors) if r is not None else None
+            for r, g in zip(results, items, strict=True)
+        ]
     batch = QualityBatch(r for r in results if r is not None)
     batch.seconds = time.perf_counter() - start
     batch.workers = 1 if client is None and not processes else (processes or 0)
