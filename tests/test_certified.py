@@ -315,3 +315,19 @@ def test_a_small_planar_set_that_qhull_must_joggle_runs_the_loop() -> None:
     assert "qhull" in quality(near_duplicate, "l1", "hull").details
     assert python.details["loop"] == "python"
     assert python.value == pytest.approx(quality(pair, "l1").value, rel=ROUNDING)
+
+
+def test_a_set_at_the_rank_threshold_gets_one_status_from_both_loops() -> None:
+    """Three frictionless contacts, nearly collinear, normals 1e-9 off parallel: the hull's SVD
+    calls the scaled set rank 2, the starting simplex rank 3 (found by make fuzz). The Python loop
+    no longer takes the hull's word for small planar sets it calls degenerate."""
+    g = Grasp(
+        [[-6.0, 7.37910512e-09], [1.0, 0.0], [-5.99999999, 1.73791051e-08]],
+        [[1.0, -1.13524694e-09], [-1.0, 9.22388140e-10], [1.0, -1.13524694e-09]],
+        mu=0.0,
+        lam=1.0,
+        center=[0.0, 0.0],
+    )
+    compiled, python = quality(g, "l1"), quality(g, "l1", kernel="numpy")
+    assert (compiled.status, compiled.force_closure) == (python.status, python.force_closure)
+    assert compiled.value == python.value == 0.0

@@ -170,12 +170,14 @@ def _small_planar(grasp: Grasp, force_set: ForceSet) -> bool:
 
 def _via_hull(grasp: Grasp, force_set: ForceSet, start: float) -> QualityResult | None:
     """The hull's answer for a small planar set, or ``None`` when qhull could only build it on
-    joggled input (accurate to the joggle, not to rounding) or not at all: the loop decides then."""
+    joggled input (accurate to the joggle, not to rounding) or not at all, or when the hull calls
+    the set degenerate (its rank test, an SVD, can differ from the starting simplex's at the
+    threshold): the loop decides then, as the compiled loop does."""
     try:
         reference = hull_quality(grasp, force_set)
     except SolverError:
         return None
-    if "qhull" in reference.details:
+    if "qhull" in reference.details or reference.details.get("degenerate"):
         return None
     return replace(
         reference,
