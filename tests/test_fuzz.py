@@ -100,9 +100,14 @@ def test_the_bracket_is_sound_and_agrees_with_the_hull(g: graspopt.Grasp, norm: 
 
 @given(grasps(), st.sampled_from(["l1", "linf"]))
 def test_the_compiled_and_python_loops_agree(g: graspopt.Grasp, norm: str) -> None:
+    """Same status and verdict; the same value to rounding, or, where a run ended "optimal" at the
+    method's resolution (a tiny Q against the set's scale), within the wider of the two gaps: the
+    two certified brackets must overlap."""
     compiled, python = quality(g, norm), quality(g, norm, kernel="numpy")
     assert compiled.status == python.status and compiled.force_closure == python.force_closure
-    assert compiled.value == pytest.approx(python.value, rel=1e-9, abs=1e-12)
+    slack = max(compiled.gap, python.gap, 1e-9 * abs(python.value), 1e-12)
+    assert abs(compiled.value - python.value) <= slack
+    assert compiled.lower <= python.upper + 1e-12 and python.lower <= compiled.upper + 1e-12
 
 
 @given(grasps(), st.sampled_from(["l1", "linf"]), st.integers(0, 2**31))

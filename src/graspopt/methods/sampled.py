@@ -27,12 +27,13 @@ from ..core.grasp import Grasp
 from ..core.tolerances import FORCE_CLOSURE_RTOL
 from ..errors import InvalidGraspError, SolverError
 from ..programs.direction import DirectionProgram
-from .hull import nearest_facet
+from .hull import HULL_POINT_LIMIT, nearest_facet
 from .result import QualityResult
 
 DEFAULT_DIRECTIONS = 200
-MAX_DIRECTIONS = 1_000_000
-"""The most directions ``sampled`` accepts (each is one program)."""
+MAX_DIRECTIONS = HULL_POINT_LIMIT
+"""The most directions ``sampled`` accepts: each is one program, and the lower bound is the hull
+of their boundary points, which the hull reference's own limit bounds."""
 
 
 def direction_set(p: int, count: int) -> FloatArray:
