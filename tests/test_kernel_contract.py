@@ -48,17 +48,7 @@ def _simplex_polytope(p: int = 3) -> InnerPolytope:
 
 
 def _arrays(poly: InnerPolytope) -> list[np.ndarray]:
-    return [
-        poly._vertices,
-        poly._facets,
-        poly._neighbors,
-        poly._normals,
-        poly._offsets,
-        poly._distances,
-        poly._errors,
-        poly.interior,
-        poly.metric,
-    ]
+    return list(poly.step_arrays)
 
 
 def _call(kernel: str, arrays: list[np.ndarray], n_slots: int, index: int, seed: int) -> object:

@@ -102,20 +102,6 @@ def test_a_point_inside_changes_nothing(kernel: str) -> None:
     assert np.array_equal(poly.offsets, before[2])
 
 
-def _step_arrays(poly: InnerPolytope) -> tuple[np.ndarray, ...]:
-    return (
-        poly._vertices,
-        poly._facets,
-        poly._neighbors,
-        poly._normals,
-        poly._offsets,
-        poly._distances,
-        poly._errors,
-        poly.interior,
-        poly.metric,
-    )
-
-
 @pytest.mark.parametrize("kernel", KERNEL_NAMES)
 def test_the_seen_region_grows_only_from_the_seed(kernel: str) -> None:
     """A facet beyond which x lies, but not connected to the seed through seen facets, is not
@@ -126,7 +112,7 @@ def test_the_seen_region_grows_only_from_the_seed(kernel: str) -> None:
     seed = int(np.argmax(beyond))
     poly._vertices[poly.n_vertices] = x
     status, seen, new, nearest = KERNELS[kernel](
-        *_step_arrays(poly), poly.n_slots, poly.n_vertices, seed, 0.0, 1.0
+        *poly.step_arrays, poly.n_slots, poly.n_vertices, seed, 0.0, 1.0
     )
     assert (status, seen, new) == (0, 1, 3)
     assert nearest == int(np.argmin(poly._distances[: poly.n_slots + new]))
@@ -135,7 +121,7 @@ def test_the_seen_region_grows_only_from_the_seed(kernel: str) -> None:
 def test_numpy_kernel_reports_an_unseen_seed() -> None:
     poly = InnerPolytope(np.vstack([np.zeros(3), np.eye(3)]), kernel="numpy")
     poly._vertices[poly.n_vertices] = poly.interior
-    status = step_numpy(*_step_arrays(poly), poly.n_slots, poly.n_vertices, 0, 0.0, 1.0)
+    status = step_numpy(*poly.step_arrays, poly.n_slots, poly.n_vertices, 0, 0.0, 1.0)
     assert status == (NOT_SEEN, 0, 0, -1)
 
 

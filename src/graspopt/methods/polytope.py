@@ -60,6 +60,21 @@ def simplex_facets(p: int) -> IntArray:
     return np.array(list(combinations(range(p + 1), p)), dtype=np.int64)
 
 
+StepArrays = tuple[
+    FloatArray,
+    IntArray,
+    IntArray,
+    FloatArray,
+    FloatArray,
+    FloatArray,
+    FloatArray,
+    FloatArray,
+    FloatArray,
+]
+"""vertices, facets, neighbors, normals, offsets, distances, errors, interior, metric: what a
+kernel step reads and writes (:func:`~.polytope_step.checked_step`'s array arguments)."""
+
+
 class InnerPolytope:
     r"""The convex hull of points added one by one, as a simplicial complex with facet planes.
 
@@ -209,19 +224,26 @@ class InnerPolytope:
         self.rebuild()
         return True
 
+    @property
+    def step_arrays(self) -> StepArrays:
+        """The arrays a kernel step reads and writes, in the kernel's argument order."""
+        return (
+            self._vertices,
+            self._facets,
+            self._neighbors,
+            self._normals,
+            self._offsets,
+            self._distances,
+            self._errors,
+            self.interior,
+            self.metric,
+        )
+
     def _step(self, index: int, seed: int, eps: float) -> tuple[int, int, int, int]:
         while True:
             result = checked_step(
                 self._kernel,
-                self._vertices,
-                self._facets,
-                self._neighbors,
-                self._normals,
-                self._offsets,
-                self._distances,
-                self._errors,
-                self.interior,
-                self.metric,
+                *self.step_arrays,
                 self.n_slots,
                 index,
                 seed,
