@@ -426,6 +426,22 @@ class Grasp:
         """The constructor arguments that rebuild this grasp (arrays as they are stored)."""
         return {field: getattr(self, field) for field in GRASP_FIELDS}
 
+    def sandwich_pyramids(self, edges: int, mu: float | None = None) -> tuple[Grasp, Grasp]:
+        r"""The regular ``edges``-edge pyramid grasps inside and around this grasp's exact cones.
+
+        The inner one has friction :math:`\mu`, so its cones lie inside the exact ones; the outer
+        one :math:`\mu / \cos(\pi/E)`, so its polygon of friction forces circumscribes the
+        circle of radius :math:`\mu` (soft fingers keep their torsion: both sets are products).
+        Force closure of the inner grasp proves it for this one; its failure on the outer grasp
+        disproves it. ``mu`` replaces the grasp's friction first.
+        """
+        friction = self.mu if mu is None else mu
+        inner = self.replace(mu=friction, cone="pyramid", edges=edges)
+        outer = self.replace(
+            mu=np.asarray(friction) / math.cos(math.pi / edges), cone="pyramid", edges=edges
+        )
+        return inner, outer
+
     def replace(self, **changes: Any) -> Grasp:
         """A copy with some arguments changed, validated anew (e.g. ``g.replace(mu=0.2)``)."""
         unknown = sorted(set(changes) - set(GRASP_FIELDS))

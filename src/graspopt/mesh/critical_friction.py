@@ -40,8 +40,6 @@ ends the bisection with the bracket certified so far.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from ..core.grasp import Grasp
@@ -194,9 +192,9 @@ def sandwich_verdict(grasp: Grasp, mu: float) -> bool | None:
     if grasp.cone != "exact" or mu == 0.0:
         return force_closure(grasp.replace(mu=mu))
     for edges in SANDWICH_EDGES:
-        if force_closure(grasp.replace(mu=mu, cone="pyramid", edges=edges)) is True:
+        inner, outer = grasp.sandwich_pyramids(edges, mu)
+        if force_closure(inner) is True:
             return True
-        outer = grasp.replace(mu=mu / math.cos(math.pi / edges), cone="pyramid", edges=edges)
         if force_closure(outer) is False:
             return False
     return None

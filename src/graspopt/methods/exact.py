@@ -468,9 +468,7 @@ class _Run:
         if self.solver is not None or self.grasp.cone != "exact":
             return None
         for edges in OUTER_PYRAMID_EDGES:
-            outer = self.grasp.replace(
-                cone="pyramid", edges=edges, mu=self.grasp.mu / math.cos(math.pi / edges)
-            )
+            _, outer = self.grasp.sandwich_pyramids(edges)
             left = deadline - time.perf_counter()
             if left <= 0:
                 return None
