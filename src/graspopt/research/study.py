@@ -338,18 +338,25 @@ class Run:
     options: dict[str, Any] = field(default_factory=dict)
 
 
+def _grasp_columns(suite: str, grasp_id: str, g: Grasp) -> dict[str, Any]:
+    """The columns that say which grasp a row is about (the same in every table of a study)."""
+    return {
+        "suite": suite,
+        "grasp": grasp_id,
+        "dim": g.dim,
+        "n_contacts": g.n_contacts,
+        "edges": g.edges if g.dim == 3 else 2,
+        "mu": float(np.mean(g.mu)),
+    }
+
+
 def evaluate_run(run: Run) -> dict[str, Any]:
     """Evaluate one run; any graspopt error becomes a row with ``status="error"``."""
     from ..methods.evaluation import quality
 
     g = run.grasp
     row: dict[str, Any] = {
-        "suite": run.suite,
-        "grasp": run.grasp_id,
-        "dim": g.dim,
-        "n_contacts": g.n_contacts,
-        "edges": g.edges if g.dim == 3 else 2,
-        "mu": float(np.mean(g.mu)),
+        **_grasp_columns(run.suite, run.grasp_id, g),
         "norm": run.norm,
         "method": run.method,
         "solver": run.solver or NO_SOLVER.get(run.method, "default"),
@@ -561,12 +568,7 @@ def evaluate_directions(unit: DirectionRuns) -> list[dict[str, Any]]:
     exact = DirectionProgram(g, unit.norm, unit.reference)
     references = [exact.solve(d).value for d in D]
     base = {
-        "suite": unit.suite,
-        "grasp": unit.grasp_id,
-        "dim": g.dim,
-        "n_contacts": g.n_contacts,
-        "edges": g.edges if g.dim == 3 else 2,
-        "mu": float(np.mean(g.mu)),
+        **_grasp_columns(unit.suite, unit.grasp_id, g),
         "norm": unit.norm,
         "method": "lq",
         "tol": "-",
