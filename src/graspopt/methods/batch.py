@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import time
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -132,14 +132,23 @@ def _compiled_batch(
     return [r for r in results if r is not None]
 
 
-def _signed(result: QualityResult, grasp: Grasp, force_set: ForceSet, errors: str) -> QualityResult:
-    """:func:`~.signed.signed_result`, or with ``errors="record"`` a failed distance recorded."""
+def _evaluated(
+    evaluate: Callable[[], QualityResult], errors: str, norm: str | ForceSet, method: str
+) -> QualityResult:
+    """``evaluate()``; with ``errors="record"`` a graspopt error becomes a :func:`failed_result`."""
     if errors == "raise":
-        return signed_result(result, grasp, force_set)
+        return evaluate()
     try:
-        return signed_result(result, grasp, force_set)
+        return evaluate()
     except GraspOptError as exc:
-        return failed_result(result.norm, result.method, str(exc))
+        return failed_result(norm, method, str(exc))
+
+
+def _signed(result: QualityResult, grasp: Grasp, force_set: ForceSet, errors: str) -> QualityResult:
+    """:func:`~.signed.signed_result`, a failed distance recorded as for :func:`_evaluated`."""
+    return _evaluated(
+        lambda: signed_result(result, grasp, force_set), errors, result.norm, result.method
+    )
 
 
 @dataclass(frozen=True)
@@ -152,12 +161,12 @@ class _Evaluation:
     errors: str
 
     def __call__(self, grasp: Grasp) -> QualityResult:
-        if self.errors == "raise":
-            return quality(grasp, self.norm, self.method, **self.options)
-        try:
-            return quality(grasp, self.norm, self.method, **self.options)
-        except GraspOptError as exc:
-            return failed_result(self.norm, self.method, str(exc))
+        return _evaluated(
+            lambda: quality(grasp, self.norm, self.method, **self.options),
+            self.errors,
+            self.norm,
+            self.method,
+        )
 
 
 def quality_many(
