@@ -98,7 +98,7 @@ def graspnet_labels(obj, caster, table, gripper) -> tuple[np.ndarray, float]:  #
 def program_grid_labels(obj, caster, table, gripper) -> tuple[np.ndarray, float]:  # type: ignore[no-untyped-def]
     """The same grid, with the soft-finger contacts and the force-closure program at each μ."""
     from graspopt.mesh import mesh_grasps, poses_from_frame
-    from graspopt.programs.closure import force_closure
+    from graspopt.programs.closure import CLOSURE_LP_TOL, closure_margin
 
     start = time.perf_counter()
     poses = poses_from_frame(table)
@@ -108,7 +108,7 @@ def program_grid_labels(obj, caster, table, gripper) -> tuple[np.ndarray, float]
             p = poses.take(slice(i, i + 1))
             jaws = close_jaws(obj, caster, p.centers, p.axes, gripper.max_opening)
             (item,) = mesh_grasps(obj, jaws, p.frames(), gripper, mu=mu)
-            if item is not None and force_closure(item.grasp):
+            if item is not None and closure_margin(item.grasp) > CLOSURE_LP_TOL:
                 out[i] = mu
                 break
     return out, time.perf_counter() - start
