@@ -90,12 +90,14 @@ SEPARATED = (
     "a direction u with h(u) at most tau in the scaled coordinates: no ball of radius tau fits"
 )
 
-CLOSURE_CHECK_AFTER = 50
-"""A curved wrench set (exact cones, soft fingers) whose polytope still has the origin on or
-outside its surface after this many iterations is put to the force-closure program once. Where
-the origin lies on the boundary of a curved W, the support values only creep towards 0 (1e-3,
-1e-4, 1e-5 after 100, 300, 1000 iterations on a measured grasp) and no h(u) <= 0 would be found;
-the program decides at once, and its dual gives the separating direction."""
+CLOSURE_CHECK_AFTER = 20
+"""A curved wrench set (exact cones, soft fingers) whose polytope does not yet hold the ball of
+radius tau after this many iterations is put to the force-closure program once. Where the origin
+lies on the boundary of a curved W, the support values only creep towards 0 (1e-3, 1e-4, 1e-5
+after 100, 300, 1000 iterations on a measured grasp) and no h(u) <= 0 would be found; the program
+decides at once, and its dual gives the separating direction. (At 50, the soft-finger pairs of a
+robust-quality run that miss force closure spent two thirds of its time, with qhull rebuilds,
+getting there; a force-closure grasp still undecided here costs one program, about 2 ms.)"""
 
 OUTER_PYRAMID_EDGES = (16, 128, 1024)
 r"""When the force-closure program's dual cannot certify a miss, the regular pyramids with these
