@@ -220,6 +220,52 @@ def test_not_force_closure_returns_a_separating_certificate() -> None:
     assert r.iterations < 50
 
 
+@pytest.mark.parametrize("force_set", [graspopt.LInf(), Weighted([0.5, 2.0, 0.0, 1.0])])
+def test_one_contact_subset_pushes_with_one_contact_inside_w(force_set: object) -> None:
+    """W1 = conv(0, b_i w_ij): its support point along u is the best single scaled generator (0
+    when none is positive), it lies in W (u.w1 <= h_W(u)), and its span is W's."""
+    g = random_grasp(np.random.default_rng(8), 4, edges=6)
+    oracle = graspopt.core.support_function.SupportOracle.of(g, force_set)
+    subset = oracle.one_contact_subset()
+    assert subset is not None and isinstance(subset.force_set, graspopt.L1)
+    U = np.random.default_rng(9).normal(size=(200, 6))
+    points = subset.support_points(U)
+    limits = np.asarray(force_set.contact_limits(4))
+    scaled = graspopt.core.primitive_wrenches(g) * limits[:, None, None]  # (n, m, p)
+    best = np.maximum((scaled.reshape(-1, 6) @ U.T).max(axis=0), 0.0)
+    assert np.allclose(np.einsum("kp,kp->k", U, points), best, rtol=1e-12, atol=1e-12)
+    assert np.all(np.einsum("kp,kp->k", U, points) <= oracle.support(U) * (1 + 1e-12) + 1e-12)
+    assert np.linalg.matrix_rank(subset.span()) == np.linalg.matrix_rank(oracle.span())
+
+
+def test_one_contact_subset_of_l1_is_w_and_other_sets_have_none() -> None:
+    g = random_grasp(np.random.default_rng(8), 4, edges=6)
+    l1 = graspopt.core.support_function.SupportOracle.of(g, "l1")
+    assert l1.one_contact_subset() is l1
+    coupled = Polyhedral(np.ones((1, 4)), [1.0])
+    assert graspopt.core.support_function.SupportOracle.of(g, coupled).one_contact_subset() is None
+    cones = graspopt.core.support_function.SupportOracle.of(g.replace(cone="exact"), "linf")
+    assert cones.one_contact_subset() is None
+
+
+def test_linf_decides_a_miss_in_as_many_steps_as_l1() -> None:
+    """Not force closure: the L-infinity loop builds its starting simplex and, while the origin is a
+    vertex, its polytope from the one-contact subset, which for L-infinity is L1's W: the compiled
+    loop takes the same steps for both norms (from a dozen L-infinity steps before), and the Python
+    loop reaches the same verdict."""
+    rng = np.random.default_rng(5)
+    misses = 0
+    for _ in range(60):
+        g = random_grasp(rng, 4, 3, 0.4, 8, tilt=0.6)
+        l1, linf = quality(g, "l1"), quality(g, "linf")
+        if l1.status != "not_force_closure":
+            continue
+        misses += 1
+        assert linf.status == "not_force_closure" and linf.iterations == l1.iterations
+        assert quality(g, "linf", kernel="numpy").force_closure is False
+    assert misses >= 30
+
+
 def test_not_force_closure_with_curved_cones_ends_at_once() -> None:
     """Exact cones, not force closure: 0 is on W's curved boundary, where support values only creep
     towards 0 (this grasp, from a stress run, took minutes and thousands of iterations before the

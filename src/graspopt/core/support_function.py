@@ -178,6 +178,28 @@ class SupportOracle:
             return values[best], best
         return values[np.arange(values.shape[0])[:, None], best], best
 
+    def one_contact_subset(self) -> SupportOracle | None:
+        r"""The oracle of the one-contact subset :math:`W_1 = \operatorname{conv}(0, b_i w_{ij})
+        \subset W`, the forces that push with one contact at a time, for L∞ and weighted sets
+        (per-contact limits :math:`b_i`) with pyramids; for L1 it is W itself, and ``None`` for
+        other sets.
+
+        :math:`W_1` has the same linear span as W and, since :math:`0 \in W_1 \subset W`, the
+        same tangent cone at the origin, so the same force-closure verdict, from far fewer and
+        simpler support points: one generator, against a sum over the contacts. Its support point
+        along u is :math:`b_k w_{kj}` for the largest :math:`b_i w_{ij}^\top u` (the first on
+        ties), or 0 when none is positive.
+        """
+        if self.generator_wrenches is None:
+            return None
+        if isinstance(self.force_set, L1):
+            return self
+        limits = self.force_set.contact_limits(self.basis.shape[0])
+        if limits is None:
+            return None
+        scaled = self.generator_wrenches * limits[:, None, None]
+        return SupportOracle(self.basis, self.mu, self.torsion, L1(), scaled, self.sample_wrenches)
+
     def span(self) -> FloatArray:
         """Columns spanning the linear hull of the wrench set (each contact's admissible forces)."""
         if self.generator_wrenches is not None:

@@ -822,47 +822,54 @@ static ALWAYS_INLINE Py_ssize_t best_generator(const Py_ssize_t p, const WrenchS
     return best;
 }
 
-/* A support point w*(u) of the set, and h(u) = u.w*. */
+/* A support point w*(u) of the set in `point`, and h(u) = u.w*; and, when `one` is not NULL, the
+ * support point of the one-contact subset W1 = conv(0, b_i w_ij) (b_i the weighted set's limits, else
+ * 1): b_k w_kj for the largest b_i (w_ij.u), the first on ties, or 0 when none is positive (for L1
+ * that is w*(u) itself; graspopt.core.support_function.SupportOracle.one_contact_subset). */
 static ALWAYS_INLINE double support_point_impl(const Py_ssize_t p, const WrenchSet *S,
-                                               const double *u, double *point) {
-    Py_ssize_t m = S->m;
+                                               const double *u, double *point, double *one) {
+    Py_ssize_t m = S->m, best_row = 0;
+    double best_value = -INFINITY, best_weight = 1.0;
     memset(point, 0, sizeof(double) * p);
-    if (S->kind == SET_L1) {
-        Py_ssize_t best = 0;
-        double top = -INFINITY;
-        for (Py_ssize_t i = 0; i < S->n; i++) {
-            double score;
-            Py_ssize_t j = best_generator(p, S, i, u, &score);
-            if (score > top) top = score, best = i * m + j;
-        }
-        if (top > 0)
-            for (Py_ssize_t k = 0; k < p; k++) point[k] = S->W[best * p + k];
-    } else {
-        for (Py_ssize_t i = 0; i < S->n; i++) {
-            double top;
-            Py_ssize_t best = best_generator(p, S, i, u, &top);
-            double weight = top > 0 ? (S->kind == SET_WEIGHTED ? S->limits[i] : 1.0) : 0.0;
-            if (weight != 0.0)
-                for (Py_ssize_t k = 0; k < p; k++) point[k] += weight * S->W[(i * m + best) * p + k];
-        }
+    for (Py_ssize_t i = 0; i < S->n; i++) {
+        double top;
+        Py_ssize_t j = best_generator(p, S, i, u, &top);
+        double limit = S->kind == SET_WEIGHTED ? S->limits[i] : 1.0;
+        double value = S->kind == SET_WEIGHTED ? limit * top : top;
+        if (value > best_value) best_value = value, best_row = i * m + j, best_weight = limit;
+        if (S->kind != SET_L1 && top > 0 && limit != 0.0)
+            for (Py_ssize_t k = 0; k < p; k++) point[k] += limit * S->W[(i * m + j) * p + k];
+    }
+    if (S->kind == SET_L1 && best_value > 0)
+        for (Py_ssize_t k = 0; k < p; k++) point[k] = S->W[best_row * p + k];
+    if (one) {
+        if (S->kind == SET_L1) memcpy(one, point, sizeof(double) * p);
+        else
+            for (Py_ssize_t k = 0; k < p; k++) one[k] = best_value > 0 ? best_weight * S->W[best_row * p + k] : 0.0;
     }
     double h = 0.0;
     for (Py_ssize_t k = 0; k < p; k++) h += u[k] * point[k];
     return h;
 }
 
-static double support_point_3(const WrenchSet *S, const double *u, double *point) {
-    return support_point_impl(3, S, u, point);
+static double support_point_3(const WrenchSet *S, const double *u, double *point, double *one) {
+    return support_point_impl(3, S, u, point, one);
 }
 
-static double support_point_6(const WrenchSet *S, const double *u, double *point) {
-    return support_point_impl(6, S, u, point);
+static double support_point_6(const WrenchSet *S, const double *u, double *point, double *one) {
+    return support_point_impl(6, S, u, point, one);
 }
 
-static double support_point(const WrenchSet *S, const double *u, double *point) {
-    if (S->p == 6) return support_point_6(S, u, point);
-    if (S->p == 3) return support_point_3(S, u, point);
-    return support_point_impl(S->p, S, u, point);
+static double support_point(const WrenchSet *S, const double *u, double *point, double *one) {
+    if (S->p == 6) return support_point_6(S, u, point, one);
+    if (S->p == 3) return support_point_3(S, u, point, one);
+    return support_point_impl(S->p, S, u, point, one);
+}
+
+/* The support point of the one-contact subset W1 (see support_point), in `one`. */
+static void one_contact_point(const WrenchSet *S, const double *u, double *one) {
+    double point[MAX_DIMENSION];
+    support_point(S, u, point, one);
 }
 
 /* Greedy pivoted Gram-Schmidt over the rows of C (count, p): the indices picked, farthest first
@@ -931,8 +938,9 @@ static double max_abs(const double *x, Py_ssize_t count) {
     return m;
 }
 
-/* The starting simplex (p + 1 rows, 0 first) in scaled coordinates; 0 if W is degenerate (then
- * `normal` is the certificate, in the original coordinates). */
+/* The starting simplex (p + 1 rows, 0 first) in scaled coordinates, of support points of the
+ * one-contact subset W1 (which has W's span); 0 if W is degenerate (then `normal` is the
+ * certificate, in the original coordinates). */
 static int starting_simplex(const WrenchSet *S, const double *metric, const Settings *cfg,
                             double *simplex, double *normal) {
     Py_ssize_t p = S->p, count = 2 * p, cap = 4 * p + 2;
@@ -942,7 +950,7 @@ static int starting_simplex(const WrenchSet *S, const double *metric, const Sett
     for (Py_ssize_t d = 0; d < count; d++) {
         memset(u, 0, sizeof(double) * p);
         u[d % p] = d < p ? 1.0 : -1.0;
-        support_point(S, u, point);
+        one_contact_point(S, u, point);
         for (Py_ssize_t k = 0; k < p; k++) C[d * p + k] = point[k] * metric[k];
     }
     for (Py_ssize_t round = 0; round <= p; round++) {
@@ -962,7 +970,7 @@ static int starting_simplex(const WrenchSet *S, const double *metric, const Sett
         double off = 0.0;
         for (int side = 0; side < 2 && count + 1 < cap; side++) {
             for (Py_ssize_t k = 0; k < p; k++) u[k] = side ? -normal[k] : normal[k];
-            support_point(S, u, point);
+            one_contact_point(S, u, point);
             double d = 0.0;
             for (Py_ssize_t k = 0; k < p; k++) C[count * p + k] = point[k] * metric[k], d += C[count * p + k] * normal_y[k];
             if (fabs(d) > off) off = fabs(d);
@@ -1195,10 +1203,11 @@ static int origin_keys_ready(Workspace *ws, Py_ssize_t rows, Py_ssize_t from, Py
 
 /* While the origin (vertex 0 of the starting simplex) is a vertex of P, the facet the loop expands
  * is not the nearest (they all pass through the origin, at distance 0) but, of the live facets
- * through the origin, the one whose normal a has the least scaled support value a.(D w*(u)) (the
- * first on ties): the direction in which the set is thinnest at the origin, where a separating
- * direction is found, or the origin buried, soonest (graspopt.methods.exact.expanded_facet). The
- * values are cached per row. Returns -1 when no live facet passes through the origin. */
+ * through the origin, the one whose normal a has the least scaled support value a.(D w1*(u)) of
+ * the one-contact subset W1, whose points the loop adds in this phase (the first on ties): the
+ * direction in which the set is thinnest at the origin, where a separating direction is found, or
+ * the origin buried, soonest (graspopt.methods.exact.origin_facet). The values are cached per
+ * row. Returns -1 when no live facet passes through the origin. */
 static Py_ssize_t origin_facet(const WrenchSet *S, const Poly *P, double *keys) {
     Py_ssize_t p = P->p, best = -1;
     double top = INFINITY, u[MAX_DIMENSION], point[MAX_DIMENSION];
@@ -1210,7 +1219,7 @@ static Py_ssize_t origin_facet(const WrenchSet *S, const Poly *P, double *keys) 
             for (Py_ssize_t k = 0; k < p; k++) u[k] = P->normals[f * p + k] * P->metric[k], len += u[k] * u[k];
             len = sqrt(len);
             for (Py_ssize_t k = 0; k < p; k++) u[k] /= len;
-            support_point(S, u, point);
+            one_contact_point(S, u, point);
             key = 0.0;
             for (Py_ssize_t k = 0; k < p; k++) key += P->normals[f * p + k] * (point[k] * P->metric[k]);
             keys[f] = key;
@@ -1220,12 +1229,25 @@ static Py_ssize_t origin_facet(const WrenchSet *S, const Poly *P, double *keys) 
     return best;
 }
 
+/* y = D w, its largest |component| in `size`; returns how far y lies beyond facet f. */
+static double scaled_beyond(const Poly *P, Py_ssize_t f, const double *w, double *y, double *size) {
+    Py_ssize_t p = P->p;
+    double beyond = -P->offsets[f];
+    *size = 0.0;
+    for (Py_ssize_t k = 0; k < p; k++) {
+        y[k] = w[k] * P->metric[k];
+        beyond += P->normals[f * p + k] * y[k];
+        if (fabs(y[k]) > *size) *size = fabs(y[k]);
+    }
+    return beyond;
+}
+
 /* One grasp, the whole loop, in the workspace. `out->direction` must have room for p doubles. */
 static void solve_one(const WrenchSet *S, const double *metric, double tau, const Settings *cfg,
                       Workspace *ws, Outcome *out) {
     Py_ssize_t p = S->p;
     double simplex[(MAX_DIMENSION + 1) * MAX_DIMENSION], interior[MAX_DIMENSION];
-    double u[MAX_DIMENSION], point[MAX_DIMENSION], y[MAX_DIMENSION];
+    double u[MAX_DIMENSION], point[MAX_DIMENSION], one[MAX_DIMENSION], y[MAX_DIMENSION];
     double started = now(), deadline = started + cfg->time_limit;
     out->lower = 0.0, out->upper = INFINITY, out->iterations = 0, out->vertices = 0, out->facets = 0;
     out->seconds = 0.0, out->scaled_lower = 0.0, out->scaled_upper = INFINITY;
@@ -1274,7 +1296,7 @@ static void solve_one(const WrenchSet *S, const double *metric, double tau, cons
         len = sqrt(len);
         for (Py_ssize_t k = 0; k < p; k++) u[k] /= len;
         if (distance > out->lower) out->lower = distance;
-        double h = support_point(S, u, point), stretch = 0.0;
+        double h = support_point(S, u, point, origin_phase && S->kind != SET_L1 ? one : NULL), stretch = 0.0;
         if (h < out->upper) {
             out->upper = h;
             memcpy(out->direction, u, sizeof(double) * p);
@@ -1289,13 +1311,11 @@ static void solve_one(const WrenchSet *S, const double *metric, double tau, cons
             status = S_OPTIMAL;
             break;
         }
-        double size = 0.0, seed_beyond = -P.offsets[f];
-        for (Py_ssize_t k = 0; k < p; k++) {
-            y[k] = point[k] * metric[k];
-            seed_beyond += P.normals[f * p + k] * y[k];
-            if (fabs(y[k]) > size) size = fabs(y[k]);
-        }
-        if (seed_beyond <= cfg->noise_rtol * fmax(scale, 1.0)) {
+        /* the point to add: while the origin is a vertex, W1's if it lies beyond f, else W's */
+        double size, noise = cfg->noise_rtol * fmax(scale, 1.0), seed_beyond = -INFINITY;
+        if (origin_phase && S->kind != SET_L1) seed_beyond = scaled_beyond(&P, f, one, y, &size);
+        if (!(seed_beyond > noise)) seed_beyond = scaled_beyond(&P, f, point, y, &size);
+        if (seed_beyond <= noise) {
             status = S_OPTIMAL;
             break;
         }
