@@ -1145,11 +1145,30 @@ static Py_ssize_t heap_nearest(Heap *H, const Poly *P) {
     return -1;
 }
 
-static int heap_fill(Heap *H, const Poly *P, Py_ssize_t from) {
+/* Push the live rows from `from` on whose distance is at most `limit`. The loop's limit is upper
+ * (the least support value asked, with a margin for rounding): the nearest facet is never farther
+ * than Q <= upper, so a row beyond upper is never the nearest while the loop runs (upper only
+ * falls), and most rows a step makes are (the heap then holds about a third of them). */
+static int heap_fill(Heap *H, const Poly *P, Py_ssize_t from, double limit) {
     for (Py_ssize_t f = from; f < P->n_slots; f++)
-        if (isfinite(P->offsets[f]) && !heap_push(H, P->distances[f], f)) return 0;
+        if (isfinite(P->offsets[f]) && P->distances[f] <= limit && !heap_push(H, P->distances[f], f))
+            return 0;
     return 1;
 }
+
+/* The nearest live row, from the heap, which holds every live row within `limit` (filled with all
+ * of them when rounding put the nearest beyond the limit, or none is left); -1 if there is none,
+ * -2 out of memory. */
+static Py_ssize_t nearest_row(Heap *H, const Poly *P, double limit) {
+    Py_ssize_t row = heap_nearest(H, P);
+    if (row >= 0 && P->distances[row] <= limit) return row;
+    H->size = 0;
+    if (!heap_fill(H, P, 0, INFINITY)) return -2;
+    return heap_nearest(H, P);
+}
+
+/* The heap's limit: upper and a margin for the rounding of the distances. */
+static double heap_limit(double upper) { return upper + 1e-9 * fabs(upper); }
 
 /* The memory of the loop, allocated by the first grasp of a batch and reused by the others: the
  * polytope's arrays (grown, never shrunk), the step's scratch and the heap. Between grasps (and past
@@ -1272,7 +1291,7 @@ static void solve_one(const WrenchSet *S, const double *metric, double tau, cons
     double scale = max_abs(simplex, (p + 1) * p);
     Py_ssize_t n_facets = P.n_slots;
     int status = S_MAX_ITERATIONS;
-    if (!heap_fill(&heap, &P, 0)) status = S_NO_MEMORY;
+    if (!heap_fill(&heap, &P, 0, INFINITY)) status = S_NO_MEMORY;
     Py_ssize_t nearest = heap_nearest(&heap, &P);
     int origin_phase = origin_keys_ready(ws, P.capacity, 0, P.n_slots);
     if (!origin_phase) status = S_NO_MEMORY;
@@ -1352,8 +1371,10 @@ static void solve_one(const WrenchSet *S, const double *metric, double tau, cons
                     first = 0;
                 }
                 if (origin_phase && !origin_keys_ready(ws, P.capacity, first, P.n_slots)) step = NO_MEMORY;
-                if (!heap_fill(&heap, &P, first)) step = NO_MEMORY;
-                nearest = heap_nearest(&heap, &P);
+                double limit = heap_limit(out->upper);
+                if (!heap_fill(&heap, &P, first, limit)) step = NO_MEMORY;
+                nearest = nearest_row(&heap, &P, limit);
+                if (nearest < 0) step = NO_MEMORY; /* (there are live rows: only memory fails) */
                 break;
             }
             if (step != TORN) break;
