@@ -78,7 +78,7 @@ from ..programs.support_program import SupportProgram
 from .hull import hull_quality
 from .polytope import VISIBLE_RTOL, InnerPolytope, PolytopeError, PolytopeTimeout
 from .polytope_step import KERNELS
-from .result import QualityResult
+from .result import Details, QualityResult
 
 POLYHEDRAL_TOL = 1e-10
 """Default relative gap for polyhedral wrench sets (pyramids): exact to rounding."""
@@ -583,7 +583,7 @@ def bracket_result(
         if lower > upper:  # rounding (a few ulps), or an inexact solver's values: keep them ordered
             lower, upper = upper, lower
         value = 0.5 * (lower + upper)
-    return QualityResult(
+    return QualityResult.assembled(
         value=value,
         lower=lower,
         upper=upper,
@@ -596,5 +596,5 @@ def bracket_result(
         iterations=bracket.iterations,
         status=status,
         certified=solver is None,
-        details=details,
+        details=details if type(details) is Details else Details(details),
     )

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from typing import Any
 
 import numpy as np
@@ -72,6 +72,16 @@ class QualityResult:
         if type(self.details) is not Details:
             object.__setattr__(self, "details", Details(self.details))
 
+    @classmethod
+    def assembled(cls, **fields: Any) -> QualityResult:
+        """The result with every field given (``details`` a :class:`Details`): what ``__init__``
+        makes, without its frozen per-field ``object.__setattr__``, which costs a batch of the
+        compiled loop as much as the rest of building a result (tens of thousands a second)."""
+        assert fields.keys() == FIELD_NAMES and type(fields["details"]) is Details
+        result = cls.__new__(cls)
+        result.__dict__.update(fields)
+        return result
+
     def check(self, rtol: float = 1e-9) -> None:
         r"""Raise ``AssertionError`` unless the bracket is ordered and contains the value.
 
@@ -117,6 +127,9 @@ class QualityResult:
             f"QualityResult(Q={self.value:.6g}{bracket}, norm={self.norm!r}, method={self.method!r}"
             f"{solver}, force_closure={self.force_closure}, status={self.status!r})"
         )
+
+
+FIELD_NAMES = {f.name for f in fields(QualityResult)}
 
 
 class Details(dict[str, Any]):
