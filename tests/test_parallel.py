@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 import sys
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
@@ -98,6 +99,30 @@ def test_imap_is_lazy_ordered_and_checks_its_arguments_at_once() -> None:
     assert [v for v, _ in stream] == [x * x for x in items]
     with pytest.raises(InvalidGraspError, match="processes"):
         parallel_imap(square_with_pid, items, processes=0)  # (raised before any next())
+
+
+@pytest.mark.parametrize("processes", [None, 2])
+def test_imap_with_count_takes_its_items_as_the_work_is_handed_out(processes: int | None) -> None:
+    """With ``count``, a generator is not drained when the call is made (its items, stacked
+    arrays in quality_many, are made as they are sent, so that making them overlaps the work),
+    and the results are the same, in order."""
+    made: list[int] = []
+
+    def items() -> Iterator[int]:
+        for x in range(-10, 30):
+            made.append(x)
+            yield x
+
+    stream = parallel_imap(square_with_pid, items(), processes=processes, chunksize=4, count=40)
+    assert made == []
+    assert [v for v, _ in stream] == [x * x for x in range(-10, 30)]
+    assert made == list(range(-10, 30))
+
+
+@pytest.mark.parametrize("bad", [-1, 2.5, True, "3"])
+def test_imap_refuses_a_count_that_is_not_a_whole_number(bad: object) -> None:
+    with pytest.raises(InvalidGraspError, match="count"):
+        parallel_imap(abs, iter([1, 2]), count=bad)  # type: ignore[arg-type]
 
 
 def test_unpicklable_function_is_a_clear_error() -> None:

@@ -21,6 +21,7 @@ gives each worker about four chunks, which amortises the per-task overhead and s
 from __future__ import annotations
 
 import atexit
+import itertools
 import math
 import multiprocessing
 import os
@@ -62,7 +63,7 @@ def _run_chunk(func: Callable[[T], R], chunk: Sequence[T]) -> list[R]:
     return [func(item) for item in chunk]
 
 
-def chunked(items: Sequence[T], size: int) -> list[list[T]]:
+def chunked(items: Iterable[T], size: int) -> list[list[T]]:
     """Consecutive chunks of ``items`` of length ``size`` (the last may be shorter).
 
     Examples
@@ -70,7 +71,14 @@ def chunked(items: Sequence[T], size: int) -> list[list[T]]:
     >>> chunked([1, 2, 3, 4, 5], 2)
     [[1, 2], [3, 4], [5]]
     """
-    return [list(items[k : k + size]) for k in range(0, len(items), size)]
+    return list(_chunks(items, size))
+
+
+def _chunks(items: Iterable[T], size: int) -> Iterator[list[T]]:
+    """:func:`chunked` as an iterator: each chunk's items are taken when it is asked for."""
+    it = iter(items)
+    while chunk := list(itertools.islice(it, size)):
+        yield chunk
 
 
 def default_chunksize(n_items: int, workers: int) -> int:
@@ -95,8 +103,8 @@ def _check_positive(name: str, value: int | None) -> None:
         )
 
 
-def _serial(func: Callable[[T], R], items: Sequence[T], progress: bool) -> Iterator[R]:
-    bar = progress_bar(len(items), progress)
+def _serial(func: Callable[[T], R], items: Iterable[T], total: int, progress: bool) -> Iterator[R]:
+    bar = progress_bar(total, progress)
     try:
         for item in items:
             yield func(item)
@@ -133,15 +141,19 @@ atexit.register(shutdown_pools)
 
 
 def _local_pool(
-    func: Callable[[T], R], items: Sequence[T], processes: int, chunksize: int, progress: bool
+    func: Callable[[T], R], items: Iterable[T], processes: int, chunksize: int, progress: bool
 ) -> Iterator[R]:
-    chunks = chunked(items, chunksize)
+    source = _chunks(items, chunksize)
+    chunks: list[list[T]] = []  # chunks made so far
     done = 0  # chunks already handed to the caller
     retried = False
     while True:
         try:
             pool = shared_pool(processes)
             futures = [pool.submit(_run_chunk, func, chunk) for chunk in chunks[done:]]
+            for chunk in source:  # (each made as it is sent: the workers start on the first)
+                chunks.append(chunk)
+                futures.append(pool.submit(_run_chunk, func, chunk))
             for chunk_results in _chunk_results(futures, chunks[done:], progress and not retried):
                 yield from chunk_results
                 done += 1
@@ -308,28 +320,36 @@ def parallel_imap(
     chunksize: int | None = None,
     progress: bool = False,
     min_items: int = SERIAL_BELOW,
+    count: int | None = None,
 ) -> Iterator[R]:
     """:func:`parallel_map` as an iterator: the results in order, each chunk's as soon as it is
     done, so the caller can work on them while the workers compute the rest. The arguments are
     checked when it is called; the work starts when it is first advanced.
+
+    With ``count`` (the number of items), ``items`` is not materialised first but taken as the
+    work is handed out, so that making the items (stacking arrays, say) overlaps the workers'
+    computing them (a Dask cluster still gets the list).
 
     Examples
     --------
     >>> next(parallel_imap(abs, [-4, 5]))
     4
     """
-    seq = list(items)
+    seq: Iterable[T] = list(items) if count is None else items
+    total = len(seq) if isinstance(seq, list) else count
     if processes == -1:
         processes = os.cpu_count() or 1
     _check_positive("processes", processes)
     _check_positive("chunksize", chunksize)
-    if not seq:
+    if not isinstance(total, int) or isinstance(total, bool) or total < 0:
+        raise InvalidGraspError(f"count must be a whole number >= 0, got {reprlib.repr(count)}")
+    if total == 0:
         return iter(())
     if client is not None:
-        return _dask(func, seq, client, chunksize, progress)
-    if processes is None or processes == 1 or len(seq) < min_items:
-        return _serial(func, seq, progress)
-    size = chunksize or default_chunksize(len(seq), processes)
+        return _dask(func, list(seq), client, chunksize, progress)
+    if processes is None or processes == 1 or total < min_items:
+        return _serial(func, seq, total, progress)
+    size = chunksize or default_chunksize(total, processes)
     return _local_pool(func, seq, processes, size, progress)
 
 

@@ -13,9 +13,9 @@ from ..core.grasp import Grasp, as_grasp
 from ..errors import GraspOptError, InvalidGraspError
 from ..parallel import parallel_imap, parallel_map
 from ..programs.nearest_wrench import normal_force_rows
-from .compiled import handles, results_of, run_stack_job, stack_jobs
+from .compiled import LoopSettings, handles, job_members, results_of, run_stack_job, stack_job
 from .evaluation import DEFAULT_METHOD, check_method_options, quality
-from .exact import MAX_ITERATIONS, TIME_LIMIT, check_exact_options
+from .exact import MAX_ITERATIONS, TIME_LIMIT
 from .polytope_step import DEFAULT_KERNEL
 from .result import QualityResult
 from .signed import signed_result
@@ -105,7 +105,7 @@ def _compiled_batch(
     shared process pool or on Dask; each job is a :class:`~.compiled.StackJob` (arrays only, cheap
     to send), and the results are built here."""
     start = time.perf_counter()
-    tol, max_iterations, time_limit = check_exact_options(
+    settings = LoopSettings.of(
         options.get("tol"),
         options.get("max_iterations", MAX_ITERATIONS),
         options.get("time_limit", TIME_LIMIT),
@@ -114,20 +114,21 @@ def _compiled_batch(
     chunk = (
         SERIAL_CHUNK if workers == 1 else max(64, -(-len(grasps) // (CHUNKS_PER_WORKER * workers)))
     )
-    jobs = stack_jobs(grasps, force_set, tol, max_iterations, time_limit, chunk)
-    outcomes = parallel_imap(  # (the results of one job are built while the next one runs)
-        run_stack_job,
-        [job for _, job in jobs],
+    members = job_members(grasps, chunk)
+    chosen = [[grasps[k] for k in job] for job in members]
+    outcomes = parallel_imap(  # (each job is stacked as it is sent; its results are built here
+        run_stack_job,  # while the next ones run)
+        (stack_job(job, force_set, settings) for job in chosen),
         client=client,
         processes=processes,
         chunksize=1,
         progress=progress,
         min_items=2,
+        count=len(chosen),
     )
     results: list[QualityResult | None] = [None] * len(grasps)
-    for (members, job), out in zip(jobs, outcomes, strict=True):
-        chosen = [grasps[k] for k in members]
-        for k, r in zip(members, results_of(chosen, force_set, out, job, start), strict=True):
+    for indices, job, out in zip(members, chosen, outcomes, strict=True):
+        for k, r in zip(indices, results_of(job, force_set, out, settings, start), strict=True):
             results[k] = r
     return [r for r in results if r is not None]
 

@@ -116,6 +116,21 @@ class Outcomes:
         )
 
 
+@dataclass(frozen=True)
+class LoopSettings:
+    """The compiled loop's settings for a batch, checked (:func:`.exact.check_exact_options`),
+    with the default ``tol`` resolved."""
+
+    tol: float
+    max_iterations: int
+    time_limit: float
+
+    @classmethod
+    def of(cls, tol: float | None, max_iterations: int, time_limit: float) -> LoopSettings:
+        tol, max_iterations, time_limit = exact.check_exact_options(tol, max_iterations, time_limit)
+        return cls(exact.POLYHEDRAL_TOL if tol is None else tol, max_iterations, time_limit)
+
+
 @dataclass(frozen=True, eq=False)
 class StackJob:
     """One call of the compiled loop: a stack of grasps and the settings (picklable, so a worker
@@ -124,9 +139,7 @@ class StackJob:
     stack: GraspStack
     kind: int
     limits: FloatArray | None  # (n,) for a weighted set
-    tol: float
-    max_iterations: int
-    time_limit: float
+    settings: LoopSettings
 
 
 CONTACT_CODES = ("frictionless", "hard", "soft")
@@ -179,9 +192,9 @@ def run_stack_job(job: StackJob) -> Outcomes:
         limits,
         metric,
         tau,
-        job.tol,
-        job.time_limit,
-        job.max_iterations,
+        job.settings.tol,
+        job.settings.time_limit,
+        job.settings.max_iterations,
         RANK_RTOL,
         VISIBLE_RTOL,
         exact.NOISE_RTOL,
@@ -202,33 +215,26 @@ def run_stack_job(job: StackJob) -> Outcomes:
     return out
 
 
-def stack_jobs(
-    grasps: Sequence[Grasp],
-    force_set: ForceSet,
-    tol: float | None,
-    max_iterations: int,
-    time_limit: float,
-    chunk: int,
-) -> list[tuple[list[int], StackJob]]:
-    """The compiled-loop jobs for ``grasps``: grouped by shape, at most ``chunk`` grasps each,
-    with the indices (into ``grasps``) of the grasps of each job."""
-    kind = compiled_kind(force_set)
-    assert kind is not None
+def job_members(grasps: Sequence[Grasp], chunk: int) -> list[list[int]]:
+    """The grasps of each compiled-loop job, as indices into ``grasps``: grouped by shape
+    (contacts, dimension, contact model, generators), at most ``chunk`` a job."""
     groups: dict[tuple[int, int, str, int], list[int]] = {}
     for k, g in enumerate(grasps):
         groups.setdefault(g.wrench_shape, []).append(k)
-    gap = exact.POLYHEDRAL_TOL if tol is None else tol
-    jobs = []
-    for members in groups.values():
-        stack = GraspStack.of([grasps[k] for k in members])
-        n = grasps[members[0]].n_contacts
-        limits = force_set.contact_limits(n) if isinstance(force_set, Weighted) else None
-        for begin in range(0, len(members), chunk):
-            job = StackJob(
-                stack[begin : begin + chunk], kind, limits, gap, max_iterations, time_limit
-            )
-            jobs.append((members[begin : begin + chunk], job))
-    return jobs
+    return [
+        members[begin : begin + chunk]
+        for members in groups.values()
+        for begin in range(0, len(members), chunk)
+    ]
+
+
+def stack_job(grasps: Sequence[Grasp], force_set: ForceSet, settings: LoopSettings) -> StackJob:
+    """The compiled-loop job of grasps of one shape (see :func:`job_members`)."""
+    kind = compiled_kind(force_set)
+    assert kind is not None
+    n = grasps[0].n_contacts
+    limits = force_set.contact_limits(n) if isinstance(force_set, Weighted) else None
+    return StackJob(GraspStack.of(grasps), kind, limits, settings)
 
 
 def solve_compiled(
@@ -244,13 +250,15 @@ def solve_compiled(
     Every grasp must be one the compiled loop :func:`handles`; grasps of one shape (contacts,
     dimension, contact model, generators) go to C in one call.
     """
-    tol, max_iterations, time_limit = exact.check_exact_options(tol, max_iterations, time_limit)
+    settings = LoopSettings.of(tol, max_iterations, time_limit)
     start = time.perf_counter()
     results: list[QualityResult | None] = [None] * len(grasps)
-    for members, job in stack_jobs(grasps, force_set, tol, max_iterations, time_limit, len(grasps)):
+    for members in job_members(grasps, len(grasps)):
         chosen = [grasps[k] for k in members]
-        outcome = run_stack_job(job)
-        for k, r in zip(members, results_of(chosen, force_set, outcome, job, start), strict=True):
+        outcome = run_stack_job(stack_job(chosen, force_set, settings))
+        for k, r in zip(
+            members, results_of(chosen, force_set, outcome, settings, start), strict=True
+        ):
             results[k] = r
     return [r for r in results if r is not None]
 
@@ -259,7 +267,7 @@ def results_of(
     grasps: Sequence[Grasp],
     force_set: ForceSet,
     out: Outcomes,
-    job: StackJob,
+    settings: LoopSettings,
     start: float,
 ) -> list[QualityResult]:
     """The :class:`QualityResult` of each grasp of a job from what the compiled loop wrote; a
@@ -278,6 +286,12 @@ def results_of(
         strict=True,
     )
     results = []
+    common = {
+        "kernel": "compiled",
+        "loop": "compiled",
+        "tol": settings.tol,
+        "tau": FORCE_CLOSURE_RTOL,
+    }
     for grasp, (code, lower, upper, u, its, vertices, facets, seconds, s_low, s_up) in zip(
         grasps, columns, strict=True
     ):
@@ -287,14 +301,14 @@ def results_of(
                 exact.exact_quality(
                     grasp,
                     force_set,
-                    tol=job.tol,
-                    max_iterations=job.max_iterations,
-                    time_limit=job.time_limit,
+                    tol=settings.tol,
+                    max_iterations=settings.max_iterations,
+                    time_limit=settings.time_limit,
                     kernel="numpy",
                 )
             )
             continue
-        details = Details(kernel="compiled", loop="compiled", tol=job.tol, tau=FORCE_CLOSURE_RTOL)
+        details = Details(common)
         if status == "degenerate":
             details["reason"] = exact.STATUSES["degenerate"]
         else:
@@ -310,14 +324,16 @@ __all__ = [
     "CONTACT_CODES",
     "SET_KINDS",
     "STATUS_NAMES",
+    "LoopSettings",
     "Outcomes",
     "StackJob",
     "batch_metric",
     "compiled_kind",
     "handles",
+    "job_members",
     "results_of",
     "run_stack_job",
     "solve_compiled",
-    "stack_jobs",
+    "stack_job",
     "stack_wrenches",
 ]
