@@ -71,10 +71,12 @@ typedef struct {
     const double *interior, *metric;
 } Poly;
 
-/* An entry of the sub-ridge hash table: the key, the sub-ridge it came from (-1 once paired). */
+/* An entry of the sub-ridge hash table (16 bytes): the key, the step that wrote it, and the
+ * sub-ridge it came from (-1 once paired; its new facet is index / (p - 1)). */
 struct TableEntry {
-    uint64_t key, stamp;
-    int64_t index, owner;
+    uint64_t key;
+    uint32_t stamp;
+    int32_t index;
 };
 
 /* Scratch memory of the steps, kept between them (the whole loop) or made for one (py_step). */
@@ -87,7 +89,7 @@ typedef struct {
     struct TableEntry *table; /* the sub-ridge hash table: an entry is in use when its stamp is current */
     size_t table_size;
     int table_bits;
-    uint64_t stamp;
+    uint32_t stamp;
 } Scratch;
 
 typedef struct {
@@ -121,6 +123,39 @@ static ALWAYS_INLINE double dot(const Py_ssize_t p, const double *a, const doubl
 #endif
     if (k < p) even += a[k] * b[k];
     return even + odd;
+}
+
+/* a = x b - y c for p-vectors, and |a|^2 (summed as dot sums). */
+static ALWAYS_INLINE double combine(const Py_ssize_t p, double *a, double x, const double *b, double y,
+                                    const double *c) {
+    Py_ssize_t k = 0;
+#if defined(__SSE2__)
+    __m128d xs = _mm_set1_pd(x), ys = _mm_set1_pd(y), sum = _mm_setzero_pd();
+    for (; k + 1 < p; k += 2) {
+        __m128d v = _mm_sub_pd(_mm_mul_pd(xs, _mm_loadu_pd(b + k)), _mm_mul_pd(ys, _mm_loadu_pd(c + k)));
+        _mm_storeu_pd(a + k, v);
+        sum = _mm_add_pd(sum, _mm_mul_pd(v, v));
+    }
+    double even = _mm_cvtsd_f64(sum), odd = _mm_cvtsd_f64(_mm_unpackhi_pd(sum, sum));
+#else
+    double even = 0.0, odd = 0.0;
+    for (; k + 1 < p; k += 2) {
+        a[k] = x * b[k] - y * c[k], a[k + 1] = x * b[k + 1] - y * c[k + 1];
+        even += a[k] * a[k], odd += a[k + 1] * a[k + 1];
+    }
+#endif
+    if (k < p) a[k] = x * b[k] - y * c[k], even += a[k] * a[k];
+    return even + odd;
+}
+
+/* a *= x for a p-vector. */
+static ALWAYS_INLINE void scale_in_place(const Py_ssize_t p, double *a, double x) {
+    Py_ssize_t k = 0;
+#if defined(__SSE2__)
+    __m128d xs = _mm_set1_pd(x);
+    for (; k + 1 < p; k += 2) _mm_storeu_pd(a + k, _mm_mul_pd(xs, _mm_loadu_pd(a + k)));
+#endif
+    for (; k < p; k++) a[k] *= x;
 }
 
 static ALWAYS_INLINE double beyond_of(const Py_ssize_t p, const Step *s, int64_t f) {
@@ -317,9 +352,9 @@ static int plane_through(Py_ssize_t p, const double *const *Y, const double *c, 
 }
 
 static ALWAYS_INLINE double metric_distance(const Py_ssize_t p, const Poly *P, const double *a, double b) {
-    double n = 0.0;
-    for (Py_ssize_t k = 0; k < p; k++) n += (a[k] * P->metric[k]) * (a[k] * P->metric[k]);
-    return b / sqrt(n);
+    double scaled[MAX_DIMENSION];
+    for (Py_ssize_t k = 0; k < p; k++) scaled[k] = a[k] * P->metric[k];
+    return b / sqrt(dot(p, scaled, scaled));
 }
 
 /* The new facets' planes: the pencil plane d_S (a_O, b_O) - d_O (a_S, b_S) while the error bound
@@ -337,19 +372,15 @@ static ALWAYS_INLINE int new_planes(const Py_ssize_t p, Step *s, Py_ssize_t h_co
     }
     for (Py_ssize_t h = 0; h < h_count; h++) {
         int64_t S = s->inner[h], O = s->outer[h];
-        double dS = s->beyond[S], dO = s->beyond[O], length = 0.0;
+        double dS = s->beyond[S], dO = s->beyond[O];
         double *a = s->new_normals + h * p;
-        for (Py_ssize_t k = 0; k < p; k++) {
-            a[k] = dS * P->normals[O * p + k] - dO * P->normals[S * p + k];
-            length += a[k] * a[k];
-        }
-        length = sqrt(length);
+        double length = sqrt(combine(p, a, dS, P->normals + O * p, dO, P->normals + S * p));
         double error = fabs(dS) * P->errors[O] + fabs(dO) * P->errors[S] +
                        ROUNDING * (fabs(dS) + fabs(dO)) * s->scale;
         error /= length > 0 ? length : 1.0;
         if (length > 0 && error <= PLANE_RTOL * s->scale) {
             double inverse = 1.0 / length;
-            for (Py_ssize_t k = 0; k < p; k++) a[k] *= inverse;
+            scale_in_place(p, a, inverse);
             s->new_offsets[h] = (dS * P->offsets[O] - dO * P->offsets[S]) * inverse;
             s->new_errors[h] = error;
             continue;
@@ -394,11 +425,16 @@ static ALWAYS_INLINE int pair_subridges(const Py_ssize_t p, Step *s, Py_ssize_t 
     long long limit = vertex_limit(p);
     if (limit > 0 && n_vertices > limit) return TOO_MANY_VERTICES;
     if (n_subs % 2) return TORN;
+    if (n_subs > INT32_MAX) return NO_MEMORY;
     Scratch *scratch = s->scratch;
     if (!table_room(scratch, n_subs)) return NO_MEMORY;
     size_t mask = scratch->table_size - 1;
     int shift = 64 - scratch->table_bits;
-    uint64_t stamp = ++scratch->stamp;
+    if (++scratch->stamp == 0) { /* (wrapped: no entry may look current) */
+        memset(scratch->table, 0, scratch->table_size * sizeof(struct TableEntry));
+        scratch->stamp = 1;
+    }
+    uint32_t stamp = scratch->stamp;
     struct TableEntry *table = scratch->table;
     for (Py_ssize_t h = 0; h < h_count; h++) {
         const int64_t *ridge = ridge_of(p, s, h);
@@ -421,11 +457,11 @@ static ALWAYS_INLINE int pair_subridges(const Py_ssize_t p, Step *s, Py_ssize_t 
             struct TableEntry *e = table + slot;
             while (e->stamp == stamp && e->key != key) slot = (slot + 1) & mask, e = table + slot;
             if (e->stamp != stamp) {
-                e->stamp = stamp, e->key = key, e->index = i, e->owner = h;
+                e->stamp = stamp, e->key = key, e->index = (int32_t)i;
                 continue;
             }
             if (e->index < 0) return TORN; /* a third facet on one sub-ridge */
-            Py_ssize_t j = e->index, g = e->owner;
+            Py_ssize_t j = e->index, g = j / m;
             e->index = -1, matched++;
             s->partner[i] = g, s->partner[j] = h;
             if (dot(p, s->new_normals + h * p, P->vertices + s->ridges[j] * p) - s->new_offsets[h] > eps ||
@@ -822,7 +858,8 @@ static ALWAYS_INLINE Py_ssize_t best_generator(const Py_ssize_t p, const WrenchS
     return best;
 }
 
-/* A support point w*(u) of the set in `point`, and h(u) = u.w*; and, when `one` is not NULL, the
+/* A support point w*(u) of the set in `point` (unless NULL), and h(u) = u.w* (0 without `point`);
+ * and, when `one` is not NULL, the
  * support point of the one-contact subset W1 = conv(0, b_i w_ij) (b_i the weighted set's limits, else
  * 1): b_k w_kj for the largest b_i (w_ij.u), the first on ties, or 0 when none is positive (for L1
  * that is w*(u) itself; graspopt.core.support_function.SupportOracle.one_contact_subset). */
@@ -830,23 +867,21 @@ static ALWAYS_INLINE double support_point_impl(const Py_ssize_t p, const WrenchS
                                                const double *u, double *point, double *one) {
     Py_ssize_t m = S->m, best_row = 0;
     double best_value = -INFINITY, best_weight = 1.0;
-    memset(point, 0, sizeof(double) * p);
+    if (point) memset(point, 0, sizeof(double) * p);
     for (Py_ssize_t i = 0; i < S->n; i++) {
         double top;
         Py_ssize_t j = best_generator(p, S, i, u, &top);
         double limit = S->kind == SET_WEIGHTED ? S->limits[i] : 1.0;
         double value = S->kind == SET_WEIGHTED ? limit * top : top;
         if (value > best_value) best_value = value, best_row = i * m + j, best_weight = limit;
-        if (S->kind != SET_L1 && top > 0 && limit != 0.0)
+        if (point && S->kind != SET_L1 && top > 0 && limit != 0.0)
             for (Py_ssize_t k = 0; k < p; k++) point[k] += limit * S->W[(i * m + j) * p + k];
     }
+    if (one) /* (for L1, w*(u) itself) */
+        for (Py_ssize_t k = 0; k < p; k++) one[k] = best_value > 0 ? best_weight * S->W[best_row * p + k] : 0.0;
+    if (!point) return 0.0;
     if (S->kind == SET_L1 && best_value > 0)
         for (Py_ssize_t k = 0; k < p; k++) point[k] = S->W[best_row * p + k];
-    if (one) {
-        if (S->kind == SET_L1) memcpy(one, point, sizeof(double) * p);
-        else
-            for (Py_ssize_t k = 0; k < p; k++) one[k] = best_value > 0 ? best_weight * S->W[best_row * p + k] : 0.0;
-    }
     double h = 0.0;
     for (Py_ssize_t k = 0; k < p; k++) h += u[k] * point[k];
     return h;
@@ -867,10 +902,7 @@ static double support_point(const WrenchSet *S, const double *u, double *point, 
 }
 
 /* The support point of the one-contact subset W1 (see support_point), in `one`. */
-static void one_contact_point(const WrenchSet *S, const double *u, double *one) {
-    double point[MAX_DIMENSION];
-    support_point(S, u, point, one);
-}
+static void one_contact_point(const WrenchSet *S, const double *u, double *one) { support_point(S, u, NULL, one); }
 
 /* Greedy pivoted Gram-Schmidt over the rows of C (count, p): the indices picked, farthest first
  * from the span of those before (ties: the first); stops below tol. Returns the rank; Q gets the
