@@ -1129,8 +1129,9 @@ typedef struct {
     Py_ssize_t size, room;
 } Heap;
 
-static int entry_less(Entry a, Entry b) {
-    return a.distance < b.distance || (a.distance == b.distance && a.row < b.row);
+/* (bitwise, not short-circuit: the comparisons of a heap are a coin toss for the branch predictor) */
+static ALWAYS_INLINE int entry_less(Entry a, Entry b) {
+    return (a.distance < b.distance) | ((a.distance == b.distance) & (a.row < b.row));
 }
 
 static int heap_push(Heap *H, double distance, int64_t row) {
@@ -1157,7 +1158,7 @@ static void heap_pop(Heap *H) {
     Py_ssize_t n = H->size, i = 0;
     if (n == 0) return;
     for (Py_ssize_t c = 1; c < n; i = c, c = 2 * i + 1) {
-        if (c + 1 < n && entry_less(H->items[c + 1], H->items[c])) c++;
+        if (c + 1 < n) c += entry_less(H->items[c + 1], H->items[c]);
         H->items[i] = H->items[c];
     }
     while (i > 0 && entry_less(last, H->items[(i - 1) / 2])) {
