@@ -248,22 +248,26 @@ def test_one_contact_subset_of_l1_is_w_and_other_sets_have_none() -> None:
     assert cones.one_contact_subset() is None
 
 
-def test_linf_decides_a_miss_in_as_many_steps_as_l1() -> None:
-    """Not force closure: the L-infinity loop builds its starting simplex and, while the origin is a
-    vertex, its polytope from the one-contact subset, which for L-infinity is L1's W: the compiled
-    loop takes the same steps for both norms (from a dozen L-infinity steps before), and the Python
-    loop reaches the same verdict."""
+def test_linf_decides_a_miss_in_few_more_steps_than_l1() -> None:
+    """Not force closure: the L-infinity loops start from the simplex of the one-contact subset,
+    which for L-infinity is L1's W, and decide a miss in about 1.5 times L1's steps (5.8 against
+    3.9 on these grasps; from W's own extreme points along the axes, 11.4), with the same
+    verdict."""
     rng = np.random.default_rng(5)
-    misses = 0
+    steps: dict[str, list[int]] = {"l1": [], "compiled": [], "numpy": []}
     for _ in range(60):
         g = random_grasp(rng, 4, 3, 0.4, 8, tilt=0.6)
-        l1, linf = quality(g, "l1"), quality(g, "linf")
+        l1 = quality(g, "l1")
         if l1.status != "not_force_closure":
             continue
-        misses += 1
-        assert linf.status == "not_force_closure" and linf.iterations == l1.iterations
-        assert quality(g, "linf", kernel="numpy").force_closure is False
-    assert misses >= 30
+        steps["l1"].append(l1.iterations)
+        for kernel in ("compiled", "numpy"):
+            linf = quality(g, "linf", kernel=kernel)
+            assert linf.status == "not_force_closure" and linf.force_closure is False
+            steps[kernel].append(linf.iterations)
+    assert len(steps["l1"]) >= 30
+    for kernel in ("compiled", "numpy"):
+        assert np.mean(steps[kernel]) <= 2.0 * np.mean(steps["l1"])
 
 
 def test_not_force_closure_with_curved_cones_ends_at_once() -> None:

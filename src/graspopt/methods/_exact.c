@@ -1255,11 +1255,10 @@ static int origin_keys_ready(Workspace *ws, Py_ssize_t rows, Py_ssize_t from, Py
 
 /* While the origin (vertex 0 of the starting simplex) is a vertex of P, the facet the loop expands
  * is not the nearest (they all pass through the origin, at distance 0) but, of the live facets
- * through the origin, the one whose normal a has the least scaled support value a.(D w1*(u)) of
- * the one-contact subset W1, whose points the loop adds in this phase (the first on ties): the
- * direction in which the set is thinnest at the origin, where a separating direction is found, or
- * the origin buried, soonest (graspopt.methods.exact.origin_facet). The values are cached per
- * row. Returns -1 when no live facet passes through the origin. */
+ * through the origin, the one whose normal a has the least scaled support value a.(D w*(u)) (the
+ * first on ties): the direction in which the set is thinnest at the origin, where a separating
+ * direction is found, or the origin buried, soonest (graspopt.methods.exact.origin_facet). The
+ * values are cached per row. Returns -1 when no live facet passes through the origin. */
 static Py_ssize_t origin_facet(const WrenchSet *S, const Poly *P, double *keys) {
     Py_ssize_t p = P->p, best = -1;
     double top = INFINITY, u[MAX_DIMENSION], point[MAX_DIMENSION];
@@ -1271,7 +1270,7 @@ static Py_ssize_t origin_facet(const WrenchSet *S, const Poly *P, double *keys) 
             for (Py_ssize_t k = 0; k < p; k++) u[k] = P->normals[f * p + k] * P->metric[k], len += u[k] * u[k];
             len = sqrt(len);
             for (Py_ssize_t k = 0; k < p; k++) u[k] /= len;
-            one_contact_point(S, u, point);
+            support_point(S, u, point, NULL);
             key = 0.0;
             for (Py_ssize_t k = 0; k < p; k++) key += P->normals[f * p + k] * (point[k] * P->metric[k]);
             keys[f] = key;
@@ -1299,7 +1298,7 @@ static void solve_one(const WrenchSet *S, const double *metric, double tau, cons
                       Workspace *ws, Outcome *out) {
     Py_ssize_t p = S->p;
     double simplex[(MAX_DIMENSION + 1) * MAX_DIMENSION], interior[MAX_DIMENSION];
-    double u[MAX_DIMENSION], point[MAX_DIMENSION], one[MAX_DIMENSION], y[MAX_DIMENSION];
+    double u[MAX_DIMENSION], point[MAX_DIMENSION], y[MAX_DIMENSION];
     double started = now(), deadline = started + cfg->time_limit;
     out->lower = 0.0, out->upper = INFINITY, out->iterations = 0, out->vertices = 0, out->facets = 0;
     out->seconds = 0.0, out->scaled_lower = 0.0, out->scaled_upper = INFINITY;
@@ -1348,7 +1347,7 @@ static void solve_one(const WrenchSet *S, const double *metric, double tau, cons
         len = sqrt(len);
         for (Py_ssize_t k = 0; k < p; k++) u[k] /= len;
         if (distance > out->lower) out->lower = distance;
-        double h = support_point(S, u, point, origin_phase && S->kind != SET_L1 ? one : NULL), stretch = 0.0;
+        double h = support_point(S, u, point, NULL), stretch = 0.0;
         if (h < out->upper) {
             out->upper = h;
             memcpy(out->direction, u, sizeof(double) * p);
@@ -1363,11 +1362,8 @@ static void solve_one(const WrenchSet *S, const double *metric, double tau, cons
             status = S_OPTIMAL;
             break;
         }
-        /* the point to add: while the origin is a vertex, W1's if it lies beyond f, else W's */
-        double size, noise = cfg->noise_rtol * fmax(scale, 1.0), seed_beyond = -INFINITY;
-        if (origin_phase && S->kind != SET_L1) seed_beyond = scaled_beyond(&P, f, one, y, &size);
-        if (!(seed_beyond > noise)) seed_beyond = scaled_beyond(&P, f, point, y, &size);
-        if (seed_beyond <= noise) {
+        double size, seed_beyond = scaled_beyond(&P, f, point, y, &size);
+        if (seed_beyond <= cfg->noise_rtol * fmax(scale, 1.0)) {
             status = S_OPTIMAL;
             break;
         }

@@ -7,8 +7,10 @@ scheme for grasp quality):
 1. Start from the simplex spanned by :math:`0 \in W` and support points :math:`w^*(u)` chosen so
    that each adds a new dimension; if none does, W is lower-dimensional and :math:`Q = 0`. (For
    L∞ and weighted sets with pyramids, the support points of the one-contact subset
-   :math:`W_1 = \operatorname{conv}(0, b_i w_{ij}) \subset W`, which has W's span and W's
-   force-closure verdict: :meth:`~graspopt.core.support_function.SupportOracle.one_contact_subset`.)
+   :math:`W_1 = \operatorname{conv}(0, b_i w_{ij}) \subset W`, which has W's span:
+   :meth:`~graspopt.core.support_function.SupportOracle.one_contact_subset`. Single generators
+   near the origin, they are buried as the polytope grows, where W's own extreme points along the
+   axes would stay as vertices far from the nearest facet: 10 % fewer facets at 4 × 8.)
 2. Take the facet of P nearest the origin, with outward unit normal :math:`u` and distance
    :math:`b` (for a polyhedral W, while the origin is still a vertex of P, the facet through it
    along which W is thinnest instead: :func:`origin_facet`). Since :math:`P \subset W`, the
@@ -18,10 +20,7 @@ scheme for grasp quality):
              \text{upper} = \min_{\text{queried } u} h_W(u).
 
 3. If :math:`h_W(u) - b \le` ``tol`` :math:`\cdot\,` upper, stop: the facet supports W (to the
-   tolerance). Otherwise add :math:`w^*(u)`, which lies beyond that facet, and repeat. (While
-   the origin is a vertex of P, :math:`W_1`'s support point, when it lies beyond the facet: a
-   grasp that is not force closure is then decided from the single generators, as for L1, in a
-   few steps instead of a dozen, and a force-closure one has the origin buried in half the steps.)
+   tolerance). Otherwise add :math:`w^*(u)`, which lies beyond that facet, and repeat.
 
 **Why the bracket is a theorem.** ``upper`` is a minimum of closed-form support values, each an
 upper bound on Q by definition. ``lower`` is the largest, over the run, of the distance from the
@@ -296,14 +295,13 @@ def origin_facet(poly: InnerPolytope, oracle: Oracle) -> int | None:
 
     While it is, the nearest facets all pass through the origin, at distance 0, and which of them
     is expanded decides how soon the run learns anything: of the live facets through the origin,
-    the one with the least scaled support value :math:`a_f^\top D\,w^*(u_f)` of ``oracle`` (the
-    first row on ties) is the direction in which the set is thinnest at the origin — where a
-    separating direction (not force closure) is found soonest, and the support point that most
-    helps bury the origin. The loop asks it of the set whose points it adds in this phase (the
-    one-contact subset, for L∞ and weighted sets). Any such point lies in W, so the polytope stays
-    inside W, and the bounds are unchanged: ``lower`` is still the nearest facet's distance, every
-    ``h(u)`` asked bounds Q from above. The compiled loop makes the same choice (``origin_facet``
-    in ``_exact.c``), for the polyhedral sets with closed-form support the Python loop asks it for.
+    the one with the least scaled support value :math:`a_f^\top D\,w^*(u_f)` (the first row on
+    ties) is the direction in which the set is thinnest at the origin — where a separating
+    direction (not force closure) is found soonest, and the support point that most helps bury the
+    origin. Any facet's support point is a point of W, so the polytope stays inside W, and the
+    bounds are unchanged: ``lower`` is still the nearest facet's distance, every ``h(u)`` asked
+    bounds Q from above. The compiled loop makes the same choice (``origin_facet`` in
+    ``_exact.c``), for the polyhedral sets with closed-form support the Python loop asks it for.
     """
     through = np.flatnonzero(poly.alive & (poly.facets[:, 0] == 0))
     if through.size == 0:
@@ -414,8 +412,8 @@ class _Run:
         # (closed-form polyhedral support, as in the compiled loop: a support value from a solver
         # is a solve, and curved sets keep their own force-closure check at CLOSURE_CHECK_AFTER)
         self._by_origin = solver is None and grasp.is_polyhedral
-        # (the set whose support points build the starting simplex and the polytope while the
-        # origin is a vertex: for L-infinity and weighted sets, the one-contact subset)
+        # (the set whose support points build the starting simplex: for L-infinity and weighted
+        # sets, the one-contact subset)
         subset = oracle.one_contact_subset() if isinstance(oracle, SupportOracle) else None
         self.seed_oracle: Oracle = subset if subset is not None and self._by_origin else oracle
 
@@ -435,7 +433,7 @@ class _Run:
             b.iterations = it
             nearest = poly.nearest()
             b.bound_below(poly.direction(nearest)[1])  # (every plane from its vertices: certified)
-            through_origin = origin_facet(poly, self.seed_oracle) if self._by_origin else None
+            through_origin = origin_facet(poly, self.oracle) if self._by_origin else None
             f = nearest if through_origin is None else through_origin
             u = poly.direction(f)[0]
             point = self.oracle.support_point(u)
@@ -444,8 +442,9 @@ class _Run:
                 return self._zero(b.direction, "not_force_closure", reason=SEPARATED, poly=poly)
             if b.lower > 0 and b.upper - b.lower <= self.tol * b.upper:
                 return self._result("optimal", poly)
-            y = self._new_vertex(poly, f, u, point, through_origin is not None)
-            if y is None:  # the facet supports W to rounding: nothing more to learn along u
+            y = point * self.metric
+            if poly.beyond(f, y) <= NOISE_RTOL * max(poly.scale, 1.0):
+                # the facet supports W to rounding: nothing more to learn along u
                 return self._result("optimal", poly)
             undecided = float(poly.offsets[nearest]) <= self.tau  # (the nearest facet, scaled)
             if it == CLOSURE_CHECK_AFTER and undecided and not self.grasp.is_polyhedral:
@@ -469,20 +468,6 @@ class _Run:
             if time.perf_counter() > deadline:
                 return self._result("time_limit", poly)
         return self._result("max_iterations", poly)
-
-    def _new_vertex(
-        self, poly: InnerPolytope, f: int, u: FloatArray, point: FloatArray, origin_phase: bool
-    ) -> FloatArray | None:
-        """The scaled point to add beyond facet ``f`` (normal ``u``; ``point`` is W's support
-        point): while the origin is a vertex, the seed set's support point if it lies beyond the
-        facet, else W's; ``None`` when neither does by more than the method's resolution."""
-        noise = NOISE_RTOL * max(poly.scale, 1.0)
-        if origin_phase and self.seed_oracle is not self.oracle:
-            y = self.seed_oracle.support_point(u) * self.metric
-            if poly.beyond(f, y) > noise:
-                return y
-        y = point * self.metric
-        return y if poly.beyond(f, y) > noise else None
 
     def _separating_direction(self, deadline: float) -> tuple[FloatArray, float, str] | None:
         """``(u, h(u), how)`` with ``h(u) <= tau`` certified by the cone's own support function,
