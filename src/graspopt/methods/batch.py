@@ -81,9 +81,12 @@ def failed_result(norm: str | ForceSet, method: str, message: str) -> QualityRes
 SERIAL_CHUNK = 1024
 """Grasps per call of the compiled loop in-process (bounds the arrays, paces the progress bar)."""
 
-CHUNKS_PER_WORKER = 4
+CHUNKS_PER_WORKER = 8
 """Calls of the compiled loop per worker process or Dask worker (load balance against the cost of
-sending each one)."""
+sending each one). The parent shares the cores with the workers, stacking jobs and building
+results, so one worker falls behind and runs the last job alone: at 4 per worker (2,500 grasps a
+job on 20,000 at 4 x 8) two processes made 1.67x the in-process rate, at 8 per worker 1.73-1.80x,
+at 16 1.75-1.77x."""
 
 
 def _compiled_loop_asked(method: str, options: dict[str, Any]) -> bool:
