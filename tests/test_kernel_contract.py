@@ -3,10 +3,13 @@ constants, refuse the same bad arrays, and do the same thing on degenerate input
 
 from __future__ import annotations
 
+from concurrent.futures import ThreadPoolExecutor
+
 import numpy as np
 import pytest
 
 import graspopt
+from graspopt.examples import random_grasp
 from graspopt.methods import polytope_step
 from graspopt.methods.polytope import InnerPolytope
 from graspopt.methods.polytope_step import KERNELS, checked_step, step_numpy
@@ -222,3 +225,37 @@ def test_the_compiled_wrenches_refuse_inconsistent_arrays() -> None:
         bad[position] = wrong
         with pytest.raises(ValueError, match="wrenches"):
             compiled.wrenches(*bad)
+
+
+def _mixed_grasps() -> list[graspopt.Grasp]:
+    """Planar and spatial grasps in turn, small and large: consecutive calls of the compiled loop
+    change the dimension and grow the polytope."""
+    rng = np.random.default_rng(31)
+    return [
+        random_grasp(rng, n, dim, 0.5, edges)
+        for n, dim, edges in [(4, 3, 8), (3, 2, 1), (12, 3, 16), (5, 2, 1), (4, 3, 8), (6, 3, 4)]
+        * 3
+    ]
+
+
+def test_one_call_after_another_reuses_the_workspace_across_dimensions() -> None:
+    """solve() keeps the workspace of its last call for the next one (a one-grasp call then skips
+    allocating and growing it): calls that change the dimension (3, 6) and the size in turn give
+    what one batch per shape gives, bit for bit."""
+    grasps = _mixed_grasps()
+    one_by_one = [graspopt.quality(g, "linf", kernel="compiled") for g in grasps]
+    batch = graspopt.quality_many(grasps, "linf")
+    assert all(r.details["loop"] == "compiled" for r in one_by_one)
+    assert [(r.lower, r.upper, r.status) for r in one_by_one] == [
+        (r.lower, r.upper, r.status) for r in batch
+    ]
+
+
+def test_threads_calling_the_compiled_loop_at_once_get_the_serial_answers() -> None:
+    """The kept workspace goes to one call at a time (it is taken and given back under the GIL);
+    threads running the loop at once each get the serial answers."""
+    grasps = _mixed_grasps() * 4
+    serial = [graspopt.quality(g, "linf").value for g in grasps]
+    with ThreadPoolExecutor(max_workers=4) as pool:
+        threaded = list(pool.map(lambda g: graspopt.quality(g, "linf").value, grasps))
+    assert threaded == serial

@@ -859,10 +859,10 @@ static ALWAYS_INLINE Py_ssize_t best_generator(const Py_ssize_t p, const WrenchS
 }
 
 /* A support point w*(u) of the set in `point` (unless NULL), and h(u) = u.w* (0 without `point`);
- * and, when `one` is not NULL, the
- * support point of the one-contact subset W1 = conv(0, b_i w_ij) (b_i the weighted set's limits, else
- * 1): b_k w_kj for the largest b_i (w_ij.u), the first on ties, or 0 when none is positive (for L1
- * that is w*(u) itself; graspopt.core.support_function.SupportOracle.one_contact_subset). */
+ * and in `one` (unless NULL) the support point of the one-contact subset W1 = conv(0, b_i w_ij),
+ * b_i the weighted set's limits or 1: b_k w_kj for the largest b_i (w_ij.u), the first on ties, or
+ * 0 when none is positive (for L1, w*(u) itself; graspopt.core.support_function.SupportOracle.
+ * one_contact_subset). */
 static ALWAYS_INLINE double support_point_impl(const Py_ssize_t p, const WrenchSet *S,
                                                const double *u, double *point, double *one) {
     Py_ssize_t m = S->m, best_row = 0;
@@ -1181,7 +1181,7 @@ static Py_ssize_t heap_nearest(Heap *H, const Poly *P) {
 /* Push the live rows from `from` on whose distance is at most `limit`. The loop's limit is upper
  * (the least support value asked, with a margin for rounding): the nearest facet is never farther
  * than Q <= upper, so a row beyond upper is never the nearest while the loop runs (upper only
- * falls), and most rows a step makes are (the heap then holds about a third of them). */
+ * falls), and most rows a step makes are (at 4 x 8 L-infinity the heap gets 40 % of them). */
 static int heap_fill(Heap *H, const Poly *P, Py_ssize_t from, double limit) {
     for (Py_ssize_t f = from; f < P->n_slots; f++)
         if (isfinite(P->offsets[f]) && P->distances[f] <= limit && !heap_push(H, P->distances[f], f))
@@ -1218,7 +1218,12 @@ typedef struct {
 } Workspace;
 
 static int workspace_ready(Workspace *ws, Py_ssize_t p, const Settings *cfg) {
-    if (ws->allocated) return 1;
+    if (ws->allocated && ws->P.p == p) return 1;
+    if (ws->allocated) { /* (a kept workspace of another dimension: the step's scratch is per p too) */
+        poly_free(&ws->P);
+        scratch_free(&ws->scratch);
+        ws->allocated = 0;
+    }
     Py_ssize_t rows = cfg->initial_rows > 4 * (p + 1) ? cfg->initial_rows : 4 * (p + 1);
     Py_ssize_t vrows = rows / 8 > 2 * (p + 1) ? rows / 8 : 2 * (p + 1);
     if (poly_alloc(&ws->P, p, rows, vrows)) return ws->allocated = 1;
@@ -1435,6 +1440,14 @@ static void solve_one(const WrenchSet *S, const double *metric, double tau, cons
     workspace_reset(ws);
 }
 
+/* The workspace a call of solve() leaves, for the next call: taken and given back while the GIL
+ * is held, so one call at a time has it (a concurrent one makes its own). A one-grasp call then
+ * starts from the arrays the last one grew instead of allocating and growing them again (at
+ * 4 x 8 L-infinity about 50 us of a 200 us call). Kept only up to KEPT_ROWS facet rows. */
+static Workspace kept_workspace;
+static int workspace_kept = 0;
+#define KEPT_ROWS 65536
+
 static PyObject *py_solve(PyObject *self, PyObject *args) {
     PyObject *wo, *lo, *mo, *to, *so, *lowo, *upo, *dio, *ito, *vo, *fo, *seco, *slo, *suo;
     Py_ssize_t n, m, max_iterations, retries, initial_rows;
@@ -1471,12 +1484,13 @@ static PyObject *py_solve(PyObject *self, PyObject *args) {
     }
     Settings cfg = {tol, time_limit, rank_rtol, visible_rtol, noise_rtol, retry_factor,
                     max_iterations, retries, initial_rows};
-    Workspace ws = {0};
     double *columns = malloc(sizeof(double) * (size_t)(n * m * p));
     if (!columns) {
         PyErr_NoMemory();
         goto done;
     }
+    Workspace ws = {0};
+    if (workspace_kept) ws = kept_workspace, workspace_kept = 0;
     Py_BEGIN_ALLOW_THREADS
     for (Py_ssize_t g = 0; g < G; g++) {
         WrenchSet S = {n, m, p, (const double *)wb.buf + g * n * m * p, kind,
@@ -1495,8 +1509,9 @@ static PyObject *py_solve(PyObject *self, PyObject *args) {
         ((double *)slb.buf)[g] = out.scaled_lower;
         ((double *)sub.buf)[g] = out.scaled_upper;
     }
-    workspace_free(&ws);
     Py_END_ALLOW_THREADS
+    if (!workspace_kept && ws.allocated && ws.P.capacity <= KEPT_ROWS) kept_workspace = ws, workspace_kept = 1;
+    else workspace_free(&ws);
     free(columns);
     Py_INCREF(Py_None);
     result = Py_None;
