@@ -107,14 +107,14 @@ def throughput(count: int) -> list[tuple[object, ...]]:
     grasps = [sphere_grasp(4, 8, seed) for seed in range(count)]
     graspopt.quality_many(grasps[:2000], "l1", processes=2)  # start the pool (reused after)
     rows = []
-    rates = {}
-    for label, processes in (("in-process", None), ("2 processes", 2)):
-        seconds = []
-        for _ in range(3):
+    runs = {"in-process": None, "2 processes": 2}
+    seconds: dict[str, list[float]] = {label: [] for label in runs}
+    for _ in range(5):  # (the two in turn, so that a slow spell of the shared machine hits both)
+        for label, processes in runs.items():
             start = time.perf_counter()
             graspopt.quality_many(grasps, "l1", processes=processes)
-            seconds.append(time.perf_counter() - start)
-        rates[label] = count / statistics.median(seconds)
+            seconds[label].append(time.perf_counter() - start)
+    rates = {label: count / statistics.median(times) for label, times in seconds.items()}
     for label, rate in rates.items():
         rows.append((label, f"{count:,}", f"{rate:,.0f}", f"{rate / rates['in-process']:.2f}×"))
     return rows

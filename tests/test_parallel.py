@@ -12,6 +12,7 @@ import pytest
 import graspopt
 from graspopt import examples, parallel
 from graspopt.errors import InvalidGraspError, MissingDependencyError, ParallelError
+from graspopt.methods.compiled import job_members
 from graspopt.parallel import (
     SERIAL_BELOW,
     chunked,
@@ -197,3 +198,18 @@ def test_unreachable_scheduler(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setattr(parallel, "CONNECT_TIMEOUT", 1.0)
     with pytest.raises(ParallelError, match="cannot connect"):
         parallel_map(abs, [1, 2], client="tcp://127.0.0.1:9")
+
+
+def test_compiled_jobs_on_a_pool_shrink_towards_the_end() -> None:
+    """On several workers each compiled-loop job takes 1 / (2 workers) of its shape's grasps still
+    left (at least the minimum), so the workers finish about together; every grasp is in exactly
+    one job, with grasps of its own shape; in-process, jobs of the fixed chunk."""
+    grasps = [examples.sphere_tetrahedron()] * 700 + [examples.paper_triangle()] * 300
+    jobs = job_members(grasps, 64, workers=2)
+    assert sorted(k for job in jobs for k in job) == list(range(1000))
+    for job in jobs:
+        assert len({grasps[k].wrench_shape for k in job}) == 1
+    spatial = [len(job) for job in jobs if grasps[job[0]].wrench_dim == 6]
+    assert spatial == sorted(spatial, reverse=True) and spatial[0] == 175 and spatial[-1] >= 1
+    assert all(size >= 64 for size in spatial[:-1])
+    assert [len(job) for job in job_members(grasps, 256)] == [256, 256, 188, 256, 44]

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import time
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
@@ -81,12 +82,9 @@ def failed_result(norm: str | ForceSet, method: str, message: str) -> QualityRes
 SERIAL_CHUNK = 1024
 """Grasps per call of the compiled loop in-process (bounds the arrays, paces the progress bar)."""
 
-CHUNKS_PER_WORKER = 8
-"""Calls of the compiled loop per worker process or Dask worker (load balance against the cost of
-sending each one). The parent shares the cores with the workers, stacking jobs and building
-results, so one worker falls behind and runs the last job alone: at 4 per worker (2,500 grasps a
-job on 20,000 at 4 x 8) two processes made 1.67x the in-process rate, at 8 per worker 1.73-1.80x,
-at 16 1.75-1.77x."""
+POOL_CHUNK = 64
+"""The smallest job of the compiled loop on a process pool or Dask (their jobs are guided: see
+:func:`~.compiled.job_members`)."""
 
 
 def _compiled_loop_asked(method: str, options: dict[str, Any]) -> bool:
@@ -113,11 +111,11 @@ def _compiled_batch(
         options.get("max_iterations", MAX_ITERATIONS),
         options.get("time_limit", TIME_LIMIT),
     )
-    workers = 1 if client is None and not processes else max(1, processes or 2)
-    chunk = (
-        SERIAL_CHUNK if workers == 1 else max(64, -(-len(grasps) // (CHUNKS_PER_WORKER * workers)))
-    )
-    members = job_members(grasps, chunk)
+    if client is None and not processes:
+        workers = 1
+    else:
+        workers = (os.cpu_count() or 1) if processes == -1 else max(1, processes or 2)
+    members = job_members(grasps, SERIAL_CHUNK if workers == 1 else POOL_CHUNK, workers)
     chosen = [[grasps[k] for k in job] for job in members]
     outcomes = parallel_imap(  # (each job is stacked as it is sent; its results are built here
         run_stack_job,  # while the next ones run)

@@ -215,17 +215,28 @@ def run_stack_job(job: StackJob) -> Outcomes:
     return out
 
 
-def job_members(grasps: Sequence[Grasp], chunk: int) -> list[list[int]]:
+def job_members(grasps: Sequence[Grasp], chunk: int, workers: int = 1) -> list[list[int]]:
     """The grasps of each compiled-loop job, as indices into ``grasps``: grouped by shape
-    (contacts, dimension, contact model, generators), at most ``chunk`` a job."""
+    (contacts, dimension, contact model, generators); for one worker, ``chunk`` grasps a job.
+
+    For several workers the jobs are guided: each takes ``1 / (2 workers)`` of its group's grasps
+    still left, at least ``chunk``, so they shrink towards the end and the workers finish about
+    together (the parent shares the cores with them and slows one down; with equal jobs that one
+    ran the last job alone: at 4 x 8 on 20,000 grasps, two processes made 1.56-1.65x the
+    in-process rate with eight equal jobs per worker, 1.71-1.83x guided).
+    """
     groups: dict[tuple[int, int, str, int], list[int]] = {}
     for k, g in enumerate(grasps):
         groups.setdefault(g.wrench_shape, []).append(k)
-    return [
-        members[begin : begin + chunk]
-        for members in groups.values()
-        for begin in range(0, len(members), chunk)
-    ]
+    jobs = []
+    for members in groups.values():
+        begin = 0
+        while begin < len(members):
+            left = len(members) - begin
+            size = chunk if workers == 1 else max(chunk, -(-left // (2 * workers)))
+            jobs.append(members[begin : begin + size])
+            begin += size
+    return jobs
 
 
 def stack_job(grasps: Sequence[Grasp], force_set: ForceSet, settings: LoopSettings) -> StackJob:
