@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
@@ -22,7 +24,14 @@ from graspopt.examples import random_grasp, sphere_tetrahedron
 from graspopt.methods import exact
 from graspopt.methods.polytope_step import KERNELS
 from suites import accuracy_suite
-from tolerances import CLOSED_FORM, EXACT_VS_HULL, INVARIANCE, ORDERING, solver_tolerance
+from tolerances import (
+    CLOSED_FORM,
+    CONE_BRACKET,
+    EXACT_VS_HULL,
+    INVARIANCE,
+    ORDERING,
+    solver_tolerance,
+)
 
 SUITE_SIZE = 1000
 BORDERLINE = 10.0
@@ -334,3 +343,28 @@ def test_quality_many_matches_one_by_one() -> None:
     assert batch.throughput > 0 and batch.seconds > 0
     pooled = quality_many(grasps, "linf", processes=2)
     assert [r.value for r in pooled] == [r.value for r in batch]
+
+
+@pytest.mark.parametrize("scale", [1e300, 1e200, 1e-200, 1e-310])
+def test_weighted_limits_far_from_one_scale_q_in_every_method(scale: float) -> None:
+    """W, and so Q, scales with the limits: limits of 1e300 or 1e-310 give the Q of limits of 1
+    times that, from both loops, the hull, a batch and exact cones, without a warning (the sets
+    are solved at the scale of 1: their squares overflowed or underflowed, giving "degenerate",
+    inf or a raw scipy error)."""
+    g = random_grasp(np.random.default_rng(2), 4, edges=6, mu=0.6)
+    unit, far = Weighted([1.0, 2.0, 0.5, 1.0]), Weighted(np.array([1.0, 2.0, 0.5, 1.0]) * scale)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        runs = {
+            "compiled": lambda fs: quality(g, fs),
+            "numpy": lambda fs: quality(g, fs, kernel="numpy"),
+            "hull": lambda fs: quality(g, fs, method="hull"),
+            "batch": lambda fs: quality_many([g, g], fs)[1],
+            "cone": lambda fs: quality(g.replace(cone="exact"), fs),
+        }
+        for name, run in runs.items():
+            reference, result = run(unit), run(far)
+            assert result.status == reference.status == "optimal", name
+            rtol = 2 * CONE_BRACKET if name == "cone" else EXACT_VS_HULL.rtol
+            assert result.value == pytest.approx(reference.value * scale, rel=rtol), name
+            assert result.lower <= result.value <= result.upper, name

@@ -20,6 +20,7 @@ This gives the closed forms
 
 from __future__ import annotations
 
+import math
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 
@@ -58,6 +59,14 @@ class ForceSet(ABC):
     def contact_limits(self, n: int) -> FloatArray | None:
         """Per-contact limits if the set is a box :math:`0 \\le g_i \\le b_i`, else ``None``."""
         return None
+
+    def reach(self, wrenches: FloatArray) -> FloatArray:
+        """Each contact's wrenches (shape (..., n, m, p)) times its force limit for a box set, the
+        wrenches themselves otherwise: how far W reaches along each coordinate, which is what the
+        methods take their scaling metric from (a weighted set with limits of 1e200 is then as
+        well scaled as one of 1)."""
+        limits = self.contact_limits(wrenches.shape[-3])
+        return wrenches if limits is None else wrenches * limits[:, None, None]
 
     def __str__(self) -> str:
         return self.name
@@ -124,6 +133,17 @@ class Weighted(ForceSet):
 
     def polyhedron(self, n: int) -> tuple[FloatArray, FloatArray]:
         return np.eye(n), self._limits(n)
+
+    def normalized(self) -> tuple[Weighted, float]:
+        """The set with its limits divided by the power of two nearest their largest, and that
+        power. W, and so Q, scales with the limits, and by a power of two without rounding: the
+        methods solve the normalized set and multiply back, so that limits of 1e200 or 1e-200 are
+        solved at the scale of 1 (their squares would overflow or underflow)."""
+        top = max(self.limits)
+        if top == 0:
+            return self, 1.0
+        factor = math.ldexp(1.0, math.frexp(top)[1] - 1)
+        return Weighted(np.asarray(self.limits) / factor), factor
 
     def maximizer(self, scores: FloatArray) -> FloatArray:
         return (scores > 0) * self._limits(scores.shape[-1])

@@ -57,7 +57,9 @@ class SupportOracle:
     stacked_basis: FloatArray = field(init=False)  # (p, n k): the B_i side by side
     sample_wrenches: FloatArray | None = None
     """Wrenches that show the set's extent in each coordinate (the generators, or an inscribed
-    pyramid's for exact cones): what the exact method's scaling and tolerances are taken from."""
+    pyramid's for exact cones, each contact's times its force limit for a box set:
+    :meth:`~graspopt.core.forcesets.ForceSet.reach`): what the exact method's scaling and
+    tolerances are taken from."""
 
     def __post_init__(self) -> None:
         n, p, k = self.basis.shape
@@ -86,7 +88,8 @@ class SupportOracle:
         torsion = grasp.torsion if grasp.torsion is not None else np.zeros(grasp.n_contacts)
         pyramid = np.einsum("ipk,ikm->imp", basis, grasp.local_generators)
         wrenches = pyramid if grasp.is_polyhedral else None
-        return cls(basis, grasp.mu, torsion, fs, wrenches, pyramid.reshape(-1, basis.shape[1]))
+        sample = fs.reach(pyramid).reshape(-1, basis.shape[1])
+        return cls(basis, grasp.mu, torsion, fs, wrenches, sample)
 
     @property
     def wrench_dim(self) -> int:

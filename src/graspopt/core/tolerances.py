@@ -31,10 +31,17 @@ def wrench_parts(p: int) -> tuple[slice, slice]:
 def part_scales(wrenches: FloatArray) -> tuple[float, float]:
     """The largest force-part and torque-part norms among the rows of ``wrenches`` (K, p)."""
     force, torque = wrench_parts(wrenches.shape[1])
-    return (
-        float(np.max(np.linalg.norm(wrenches[:, force], axis=1), initial=0.0)),
-        float(np.max(np.linalg.norm(wrenches[:, torque], axis=1), initial=0.0)),
-    )
+    return largest_norm(wrenches[:, force]), largest_norm(wrenches[:, torque])
+
+
+def largest_norm(rows: FloatArray) -> float:
+    """The largest Euclidean norm among ``rows`` (K, k), with the rows divided by their largest
+    entry first, so that their squares neither overflow nor underflow (wrenches of 1e200 or
+    1e-200 have their true size)."""
+    top = float(np.max(np.abs(rows), initial=0.0))
+    if not (0.0 < top < np.inf):
+        return top
+    return top * float(np.max(np.linalg.norm(rows / top, axis=1)))
 
 
 def scaling_metric(wrenches: FloatArray) -> FloatArray:
@@ -47,6 +54,6 @@ def scaling_metric(wrenches: FloatArray) -> FloatArray:
     force, torque = wrench_parts(wrenches.shape[1])
     metric = np.ones(wrenches.shape[1])
     for part, size in zip((force, torque), part_scales(wrenches), strict=True):
-        if size > 0:
+        if size > 0 and 1.0 / size < np.inf:  # (a subnormal part keeps scale 1, as a zero one)
             metric[part] = 1.0 / size
     return metric

@@ -732,19 +732,24 @@ static void contact_wrenches(Py_ssize_t d, int contact, Py_ssize_t edges, const 
 }
 
 /* The scaling metric of one grasp's wrenches (rows, p): 1 / the largest force-part and
- * torque-part norms, 1 for a part that is zero (graspopt.core.tolerances.scaling_metric). */
+ * torque-part norms, 1 for a part that is zero or subnormal (graspopt.core.tolerances.scaling_metric).
+ * Each part's largest |entry| is divided out before the squares, which then neither overflow nor
+ * underflow (wrenches of 1e200 or 1e-200 have their true size). */
 static void wrench_metric(const double *W, Py_ssize_t rows, Py_ssize_t p, double *metric) {
     Py_ssize_t split = p == 3 ? 2 : p / 2;
-    double top[2] = {0.0, 0.0};
-    for (Py_ssize_t i = 0; i < rows; i++)
-        for (int part = 0; part < 2; part++) {
-            double v = 0.0;
-            for (Py_ssize_t k = part ? split : 0; k < (part ? p : split); k++) v += W[i * p + k] * W[i * p + k];
-            if (v > top[part]) top[part] = v;
-        }
     for (int part = 0; part < 2; part++) {
-        double size = sqrt(top[part]);
-        for (Py_ssize_t k = part ? split : 0; k < (part ? p : split); k++) metric[k] = size > 0 ? 1.0 / size : 1.0;
+        Py_ssize_t from = part ? split : 0, to = part ? p : split;
+        double top = 0.0, most = 0.0;
+        for (Py_ssize_t i = 0; i < rows; i++)
+            for (Py_ssize_t k = from; k < to; k++) top = fmax(top, fabs(W[i * p + k]));
+        if (top > 0 && isfinite(top))
+            for (Py_ssize_t i = 0; i < rows; i++) {
+                double v = 0.0;
+                for (Py_ssize_t k = from; k < to; k++) v += (W[i * p + k] / top) * (W[i * p + k] / top);
+                if (v > most) most = v;
+            }
+        double size = top > 0 && isfinite(top) ? top * sqrt(most) : top, scale = 1.0 / size;
+        for (Py_ssize_t k = from; k < to; k++) metric[k] = size > 0 && isfinite(scale) ? scale : 1.0;
     }
 }
 

@@ -15,7 +15,7 @@ from ..errors import GraspOptError, InvalidGraspError
 from ..parallel import parallel_imap, parallel_map
 from ..programs.nearest_wrench import normal_force_rows
 from .compiled import LoopSettings, handles, job_members, results_of, run_stack_job, stack_job
-from .evaluation import DEFAULT_METHOD, check_method_options, quality
+from .evaluation import DEFAULT_METHOD, check_method_options, normalized, quality
 from .exact import MAX_ITERATIONS, TIME_LIMIT
 from .polytope_step import DEFAULT_KERNEL
 from .result import QualityResult
@@ -117,9 +117,10 @@ def _compiled_batch(
         workers = (os.cpu_count() or 1) if processes == -1 else max(1, processes or 2)
     members = job_members(grasps, SERIAL_CHUNK if workers == 1 else POOL_CHUNK, workers)
     chosen = [[grasps[k] for k in job] for job in members]
+    solved, factor = normalized(force_set)
     outcomes = parallel_imap(  # (each job is stacked as it is sent; its results are built here
         run_stack_job,  # while the next ones run)
-        (stack_job(job, force_set, settings) for job in chosen),
+        (stack_job(job, solved, settings) for job in chosen),
         client=client,
         processes=processes,
         chunksize=1,
@@ -129,8 +130,8 @@ def _compiled_batch(
     )
     results: list[QualityResult | None] = [None] * len(grasps)
     for indices, job, out in zip(members, chosen, outcomes, strict=True):
-        for k, r in zip(indices, results_of(job, force_set, out, settings, start), strict=True):
-            results[k] = r
+        for k, r in zip(indices, results_of(job, solved, out, settings, start), strict=True):
+            results[k] = r if factor == 1.0 else r.scaled(factor)
     return [r for r in results if r is not None]
 
 

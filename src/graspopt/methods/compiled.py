@@ -75,12 +75,17 @@ def batch_metric(wrenches: FloatArray) -> FloatArray:
     """The scaling metric of each grasp of a stack (G, n, m, p), as
     :func:`~graspopt.core.tolerances.scaling_metric` gives it for one grasp."""
     G, _, _, p = wrenches.shape
-    squares = np.square(wrenches.reshape(G, -1, p))
+    rows = wrenches.reshape(G, -1, p)
     metric = np.ones((G, p))
     for part in wrench_parts(p):
-        size = np.sqrt(squares[..., part].sum(axis=2).max(axis=1))
-        positive = size > 0
-        metric[positive, part] = 1.0 / size[positive, None]
+        block = rows[..., part]
+        top = np.abs(block).max(axis=(1, 2))  # (divided out first, as largest_norm does)
+        unit = block / np.where(top > 0, top, 1.0)[:, None, None]
+        size = top * np.sqrt(np.square(unit).sum(axis=2).max(axis=1))
+        with np.errstate(divide="ignore"):
+            scale = 1.0 / size
+        kept = (size > 0) & (scale < np.inf)
+        metric[kept, part] = scale[kept, None]
     return metric
 
 
@@ -180,6 +185,8 @@ def run_stack_job(job: StackJob) -> Outcomes:
     """Primitive wrenches, scales and the compiled loop for every grasp of ``job.stack``."""
     assert compiled_module is not None
     wrenches, metric = stack_wrenches(job.stack)
+    if job.limits is not None:  # (scaled as the set reaches: ForceSet.reach)
+        metric = batch_metric(wrenches * job.limits[:, None, None])
     G, n, m, p = wrenches.shape
     tau = np.full(G, FORCE_CLOSURE_RTOL)  # (the force-closure tolerance, in scaled coordinates)
     limits = None if job.limits is None else np.ascontiguousarray(np.tile(job.limits, (G, 1)))

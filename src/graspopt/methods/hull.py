@@ -202,7 +202,8 @@ def hull_quality(
     force_set.check(grasp.n_contacts)
     wrenches = primitive_wrenches(grasp)
     flat = wrenches.reshape(-1, wrenches.shape[2])
-    metric = scaling_metric(flat)  # (the Minkowski pruning is done in scaled coordinates too)
+    # (the Minkowski pruning is done in scaled coordinates too)
+    metric = scaling_metric(force_set.reach(wrenches).reshape(flat.shape))
     points = hull_points(force_set, wrenches * metric, int(limit)) / metric
     q, normal, info = nearest_facet(points, metric)
     tau = FORCE_CLOSURE_RTOL  # (on the inradius in the scaled coordinates, as the exact method)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field, fields, replace
 from typing import Any
 
 import numpy as np
@@ -81,6 +81,13 @@ class QualityResult:
         result = cls.__new__(cls)
         result.__dict__.update(fields)
         return result
+
+    def scaled(self, factor: float) -> QualityResult:
+        """The result for the wrench set scaled by ``factor`` > 0 (Q, its bracket and value scale;
+        the direction, the verdict and the scaled coordinates' bounds do not)."""
+        return replace(
+            self, value=self.value * factor, lower=self.lower * factor, upper=self.upper * factor
+        )
 
     def check(self, rtol: float = 1e-9) -> None:
         r"""Raise ``AssertionError`` unless the bracket is ordered and contains the value.
