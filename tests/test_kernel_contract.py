@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 import graspopt
+from graspopt.core.tolerances import METRIC_SIZES
 from graspopt.examples import random_grasp
 from graspopt.methods import polytope_step
 from graspopt.methods.polytope import InnerPolytope
@@ -21,6 +22,7 @@ compiled = pytest.importorskip("graspopt.methods._exact")
 def test_the_compiled_module_exports_the_twins_constants() -> None:
     for name in ("OK", "NOT_SEEN", "TORN", "FULL", "TOO_MANY_VERTICES", "MAX_DIMENSION"):
         assert getattr(compiled, name) == getattr(polytope_step, name), name
+    assert (compiled.METRIC_LOW, compiled.METRIC_HIGH) == METRIC_SIZES
     for name in ("FLAT_RTOL", "ROUNDING", "PLANE_RTOL", "SOLVE_RTOL"):
         assert getattr(compiled, name) == getattr(polytope_step, name), name
 

@@ -44,6 +44,12 @@ def largest_norm(rows: FloatArray) -> float:
     return top * float(np.max(np.linalg.norm(rows / top, axis=1)))
 
 
+METRIC_SIZES = (2.0**-500, 2.0**500)
+"""The range the part sizes of :func:`scaling_metric` are kept in (a part outside it is scaled as if
+it were at the nearer end; one that is zero keeps scale 1): a direction scaled by the metric, or by
+its inverse, then has squares far from overflow and underflow. (The compiled twin clamps the same.)"""
+
+
 def scaling_metric(wrenches: FloatArray) -> FloatArray:
     r"""The diagonal of D that scales force and torque coordinates to unit size, :math:`y = D w`.
 
@@ -53,7 +59,8 @@ def scaling_metric(wrenches: FloatArray) -> FloatArray:
     """
     force, torque = wrench_parts(wrenches.shape[1])
     metric = np.ones(wrenches.shape[1])
+    low, high = METRIC_SIZES
     for part, size in zip((force, torque), part_scales(wrenches), strict=True):
-        if size > 0 and 1.0 / size < np.inf:  # (a subnormal part keeps scale 1, as a zero one)
-            metric[part] = 1.0 / size
+        if size > 0:
+            metric[part] = 1.0 / min(max(size, low), high)
     return metric

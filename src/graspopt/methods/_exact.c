@@ -45,6 +45,8 @@ enum { SET_L1 = 0, SET_LINF = 1, SET_WEIGHTED = 2 };
 #define ROUNDING (2 * 2.220446049250313e-16)
 #define PLANE_RTOL 1e-13
 #define SOLVE_RTOL (64 * 2.220446049250313e-16)
+#define METRIC_LOW 0x1p-500 /* graspopt.core.tolerances.METRIC_SIZES */
+#define METRIC_HIGH 0x1p500
 /* The loop's constants (graspopt.methods.exact / .polytope), passed in so that one place sets them. */
 
 static int key_bits(Py_ssize_t p) { return p > 2 ? (int)(64 / (p - 2)) : 64; }
@@ -732,7 +734,8 @@ static void contact_wrenches(Py_ssize_t d, int contact, Py_ssize_t edges, const 
 }
 
 /* The scaling metric of one grasp's wrenches (rows, p): 1 / the largest force-part and
- * torque-part norms, 1 for a part that is zero or subnormal (graspopt.core.tolerances.scaling_metric).
+ * torque-part norms kept within [METRIC_LOW, METRIC_HIGH], 1 for a part that is zero
+ * (graspopt.core.tolerances.scaling_metric and METRIC_SIZES).
  * Each part's largest |entry| is divided out before the squares, which then neither overflow nor
  * underflow (wrenches of 1e200 or 1e-200 have their true size). */
 static void wrench_metric(const double *W, Py_ssize_t rows, Py_ssize_t p, double *metric) {
@@ -748,8 +751,9 @@ static void wrench_metric(const double *W, Py_ssize_t rows, Py_ssize_t p, double
                 for (Py_ssize_t k = from; k < to; k++) v += (W[i * p + k] / top) * (W[i * p + k] / top);
                 if (v > most) most = v;
             }
-        double size = top > 0 && isfinite(top) ? top * sqrt(most) : top, scale = 1.0 / size;
-        for (Py_ssize_t k = from; k < to; k++) metric[k] = size > 0 && isfinite(scale) ? scale : 1.0;
+        double size = top > 0 && isfinite(top) ? top * sqrt(most) : top;
+        size = size < METRIC_LOW ? METRIC_LOW : size > METRIC_HIGH ? METRIC_HIGH : size;
+        for (Py_ssize_t k = from; k < to; k++) metric[k] = top > 0 ? 1.0 / size : 1.0;
     }
 }
 
@@ -1578,7 +1582,7 @@ PyMODINIT_FUNC PyInit__exact(void) {
         }
     struct { const char *name; double value; } floats[] = {
         {"FLAT_RTOL", FLAT_RTOL}, {"ROUNDING", ROUNDING}, {"PLANE_RTOL", PLANE_RTOL},
-        {"SOLVE_RTOL", SOLVE_RTOL},
+        {"SOLVE_RTOL", SOLVE_RTOL}, {"METRIC_LOW", METRIC_LOW}, {"METRIC_HIGH", METRIC_HIGH},
     };
     for (size_t k = 0; k < sizeof(floats) / sizeof(floats[0]); k++)
         if (PyModule_AddObject(m, floats[k].name, PyFloat_FromDouble(floats[k].value))) {

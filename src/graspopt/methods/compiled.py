@@ -25,7 +25,7 @@ from ..core.arrays import FloatArray, IntArray
 from ..core.contacts import edge_directions, generator_count
 from ..core.forcesets import L1, ForceSet, LInf, Weighted
 from ..core.grasp import Grasp
-from ..core.tolerances import FORCE_CLOSURE_RTOL, RANK_RTOL, wrench_parts
+from ..core.tolerances import FORCE_CLOSURE_RTOL, METRIC_SIZES, RANK_RTOL, wrench_parts
 from ..core.wrench import GraspStack
 from . import exact
 from .polytope import INITIAL_ROWS, VISIBILITY_RETRIES, VISIBILITY_RETRY_FACTOR, VISIBLE_RTOL
@@ -82,10 +82,8 @@ def batch_metric(wrenches: FloatArray) -> FloatArray:
         top = np.abs(block).max(axis=(1, 2))  # (divided out first, as largest_norm does)
         unit = block / np.where(top > 0, top, 1.0)[:, None, None]
         size = top * np.sqrt(np.square(unit).sum(axis=2).max(axis=1))
-        with np.errstate(divide="ignore"):
-            scale = 1.0 / size
-        kept = (size > 0) & (scale < np.inf)
-        metric[kept, part] = scale[kept, None]
+        kept = size > 0
+        metric[kept, part] = 1.0 / np.clip(size[kept, None], *METRIC_SIZES)
     return metric
 
 
