@@ -259,8 +259,8 @@ def test_one_contact_subset_of_l1_is_w_and_other_sets_have_none() -> None:
 
 def test_linf_decides_a_miss_in_few_more_steps_than_l1() -> None:
     """Not force closure: the L-infinity loops start from the simplex of the one-contact subset,
-    which for L-infinity is L1's W, and decide a miss in about 1.5 times L1's steps (5.8 against
-    3.9 on these grasps; from W's own extreme points along the axes, 11.4), with the same
+    which for L-infinity is L1's W, and decide a miss in about 1.5 times L1's steps (5.9 and 6.2
+    against 3.8 on these grasps; from W's own extreme points along the axes, 11.4), with the same
     verdict."""
     rng = np.random.default_rng(5)
     steps: dict[str, list[int]] = {"l1": [], "compiled": [], "numpy": []}

@@ -11,7 +11,7 @@ scheme for grasp quality):
    :meth:`~graspopt.core.support_function.SupportOracle.one_contact_subset`: small points near
    the origin, from which the expansion reaches W's vertices where they are needed, rather than
    W's extreme points along the axes, far from the nearest facet. At 4 × 8 L∞, force-closure
-   grasps end with 18 % fewer facets, and misses are decided in 5.4 steps instead of 12.3.)
+   grasps end with 18 % fewer facets, and misses are decided in 5.5 steps instead of 12.3.)
 2. Take the facet of P nearest the origin, with outward unit normal :math:`u` and distance
    :math:`b` (for a polyhedral W, while the origin is still a vertex of P, the facet through it
    along which W is thinnest instead: :func:`origin_facet`). Since :math:`P \subset W`, the
