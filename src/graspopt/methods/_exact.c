@@ -867,51 +867,46 @@ static ALWAYS_INLINE Py_ssize_t best_generator(const Py_ssize_t p, const WrenchS
     return best;
 }
 
-/* A support point w*(u) of the set in `point` (unless NULL), and h(u) = u.w* (0 without `point`);
- * and in `one` (unless NULL) the support point of the one-contact subset W1 = conv(0, b_i w_ij),
- * b_i the weighted set's limits or 1: b_k w_kj for the largest b_i (w_ij.u), the first on ties, or
- * 0 when none is positive (for L1, w*(u) itself; graspopt.core.support_function.SupportOracle.
+/* A support point w*(u) of the set in `point`, and h(u) = u.w*; or, with `one_contact`, the
+ * support point of the one-contact subset W1 = conv(0, b_i w_ij) instead, b_i the weighted set's
+ * limits or 1: b_k w_kj for the largest b_i (w_ij.u), the first on ties, or 0 when none is
+ * positive (for L1 that is w*(u) itself; graspopt.core.support_function.SupportOracle.
  * one_contact_subset). */
 static ALWAYS_INLINE double support_point_impl(const Py_ssize_t p, const WrenchSet *S,
-                                               const double *u, double *point, double *one) {
+                                               const double *u, double *point, int one_contact) {
     Py_ssize_t m = S->m, best_row = 0;
     double best_value = -INFINITY, best_weight = 1.0;
-    if (point) memset(point, 0, sizeof(double) * p);
+    int single = one_contact || S->kind == SET_L1;
+    memset(point, 0, sizeof(double) * p);
     for (Py_ssize_t i = 0; i < S->n; i++) {
         double top;
         Py_ssize_t j = best_generator(p, S, i, u, &top);
         double limit = S->kind == SET_WEIGHTED ? S->limits[i] : 1.0;
         double value = S->kind == SET_WEIGHTED ? limit * top : top;
         if (value > best_value) best_value = value, best_row = i * m + j, best_weight = limit;
-        if (point && S->kind != SET_L1 && top > 0 && limit != 0.0)
+        if (!single && top > 0 && limit != 0.0)
             for (Py_ssize_t k = 0; k < p; k++) point[k] += limit * S->W[(i * m + j) * p + k];
     }
-    if (one) /* (for L1, w*(u) itself) */
-        for (Py_ssize_t k = 0; k < p; k++) one[k] = best_value > 0 ? best_weight * S->W[best_row * p + k] : 0.0;
-    if (!point) return 0.0;
-    if (S->kind == SET_L1 && best_value > 0)
-        for (Py_ssize_t k = 0; k < p; k++) point[k] = S->W[best_row * p + k];
+    if (single && best_value > 0)
+        for (Py_ssize_t k = 0; k < p; k++) point[k] = best_weight * S->W[best_row * p + k];
     double h = 0.0;
     for (Py_ssize_t k = 0; k < p; k++) h += u[k] * point[k];
     return h;
 }
 
-static double support_point_3(const WrenchSet *S, const double *u, double *point, double *one) {
-    return support_point_impl(3, S, u, point, one);
+static double support_point_3(const WrenchSet *S, const double *u, double *point, int one_contact) {
+    return support_point_impl(3, S, u, point, one_contact);
 }
 
-static double support_point_6(const WrenchSet *S, const double *u, double *point, double *one) {
-    return support_point_impl(6, S, u, point, one);
+static double support_point_6(const WrenchSet *S, const double *u, double *point, int one_contact) {
+    return support_point_impl(6, S, u, point, one_contact);
 }
 
-static double support_point(const WrenchSet *S, const double *u, double *point, double *one) {
-    if (S->p == 6) return support_point_6(S, u, point, one);
-    if (S->p == 3) return support_point_3(S, u, point, one);
-    return support_point_impl(S->p, S, u, point, one);
+static double support_point(const WrenchSet *S, const double *u, double *point, int one_contact) {
+    if (S->p == 6) return support_point_6(S, u, point, one_contact);
+    if (S->p == 3) return support_point_3(S, u, point, one_contact);
+    return support_point_impl(S->p, S, u, point, one_contact);
 }
-
-/* The support point of the one-contact subset W1 (see support_point), in `one`. */
-static void one_contact_point(const WrenchSet *S, const double *u, double *one) { support_point(S, u, NULL, one); }
 
 /* Greedy pivoted Gram-Schmidt over the rows of C (count, p): the indices picked, farthest first
  * from the span of those before (ties: the first); stops below tol. Returns the rank; Q gets the
@@ -991,7 +986,7 @@ static int starting_simplex(const WrenchSet *S, const double *metric, const Sett
     for (Py_ssize_t d = 0; d < count; d++) {
         memset(u, 0, sizeof(double) * p);
         u[d % p] = d < p ? 1.0 : -1.0;
-        one_contact_point(S, u, point);
+        support_point(S, u, point, 1);
         for (Py_ssize_t k = 0; k < p; k++) C[d * p + k] = point[k] * metric[k];
     }
     for (Py_ssize_t round = 0; round <= p; round++) {
@@ -1011,7 +1006,7 @@ static int starting_simplex(const WrenchSet *S, const double *metric, const Sett
         double off = 0.0;
         for (int side = 0; side < 2 && count + 1 < cap; side++) {
             for (Py_ssize_t k = 0; k < p; k++) u[k] = side ? -normal[k] : normal[k];
-            one_contact_point(S, u, point);
+            support_point(S, u, point, 1);
             double d = 0.0;
             for (Py_ssize_t k = 0; k < p; k++) C[count * p + k] = point[k] * metric[k], d += C[count * p + k] * normal_y[k];
             if (fabs(d) > off) off = fabs(d);
@@ -1284,7 +1279,7 @@ static Py_ssize_t origin_facet(const WrenchSet *S, const Poly *P, double *keys) 
             for (Py_ssize_t k = 0; k < p; k++) u[k] = P->normals[f * p + k] * P->metric[k], len += u[k] * u[k];
             len = sqrt(len);
             for (Py_ssize_t k = 0; k < p; k++) u[k] /= len;
-            support_point(S, u, point, NULL);
+            support_point(S, u, point, 0);
             key = 0.0;
             for (Py_ssize_t k = 0; k < p; k++) key += P->normals[f * p + k] * (point[k] * P->metric[k]);
             keys[f] = key;
@@ -1361,7 +1356,7 @@ static void solve_one(const WrenchSet *S, const double *metric, double tau, cons
         len = sqrt(len);
         for (Py_ssize_t k = 0; k < p; k++) u[k] /= len;
         if (distance > out->lower) out->lower = distance;
-        double h = support_point(S, u, point, NULL), stretch = 0.0;
+        double h = support_point(S, u, point, 0), stretch = 0.0;
         if (h < out->upper) {
             out->upper = h;
             memcpy(out->direction, u, sizeof(double) * p);
