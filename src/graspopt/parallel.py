@@ -94,6 +94,11 @@ def default_chunksize(n_items: int, workers: int) -> int:
     return max(1, math.ceil(n_items / (CHUNKS_PER_WORKER * max(1, workers))))
 
 
+def pool_size(processes: int | None) -> int | None:
+    """``processes`` with ``-1`` read as every CPU (``os.cpu_count()``)."""
+    return (os.cpu_count() or 1) if processes == -1 else processes
+
+
 def _check_positive(name: str, value: int | None) -> None:
     if value is None:
         return
@@ -337,8 +342,7 @@ def parallel_imap(
     """
     seq: Iterable[T] = list(items) if count is None else items
     total = len(seq) if isinstance(seq, list) else count
-    if processes == -1:
-        processes = os.cpu_count() or 1
+    processes = pool_size(processes)
     _check_positive("processes", processes)
     _check_positive("chunksize", chunksize)
     if not isinstance(total, int) or isinstance(total, bool) or total < 0:
@@ -361,6 +365,7 @@ __all__ = [
     "default_chunksize",
     "parallel_imap",
     "parallel_map",
+    "pool_size",
     "progress_bar",
     "shared_pool",
     "shutdown_pools",

@@ -60,6 +60,11 @@ class ForceSet(ABC):
         """Per-contact limits if the set is a box :math:`0 \\le g_i \\le b_i`, else ``None``."""
         return None
 
+    def normalized(self) -> tuple[ForceSet, float]:
+        """The set the methods solve and the factor its Q is multiplied by: the set itself and 1,
+        but for a weighted set (:meth:`Weighted.normalized`)."""
+        return self, 1.0
+
     def reach(self, wrenches: FloatArray) -> FloatArray:
         """Each contact's wrenches (shape (..., n, m, p)) times its force limit for a box set, the
         wrenches themselves otherwise: how far W reaches along each coordinate, which is what the

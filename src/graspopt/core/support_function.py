@@ -197,10 +197,9 @@ class SupportOracle:
             return None
         if isinstance(self.force_set, L1):
             return self
-        limits = self.force_set.contact_limits(self.basis.shape[0])
-        if limits is None:
+        if self.force_set.contact_limits(self.basis.shape[0]) is None:
             return None
-        scaled = self.generator_wrenches * limits[:, None, None]
+        scaled = self.force_set.reach(self.generator_wrenches)
         return SupportOracle(self.basis, self.mu, self.torsion, L1(), scaled, self.sample_wrenches)
 
     def span(self) -> FloatArray:

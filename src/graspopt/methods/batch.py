@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import os
 import time
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
@@ -12,10 +11,10 @@ from ..core.arrays import check_option, id_strings
 from ..core.forcesets import ForceSet, as_force_set
 from ..core.grasp import Grasp, as_grasp
 from ..errors import GraspOptError, InvalidGraspError
-from ..parallel import parallel_imap, parallel_map
+from ..parallel import parallel_imap, parallel_map, pool_size
 from ..programs.nearest_wrench import normal_force_rows
 from .compiled import LoopSettings, handles, job_members, results_of, run_stack_job, stack_job
-from .evaluation import DEFAULT_METHOD, check_method_options, normalized, quality
+from .evaluation import DEFAULT_METHOD, check_method_options, quality
 from .exact import MAX_ITERATIONS, TIME_LIMIT
 from .polytope_step import DEFAULT_KERNEL
 from .result import QualityResult
@@ -111,13 +110,10 @@ def _compiled_batch(
         options.get("max_iterations", MAX_ITERATIONS),
         options.get("time_limit", TIME_LIMIT),
     )
-    if client is None and not processes:
-        workers = 1
-    else:
-        workers = (os.cpu_count() or 1) if processes == -1 else max(1, processes or 2)
+    workers = 1 if client is None and not processes else max(1, pool_size(processes) or 2)
     members = job_members(grasps, SERIAL_CHUNK if workers == 1 else POOL_CHUNK, workers)
     chosen = [[grasps[k] for k in job] for job in members]
-    solved, factor = normalized(force_set)
+    solved, factor = force_set.normalized()
     outcomes = parallel_imap(  # (each job is stacked as it is sent; its results are built here
         run_stack_job,  # while the next ones run)
         (stack_job(job, solved, settings) for job in chosen),

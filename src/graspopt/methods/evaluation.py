@@ -8,7 +8,7 @@ from dataclasses import replace
 from typing import Any
 
 from ..core.arrays import check_option
-from ..core.forcesets import ForceSet, LInf, Weighted, as_force_set
+from ..core.forcesets import ForceSet, LInf, as_force_set
 from ..core.grasp import Grasp, as_grasp
 from ..core.tolerances import FORCE_CLOSURE_RTOL
 from ..errors import InvalidGraspError
@@ -94,20 +94,13 @@ def quality(
     g = as_grasp(grasp)
     force_set = as_force_set(norm)
     check_method_options(method, options)
-    solved, factor = normalized(force_set)
+    solved, factor = force_set.normalized()
     result = METHODS[method](g, solved, **options)
     if factor != 1.0:
         result = result.scaled(factor)
     if isinstance(force_set, LInf) and result.status != "error":
         result = _verdict_of_l1(result, g, method, options)
     return signed_result(result, g, force_set) if signed else result
-
-
-def normalized(force_set: ForceSet) -> tuple[ForceSet, float]:
-    """The set the methods solve and the factor its Q is multiplied by: a weighted set's limits
-    brought to the scale of 1 by a power of two (:meth:`~graspopt.Weighted.normalized`), any
-    other set as it is."""
-    return force_set.normalized() if isinstance(force_set, Weighted) else (force_set, 1.0)
 
 
 def _verdict_of_l1(

@@ -416,7 +416,7 @@ class _Run:
         # (the set whose support points build the starting simplex: for L-infinity and weighted
         # sets, the one-contact subset)
         subset = oracle.one_contact_subset() if isinstance(oracle, SupportOracle) else None
-        self.simplex_oracle: Oracle = subset if subset is not None and self._by_origin else oracle
+        self.simplex_oracle: Oracle = oracle if subset is None else subset
 
     def solve(self, max_iterations: int, time_limit: float, kernel: str | None) -> QualityResult:
         simplex, normal = initial_simplex(self.simplex_oracle, self.metric)
