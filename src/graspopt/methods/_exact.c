@@ -1120,9 +1120,17 @@ static int simplex_polytope(Poly *P, const double *simplex) {
     return 1;
 }
 
-/* The nearest live facet, kept in a binary heap of (distance, row) with lazy deletion: a popped row
- * that has died since it was pushed is skipped. Ties go to the lower row, as argmin's first
- * index does in the Python loop. */
+/* The nearest live facet, kept in a radix heap of (distance, row) with lazy deletion: an entry
+ * whose row has died since it was pushed is dropped when it is met. The nearest distance only
+ * grows while the loop runs (P only grows, and so does its inradius), which a radix heap asks:
+ * bucket 0 holds the entries at most `last`, the distance last taken out of a higher bucket, and
+ * bucket b > 0 those above it whose IEEE bits first differ from last's at bit b - 1 (for
+ * non-negative doubles the bits order as the values do, so every entry of bucket b lies below
+ * every entry of bucket b + 1). A push is one append; each entry then moves down a few buckets at
+ * most, instead of the log n sifts of a binary heap a dead top costs (at 12 x 16 L-infinity a step
+ * kills some 90 facets, most of them near the top). Ties go to the lower row, as argmin's first
+ * index does in the Python loop. A rounding that puts a new facet below `last` sends it to bucket
+ * 0, which is searched in full. */
 typedef struct {
     double distance;
     int64_t row;
@@ -1131,55 +1139,99 @@ typedef struct {
 typedef struct {
     Entry *items;
     Py_ssize_t size, room;
+} Bucket;
+
+#define HEAP_BUCKETS 65
+
+typedef struct {
+    Bucket buckets[HEAP_BUCKETS];
+    double last;
 } Heap;
 
-/* (bitwise, not short-circuit: the comparisons of a heap are a coin toss for the branch predictor) */
-static ALWAYS_INLINE int entry_less(Entry a, Entry b) {
-    return (a.distance < b.distance) | ((a.distance == b.distance) & (a.row < b.row));
+static ALWAYS_INLINE uint64_t distance_bits(double x) {
+    uint64_t bits;
+    memcpy(&bits, &x, sizeof(bits));
+    return bits;
 }
 
-static int heap_push(Heap *H, double distance, int64_t row) {
-    if (H->size == H->room) {
-        Py_ssize_t room = H->room ? 2 * H->room : 256;
-        Entry *items = realloc(H->items, sizeof(Entry) * room);
+static ALWAYS_INLINE int bit_length(uint64_t x) {
+#if defined(__GNUC__) || defined(__clang__)
+    return x ? 64 - __builtin_clzll(x) : 0;
+#else
+    int n = 0;
+    for (; x; x >>= 1) n++;
+    return n;
+#endif
+}
+
+static ALWAYS_INLINE int bucket_of(double last, double distance) {
+    return distance > last ? bit_length(distance_bits(distance) ^ distance_bits(last)) : 0;
+}
+
+static ALWAYS_INLINE int bucket_append(Bucket *b, Entry e) {
+    if (b->size == b->room) {
+        Py_ssize_t room = b->room ? 2 * b->room : 64;
+        Entry *items = realloc(b->items, sizeof(Entry) * room);
         if (!items) return 0;
-        H->items = items, H->room = room;
+        b->items = items, b->room = room;
     }
-    Py_ssize_t i = H->size++;
-    Entry e = {distance, row};
-    while (i > 0 && entry_less(e, H->items[(i - 1) / 2])) {
-        H->items[i] = H->items[(i - 1) / 2];
-        i = (i - 1) / 2;
-    }
-    H->items[i] = e;
+    b->items[b->size++] = e;
     return 1;
 }
 
-/* Remove the top: its hole goes down to a leaf along the lesser children, where the last item
- * takes it and rises (bottom-up: one comparison a level on the way down instead of two). */
-static void heap_pop(Heap *H) {
-    Entry last = H->items[--H->size];
-    Py_ssize_t n = H->size, i = 0;
-    if (n == 0) return;
-    for (Py_ssize_t c = 1; c < n; i = c, c = 2 * i + 1) {
-        if (c + 1 < n) c += entry_less(H->items[c + 1], H->items[c]);
-        H->items[i] = H->items[c];
-    }
-    while (i > 0 && entry_less(last, H->items[(i - 1) / 2])) {
-        H->items[i] = H->items[(i - 1) / 2];
-        i = (i - 1) / 2;
-    }
-    H->items[i] = last;
+static ALWAYS_INLINE int entry_less(Entry a, Entry b) {
+    return a.distance < b.distance || (a.distance == b.distance && a.row < b.row);
 }
 
-/* The nearest live row (-1 if none). */
-static Py_ssize_t heap_nearest(Heap *H, const Poly *P) {
-    while (H->size > 0) {
-        Entry top = H->items[0];
-        if (isfinite(P->offsets[top.row]) && P->distances[top.row] == top.distance) return top.row;
-        heap_pop(H);
+static ALWAYS_INLINE int entry_live(Entry e, const Poly *P) {
+    return isfinite(P->offsets[e.row]) && P->distances[e.row] == e.distance;
+}
+
+static void heap_clear(Heap *H) {
+    for (int b = 0; b < HEAP_BUCKETS; b++) H->buckets[b].size = 0;
+    H->last = 0.0;
+}
+
+static void heap_free(Heap *H) {
+    for (int b = 0; b < HEAP_BUCKETS; b++) free(H->buckets[b].items);
+    memset(H, 0, sizeof(*H));
+}
+
+static int heap_push(Heap *H, double distance, int64_t row) {
+    Entry e = {distance, row};
+    return bucket_append(&H->buckets[bucket_of(H->last, distance)], e);
+}
+
+/* Drop the dead entries of a bucket; returns the index of its least live entry (-1 if none). */
+static Py_ssize_t bucket_least(Bucket *b, const Poly *P) {
+    Py_ssize_t kept = 0, best = -1;
+    for (Py_ssize_t i = 0; i < b->size; i++) {
+        Entry e = b->items[i];
+        if (!entry_live(e, P)) continue;
+        if (best < 0 || entry_less(e, b->items[best])) best = kept;
+        b->items[kept++] = e;
     }
-    return -1;
+    b->size = kept;
+    return best;
+}
+
+/* The nearest live row (-1 if none, -2 out of memory). It stays in the heap. */
+static Py_ssize_t heap_nearest(Heap *H, const Poly *P) {
+    for (;;) {
+        Py_ssize_t best = bucket_least(&H->buckets[0], P);
+        if (best >= 0) return H->buckets[0].items[best].row;
+        int b = 1;
+        while (b < HEAP_BUCKETS && H->buckets[b].size == 0) b++;
+        if (b == HEAP_BUCKETS) return -1;
+        Bucket *from = &H->buckets[b];
+        best = bucket_least(from, P);
+        if (best < 0) continue;
+        H->last = from->items[best].distance;
+        for (Py_ssize_t i = 0; i < from->size; i++) /* (each to a lower bucket: b's entries >= last) */
+            if (!bucket_append(&H->buckets[bucket_of(H->last, from->items[i].distance)], from->items[i]))
+                return -2;
+        from->size = 0;
+    }
 }
 
 /* Push the live rows from `from` on whose distance is at most `limit`. The loop's limit is upper
@@ -1198,8 +1250,8 @@ static int heap_fill(Heap *H, const Poly *P, Py_ssize_t from, double limit) {
  * -2 out of memory. */
 static Py_ssize_t nearest_row(Heap *H, const Poly *P, double limit) {
     Py_ssize_t row = heap_nearest(H, P);
-    if (row >= 0 && P->distances[row] <= limit) return row;
-    H->size = 0;
+    if (row == -2 || (row >= 0 && P->distances[row] <= limit)) return row;
+    heap_clear(H);
     if (!heap_fill(H, P, 0, INFINITY)) return -2;
     return heap_nearest(H, P);
 }
@@ -1240,13 +1292,13 @@ static void workspace_reset(Workspace *ws) {
     Poly *P = &ws->P;
     for (Py_ssize_t f = 0; f < P->n_slots; f++) P->offsets[f] = P->distances[f] = INFINITY;
     P->n_slots = 0, P->n_vertices = 0;
-    ws->heap.size = 0;
+    heap_clear(&ws->heap);
 }
 
 static void workspace_free(Workspace *ws) {
     if (ws->allocated) poly_free(&ws->P);
     scratch_free(&ws->scratch);
-    free(ws->heap.items);
+    heap_free(&ws->heap);
     free(ws->origin_keys);
     memset(ws, 0, sizeof(*ws));
 }
@@ -1334,6 +1386,7 @@ static void solve_one(const WrenchSet *S, const double *metric, double tau, cons
     int status = S_MAX_ITERATIONS;
     if (!heap_fill(&heap, &P, 0, INFINITY)) status = S_NO_MEMORY;
     Py_ssize_t nearest = heap_nearest(&heap, &P);
+    if (nearest < 0) status = S_NO_MEMORY, nearest = 0; /* (the simplex's rows are live) */
     int origin_phase = origin_keys_ready(ws, P.capacity, 0, P.n_slots);
     if (!origin_phase) status = S_NO_MEMORY;
     { /* the direction of the first nearest facet, as the Python loop starts with */
@@ -1405,7 +1458,7 @@ static void solve_one(const WrenchSet *S, const double *metric, double tau, cons
                         step = NO_MEMORY;
                         break;
                     }
-                    heap.size = 0;
+                    heap_clear(&heap);
                     first = 0;
                 }
                 if (origin_phase && !origin_keys_ready(ws, P.capacity, first, P.n_slots)) step = NO_MEMORY;
