@@ -368,8 +368,8 @@ static ALWAYS_INLINE int new_planes(const Py_ssize_t p, Step *s, Py_ssize_t h_co
     const double *Y[MAX_DIMENSION];
     for (Py_ssize_t h = 0; h < h_count; h++) {
         int64_t S = s->inner[h], O = s->outer[h];
-        Py_ssize_t t = 0;
-        while (t < p && P->neighbors[O * p + t] != S) t++;
+        Py_ssize_t t = p; /* (the first slot of O back to S, without a branch on where it is) */
+        for (Py_ssize_t k = p - 1; k >= 0; k--) t = P->neighbors[O * p + k] == S ? k : t;
         if (t == p) return TORN;
         s->outer_slot[h] = t;
     }
