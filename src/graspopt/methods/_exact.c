@@ -71,15 +71,18 @@ typedef struct {
     int64_t *facets, *neighbors;
     double *normals, *offsets, *distances, *errors;
     const double *interior, *metric;
+    int zero_dead; /* dead rows' normals are zeroed, as the NumPy twin's arrays keep them */
 } Poly;
 
-/* An entry of the sub-ridge hash table (16 bytes): the key, the step that wrote it, and the
- * sub-ridge it came from (-1 once paired; its new facet is index / (p - 1)). */
+/* An entry of the sub-ridge hash table (8 bytes): the step that wrote it and the sub-ridge it came
+ * from (its new facet is index / (p - 1); PAIRED is set once the second one is met). The key is
+ * the step's keys[index]: the table stays half the size, and in the first cache level. */
 struct TableEntry {
-    uint64_t key;
     uint32_t stamp;
-    int32_t index;
+    uint32_t index;
 };
+
+#define PAIRED 0x80000000u
 
 /* Scratch memory of the steps, kept between them (the whole loop) or made for one (py_step). */
 typedef struct {
@@ -105,6 +108,7 @@ typedef struct {
     int64_t *inner, *outer, *slot, *outer_slot, *ridges;
     double *new_normals, *new_offsets, *new_errors;
     int64_t *partner;
+    uint64_t *keys; /* the sub-ridges' keys */
     Scratch *scratch;
 } Step;
 
@@ -273,14 +277,17 @@ static ALWAYS_INLINE Py_ssize_t find_horizon(const Py_ssize_t p, Step *s) {
     Py_ssize_t h = 0;
     for (Py_ssize_t i = 0; i < s->n_region; i++) {
         int64_t f = s->region[i];
-        const int64_t *vertices = s->P->facets + f * p;
         for (Py_ssize_t j = 0; j < p; j++) { /* (written in any case, kept if g is unseen: no branch) */
             int64_t g = s->P->neighbors[f * p + j];
             s->inner[h] = f, s->slot[h] = j, s->outer[h] = g;
-            int64_t *ridge = s->ridges + h * (p - 1);
-            for (Py_ssize_t k = 0; k < p - 1; k++) ridge[k] = vertices[k + (k >= j)];
             h += s->state[g] != SEEN;
         }
+    }
+    for (Py_ssize_t t = 0; t < h; t++) {
+        const int64_t *vertices = s->P->facets + s->inner[t] * p;
+        int64_t *ridge = s->ridges + t * (p - 1);
+        Py_ssize_t j = s->slot[t];
+        for (Py_ssize_t k = 0; k < p - 1; k++) ridge[k] = vertices[k + (k >= j)];
     }
     return h;
 }
@@ -290,7 +297,7 @@ static ALWAYS_INLINE int alloc_horizon(const Py_ssize_t p, Step *s, Scratch *scr
     if (h > scratch->horizon_room) {
         Py_ssize_t room = 2 * h;
         size_t bytes = sizeof(int64_t) * 4 * room + sizeof(double) * (p + 2) * room +
-                       2 * sizeof(int64_t) * room * (p - 1);
+                       3 * sizeof(int64_t) * room * (p - 1);
         char *block = realloc(scratch->horizon_block, bytes);
         if (!block) return 0;
         scratch->horizon_block = block, scratch->horizon_room = room;
@@ -302,6 +309,7 @@ static ALWAYS_INLINE int alloc_horizon(const Py_ssize_t p, Step *s, Scratch *scr
     s->new_errors = s->new_offsets + room;
     s->partner = (int64_t *)(s->new_errors + room);
     s->ridges = s->partner + room * (p - 1);
+    s->keys = (uint64_t *)(s->ridges + room * (p - 1));
     return 1;
 }
 
@@ -443,7 +451,7 @@ static ALWAYS_INLINE int pair_subridges(const Py_ssize_t p, Step *s, Py_ssize_t 
         const int64_t *ridge = ridge_of(p, s, h);
         /* sub-ridge k lists the ridge's vertices but vertex k, packed first to last: vertex i < k
          * is shifted by bits (m - 2 - i), vertex i > k by bits (m - 1 - i) */
-        uint64_t keys[MAX_DIMENSION], low = 0;
+        uint64_t *keys = s->keys + h * m, low = 0;
         for (Py_ssize_t k = m - 1; k >= 0; k--) {
             keys[k] = low;
             if (k > 0) low |= (uint64_t)ridge[k] << (bits * (m - 1 - k));
@@ -458,14 +466,14 @@ static ALWAYS_INLINE int pair_subridges(const Py_ssize_t p, Step *s, Py_ssize_t 
             Py_ssize_t i = h * m + k;
             size_t slot = (size_t)((key * 0x9e3779b97f4a7c15ULL) >> shift);
             struct TableEntry *e = table + slot;
-            while (e->stamp == stamp && e->key != key) slot = (slot + 1) & mask, e = table + slot;
+            while (e->stamp == stamp && s->keys[e->index & ~PAIRED] != key) slot = (slot + 1) & mask, e = table + slot;
             if (e->stamp != stamp) {
-                e->stamp = stamp, e->key = key, e->index = (int32_t)i;
+                e->stamp = stamp, e->index = (uint32_t)i;
                 continue;
             }
-            if (e->index < 0) return TORN; /* a third facet on one sub-ridge */
+            if (e->index & PAIRED) return TORN; /* a third facet on one sub-ridge */
             Py_ssize_t j = e->index, g = j / m;
-            e->index = -1, matched++;
+            e->index |= PAIRED, matched++;
             s->partner[i] = g, s->partner[j] = h;
             if (dot(p, s->new_normals + h * p, P->vertices + s->ridges[j] * p) - s->new_offsets[h] > eps ||
                 dot(p, s->new_normals + g * p, P->vertices + ridge[k] * p) - s->new_offsets[g] > eps)
@@ -498,7 +506,8 @@ static ALWAYS_INLINE void commit(const Py_ssize_t p, Step *s, Py_ssize_t h_count
         int64_t f = s->region[i];
         P->offsets[f] = INFINITY;
         P->distances[f] = INFINITY;
-        for (Py_ssize_t k = 0; k < p; k++) P->normals[f * p + k] = 0.0;
+        if (P->zero_dead) /* (the whole loop tells dead rows by their offset alone) */
+            for (Py_ssize_t k = 0; k < p; k++) P->normals[f * p + k] = 0.0;
     }
 }
 
@@ -642,7 +651,7 @@ static PyObject *py_step(PyObject *self, PyObject *args) {
         goto done;
     }
     Poly P = {p, capacity, n_slots, vb.shape[0], vb.shape[0], vb.buf, fb.buf, nb.buf, ub.buf, ob.buf,
-              db.buf, eb.buf, ib.buf, mb.buf};
+              db.buf, eb.buf, ib.buf, mb.buf, 1};
     if (!neighbors_in_range(&P)) {
         PyErr_SetString(PyExc_ValueError, "neighbors: a facet index is outside [0, n_slots)");
         goto done;
