@@ -89,6 +89,7 @@ typedef struct {
     Py_ssize_t facet_room, horizon_room;
     double *beyond;
     char *state;
+    uint64_t *seen_bits; /* a bit a row: the seen region's, while a step lists it (else all 0) */
     int64_t *region, *touched;
     char *horizon_block;
     struct TableEntry *table; /* the sub-ridge hash table: an entry is in use when its stamp is current */
@@ -103,6 +104,7 @@ typedef struct {
     double scale;
     double *beyond;
     char *state; /* UNVISITED, SEEN or VISITED (beyond computed, not seen); reset after use */
+    uint64_t *seen_bits;
     int64_t *region, *touched;
     Py_ssize_t n_region, n_touched;
     int64_t *inner, *outer, *slot, *outer_slot, *ridges;
@@ -201,6 +203,16 @@ static ALWAYS_INLINE void sort_indices(int64_t *x, Py_ssize_t count) {
     }
 }
 
+static ALWAYS_INLINE int lowest_bit(uint64_t x) { /* (x != 0) */
+#if defined(__GNUC__) || defined(__clang__)
+    return __builtin_ctzll(x);
+#else
+    int n = 0;
+    for (; !(x & 1); x >>= 1) n++;
+    return n;
+#endif
+}
+
 /* Mark the seen region (state is all UNVISITED on entry; every entry set is listed in touched).
  * From a seed, a breadth-first search through seen facets: only they and their neighbours are
  * measured. A neighbour met before is measured again, to the same value, rather than branched
@@ -225,6 +237,7 @@ static ALWAYS_INLINE Py_ssize_t mark_seen(const Py_ssize_t p, Step *s, Py_ssize_
     s->touched[s->n_touched++] = seed;
     if (s->state[seed] != SEEN) return s->n_region = 0;
     s->region[count++] = seed;
+    s->seen_bits[seed >> 6] |= (uint64_t)1 << (seed & 63);
     int64_t low = seed, high = seed;
     for (Py_ssize_t i = 0; i < count; i++) {
         int64_t f = s->region[i];
@@ -237,23 +250,19 @@ static ALWAYS_INLINE Py_ssize_t mark_seen(const Py_ssize_t p, Step *s, Py_ssize_
             s->state[g] = seen ? SEEN : VISITED;
             s->touched[s->n_touched] = g, s->n_touched += fresh;
             s->region[count] = g, count += fresh & seen;
+            s->seen_bits[g >> 6] |= (uint64_t)(fresh & seen) << (g & 63);
             low = g < low ? g : low, high = g > high ? g : high;
         }
     }
-    if (high - low < 64 * count) { /* (dense: read the marks in order rather than sort) */
+    if (high - low < 4096 * count) { /* (read the seen bits in order rather than sort, and clear them) */
         Py_ssize_t k = 0;
-        int64_t f = low;
-#if defined(__GNUC__) && defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
-        for (; f + 8 <= high + 1; f += 8) { /* eight marks a word: the bytes that are SEEN (1) */
-            uint64_t word;
-            memcpy(&word, s->state + f, 8);
-            for (uint64_t bits = word & 0x0101010101010101ULL; bits; bits &= bits - 1)
-                s->region[k++] = f + (__builtin_ctzll(bits) >> 3);
+        for (int64_t w = low >> 6; w <= high >> 6; w++) {
+            uint64_t bits = s->seen_bits[w];
+            s->seen_bits[w] = 0;
+            for (; bits; bits &= bits - 1) s->region[k++] = 64 * w + lowest_bit(bits);
         }
-#endif
-        for (; f <= high; f++)
-            if (s->state[f] == SEEN) s->region[k++] = f;
     } else {
+        for (Py_ssize_t i = 0; i < count; i++) s->seen_bits[s->region[i] >> 6] = 0;
         sort_indices(s->region, count);
     }
     return s->n_region = count;
@@ -520,11 +529,12 @@ static Py_ssize_t least_distance(const Poly *P, Py_ssize_t rows) {
 
 static void scratch_free(Scratch *scratch) {
     free(scratch->beyond), free(scratch->state), free(scratch->region), free(scratch->touched);
+    free(scratch->seen_bits);
     free(scratch->horizon_block), free(scratch->table);
     memset(scratch, 0, sizeof(*scratch));
 }
 
-/* Room for `rows` facet rows in the per-facet scratch (state stays all UNVISITED). */
+/* Room for `rows` facet rows in the per-facet scratch (state stays all UNVISITED, the seen bits 0). */
 static int scratch_room(Scratch *scratch, Py_ssize_t rows) {
     if (rows <= scratch->facet_room) return 1;
     Py_ssize_t room = 2 * rows, old = scratch->facet_room;
@@ -536,8 +546,12 @@ static int scratch_room(Scratch *scratch, Py_ssize_t rows) {
     if (region) scratch->region = region;
     int64_t *touched = realloc(scratch->touched, sizeof(int64_t) * room);
     if (touched) scratch->touched = touched;
-    if (!beyond || !state || !region || !touched) return 0;
+    size_t words = (size_t)(room + 63) / 64, old_words = (size_t)(old + 63) / 64;
+    uint64_t *seen_bits = realloc(scratch->seen_bits, sizeof(uint64_t) * words);
+    if (seen_bits) scratch->seen_bits = seen_bits;
+    if (!beyond || !state || !region || !touched || !seen_bits) return 0;
     memset(scratch->state + old, UNVISITED, (size_t)(room - old));
+    memset(scratch->seen_bits + old_words, 0, sizeof(uint64_t) * (words - old_words));
     scratch->facet_room = room;
     return 1;
 }
@@ -553,7 +567,7 @@ static ALWAYS_INLINE int poly_step_impl(const Py_ssize_t p, Poly *P, Scratch *sc
     *n_seen = *n_new = 0;
     if (!scratch_room(scratch, P->n_slots + 1)) return NO_MEMORY; /* (+1: mark_seen writes one past) */
     s.beyond = scratch->beyond, s.state = scratch->state;
-    s.region = scratch->region, s.touched = scratch->touched;
+    s.region = scratch->region, s.touched = scratch->touched, s.seen_bits = scratch->seen_bits;
     int status = OK;
     *n_seen = mark_seen(p, &s, seed, eps);
     if (*n_seen == 0) status = NOT_SEEN;
