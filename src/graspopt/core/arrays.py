@@ -72,26 +72,29 @@ def numeric_array(value: object, name: str, *, max_size: int | None = None) -> F
     Traceback (most recent call last):
     graspopt.errors.InvalidGraspError: mu must be a number or an array of numbers, got str 'abc'
     """
-    bad = f"{name} must be a number or an array of numbers, got {_describe(value)}"
+
+    def bad() -> str:  # (the message only when it is needed: a repr is most of a valid call)
+        return f"{name} must be a number or an array of numbers, got {_describe(value)}"
+
     if value is None or isinstance(value, (str, bytes, bool, np.bool_)):
-        raise InvalidGraspError(bad)
+        raise InvalidGraspError(bad())
     try:
         arr = np.asarray(value)
     except (ValueError, TypeError, RecursionError, OverflowError) as exc:
-        raise InvalidGraspError(f"{bad} ({type(exc).__name__}: {exc})") from None
+        raise InvalidGraspError(f"{bad()} ({type(exc).__name__}: {exc})") from None
     if max_size is not None and arr.size > max_size:
         raise InvalidGraspError(f"{name} has {arr.size:,} entries, more than {max_size:,}")
     if arr.dtype.kind in "iuf":
         return np.array(arr, dtype=float)
     if arr.dtype.kind != "O":
-        raise InvalidGraspError(bad)
+        raise InvalidGraspError(bad())
     items = arr.reshape(-1).tolist()
     if not all(isinstance(v, numbers.Real) and not isinstance(v, (bool, np.bool_)) for v in items):
-        raise InvalidGraspError(bad)
+        raise InvalidGraspError(bad())
     try:
         return np.array(arr, dtype=float)
     except (ValueError, TypeError, OverflowError) as exc:
-        raise InvalidGraspError(f"{bad} ({type(exc).__name__}: {exc})") from None
+        raise InvalidGraspError(f"{bad()} ({type(exc).__name__}: {exc})") from None
 
 
 def real_number(
@@ -145,21 +148,18 @@ def whole_number(value: object, name: str, *, minimum: int, maximum: int) -> int
     Traceback (most recent call last):
     graspopt.errors.InvalidGraspError: edges must be a whole number in [1, 100], got 2.5
     """
-    bad = f"{name} must be a whole number in [{minimum}, {maximum:,}], got {_describe(value)}"
+    need = f"{name} must be a whole number in [{minimum}, {maximum:,}]"
     if isinstance(value, (bool, np.bool_)):
-        raise InvalidGraspError(bad)
+        raise InvalidGraspError(f"{need}, got {_describe(value)}")
     if isinstance(value, (numbers.Integral, np.integer)):
         number = int(value)
     elif isinstance(value, (float, np.floating)) and math.isfinite(value) and value == int(value):
         number = int(value)
     else:
-        if isinstance(value, (float, np.floating)):
-            bad = f"{name} must be a whole number in [{minimum}, {maximum:,}], got {value}"
-        raise InvalidGraspError(bad)
+        got = value if isinstance(value, (float, np.floating)) else _describe(value)
+        raise InvalidGraspError(f"{need}, got {got}")
     if not minimum <= number <= maximum:
-        raise InvalidGraspError(
-            f"{name} must be a whole number in [{minimum}, {maximum:,}], got {number:,}"
-        )
+        raise InvalidGraspError(f"{need}, got {number:,}")
     return number
 
 

@@ -96,6 +96,17 @@ class GraspStack:
     @classmethod
     def of(cls, grasps: Sequence[Grasp]) -> GraspStack:
         first = grasps[0]
+        if len(grasps) == 1:  # (views of the grasp's own arrays: a single call's stack)
+            return cls(
+                first.contact,
+                first.edges,
+                (first.points - first.center)[None],
+                first.normals[None],
+                None if first.tangent is None else first.tangents[None],
+                np.asarray(first.mu, dtype=float)[None],
+                None if first.torsion is None else first.torsion[None],
+                np.asarray(first.lam, dtype=float)[None],
+            )
         shape = first.wrench_shape
         if any(g.wrench_shape != shape for g in grasps):
             raise InvalidGraspError("a grasp stack needs grasps of one shape")

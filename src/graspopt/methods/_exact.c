@@ -217,8 +217,9 @@ static ALWAYS_INLINE int lowest_bit(uint64_t x) { /* (x != 0) */
  * From a seed, a breadth-first search through seen facets: only they and their neighbours are
  * measured. A neighbour met before is measured again, to the same value, rather than branched
  * around (whether it was met is a coin toss for the branch predictor: at 12 x 16 L-infinity the
- * search took 6 % less time so); low .. high spans the rows measured. The region is then sorted,
- * as the NumPy kernel lists it. */
+ * search took 6 % less time so); low .. high spans the rows measured. The region is then listed in
+ * row order, as the NumPy kernel lists it: from a bitmap of its rows, set as they are found and
+ * cleared as it is read (a sort only when the rows measured spread over 4096 times as many). */
 static ALWAYS_INLINE Py_ssize_t mark_seen(const Py_ssize_t p, Step *s, Py_ssize_t seed, double eps) {
     const Poly *P = s->P;
     Py_ssize_t count = 0;
@@ -254,7 +255,7 @@ static ALWAYS_INLINE Py_ssize_t mark_seen(const Py_ssize_t p, Step *s, Py_ssize_
             low = g < low ? g : low, high = g > high ? g : high;
         }
     }
-    if (high - low < 4096 * count) { /* (read the seen bits in order rather than sort, and clear them) */
+    if (high - low < 4096 * count) {
         Py_ssize_t k = 0;
         for (int64_t w = low >> 6; w <= high >> 6; w++) {
             uint64_t bits = s->seen_bits[w];

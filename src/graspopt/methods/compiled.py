@@ -104,18 +104,20 @@ class Outcomes:
 
     @classmethod
     def empty(cls, G: int, p: int) -> Outcomes:
-        i64 = np.int64
+        """Zeroed rows for G grasps, as views of three blocks (for one grasp, ten arrays cost
+        a tenth of the call)."""
+        counts, values = np.zeros((4, G), dtype=np.int64), np.zeros((5, G))
         return cls(
-            np.zeros(G, dtype=i64),
-            np.zeros(G),
-            np.zeros(G),
+            counts[0],
+            values[0],
+            values[1],
             np.zeros((G, p)),
-            np.zeros(G, dtype=i64),
-            np.zeros(G, dtype=i64),
-            np.zeros(G, dtype=i64),
-            np.zeros(G),
-            np.zeros(G),
-            np.zeros(G),
+            counts[1],
+            counts[2],
+            counts[3],
+            values[2],
+            values[3],
+            values[4],
         )
 
 
