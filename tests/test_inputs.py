@@ -227,6 +227,7 @@ def test_resist_scales_a_huge_or_tiny_wrench_instead_of_failing() -> None:
             assert np.allclose(r.forces / scale, base.forces, rtol=1e-4, atol=1e-6)
 
 
+@pytest.mark.filterwarnings("error")  # (the typed error only, no numpy overflow warning)
 def test_resist_refuses_forces_that_overflow() -> None:
     with pytest.raises(InvalidGraspError, match="overflow"):
         resist(tetrahedron(mu=1e-3), [1.7e308] * 6, "l1")

@@ -130,6 +130,7 @@ def test_l2_resist_agrees_across_solvers(solver: str) -> None:
         assert np.isclose(r.magnitude, np.sqrt(np.sum(r.forces**2)), rtol=1e-9)
 
 
+@pytest.mark.filterwarnings("error")
 def test_l2_resist_defaults_to_osqp_for_pyramids_and_clarabel_for_cones() -> None:
     g = graspopt.examples.sphere_tetrahedron(mu=0.6)
     w = graspopt.wrench_from([0, 0, -1.0], [0, 0, 0])

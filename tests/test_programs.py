@@ -43,6 +43,7 @@ def test_lq_along_the_nearest_facet_normal_equals_hull_q(solver: str, norm: str,
         assert r.support_value <= r.value * (1 + tol.rtol) + tol.atol
 
 
+@pytest.mark.filterwarnings("error")  # (an inaccurate solve is a status, not a warning)
 @pytest.mark.parametrize("solver", LP_SOLVERS)
 @pytest.mark.parametrize("norm", NORMS)
 def test_sampled_is_an_upper_bound_on_hull(solver: str, norm: str) -> None:

@@ -148,6 +148,7 @@ def _solve_l2_qpsolvers(program: ConicProgram, solver: str) -> FloatArray | None
     options = QPSOLVERS_OPTIONS.get(solver, {})
     with warnings.catch_warnings():  # an infeasible wrench is a result here, not a warning
         warnings.simplefilter("ignore", UserWarning)
+        warnings.simplefilter("ignore", PendingDeprecationWarning)  # (OSQP's, of its own API)
         try:
             solution = qpsolvers.solve_problem(problem, solver=solver, **options)
         except Exception as exc:  # each QP solver raises its own error types
@@ -241,7 +242,8 @@ class ResistProgram:
             forces, magnitude = x, float(np.sqrt(max(0.0, 0.5 * x @ (self.program.P @ x))))
         else:
             forces, magnitude = x[:-1], float(x[-1])
-        forces, magnitude = forces * scale, magnitude * scale
+        with np.errstate(over="ignore"):  # (checked next, with a message that says what to do)
+            forces, magnitude = forces * scale, magnitude * scale
         if not (math.isfinite(magnitude) and np.all(np.isfinite(forces))):
             raise InvalidGraspError(
                 "the contact forces that resist this wrench overflow a float; give a smaller wrench"

@@ -7,6 +7,7 @@ cvxpy's per-call overhead (about a millisecond here), which the benchmark measur
 
 from __future__ import annotations
 
+import warnings
 from typing import Any
 
 import numpy as np
@@ -98,7 +99,9 @@ class CvxpySession(Session):
 
     def _run(self, start: float) -> Solution:
         try:
-            self.problem.solve(solver=self.solver)
+            with warnings.catch_warnings():  # ("may be inaccurate": the status says so)
+                warnings.filterwarnings("ignore", "Solution may be inaccurate", UserWarning)
+                self.problem.solve(solver=self.solver)
         except self.cp.error.SolverError as exc:
             raise SolverError(f"cvxpy:{self.solver} failed: {exc}") from exc
         status = _STATUS.get(str(self.problem.status), FAILED)
