@@ -2,16 +2,19 @@
 
 from __future__ import annotations
 
+import gc
 import os
 import sys
 from collections.abc import Iterator
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import graspopt
 from graspopt import examples, parallel
 from graspopt.errors import InvalidGraspError, MissingDependencyError, ParallelError
+from graspopt.methods import batch
 from graspopt.methods.compiled import job_members
 from graspopt.parallel import (
     SERIAL_BELOW,
@@ -67,6 +70,33 @@ def test_process_pool_runs_graspopt_quality() -> None:
 
 def _hull_l1(grasp: graspopt.Grasp) -> float:
     return graspopt.quality(grasp, "l1", method="hull").value
+
+
+@pytest.mark.parametrize("enabled", [True, False])
+def test_quality_many_leaves_the_garbage_collector_as_it_found_it(
+    enabled: bool, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # (the compiled batch pauses the collector while it builds results: it must be as before
+    # after, and after an error raised while it is paused)
+    rng = np.random.default_rng(3)
+    grasps = [examples.random_grasp(rng, 4) for _ in range(5)]
+    (gc.enable if enabled else gc.disable)()
+    try:
+        assert len(graspopt.quality_many(grasps, "l1")) == 5
+        assert gc.isenabled() is enabled
+        assert len(graspopt.quality_many(grasps, "linf")) == 5
+        assert gc.isenabled() is enabled
+
+        def broken(*args: object) -> None:
+            assert not gc.isenabled()
+            raise MemoryError("while building results")
+
+        monkeypatch.setattr(batch, "results_of", broken)
+        with pytest.raises(MemoryError):
+            graspopt.quality_many(grasps, "l1")
+        assert gc.isenabled() is enabled
+    finally:
+        gc.enable()
 
 
 def test_function_errors_propagate_from_the_pool() -> None:

@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import gc
 import time
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Any
 
@@ -86,6 +88,22 @@ POOL_CHUNK = 64
 :func:`~.compiled.job_members`)."""
 
 
+@contextmanager
+def _collector_paused() -> Iterator[None]:
+    """Python's cyclic garbage collector off for the block (and back on after, if it was on).
+
+    Building tens of thousands of results makes as many tracked objects, none of them in a cycle,
+    and the collector's passes over them cost about 2 us a 4 x 8 L1 grasp (a tenth of a batch).
+    """
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
+
+
 def _compiled_loop_asked(method: str, options: dict[str, Any]) -> bool:
     """Whether ``quality`` would run the grasps the compiled loop :func:`~.compiled.handles` on
     it with these settings (see ``exact_method``)."""
@@ -126,7 +144,9 @@ def _compiled_batch(
     )
     results: list[QualityResult | None] = [None] * len(grasps)
     for indices, job, out in zip(members, chosen, outcomes, strict=True):
-        for k, r in zip(indices, results_of(job, solved, out, settings, start), strict=True):
+        with _collector_paused():
+            built = results_of(job, solved, out, settings, start)
+        for k, r in zip(indices, built, strict=True):
             results[k] = r if factor == 1.0 else r.scaled(factor)
     return [r for r in results if r is not None]
 
