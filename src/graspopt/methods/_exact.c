@@ -1339,6 +1339,16 @@ static int origin_keys_ready(Workspace *ws, Py_ssize_t rows, Py_ssize_t from, Py
     return 1;
 }
 
+/* The unit direction u = D a / |D a| of facet f's normal a in the wrench coordinates (D the
+ * scaling metric): the direction the loop asks the support function along. */
+static void facet_direction(const Poly *P, Py_ssize_t f, double *u) {
+    Py_ssize_t p = P->p;
+    double len = 0.0;
+    for (Py_ssize_t k = 0; k < p; k++) u[k] = P->normals[f * p + k] * P->metric[k], len += u[k] * u[k];
+    len = sqrt(len);
+    for (Py_ssize_t k = 0; k < p; k++) u[k] /= len;
+}
+
 /* While the origin (vertex 0 of the starting simplex) is a vertex of P, the facet the loop expands
  * is not the nearest (they all pass through the origin, at distance 0) but, of the live facets
  * through the origin, the one whose normal a has the least scaled support value a.(D w*(u)) (the
@@ -1352,10 +1362,7 @@ static Py_ssize_t origin_facet(const WrenchSet *S, const Poly *P, double *keys) 
         if (P->facets[f * p] != 0 || !isfinite(P->offsets[f])) continue;
         double key = keys[f];
         if (isnan(key)) {
-            double len = 0.0;
-            for (Py_ssize_t k = 0; k < p; k++) u[k] = P->normals[f * p + k] * P->metric[k], len += u[k] * u[k];
-            len = sqrt(len);
-            for (Py_ssize_t k = 0; k < p; k++) u[k] /= len;
+            facet_direction(P, f, u);
             support_point(S, u, point, 0);
             key = 0.0;
             for (Py_ssize_t k = 0; k < p; k++) key += P->normals[f * p + k] * (point[k] * P->metric[k]);
@@ -1414,12 +1421,7 @@ static void solve_one(const WrenchSet *S, const double *metric, double tau, cons
     if (nearest < 0) status = S_NO_MEMORY, nearest = 0; /* (the simplex's rows are live) */
     int origin_phase = origin_keys_ready(ws, P.capacity, 0, P.n_slots);
     if (!origin_phase) status = S_NO_MEMORY;
-    { /* the direction of the first nearest facet, as the Python loop starts with */
-        double len = 0.0;
-        for (Py_ssize_t k = 0; k < p; k++) u[k] = P.normals[nearest * p + k] * metric[k], len += u[k] * u[k];
-        len = sqrt(len);
-        for (Py_ssize_t k = 0; k < p; k++) out->direction[k] = u[k] / len;
-    }
+    facet_direction(&P, nearest, out->direction); /* (the first nearest facet's, as the Python loop starts with) */
     for (Py_ssize_t it = 1; it <= cfg->max_iterations && status != S_NO_MEMORY; it++) {
         out->iterations = it;
         Py_ssize_t f = nearest;
@@ -1429,10 +1431,7 @@ static void solve_one(const WrenchSet *S, const double *metric, double tau, cons
             if (g >= 0) f = g;
             else origin_phase = 0;
         }
-        double len = 0.0;
-        for (Py_ssize_t k = 0; k < p; k++) u[k] = P.normals[f * p + k] * metric[k], len += u[k] * u[k];
-        len = sqrt(len);
-        for (Py_ssize_t k = 0; k < p; k++) u[k] /= len;
+        facet_direction(&P, f, u);
         if (distance > out->lower) out->lower = distance;
         double h = support_point(S, u, point, 0), stretch = 0.0;
         if (h < out->upper) {
