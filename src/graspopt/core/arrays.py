@@ -20,6 +20,7 @@ from ..errors import InvalidGraspError
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
+BoolArray = NDArray[np.bool_]
 
 
 def check_option(name: str, value: object, valid: Sequence[str]) -> str:

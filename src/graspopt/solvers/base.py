@@ -23,7 +23,7 @@ from typing import Literal
 import numpy as np
 import scipy.sparse as sp
 
-from ..core.arrays import FloatArray
+from ..core.arrays import FloatArray, IntArray
 from ..errors import SolverError
 
 ConeKind = Literal["zero", "nonneg", "soc"]
@@ -52,7 +52,7 @@ class ConicProgram:
     b: FloatArray
     cones: tuple[Cone, ...]
     P: sp.csc_matrix | None = None
-    A_updatable: FloatArray | None = None
+    A_updatable: IntArray | None = None
     """Indices into ``A.data`` (CSC order) that :meth:`Session.solve` may change."""
 
     def __post_init__(self) -> None:
@@ -73,14 +73,14 @@ class ConicProgram:
         """True when the program has second-order cones (it is not an LP or QP)."""
         return any(cone.kind == "soc" for cone in self.cones)
 
-    def rows(self, kind: ConeKind) -> FloatArray:
+    def rows(self, kind: ConeKind) -> IntArray:
         """Indices of the rows that belong to cones of ``kind``."""
         out, start = [], 0
         for cone in self.cones:
             if cone.kind == kind:
-                out.append(np.arange(start, start + cone.dim))
+                out.append(np.arange(start, start + cone.dim, dtype=np.int64))
             start += cone.dim
-        return np.concatenate(out) if out else np.zeros(0, dtype=int)
+        return np.concatenate(out) if out else np.zeros(0, dtype=np.int64)
 
 
 @dataclass(frozen=True, eq=False)

@@ -44,7 +44,7 @@ import numpy as np
 import osqp
 import scipy.sparse as sp
 
-from ..core.arrays import FloatArray
+from ..core.arrays import BoolArray, FloatArray
 from .base import (
     FAILED,
     INACCURATE,
@@ -260,7 +260,7 @@ class OSQPSession(Session):
             working[blocking] = True
         return None
 
-    def _equality_solution(self, working: FloatArray, Ax: FloatArray) -> FloatArray | None:
+    def _equality_solution(self, working: BoolArray, Ax: FloatArray) -> FloatArray | None:
         """The stationary point of the objective on the rows ``working`` held at the bound each
         is nearer to, in the least-squares sense (P may be singular, the rows dependent)."""
         rows = self.dense_A[working]
