@@ -9,7 +9,6 @@ is off.
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Any
 
@@ -21,18 +20,19 @@ from graspopt.core.wrench import primitive_wrenches
 from graspopt.research import conventions
 from graspopt.research.conventions import frames
 from tolerances import TOOL_QUALITY, TOOL_WRENCH
+from validation_tables import (
+    DEXNET_SAMPLE,
+    GRASPIT_SAMPLE,
+    dexnet_extras,
+    dexnet_rows,
+    graspit_extras,
+    graspit_rows,
+)
 
-DATA = Path(__file__).resolve().parent / "data" / "validation"
-
-
-def _load(name: str) -> Any:
-    return json.loads((DATA / name).read_text())
-
-
-DEXNET_ROWS = {r["id"]: r for r in _load("dexnet-rows.json")}
-DEXNET_EXTRAS = _load("dexnet-extras.json")
-GRASPIT_ROWS = {r["id"]: r for r in _load("graspit-rows.json")}
-GRASPIT_EXTRAS = _load("graspit-extras.json")
+DEXNET_ROWS = {r["id"]: r for r in dexnet_rows()}
+DEXNET_EXTRAS = {i: dexnet_extras()[i] for i in DEXNET_SAMPLE}
+GRASPIT_ROWS = {r["id"]: r for r in graspit_rows()}
+GRASPIT_EXTRAS = {i: graspit_extras()[i] for i in GRASPIT_SAMPLE}
 
 
 def dexnet_fields(row_id: str) -> dict[str, Any]:

@@ -1,8 +1,8 @@
 """Validation against the tools' real numbers: every row match or explained by its true cause.
 
 Three sources of truth: rows of Dex-Net's and GraspIt!'s own outputs (tests/data/validation,
-with the tools' internals in the extras: slip flags, soft fingers, hyperplane counts); the full
-development tables when they are on the machine (``../shared/validation``); and, for the
+with the tools' internals in the extras: slip flags, soft fingers, hyperplane counts), a sample
+of one row of each kind and the full development tables; and, for the
 generic preset, an independent simulator of a hull-based tool written here from scratch (numpy
 and qhull, none of graspopt's code) under explicit conventions.
 """
@@ -31,18 +31,13 @@ from graspopt.research.validation import (
     write_table,
 )
 from graspopt.research.validation.fields import FIELDS
+from validation_tables import DATA, dexnet_extras, dexnet_rows, graspit_extras, graspit_rows, table
 
-DATA = Path(__file__).resolve().parent / "data" / "validation"
-SHARED = Path(__file__).resolve().parents[2] / "shared" / "validation"
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples" / "validation"
 
 
-def _load(name: str) -> Any:
-    return json.loads((DATA / name).read_text())
-
-
-DEXNET_EXTRAS = _load("dexnet-extras.json")
-GRASPIT_EXTRAS = _load("graspit-extras.json")
+DEXNET_EXTRAS = dexnet_extras()
+GRASPIT_EXTRAS = graspit_extras()
 
 
 # -- the tools' own rows --------------------------------------------------------------------------
@@ -72,7 +67,7 @@ def graspit_truth(v: Any, extras: dict[str, Any]) -> None:
 
 
 def test_dexnet_rows_get_their_true_causes() -> None:
-    rows = _load("dexnet-rows.json")
+    rows = dexnet_rows()
     results = validate(rows)
     for v in results:
         dexnet_truth(v, DEXNET_EXTRAS[v.id])
@@ -88,7 +83,7 @@ def test_dexnet_rows_get_their_true_causes() -> None:
 def test_soft_fingers_stated_in_the_table_match_without_hypotheses() -> None:
     rows = [
         {**r, "soft_fingers": True, "finger_radius": DEXNET_EXTRAS[r["id"]]["finger_radius"]}
-        for r in _load("dexnet-rows.json")
+        for r in dexnet_rows()
         if DEXNET_EXTRAS[r["id"]]["soft"]
     ]
     results = validate(rows, hypotheses=False)
@@ -97,7 +92,7 @@ def test_soft_fingers_stated_in_the_table_match_without_hypotheses() -> None:
 
 
 def test_graspit_rows_get_their_true_causes() -> None:
-    results = validate(_load("graspit-rows.json"))
+    results = validate(graspit_rows())
     for v in results:
         graspit_truth(v, GRASPIT_EXTRAS[v.id.rsplit("-", 1)[0]])
     by_id = {v.id: v for v in results}
@@ -107,18 +102,17 @@ def test_graspit_rows_get_their_true_causes() -> None:
     assert by_id["dev-o09box-g0-n2m8-linf"].cause == "graspit_flat_hull"
 
 
-@pytest.mark.skipif(not SHARED.is_dir(), reason="the development tables are not on this machine")
 @pytest.mark.parametrize(
-    ("table", "extras"),
+    ("name", "extras"),
     [
         ("dexnet-dev.json", "dexnet-dev-extras.json"),
         ("dexnet-dev-soft.json", "dexnet-dev-extras.json"),
         ("graspit-dev.json", "graspit-dev-extras.json"),
     ],
 )
-def test_development_tables_every_row_true(table: str, extras: str) -> None:
-    truth = json.loads((SHARED / extras).read_text())
-    results = validate(SHARED / table)
+def test_development_tables_every_row_true(name: str, extras: str) -> None:
+    truth = table(extras)
+    results = validate(DATA / name)
     for v in results:
         if v.source == "dexnet":
             dexnet_truth(v, truth[v.id])
@@ -258,11 +252,11 @@ def test_an_arbitrary_error_stays_unexplained(rng: np.random.Generator) -> None:
 
 def test_a_dexnet_convention_the_table_misstates() -> None:
     # a Dex-Net row whose table says 4 cone faces where Dex-Net used 8
-    row = {**_load("dexnet-rows.json")[0], "edges": 4}
+    row = {**dexnet_rows()[0], "edges": 4}
     v = validate([row])[0]
     assert v.status == "explained" and v.cause.split("|")[0] == "edges", v
     # and with the graspopt frame, the frame is found
-    row = {**_load("dexnet-rows.json")[0], "frame": "graspopt"}
+    row = {**dexnet_rows()[0], "frame": "graspopt"}
     v = validate([row])[0]
     assert "tangent_frame" in v.cause, v
 
@@ -271,7 +265,7 @@ def test_a_dexnet_convention_the_table_misstates() -> None:
 
 
 def test_tool_field_names_are_aliases() -> None:
-    row = _load("dexnet-rows.json")[0]
+    row = dexnet_rows()[0]
     dexnet_style = {
         "grasp_id": row["id"],
         "tool": "Dex-Net",
@@ -288,7 +282,7 @@ def test_tool_field_names_are_aliases() -> None:
     assert (v.status, v.convention, v.id) == ("match", "dexnet", row["id"]), v
     assert v.ignored == ("obj_key",)
     assert "friction_coef->mu" in v.aliases
-    g = _load("graspit-rows.json")[0]
+    g = graspit_rows()[0]
     graspit_style = {
         "id": g["id"],
         "source": "GraspIt!",
@@ -307,7 +301,7 @@ def test_tool_field_names_are_aliases() -> None:
 
 
 def test_bad_rows_get_their_own_status_and_the_others_run(tmp_path: Path) -> None:
-    good = _load("dexnet-rows.json")[0]
+    good = dexnet_rows()[0]
     rows = [
         good,
         {**good, "id": "no-points", "points": None},
@@ -333,7 +327,7 @@ def test_bad_rows_get_their_own_status_and_the_others_run(tmp_path: Path) -> Non
 
 @pytest.mark.parametrize("suffix", [".csv", ".json"])
 def test_table_round_trip_keeps_extra_fields(tmp_path: Path, suffix: str) -> None:
-    rows = [{**r, "obj_key": f"o{k}"} for k, r in enumerate(_load("graspit-rows.json")[:4])]
+    rows = [{**r, "obj_key": f"o{k}"} for k, r in enumerate(graspit_rows()[:4])]
     records = [Record.from_mapping(r, k) for k, r in enumerate(rows)]
     path = tmp_path / f"table{suffix}"
     write_table(records, path)
@@ -374,7 +368,8 @@ def test_every_cause_is_documented() -> None:
 
 @pytest.mark.parametrize("suffix", [".csv", ".json"])
 def test_cli_writes_a_machine_readable_report(tmp_path: Path, suffix: str) -> None:
-    table = DATA / "dexnet-rows.json"
+    table = tmp_path / "dexnet-rows.json"
+    table.write_text(json.dumps(dexnet_rows()))
     out = tmp_path / f"report{suffix}"
     assert main(["validate", str(table), "--out", str(out)]) == 0
     from graspopt.io import read_records
@@ -393,13 +388,13 @@ def test_quality_command_scores_tool_rows_in_the_tools_wrench_set(capsys: Any) -
 
 
 def test_format_report_counts_and_causes() -> None:
-    results = validate([r for r in _load("graspit-rows.json") if "o30pri" not in r["id"]])
+    results = validate([r for r in graspit_rows() if "o30pri" not in r["id"]])
     text = format_report(results)
     assert "match" in text and "causes:" in text and "graspit_flat_hull" in text
 
 
 def test_validate_in_a_process_pool_equals_serial() -> None:
-    rows = _load("dexnet-rows.json")
+    rows = dexnet_rows()
     serial = validate(rows)
     pooled = validate(rows, processes=2)
     assert [(v.id, v.ours, v.status, v.cause) for v in pooled] == [
