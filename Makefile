@@ -1,36 +1,77 @@
 # Two commands do all the set-up on a fresh machine:  make demo  and  make test.
+#
+# The checks run in a locked environment: requirements/lock-pyX.Y.txt pins every package of the
+# virtual environment (the tools, the test libraries, numpy and the rest), as pip constraints, so
+# a new release on the registry changes nothing here until `make upgrade` has checked it.
 PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP_RUN  := $(VENV)/.installed-run
 STAMP_TEST := $(VENV)/.installed-test
+EXTRAS := test,dev,dask,notebooks,parquet,mesh
 
-.PHONY: demo test fuzz lint typecheck architecture check bench clean
+PY_VERSION := $(shell $(PYTHON) -c 'import sys; print("%d.%d" % sys.version_info[:2])')
+LOCK := requirements/lock-py$(PY_VERSION).txt
+ifneq ($(wildcard $(LOCK)),)
+CONSTRAINTS := --constraint $(LOCK)
+else
+CONSTRAINTS :=
+$(warning no $(LOCK): installing the newest releases; `make upgrade` checks them and writes it)
+endif
+# (pip and setuptools come from the lock too; setuptools builds graspopt without build isolation,
+#  so the build backend is the locked one, not whatever the registry serves that day)
+PIP_INSTALL := $(BIN)/python -m pip install --quiet $(CONSTRAINTS)
+
+.PHONY: demo test checks fuzz lint bench upgrade clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --upgrade pip
 
-# (setup.py builds the compiled kernel of the exact method: a change to it reinstalls)
-BUILD := pyproject.toml setup.py src/graspopt/methods/_exact.c
+# (setup.py builds the compiled kernel of the exact method: a change to it, or to the lock, reinstalls)
+INSTALL_INPUTS := pyproject.toml setup.py src/graspopt/methods/_exact.c $(wildcard $(LOCK))
 
-$(STAMP_RUN): $(BUILD) | $(BIN)/python
-	$(BIN)/python -m pip install --quiet -e .
+$(STAMP_RUN): $(INSTALL_INPUTS) | $(BIN)/python
+	$(PIP_INSTALL) --upgrade pip setuptools
+	$(PIP_INSTALL) --no-build-isolation -e .
 	touch $@
 
-$(STAMP_TEST): $(BUILD) | $(BIN)/python
-	$(BIN)/python -m pip install --quiet -e ".[test,dev,dask,notebooks,parquet,mesh]"
+$(STAMP_TEST): $(INSTALL_INPUTS) | $(BIN)/python
+	$(PIP_INSTALL) --upgrade pip setuptools
+	$(PIP_INSTALL) --no-build-isolation -e ".[$(EXTRAS)]"
 	touch $@ $(STAMP_RUN)
 
 demo: $(STAMP_RUN)
 	$(BIN)/graspopt demo
 
 test: $(STAMP_TEST)
-	$(BIN)/ruff check src tests benchmarks setup.py
-	$(BIN)/ruff format --check src tests benchmarks setup.py
+	@$(MAKE) --no-print-directory checks GRASPOPT_LOCK=$(wildcard $(LOCK))
+
+# lint, types, the architecture contract and the tests, with the tools of $(BIN)
+LINTED := src tests benchmarks setup.py
+checks:
+	$(BIN)/ruff check $(LINTED)
+	$(BIN)/ruff format --check $(LINTED)
 	$(BIN)/mypy
 	$(BIN)/lint-imports
-	GRASPOPT_REQUIRE_COMPILED=1 $(BIN)/python -m pytest -q
+	GRASPOPT_LOCK=$(GRASPOPT_LOCK) GRASPOPT_REQUIRE_COMPILED=1 $(BIN)/python -m pytest -q
+
+# Moving the lock is a deliberate, tested step: the newest releases go into a scratch environment,
+# every check runs there, and only when all pass is the lock rewritten from what was installed.
+UPGRADE_VENV := .venv-upgrade
+upgrade:
+	rm -rf $(UPGRADE_VENV)
+	$(PYTHON) -m venv $(UPGRADE_VENV)
+	$(UPGRADE_VENV)/bin/python -m pip install --quiet --upgrade pip setuptools
+	$(UPGRADE_VENV)/bin/python -m pip install --quiet --upgrade --no-build-isolation -e ".[$(EXTRAS)]"
+	@$(MAKE) --no-print-directory checks BIN=$(UPGRADE_VENV)/bin GRASPOPT_LOCK=
+	mkdir -p requirements
+	{ echo "# The environment make test runs in, for Python $(PY_VERSION): written by make upgrade"; \
+	  echo "# on $$(date -u +%F) from a virtual environment in which every check passed"; \
+	  echo "# ($$(uname -sm)). pip constraints: pins apply to what is asked for, nothing more."; \
+	  $(UPGRADE_VENV)/bin/python -m pip freeze --all --exclude-editable; } > $(LOCK).new
+	mv $(LOCK).new $(LOCK)
+	rm -rf $(UPGRADE_VENV)
+	@echo "$(LOCK) moved; the next make test installs it (git diff $(LOCK) shows what changed)"
 
 # the fuzz suite, FUZZ_EXAMPLES cases per property (about two minutes here), with statistics
 FUZZ_EXAMPLES ?= 2000
@@ -39,16 +80,8 @@ fuzz: $(STAMP_TEST)
 		--hypothesis-show-statistics tests
 
 lint: $(STAMP_TEST)
-	$(BIN)/ruff check src tests benchmarks setup.py
-	$(BIN)/ruff format --check src tests benchmarks setup.py
-
-typecheck: $(STAMP_TEST)
-	$(BIN)/mypy
-
-architecture: $(STAMP_TEST)
-	$(BIN)/lint-imports
-
-check: lint typecheck test
+	$(BIN)/ruff check $(LINTED)
+	$(BIN)/ruff format --check $(LINTED)
 
 bench: $(STAMP_TEST)
 	$(BIN)/python benchmarks/bench_programs.py
@@ -56,6 +89,8 @@ bench: $(STAMP_TEST)
 	$(BIN)/python benchmarks/bench_osqp.py
 	$(BIN)/python benchmarks/bench_planning.py
 	$(BIN)/python benchmarks/bench_mesh.py
+	$(BIN)/python benchmarks/bench_startup.py
 
 clean:
-	rm -rf $(VENV) build dist src/*.egg-info src/graspopt/methods/*.so .pytest_cache .mypy_cache .ruff_cache
+	rm -rf $(VENV) $(UPGRADE_VENV) build dist src/*.egg-info src/graspopt/methods/*.so \
+		.pytest_cache .mypy_cache .ruff_cache

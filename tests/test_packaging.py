@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import importlib.metadata
+import os
+import re
 import subprocess
 import sys
 import sysconfig
@@ -87,3 +90,39 @@ def test_the_wheel_installed_in_a_clean_venv_runs_a_quality_call(
     assert out[0].startswith(str(venv)), out[0]
     here = graspopt.quality(graspopt.examples.sphere_tetrahedron(), "l1")
     assert out[1] == f"compiled compiled optimal {here.value!r}"
+
+
+def canonical(name: str) -> str:
+    """A distribution name as pip compares them (PEP 503)."""
+    return re.sub(r"[-_.]+", "-", name).lower()
+
+
+def pins(lock: Path) -> dict[str, str]:
+    """``{name: version}`` of a lock file of pip constraints (``name==version`` lines)."""
+    out = {}
+    for line in lock.read_text().splitlines():
+        line = line.split("#", 1)[0].strip()
+        if line:
+            name, _, version = line.partition("==")
+            out[canonical(name)] = version.split(";")[0].strip()
+    return out
+
+
+@pytest.mark.skipif(
+    not os.environ.get("GRASPOPT_LOCK"),
+    reason="run by make test only: it names the lock the environment was installed from",
+)
+def test_the_checks_run_in_the_locked_environment() -> None:
+    """Every package of this environment is in the lock, at the lock's version: a dependency
+    added to pyproject.toml without `make upgrade`, or a package upgraded by hand, fails here."""
+    locked = pins(ROOT / os.environ["GRASPOPT_LOCK"])
+    installed = {
+        canonical(d.metadata["Name"]): d.version
+        for d in importlib.metadata.distributions()
+        if canonical(d.metadata["Name"]) != "graspopt"
+    }
+    assert {"mypy", "ruff", "pytest", "numpy", "pip", "setuptools"} <= set(locked)
+    unpinned = sorted(set(installed) - set(locked))
+    moved = {n: (v, locked[n]) for n, v in installed.items() if n in locked and v != locked[n]}
+    assert not unpinned, f"installed but not in the lock (run make upgrade): {unpinned}"
+    assert not moved, f"installed version differs from the lock's: {moved}"
