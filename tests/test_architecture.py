@@ -51,18 +51,6 @@ def test_subpackages_are_attributes_of_the_package() -> None:
     assert callable(graspopt.quality) and graspopt.methods.DEFAULT_METHOD == "exact"
 
 
-def test_old_top_level_names_still_work_and_say_where_they_went() -> None:
-    with pytest.warns(DeprecationWarning, match="graspopt.core.primitive_wrenches"):
-        old = graspopt.primitive_wrenches
-    assert old is graspopt.core.primitive_wrenches
-    study = importlib.import_module("graspopt.study")
-    assert study.run_study is graspopt.research.study.run_study
-    assert (
-        importlib.import_module("graspopt.conventions").build is graspopt.research.conventions.build
-    )
-    assert graspopt.validate is graspopt.research.validation
-
-
 def test_the_top_level_api_is_small_and_documented() -> None:
     assert len(graspopt.__all__) <= 35
     for name in graspopt.__all__:

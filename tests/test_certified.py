@@ -16,6 +16,7 @@ from graspopt.core.support_function import SupportOracle
 from graspopt.methods import STATUSES, exact
 from graspopt.methods.compiled import handles, solve_compiled
 from graspopt.methods.polytope_step import TORN
+from graspopt.programs import closure
 from suites import accuracy_suite
 from tolerances import CLOSED_FORM, EXACT_VS_HULL, INVARIANCE, ROUNDING
 
@@ -287,7 +288,7 @@ def test_a_curved_miss_is_certified_where_the_polytope_only_creeps() -> None:
 def test_an_outer_pyramid_certifies_a_miss_when_the_dual_cannot(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
-    monkeypatch.setattr(exact, "closure_certificate", lambda grasp, solver: (0.0, None))
+    monkeypatch.setattr(closure, "closure_certificate", lambda grasp, solver: (0.0, None))
     r = graspopt.quality(pad_against_a_point(0.12), "l1", time_limit=5.0)
     assert (r.status, r.force_closure) == ("not_force_closure", False)
     assert "pyramid around the cones" in r.details["certificate"]

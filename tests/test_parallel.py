@@ -5,6 +5,7 @@ from __future__ import annotations
 import gc
 import os
 import sys
+import time
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -243,3 +244,32 @@ def test_compiled_jobs_on_a_pool_shrink_towards_the_end() -> None:
     assert spatial == sorted(spatial, reverse=True) and spatial[0] == 175 and spatial[-1] >= 1
     assert all(size >= 64 for size in spatial[:-1])
     assert [len(job) for job in job_members(grasps, 256)] == [256, 256, 188, 256, 44]
+
+
+def modules_of_this_worker(_: int) -> tuple[int, bool]:
+    return os.getpid(), "graspopt.methods.compiled" in sys.modules
+
+
+def test_started_workers_have_imported_their_modules_before_any_work() -> None:
+    parallel.shutdown_pools()
+    parallel.start_workers(2, ["graspopt.methods.compiled"])  # (returns at once)
+    pool = parallel._POOLS[2]
+    deadline = time.monotonic() + 60
+    while len(pool._processes) < 2 and time.monotonic() < deadline:
+        time.sleep(0.01)
+    assert len(pool._processes) == 2  # (both started before any work, not one per job)
+    out = parallel_map(modules_of_this_worker, range(4 * SERIAL_BELOW), processes=2, chunksize=1)
+    assert all(loaded for _, loaded in out) and os.getpid() not in {pid for pid, _ in out}
+    assert parallel._POOLS[2] is pool  # (the same pool runs the work)
+
+
+@pytest.mark.parametrize("processes", [None, 1])
+def test_starting_workers_in_process_starts_nothing(processes: int | None) -> None:
+    parallel.shutdown_pools()
+    parallel.start_workers(processes, ["json"])
+    assert parallel._POOLS == {}
+
+
+def test_starting_workers_checks_the_count() -> None:
+    with pytest.raises(InvalidGraspError, match="processes must be a positive integer"):
+        parallel.start_workers(0)

@@ -23,70 +23,23 @@ True
 from __future__ import annotations
 
 import importlib
-import warnings
 from typing import Any
 
-from .core.contacts import Contact, edge_contact, face_contact
-from .core.forcesets import L1, ForceSet, LInf, Polyhedral, Weighted
-from .core.grasp import Grasp, torque_weight
-from .core.wrench import wrench_from
-from .errors import (
-    GraspOptError,
-    InvalidGeometryError,
-    InvalidGraspError,
-    MissingDependencyError,
-    ParallelError,
-    ProblemTooLargeError,
-    SolverError,
-    SolverNotFoundError,
-)
-from .methods import QualityBatch, QualityResult, force_closure, quality, quality_many
-from .planning import Plan, ThreeJawGripper, TwoJawGripper, plan
-from .programs import ResistResult, resist
-from .solvers import available_solvers
+import lazy_loader
 
 __version__ = "0.1.0"
 
-__all__ = [
-    "L1",
-    "Contact",
-    "ForceSet",
-    "Grasp",
-    "GraspOptError",
-    "InvalidGeometryError",
-    "InvalidGraspError",
-    "LInf",
-    "MissingDependencyError",
-    "ParallelError",
-    "Plan",
-    "Polyhedral",
-    "ProblemTooLargeError",
-    "QualityBatch",
-    "QualityResult",
-    "ResistResult",
-    "SolverError",
-    "SolverNotFoundError",
-    "ThreeJawGripper",
-    "TwoJawGripper",
-    "Weighted",
-    "__version__",
-    "available_solvers",
-    "edge_contact",
-    "face_contact",
-    "force_closure",
-    "plan",
-    "quality",
-    "quality_many",
-    "resist",
-    "torque_weight",
-    "wrench_from",
-]
+_stub_attribute, _, _names = lazy_loader.attach_stub(__name__, __file__)
+__all__ = [*_names, "__version__"]
+"""The top level's names (``__init__.pyi`` lists where each lives; each module is imported on
+first use, so ``import graspopt`` costs little more than the interpreter)."""
 
 SUBPACKAGES = (
     "cli",
     "core",
     "examples",
     "io",
+    "mesh",
     "methods",
     "optional",
     "parallel",
@@ -98,54 +51,12 @@ SUBPACKAGES = (
 )
 """Reachable as attributes (``graspopt.plot.figure1``), imported on first use."""
 
-MODULE_ALIASES = {
-    "conventions": "graspopt.conventions",
-    "study": "graspopt.study",
-    "validate": "graspopt.research.validation",
-}
-"""Old top-level modules, which moved to ``graspopt.research`` (``graspopt.conventions`` and
-``graspopt.study`` are still importable modules; ``graspopt.validate`` is an attribute only, since
-its function ``validate`` must not share its module's name)."""
-
-MOVED = {
-    "CONVENTIONS": "graspopt.research.conventions",
-    "Convention": "graspopt.research.conventions",
-    "DEFAULT_METHOD": "graspopt.methods",
-    "METHODS": "graspopt.methods",
-    "HULL_POINT_LIMIT": "graspopt.methods",
-    "DirectionProgram": "graspopt.programs",
-    "DirectionResult": "graspopt.programs",
-    "SupportProgram": "graspopt.programs",
-    "local_quality": "graspopt.programs",
-    "SupportOracle": "graspopt.core",
-    "support": "graspopt.core",
-    "as_force_set": "graspopt.core",
-    "characteristic_length": "graspopt.core",
-    "contact_wrench_basis": "graspopt.core",
-    "grasp_matrix": "graspopt.core",
-    "primitive_wrenches": "graspopt.core",
-    "tangent_basis": "graspopt.core",
-    "parallel_map": "graspopt.parallel",
-    "Suite": "graspopt.research.study",
-    "run_study": "graspopt.research.study",
-    "suite": "graspopt.research.study",
-    "summarize": "graspopt.research.study",
-}
-"""Names the top level exported before 0.2, and where they live now (a DeprecationWarning says so)."""
-
 
 def __getattr__(name: str) -> Any:
     if name in SUBPACKAGES:
         return importlib.import_module(f"{__name__}.{name}")
-    if name in MODULE_ALIASES:
-        return importlib.import_module(MODULE_ALIASES[name])
-    if name in MOVED:
-        warnings.warn(
-            f"graspopt.{name} moved to {MOVED[name]}.{name}; the top-level name will go away",
-            DeprecationWarning,
-            stacklevel=2,
-        )
-        return getattr(importlib.import_module(MOVED[name]), name)
+    if name in _names:
+        return _stub_attribute(name)
     raise AttributeError(f"module 'graspopt' has no attribute {name!r}")
 
 

@@ -1,15 +1,15 @@
 r"""Run a function over many items: serially, on a local process pool, or on a Dask cluster.
 
 :func:`parallel_map` is the one scale-out primitive of graspopt; :func:`graspopt.quality_many` and
-:mod:`graspopt.study` call it. Whatever runs the work, the answer is the list
+:mod:`graspopt.research.study` call it. Whatever runs the work, the answer is the list
 ``[func(x) for x in items]`` in the order of ``items``.
 
 * ``client=None, processes=None`` (or 1), or a batch too small to be worth a pool: in-process, no
   overhead.
-* ``processes=k > 1``: a local :class:`concurrent.futures.ProcessPoolExecutor` with the ``spawn``
-  start method (safe with threads and on every OS), so ``func`` must be a picklable top-level
-  function and the caller's main module must be importable (guard scripts with
-  ``if __name__ == "__main__":``).
+* ``processes=k > 1``: a local :class:`concurrent.futures.ProcessPoolExecutor` whose workers a
+  fork server starts (``spawn`` on Windows; both are safe with threads, see :func:`start_method`),
+  so ``func`` must be a picklable top-level function and the caller's main module must be
+  importable (guard scripts with ``if __name__ == "__main__":``).
 * ``client=`` a :class:`dask.distributed.Client`, or a scheduler address such as
   ``"tcp://HOST:8786"``: the items are sent in chunks to the cluster (``pip install
   "graspopt[dask]"``).
@@ -21,6 +21,7 @@ gives each worker about four chunks, which amortises the per-task overhead and s
 from __future__ import annotations
 
 import atexit
+import importlib
 import itertools
 import math
 import multiprocessing
@@ -28,6 +29,7 @@ import os
 import pickle
 import reprlib
 import sys
+import threading
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
@@ -125,14 +127,65 @@ _POOLS: dict[int, ProcessPoolExecutor] = {}
 process imports graspopt once, not once per call)."""
 
 
+WORKER_PRELOAD = ("graspopt.methods.batch",)
+"""What a fork server imports once, before it forks the workers (everything ``quality_many`` sends
+to a worker; other tasks import their own modules in the worker on first use)."""
+
+
+def start_method() -> str:
+    """``"forkserver"`` where the OS has it, else ``"spawn"`` (Windows).
+
+    Both are safe with threads, unlike ``fork``. A fork server is one fresh interpreter that
+    imports numpy and graspopt (:data:`WORKER_PRELOAD`) once and forks each worker from itself, so
+    a worker is ready in milliseconds; a spawned worker starts Python and imports them itself.
+    """
+    return "forkserver" if "forkserver" in multiprocessing.get_all_start_methods() else "spawn"
+
+
 def shared_pool(workers: int) -> ProcessPoolExecutor:
-    """The shared pool of ``workers`` spawned worker processes (started on first use)."""
+    """The shared pool of ``workers`` worker processes (started on first use, by
+    :func:`start_method`)."""
     pool = _POOLS.get(workers)
     if pool is None:
-        context = multiprocessing.get_context("spawn")
+        context = multiprocessing.get_context(start_method())
+        if context.get_start_method() == "forkserver":
+            context.set_forkserver_preload(list(WORKER_PRELOAD))  # (before the server starts)
         pool = ProcessPoolExecutor(max_workers=workers, mp_context=context)
         _POOLS[workers] = pool
     return pool
+
+
+def _preload(modules: Sequence[str]) -> None:
+    """Import ``modules`` in a worker (the task a pool is started with)."""
+    for name in modules:
+        importlib.import_module(name)
+
+
+def start_workers(processes: int | None, modules: Sequence[str] = ()) -> None:
+    """Start the shared pool's workers now, each importing ``modules``, without waiting for them.
+
+    A new pool takes a tenth of a second or more before its first worker can run anything (a
+    fork server, or each spawned worker, starts Python and imports numpy and graspopt). A caller
+    that will hand work to the pool calls this first: the workers start in a background thread
+    while the caller prepares the work (``processes`` as for :func:`parallel_map`; ``None`` or 1
+    starts nothing).
+    """
+    workers = pool_size(processes)
+    _check_positive("processes", workers)
+    if workers is None or workers == 1:
+        return
+    pool = shared_pool(workers)
+    threading.Thread(
+        target=_submit_preloads, args=(pool, workers, tuple(modules)), daemon=True
+    ).start()
+
+
+def _submit_preloads(pool: ProcessPoolExecutor, workers: int, modules: tuple[str, ...]) -> None:
+    try:
+        for _ in range(workers):  # (each submit to a pool without an idle worker starts one)
+            pool.submit(_preload, modules)
+    except RuntimeError:  # (the pool was shut down meanwhile: the work will start a new one)
+        pass
 
 
 def shutdown_pools() -> None:
@@ -369,4 +422,5 @@ __all__ = [
     "progress_bar",
     "shared_pool",
     "shutdown_pools",
+    "start_workers",
 ]

@@ -2,6 +2,6 @@
 
 from __future__ import annotations
 
-from .app import build_parser, main
+import lazy_loader
 
-__all__ = ["build_parser", "main"]
+__getattr__, __dir__, __all__ = lazy_loader.attach_stub(__name__, __file__)

@@ -6,9 +6,9 @@ import argparse
 import os
 import sys
 from collections.abc import Sequence
-from importlib.metadata import version
 from typing import NoReturn
 
+from .. import __version__
 from ..errors import GraspOptError
 from .demo_command import add_demo_command
 from .mesh_commands import add_mesh_commands
@@ -35,7 +35,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser: argparse.ArgumentParser = OneLineErrors(
         prog="graspopt", description="Grasp quality by linear and conic programming."
     )
-    parser.add_argument("--version", action="version", version=f"graspopt {version('graspopt')}")
+    parser.add_argument("--version", action="version", version=f"graspopt {__version__}")
     parser.add_argument(
         "--debug", action="store_true", help="show the traceback of an error instead of one line"
     )

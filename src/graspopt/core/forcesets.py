@@ -25,7 +25,6 @@ from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 
 import numpy as np
-import scipy.optimize
 from numpy.typing import ArrayLike
 
 from ..errors import InvalidGraspError, SolverError
@@ -189,6 +188,8 @@ class Polyhedral(ForceSet):
             raise InvalidGraspError("A and b of a polyhedral force set must be finite")
         if np.any(b_arr < 0):
             raise InvalidGraspError("b must be >= 0 so that zero normal force is admissible")
+        import scipy.optimize  # (on first use: a polyhedral set is rare, scipy.optimize heavy)
+
         res = scipy.optimize.linprog(
             -np.ones(a_arr.shape[1]), A_ub=a_arr, b_ub=b_arr, method="highs"
         )
@@ -209,6 +210,8 @@ class Polyhedral(ForceSet):
         return self.A, self.b
 
     def maximizer(self, scores: FloatArray) -> FloatArray:
+        import scipy.optimize
+
         rows = np.atleast_2d(scores).reshape(-1, scores.shape[-1])
         out = np.empty_like(rows)
         for k, s in enumerate(rows):

@@ -7,18 +7,6 @@ table of records, with the text decoding and size checks every reader shares.
 
 from __future__ import annotations
 
-from .grasp_files import ROW_FIELDS, GraspTable, grasp_from_record, read_grasps, write_grasps
-from .rows import cell_value, check_output_path, read_records, table_format, write_records
+import lazy_loader
 
-__all__ = [
-    "ROW_FIELDS",
-    "GraspTable",
-    "cell_value",
-    "check_output_path",
-    "grasp_from_record",
-    "read_grasps",
-    "read_records",
-    "table_format",
-    "write_grasps",
-    "write_records",
-]
+__getattr__, __dir__, __all__ = lazy_loader.attach_stub(__name__, __file__)

@@ -27,46 +27,6 @@ r"""Parallel-jaw grasps on 3-D meshes: sampled, closed on the mesh and labelled 
 
 from __future__ import annotations
 
-from .closing import JawContacts, close_jaws
-from .contact_models import MeshGrasp, PerFinger, mesh_grasps
-from .critical_friction import antipodal_mu, bisection_mu_star, soft_pair_mu_star
-from .dataset import LabelJob, label_objects, read_table, run_job, write_table
-from .gripper import CollisionChecker, ParallelJawGripper
-from .labels import label_grasps, poses_frame, poses_from_frame
-from .objects import MeshObject, load_object
-from .poses import GraspPoses, grasp_frames
-from .raycast import RayCaster, embree_available
-from .robust import DEXNET, Perturbation, robust_quality
-from .sampler import SampleResult, sample_grasps
+import lazy_loader
 
-__all__ = [
-    "DEXNET",
-    "CollisionChecker",
-    "GraspPoses",
-    "JawContacts",
-    "LabelJob",
-    "MeshGrasp",
-    "MeshObject",
-    "ParallelJawGripper",
-    "PerFinger",
-    "Perturbation",
-    "RayCaster",
-    "SampleResult",
-    "antipodal_mu",
-    "bisection_mu_star",
-    "close_jaws",
-    "embree_available",
-    "grasp_frames",
-    "label_grasps",
-    "label_objects",
-    "load_object",
-    "mesh_grasps",
-    "poses_frame",
-    "poses_from_frame",
-    "read_table",
-    "robust_quality",
-    "run_job",
-    "sample_grasps",
-    "soft_pair_mu_star",
-    "write_table",
-]
+__getattr__, __dir__, __all__ = lazy_loader.attach_stub(__name__, __file__)

@@ -14,9 +14,7 @@ import os
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Any
-
-import pandas as pd
+from typing import TYPE_CHECKING, Any
 
 from ..errors import InvalidGraspError
 from ..io.rows import table_format
@@ -28,6 +26,9 @@ from .objects import load_object
 from .raycast import RayCaster
 from .robust import Perturbation, robust_quality
 from .sampler import sample_grasps
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 METADATA_KEY = b"graspopt.mesh"
 
@@ -47,6 +48,8 @@ class LabelJob:
 
 def run_job(job: LabelJob) -> pd.DataFrame:
     """Load, sample and label one object."""
+    import pandas as pd
+
     start = time.perf_counter()
     obj = load_object(job.mesh, scale=job.scale)
     caster = RayCaster(obj.vertices, obj.faces, job.engine)
@@ -79,6 +82,8 @@ def label_objects(
 
     ``table.attrs`` holds ``seconds`` (wall time) and ``throughput`` (grasps per second).
     """
+    import pandas as pd
+
     start = time.perf_counter()
     g = gripper or ParallelJawGripper()
     jobs = [LabelJob(os.fspath(m), n, g, seed + k, scale, robust) for k, m in enumerate(meshes)]
@@ -128,6 +133,8 @@ def _table_kind(path: str | Path) -> str:
 
 def read_table(path: str | Path) -> tuple[pd.DataFrame, dict[str, Any]]:
     """A grasp table and its metadata (``{"gripper": ParallelJawGripper or None, ...}``)."""
+    import pandas as pd
+
     if not os.path.exists(path):
         raise InvalidGraspError(f"no grasp table at {str(path)!r}")
     if _table_kind(path) == "csv":

@@ -9,10 +9,9 @@ form for two soft fingers, else from the certified bisection (:mod:`.friction`).
 from __future__ import annotations
 
 import time
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
 
 from ..errors import InvalidGraspError
 from ..methods import quality_many
@@ -24,6 +23,9 @@ from .objects import MeshObject
 from .poses import GraspPoses
 from .raycast import RayCaster
 
+if TYPE_CHECKING:
+    import pandas as pd
+
 LABEL_MAX_ITERATIONS = 100
 """Iteration cap of the exact method in labels (a two-finger grasp converges in under 75); a grasp
 that reaches it is computed again at ten times the tolerance, and its status says so."""
@@ -34,6 +36,8 @@ CONTACT_COLUMNS = [f"{q}{k}_{c}" for k in (1, 2) for q in ("p", "n") for c in "x
 
 
 def poses_frame(poses: GraspPoses) -> pd.DataFrame:
+    import pandas as pd
+
     return pd.DataFrame(
         np.column_stack([poses.centers, poses.axes, poses.angles]), columns=POSE_COLUMNS
     )

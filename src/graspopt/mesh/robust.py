@@ -19,10 +19,9 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
 
 from .closing import close_jaws
 from .contact_models import mesh_grasps
@@ -31,6 +30,9 @@ from .labels import mesh_qualities
 from .objects import MeshObject
 from .poses import GraspPoses, reference_directions
 from .raycast import RayCaster
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 
 @dataclass(frozen=True)
@@ -98,6 +100,8 @@ def robust_quality(
     **batch: Any,
 ) -> pd.DataFrame:
     """Robust quality of each grasp: ``robust_mean``, ``robust_q<quantile>``, ``robust_p_fc``."""
+    import pandas as pd
+
     start = time.perf_counter()
     caster = caster or RayCaster(obj.vertices, obj.faces)
     rng = np.random.default_rng(seed)

@@ -16,26 +16,6 @@ by which it misses (:mod:`.signed`).
 
 from __future__ import annotations
 
-from .batch import QualityBatch, quality_many
-from .evaluation import DEFAULT_METHOD, METHODS, force_closure, quality
-from .exact import STATUSES, exact_quality
-from .hull import HULL_POINT_LIMIT, hull_quality
-from .result import QualityResult
-from .sampled import sampled_quality
-from .signed import signed_quality
+import lazy_loader
 
-__all__ = [
-    "DEFAULT_METHOD",
-    "HULL_POINT_LIMIT",
-    "METHODS",
-    "STATUSES",
-    "QualityBatch",
-    "QualityResult",
-    "exact_quality",
-    "force_closure",
-    "hull_quality",
-    "quality",
-    "quality_many",
-    "sampled_quality",
-    "signed_quality",
-]
+__getattr__, __dir__, __all__ = lazy_loader.attach_stub(__name__, __file__)

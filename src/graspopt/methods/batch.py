@@ -13,8 +13,7 @@ from ..core.arrays import check_option, id_strings
 from ..core.forcesets import ForceSet, as_force_set
 from ..core.grasp import Grasp, as_grasp
 from ..errors import GraspOptError, InvalidGraspError
-from ..parallel import parallel_imap, parallel_map, pool_size
-from ..programs.nearest_wrench import normal_force_rows
+from ..parallel import SERIAL_BELOW, parallel_imap, parallel_map, pool_size, start_workers
 from .compiled import LoopSettings, handles, job_members, results_of, run_stack_job, stack_job
 from .evaluation import DEFAULT_METHOD, check_method_options, quality
 from .exact import MAX_ITERATIONS, TIME_LIMIT
@@ -254,14 +253,15 @@ def quality_many(
     check_method_options(method, options)
     check_option("errors", errors, ERROR_MODES)
     if signed:
+        from ..programs.nearest_wrench import normal_force_rows
+
         normal_force_rows(force_set, 1)  # (a set without a distance is refused before any work)
     start = time.perf_counter()
+    compiled_loop = _compiled_loop_asked(method, options)
+    if client is None and len(items) >= SERIAL_BELOW:  # (workers start while the jobs are made)
+        start_workers(processes, [run_stack_job.__module__ if compiled_loop else __name__])
     results: list[QualityResult | None] = [None] * len(items)
-    compiled = (
-        [k for k, g in enumerate(items) if handles(g, force_set)]
-        if _compiled_loop_asked(method, options)
-        else []
-    )
+    compiled = [k for k, g in enumerate(items) if handles(g, force_set)] if compiled_loop else []
     if compiled:
         chosen = [items[k] for k in compiled]
         for k, r in zip(

@@ -62,7 +62,7 @@ import math
 import time
 from dataclasses import dataclass, replace
 from functools import cache
-from typing import Any
+from typing import TYPE_CHECKING, Any, TypeAlias
 
 import numpy as np
 
@@ -73,8 +73,6 @@ from ..core.support_function import SupportOracle
 from ..core.tolerances import FORCE_CLOSURE_RTOL, RANK_RTOL, scaling_metric
 from ..core.wrench import primitive_wrenches
 from ..errors import InvalidGraspError, SolverError
-from ..programs.closure import CLOSURE_LP_TOL, closure_certificate
-from ..programs.support_program import SupportProgram
 from .hull import hull_quality
 from .polytope import VISIBLE_RTOL, InnerPolytope, PolytopeError, PolytopeTimeout
 from .polytope_step import KERNELS
@@ -121,9 +119,12 @@ this, in the scaled coordinates, shows that the facet supports W to rounding. Th
 ``"optimal"`` with the gap it has, which is below ``tol`` unless Q itself is tiny against the
 set's scale."""
 
-Oracle = SupportOracle | SupportProgram
-"""What the exact method asks: ``support_point(u)``, ``support_points(U)``, ``wrench_dim``,
-``sample_wrenches``."""
+if TYPE_CHECKING:
+    from ..programs.support_program import SupportProgram
+
+    Oracle: TypeAlias = SupportOracle | SupportProgram
+    """What the exact method asks: ``support_point(u)``, ``support_points(U)``, ``wrench_dim``,
+    ``sample_wrenches``."""
 
 SMALL_PLANAR_POINTS = 200
 """A planar polyhedral wrench set with at most this many hull points is solved by its full hull:
@@ -380,11 +381,12 @@ def exact_quality(
     few = too_few_generators(grasp, force_set, start)
     if few is not None:
         return few
-    oracle: Oracle = (
-        SupportOracle.of(grasp, force_set)
-        if solver is None
-        else SupportProgram(grasp, force_set, solver)
-    )
+    if solver is None:
+        oracle: Oracle = SupportOracle.of(grasp, force_set)
+    else:  # (the programs and their solvers are imported on first use)
+        from ..programs.support_program import SupportProgram
+
+        oracle = SupportProgram(grasp, force_set, solver)
     if tol is None:
         tol = POLYHEDRAL_TOL if grasp.is_polyhedral else SMOOTH_TOL
     run = _Run(grasp, force_set, oracle, solver, tol, start)
@@ -473,6 +475,8 @@ class _Run:
     def _separating_direction(self, deadline: float) -> tuple[FloatArray, float, str] | None:
         """``(u, h(u), how)`` with ``h(u) <= tau`` certified by the cone's own support function,
         from the force-closure program's dual or else from an outer pyramid; or ``None``."""
+        from ..programs.closure import CLOSURE_LP_TOL, closure_certificate
+
         margin, direction = closure_certificate(self.grasp, self.solver)
         if margin <= CLOSURE_LP_TOL and direction is not None:
             found = self._certified_miss(np.vstack([direction, -direction]))

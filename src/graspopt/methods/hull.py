@@ -16,10 +16,9 @@ contact, and refused with :class:`~graspopt.ProblemTooLargeError` once a step wo
 from __future__ import annotations
 
 import time
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from scipy.spatial import ConvexHull, QhullError, cKDTree
 
 from ..core.arrays import FloatArray
 from ..core.forcesets import L1, ForceSet
@@ -28,6 +27,9 @@ from ..core.tolerances import FORCE_CLOSURE_RTOL, RANK_RTOL, null_direction, sca
 from ..core.wrench import primitive_wrenches
 from ..errors import InvalidGraspError, ProblemTooLargeError, SolverError
 from .result import QualityResult
+
+if TYPE_CHECKING:
+    from scipy.spatial import ConvexHull
 
 HULL_POINT_LIMIT = 7_000
 """Largest point set the hull reference accepts: the L1 point set, or one Minkowski step of the
@@ -53,6 +55,8 @@ def prune_to_vertices(points: FloatArray) -> FloatArray:
     rank, basis = _span(points)
     if rank == 0:
         return points[:1]
+    from scipy.spatial import ConvexHull, QhullError
+
     coords = points @ basis.T
     if rank == 1:
         return points[[int(np.argmin(coords[:, 0])), int(np.argmax(coords[:, 0]))]]
@@ -112,6 +116,8 @@ def merge_near_duplicates(points: FloatArray, rtol: float = DUPLICATE_RTOL) -> F
     scale = float(np.abs(points).max(initial=0.0))
     if points.shape[0] < 2 or scale == 0:
         return points
+    from scipy.spatial import cKDTree
+
     pairs = cKDTree(points).query_pairs(rtol * scale, output_type="ndarray")
     drop = np.unique(pairs.max(axis=1)) if pairs.size else np.zeros(0, dtype=np.int64)
     return np.delete(points, drop, axis=0)
@@ -157,6 +163,8 @@ def nearest_facet(
 
 
 def _qhull(points: FloatArray, info: dict[str, Any]) -> ConvexHull:
+    from scipy.spatial import ConvexHull, QhullError
+
     try:
         return ConvexHull(points)
     except QhullError as first:

@@ -24,7 +24,6 @@ from functools import cache
 from itertools import combinations
 
 import numpy as np
-from scipy.spatial import ConvexHull, QhullError
 
 from ..core.arrays import FloatArray, IntArray
 from .polytope_step import (
@@ -283,6 +282,8 @@ class InnerPolytope:
         merges nearly coplanar facets, so those planes are sound where a sliver simplex's own
         plane would not be.
         """
+        from scipy.spatial import ConvexHull, QhullError  # (on first use: seldom needed)
+
         self.rebuilds += 1
         started = time.perf_counter()
         try:

@@ -18,7 +18,6 @@ from __future__ import annotations
 import time
 
 import numpy as np
-import scipy.stats.qmc
 from numpy.typing import ArrayLike
 
 from ..core.arrays import FloatArray, numeric_array, whole_number
@@ -26,7 +25,6 @@ from ..core.forcesets import ForceSet
 from ..core.grasp import Grasp
 from ..core.tolerances import FORCE_CLOSURE_RTOL
 from ..errors import InvalidGraspError, SolverError
-from ..programs.direction import DirectionProgram
 from .hull import HULL_POINT_LIMIT, nearest_facet
 from .result import QualityResult
 
@@ -57,6 +55,8 @@ def direction_set(p: int, count: int) -> FloatArray:
         r = np.sqrt(1 - z**2)
         half = np.stack([r * np.cos(phi), r * np.sin(phi), z], axis=1)
     else:
+        import scipy.stats  # (on first use: scipy.stats takes longer to import than graspopt)
+
         power = max(0, int(np.ceil(np.log2(pairs))))
         sobol = scipy.stats.qmc.Sobol(p, scramble=True, seed=0).random_base2(power)[:pairs]
         half = scipy.stats.norm.ppf(np.clip(sobol, 1e-12, 1 - 1e-12))
@@ -76,6 +76,8 @@ def sampled_quality(
     ``details["table"]`` holds one row per direction: the direction, LQ, the solver status and
     iterations, and :math:`h(u)` at the dual's supporting normal.
     """
+    from ..programs.direction import DirectionProgram
+
     start = time.perf_counter()
     p = grasp.wrench_dim
     if isinstance(directions, (int, np.integer)) and not isinstance(directions, bool):

@@ -22,13 +22,14 @@ normal turned into the direction no achievable wrench has a positive component a
 from __future__ import annotations
 
 from dataclasses import replace
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ..core.forcesets import ForceSet, as_force_set
 from ..core.grasp import Grasp, as_grasp
-from ..programs.nearest_wrench import closure_distance
-from ..solvers import Backend
 from .result import QualityResult
+
+if TYPE_CHECKING:
+    from ..solvers import Backend
 
 MISSED_STATUSES = ("not_force_closure", "degenerate")
 """Statuses that certify a grasp is not force closure; only these get a negative value (a method
@@ -46,6 +47,8 @@ def signed_result(
     ``solver`` solves the distance program (default: OSQP for pyramids, Clarabel for exact cones).
     A force-closure result, or one that has not decided, comes back unchanged.
     """
+    from ..programs.nearest_wrench import closure_distance
+
     if result.force_closure or result.status not in MISSED_STATUSES:
         return result
     miss = closure_distance(grasp, force_set, solver)

@@ -8,22 +8,6 @@
 
 from __future__ import annotations
 
-from .grippers import ThreeJawGripper, TwoJawGripper, as_gripper
-from .jaws import JawContact
-from .model import Candidate
-from .planner import SEARCHES, Plan, plan, sweep_orientations
-from .polygon import PlanarObject, as_planar_object
+import lazy_loader
 
-__all__ = [
-    "SEARCHES",
-    "Candidate",
-    "JawContact",
-    "Plan",
-    "PlanarObject",
-    "ThreeJawGripper",
-    "TwoJawGripper",
-    "as_gripper",
-    "as_planar_object",
-    "plan",
-    "sweep_orientations",
-]
+__getattr__, __dir__, __all__ = lazy_loader.attach_stub(__name__, __file__)

@@ -20,7 +20,6 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
-import scipy.optimize
 
 from .model import Candidate, Model
 from .sweep import Feature, Interval
@@ -54,6 +53,8 @@ def optimise_interval(model: Model, interval: Interval, seeds: Sequence[float] =
     >>> best.kind, round(best.orientation_deg, 3)
     ('vertex-vertex', 45.0)
     """
+    import scipy.optimize
+
     features = tuple(Feature("vertex", v) for v in interval.vertices)
     width = interval.hi - interval.lo
     grid = [interval.lo + width * (i + 1) / (GRID_POINTS + 1) for i in range(GRID_POINTS)]

@@ -17,28 +17,6 @@ constraints (:mod:`.friction`).
 
 from __future__ import annotations
 
-from .closure import CLOSURE_LP_TOL, closure_certificate, closure_margin
-from .direction import DirectionProgram, DirectionResult, local_quality
-from .friction import FrictionRows, friction_rows
-from .nearest_wrench import ClosureDistance, closure_distance
-from .resistance import ResistProgram, ResistResult, resist
-from .support_program import SupportProgram
-from .variables import ForceVariables
+import lazy_loader
 
-__all__ = [
-    "CLOSURE_LP_TOL",
-    "ClosureDistance",
-    "DirectionProgram",
-    "DirectionResult",
-    "ForceVariables",
-    "FrictionRows",
-    "ResistProgram",
-    "ResistResult",
-    "SupportProgram",
-    "closure_certificate",
-    "closure_distance",
-    "closure_margin",
-    "friction_rows",
-    "local_quality",
-    "resist",
-]
+__getattr__, __dir__, __all__ = lazy_loader.attach_stub(__name__, __file__)

@@ -4,6 +4,6 @@ solver-comparison studies, and a solver-free reference for the distance to a hul
 
 from __future__ import annotations
 
-from . import conventions, hull_reference, study, validation
+import lazy_loader
 
-__all__ = ["conventions", "hull_reference", "study", "validation"]
+__getattr__, __dir__, __all__ = lazy_loader.attach_stub(__name__, __file__)

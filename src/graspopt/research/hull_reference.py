@@ -18,7 +18,6 @@ from __future__ import annotations
 import itertools
 
 import numpy as np
-import scipy.spatial
 from numpy.typing import ArrayLike
 
 from ..core.arrays import FloatArray
@@ -61,6 +60,8 @@ def _distance_interval(values: FloatArray, y: float) -> float:
 
 
 def _distance_full(Y: FloatArray, y: FloatArray) -> float:
+    import scipy.spatial
+
     hull = scipy.spatial.ConvexHull(Y)
     heights = hull.equations[:, :-1] @ y + hull.equations[:, -1]
     if np.all(heights <= 0):

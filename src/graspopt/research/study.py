@@ -50,7 +50,7 @@ support function.
 
 Examples
 --------
->>> from graspopt.study import suite, run_study, summarize
+>>> from graspopt.research.study import suite, run_study, summarize
 >>> s = suite("planar-3", count=2)
 >>> len(s), s.ids[0]
 (6, 'planar-3/mu0.3/0')

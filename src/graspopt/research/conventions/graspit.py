@@ -32,8 +32,6 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-from scipy.spatial import ConvexHull, QhullError
-
 from ...errors import InvalidGraspError
 from ...methods.result import QualityResult
 from .native import NativeConvention, flat, outside_of
@@ -87,6 +85,8 @@ CAUSES = (
 def graspit_center(fields: Mapping[str, Any]) -> Any:
     """GraspIt!'s default centre of gravity from the mesh (``vertices`` and ``faces``; without
     faces, the surface of the vertices' convex hull, which is the mesh of a convex object)."""
+    from scipy.spatial import ConvexHull, QhullError
+
     vertices, faces = fields.get("vertices"), fields.get("faces")
     if vertices is None:
         raise InvalidGraspError(

@@ -25,7 +25,6 @@ and :math:`d = \|P^\top x^*\|`.
 from __future__ import annotations
 
 import numpy as np
-import scipy.optimize
 from numpy.typing import ArrayLike
 
 from ...core.arrays import FloatArray
@@ -66,6 +65,8 @@ def outside_distance(points: ArrayLike) -> tuple[float, FloatArray]:
     >>> round(d, 12), x.round(6).tolist()
     (1.0, [0.5, 0.5])
     """
+    import scipy.optimize
+
     p = _points(points)
     a = np.vstack([p.T, np.ones((1, p.shape[0]))])
     b = np.zeros(p.shape[1] + 1)

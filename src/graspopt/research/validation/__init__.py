@@ -22,41 +22,6 @@ Examples
 
 from __future__ import annotations
 
-from .causes import CAUSES
-from .crosscheck import SECOND_OPINION_POINTS, hull_opinion
-from .fields import ALIASES, FIELDS
-from .hypotheses import EDGE_CANDIDATES, explain_by_hypotheses
-from .report import (
-    COLUMNS,
-    STATUSES,
-    Validation,
-    counts,
-    format_report,
-    to_frame,
-    validate,
-    validate_record,
-    write_report,
-)
-from .tables import Record, read_table, write_table
+import lazy_loader
 
-__all__ = [
-    "ALIASES",
-    "CAUSES",
-    "COLUMNS",
-    "EDGE_CANDIDATES",
-    "FIELDS",
-    "SECOND_OPINION_POINTS",
-    "STATUSES",
-    "Record",
-    "Validation",
-    "counts",
-    "explain_by_hypotheses",
-    "format_report",
-    "hull_opinion",
-    "read_table",
-    "to_frame",
-    "validate",
-    "validate_record",
-    "write_report",
-    "write_table",
-]
+__getattr__, __dir__, __all__ = lazy_loader.attach_stub(__name__, __file__)

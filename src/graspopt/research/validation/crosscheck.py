@@ -15,7 +15,6 @@ agrees with graspopt and the tool does not, the tool is the one that is off.
 from __future__ import annotations
 
 import numpy as np
-from scipy.spatial import ConvexHull, QhullError
 
 from ..conventions import ToolGrasp, affine_dimension
 
@@ -34,6 +33,8 @@ AGREEMENT_RTOL = 1e-8
 def hull_opinion(tool: ToolGrasp, limit: int = SECOND_OPINION_POINTS) -> float | None:
     """The hull's Q of the tool's wrench list, or ``None`` when it has more than ``limit`` points
     (or the cones are not polyhedral)."""
+    from scipy.spatial import ConvexHull, QhullError
+
     spec = tool.spec
     if spec.cone != "pyramid" and spec.contact != "frictionless" and spec.dim == 3:
         return None

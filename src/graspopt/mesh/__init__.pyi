@@ -1,0 +1,31 @@
+# The names of graspopt.mesh, for type checkers and, at run time, lazy_loader.attach_stub:
+# each module is imported on first use of one of its names.
+from .closing import JawContacts as JawContacts
+from .closing import close_jaws as close_jaws
+from .contact_models import MeshGrasp as MeshGrasp
+from .contact_models import PerFinger as PerFinger
+from .contact_models import mesh_grasps as mesh_grasps
+from .critical_friction import antipodal_mu as antipodal_mu
+from .critical_friction import bisection_mu_star as bisection_mu_star
+from .critical_friction import soft_pair_mu_star as soft_pair_mu_star
+from .dataset import LabelJob as LabelJob
+from .dataset import label_objects as label_objects
+from .dataset import read_table as read_table
+from .dataset import run_job as run_job
+from .dataset import write_table as write_table
+from .gripper import CollisionChecker as CollisionChecker
+from .gripper import ParallelJawGripper as ParallelJawGripper
+from .labels import label_grasps as label_grasps
+from .labels import poses_frame as poses_frame
+from .labels import poses_from_frame as poses_from_frame
+from .objects import MeshObject as MeshObject
+from .objects import load_object as load_object
+from .poses import GraspPoses as GraspPoses
+from .poses import grasp_frames as grasp_frames
+from .raycast import RayCaster as RayCaster
+from .raycast import embree_available as embree_available
+from .robust import DEXNET as DEXNET
+from .robust import Perturbation as Perturbation
+from .robust import robust_quality as robust_quality
+from .sampler import SampleResult as SampleResult
+from .sampler import sample_grasps as sample_grasps
