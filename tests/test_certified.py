@@ -14,7 +14,8 @@ from graspopt import Grasp, InvalidGraspError, quality
 from graspopt.core import L1, LInf
 from graspopt.core.support_function import SupportOracle
 from graspopt.methods import STATUSES, exact
-from graspopt.methods.compiled import handles, solve_compiled
+from graspopt.methods.compiled import handles
+from graspopt.methods.pipeline import IN_PROCESS, Evaluation
 from graspopt.methods.polytope_step import TORN
 from graspopt.programs import closure
 from suites import accuracy_suite
@@ -32,7 +33,7 @@ def assert_sound(r: graspopt.QualityResult) -> None:
     assert r.lower <= r.value <= r.upper, r
     assert r.status in STATUSES or r.method != "exact", r.status
     if r.force_closure is True:
-        assert r.lower > 0 and r.details["scaled_lower"] > r.details["tau"]
+        assert r.lower > 0 and r.scaled_lower > r.details["tau"]
     if r.force_closure is False:
         assert r.value == 0.0 and r.lower == 0.0
 
@@ -186,7 +187,7 @@ def test_the_compiled_loop_agrees_with_the_python_loop() -> None:
     grasps = list(accuracy_suite(37, 300))
     for norm, force_set in (("l1", L1()), ("linf", LInf())):
         chosen = [g for _, g, n in grasps if n == norm]
-        batch = solve_compiled(chosen, force_set)
+        batch = Evaluation.of(force_set).compiled_batch(chosen, IN_PROCESS)
         for g, c in zip(chosen, batch, strict=True):
             py = exact.exact_quality(g, force_set, kernel="numpy")
             assert c.status == py.status and c.force_closure == py.force_closure, (c, py)
@@ -201,7 +202,7 @@ def test_a_batch_of_mixed_shapes_comes_back_in_order() -> None:
         Grasp(rng.normal(size=(n, d)), rng.normal(size=(n, d)), mu=0.6, edges=m)
         for n, d, m in [(4, 3, 8), (3, 2, 8), (5, 3, 6), (4, 3, 8), (3, 2, 8)]
     ]
-    batch = solve_compiled(grasps, L1())
+    batch = Evaluation.of(L1()).compiled_batch(grasps, IN_PROCESS)
     for g, r in zip(grasps, batch, strict=True):
         assert r.value == pytest.approx(
             quality(g, "l1", kernel="numpy").value, rel=1e-12, abs=1e-14

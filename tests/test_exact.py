@@ -305,7 +305,7 @@ def test_not_force_closure_with_curved_cones_ends_at_once() -> None:
         u = r.worst_direction
         assert u is not None and np.isclose(np.linalg.norm(u), 1.0)
         h = graspopt.core.support(g, u, norm)[0]
-        assert r.details["scaled_upper"] <= r.details["tau"]
+        assert r.scaled_upper <= r.details["tau"]
         assert r.upper == pytest.approx(max(h, 0.0), abs=1e-12)
 
 

@@ -77,7 +77,7 @@ def assert_sound(r: graspopt.QualityResult) -> None:
     assert r.lower <= r.value <= r.upper, r
     assert r.status in STATUSES, r.status
     if r.force_closure is True:
-        assert r.lower > 0 and r.details["scaled_lower"] > r.details["tau"], r
+        assert r.lower > 0 and r.scaled_lower > r.details["tau"], r
     if r.force_closure is False:
         assert r.value == 0.0 and r.lower == 0.0, r
 

@@ -136,13 +136,11 @@ def test_bad_inputs_are_typed_errors() -> None:
 
 
 def test_signed_quality_is_q_or_minus_the_distance() -> None:
-    from graspopt.methods.signed import signed_quality
-
     seen = {True: 0, False: 0}
     for _, g in study.suite("spatial-4x8", count=3):
         for norm in ("l1", "linf"):
             plain = graspopt.quality(g, norm)
-            r = signed_quality(g, norm)
+            r = graspopt.quality(g, norm, signed=True)
             assert r.lower <= r.value <= r.upper  # (check() wants Q = 0 when not force closure)
             seen[plain.force_closure] += 1
             if plain.force_closure:

@@ -15,7 +15,7 @@ import pytest
 import graspopt
 from graspopt import examples, parallel
 from graspopt.errors import InvalidGraspError, MissingDependencyError, ParallelError
-from graspopt.methods import batch
+from graspopt.methods import pipeline
 from graspopt.methods.compiled import job_members
 from graspopt.parallel import (
     SERIAL_BELOW,
@@ -92,7 +92,7 @@ def test_quality_many_leaves_the_garbage_collector_as_it_found_it(
             assert not gc.isenabled()
             raise MemoryError("while building results")
 
-        monkeypatch.setattr(batch, "results_of", broken)
+        monkeypatch.setattr(pipeline, "results_of", broken)
         with pytest.raises(MemoryError):
             graspopt.quality_many(grasps, "l1")
         assert gc.isenabled() is enabled

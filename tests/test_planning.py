@@ -525,18 +525,19 @@ def test_default_method_is_looked_up_at_call_time(monkeypatch: pytest.MonkeyPatc
     import importlib
 
     qmod = importlib.import_module("graspopt.methods")
-    original = qmod.quality
-    calls: list[str] = []
+    original = qmod.quality_many
+    calls: list[tuple[str, int]] = []
 
-    def spy(grasp: graspopt.Grasp, norm: str, method: str, **options: object) -> object:
-        calls.append(method)
-        return original(grasp, norm, method="hull")
+    def spy(grasps: list[graspopt.Grasp], norm: str, method: str, **options: object) -> object:
+        calls.append((method, len(grasps)))
+        return original(grasps, norm, method="hull")
 
     monkeypatch.setattr(qmod, "DEFAULT_METHOD", "lead-default")
-    monkeypatch.setattr(qmod, "quality", spy)
+    monkeypatch.setattr(qmod, "quality_many", spy)
     result = plan(RECT)
     assert result.method == "lead-default"
-    assert calls == ["lead-default"] * len(result.candidates)
+    assert [m for m, _ in calls] == ["lead-default"] * len(calls)
+    assert sum(n for _, n in calls) == len(result.candidates)  # (a batch per evaluation)
 
 
 def test_default_method_plans_like_the_hull_reference() -> None:

@@ -127,7 +127,7 @@ _POOLS: dict[int, ProcessPoolExecutor] = {}
 process imports graspopt once, not once per call)."""
 
 
-WORKER_PRELOAD = ("graspopt.methods.batch",)
+WORKER_PRELOAD = ("graspopt.methods.pipeline",)
 """What a fork server imports once, before it forks the workers (everything ``quality_many`` sends
 to a worker; other tasks import their own modules in the worker on first use)."""
 

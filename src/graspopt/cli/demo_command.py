@@ -8,7 +8,7 @@ from typing import Any
 
 from ..core.grasp import Grasp
 from ..examples import EXAMPLES, example
-from ..methods.evaluation import METHODS, quality
+from ..methods.pipeline import METHODS, quality
 from ..planning.grippers import ThreeJawGripper
 from ..planning.planner import plan
 from ..plot.plans import plot_plan

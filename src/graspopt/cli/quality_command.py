@@ -16,7 +16,7 @@ from ..errors import InvalidGraspError
 from ..io import check_output_path, read_grasps, write_records
 from ..io.grasp_files import GraspTable, grasp_from_record
 from ..methods import METHODS, QualityBatch, quality_many
-from ..methods.batch import failed_result
+from ..methods.pipeline import failed_result
 from ..research.validation.scoring import needs_conventions, score_records
 from ..research.validation.tables import read_table
 from .output import print_table, progress_wanted

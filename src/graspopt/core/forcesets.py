@@ -72,6 +72,17 @@ class ForceSet(ABC):
         limits = self.contact_limits(wrenches.shape[-3])
         return wrenches if limits is None else wrenches * limits[:, None, None]
 
+    def l1_multiple(self, n: int) -> float | None:
+        r"""The :math:`c` with :math:`W_{L_1} \subseteq W \subseteq c\,W_{L_1}` for every grasp of
+        ``n`` contacts, where both sets are scaled alike (``None`` when there is no such bound,
+        or the set reaches further than :math:`W_{L_1}` along some contact).
+
+        Then :math:`Q_1 \le Q \le c\,Q_1`, and a bracket on this set's scaled inradius decides
+        force closure as :math:`L_1`'s does unless it lies within a factor :math:`c` of the
+        tolerance (:meth:`graspopt.methods.pipeline.Evaluation.verdicts`).
+        """
+        return None
+
     def __str__(self) -> str:
         return self.name
 
@@ -95,6 +106,9 @@ class L1(ForceSet):
     def support(self, scores: FloatArray) -> FloatArray:
         return np.maximum(np.max(scores, axis=-1), 0.0)
 
+    def l1_multiple(self, n: int) -> float | None:
+        return 1.0
+
 
 @dataclass(frozen=True)
 class LInf(ForceSet):
@@ -113,6 +127,9 @@ class LInf(ForceSet):
 
     def contact_limits(self, n: int) -> FloatArray | None:
         return np.ones(n)
+
+    def l1_multiple(self, n: int) -> float | None:
+        return float(n)  # (each force at most 1: their sum at most n)
 
 
 @dataclass(frozen=True)

@@ -7,6 +7,7 @@ from .contact_models import PerFinger as PerFinger
 from .contact_models import mesh_grasps as mesh_grasps
 from .critical_friction import antipodal_mu as antipodal_mu
 from .critical_friction import bisection_mu_star as bisection_mu_star
+from .critical_friction import bisection_mu_stars as bisection_mu_stars
 from .critical_friction import soft_pair_mu_star as soft_pair_mu_star
 from .dataset import LabelJob as LabelJob
 from .dataset import label_objects as label_objects

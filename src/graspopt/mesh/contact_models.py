@@ -69,6 +69,9 @@ class PerFinger(ForceSet):
             g[rows, best] = flat[rows, best] > 0
         return g.reshape(scores.shape)
 
+    def l1_multiple(self, n: int) -> float | None:
+        return float(len(set(self.fingers)))  # (each finger's total at most 1)
+
 
 @dataclass(frozen=True, eq=False)
 class MeshGrasp:

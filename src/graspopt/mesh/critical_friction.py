@@ -26,9 +26,10 @@ Nguyen's criterion used by Dex-Net and GraspNet) is the value at :math:`\psi = 0
 with torsion, tilting :math:`f` out of the line can lower the friction needed.
 
 **Anything else** (face contacts, pyramids): a bisection on the certified force-closure verdict
-(:func:`graspopt.force_closure`), which returns the bracket ``lower < μ* <= upper`` it certified:
+(:func:`graspopt.force_closure`), in batched rounds over all grasps at once
+(:func:`bisection_mu_stars`), which returns the bracket ``lower < μ* <= upper`` it certified:
 not force closure at ``lower``, force closure at ``upper``. Exact cones are decided through the
-pyramids that sandwich them (:func:`sandwich_verdict`): the regular :math:`E`-edge pyramid of
+pyramids that sandwich them (:func:`sandwich_verdicts`): the regular :math:`E`-edge pyramid of
 friction :math:`\mu` lies inside the cone of :math:`\mu` and the one of friction
 :math:`\mu / \cos(\pi/E)` contains it, so force closure of the inner pyramid proves it for the
 cone and its failure on the outer pyramid disproves it — each a compiled, certified run of a few
@@ -40,10 +41,12 @@ ends the bisection with the bracket certified so far.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 
 from ..core.grasp import Grasp
-from ..methods.evaluation import force_closure
+from ..methods.pipeline import quality_many
 
 MU_MAX = 1e3
 """The bisection reports μ* = inf when the grasp is not force closure at this friction."""
@@ -182,48 +185,82 @@ def antipodal_mu(points: np.ndarray, normals: np.ndarray) -> np.ndarray:
         return np.where(c > 0, np.sqrt(np.maximum(1 - c**2, 0)) / c, np.inf)
 
 
-def sandwich_verdict(grasp: Grasp, mu: float) -> bool | None:
-    """Force closure of ``grasp`` at friction ``mu``: ``True`` or ``False`` certified, else ``None``.
+def sandwich_verdicts(grasps: Sequence[Grasp], mus: Sequence[float]) -> list[bool | None]:
+    """Force closure of each grasp at its friction: ``True`` or ``False`` certified, else ``None``.
 
-    Pyramid grasps get the exact method's verdict. An exact cone is decided by the pyramids that
-    sandwich it (see the module docstring), from :data:`SANDWICH_EDGES` ``[0]`` edges up, each
-    finer one only when the coarser could not tell.
+    Pyramid grasps get the exact method's verdict. Exact cones are decided by the pyramids that
+    sandwich them (see the module docstring), from :data:`SANDWICH_EDGES` ``[0]`` edges up, each
+    finer one only for the grasps the coarser could not tell. Every round is one batch
+    (:func:`graspopt.quality_many`).
     """
-    if grasp.cone != "exact" or mu == 0.0:
-        return force_closure(grasp.replace(mu=mu))
+    verdicts: list[bool | None] = [None] * len(grasps)
+    plain = [k for k, g in enumerate(grasps) if g.cone != "exact" or mus[k] == 0.0]
+    probes = [grasps[k].replace(mu=mus[k]) for k in plain]
+    for k, v in zip(plain, closure_verdicts(probes), strict=True):
+        verdicts[k] = v
+    open_ = [k for k, g in enumerate(grasps) if g.cone == "exact" and mus[k] != 0.0]
     for edges in SANDWICH_EDGES:
-        inner, outer = grasp.sandwich_pyramids(edges, mu)
-        if force_closure(inner) is True:
-            return True
-        if force_closure(outer) is False:
-            return False
-    return None
+        if not open_:
+            break
+        pairs = [grasps[k].sandwich_pyramids(edges, mus[k]) for k in open_]
+        inner = closure_verdicts([i for i, _ in pairs])
+        outer = closure_verdicts([o for _, o in pairs])
+        for k, i, o in zip(open_, inner, outer, strict=True):
+            verdicts[k] = True if i is True else False if o is False else None
+        open_ = [k for k in open_ if verdicts[k] is None]
+    return verdicts
+
+
+def closure_verdicts(grasps: Sequence[Grasp]) -> list[bool | None]:
+    """:func:`graspopt.force_closure` of each grasp, in one batch."""
+    return [r.force_closure for r in quality_many(grasps, "l1")] if grasps else []
 
 
 def bisection_mu_star(grasp: Grasp, *, rtol: float = BISECTION_RTOL) -> tuple[float, float]:
-    """A certified bracket ``(lower, upper]`` of μ* from the force-closure verdicts.
+    """A certified bracket ``(lower, upper]`` of μ* of one grasp (:func:`bisection_mu_stars`)."""
+    (lower,), (upper,) = bisection_mu_stars([grasp], rtol=rtol)
+    return float(lower), float(upper)
 
-    Force closure (:func:`sandwich_verdict`) is certified true with ``μ = upper`` and false with
-    ``μ = lower`` (``lower = 0`` included: a grasp force closure without friction has
-    ``upper = 0``). The bracket narrows until ``upper - lower <= rtol * upper`` or until a probe
-    cannot be decided (then it is as narrow as the verdicts could certify).
+
+def bisection_mu_stars(
+    grasps: Sequence[Grasp], *, rtol: float = BISECTION_RTOL
+) -> tuple[np.ndarray, np.ndarray]:
+    """Certified brackets ``(lower, upper]`` of μ* from the force-closure verdicts, for many
+    grasps at once (each round of the bisection is one batch, :func:`sandwich_verdicts`).
+
+    Force closure is certified true with ``μ = upper`` and false with ``μ = lower`` (``lower = 0``
+    included: a grasp force closure without friction has ``upper = 0``). A bracket narrows
+    until ``upper - lower <= rtol * upper`` or until a probe cannot be decided (then it is as
+    narrow as the verdicts could certify); ``upper = inf`` where the grasp is not force closure
+    at :data:`MU_MAX`.
     """
-    if sandwich_verdict(grasp, 0.0):
-        return 0.0, 0.0
-    lo, hi = 0.0, 1.0
-    while (verdict := sandwich_verdict(grasp, hi)) is not True:
-        if verdict is False:
-            lo = hi
-        hi *= 2.0
-        if hi > MU_MAX:
-            return lo, float("inf")
-    while hi - lo > rtol * hi:
-        mid = 0.5 * (lo + hi)
-        verdict = sandwich_verdict(grasp, mid)
-        if verdict is None:
-            break
-        if verdict:
-            hi = mid
-        else:
-            lo = mid
+    n = len(grasps)
+    lo, hi = np.zeros(n), np.ones(n)
+    at_zero = sandwich_verdicts(grasps, [0.0] * n)
+    hi[[k for k in range(n) if at_zero[k]]] = 0.0
+    growing = [k for k in range(n) if not at_zero[k]]
+    while growing:  # (doubling until force closure: lo keeps the last certified miss)
+        verdicts = sandwich_verdicts([grasps[k] for k in growing], hi[growing].tolist())
+        for k, v in zip(growing, verdicts, strict=True):
+            if v is False:
+                lo[k] = hi[k]
+        growing = [k for k, v in zip(growing, verdicts, strict=True) if v is not True]
+        hi[growing] *= 2.0
+        beyond = [k for k in growing if hi[k] > MU_MAX]
+        hi[beyond] = np.inf
+        growing = [k for k in growing if hi[k] <= MU_MAX]
+    halving = [k for k in range(n) if np.isfinite(hi[k]) and hi[k] - lo[k] > rtol * hi[k]]
+    while halving:
+        mid = 0.5 * (lo[halving] + hi[halving])
+        verdicts = sandwich_verdicts([grasps[k] for k in halving], mid.tolist())
+        for k, m, v in zip(halving, mid, verdicts, strict=True):
+            if v is True:
+                hi[k] = m
+            elif v is False:
+                lo[k] = m
+        halving = [
+            k
+            for k, v in zip(halving, verdicts, strict=True)
+            if v is not None and hi[k] - lo[k] > rtol * hi[k]
+        ]
     return lo, hi

@@ -17,7 +17,7 @@ from ..errors import InvalidGraspError
 from ..methods import quality_many
 from .closing import close_jaws
 from .contact_models import MeshGrasp, PerFinger, mesh_grasps
-from .critical_friction import bisection_mu_star, soft_pair_mu_star
+from .critical_friction import bisection_mu_stars, soft_pair_mu_star
 from .gripper import ParallelJawGripper
 from .objects import MeshObject
 from .poses import GraspPoses
@@ -101,10 +101,10 @@ def mu_star_of(items: list[MeshGrasp], cone: str) -> tuple[np.ndarray, np.ndarra
         for j, i in enumerate(pair):
             if solved[j]:
                 mu[i] = lo[i] = hi[i] = closed[j]
-    for i, m in enumerate(items):
-        if np.isnan(mu[i]):
-            lo[i], hi[i] = bisection_mu_star(m.grasp)
-            mu[i] = hi[i]
+    rest = [i for i in range(n) if np.isnan(mu[i])]
+    if rest:
+        lo[rest], hi[rest] = bisection_mu_stars([items[i].grasp for i in rest])
+        mu[rest] = hi[rest]
     return mu, lo, hi
 
 

@@ -8,10 +8,10 @@ method      what                                                         answer
 ``hull``    qhull on the paper's point sets (the reference)              exact, small problems
 =========== ============================================================ =====================
 
-:func:`quality` evaluates one grasp, :func:`quality_many` many; both return data
-(:class:`QualityResult`, :class:`QualityBatch`). :func:`signed_quality` (also
-``quality(..., signed=True)``) reports a grasp that misses force closure with minus the distance
-by which it misses (:mod:`.signed`).
+:func:`quality` evaluates one grasp and :func:`quality_many` many, through one pipeline
+(:mod:`.pipeline`: ``quality(g)`` is ``quality_many([g])[0]``); both return data
+(:class:`QualityResult`, :class:`QualityBatch`). ``quality(..., signed=True)`` reports a grasp
+that misses force closure with minus the distance by which it misses (:mod:`.signed`).
 """
 
 from __future__ import annotations

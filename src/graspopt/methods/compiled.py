@@ -4,7 +4,8 @@ For polyhedral wrench sets with closed-form support — pyramids (and planar or 
 under :class:`~graspopt.L1`, :class:`~graspopt.LInf` or :class:`~graspopt.Weighted` — the loop of
 :mod:`.exact` runs in C (``_exact.c``): the starting simplex, the support points, the
 beneath–beyond steps and the certified bracket, with the GIL released. Grasps of one shape are
-stacked and handed over in one call; :func:`solve_compiled` splits them into such groups. The
+stacked and handed over in one call (:func:`job_members`, :func:`run_stack_job`; the pipeline,
+:meth:`~.pipeline.Evaluation.compiled_batch`, sends the jobs and builds the results). The
 Python loop of :mod:`.exact` stays the readable reference; the two are tested against each other
 and agree to rounding, status for status.
 
@@ -15,7 +16,6 @@ when the extension was not built (no C compiler at install).
 
 from __future__ import annotations
 
-import time
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -255,32 +255,6 @@ def stack_job(grasps: Sequence[Grasp], force_set: ForceSet, settings: LoopSettin
     return StackJob(GraspStack.of(grasps), kind, limits, settings)
 
 
-def solve_compiled(
-    grasps: Sequence[Grasp],
-    force_set: ForceSet,
-    *,
-    tol: float | None = None,
-    max_iterations: int = exact.MAX_ITERATIONS,
-    time_limit: float = exact.TIME_LIMIT,
-) -> list[QualityResult]:
-    """:func:`~.exact.exact_quality` of each grasp, by the compiled loop, in the order given.
-
-    Every grasp must be one the compiled loop :func:`handles`; grasps of one shape (contacts,
-    dimension, contact model, generators) go to C in one call.
-    """
-    settings = LoopSettings.of(tol, max_iterations, time_limit)
-    start = time.perf_counter()
-    results: list[QualityResult | None] = [None] * len(grasps)
-    for members in job_members(grasps, len(grasps)):
-        chosen = [grasps[k] for k in members]
-        outcome = run_stack_job(stack_job(chosen, force_set, settings))
-        for k, r in zip(
-            members, results_of(chosen, force_set, outcome, settings, start), strict=True
-        ):
-            results[k] = r
-    return [r for r in results if r is not None]
-
-
 def results_of(
     grasps: Sequence[Grasp],
     force_set: ForceSet,
@@ -351,7 +325,6 @@ __all__ = [
     "job_members",
     "results_of",
     "run_stack_job",
-    "solve_compiled",
     "stack_job",
     "stack_wrenches",
 ]

@@ -41,8 +41,8 @@ handled like any other.
 **Force closure** is decided in the scaled coordinates, where "a ball around the origin" means the
 same at any units: the grasp is force closure when the scaled wrench set :math:`DW` certainly
 contains a ball of radius :math:`\tau` = :data:`~graspopt.core.tolerances.FORCE_CLOSURE_RTOL`
-(its inradius ``details["scaled_lower"]`` > :math:`\tau`), not force closure when some scaled
-support value certainly is at most :math:`\tau` (``details["scaled_upper"]`` ≤ :math:`\tau`),
+(its inradius bound ``scaled_lower`` > :math:`\tau`), not force closure when some scaled
+support value certainly is at most :math:`\tau` (``scaled_upper`` ≤ :math:`\tau`),
 and undecided (``None``) in between — only when a run stops early. A grasp that is not force
 closure stops as soon as such a direction is found, and it is the certificate. A curved W (exact cones, soft fingers) whose polytope does not yet
 contain the ball of radius :math:`\tau` after :data:`CLOSURE_CHECK_AFTER` steps is put to the
@@ -563,7 +563,6 @@ def bracket_result(
         closure = False
     else:
         closure = None
-    details["scaled_lower"], details["scaled_upper"] = bracket.scaled_lower, bracket.scaled_upper
     if closure is False:
         if status != "degenerate":
             status = "not_force_closure"
@@ -586,5 +585,7 @@ def bracket_result(
         iterations=bracket.iterations,
         status=status,
         certified=solver is None,
+        scaled_lower=bracket.scaled_lower,
+        scaled_upper=bracket.scaled_upper,
         details=details if type(details) is Details else Details(details),
     )

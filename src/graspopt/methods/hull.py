@@ -148,7 +148,7 @@ def nearest_facet(
     if rank < p:
         info["reason"] = f"the wrench set spans only {rank} of {p} dimensions"
         info["degenerate"] = True
-        info["scaled_lower"] = info["scaled_upper"] = 0.0
+        info["scaled_inradius"] = 0.0
         normal = null_direction(scaled) * d
         return 0.0, normal / np.linalg.norm(normal), info
     hull = _qhull(scaled, info)
@@ -156,7 +156,7 @@ def nearest_facet(
     length = np.linalg.norm(normals, axis=1)
     distances = -hull.equations[:, -1] / length
     k = int(np.argmin(distances))
-    info["scaled_lower"] = info["scaled_upper"] = float((-hull.equations[:, -1]).min())
+    info["scaled_inradius"] = float((-hull.equations[:, -1]).min())
     info["facets"] = int(distances.size)
     info["vertices"] = int(hull.vertices.size)
     return float(distances[k]), normals[k] / length[k], info
@@ -216,14 +216,15 @@ def hull_quality(
     q, normal, info = nearest_facet(points, metric)
     tau = FORCE_CLOSURE_RTOL  # (on the inradius in the scaled coordinates, as the exact method)
     info["tau"] = tau
-    closure = info["scaled_lower"] > tau and q > 0
+    inradius = info.pop("scaled_inradius")
+    closure = inradius > tau and q > 0
     status = (
         "optimal" if closure else "degenerate" if info.get("degenerate") else "not_force_closure"
     )
     if not closure:
         info.setdefault(
             "reason",
-            f"the scaled inradius {info['scaled_lower']:.3g} is not above the force-closure "
+            f"the scaled inradius {inradius:.3g} is not above the force-closure "
             f"tolerance {tau:.3g} (Q = {q:.3g})",
         )
     value = q if closure else 0.0
@@ -237,5 +238,7 @@ def hull_quality(
         worst_direction=normal,
         seconds=time.perf_counter() - start,
         status=status,
+        scaled_lower=inradius,
+        scaled_upper=inradius,
         details=info,
     )

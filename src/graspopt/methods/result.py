@@ -1,7 +1,9 @@
-"""Results are data: frozen dataclasses that carry the value, its certificate and how it was got."""
+"""Results are data: a frozen dataclass that carries the value, its certificate and how it was got,
+and a batch of them."""
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, fields, replace
 from typing import Any
 
@@ -12,7 +14,7 @@ from ..core.arrays import FloatArray
 
 @dataclass(frozen=True)
 class QualityResult:
-    """A grasp quality value and how it was obtained.
+    r"""A grasp quality value and how it was obtained.
 
     Attributes
     ----------
@@ -45,6 +47,12 @@ class QualityResult:
     certified : bool
         Whether ``lower <= Q <= upper`` is a theorem (closed-form support values and exact
         geometry) rather than as accurate as a solver's tolerances (``solver=`` given).
+    scaled_lower, scaled_upper : float
+        Bounds on the inradius of the scaled wrench set :math:`DW` (force and torque parts
+        brought to unit size: :func:`~graspopt.core.tolerances.scaling_metric`), which decide
+        ``force_closure``: ``True`` when ``scaled_lower`` exceeds :math:`\tau`, ``False`` when
+        ``scaled_upper`` is at most :math:`\tau`. They do not depend on the units, on
+        :math:`\lambda` or on the force set's scale.
     details : dict
         Method-specific information (facet counts, per-direction tables, the reason for Q = 0).
     """
@@ -61,6 +69,8 @@ class QualityResult:
     iterations: int = 0
     status: str = "optimal"
     certified: bool = True
+    scaled_lower: float = 0.0
+    scaled_upper: float = math.inf
     details: dict[str, Any] = field(default_factory=dict, compare=False, repr=False)
 
     @property
@@ -84,7 +94,7 @@ class QualityResult:
 
     def scaled(self, factor: float) -> QualityResult:
         """The result for the wrench set scaled by ``factor`` > 0 (Q, its bracket and value scale;
-        the direction, the verdict and the scaled coordinates' bounds do not)."""
+        the direction, the verdict and the scaled set's bounds do not)."""
         return replace(
             self, value=self.value * factor, lower=self.lower * factor, upper=self.upper * factor
         )
@@ -137,6 +147,51 @@ class QualityResult:
 
 
 FIELD_NAMES = {f.name for f in fields(QualityResult)}
+
+
+class QualityBatch(list[QualityResult]):
+    """The results of :func:`quality_many`: a list of :class:`QualityResult` with timing.
+
+    ``ids`` names the grasps (default their index); :meth:`to_frame` gives one row per grasp.
+    """
+
+    seconds: float = 0.0
+    workers: int = 1
+    ids: list[str] | None = None
+
+    @property
+    def throughput(self) -> float:
+        """Grasps evaluated per second of wall time."""
+        return len(self) / self.seconds if self.seconds > 0 else float("inf")
+
+    def names(self) -> list[str]:
+        """The grasps' ids (their indices as text when none were given)."""
+        return list(self.ids) if self.ids is not None else [str(k) for k in range(len(self))]
+
+    def to_frame(self) -> Any:
+        """A pandas DataFrame with one row per grasp, indexed by ``id``, scalar columns only
+        (see :meth:`QualityResult.summary`)."""
+        import pandas as pd
+
+        rows = [r.summary() for r in self]
+        frame = pd.DataFrame(rows, index=pd.Index(self.names(), name="id"))
+        frame.insert(0, "index", range(len(self)))
+        return frame
+
+    def __repr__(self) -> str:
+        if not self:
+            return "QualityBatch(0 results)"
+        statuses: dict[str, int] = {}
+        for r in self:
+            statuses[r.status] = statuses.get(r.status, 0) + 1
+        counts = ", ".join(f"{n} {s}" for s, n in sorted(statuses.items(), key=lambda x: -x[1]))
+        values = sorted(r.value for r in self)
+        median = values[len(values) // 2]
+        return (
+            f"QualityBatch({len(self)} results: {counts}; Q median {median:.6g} in "
+            f"[{values[0]:.6g}, {values[-1]:.6g}]; {self.seconds:.3g} s, "
+            f"{self.throughput:,.0f} grasps/s)"
+        )
 
 
 class Details(dict[str, Any]):

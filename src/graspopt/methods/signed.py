@@ -22,10 +22,10 @@ normal turned into the direction no achievable wrench has a positive component a
 from __future__ import annotations
 
 from dataclasses import replace
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
-from ..core.forcesets import ForceSet, as_force_set
-from ..core.grasp import Grasp, as_grasp
+from ..core.forcesets import ForceSet
+from ..core.grasp import Grasp
 from .result import QualityResult
 
 if TYPE_CHECKING:
@@ -66,47 +66,4 @@ def signed_result(
     )
 
 
-def signed_quality(
-    grasp: Grasp,
-    norm: str | ForceSet = "l1",
-    method: str = "exact",
-    *,
-    distance_solver: str | Backend | None = None,
-    **options: Any,
-) -> QualityResult:
-    r"""The signed quality :math:`Q_\pm` (see the module docstring).
-
-    ``quality(grasp, norm, method, signed=True, **options)``, with a choice of backend for the
-    distance program.
-
-    Parameters
-    ----------
-    grasp : Grasp
-    norm : {"l1", "linf"} or Weighted
-    method : {"exact", "sampled", "hull"}
-    distance_solver : str or Backend, optional
-        The backend of the distance program (default: OSQP for pyramids, Clarabel for exact cones).
-    **options
-        The method's options (see :func:`~graspopt.methods.quality`).
-
-    Examples
-    --------
-    Two fingers on the same side of a disc cannot hold it: they miss force closure by the wrench
-    nearest to the origin they can reach.
-
-    >>> from graspopt import Grasp
-    >>> g = Grasp([[1, 0], [0.8, 0.6]], [[-1, 0], [-0.8, -0.6]], mu=0.2)
-    >>> r = signed_quality(g, "l1")
-    >>> r.force_closure, round(r.value, 6), r.lower <= r.value <= r.upper
-    (False, -0.885438, True)
-    >>> signed_quality(Grasp([[1, 0], [-1, 0]], [[-1, 0], [1, 0]], mu=0.5)).value > 0
-    True
-    """
-    from .evaluation import quality  # (evaluation imports this module for quality(signed=True))
-
-    g = as_grasp(grasp)
-    force_set = as_force_set(norm)
-    return signed_result(quality(g, force_set, method, **options), g, force_set, distance_solver)
-
-
-__all__ = ["MISSED_STATUSES", "signed_quality", "signed_result"]
+__all__ = ["MISSED_STATUSES", "signed_result"]

@@ -23,8 +23,8 @@ def resolve_method(method: str | None) -> str:
 def evaluate_grasps(
     grasps: Sequence[Grasp], norm: str | ForceSet, method: str, **options: Any
 ) -> list[QualityResult]:
-    """Quality of each grasp, in order (the single call site of the quality methods)."""
-    return [methods.quality(g, norm, method=method, **options) for g in grasps]
+    """Quality of each grasp, in order: one batch (the single call site of the quality methods)."""
+    return list(methods.quality_many(grasps, norm, method=method, **options))
 
 
 __all__ = ["evaluate_grasps", "resolve_method"]

@@ -569,7 +569,7 @@ def plot_largest_ball(
     touch it; ignored when Q = 0.
     """
     alone = ax is None
-    from ..methods.evaluation import quality
+    from ..methods.pipeline import quality
 
     ax = _axes3d(ax)
     force_set = as_force_set(norm)
@@ -677,7 +677,7 @@ def figure1(
     >>> fig.axes[3].get_title()
     '(d) $W_{L_\\infty}$: Q = 0.1936'
     """
-    from ..methods.evaluation import quality
+    from ..methods.pipeline import quality
 
     if grasp.wrench_dim != 3:
         raise InvalidGraspError(
@@ -742,7 +742,7 @@ def plot_projections(
     >>> [ax.get_title().split(":")[0] for ax in fig.axes]
     ['$W_{L_1}$ (force part)', '$W_{L_1}$ (torque part)']
     """
-    from ..methods.evaluation import quality
+    from ..methods.pipeline import quality
 
     if grasp.wrench_dim != 6:
         raise InvalidGraspError(

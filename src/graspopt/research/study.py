@@ -352,7 +352,7 @@ def _grasp_columns(suite: str, grasp_id: str, g: Grasp) -> dict[str, Any]:
 
 def evaluate_run(run: Run) -> dict[str, Any]:
     """Evaluate one run; any graspopt error becomes a row with ``status="error"``."""
-    from ..methods.evaluation import quality
+    from ..methods.pipeline import quality
 
     g = run.grasp
     row: dict[str, Any] = {
@@ -435,7 +435,7 @@ def plan_runs(
 
     ``hull`` runs once per grasp and norm whatever the solvers and tolerances.
     """
-    from ..methods.evaluation import METHODS
+    from ..methods.pipeline import METHODS
 
     for m in methods:
         if m not in METHODS:

@@ -25,8 +25,8 @@ from ...core.arrays import FloatArray
 from ...core.forcesets import ForceSet
 from ...core.grasp import Grasp
 from ...errors import InvalidGraspError
-from ...methods.evaluation import quality as graspopt_quality
 from ...methods.hull import nearest_facet
+from ...methods.pipeline import quality as graspopt_quality
 from ...methods.result import QualityResult
 
 RTOL = 1e-6

@@ -13,7 +13,7 @@ from typing import Any
 
 from ...errors import GraspOptError
 from ...io import ROW_FIELDS
-from ...methods.batch import failed_result
+from ...methods.pipeline import failed_result
 from ...methods.result import QualityResult
 from ..conventions import get_convention, preset_name
 from .tables import Record
