@@ -28,7 +28,7 @@ $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
 
 # (setup.py builds the compiled kernel of the exact method: a change to it, or to the lock, reinstalls)
-INSTALL_INPUTS := pyproject.toml setup.py src/graspopt/methods/_exact.c $(wildcard $(LOCK))
+INSTALL_INPUTS := pyproject.toml setup.py $(wildcard src/graspopt/methods/exact/kernel/*) $(wildcard $(LOCK))
 
 $(STAMP_RUN): $(INSTALL_INPUTS) | $(BIN)/python
 	$(PIP_INSTALL) --upgrade pip setuptools
@@ -92,5 +92,5 @@ bench: $(STAMP_TEST)
 	$(BIN)/python benchmarks/bench_startup.py
 
 clean:
-	rm -rf $(VENV) $(UPGRADE_VENV) build dist src/*.egg-info src/graspopt/methods/*.so \
+	rm -rf $(VENV) $(UPGRADE_VENV) build dist src/*.egg-info src/graspopt/methods/exact/*.so \
 		.pytest_cache .mypy_cache .ruff_cache

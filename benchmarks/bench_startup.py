@@ -30,7 +30,7 @@ STATEMENTS = {
     "python -c pass": "pass",
     "import numpy": "import numpy",
     "import graspopt": "import graspopt",
-    "a worker of the compiled loop (graspopt.methods.compiled)": "import graspopt.methods.compiled",
+    "a worker of the compiled loop (graspopt.methods.exact._compiled)": "import graspopt.methods.exact._compiled",
     "graspopt.quality(g) on the compiled loop": (
         "import graspopt; graspopt.quality(graspopt.examples.sphere_tetrahedron())"
     ),

@@ -18,7 +18,7 @@ import numpy as np
 
 import graspopt
 from graspopt.examples import random_grasp
-from graspopt.methods import polytope
+from graspopt.methods.exact import _polytope as polytope
 
 HULL_POINTS = 3000
 """Compare with the hull where its L-infinity point set, (m+1)^n, has at most this many points."""

@@ -3,6 +3,7 @@ contract that `make test` runs catches an upward import."""
 
 from __future__ import annotations
 
+import ast
 import importlib
 import inspect
 import pkgutil
@@ -77,8 +78,10 @@ def _ini(config: dict[str, object]) -> str:
     lines = ["[importlinter]", f"root_package = {config['root_package']}"]
     for k, contract in enumerate(config["contracts"]):  # type: ignore[attr-defined]
         lines += [f"[importlinter:contract:{k}]", f"name = {contract['name']}"]
-        lines += [f"type = {contract['type']}", "layers ="]
-        lines += [f"    {layer}" for layer in contract["layers"]]
+        lines += [f"type = {contract['type']}"]
+        for key in ("containers", "layers"):
+            if key in contract:
+                lines += [f"{key} =", *(f"    {v}" for v in contract[key])]
     return "\n".join(lines) + "\n"
 
 
@@ -98,9 +101,13 @@ def test_the_contract_holds_on_the_package(tmp_path: Path) -> None:
     "module, planted",
     [
         ("core/arrays.py", "from ..methods import quality"),
-        ("methods/exact.py", "from ..planning import plan"),
+        ("methods/exact/_loop.py", "from ...planning import plan"),
         ("programs/closure.py", "from ..methods.exact import exact_quality"),
         ("planning/planner.py", "from ..plot import plot_plan"),
+        ("methods/result.py", "from .pipeline import quality"),
+        ("methods/hull.py", "from .exact import exact_quality"),
+        ("methods/exact/_step.py", "from ._polytope import InnerPolytope"),
+        ("methods/exact/_settings.py", "from ._bracket import Bracket"),
     ],
 )
 def test_the_contract_fails_on_a_planted_upward_import(
@@ -112,3 +119,22 @@ def test_the_contract_fails_on_a_planted_upward_import(
     result = _lint_imports(tmp_path)
     assert result.returncode != 0
     assert "BROKEN" in result.stdout
+
+
+def test_only_the_step_module_loads_the_compiled_extension() -> None:
+    """The C extension has one loader (``methods/exact/_step.py``); every other module reaches it
+    through that one (``compiled_module``), so a missing build is handled in one place."""
+    loaders = []
+    for path in PACKAGE.rglob("*.py"):
+        tree = ast.parse(path.read_text())
+        for node in ast.walk(tree):
+            names = (
+                [a.name for a in node.names] + [node.module or ""]
+                if isinstance(node, ast.ImportFrom)
+                else [a.name for a in node.names]
+                if isinstance(node, ast.Import)
+                else []
+            )
+            if any(name.split(".")[-1] == "_kernel" for name in names):
+                loaders.append(str(path.relative_to(PACKAGE)))
+    assert loaders == ["methods/exact/_step.py"]

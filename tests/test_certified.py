@@ -14,9 +14,10 @@ from graspopt import Grasp, InvalidGraspError, quality
 from graspopt.core import L1, LInf
 from graspopt.core.support_function import SupportOracle
 from graspopt.methods import STATUSES, exact
-from graspopt.methods.compiled import handles
+from graspopt.methods.exact import _loop
+from graspopt.methods.exact._compiled import handles
+from graspopt.methods.exact._step import TORN
 from graspopt.methods.pipeline import IN_PROCESS, Evaluation
-from graspopt.methods.polytope_step import TORN
 from graspopt.programs import closure
 from suites import accuracy_suite
 from tolerances import CLOSED_FORM, EXACT_VS_HULL, INVARIANCE, ROUNDING
@@ -247,7 +248,7 @@ def test_no_rebuild_is_started_that_would_end_after_the_deadline(
 ) -> None:
     """Found by the robustness sweep: a rebuild of a 300-vertex polytope takes 0.4 s, and one
     started just before the deadline overran ``time_limit=10`` by 0.8 s."""
-    from graspopt.methods import polytope
+    from graspopt.methods.exact import _polytope as polytope
 
     poly = polytope.InnerPolytope(np.vstack([np.zeros(3), np.eye(3)]), kernel="numpy")
     poly.rebuild_seconds = 5.0  # (the last rebuild took 5 s)
@@ -295,7 +296,7 @@ def test_an_outer_pyramid_certifies_a_miss_when_the_dual_cannot(
     assert "pyramid around the cones" in r.details["certificate"]
     u = r.worst_direction
     assert float(u @ SupportOracle.of(pad_against_a_point(0.12), L1()).support_point(u)) <= 1e-12
-    monkeypatch.setattr(exact, "OUTER_PYRAMID_EDGES", ())
+    monkeypatch.setattr(_loop, "OUTER_PYRAMID_EDGES", ())
     assert graspopt.quality(pad_against_a_point(0.12), "l1", time_limit=1.0).status == "time_limit"
 
 

@@ -19,10 +19,11 @@ from closed_forms import (
 )
 from conftest import random_rotation
 from graspopt import Grasp, Polyhedral, Weighted, quality, quality_many
+from graspopt.core.forcesets import as_force_set
 from graspopt.core.tolerances import FORCE_CLOSURE_RTOL
 from graspopt.examples import random_grasp, sphere_tetrahedron
 from graspopt.methods import exact
-from graspopt.methods.polytope_step import KERNELS
+from graspopt.methods.exact._step import KERNELS
 from suites import accuracy_suite
 from tolerances import (
     CLOSED_FORM,
@@ -73,14 +74,15 @@ def test_exact_matches_the_hull_on_a_seeded_suite_of_1000_grasps() -> None:
 def test_the_polytope_loop_also_matches_the_hull_on_planar_l1(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
-    from graspopt.methods import exact
+    from graspopt.methods.exact import _loop
 
-    monkeypatch.setattr(exact, "SMALL_PLANAR_POINTS", 0)  # small planar L1 sets go to the hull
+    monkeypatch.setattr(_loop, "SMALL_PLANAR_POINTS", 0)  # small planar L1 sets go to the hull
     planar = [
         (label, g, norm) for label, g, norm in accuracy_suite(seed=7, count=400) if g.dim == 2
     ]
     for label, grasp, norm in planar:
-        got, ref = quality(grasp, norm), quality(grasp, norm, method="hull")
+        got = exact.exact_quality(grasp, as_force_set(norm))  # (the Python loop)
+        ref = quality(grasp, norm, method="hull")
         assert "via" not in got.details and same_closure(got, ref, grasp), label
         EXACT_VS_HULL.assert_close(got.value, ref.value, label)
 
@@ -89,11 +91,9 @@ def test_the_polytope_loop_also_matches_the_hull_on_planar_l1(
 def test_each_polytope_kernel_matches_the_hull(
     kernel: str, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    from graspopt.methods import polytope
-
-    monkeypatch.setattr(polytope, "DEFAULT_KERNEL", kernel)
     for label, grasp, norm in accuracy_suite(seed=5, count=150):
-        got, ref = quality(grasp, norm), quality(grasp, norm, method="hull")
+        got = exact.exact_quality(grasp, as_force_set(norm), kernel=kernel)  # (the Python loop)
+        ref = quality(grasp, norm, method="hull")
         assert same_closure(got, ref, grasp), label
         EXACT_VS_HULL.assert_close(got.value, ref.value, label)
 

@@ -11,12 +11,12 @@ import pytest
 import graspopt
 from graspopt.core.tolerances import METRIC_SIZES
 from graspopt.examples import random_grasp
-from graspopt.methods import polytope_step
-from graspopt.methods.polytope import InnerPolytope
-from graspopt.methods.polytope_step import KERNELS, checked_step, step_numpy
+from graspopt.methods.exact import _step as polytope_step
+from graspopt.methods.exact._polytope import InnerPolytope
+from graspopt.methods.exact._step import KERNELS, checked_step, step_numpy
 from tolerances import KERNEL_RTOL
 
-compiled = pytest.importorskip("graspopt.methods._exact")
+compiled = pytest.importorskip("graspopt.methods.exact._kernel")
 
 
 def test_the_compiled_module_exports_the_twins_constants() -> None:
@@ -29,7 +29,7 @@ def test_the_compiled_module_exports_the_twins_constants() -> None:
 
 def test_the_compiled_contact_codes_are_named() -> None:
     from graspopt.core.contacts import CONTACT_MODELS
-    from graspopt.methods.compiled import CONTACT_CODES
+    from graspopt.methods.exact._compiled import CONTACT_CODES
 
     assert sorted(CONTACT_CODES) == sorted(CONTACT_MODELS)
     for code, name in enumerate(CONTACT_CODES):
@@ -37,7 +37,7 @@ def test_the_compiled_contact_codes_are_named() -> None:
 
 
 def test_the_compiled_loop_statuses_are_named() -> None:
-    from graspopt.methods.compiled import STATUS_NAMES
+    from graspopt.methods.exact._compiled import STATUS_NAMES
 
     codes = {name: getattr(compiled, f"SOLVE_{name.upper()}") for name in STATUS_NAMES}
     assert [codes[name] for name in STATUS_NAMES] == list(range(len(STATUS_NAMES)))
@@ -196,7 +196,7 @@ def _stack_of(contact: str, dim: int, explicit_tangents: bool) -> graspopt.core.
 def test_the_compiled_wrenches_are_the_stacks_wrenches(
     contact: str, dim: int, explicit_tangents: bool
 ) -> None:
-    from graspopt.methods.compiled import batch_metric, stack_wrenches
+    from graspopt.methods.exact._compiled import batch_metric, stack_wrenches
 
     stack = _stack_of(contact, dim, explicit_tangents)
     wrenches, metric = stack_wrenches(stack)
@@ -241,7 +241,7 @@ def _mixed_grasps() -> list[graspopt.Grasp]:
 
 
 def test_one_call_after_another_reuses_the_workspace_across_dimensions() -> None:
-    """solve() keeps the workspace of its last call for the next one (a one-grasp call then skips
+    """A thread's workspace is kept from one call to the next (a one-grasp call then skips
     allocating and growing it): calls that change the dimension (3, 6) and the size in turn give
     what one batch per shape gives, bit for bit."""
     grasps = _mixed_grasps()
@@ -254,10 +254,83 @@ def test_one_call_after_another_reuses_the_workspace_across_dimensions() -> None
 
 
 def test_threads_calling_the_compiled_loop_at_once_get_the_serial_answers() -> None:
-    """The kept workspace goes to one call at a time (it is taken and given back under the GIL);
+    """Each thread keeps a workspace of its own (and one held by another call is never shared):
     threads running the loop at once each get the serial answers."""
     grasps = _mixed_grasps() * 4
     serial = [graspopt.quality(g, "linf").value for g in grasps]
     with ThreadPoolExecutor(max_workers=4) as pool:
         threaded = list(pool.map(lambda g: graspopt.quality(g, "linf").value, grasps))
     assert threaded == serial
+
+
+def test_a_workspace_in_use_is_not_shared() -> None:
+    """solve() given a workspace another call holds works in one of its own: the same answers."""
+    from graspopt.methods.exact import _compiled
+
+    grasps = _mixed_grasps()
+    settings = graspopt.methods.exact.LoopSettings.of(None, 1000, 10.0)
+    job = _compiled.stack_job(grasps[:1], graspopt.LInf(), settings)
+    reference = _compiled.run_stack_job(job)
+    workspace = compiled.workspace()
+    with ThreadPoolExecutor(max_workers=4) as pool:
+        outs = list(pool.map(lambda _: _solved(job, workspace), range(8)))
+    for out in outs:
+        np.testing.assert_array_equal(out.upper, reference.upper)
+        np.testing.assert_array_equal(out.status, reference.status)
+
+
+def _solved(job: object, workspace: object) -> object:
+    from graspopt.methods.exact import _compiled
+
+    wrenches, metric = _compiled.stack_wrenches(job.stack)  # type: ignore[attr-defined]
+    G, n, m, p = wrenches.shape
+    out = _compiled.Outcomes.empty(G, p)
+    compiled.solve(
+        np.ascontiguousarray(wrenches.reshape(-1, p)),
+        n,
+        m,
+        job.kind,  # type: ignore[attr-defined]
+        None,
+        metric,
+        np.full(G, 1e-10),
+        _compiled.KernelSettings.of(job.settings),  # type: ignore[attr-defined]
+        out,
+        workspace,
+    )
+    return out
+
+
+def test_solve_reads_its_settings_and_outputs_by_name() -> None:
+    """A missing setting or output is named; a wrong workspace object is refused."""
+    from dataclasses import replace
+
+    from graspopt.methods.exact import _compiled
+
+    g = random_grasp(np.random.default_rng(2), 4, 3, 0.5, 8)
+    settings = graspopt.methods.exact.LoopSettings.of(None, 1000, 10.0)
+    job = _compiled.stack_job([g], graspopt.L1(), settings)
+    wrenches, metric = _compiled.stack_wrenches(job.stack)
+    args = (np.ascontiguousarray(wrenches.reshape(-1, 6)), 4, 8, job.kind, None, metric)
+    good = _compiled.KernelSettings.of(settings)
+    out = _compiled.Outcomes.empty(1, 6)
+    compiled.solve(*args, np.full(1, 1e-10), good, out)
+    assert _compiled.STATUS_NAMES[int(out.status[0])] == graspopt.quality(g).status
+
+    class Partial:
+        tol, time_limit = 1e-10, 1.0
+
+    with pytest.raises(AttributeError, match="no attribute 'rank_rtol'"):
+        compiled.solve(*args, np.full(1, 1e-10), Partial(), out)
+    with pytest.raises(ValueError, match="settings out of range"):
+        compiled.solve(*args, np.full(1, 1e-10), replace(good, max_iterations=0), out)
+    with pytest.raises(ValueError, match="scaled_upper has 2 rows for 1 grasps"):
+        compiled.solve(*args, np.full(1, 1e-10), good, replace(out, scaled_upper=np.zeros(2)))
+    with pytest.raises(ValueError, match="PyCapsule"):
+        compiled.solve(*args, np.full(1, 1e-10), good, out, object())
+
+
+def test_the_compiled_statuses_are_the_python_loops() -> None:
+    from graspopt.methods.exact import STATUSES
+    from graspopt.methods.exact._compiled import STATUS_NAMES
+
+    assert set(STATUS_NAMES) - set(STATUSES) == {"fallback", "no_memory"}

@@ -19,7 +19,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 CHECK = """
 import graspopt
-from graspopt.methods.polytope_step import DEFAULT_KERNEL
+from graspopt.methods.exact._step import DEFAULT_KERNEL
 r = graspopt.quality(graspopt.examples.sphere_tetrahedron(), "l1")
 print(graspopt.__file__)
 print(DEFAULT_KERNEL, r.details["kernel"], r.status, repr(r.value))
@@ -50,8 +50,8 @@ def wheel(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 def test_the_wheel_carries_the_compiled_kernel(wheel: Path) -> None:
     names = zipfile.ZipFile(wheel).namelist()
-    assert any(n.startswith("graspopt/methods/_exact") and n.endswith(".so") for n in names)
-    assert "graspopt/methods/_exact.pyi" in names
+    assert any(n.startswith("graspopt/methods/exact/_kernel") and n.endswith(".so") for n in names)
+    assert "graspopt/methods/exact/_kernel.pyi" in names
     assert "graspopt/py.typed" in names
 
 

@@ -16,7 +16,7 @@ import graspopt
 from graspopt import examples, parallel
 from graspopt.errors import InvalidGraspError, MissingDependencyError, ParallelError
 from graspopt.methods import pipeline
-from graspopt.methods.compiled import job_members
+from graspopt.methods.exact._compiled import job_members
 from graspopt.parallel import (
     SERIAL_BELOW,
     chunked,
@@ -80,12 +80,12 @@ def test_quality_many_leaves_the_garbage_collector_as_it_found_it(
     # (the compiled batch pauses the collector while it builds results: it must be as before
     # after, and after an error raised while it is paused)
     rng = np.random.default_rng(3)
-    grasps = [examples.random_grasp(rng, 4) for _ in range(5)]
+    grasps = [examples.random_grasp(rng, 4) for _ in range(pipeline.PAUSE_COLLECTOR_FROM)]
     (gc.enable if enabled else gc.disable)()
     try:
-        assert len(graspopt.quality_many(grasps, "l1")) == 5
+        assert len(graspopt.quality_many(grasps, "l1")) == len(grasps)
         assert gc.isenabled() is enabled
-        assert len(graspopt.quality_many(grasps, "linf")) == 5
+        assert len(graspopt.quality_many(grasps[:5], "linf")) == 5
         assert gc.isenabled() is enabled
 
         def broken(*args: object) -> None:
@@ -247,12 +247,12 @@ def test_compiled_jobs_on_a_pool_shrink_towards_the_end() -> None:
 
 
 def modules_of_this_worker(_: int) -> tuple[int, bool]:
-    return os.getpid(), "graspopt.methods.compiled" in sys.modules
+    return os.getpid(), "graspopt.methods.exact._compiled" in sys.modules
 
 
 def test_started_workers_have_imported_their_modules_before_any_work() -> None:
     parallel.shutdown_pools()
-    parallel.start_workers(2, ["graspopt.methods.compiled"])  # (returns at once)
+    parallel.start_workers(2, ["graspopt.methods.exact._compiled"])  # (returns at once)
     pool = parallel._POOLS[2]
     deadline = time.monotonic() + 60
     while len(pool._processes) < 2 and time.monotonic() < deadline:

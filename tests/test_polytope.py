@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 from scipy.spatial import ConvexHull
 
-from graspopt.methods import polytope
-from graspopt.methods.polytope import InnerPolytope
-from graspopt.methods.polytope_step import KERNELS, NOT_SEEN, planes_through, step_numpy
+from graspopt.methods.exact import _polytope as polytope
+from graspopt.methods.exact._polytope import InnerPolytope
+from graspopt.methods.exact._step import KERNELS, NOT_SEEN, planes_through, step_numpy
 from tolerances import PLANE
 
 KERNEL_NAMES = sorted(KERNELS)

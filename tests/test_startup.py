@@ -67,7 +67,7 @@ def test_import_graspopt_loads_no_subpackage_and_no_heavy_library() -> None:
 
 
 def test_a_worker_of_the_compiled_loop_loads_no_program_and_no_scipy() -> None:
-    modules = loaded_after("import graspopt.methods.compiled")
+    modules = loaded_after("import graspopt.methods.exact._compiled")
     assert heavy(modules) == set()
     assert not {m for m in modules if m.startswith(("graspopt.programs", "graspopt.solvers"))}
 

@@ -22,20 +22,31 @@ from __future__ import annotations
 import gc
 import time
 from collections.abc import Callable, Iterable, Iterator, Sequence
-from contextlib import contextmanager
+from contextlib import contextmanager, nullcontext
 from dataclasses import dataclass, replace
+from functools import lru_cache
 from typing import Any
 
 from ..core.arrays import check_option, id_strings
-from ..core.forcesets import ForceSet, as_force_set
+from ..core.forcesets import L1, ForceSet, as_force_set
 from ..core.grasp import Grasp, as_grasp
 from ..core.tolerances import FORCE_CLOSURE_RTOL
 from ..errors import GraspOptError, InvalidGraspError
 from ..parallel import SERIAL_BELOW, parallel_imap, parallel_map, pool_size, start_workers
-from .compiled import LoopSettings, handles, job_members, results_of, run_stack_job, stack_job
-from .exact import MAX_ITERATIONS, TIME_LIMIT, exact_quality
+from .exact import (
+    DEFAULT_KERNEL,
+    MAX_ITERATIONS,
+    TIME_LIMIT,
+    LoopSettings,
+    Outcomes,
+    exact_quality,
+    handles,
+    job_members,
+    results_of,
+    run_stack_job,
+    stack_job,
+)
 from .hull import hull_quality
-from .polytope_step import DEFAULT_KERNEL
 from .result import QualityBatch, QualityResult
 from .sampled import sampled_quality
 from .signed import signed_result
@@ -67,6 +78,10 @@ SERIAL_CHUNK = 1024
 POOL_CHUNK = 64
 """The smallest job of the compiled loop on a process pool or Dask (their jobs are guided: see
 :func:`~.compiled.job_members`)."""
+
+PAUSE_COLLECTOR_FROM = 64
+"""A compiled job's results are built with the cyclic garbage collector paused from this many
+grasps on (:func:`collector_paused`; for a few grasps pausing costs more than it saves)."""
 
 
 def failed_result(norm: str | ForceSet, method: str, message: str) -> QualityResult:
@@ -126,6 +141,8 @@ class Evaluation:
     options: dict[str, Any]
     signed: bool = False
     errors: str = "raise"
+    settings: LoopSettings | None = None
+    """The compiled loop's settings, checked (``method="exact"``)."""
 
     @classmethod
     def of(
@@ -138,12 +155,34 @@ class Evaluation:
         **options: Any,
     ) -> Evaluation:
         """The evaluation of ``norm`` by ``method``, its options checked (an
-        :class:`~graspopt.InvalidGraspError` names a bad one)."""
+        :class:`~graspopt.InvalidGraspError` names a bad one).
+
+        A request given by names and numbers only (``"l1"``, ``tol=1e-9``) is checked once and
+        remembered (:func:`remembered_evaluation`): a one-grasp call pays its checks once.
+        """
+        key = (norm, method, signed, errors, *sorted(options.items()))
+        try:
+            return remembered_evaluation(key)
+        except TypeError:  # (an unhashable option, a force-set object: checked every time)
+            return cls.checked(norm, method, signed=signed, errors=errors, **options)
+
+    @classmethod
+    def checked(
+        cls,
+        norm: str | ForceSet,
+        method: str = DEFAULT_METHOD,
+        *,
+        signed: bool = False,
+        errors: str = "raise",
+        **options: Any,
+    ) -> Evaluation:
+        """:meth:`of`, checked anew."""
         force_set = as_force_set(norm)
         check_method_options(method, options)
         check_option("errors", errors, ERROR_MODES)
+        settings = None
         if method == "exact":
-            LoopSettings.of(
+            settings = LoopSettings.of(
                 options.get("tol"),
                 options.get("max_iterations", MAX_ITERATIONS),
                 options.get("time_limit", TIME_LIMIT),
@@ -153,7 +192,7 @@ class Evaluation:
 
             normal_force_rows(force_set, 1)  # (a set without a distance is refused before work)
         solved, factor = force_set.normalized()
-        return cls(force_set, solved, factor, method, dict(options), bool(signed), errors)
+        return cls(force_set, solved, factor, method, dict(options), bool(signed), errors, settings)
 
     @property
     def compiled_loop(self) -> bool:
@@ -205,27 +244,33 @@ class Evaluation:
         send), run in-process, on the shared pool or on Dask, and their results built here while
         the next jobs run."""
         start = time.perf_counter()
-        settings = LoopSettings.of(
-            self.options.get("tol"),
-            self.options.get("max_iterations", MAX_ITERATIONS),
-            self.options.get("time_limit", TIME_LIMIT),
-        )
+        settings = self.settings
+        assert settings is not None
         workers = scale_out.workers
         members = job_members(grasps, SERIAL_CHUNK if workers == 1 else POOL_CHUNK, workers)
+        if len(members) == 1 and workers == 1 and not scale_out.progress:  # (one job, in order)
+            out = run_stack_job(stack_job(grasps, self.solved, settings))
+            with collector_paused() if len(grasps) >= PAUSE_COLLECTOR_FROM else nullcontext():
+                return results_of(grasps, self.solved, out, settings, start)
         chosen = [[grasps[k] for k in job] for job in members]
-        outcomes = parallel_imap(  # (each job is stacked as it is sent)
-            run_stack_job,
-            (stack_job(job, self.solved, settings) for job in chosen),
-            client=scale_out.client,
-            processes=scale_out.processes,
-            chunksize=1,
-            progress=scale_out.progress,
-            min_items=2,
-            count=len(chosen),
+        jobs = (stack_job(job, self.solved, settings) for job in chosen)  # (made as sent)
+        outcomes: Iterable[Outcomes] = (
+            map(run_stack_job, jobs)
+            if workers == 1 and not scale_out.progress
+            else parallel_imap(
+                run_stack_job,
+                jobs,
+                client=scale_out.client,
+                processes=scale_out.processes,
+                chunksize=1,
+                progress=scale_out.progress,
+                min_items=2,
+                count=len(chosen),
+            )
         )
         results: list[QualityResult | None] = [None] * len(grasps)
         for indices, job, out in zip(members, chosen, outcomes, strict=True):
-            with collector_paused():
+            with collector_paused() if len(job) >= PAUSE_COLLECTOR_FROM else nullcontext():
                 built = results_of(job, self.solved, out, settings, start)
             for k, r in zip(indices, built, strict=True):
                 results[k] = r
@@ -244,6 +289,8 @@ class Evaluation:
         verdict as L1 would; in between (a grasp within a factor c of the tolerance) L1 is asked,
         for all such grasps of the batch at once.
         """
+        if isinstance(self.solved, L1):
+            return
         multiples = [self.solved.l1_multiple(g.n_contacts) for g in grasps]
         asks = [
             k
@@ -265,6 +312,18 @@ class Evaluation:
             result.norm,
             result.method,
         )
+
+
+@lru_cache(maxsize=64)
+def remembered_evaluation(key: tuple[Any, ...]) -> Evaluation:
+    """:meth:`Evaluation.checked` of a request ``(norm, method, signed, errors, *options)`` whose
+    parts are all hashable names and numbers (a force set is remembered only by name)."""
+    norm, method, signed, errors, *options = key
+    if not isinstance(norm, str) or not all(
+        isinstance(v, (str, int, float, type(None))) for _, v in options
+    ):
+        raise TypeError("not a plain request")
+    return Evaluation.checked(norm, method, signed=signed, errors=errors, **dict(options))
 
 
 def decided_alone(result: QualityResult, multiple: float) -> bool:

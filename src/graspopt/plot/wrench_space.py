@@ -245,7 +245,7 @@ def _padded(polygons: list[FloatArray]) -> FloatArray:
     return np.array([np.vstack([p, np.repeat(p[-1:], longest - len(p), axis=0)]) for p in polygons])
 
 
-def _polytope(ax: Any, points: FloatArray, color: str, alpha: float, label: str | None) -> Any:
+def _draw_polytope(ax: Any, points: FloatArray, color: str, alpha: float, label: str | None) -> Any:
     """Draw ``conv(points)`` in 3-D: its facets, or a flat polygon or a segment when degenerate.
 
     Returns the artist (a ``Poly3DCollection`` or a line), whose ``_graspopt_vertices`` attribute
@@ -400,7 +400,7 @@ def plot_contact_sets(
     ax = _axes3d(ax)
     w = wrench_coordinates(grasp, part)
     for i, wi in enumerate(w):
-        _polytope(
+        _draw_polytope(
             ax, np.vstack([np.zeros((1, 3)), wi]), _color(i), CONTACT_SET_ALPHA, f"$W_{{{i + 1}}}$"
         )
     _equal_aspect(ax, w)
@@ -424,7 +424,7 @@ def _draw_wrench_set(
     points = wrench_set_points(grasp, force_set, part)
     if clip is not None:
         points = _clipped(points, clip)
-    artist = _polytope(ax, points, color, SET_ALPHA, f"$W_{{{_set_name(force_set)}}}$")
+    artist = _draw_polytope(ax, points, color, SET_ALPHA, f"$W_{{{_set_name(force_set)}}}$")
     _equal_aspect(ax, points)
     _decorate(ax, grasp, part, f"$W_{{{_set_name(force_set)}}}$" if title is None else title)
     return artist

@@ -58,41 +58,33 @@ exact cones it converges to ``tol``.
 
 from __future__ import annotations
 
-import math
 import time
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from functools import cache
 from typing import TYPE_CHECKING, Any, TypeAlias
 
 import numpy as np
 
-from ..core.arrays import FloatArray, real_number, whole_number
-from ..core.forcesets import L1, ForceSet
-from ..core.grasp import Grasp
-from ..core.support_function import SupportOracle
-from ..core.tolerances import FORCE_CLOSURE_RTOL, RANK_RTOL, scaling_metric
-from ..core.wrench import primitive_wrenches
-from ..errors import InvalidGraspError, SolverError
-from .hull import hull_quality
-from .polytope import VISIBLE_RTOL, InnerPolytope, PolytopeError, PolytopeTimeout
-from .polytope_step import KERNELS
-from .result import Details, QualityResult
-
-POLYHEDRAL_TOL = 1e-10
-"""Default relative gap for polyhedral wrench sets (pyramids): exact to rounding."""
-
-SMOOTH_TOL = 1e-6
-"""Default relative gap for exact cones and soft fingers."""
-
-MAX_ITERATIONS = 20_000
-
-TIME_LIMIT = 10.0
-"""Default wall-time bound of one evaluation, in seconds: a run that reaches it stops with
-``status="time_limit"`` and the certified bracket it has."""
-
-SEPARATED = (
-    "a direction u with h(u) at most tau in the scaled coordinates: no ball of radius tau fits"
+from ...core.arrays import FloatArray
+from ...core.forcesets import L1, ForceSet
+from ...core.grasp import Grasp
+from ...core.support_function import SupportOracle
+from ...core.tolerances import FORCE_CLOSURE_RTOL, RANK_RTOL, scaling_metric
+from ...core.wrench import primitive_wrenches
+from ...errors import InvalidGraspError, SolverError
+from ..hull import hull_quality
+from ..result import QualityResult
+from ._bracket import SEPARATED, Bracket, bracket_result
+from ._polytope import NOISE_RTOL, InnerPolytope, PolytopeError, PolytopeTimeout
+from ._settings import (
+    MAX_ITERATIONS,
+    POLYHEDRAL_TOL,
+    SMOOTH_TOL,
+    STATUSES,
+    TIME_LIMIT,
+    check_exact_options,
 )
+from ._step import KERNELS
 
 CLOSURE_CHECK_AFTER = 20
 """A curved wrench set (exact cones, soft fingers) whose polytope does not yet hold the ball of
@@ -113,14 +105,9 @@ decide is :math:`1/\cos(\pi/E) - 1` of μ (5e-6 at 1,024 edges)."""
 MAX_REBUILDS = 100
 """Stop (status ``"stalled"``, bracket kept) once the polytope has needed this many qhull rebuilds."""
 
-NOISE_RTOL = 10 * VISIBLE_RTOL
-"""The exact method's resolution: a support point that lies beyond the nearest facet by less than
-this, in the scaled coordinates, shows that the facet supports W to rounding. The run then ends
-``"optimal"`` with the gap it has, which is below ``tol`` unless Q itself is tiny against the
-set's scale."""
 
 if TYPE_CHECKING:
-    from ..programs.support_program import SupportProgram
+    from ...programs.support_program import SupportProgram
 
     Oracle: TypeAlias = SupportOracle | SupportProgram
     """What the exact method asks: ``support_point(u)``, ``support_points(U)``, ``wrench_dim``,
@@ -129,42 +116,6 @@ if TYPE_CHECKING:
 SMALL_PLANAR_POINTS = 200
 """A planar polyhedral wrench set with at most this many hull points is solved by its full hull:
 in three dimensions qhull on a few dozen points is the cheapest exact method there is."""
-
-STATUSES = {
-    "optimal": "the bracket closed to tol (or to the method's resolution, for a tiny Q)",
-    "not_force_closure": "a certified direction u along which the scaled set reaches at most tau: "
-    "reported as Q = 0 (upper keeps the bound on Q)",
-    "degenerate": "the wrench set lies in a hyperplane (u = worst_direction is normal to it): Q = 0",
-    "max_iterations": "stopped after max_iterations steps; the bracket is certified",
-    "time_limit": "stopped after time_limit seconds; the bracket is certified",
-    "stalled": "rounding kept defeating the polytope updates; the bracket is certified",
-}
-"""Every status the exact method returns, and what it means."""
-
-
-MAX_ITERATIONS_LIMIT = 2**31 - 1
-"""The largest ``max_iterations`` (the compiled loop counts steps in a C ``int``)."""
-
-
-def check_exact_options(
-    tol: float | None, max_iterations: int, time_limit: float
-) -> tuple[float | None, int, float]:
-    """The exact method's options, validated (an :class:`~graspopt.InvalidGraspError` names a bad one).
-
-    ``tol`` is ``None`` or a number in :math:`[0, 1)`, ``max_iterations`` a whole number in
-    :math:`[1, 2^{31} - 1]`, ``time_limit`` a positive number of seconds (``math.inf``: none).
-    """
-    if tol is not None:
-        tol = real_number(tol, "tol", minimum=0.0)
-        if not tol < 1.0:
-            raise InvalidGraspError(
-                f"tol={tol}: the relative gap (upper - lower) / upper must be in [0, 1)"
-            )
-    max_iterations = whole_number(
-        max_iterations, "max_iterations", minimum=1, maximum=MAX_ITERATIONS_LIMIT
-    )
-    time_limit = real_number(time_limit, "time_limit", positive=True, finite=False)
-    return tol, max_iterations, time_limit
 
 
 def _small_planar(grasp: Grasp, force_set: ForceSet) -> bool:
@@ -303,7 +254,7 @@ def origin_facet(poly: InnerPolytope, oracle: Oracle) -> int | None:
     origin. Any facet's support point is a point of W, so the polytope stays inside W, and the
     bounds are unchanged: ``lower`` is still the nearest facet's distance, every ``h(u)`` asked
     bounds Q from above. The compiled loop makes the same choice (``origin_facet`` in
-    ``_exact.c``), for the polyhedral sets with closed-form support the Python loop asks it for.
+    ``_kernel.c``), for the polyhedral sets with closed-form support the Python loop asks it for.
     """
     through = np.flatnonzero(poly.alive & (poly.facets[:, 0] == 0))
     if through.size == 0:
@@ -313,29 +264,6 @@ def origin_facet(poly: InnerPolytope, oracle: Oracle) -> int | None:
     directions = scaled / np.sqrt(np.einsum("fp,fp->f", scaled, scaled))[:, None]
     points = oracle.support_points(directions) * poly.metric
     return int(through[int(np.argmin(np.einsum("fp,fp->f", normals, points)))])
-
-
-@dataclass
-class Bracket:
-    """The certified bracket of one run: Q's (original metric), and the scaled set's inradius
-    bounds that decide force closure (``scaled_lower`` is the scaled inradius of the final inner
-    polytope, ``scaled_upper`` the least scaled support value asked)."""
-
-    lower: float = 0.0
-    upper: float = math.inf
-    direction: FloatArray | None = None
-    iterations: int = 0
-    scaled_lower: float = 0.0
-    scaled_upper: float = math.inf
-
-    def bound_above(self, h: float, u: FloatArray, metric: FloatArray) -> None:
-        """Q <= h(u); and the scaled set reaches h(u) / |D^-1 u| along D^-1 u (normalised)."""
-        if h < self.upper:
-            self.upper, self.direction = h, u
-        self.scaled_upper = min(self.scaled_upper, h / float(np.linalg.norm(u / metric)))
-
-    def bound_below(self, distance: float) -> None:
-        self.lower = max(self.lower, distance)
 
 
 def exact_quality(
@@ -366,9 +294,9 @@ def exact_quality(
         backend instead of the closed forms (slower; the cross-check, and solver studies). The
         bracket is then only as good as the solver's answers: ``certified`` is False.
     kernel : {"compiled", "numpy"}, optional
-        The polytope step's kernel (default :data:`~.polytope_step.DEFAULT_KERNEL`). This is the
+        The polytope step's kernel (default :data:`~._step.DEFAULT_KERNEL`). This is the
         Python loop; :func:`graspopt.quality` runs the whole loop compiled where it can
-        (:mod:`.compiled`).
+        (:mod:`._compiled`).
     """
     start = time.perf_counter()
     tol, max_iterations, time_limit = check_exact_options(tol, max_iterations, time_limit)
@@ -384,7 +312,7 @@ def exact_quality(
     if solver is None:
         oracle: Oracle = SupportOracle.of(grasp, force_set)
     else:  # (the programs and their solvers are imported on first use)
-        from ..programs.support_program import SupportProgram
+        from ...programs.support_program import SupportProgram
 
         oracle = SupportProgram(grasp, force_set, solver)
     if tol is None:
@@ -475,7 +403,7 @@ class _Run:
     def _separating_direction(self, deadline: float) -> tuple[FloatArray, float, str] | None:
         """``(u, h(u), how)`` with ``h(u) <= tau`` certified by the cone's own support function,
         from the force-closure program's dual or else from an outer pyramid; or ``None``."""
-        from ..programs.closure import CLOSURE_LP_TOL, closure_certificate
+        from ...programs.closure import CLOSURE_LP_TOL, closure_certificate
 
         margin, direction = closure_certificate(self.grasp, self.solver)
         if margin <= CLOSURE_LP_TOL and direction is not None:
@@ -531,61 +459,3 @@ class _Run:
         return bracket_result(
             self.bracket, status, self.force_set, self.start, self.details, solver=solver
         )
-
-
-def bracket_result(
-    bracket: Bracket,
-    status: str,
-    force_set: ForceSet,
-    start: float,
-    details: dict[str, Any],
-    *,
-    solver: str | None = None,
-    seconds: float | None = None,
-) -> QualityResult:
-    """The :class:`QualityResult` of a finished run (the Python loop's and the compiled one's).
-
-    The force-closure verdict is ``True`` when the scaled inradius exceeds :math:`\tau` =
-    :data:`~graspopt.core.tolerances.FORCE_CLOSURE_RTOL`, ``False`` when a scaled support value
-    is at most :math:`\tau` (then Q is reported as 0, with the certified ``upper`` kept) and
-    ``None`` otherwise; a degenerate set has Q = 0 with ``upper = 0``. Where the two bounds cross — by a few units in
-    the last place when the nearest facet supports W exactly, or by a solver's error — they are
-    put back in order. With a solver the bracket is only as good as the solver's answers
-    (``certified=False``).
-    """
-    lower, upper = bracket.lower, bracket.upper
-    tau = FORCE_CLOSURE_RTOL
-    if status == "degenerate":
-        lower = upper = 0.0
-    if bracket.scaled_lower > tau and lower > 0:
-        closure: bool | None = True
-    elif bracket.scaled_upper <= tau or status == "degenerate":
-        closure = False
-    else:
-        closure = None
-    if closure is False:
-        if status != "degenerate":
-            status = "not_force_closure"
-            details.setdefault("reason", SEPARATED)
-        value, lower, upper = 0.0, 0.0, max(0.0, upper)
-    else:
-        if lower > upper:  # rounding (a few ulps), or an inexact solver's values: keep them ordered
-            lower, upper = upper, lower
-        value = 0.5 * (lower + upper)
-    return QualityResult.assembled(
-        value=value,
-        lower=lower,
-        upper=upper,
-        force_closure=closure,
-        norm=force_set.name,
-        method="exact",
-        solver=solver,
-        worst_direction=bracket.direction,
-        seconds=time.perf_counter() - start if seconds is None else seconds,
-        iterations=bracket.iterations,
-        status=status,
-        certified=solver is None,
-        scaled_lower=bracket.scaled_lower,
-        scaled_upper=bracket.scaled_upper,
-        details=details if type(details) is Details else Details(details),
-    )

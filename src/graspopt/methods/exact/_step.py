@@ -1,8 +1,8 @@
 r"""One beneath–beyond step of the inner polytope: its contract, a NumPy kernel and its compiled twin.
 
-The polytope of :mod:`.polytope` lives in arrays with spare rows, so a step writes in place. A
+The polytope of :mod:`._polytope` lives in arrays with spare rows, so a step writes in place. A
 step is a few dozen operations on arrays of a few dozen rows, where NumPy's per-call overhead is
-all the cost; the same step compiled from C (``_exact.c``, built at install when a C compiler is
+all the cost; the same step compiled from C (``_kernel.c``, built at install when a C compiler is
 there) is many times faster. The two kernels share one contract:
 
 ``kernel(vertices, facets, neighbors, normals, offsets, distances, errors, interior, metric,
@@ -25,7 +25,7 @@ from types import ModuleType
 
 import numpy as np
 
-from ..core.arrays import FloatArray, IntArray
+from ...core.arrays import FloatArray, IntArray
 
 FLAT_RTOL = 1e-13
 """A facet whose plane passes closer than this (relative) to the interior point counts as flat
@@ -297,7 +297,7 @@ def planes_through(Y: FloatArray, interior: FloatArray) -> tuple[FloatArray, Flo
 
 compiled_module: ModuleType | None
 try:
-    from . import _exact as compiled_module
+    from . import _kernel as compiled_module
 except ImportError:  # pragma: no cover - built at install wherever there is a C compiler
     compiled_module = None
 

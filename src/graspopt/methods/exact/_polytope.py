@@ -7,7 +7,7 @@ the ridges between a seen and an unseen facet — to :math:`x`.
 
 The arrays keep spare rows, so a step writes in place. The step itself — seen region, horizon,
 new planes, pairing of the new facets — is a *kernel* with one contract and two implementations,
-NumPy and compiled C (:mod:`.polytope_step`), tested against each other.
+NumPy and compiled C (:mod:`._step`), tested against each other.
 
 Every facet's plane is computed from its own vertices, so the distances the exact method
 certifies its lower bound with carry no accumulated rounding. When rounding makes an update
@@ -25,8 +25,8 @@ from itertools import combinations
 
 import numpy as np
 
-from ..core.arrays import FloatArray, IntArray
-from .polytope_step import (
+from ...core.arrays import FloatArray, IntArray
+from ._step import (
     DEFAULT_KERNEL,
     FULL,
     KERNELS,
@@ -41,6 +41,12 @@ from .polytope_step import (
 
 VISIBLE_RTOL = 1e-12
 """A point sees a facet when it lies beyond the facet's plane by more than this times the scale."""
+
+NOISE_RTOL = 10 * VISIBLE_RTOL
+"""The exact method's resolution: a support point that lies beyond the nearest facet by less than
+this, in the scaled coordinates, shows that the facet supports W to rounding. The run then ends
+``"optimal"`` with the gap it has, which is below ``tol`` unless Q itself is tiny against the
+set's scale."""
 
 VISIBILITY_RETRIES = 2
 VISIBILITY_RETRY_FACTOR = 1e3
@@ -71,7 +77,7 @@ StepArrays = tuple[
     FloatArray,
 ]
 """vertices, facets, neighbors, normals, offsets, distances, errors, interior, metric: what a
-kernel step reads and writes (:func:`~.polytope_step.checked_step`'s array arguments)."""
+kernel step reads and writes (:func:`~._step.checked_step`'s array arguments)."""
 
 
 class InnerPolytope:
@@ -186,7 +192,7 @@ class InnerPolytope:
         """Add the scaled point ``y``; ``False`` (and no change) when no facet sees it.
 
         ``seed`` is a facet known to see y; the seen region is grown from it (see
-        :func:`~.polytope_step.step_numpy`). A torn horizon is retried with stricter visibility,
+        :func:`~._step.step_numpy`). A torn horizon is retried with stricter visibility,
         then the polytope is rebuilt — unless a ``deadline`` (``time.perf_counter()``) would pass
         before a rebuild as long as the last one ended: then :class:`PolytopeTimeout`, and no
         change.

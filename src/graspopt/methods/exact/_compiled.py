@@ -2,7 +2,7 @@ r"""The exact method's whole loop in compiled code, for one grasp or a batch.
 
 For polyhedral wrench sets with closed-form support — pyramids (and planar or frictionless cones)
 under :class:`~graspopt.L1`, :class:`~graspopt.LInf` or :class:`~graspopt.Weighted` — the loop of
-:mod:`.exact` runs in C (``_exact.c``): the starting simplex, the support points, the
+:mod:`._loop` runs in C (``_kernel.c``): the starting simplex, the support points, the
 beneath–beyond steps and the certified bracket, with the GIL released. Grasps of one shape are
 stacked and handed over in one call (:func:`job_members`, :func:`run_stack_job`; the pipeline,
 :meth:`~.pipeline.Evaluation.compiled_batch`, sends the jobs and builds the results). The
@@ -16,33 +16,34 @@ when the extension was not built (no C compiler at install).
 
 from __future__ import annotations
 
+import threading
 from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
-from ..core.arrays import FloatArray, IntArray
-from ..core.contacts import edge_directions, generator_count
-from ..core.forcesets import L1, ForceSet, LInf, Weighted
-from ..core.grasp import Grasp
-from ..core.tolerances import FORCE_CLOSURE_RTOL, METRIC_SIZES, RANK_RTOL, wrench_parts
-from ..core.wrench import GraspStack
-from . import exact
-from .polytope import INITIAL_ROWS, VISIBILITY_RETRIES, VISIBILITY_RETRY_FACTOR, VISIBLE_RTOL
-from .polytope_step import compiled_module
-from .result import Details, QualityResult
-
-STATUS_NAMES = (
-    "optimal",
-    "not_force_closure",
-    "degenerate",
-    "max_iterations",
-    "time_limit",
-    "fallback",
-    "no_memory",
+from ...core.arrays import FloatArray, IntArray
+from ...core.contacts import edge_directions, generator_count
+from ...core.forcesets import L1, ForceSet, LInf, Weighted
+from ...core.grasp import Grasp
+from ...core.tolerances import FORCE_CLOSURE_RTOL, METRIC_SIZES, RANK_RTOL, wrench_parts
+from ...core.wrench import GraspStack
+from ..result import Details, QualityResult
+from ._bracket import Bracket, bracket_result
+from ._loop import exact_quality
+from ._polytope import (
+    INITIAL_ROWS,
+    NOISE_RTOL,
+    VISIBILITY_RETRIES,
+    VISIBILITY_RETRY_FACTOR,
+    VISIBLE_RTOL,
 )
-"""The compiled loop's statuses, by code (``SOLVE_OPTIMAL`` = 0, ...): the Python loop's names;
-``fallback`` and ``no_memory`` send the grasp to the Python loop."""
+from ._settings import STATUSES, LoopSettings
+from ._step import compiled_module
+
+STATUS_NAMES: tuple[str, ...] = () if compiled_module is None else compiled_module.SOLVE_STATUSES
+"""The compiled loop's statuses, by code, as the kernel names them: the Python loop's names, and
+``fallback`` and ``no_memory``, which send the grasp to the Python loop."""
 
 
 SET_KINDS: dict[type, int] = (
@@ -64,7 +65,7 @@ def compiled_kind(force_set: ForceSet) -> int | None:
 
 def handles(grasp: Grasp, force_set: ForceSet) -> bool:
     """Whether the compiled loop can evaluate this grasp under this force set (a grasp with too
-    few generators to be force closure is decided up front, by :func:`.exact.too_few_generators`)."""
+    few generators to be force closure is decided up front, by :func:`._loop.too_few_generators`)."""
     if type(force_set) not in SET_KINDS or not grasp.is_polyhedral:
         return False
     n, dim, _, m = grasp.wrench_shape
@@ -121,21 +122,6 @@ class Outcomes:
         )
 
 
-@dataclass(frozen=True)
-class LoopSettings:
-    """The compiled loop's settings for a batch, checked (:func:`.exact.check_exact_options`),
-    with the default ``tol`` resolved."""
-
-    tol: float
-    max_iterations: int
-    time_limit: float
-
-    @classmethod
-    def of(cls, tol: float | None, max_iterations: int, time_limit: float) -> LoopSettings:
-        tol, max_iterations, time_limit = exact.check_exact_options(tol, max_iterations, time_limit)
-        return cls(exact.POLYHEDRAL_TOL if tol is None else tol, max_iterations, time_limit)
-
-
 @dataclass(frozen=True, eq=False)
 class StackJob:
     """One call of the compiled loop: a stack of grasps and the settings (picklable, so a worker
@@ -181,6 +167,39 @@ def stack_wrenches(stack: GraspStack) -> tuple[FloatArray, FloatArray]:
     return wrenches, metric
 
 
+@dataclass(frozen=True)
+class KernelSettings:
+    """What the compiled loop reads by name: the batch's settings and the loop's constants (the
+    Python loop's, so that one place sets them)."""
+
+    tol: float
+    time_limit: float
+    max_iterations: int
+    rank_rtol: float = RANK_RTOL
+    visible_rtol: float = VISIBLE_RTOL
+    noise_rtol: float = NOISE_RTOL
+    retry_factor: float = VISIBILITY_RETRY_FACTOR
+    retries: int = VISIBILITY_RETRIES
+    initial_rows: int = INITIAL_ROWS
+
+    @classmethod
+    def of(cls, settings: LoopSettings) -> KernelSettings:
+        return cls(settings.tol, settings.time_limit, settings.max_iterations)
+
+
+_workspaces = threading.local()
+
+
+def thread_workspace() -> object:
+    """This thread's workspace of the compiled loop (made on first use, kept for the next call:
+    a one-grasp call then reuses the arrays the last one grew)."""
+    workspace = getattr(_workspaces, "workspace", None)
+    if workspace is None:
+        assert compiled_module is not None
+        workspace = _workspaces.workspace = compiled_module.workspace()
+    return workspace
+
+
 def run_stack_job(job: StackJob) -> Outcomes:
     """Primitive wrenches, scales and the compiled loop for every grasp of ``job.stack``."""
     assert compiled_module is not None
@@ -199,25 +218,9 @@ def run_stack_job(job: StackJob) -> Outcomes:
         limits,
         metric,
         tau,
-        job.settings.tol,
-        job.settings.time_limit,
-        job.settings.max_iterations,
-        RANK_RTOL,
-        VISIBLE_RTOL,
-        exact.NOISE_RTOL,
-        VISIBILITY_RETRY_FACTOR,
-        VISIBILITY_RETRIES,
-        INITIAL_ROWS,
-        out.status,
-        out.lower,
-        out.upper,
-        out.direction,
-        out.iterations,
-        out.vertices,
-        out.facets,
-        out.seconds,
-        out.scaled_lower,
-        out.scaled_upper,
+        KernelSettings.of(job.settings),
+        out,
+        thread_workspace(),
     )
     return out
 
@@ -290,7 +293,7 @@ def results_of(
         status = STATUS_NAMES[code]
         if status in ("fallback", "no_memory"):  # (the Python loop can rebuild with qhull)
             results.append(
-                exact.exact_quality(
+                exact_quality(
                     grasp,
                     force_set,
                     tol=settings.tol,
@@ -302,13 +305,11 @@ def results_of(
             continue
         details = Details(common)
         if status == "degenerate":
-            details["reason"] = exact.STATUSES["degenerate"]
+            details["reason"] = STATUSES["degenerate"]
         else:
             details.update(vertices=vertices, facets=facets, rebuilds=0)
-        bracket = exact.Bracket(lower, upper, u, its, s_low, s_up)
-        results.append(
-            exact.bracket_result(bracket, status, force_set, start, details, seconds=seconds)
-        )
+        bracket = Bracket(lower, upper, u, its, s_low, s_up)
+        results.append(bracket_result(bracket, status, force_set, start, details, seconds=seconds))
     return results
 
 

@@ -1,5 +1,7 @@
-"""Type stub of the compiled exact method (``_exact.c``); the contracts are in ``polytope_step``
-(``step``) and ``compiled`` (``solve``, ``wrenches``)."""
+"""Type stub of the compiled exact method (``kernel/*.c``); the contracts are in ``_step``
+(``step``) and ``_compiled`` (``solve``, ``wrenches``, ``workspace``)."""
+
+from typing import Protocol
 
 import numpy as np
 from numpy.typing import NDArray
@@ -47,6 +49,34 @@ def step(
     scale: float,
     /,
 ) -> tuple[int, int, int, int]: ...
+
+class _Settings(Protocol):
+    tol: float
+    time_limit: float
+    max_iterations: int
+    rank_rtol: float
+    visible_rtol: float
+    noise_rtol: float
+    retry_factor: float
+    retries: int
+    initial_rows: int
+
+class _Outputs(Protocol):
+    status: NDArray[np.int64]
+    lower: NDArray[np.float64]
+    upper: NDArray[np.float64]
+    direction: NDArray[np.float64]
+    iterations: NDArray[np.int64]
+    vertices: NDArray[np.int64]
+    facets: NDArray[np.int64]
+    seconds: NDArray[np.float64]
+    scaled_lower: NDArray[np.float64]
+    scaled_upper: NDArray[np.float64]
+
+class Workspace: ...
+
+SOLVE_STATUSES: tuple[str, ...]
+
 def solve(
     wrenches: NDArray[np.float64],
     n: int,
@@ -55,27 +85,11 @@ def solve(
     limits: NDArray[np.float64] | None,
     metric: NDArray[np.float64],
     tau: NDArray[np.float64],
-    tol: float,
-    time_limit: float,
-    max_iterations: int,
-    rank_rtol: float,
-    visible_rtol: float,
-    noise_rtol: float,
-    retry_factor: float,
-    retries: int,
-    initial_rows: int,
-    status: NDArray[np.int64],
-    lower: NDArray[np.float64],
-    upper: NDArray[np.float64],
-    direction: NDArray[np.float64],
-    iterations: NDArray[np.int64],
-    vertices: NDArray[np.int64],
-    facets: NDArray[np.int64],
-    seconds: NDArray[np.float64],
-    scaled_lower: NDArray[np.float64],
-    scaled_upper: NDArray[np.float64],
-    /,
+    settings: _Settings,
+    out: _Outputs,
+    workspace: Workspace | None = None,
 ) -> None: ...
+def workspace() -> Workspace: ...
 def wrenches(
     arms: NDArray[np.float64],
     normals: NDArray[np.float64],
