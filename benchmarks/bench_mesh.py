@@ -98,7 +98,7 @@ def graspnet_labels(obj, caster, table, gripper) -> tuple[np.ndarray, float]:  #
 def program_grid_labels(obj, caster, table, gripper) -> tuple[np.ndarray, float]:  # type: ignore[no-untyped-def]
     """The same grid, with the soft-finger contacts and the force-closure program at each μ."""
     from graspopt.mesh import mesh_grasps, poses_from_frame
-    from graspopt.programs.closure import CLOSURE_LP_TOL, closure_margin
+    from graspopt.programs._closure import CLOSURE_LP_TOL, closure_margin
 
     start = time.perf_counter()
     poses = poses_from_frame(table)

@@ -7,13 +7,13 @@ Run:  .venv/bin/python benchmarks/bench_osqp.py [--directions 50] [--count 10]
    largest primitive wrench, :data:`graspopt.research.study.LP_RTOL`/``LP_ATOL``), the dual's
    supporting hyperplane against the closed-form support function, and the median time per
    program. Rows: Clarabel; OSQP as graspopt runs it (certified proximal steps,
-   :mod:`graspopt.solvers.osqp_`); the previous configuration, OSQP on the bare LP (P = 0,
+   :mod:`graspopt.solvers._osqp`); the previous configuration, OSQP on the bare LP (P = 0,
    eps 1e-7, polishing), as the baseline; and OSQP without each ingredient in turn (the
    later proximal steps, the ratio-test extrapolation, the active-set finish, the warm starts).
 2. **The distance to force closure** (:func:`graspopt.programs.closure_distance`) of the suite's
    grasps that miss it, on OSQP and Clarabel, against two independent computations: qhull's facets
    with exact face projections (:mod:`graspopt.research.hull_reference`) and the non-negative least-squares
-   nearest point (``graspopt.research.conventions.point_sets``).
+   nearest point (``graspopt.research.conventions._point_sets``).
 3. **The least-squares contact forces** (``resist(..., "l2")``) on OSQP directly, through qpsolvers'
    OSQP, and on Clarabel: agreement with Clarabel and time per wrench.
 
@@ -40,15 +40,15 @@ sys.path.insert(0, str(Path(__file__).parent))
 from common import fmt_time, markdown_table
 
 import graspopt
-from graspopt.core.support_function import support
-from graspopt.core.wrench import primitive_wrenches
-from graspopt.methods.sampled import direction_set
+from graspopt.core._support_function import support
+from graspopt.core._wrench import primitive_wrenches
+from graspopt.methods._sampled import direction_set
 from graspopt.programs import DirectionProgram, ResistProgram, closure_distance
 from graspopt.research import study
-from graspopt.research.conventions.point_sets import outside_distance
+from graspopt.research.conventions._point_sets import outside_distance
 from graspopt.research.hull_reference import hull_distance
-from graspopt.solvers import osqp_
-from graspopt.solvers.base import (
+from graspopt.solvers import _osqp as osqp_
+from graspopt.solvers._base import (
     FAILED,
     INACCURATE,
     INFEASIBLE,

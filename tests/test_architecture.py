@@ -53,7 +53,7 @@ def test_subpackages_are_attributes_of_the_package() -> None:
 
 
 def test_the_top_level_api_is_small_and_documented() -> None:
-    assert len(graspopt.__all__) <= 35
+    assert len(graspopt.__all__) <= 28  # (eight of them the errors)
     for name in graspopt.__all__:
         assert getattr(graspopt, name) is not None
 
@@ -100,12 +100,12 @@ def test_the_contract_holds_on_the_package(tmp_path: Path) -> None:
 @pytest.mark.parametrize(
     "module, planted",
     [
-        ("core/arrays.py", "from ..methods import quality"),
+        ("core/_arrays.py", "from ..methods import quality"),
         ("methods/exact/_loop.py", "from ...planning import plan"),
-        ("programs/closure.py", "from ..methods.exact import exact_quality"),
-        ("planning/planner.py", "from ..plot import plot_plan"),
-        ("methods/result.py", "from .pipeline import quality"),
-        ("methods/hull.py", "from .exact import exact_quality"),
+        ("programs/_closure.py", "from ..methods.exact import exact_quality"),
+        ("planning/_planner.py", "from ..plot import plot_plan"),
+        ("methods/_result.py", "from ._pipeline import quality"),
+        ("methods/_hull.py", "from .exact import exact_quality"),
         ("methods/exact/_step.py", "from ._polytope import InnerPolytope"),
         ("methods/exact/_settings.py", "from ._bracket import Bracket"),
     ],
@@ -138,3 +138,17 @@ def test_only_the_step_module_loads_the_compiled_extension() -> None:
             if any(name.split(".")[-1] == "_kernel" for name in names):
                 loaders.append(str(path.relative_to(PACKAGE)))
     assert loaders == ["methods/exact/_step.py"]
+
+
+PUBLIC_MODULES = {"errors", "examples", "parallel", "research/study", "research/hull_reference"}
+"""The modules users import by name; every other module is private (its subpackage's
+``__init__.pyi`` lists its public names)."""
+
+
+def test_implementation_modules_are_private() -> None:
+    public = [
+        str(path.relative_to(PACKAGE).with_suffix(""))
+        for path in PACKAGE.rglob("*.py")
+        if path.name not in ("__init__.py", "__main__.py") and not path.stem.startswith("_")
+    ]
+    assert sorted(public) == sorted(PUBLIC_MODULES)

@@ -12,13 +12,13 @@ import pytest
 import graspopt
 from graspopt import Grasp, InvalidGraspError, quality
 from graspopt.core import L1, LInf
-from graspopt.core.support_function import SupportOracle
+from graspopt.core._support_function import SupportOracle
 from graspopt.methods import STATUSES, exact
+from graspopt.methods._pipeline import IN_PROCESS, Evaluation
 from graspopt.methods.exact import _loop
 from graspopt.methods.exact._compiled import handles
 from graspopt.methods.exact._step import TORN
-from graspopt.methods.pipeline import IN_PROCESS, Evaluation
-from graspopt.programs import closure
+from graspopt.programs import _closure as closure
 from suites import accuracy_suite
 from tolerances import CLOSED_FORM, EXACT_VS_HULL, INVARIANCE, ROUNDING
 

@@ -13,7 +13,7 @@ import pytest
 import graspopt
 from graspopt import examples, io
 from graspopt.cli import main
-from graspopt.cli.app import EXIT_BROKEN_PIPE, EXIT_FINDINGS, EXIT_OK, EXIT_USAGE
+from graspopt.cli._app import EXIT_BROKEN_PIPE, EXIT_FINDINGS, EXIT_OK, EXIT_USAGE
 
 
 def test_quality_of_a_file_written_by_graspopt_io(

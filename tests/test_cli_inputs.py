@@ -11,7 +11,7 @@ import pytest
 
 from graspopt import examples, io
 from graspopt.cli import main
-from graspopt.cli.app import EXIT_FINDINGS, EXIT_OK, EXIT_USAGE
+from graspopt.cli._app import EXIT_FINDINGS, EXIT_OK, EXIT_USAGE
 
 GRASP_CSV = 'points,normals,mu\n"[[1, 0], [-1, 0]]","[[-1, 0], [1, 0]]",0.5\n'
 SQUARE = "[[0, 0], [1, 0], [1, 1], [0, 1]]"
@@ -160,11 +160,11 @@ def test_bad_options_fail_before_any_work(
     argv: list[str],
     needle: str,
 ) -> None:
-    import graspopt.cli.demo_command as demo
-    import graspopt.cli.plan_command as plan_command
-    import graspopt.cli.quality_command as quality_command
-    import graspopt.cli.research_commands as research
-    import graspopt.cli.validate_command as validate_command
+    import graspopt.cli._demo_command as demo
+    import graspopt.cli._plan_command as plan_command
+    import graspopt.cli._quality_command as quality_command
+    import graspopt.cli._research_commands as research
+    import graspopt.cli._validate_command as validate_command
 
     refuse_work(monkeypatch, demo, "quality", "plan")
     refuse_work(monkeypatch, plan_command, "plan")

@@ -16,9 +16,10 @@ import numpy as np
 import pytest
 
 import graspopt
-from graspopt.core.wrench import primitive_wrenches
+from graspopt.core._wrench import primitive_wrenches
 from graspopt.research import conventions
-from graspopt.research.conventions import frames
+from graspopt.research.conventions import _frames as frames
+from graspopt.research.conventions import _graspit as graspit
 from tolerances import TOOL_QUALITY, TOOL_WRENCH
 from validation_tables import (
     DEXNET_SAMPLE,
@@ -253,7 +254,7 @@ def test_graspopt_quality_on_the_graspit_set_is_its_epsilon(row_id: str) -> None
     elif not result.force_closure:
         assert 0 < reported < 1e-9  # a boundary grasp: GraspIt!'s rounding-size epsilon
     elif "o30pri" in row_id and row_id.endswith("linf"):
-        assert abs(reported - result.value) < conventions.graspit.PREMERGE_TOL
+        assert abs(reported - result.value) < graspit.PREMERGE_TOL
     else:
         TOOL_QUALITY.assert_close(result.value, reported, row_id)
 
@@ -340,7 +341,7 @@ def test_unknown_convention_names_the_presets() -> None:
 
 
 def test_dexnet_zero_for_a_q_its_qps_cannot_resolve() -> None:
-    from graspopt.methods.result import QualityResult
+    from graspopt.methods._result import QualityResult
 
     tool = dexnet_tool("dexnet-dev-A000")
     preset = conventions.get_convention("dexnet")

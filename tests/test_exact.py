@@ -19,8 +19,8 @@ from closed_forms import (
 )
 from conftest import random_rotation
 from graspopt import Grasp, Polyhedral, Weighted, quality, quality_many
-from graspopt.core.forcesets import as_force_set
-from graspopt.core.tolerances import FORCE_CLOSURE_RTOL
+from graspopt.core._forcesets import as_force_set
+from graspopt.core._tolerances import FORCE_CLOSURE_RTOL
 from graspopt.examples import random_grasp, sphere_tetrahedron
 from graspopt.methods import exact
 from graspopt.methods.exact._step import KERNELS
@@ -234,7 +234,7 @@ def test_one_contact_subset_pushes_with_one_contact_inside_w(force_set: object) 
     """W1 = conv(0, b_i w_ij): its support point along u is the best single scaled generator (0
     when none is positive), it lies in W (u.w1 <= h_W(u)), and its span is W's."""
     g = random_grasp(np.random.default_rng(8), 4, edges=6)
-    oracle = graspopt.core.support_function.SupportOracle.of(g, force_set)
+    oracle = graspopt.core._support_function.SupportOracle.of(g, force_set)
     subset = oracle.one_contact_subset()
     assert subset is not None and isinstance(subset.force_set, graspopt.L1)
     U = np.random.default_rng(9).normal(size=(200, 6))
@@ -249,11 +249,11 @@ def test_one_contact_subset_pushes_with_one_contact_inside_w(force_set: object) 
 
 def test_one_contact_subset_of_l1_is_w_and_other_sets_have_none() -> None:
     g = random_grasp(np.random.default_rng(8), 4, edges=6)
-    l1 = graspopt.core.support_function.SupportOracle.of(g, "l1")
+    l1 = graspopt.core._support_function.SupportOracle.of(g, "l1")
     assert l1.one_contact_subset() is l1
     coupled = Polyhedral(np.ones((1, 4)), [1.0])
-    assert graspopt.core.support_function.SupportOracle.of(g, coupled).one_contact_subset() is None
-    cones = graspopt.core.support_function.SupportOracle.of(g.replace(cone="exact"), "linf")
+    assert graspopt.core._support_function.SupportOracle.of(g, coupled).one_contact_subset() is None
+    cones = graspopt.core._support_function.SupportOracle.of(g.replace(cone="exact"), "linf")
     assert cones.one_contact_subset() is None
 
 

@@ -27,9 +27,9 @@ from graspopt import (
     torque_weight,
     wrench_from,
 )
-from graspopt.core.arrays import numeric_array, real_number, whole_number
-from graspopt.core.forcesets import as_force_set
-from graspopt.core.grasp import MAX_EDGES, MAX_GENERATORS, characteristic_length
+from graspopt.core._arrays import numeric_array, real_number, whole_number
+from graspopt.core._forcesets import as_force_set
+from graspopt.core._grasp import MAX_EDGES, MAX_GENERATORS, characteristic_length
 
 TETRAHEDRON = np.array([[1, 1, 1], [1, -1, -1], [-1, 1, -1], [-1, -1, 1]]) / np.sqrt(3)
 PAIR = ([[1.0, 0.0], [-1.0, 0.0]], [[-1.0, 0.0], [1.0, 0.0]])

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import graspopt
-from graspopt.core.tolerances import METRIC_SIZES
+from graspopt.core._tolerances import METRIC_SIZES
 from graspopt.examples import random_grasp
 from graspopt.methods.exact import _step as polytope_step
 from graspopt.methods.exact._polytope import InnerPolytope
@@ -28,7 +28,7 @@ def test_the_compiled_module_exports_the_twins_constants() -> None:
 
 
 def test_the_compiled_contact_codes_are_named() -> None:
-    from graspopt.core.contacts import CONTACT_MODELS
+    from graspopt.core._contacts import CONTACT_MODELS
     from graspopt.methods.exact._compiled import CONTACT_CODES
 
     assert sorted(CONTACT_CODES) == sorted(CONTACT_MODELS)
@@ -164,8 +164,8 @@ def test_a_result_says_which_kernel_and_loop_ran(kernel: str) -> None:
     assert curved.details["kernel"] == kernel and curved.details["loop"] == "python"
 
 
-def _stack_of(contact: str, dim: int, explicit_tangents: bool) -> graspopt.core.wrench.GraspStack:
-    from graspopt.core.wrench import GraspStack
+def _stack_of(contact: str, dim: int, explicit_tangents: bool) -> graspopt.core._wrench.GraspStack:
+    from graspopt.core._wrench import GraspStack
     from graspopt.examples import random_grasp
 
     rng = np.random.default_rng(dim * 10 + len(contact))
@@ -207,7 +207,7 @@ def test_the_compiled_wrenches_are_the_stacks_wrenches(
 
 
 def test_the_compiled_wrenches_refuse_inconsistent_arrays() -> None:
-    from graspopt.core.contacts import edge_directions
+    from graspopt.core._contacts import edge_directions
 
     arms = np.zeros((8, 3))
     normals = np.tile([0.0, 0.0, 1.0], (8, 1))

@@ -10,7 +10,7 @@ import pytest
 trimesh = pytest.importorskip("trimesh")
 pytest.importorskip("fcl")
 
-from graspopt.core.grasp import Grasp  # noqa: E402
+from graspopt.core._grasp import Grasp  # noqa: E402
 from graspopt.errors import InvalidGeometryError, InvalidGraspError  # noqa: E402
 from graspopt.mesh import (  # noqa: E402
     GraspPoses,
@@ -31,9 +31,9 @@ from graspopt.mesh import (  # noqa: E402
     soft_pair_mu_star,
     write_table,
 )
-from graspopt.mesh.closing import BACK_FACE, NO_CONTACT  # noqa: E402
+from graspopt.mesh._closing import BACK_FACE, NO_CONTACT  # noqa: E402
 from graspopt.methods import quality  # noqa: E402
-from graspopt.programs.closure import closure_margin  # noqa: E402
+from graspopt.programs._closure import closure_margin  # noqa: E402
 from tolerances import CLOSURE_MARGIN_CLOSED as MARGIN_CLOSED  # noqa: E402
 from tolerances import CLOSURE_MARGIN_OPEN as MARGIN_OPEN  # noqa: E402
 from tolerances import MESH_EXACT_RTOL as EXACT_RTOL  # noqa: E402
@@ -329,7 +329,7 @@ def test_the_exact_cone_bisection_brackets_the_closed_form():
 
 
 def test_an_undecided_probe_ends_the_bisection_with_a_certified_bracket(monkeypatch):
-    import graspopt.mesh.critical_friction as critical_friction
+    import graspopt.mesh._critical_friction as critical_friction
 
     monkeypatch.setattr(critical_friction, "SANDWICH_EDGES", (16,))  # a band of 2 % of μ
     g, mu = soft_pair_off_the_line()
@@ -394,7 +394,7 @@ def test_robust_quality_is_seeded_and_reduces_to_the_nominal_quality(bunny, bunn
 
 
 def test_sample_and_label_commands_round_trip(tmp_path, capsys):
-    from graspopt.cli.app import main
+    from graspopt.cli._app import main
 
     grasps, labels, figure = tmp_path / "g.parquet", tmp_path / "l.parquet", tmp_path / "f.png"
     mesh = str(MESHES / "angle_block.STL")

@@ -1,4 +1,4 @@
-"""The distance to force closure (graspopt.programs.nearest_wrench) and the signed quality, against
+"""The distance to force closure (graspopt.programs._nearest_wrench) and the signed quality, against
 an independent facet computation (graspopt.research.hull_reference) and across solvers."""
 
 from __future__ import annotations
@@ -8,10 +8,10 @@ import pytest
 
 import graspopt
 from graspopt import Grasp, InvalidGraspError, SolverError
-from graspopt.core.wrench import primitive_wrenches
+from graspopt.core._wrench import primitive_wrenches
 from graspopt.examples import random_grasp
-from graspopt.methods.hull import minkowski_points
-from graspopt.programs.nearest_wrench import closure_distance
+from graspopt.methods._hull import minkowski_points
+from graspopt.programs._nearest_wrench import closure_distance
 from graspopt.research import study
 from graspopt.research.hull_reference import hull_distance
 from tolerances import CLOSURE_DISTANCE, DISTANCE_BRACKET
@@ -183,7 +183,7 @@ def test_a_grasp_that_touches_the_origin_has_signed_quality_plus_zero() -> None:
 
 
 def test_an_undecided_result_keeps_its_zero() -> None:
-    from graspopt.methods.signed import signed_result
+    from graspopt.methods._signed import signed_result
 
     g = Grasp([[1, 0], [0.8, 0.6]], [[-1, 0], [-0.8, -0.6]], mu=0.2)
     undecided = graspopt.QualityResult(0.0, 0.0, 0.1, False, "l1", "exact", status="max_iterations")
@@ -198,7 +198,7 @@ def test_signed_quality_needs_a_set_with_a_distance() -> None:
 
 def test_distance_agrees_with_the_validation_nnls_reference() -> None:
     """A third method: the nearest point by non-negative least squares (research.conventions)."""
-    from graspopt.research.conventions.point_sets import outside_distance
+    from graspopt.research.conventions._point_sets import outside_distance
 
     for _, g in study.suite("spatial-4x8", count=2):
         d, _ = outside_distance(zero_less_points(g, "l1"))

@@ -1,6 +1,6 @@
 """One entrance: ``quality(g)`` is ``quality_many([g])[0]``, and force closure has one verdict.
 
-Every entry point goes through :class:`graspopt.methods.pipeline.Evaluation`; these tests hold it
+Every entry point goes through :class:`graspopt.methods._pipeline.Evaluation`; these tests hold it
 to that field by field, on the accuracy suite and on grasps a hair inside or outside the friction
 cones (where an L∞ bracket alone cannot decide and the L1 verdict must be taken, whatever the
 route: the compiled loop in-process, on a pool, the Python loop, the hull or the mesh labels).
@@ -136,7 +136,7 @@ def soft_pair_wedge(gap: float, mu: float = 0.5) -> Any:
 @pytest.mark.parametrize("gap", [1e-3, 1e-10, -1e-10, -1e-3])
 def test_the_mesh_labels_give_the_verdict_of_quality(gap: float) -> None:
     from graspopt.mesh import GraspPoses, ParallelJawGripper, label_grasps
-    from graspopt.mesh.labels import CONTACT_COLUMNS
+    from graspopt.mesh._labels import CONTACT_COLUMNS
 
     obj = soft_pair_wedge(gap)
     gripper = ParallelJawGripper(mu=0.5)

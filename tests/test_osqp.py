@@ -10,11 +10,11 @@ import graspopt
 from graspopt import SolverError
 from graspopt.core import support
 from graspopt.examples import random_grasp
-from graspopt.methods.sampled import direction_set
+from graspopt.methods._sampled import direction_set
 from graspopt.programs import DirectionProgram, ResistProgram, resist
 from graspopt.research import study
 from graspopt.solvers import Cone, ConicProgram, get_backend
-from graspopt.solvers.kkt import certify
+from graspopt.solvers._kkt import certify
 from tolerances import CERTIFIED, LP_VALUE, OSQP_LP_SUCCESS, solver_tolerance
 
 QP_SOLVERS = [s for s in graspopt.available_solvers() if s in ("clarabel", "osqp")]

@@ -15,7 +15,7 @@ import pytest
 import graspopt
 from graspopt import examples, parallel
 from graspopt.errors import InvalidGraspError, MissingDependencyError, ParallelError
-from graspopt.methods import pipeline
+from graspopt.methods import _pipeline as pipeline
 from graspopt.methods.exact._compiled import job_members
 from graspopt.parallel import (
     SERIAL_BELOW,

@@ -14,8 +14,8 @@ import pytest
 
 from graspopt import GraspOptError, InvalidGeometryError, InvalidGraspError, TwoJawGripper, plan
 from graspopt.planning import as_planar_object, sweep_orientations
-from graspopt.planning.polygon import Frame
-from graspopt.plot.plans import plot_plan
+from graspopt.planning._polygon import Frame
+from graspopt.plot._plans import plot_plan
 from tolerances import INVARIANCE
 
 SQUARE_16 = np.array([[0.0, 0.0], [16.0, 0.0], [16.0, 16.0], [0.0, 16.0]])

@@ -22,7 +22,7 @@ from graspopt import (
     plan,
 )
 from graspopt.planning import as_planar_object, sweep_orientations
-from graspopt.planning.sweep import critical_orientations, features_at
+from graspopt.planning._sweep import critical_orientations, features_at
 from tolerances import CLOSED_FORM, GEOMETRY, INVARIANCE, ORDERING, ROUNDING, SYMMETRY
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
@@ -472,11 +472,11 @@ def test_two_jaw_right_angle_rule_is_the_interval_optimum_of_an_antipodal_pair()
 def test_right_angle_rule_is_not_optimal_when_the_centroid_is_off_the_contact_line() -> None:
     # beyond the paper: with torques about the centroid, the best orientation of an antipodal vertex
     # pair is at right angles only if the centroid is on the line v_i v_j (as in the rectangle)
-    from graspopt.planning import two_jaw
-    from graspopt.planning.continuous import optimise_interval
-    from graspopt.planning.model import Model
-    from graspopt.planning.polygon import hull_vertices
-    from graspopt.planning.sweep import Feature
+    from graspopt.planning import _two_jaw as two_jaw
+    from graspopt.planning._continuous import optimise_interval
+    from graspopt.planning._model import Model
+    from graspopt.planning._polygon import hull_vertices
+    from graspopt.planning._sweep import Feature
 
     obj = as_planar_object(hull_vertices(np.random.default_rng(4).normal(size=(12, 2)) * [1.5, 1]))
     gripper = TwoJawGripper(mu=0.5)

@@ -18,7 +18,7 @@ from scipy.spatial import ConvexHull
 
 import graspopt
 from graspopt import MissingDependencyError, examples, plot
-from graspopt.plot.style import TEXT_WIDTH
+from graspopt.plot._style import TEXT_WIDTH
 from tolerances import CLOSED_FORM, EDGE_ON, FIGURE_GEOMETRY
 
 matplotlib.use("Agg")

@@ -10,12 +10,12 @@ from graspopt import examples
 
 
 @pytest.fixture(scope="module")
-def batch() -> graspopt.QualityBatch:
+def batch() -> graspopt.methods.QualityBatch:
     grasps = [examples.paper_triangle(), examples.sphere_tetrahedron()] * 150
     return graspopt.quality_many(grasps, "l1", ids=[f"g{k}" for k in range(300)])
 
 
-def test_to_frame_has_one_row_of_scalars_per_grasp(batch: graspopt.QualityBatch) -> None:
+def test_to_frame_has_one_row_of_scalars_per_grasp(batch: graspopt.methods.QualityBatch) -> None:
     frame = batch.to_frame()
     assert len(frame) == 300 and list(frame.index[:2]) == ["g0", "g1"]
     assert frame["index"].tolist() == list(range(300))
@@ -24,7 +24,7 @@ def test_to_frame_has_one_row_of_scalars_per_grasp(batch: graspopt.QualityBatch)
         assert all(np.isscalar(v) or v is None for v in frame[column]), column
 
 
-def test_reprs_are_summaries(batch: graspopt.QualityBatch) -> None:
+def test_reprs_are_summaries(batch: graspopt.methods.QualityBatch) -> None:
     text = repr(batch)
     assert len(text) < 300 and "300 results" in text and "grasps/s" in text
     assert len(repr(batch[0])) < 200

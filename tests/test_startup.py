@@ -100,7 +100,7 @@ def test_a_quality_call_that_needs_a_solver_still_finds_it() -> None:
         "r = graspopt.quality(graspopt.examples.sphere_tetrahedron(), method='sampled')\n"
         "assert r.value > 0"
     )
-    assert {"graspopt.programs.direction", "graspopt.solvers.clarabel_"} <= modules
+    assert {"graspopt.programs._direction", "graspopt.solvers._clarabel"} <= modules
 
 
 def lazy_packages() -> list[str]:

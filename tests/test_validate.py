@@ -19,7 +19,7 @@ import pytest
 from scipy.spatial import ConvexHull
 
 from graspopt.cli import main
-from graspopt.research.conventions import graspit
+from graspopt.research.conventions import _graspit as graspit
 from graspopt.research.validation import (
     CAUSES,
     COLUMNS,
@@ -30,7 +30,7 @@ from graspopt.research.validation import (
     validate_record,
     write_table,
 )
-from graspopt.research.validation.fields import FIELDS
+from graspopt.research.validation._fields import FIELDS
 from validation_tables import DATA, dexnet_extras, dexnet_rows, graspit_extras, graspit_rows, table
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples" / "validation"
@@ -345,7 +345,7 @@ def test_the_schema_contains_graspopts_grasp_files() -> None:
 
 
 def test_every_cause_is_documented() -> None:
-    from graspopt.research.validation import causes
+    from graspopt.research.validation import _causes as causes
 
     for cause in CAUSES:
         assert f"``{cause}``" in (causes.__doc__ or "") or cause in (

@@ -41,7 +41,6 @@ SUBPACKAGES = (
     "io",
     "mesh",
     "methods",
-    "optional",
     "parallel",
     "planning",
     "plot",

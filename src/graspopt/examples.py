@@ -7,8 +7,8 @@ from typing import Any
 
 import numpy as np
 
-from .core.arrays import bounded_repr
-from .core.grasp import Grasp, characteristic_length, torque_weight
+from .core._arrays import bounded_repr
+from .core._grasp import Grasp, characteristic_length, torque_weight
 from .errors import InvalidGraspError
 
 

@@ -35,8 +35,8 @@ from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any, TypeVar
 
+from ._optional import optional_import
 from .errors import InvalidGraspError, ParallelError
-from .optional import optional_import
 
 T = TypeVar("T")
 R = TypeVar("R")
@@ -127,7 +127,7 @@ _POOLS: dict[int, ProcessPoolExecutor] = {}
 process imports graspopt once, not once per call)."""
 
 
-WORKER_PRELOAD = ("graspopt.methods.pipeline",)
+WORKER_PRELOAD = ("graspopt.methods._pipeline",)
 """What a fork server imports once, before it forks the workers (everything ``quality_many`` sends
 to a worker; other tasks import their own modules in the worker on first use)."""
 

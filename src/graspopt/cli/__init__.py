@@ -1,4 +1,4 @@
-"""The ``graspopt`` command line: one module per command group, the parser in :mod:`.app`."""
+"""The ``graspopt`` command line: one module per command group, the parser in :mod:`._app`."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
 # The names of graspopt.cli, for type checkers and, at run time, lazy_loader.attach_stub:
 # each module is imported on first use of one of its names.
-from .app import build_parser as build_parser
-from .app import main as main
+from ._app import build_parser as build_parser
+from ._app import main as main

@@ -3,17 +3,17 @@ r"""Parallel-jaw grasps on 3-D meshes: sampled, closed on the mesh and labelled 
 ``pip install "graspopt[mesh]"`` (trimesh, python-fcl; Embree ray casting where embreex installs).
 
 ================================  ==============================================================
-:mod:`.objects`                   a mesh in metres, its centre of mass and characteristic length
-:mod:`.raycast`                   first hits of many segments (Embree or NumPy, double precision)
-:mod:`.poses`                     grasp poses (centre, axis, approach angle) and their frames
-:mod:`.gripper`                   the gripper's boxes and its python-fcl collision check
-:mod:`.closing`                   closing the jaws: the contacts of many grasps by one ray query
-:mod:`.contact_models`            soft fingers and pad face contacts, as graspopt grasps
-:mod:`.critical_friction`         μ*: a closed form for two soft fingers, else a certified bisection
-:mod:`.sampler`                   the antipodal sampler, seeded, with rejects by reason
-:mod:`.labels`                    Q1, Q∞, force closure and μ* of many grasps
-:mod:`.robust`                    robust quality under Gaussian perturbations (Dex-Net's preset)
-:mod:`.dataset`                   many objects in parallel; tables to and from Parquet
+:mod:`._objects`                   a mesh in metres, its centre of mass and characteristic length
+:mod:`._raycast`                   first hits of many segments (Embree or NumPy, double precision)
+:mod:`._poses`                     grasp poses (centre, axis, approach angle) and their frames
+:mod:`._gripper`                   the gripper's boxes and its python-fcl collision check
+:mod:`._closing`                   closing the jaws: the contacts of many grasps by one ray query
+:mod:`._contact_models`            soft fingers and pad face contacts, as graspopt grasps
+:mod:`._critical_friction`         μ*: a closed form for two soft fingers, else a certified bisection
+:mod:`._sampler`                   the antipodal sampler, seeded, with rejects by reason
+:mod:`._labels`                    Q1, Q∞, force closure and μ* of many grasps
+:mod:`._robust`                    robust quality under Gaussian perturbations (Dex-Net's preset)
+:mod:`._dataset`                   many objects in parallel; tables to and from Parquet
 ================================  ==============================================================
 
 >>> import trimesh

@@ -9,9 +9,9 @@ method      what                                                         answer
 =========== ============================================================ =====================
 
 :func:`quality` evaluates one grasp and :func:`quality_many` many, through one pipeline
-(:mod:`.pipeline`: ``quality(g)`` is ``quality_many([g])[0]``); both return data
+(:mod:`._pipeline`: ``quality(g)`` is ``quality_many([g])[0]``); both return data
 (:class:`QualityResult`, :class:`QualityBatch`). ``quality(..., signed=True)`` reports a grasp
-that misses force closure with minus the distance by which it misses (:mod:`.signed`).
+that misses force closure with minus the distance by which it misses (:mod:`._signed`).
 """
 
 from __future__ import annotations

@@ -11,8 +11,8 @@ program                                  what it computes
 :func:`resist`, :class:`ResistProgram`   the least contact forces that balance a wrench
 =======================================  ==========================================================
 
-All of them share the force variables (:mod:`.variables`) and one builder of the friction-cone
-constraints (:mod:`.friction`).
+All of them share the force variables (:mod:`._variables`) and one builder of the friction-cone
+constraints (:mod:`._friction`).
 """
 
 from __future__ import annotations

@@ -20,7 +20,7 @@ import itertools
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..core.arrays import FloatArray
+from ..core._arrays import FloatArray
 
 BARYCENTRIC_SLACK = 1e-12
 """Barycentric coordinates this far below 0 still count as inside a face (rounding)."""

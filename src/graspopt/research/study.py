@@ -40,7 +40,7 @@ The **summary** (:func:`summarize`) follows qpbenchmark: per (norm, method, solv
 
 A **direction-LP study** (:func:`run_direction_study`) looks one level down, at the programs a
 backend is given: for every grasp, norm and solver it solves the paper's LQ program
-(:class:`~graspopt.programs.DirectionProgram`) along :func:`~graspopt.methods.sampled.direction_set`
+(:class:`~graspopt.programs.DirectionProgram`) along :func:`~graspopt.methods._sampled.direction_set`
 directions and compares each value with HiGHS's simplex answer, one row per program (method
 ``"lq"``), so that :func:`summarize` gives each backend's success rate on the LPs themselves. A
 program counts as solved within :data:`LP_RTOL` of the reference plus :data:`LP_ATOL` times the
@@ -73,10 +73,10 @@ from typing import Any
 
 import numpy as np
 
-from ..core.grasp import Grasp
+from .._optional import optional_import
+from ..core._grasp import Grasp
 from ..errors import GraspOptError, InvalidGraspError
 from ..examples import random_grasp
-from ..optional import optional_import
 from ..parallel import parallel_map
 
 MU_VALUES = (0.3, 0.6, 1.0)
@@ -209,7 +209,7 @@ PLANNER_POLYGONS: dict[str, list[tuple[float, float]]] = {
 """Polygons whose planner candidates make the ``planner-*`` suites."""
 
 
-def _planner(gripper: str) -> Suite:
+def _planner_of(gripper: str) -> Suite:
     from ..planning import plan
 
     grasps, ids = [], []
@@ -230,7 +230,7 @@ def from_file(path: str | Path) -> Suite:
     wrench set; a row that cannot be read is an error naming it.
     """
     from .conventions import get_convention, preset_name
-    from .validation.tables import read_table
+    from .validation._tables import read_table
 
     grasps, ids = [], []
     for record in read_table(path, reported_required=False):
@@ -303,7 +303,7 @@ def suite(name: str, *, count: int | None = None, seed: int | None = None) -> Su
     if key == "random":
         return _grid(count or 2, seed)
     if key in ("planner-two-jaw", "planner-three-jaw"):
-        return _planner(key.removeprefix("planner-"))
+        return _planner_of(key.removeprefix("planner-"))
     match = re.fullmatch(
         r"(spatial)-(\d+)x(\d+)(?:-mu([0-9.]+))?|(planar)-(\d+)(?:-mu([0-9.]+))?", key
     )
@@ -352,7 +352,7 @@ def _grasp_columns(suite: str, grasp_id: str, g: Grasp) -> dict[str, Any]:
 
 def evaluate_run(run: Run) -> dict[str, Any]:
     """Evaluate one run; any graspopt error becomes a row with ``status="error"``."""
-    from ..methods.pipeline import quality
+    from ..methods._pipeline import quality
 
     g = run.grasp
     row: dict[str, Any] = {
@@ -435,7 +435,7 @@ def plan_runs(
 
     ``hull`` runs once per grasp and norm whatever the solvers and tolerances.
     """
-    from ..methods.pipeline import METHODS
+    from ..methods._pipeline import METHODS
 
     for m in methods:
         if m not in METHODS:
@@ -556,10 +556,10 @@ class DirectionRuns:
 
 def evaluate_directions(unit: DirectionRuns) -> list[dict[str, Any]]:
     """The rows of one :class:`DirectionRuns` (see the module docstring)."""
-    from ..core.support_function import support
-    from ..core.wrench import primitive_wrenches
-    from ..methods.sampled import direction_set
-    from ..programs.direction import DirectionProgram
+    from ..core._support_function import support
+    from ..core._wrench import primitive_wrenches
+    from ..methods._sampled import direction_set
+    from ..programs._direction import DirectionProgram
 
     g = unit.grasp
     D = direction_set(g.wrench_dim, unit.directions)

@@ -5,7 +5,7 @@ name                  backend                                programs           
 ====================  =====================================  ==================  =====================
 ``"clarabel"``        Clarabel direct API (default)           LP, QP, SOCP        ``update(b=, q=)``
 ``"osqp"``            OSQP direct API, certified proximal     LP, QP              ``update(l=, u=, q=)``
-                      QP steps (see :mod:`.osqp_`)
+                      QP steps (see :mod:`._osqp`)
 ``"highs"``           HiGHS via ``scipy.optimize.linprog``    LP                  rebuilt every solve
 ``"cvxpy[:SOLVER]"``  cvxpy with DPP parameters               what SOLVER does    parameter refill
 ====================  =====================================  ==================  =====================
@@ -17,7 +17,7 @@ import importlib.util
 from collections.abc import Callable
 
 from ..errors import SolverNotFoundError
-from .base import Backend, Cone, ConicProgram, Session, Solution
+from ._base import Backend, Cone, ConicProgram, Session, Solution
 
 DEFAULT_SOLVER = "clarabel"
 
@@ -30,25 +30,25 @@ _INSTALL_HINT = {
 
 
 def _clarabel() -> Backend:
-    from .clarabel_ import ClarabelBackend
+    from ._clarabel import ClarabelBackend
 
     return ClarabelBackend()
 
 
 def _osqp() -> Backend:
-    from .osqp_ import OSQPBackend
+    from ._osqp import OSQPBackend
 
     return OSQPBackend()
 
 
 def _highs() -> Backend:
-    from .highs_ import HighsBackend
+    from ._highs import HighsBackend
 
     return HighsBackend()
 
 
 def _cvxpy(solver: str | None = None) -> Backend:
-    from .cvxpy_ import DEFAULT_CVXPY_SOLVER, CvxpyBackend
+    from ._cvxpy import DEFAULT_CVXPY_SOLVER, CvxpyBackend
 
     return CvxpyBackend(solver or DEFAULT_CVXPY_SOLVER)
 

@@ -14,7 +14,7 @@ Its one home. The modules are private; what the rest of graspopt uses is listed 
 
 Dependencies point down this table (an import-linter contract in ``pyproject.toml``).
 :func:`graspopt.quality` routes each grasp to the compiled loop where it can run
-(:func:`handles`) and to :func:`exact_quality` otherwise (:mod:`graspopt.methods.pipeline`).
+(:func:`handles`) and to :func:`exact_quality` otherwise (:mod:`graspopt.methods._pipeline`).
 """
 
 from __future__ import annotations

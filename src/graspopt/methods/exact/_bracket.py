@@ -9,10 +9,10 @@ from typing import Any
 
 import numpy as np
 
-from ...core.arrays import FloatArray
-from ...core.forcesets import ForceSet
-from ...core.tolerances import FORCE_CLOSURE_RTOL
-from ..result import Details, QualityResult
+from ...core._arrays import FloatArray
+from ...core._forcesets import ForceSet
+from ...core._tolerances import FORCE_CLOSURE_RTOL
+from .._result import Details, QualityResult
 
 SEPARATED = (
     "a direction u with h(u) at most tau in the scaled coordinates: no ball of radius tau fits"
@@ -55,7 +55,7 @@ def bracket_result(
     """The :class:`QualityResult` of a finished run (the Python loop's and the compiled one's).
 
     The force-closure verdict is ``True`` when the scaled inradius exceeds :math:`\tau` =
-    :data:`~graspopt.core.tolerances.FORCE_CLOSURE_RTOL`, ``False`` when a scaled support value
+    :data:`~graspopt.core._tolerances.FORCE_CLOSURE_RTOL`, ``False`` when a scaled support value
     is at most :math:`\tau` (then Q is reported as 0, with the certified ``upper`` kept) and
     ``None`` otherwise; a degenerate set has Q = 0 with ``upper = 0``. Where the two bounds cross — by a few units in
     the last place when the nearest facet supports W exactly, or by a solver's error — they are

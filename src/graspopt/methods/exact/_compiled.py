@@ -22,13 +22,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ...core.arrays import FloatArray, IntArray
-from ...core.contacts import edge_directions, generator_count
-from ...core.forcesets import L1, ForceSet, LInf, Weighted
-from ...core.grasp import Grasp
-from ...core.tolerances import FORCE_CLOSURE_RTOL, METRIC_SIZES, RANK_RTOL, wrench_parts
-from ...core.wrench import GraspStack
-from ..result import Details, QualityResult
+from ...core._arrays import FloatArray, IntArray
+from ...core._contacts import edge_directions, generator_count
+from ...core._forcesets import L1, ForceSet, LInf, Weighted
+from ...core._grasp import Grasp
+from ...core._tolerances import FORCE_CLOSURE_RTOL, METRIC_SIZES, RANK_RTOL, wrench_parts
+from ...core._wrench import GraspStack
+from .._result import Details, QualityResult
 from ._bracket import Bracket, bracket_result
 from ._loop import exact_quality
 from ._polytope import (
@@ -74,7 +74,7 @@ def handles(grasp: Grasp, force_set: ForceSet) -> bool:
 
 def batch_metric(wrenches: FloatArray) -> FloatArray:
     """The scaling metric of each grasp of a stack (G, n, m, p), as
-    :func:`~graspopt.core.tolerances.scaling_metric` gives it for one grasp."""
+    :func:`~graspopt.core._tolerances.scaling_metric` gives it for one grasp."""
     G, _, _, p = wrenches.shape
     rows = wrenches.reshape(G, -1, p)
     metric = np.ones((G, p))
@@ -139,7 +139,7 @@ CONTACT_CODES = ("frictionless", "hard", "soft")
 
 def stack_wrenches(stack: GraspStack) -> tuple[FloatArray, FloatArray]:
     """The primitive wrenches (G, n, m, p) and scaling metrics (G, p) of a stack, computed in C:
-    :meth:`GraspStack.wrenches <graspopt.core.wrench.GraspStack.wrenches>` and
+    :meth:`GraspStack.wrenches <graspopt.core._wrench.GraspStack.wrenches>` and
     :func:`batch_metric`, to rounding, without their NumPy calls (which cost more than the whole
     loop for a single grasp)."""
     assert compiled_module is not None

@@ -8,7 +8,7 @@ scheme for grasp quality):
    that each adds a new dimension; if none does, W is lower-dimensional and :math:`Q = 0`. (For
    L∞ and weighted sets with pyramids, the support points of the one-contact subset
    :math:`W_1 = \operatorname{conv}(0, b_i w_{ij}) \subset W`, which has W's span:
-   :meth:`~graspopt.core.support_function.SupportOracle.one_contact_subset`: small points near
+   :meth:`~graspopt.core._support_function.SupportOracle.one_contact_subset`: small points near
    the origin, from which the expansion reaches W's vertices where they are needed, rather than
    W's extreme points along the axes, far from the nearest facet. At 4 × 8 L∞, force-closure
    grasps end with 18 % fewer facets, and misses are decided in 5.5 steps instead of 12.3.)
@@ -31,7 +31,7 @@ an interior point, so the ball of that radius lies inside conv(vertices) ⊂ W �
 so a radius certified once stays certified, whatever rounding later does to the facet structure.
 
 **Coordinates.** The polytope is grown in scaled coordinates :math:`y = D w` that bring the force
-and torque parts of the wrenches to unit size (:func:`~graspopt.core.tolerances.scaling_metric`):
+and torque parts of the wrenches to unit size (:func:`~graspopt.core._tolerances.scaling_metric`):
 its geometry, visibility tests and tolerances are then independent of the units and of
 :math:`\lambda`, while distances and support values are measured in the original metric. A grasp
 and the same grasp scaled by :math:`s` with :math:`\lambda / s^2` have the same wrenches and the
@@ -40,7 +40,7 @@ handled like any other.
 
 **Force closure** is decided in the scaled coordinates, where "a ball around the origin" means the
 same at any units: the grasp is force closure when the scaled wrench set :math:`DW` certainly
-contains a ball of radius :math:`\tau` = :data:`~graspopt.core.tolerances.FORCE_CLOSURE_RTOL`
+contains a ball of radius :math:`\tau` = :data:`~graspopt.core._tolerances.FORCE_CLOSURE_RTOL`
 (its inradius bound ``scaled_lower`` > :math:`\tau`), not force closure when some scaled
 support value certainly is at most :math:`\tau` (``scaled_upper`` ≤ :math:`\tau`),
 and undecided (``None``) in between — only when a run stops early. A grasp that is not force
@@ -65,15 +65,15 @@ from typing import TYPE_CHECKING, Any, TypeAlias
 
 import numpy as np
 
-from ...core.arrays import FloatArray
-from ...core.forcesets import L1, ForceSet
-from ...core.grasp import Grasp
-from ...core.support_function import SupportOracle
-from ...core.tolerances import FORCE_CLOSURE_RTOL, RANK_RTOL, scaling_metric
-from ...core.wrench import primitive_wrenches
+from ...core._arrays import FloatArray
+from ...core._forcesets import L1, ForceSet
+from ...core._grasp import Grasp
+from ...core._support_function import SupportOracle
+from ...core._tolerances import FORCE_CLOSURE_RTOL, RANK_RTOL, scaling_metric
+from ...core._wrench import primitive_wrenches
 from ...errors import InvalidGraspError, SolverError
-from ..hull import hull_quality
-from ..result import QualityResult
+from .._hull import hull_quality
+from .._result import QualityResult
 from ._bracket import SEPARATED, Bracket, bracket_result
 from ._polytope import NOISE_RTOL, InnerPolytope, PolytopeError, PolytopeTimeout
 from ._settings import (
@@ -107,7 +107,7 @@ MAX_REBUILDS = 100
 
 
 if TYPE_CHECKING:
-    from ...programs.support_program import SupportProgram
+    from ...programs._support_program import SupportProgram
 
     Oracle: TypeAlias = SupportOracle | SupportProgram
     """What the exact method asks: ``support_point(u)``, ``support_points(U)``, ``wrench_dim``,
@@ -312,7 +312,7 @@ def exact_quality(
     if solver is None:
         oracle: Oracle = SupportOracle.of(grasp, force_set)
     else:  # (the programs and their solvers are imported on first use)
-        from ...programs.support_program import SupportProgram
+        from ...programs._support_program import SupportProgram
 
         oracle = SupportProgram(grasp, force_set, solver)
     if tol is None:
@@ -403,7 +403,7 @@ class _Run:
     def _separating_direction(self, deadline: float) -> tuple[FloatArray, float, str] | None:
         """``(u, h(u), how)`` with ``h(u) <= tau`` certified by the cone's own support function,
         from the force-closure program's dual or else from an outer pyramid; or ``None``."""
-        from ...programs.closure import CLOSURE_LP_TOL, closure_certificate
+        from ...programs._closure import CLOSURE_LP_TOL, closure_certificate
 
         margin, direction = closure_certificate(self.grasp, self.solver)
         if margin <= CLOSURE_LP_TOL and direction is not None:

@@ -25,7 +25,7 @@ from itertools import combinations
 
 import numpy as np
 
-from ...core.arrays import FloatArray, IntArray
+from ...core._arrays import FloatArray, IntArray
 from ._step import (
     DEFAULT_KERNEL,
     FULL,

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ...core.arrays import real_number, whole_number
+from ...core._arrays import real_number, whole_number
 from ...errors import InvalidGraspError
 
 POLYHEDRAL_TOL = 1e-10

@@ -25,7 +25,7 @@ from types import ModuleType
 
 import numpy as np
 
-from ...core.arrays import FloatArray, IntArray
+from ...core._arrays import FloatArray, IntArray
 
 FLAT_RTOL = 1e-13
 """A facet whose plane passes closer than this (relative) to the interior point counts as flat

@@ -10,9 +10,9 @@ checked element by element against the tool's own wrenches:
 ============  =================================================================================
 preset        module
 ============  =================================================================================
-``graspopt``  :mod:`~.native`: graspopt's own :class:`~graspopt.Grasp` fields; 0 without closure
-``graspit``   :mod:`~.graspit`: GraspIt!'s ``QualEpsilon`` (L1 and L∞)
-``dexnet``    :mod:`~.dexnet`: Dex-Net's ``ferrari_canny_L1``
+``graspopt``  :mod:`~._native`: graspopt's own :class:`~graspopt.Grasp` fields; 0 without closure
+``graspit``   :mod:`~._graspit`: GraspIt!'s ``QualEpsilon`` (L1 and L∞)
+``dexnet``    :mod:`~._dexnet`: Dex-Net's ``ferrari_canny_L1``
 ============  =================================================================================
 
 :func:`build` turns a grasp description (the fields of a validation-table row) into a

@@ -1,13 +1,13 @@
 r"""Validate Q values that hull-based tools reported, and say truly why they differ.
 
 A *validation table* holds grasps with the quality another tool computed for them (JSON, CSV or
-Parquet: :mod:`.tables`; the schema and the tools' field names: :mod:`.fields`). For each row a
+Parquet: :mod:`._tables`; the schema and the tools' field names: :mod:`._fields`). For each row a
 convention preset (:mod:`graspopt.research.conventions`) builds the tool's own wrench set,
-graspopt's exact method gives its Q, and the report (:mod:`.report`) says ``match``, or
-``explained`` with a stable ``cause`` id (:mod:`.causes`) — a rule of the tool, its documented
-inaccuracy, or a convention the table did not state (:mod:`.hypotheses`, tried only then) —,
+graspopt's exact method gives its Q, and the report (:mod:`._report`) says ``match``, or
+``explained`` with a stable ``cause`` id (:mod:`._causes`) — a rule of the tool, its documented
+inaccuracy, or a convention the table did not state (:mod:`._hypotheses`, tried only then) —,
 ``unexplained``, ``unreadable`` (that row only) or ``error``; with an independent hull of the
-tool's wrench list as a second opinion (:mod:`.crosscheck`).
+tool's wrench list as a second opinion (:mod:`._crosscheck`).
 
 Examples
 --------

@@ -49,7 +49,7 @@ enum { SET_L1 = 0, SET_LINF = 1, SET_WEIGHTED = 2 };
 #define ROUNDING (2 * 2.220446049250313e-16)
 #define PLANE_RTOL 1e-13
 #define SOLVE_RTOL (64 * 2.220446049250313e-16)
-#define METRIC_LOW 0x1p-500 /* graspopt.core.tolerances.METRIC_SIZES */
+#define METRIC_LOW 0x1p-500 /* graspopt.core._tolerances.METRIC_SIZES */
 #define METRIC_HIGH 0x1p500
 
 static inline int key_bits(Py_ssize_t p) { return p > 2 ? (int)(64 / (p - 2)) : 64; }
@@ -73,7 +73,7 @@ static inline long long vertex_limit(Py_ssize_t p) {
 #define KERNEL_HIDDEN
 #endif
 
-/* contact models (graspopt.core.contacts.CONTACT_MODELS) */
+/* contact models (graspopt.core._contacts.CONTACT_MODELS) */
 enum { CONTACT_FRICTIONLESS = 0, CONTACT_HARD = 1, CONTACT_SOFT = 2 };
 
 /* -- the polytope and one step ------------------------------------------------------------------ */

@@ -44,7 +44,7 @@ static ALWAYS_INLINE Py_ssize_t best_generator(const Py_ssize_t p, const WrenchS
 /* A support point w*(u) of the set in `point`, and h(u) = u.w*; or, with `one_contact`, the
  * support point of the one-contact subset W1 = conv(0, b_i w_ij) instead, b_i the weighted set's
  * limits or 1: b_k w_kj for the largest b_i (w_ij.u), the first on ties, or 0 when none is
- * positive (for L1 that is w*(u) itself; graspopt.core.support_function.SupportOracle.
+ * positive (for L1 that is w*(u) itself; graspopt.core._support_function.SupportOracle.
  * one_contact_subset). */
 static ALWAYS_INLINE double support_point_impl(const Py_ssize_t p, const WrenchSet *S,
                                                const double *u, double *point, int one_contact) {

@@ -1,8 +1,8 @@
-/* The primitive wrenches and the scaling metric of a stack of grasps (graspopt.core.wrench,
- * graspopt.core.tolerances.scaling_metric: the same numbers to rounding). */
+/* The primitive wrenches and the scaling metric of a stack of grasps (graspopt.core._wrench,
+ * graspopt.core._tolerances.scaling_metric: the same numbers to rounding). */
 #include "kernel.h"
 
-/* The default spatial tangents of a unit normal n (graspopt.core.contacts.tangent_basis): t1 the
+/* The default spatial tangents of a unit normal n (graspopt.core._contacts.tangent_basis): t1 the
  * coordinate axis least aligned with n (the first on ties) made orthogonal to n and normalised,
  * t2 = n x t1. */
 static void default_tangents(const double *n, double *t1, double *t2) {
@@ -19,7 +19,7 @@ static void default_tangents(const double *n, double *t1, double *t2) {
     for (int j = 0; j < 3; j++) t2[j] = n[(j + 1) % 3] * t1[(j + 2) % 3] - n[(j + 2) % 3] * t1[(j + 1) % 3];
 }
 
-/* One contact's m primitive wrenches (graspopt.core.wrench.GraspStack.wrenches): the columns of
+/* One contact's m primitive wrenches (graspopt.core._wrench.GraspStack.wrenches): the columns of
  * its wrench basis B -- each local force direction with its torque sqrt(lam) r x f, and for a soft
  * finger the twist (0, sqrt(lam) n) -- combined with the generators e_j = (1, mu cos, mu sin
  * [, +-gamma]) (planar: (1, +-mu)), summed in the order of the basis columns. */
@@ -71,7 +71,7 @@ KERNEL_HIDDEN void contact_wrenches(Py_ssize_t d, int contact, Py_ssize_t edges,
 
 /* The scaling metric of one grasp's wrenches (rows, p): 1 / the largest force-part and
  * torque-part norms kept within [METRIC_LOW, METRIC_HIGH], 1 for a part that is zero
- * (graspopt.core.tolerances.scaling_metric and METRIC_SIZES).
+ * (graspopt.core._tolerances.scaling_metric and METRIC_SIZES).
  * Each part's largest |entry| is divided out before the squares, which then neither overflow nor
  * underflow (wrenches of 1e200 or 1e-200 have their true size). */
 KERNEL_HIDDEN void wrench_metric(const double *W, Py_ssize_t rows, Py_ssize_t p, double *metric) {

@@ -1,0 +1,122 @@
+"""The ``graspopt plan`` subcommand and the planning part of ``graspopt demo``."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from typing import Any
+
+from ..planning._grippers import Gripper, ThreeJawGripper, TwoJawGripper
+from ..planning._planner import SEARCHES, Plan, plan
+from ..plot._plans import plot_plan
+from ._arguments import figure_path, nonnegative_number, positive_integer, positive_number
+
+
+def _gripper_of_args(args: argparse.Namespace) -> Gripper:
+    if args.gripper == "two-jaw":
+        return TwoJawGripper(max_opening=args.max_opening, jaw_width=args.jaw_width, mu=args.mu)
+    return ThreeJawGripper(finger_length=args.finger_length, mu=args.mu)
+
+
+def format_plan(result: Plan, top: int | None = None) -> str:
+    """A plain-text table of a plan's candidates, best first, with its notes."""
+    rows = [("rank", "kind", "theta deg", "Q", "feasible", "source", "reason")]
+    shown = result.candidates if top is None else result.candidates[:top]
+    for i, c in enumerate(shown, 1):
+        rows.append(
+            (
+                str(i),
+                c.kind,
+                f"{c.orientation_deg:.3f}",
+                f"{c.value:.6f}",
+                "yes" if c.feasible else "no",
+                c.source,
+                c.reason,
+            )
+        )
+    widths = [max(len(r[k]) for r in rows) for k in range(len(rows[0]))]
+    lines = [
+        f"{result.gripper.name} gripper, mu={result.gripper.mu:g}, norm={result.norm}, "
+        f"method={result.method}, search={result.search}: {result.object.n}-vertex polygon, "
+        f"lam={result.object.lam:.6g}, {len(result.candidates)} candidates "
+        f"in {result.seconds * 1e3:.1f} ms"
+    ]
+    lines += [f"note: {n}" for n in result.notes]
+    for row in [rows[0], tuple("-" * w for w in widths), *rows[1:]]:
+        lines.append("  ".join(c.ljust(w) for c, w in zip(row, widths, strict=True)).rstrip())
+    if top is not None and len(result.candidates) > top:
+        lines.append(f"... {len(result.candidates) - top} more")
+    best = result.best
+    lines.append("no feasible grasp" if best is None else f"best: {best!r}")
+    return "\n".join(lines)
+
+
+def _run_plan(args: argparse.Namespace) -> int:
+    result = plan(
+        args.shape,
+        _gripper_of_args(args),
+        norm=args.norm,
+        search=args.search,
+        method=args.method,
+        lam=args.lam,
+    )
+    if args.plot:
+        plot_plan(result, path=args.plot)
+    if args.json:
+        print(json.dumps(result.to_dict(), indent=2))
+    else:
+        print(format_plan(result, args.top))
+        if args.plot:
+            print(f"figure written to {args.plot}")
+    return 0 if result.best is not None else 1
+
+
+def add_plan_command(subparsers: Any) -> argparse.ArgumentParser:
+    """Register ``graspopt plan SHAPE ...`` on the ``graspopt`` subparsers."""
+    cmd = subparsers.add_parser(
+        "plan",
+        help="plan grasps of a polygon with a two-jaw or three-jaw gripper (paper §5)",
+        description="Rank the grasps of a polygon (a JSON, WKT or GeoJSON file) by "
+        "Ferrari & Canny's Q. "
+        "Exit status 1 when no candidate is feasible.",
+    )
+    cmd.add_argument(
+        "shape", metavar="SHAPE", help="polygon file (.json coordinates or GeoJSON, .wkt, .geojson)"
+    )
+    cmd.add_argument("--gripper", choices=("two-jaw", "three-jaw"), default="two-jaw")
+    cmd.add_argument("--norm", choices=("l1", "linf"), default="l1")
+    cmd.add_argument("--search", choices=SEARCHES, default="candidates")
+    cmd.add_argument(
+        "--method", default=None, help="quality method (default: the library's default)"
+    )
+    cmd.add_argument(
+        "--mu", type=nonnegative_number, default=0.5, help="friction coefficient (default 0.5)"
+    )
+    cmd.add_argument(
+        "--lam", type=nonnegative_number, default=None, help="torque weight (default 1/rho^2)"
+    )
+    cmd.add_argument(
+        "--max-opening", type=positive_number, default=None, help="two-jaw: widest opening"
+    )
+    cmd.add_argument(
+        "--jaw-width", type=positive_number, default=None, help="two-jaw: extent of each jaw"
+    )
+    cmd.add_argument(
+        "--finger-length", type=positive_number, default=None, help="three-jaw: jaw length"
+    )
+    cmd.add_argument(
+        "--top", type=positive_integer, default=None, help="show only the best N candidates"
+    )
+    cmd.add_argument(
+        "--plot",
+        metavar="OUT.png",
+        type=figure_path,
+        default=None,
+        help="draw the best grasp into this file (any format matplotlib saves)",
+    )
+    cmd.add_argument("--json", action="store_true", help="print the plan as JSON")
+    cmd.set_defaults(run=_run_plan)
+    return cmd
+
+
+__all__ = ["add_plan_command", "format_plan"]

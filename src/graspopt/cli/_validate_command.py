@@ -1,0 +1,126 @@
+"""``graspopt validate``: check Q values from hull-based tools and say why they differ.
+
+Exit status: 0 when every row matches or is explained, 1 when a row stays unexplained, cannot be
+read or fails (the others are still reported), 2 for bad usage or a file that cannot be read.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from typing import Any
+
+from ..research.conventions import ATOL, CONVENTIONS, RTOL
+from ..research.validation import (
+    SECOND_OPINION_POINTS,
+    counts,
+    format_report,
+    read_table,
+    validate,
+    write_report,
+)
+from ._arguments import (
+    nonnegative_integer,
+    nonnegative_number,
+    output_table,
+    scheduler_address,
+    worker_count,
+)
+from ._output import progress_wanted
+
+
+def run_validate(args: argparse.Namespace) -> int:
+    """Validate the table and print (and write) the report."""
+    records = read_table(args.table)
+    results = validate(
+        records,
+        args.convention,
+        rtol=args.rtol,
+        atol=args.atol,
+        method=args.method,
+        hypotheses=not args.no_hypotheses,
+        pairs=not args.no_pairs,
+        second_opinion=args.second_opinion,
+        client=args.scheduler,
+        processes=args.processes,
+        progress=progress_wanted(args.progress, len(records)),
+    )
+    if args.json:
+        print(json.dumps([v.row_dict() for v in results], indent=1))
+    else:
+        print(format_report(results))
+    if args.out:
+        print(f"report: {write_report(results, args.out)}", file=sys.stderr)
+    tally = counts(results)
+    return 1 if any(tally.get(s) for s in ("unexplained", "unreadable", "error")) else 0
+
+
+def add_validate_command(subparsers: Any) -> argparse.ArgumentParser:
+    """Register ``graspopt validate``."""
+    p = subparsers.add_parser(
+        "validate",
+        help="check Q values from GraspIt!, Dex-Net or other hull-based tools and explain mismatches",
+        description="Read grasps with the Q another tool reported (JSON, CSV or Parquet; the "
+        "schema and the tools' field names: graspopt.research.validation._fields) and report, per "
+        "row, graspopt's exact Q of the tool's own wrench set, an independent hull where it is "
+        "small, and match / explained (with a stable cause id) / unexplained / unreadable. "
+        "Exit status: 0 all match or are explained, 1 some are not, 2 bad usage or input.",
+    )
+    p.add_argument("table", metavar="TABLE", help="a .json, .csv or .parquet validation table")
+    p.add_argument(
+        "--convention",
+        default=None,
+        choices=sorted(CONVENTIONS),
+        help="read every row with this tool's preset (default: each row's source, else graspopt)",
+    )
+    p.add_argument(
+        "--rtol", type=nonnegative_number, default=RTOL, help=f"match tolerance (default {RTOL:g})"
+    )
+    p.add_argument(
+        "--atol", type=nonnegative_number, default=ATOL, help=f"absolute tolerance ({ATOL:g})"
+    )
+    p.add_argument("--method", default="exact", help="graspopt's method for ours (default exact)")
+    p.add_argument(
+        "--no-hypotheses",
+        action="store_true",
+        help="do not try convention hypotheses on rows no tool rule explains",
+    )
+    p.add_argument("--no-pairs", action="store_true", help="do not try pairs of hypotheses")
+    p.add_argument(
+        "--second-opinion",
+        type=nonnegative_integer,
+        default=SECOND_OPINION_POINTS,
+        metavar="N",
+        help="largest independent hull (points) computed on every row; 0: none "
+        f"(default {SECOND_OPINION_POINTS})",
+    )
+    p.add_argument("--json", action="store_true", help="print the report as JSON")
+    p.add_argument(
+        "--out",
+        type=output_table,
+        default=None,
+        metavar="FILE",
+        help="write the report (.csv, .json, .parquet)",
+    )
+    p.add_argument(
+        "--processes", type=worker_count, default=None, metavar="N", help="worker processes"
+    )
+    p.add_argument(
+        "--scheduler",
+        type=scheduler_address,
+        default=None,
+        metavar="tcp://HOST:8786",
+        help='run on this Dask scheduler (pip install "graspopt[dask]")',
+    )
+    p.add_argument(
+        "--progress",
+        action=argparse.BooleanOptionalAction,
+        default=None,
+        help="progress bar on stderr (default: when stderr is a terminal)",
+    )
+    p.set_defaults(run=run_validate)
+    return p
+
+
+__all__ = ["add_validate_command", "run_validate"]

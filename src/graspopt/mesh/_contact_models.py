@@ -1,0 +1,219 @@
+r"""Contact models of a parallel-jaw grasp on a mesh: soft fingers, and pad face contacts.
+
+Two hard point contacts cannot resist a torque about the line joining them, so a jaw's contact is
+
+* a **soft finger** (default): the point the jaw's ray meets, with the triangle's inward normal,
+  Coulomb friction :math:`\mu` and torsional friction :math:`|\tau_n| \le \gamma f_n`
+  (graspopt's ``contact="soft"``, ``torsion=`` :math:`\gamma`);
+* a **face contact** when the pad lies flush on a flat region (the triangle's normal within
+  :data:`FLUSH_ANGLE` of the closing direction): the patch is the overlap of the pad rectangle with
+  the coplanar triangles connected to the one hit, and the contact is one point contact at each
+  vertex of the patch's convex hull, with the face's normal (paper §2; a force anywhere on the patch
+  is a convex combination of forces at those vertices). A patch smaller than
+  :data:`MIN_PATCH_FRACTION` of the pad (a single facet of a curved scan, say) stays a soft finger.
+  The patch's friction over its area resists torsion itself, so a grasp with a face contact models
+  every contact as hard (Coulomb friction only; the other jaw's point contact included).
+
+:class:`PerFinger` bounds each finger's total normal force by 1, whatever its number of contact
+points: it is :math:`Q_\infty` of a grasp with face contacts (with point contacts it is ``"linf"``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ..core._forcesets import ForceSet
+from ..core._grasp import Grasp
+from ..errors import InvalidGraspError
+from ._closing import JawContacts
+from ._gripper import ParallelJawGripper
+from ._objects import MeshObject
+
+FLUSH_ANGLE = 1e-3
+"""A pad within this angle (radians) of a triangle's plane lies flush on it."""
+COPLANAR_RTOL = 1e-9
+"""Triangles whose vertices lie within this fraction of the object's size of the hit triangle's
+plane (and whose normals are within :data:`FLUSH_ANGLE` of it) belong to the same flat region."""
+MIN_PATCH_FRACTION = 0.05
+"""A patch smaller than this fraction of the pad's area is a point contact."""
+
+
+@dataclass(frozen=True)
+class PerFinger(ForceSet):
+    r"""Each finger's total normal force at most 1: :math:`\sum_{i \in F_k} g_i \le 1`.
+
+    Support: :math:`h(u) = \sum_k \max(0, \max_{i \in F_k} s_i(u))`.
+    """
+
+    fingers: tuple[int, ...]
+    name: str = field(default="per-finger", init=False)
+
+    def polyhedron(self, n: int) -> tuple[np.ndarray, np.ndarray]:
+        groups = np.asarray(self.fingers)
+        if groups.size != n:
+            raise InvalidGraspError(f"PerFinger has {groups.size} contacts but the grasp has {n}")
+        k = int(groups.max()) + 1
+        return (groups[None, :] == np.arange(k)[:, None]).astype(float), np.ones(k)
+
+    def maximizer(self, scores: np.ndarray) -> np.ndarray:
+        flat = scores.reshape(-1, scores.shape[-1])
+        groups = np.asarray(self.fingers)
+        g = np.zeros_like(flat)
+        rows = np.arange(flat.shape[0])
+        for k in np.unique(groups):
+            members = np.flatnonzero(groups == k)
+            best = members[np.argmax(flat[:, members], axis=1)]
+            g[rows, best] = flat[rows, best] > 0
+        return g.reshape(scores.shape)
+
+    def l1_multiple(self, n: int) -> float | None:
+        return float(len(set(self.fingers)))  # (each finger's total at most 1)
+
+
+@dataclass(frozen=True, eq=False)
+class MeshGrasp:
+    """One closed grasp as graspopt sees it: the contacts and how they were modelled."""
+
+    grasp: Grasp
+    kinds: tuple[str, str]  # "point" or "face" for jaw 1, jaw 2
+    fingers: tuple[int, ...]  # the jaw (0 or 1) of each contact
+
+    @property
+    def is_soft_pair(self) -> bool:
+        return self.kinds == ("point", "point")
+
+    @property
+    def linf_set(self) -> Any:
+        return "linf" if self.is_soft_pair else PerFinger(self.fingers)
+
+
+def _face_graph(obj: MeshObject) -> tuple[np.ndarray, np.ndarray]:
+    cache = obj.__dict__.setdefault("_mesh_cache", {})
+    if "adjacency" not in cache:
+        pairs = np.asarray(obj.mesh.face_adjacency, dtype=np.int64)
+        both = np.concatenate([pairs, pairs[:, ::-1]])
+        order = np.argsort(both[:, 0], kind="stable")
+        both = both[order]
+        starts = np.searchsorted(both[:, 0], np.arange(obj.n_faces + 1))
+        cache["adjacency"] = (starts, both[:, 1])
+    return cache["adjacency"]
+
+
+def flat_region(obj: MeshObject, face: int, point: np.ndarray, radius: float) -> np.ndarray:
+    """Triangles coplanar with ``face``, connected to it, within ``radius`` of ``point``."""
+    starts, neighbours = _face_graph(obj)
+    normal = obj.face_normals[face]
+    offset = float(normal @ obj.triangles[face, 0])
+    tol = COPLANAR_RTOL * obj.length_scale
+    cos_tol = np.cos(FLUSH_ANGLE)
+    seen = {face}
+    stack = [face]
+    while stack:
+        f = stack.pop()
+        for g in neighbours[starts[f] : starts[f + 1]]:
+            g = int(g)
+            if g in seen:
+                continue
+            tri = obj.triangles[g]
+            if (
+                obj.face_normals[g] @ normal >= cos_tol
+                and np.all(np.abs(tri @ normal - offset) <= tol)
+                and np.min(np.linalg.norm(tri - point, axis=1))
+                <= radius + np.max(np.linalg.norm(tri - tri.mean(axis=0), axis=1))
+            ):
+                seen.add(g)
+                stack.append(g)
+    return np.fromiter(seen, dtype=np.int64)
+
+
+def pad_patch(
+    obj: MeshObject,
+    face: int,
+    point: np.ndarray,
+    frame: np.ndarray,
+    gripper: ParallelJawGripper,
+) -> np.ndarray | None:
+    """The vertices of the pad–face overlap's convex hull (k, 3), or ``None`` for a point contact."""
+    from shapely.geometry import Polygon, box
+    from shapely.ops import unary_union
+
+    normal = obj.face_normals[face]
+    e1 = frame[:, 0] - (frame[:, 0] @ normal) * normal
+    e1 /= np.linalg.norm(e1)
+    e2 = np.cross(normal, e1)
+    half_l, half_w = gripper.finger_length / 2, gripper.finger_width / 2
+    radius = float(np.hypot(half_l, half_w))
+    region = flat_region(obj, face, point, radius)
+    tris = obj.triangles[region] - point
+    uv = np.stack([tris @ e1, tris @ e2], axis=2)
+    flat = unary_union([Polygon(t) for t in uv])
+    patch = flat.intersection(box(-half_l, -half_w, half_l, half_w))
+    if patch.is_empty or patch.area < MIN_PATCH_FRACTION * 4 * half_l * half_w:
+        return None
+    hull = np.asarray(patch.convex_hull.exterior.coords)[:-1]
+    if len(hull) < 3:
+        return None
+    plane_point = point - ((point - obj.triangles[face, 0]) @ normal) * normal
+    return plane_point + hull[:, :1] * e1 + hull[:, 1:] * e2
+
+
+def mesh_grasps(
+    obj: MeshObject,
+    jaws: JawContacts,
+    frames: np.ndarray,
+    gripper: ParallelJawGripper,
+    *,
+    mu: float | np.ndarray | None = None,
+    cone: str = "exact",
+    edges: int = 8,
+    faces: bool = True,
+) -> list[MeshGrasp | None]:
+    """graspopt grasps for closed jaws (``None`` where the jaws found no contact pair).
+
+    ``mu`` (scalar or one per grasp) defaults to the gripper's; ``faces=False`` models every
+    contact as a soft finger.
+    """
+    n = len(jaws.reason)
+    mus = np.broadcast_to(np.asarray(gripper.mu if mu is None else mu, dtype=float), (n,))
+    out: list[MeshGrasp | None] = []
+    for i in range(n):
+        if jaws.reason[i] != "ok":
+            out.append(None)
+            continue
+        points, normals, torsion, fingers, kinds = [], [], [], [], []
+        for k in (0, 1):
+            direction = frames[i][:, 1] * (1.0 if k == 0 else -1.0)
+            patch = None
+            if faces and jaws.normals[i, k] @ direction >= np.cos(FLUSH_ANGLE):
+                patch = pad_patch(obj, int(jaws.faces[i, k]), jaws.points[i, k], frames[i], gripper)
+            if patch is None:
+                points.append(jaws.points[i, k][None, :])
+                normals.append(jaws.normals[i, k][None, :])
+                torsion.append([gripper.torsion])
+                fingers.append([k])
+                kinds.append("point")
+            else:
+                points.append(patch)
+                normals.append(np.repeat(jaws.normals[i, k][None, :], len(patch), axis=0))
+                torsion.append([0.0] * len(patch))
+                fingers.append([k] * len(patch))
+                kinds.append("face")
+        soft = kinds == ["point", "point"]
+        g = Grasp(
+            np.concatenate(points),
+            np.concatenate(normals),
+            float(mus[i]),
+            contact="soft" if soft else "hard",
+            torsion=np.concatenate(torsion) if soft else None,
+            cone=cone,
+            edges=edges,
+            lam=obj.lam,
+            center=obj.center,
+        )
+        out.append(
+            MeshGrasp(g, (kinds[0], kinds[1]), tuple(int(f) for f in np.concatenate(fingers)))
+        )
+    return out

@@ -1,0 +1,266 @@
+r"""μ*, the smallest friction coefficient at which a grasp is force closure.
+
+Force closure is monotone in μ (a larger μ only enlarges every friction cone), so
+:math:`\mu^* = \inf\{\mu : \text{force closure}\}` is well defined and the grasp is force closure
+exactly when :math:`\mu > \mu^*`.
+
+**Two soft fingers, exact cones: a closed form.** Balance forces :math:`f` at :math:`p_1` and
+:math:`-f` at :math:`p_2` (unit :math:`f`), torsional moments :math:`m_1 n_1 + m_2 n_2`. Torque balance
+:math:`L\, e \times f = m_1 n_1 + m_2 n_2` (:math:`e` the unit vector from :math:`p_1` to
+:math:`p_2`, :math:`L` their distance) holds only for :math:`f` in the plane spanned by :math:`e` and
+a unit :math:`b \perp e` with :math:`e \times b \in \operatorname{span}(n_1, n_2)`:
+:math:`f(\psi) = \cos\psi\, e + \sin\psi\, b`, and then :math:`m_i = L \alpha_i \sin\psi` with
+:math:`e \times b = \alpha_1 n_1 + \alpha_2 n_2`. The normal forces
+:math:`f_{n,1} = f^\top n_1`, :math:`f_{n,2} = -f^\top n_2` must be positive and the torsion
+bounds :math:`|m_i| < \gamma_i f_{n,i}` hold: each of these six is :math:`P\cos\psi + Q\sin\psi > 0`,
+an open half-circle, so together an arc :math:`T`. Contact :math:`i` needs
+:math:`\mu > \tan\angle(f, \pm n_i)`, i.e. :math:`f_{n,i}` large, so
+
+.. math:: \mu^* = \frac{\sqrt{1 - F^2}}{F}, \qquad F = \max_{\psi \in \bar T} \min(f_{n,1}(\psi), f_{n,2}(\psi)),
+
+and :math:`\min(f_{n,1}, f_{n,2})` is concave on :math:`T` (each is a positive cosine there): its
+maximum is at a peak of one of them, at their crossing or at an end of :math:`T` — a handful of
+candidates, evaluated for every grasp at once. With :math:`\gamma = 0` (hard fingers) :math:`T` is
+empty and :math:`\mu^* = \infty`. The antipodal test (the line :math:`p_1p_2` inside both cones,
+Nguyen's criterion used by Dex-Net and GraspNet) is the value at :math:`\psi = 0`, an upper bound:
+with torsion, tilting :math:`f` out of the line can lower the friction needed.
+
+**Anything else** (face contacts, pyramids): a bisection on the certified force-closure verdict
+(:func:`graspopt.force_closure`), in batched rounds over all grasps at once
+(:func:`bisection_mu_stars`), which returns the bracket ``lower < μ* <= upper`` it certified:
+not force closure at ``lower``, force closure at ``upper``. Exact cones are decided through the
+pyramids that sandwich them (:func:`sandwich_verdicts`): the regular :math:`E`-edge pyramid of
+friction :math:`\mu` lies inside the cone of :math:`\mu` and the one of friction
+:math:`\mu / \cos(\pi/E)` contains it, so force closure of the inner pyramid proves it for the
+cone and its failure on the outer pyramid disproves it — each a compiled, certified run of a few
+milliseconds, where deciding the curved set itself near the boundary can take the exact loop's
+whole time limit. With :math:`E` up to :data:`SANDWICH_EDGES` ``[-1]`` = 4,096 the undecided band
+is :math:`1/\cos(\pi/E) - 1 \approx 3 \cdot 10^{-7}` of :math:`\mu`; a probe inside it
+ends the bisection with the bracket certified so far.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from ..core._grasp import Grasp
+from ..methods._pipeline import quality_many
+
+MU_MAX = 1e3
+"""The bisection reports μ* = inf when the grasp is not force closure at this friction."""
+BISECTION_RTOL = 1e-9
+"""The bisection stops when upper - lower <= BISECTION_RTOL * upper."""
+PARALLEL_TOL = 1e-12
+SANDWICH_EDGES = (16, 128, 1024, 4096)
+"""The pyramids tried in turn to decide an exact cone's force closure, coarse first."""
+
+
+def _arc_intersection(P: np.ndarray, Q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The arc ``{ψ : P_k cos ψ + Q_k sin ψ > 0 for all k}`` per row: (feasible, lo, hi).
+
+    Each constraint is the open half-circle centred on ``φ_k = atan2(Q_k, P_k)``; the intersection
+    is empty or one arc, whose ends are among the ``φ_k ± π/2``. The circle is cut at every end and
+    each piece is tested at its middle.
+    """
+    phi = np.arctan2(Q, P)  # (n, k)
+    ends = np.concatenate([phi - np.pi / 2, phi + np.pi / 2], axis=1)
+    ends = np.sort(np.mod(ends, 2 * np.pi), axis=1)
+    nxt = np.concatenate([ends[:, 1:], ends[:, :1] + 2 * np.pi], axis=1)
+    mid = 0.5 * (ends + nxt)  # (n, 2k) middles of the pieces
+    inside = np.all(
+        P[:, None, :] * np.cos(mid)[:, :, None] + Q[:, None, :] * np.sin(mid)[:, :, None] > 0,
+        axis=2,
+    )
+    feasible = inside.any(axis=1)
+    # the feasible pieces form one arc: its start is the end of a feasible piece whose predecessor is not
+    prev = np.roll(inside, 1, axis=1)
+    start_piece = np.argmax(inside & ~prev, axis=1)
+    stop_piece = np.argmax(inside & ~np.roll(inside, -1, axis=1), axis=1)
+    rows = np.arange(len(P))
+    lo = ends[rows, start_piece]
+    hi = nxt[rows, stop_piece]
+    hi = np.where(hi < lo, hi + 2 * np.pi, hi)
+    return feasible, lo, hi
+
+
+def soft_pair_mu_star(
+    points: np.ndarray, normals: np.ndarray, torsion: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """μ* of two soft fingers with exact cones, in closed form, for many grasps.
+
+    Parameters
+    ----------
+    points, normals : (n, 2, 3)
+        Contact points and inward unit normals.
+    torsion : (n, 2)
+        Torsional friction coefficients γ.
+
+    Returns
+    -------
+    mu_star : (n,)
+        ``inf`` where no friction gives force closure.
+    solved : (n,) bool
+        False where the closed form does not apply (both normals at right angles to the line
+        between the contacts): use :func:`bisection_mu_star` there.
+    """
+    p = np.asarray(points, dtype=float)
+    nrm = np.asarray(normals, dtype=float)
+    gam = np.asarray(torsion, dtype=float)
+    n1, n2 = nrm[:, 0], nrm[:, 1]
+    d = p[:, 1] - p[:, 0]
+    L = np.linalg.norm(d, axis=1)
+    e = d / np.where(L > 0, L, 1.0)[:, None]
+    nu = np.cross(n1, n2)
+    parallel = np.linalg.norm(nu, axis=1) <= PARALLEL_TOL
+    w = np.cross(nu, e)
+    wlen = np.linalg.norm(w, axis=1)
+    solved = (L > 0) & (parallel | (wlen > PARALLEL_TOL))
+    b = np.cross(w, e)
+    blen = np.linalg.norm(b, axis=1)
+    b = b / np.where(blen > 0, blen, 1.0)[:, None]
+    eb = np.cross(e, b)
+    c12 = np.einsum("ij,ij->i", n1, n2)
+    r1, r2 = np.einsum("ij,ij->i", eb, n1), np.einsum("ij,ij->i", eb, n2)
+    det = np.where(parallel, 1.0, 1.0 - c12**2)
+    alpha1 = (r1 - c12 * r2) / det
+    alpha2 = (r2 - c12 * r1) / det
+    A1, B1 = np.einsum("ij,ij->i", e, n1), np.einsum("ij,ij->i", b, n1)
+    A2, B2 = -np.einsum("ij,ij->i", e, n2), -np.einsum("ij,ij->i", b, n2)
+    La1, La2 = L * alpha1, L * alpha2
+    P = np.stack([A1, A2, gam[:, 0] * A1, gam[:, 0] * A1, gam[:, 1] * A2, gam[:, 1] * A2], axis=1)
+    Q = np.stack(
+        [
+            B1,
+            B2,
+            gam[:, 0] * B1 - La1,
+            gam[:, 0] * B1 + La1,
+            gam[:, 1] * B2 - La2,
+            gam[:, 1] * B2 + La2,
+        ],
+        axis=1,
+    )
+    feasible, lo, hi = _arc_intersection(P, Q)
+    cand = np.stack(
+        [
+            np.arctan2(B1, A1),
+            np.arctan2(B2, A2),
+            np.arctan2(A1 - A2, -(B1 - B2)),
+            np.arctan2(A1 - A2, -(B1 - B2)) + np.pi,
+            lo,
+            hi,
+        ],
+        axis=1,
+    )
+    rel = np.mod(cand - lo[:, None], 2 * np.pi)
+    inside = rel <= (hi - lo)[:, None] + 1e-15
+    fn1 = A1[:, None] * np.cos(cand) + B1[:, None] * np.sin(cand)
+    fn2 = A2[:, None] * np.cos(cand) + B2[:, None] * np.sin(cand)
+    score = np.where(inside, np.minimum(fn1, fn2), -np.inf)
+    best = np.argmax(score, axis=1)
+    rows = np.arange(len(p))
+    F = score[rows, best]
+    psi = np.where(parallel, 0.0, cand[rows, best])
+    # parallel normals: torque balance leaves only f = e, with zero torsion
+    Fpar = np.minimum(A1, A2)
+    par_ok = parallel & (Fpar > 0) & (gam.max(axis=1) > 0)
+    F = np.where(parallel, np.where(par_ok, Fpar, -np.inf), np.where(feasible, F, -np.inf))
+    # tan of each contact's angle as |f x n| / f.n (no cancellation when the angle is small)
+    f = np.cos(psi)[:, None] * e + np.sin(psi)[:, None] * b
+    t1 = np.linalg.norm(np.cross(f, n1), axis=1) / np.maximum(np.einsum("ij,ij->i", f, n1), 1e-300)
+    t2 = np.linalg.norm(np.cross(f, n2), axis=1) / np.maximum(-np.einsum("ij,ij->i", f, n2), 1e-300)
+    mu = np.where(F > 0, np.maximum(t1, t2), np.inf)
+    return np.where(solved, mu, np.nan), solved
+
+
+def antipodal_mu(points: np.ndarray, normals: np.ndarray) -> np.ndarray:
+    r"""The friction the line between two contacts needs: :math:`\max_i \tan\angle(\pm e, n_i)`."""
+    d = points[:, 1] - points[:, 0]
+    e = d / np.linalg.norm(d, axis=1)[:, None]
+    c1 = np.einsum("ij,ij->i", e, normals[:, 0])
+    c2 = -np.einsum("ij,ij->i", e, normals[:, 1])
+    c = np.minimum(c1, c2)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(c > 0, np.sqrt(np.maximum(1 - c**2, 0)) / c, np.inf)
+
+
+def sandwich_verdicts(grasps: Sequence[Grasp], mus: Sequence[float]) -> list[bool | None]:
+    """Force closure of each grasp at its friction: ``True`` or ``False`` certified, else ``None``.
+
+    Pyramid grasps get the exact method's verdict. Exact cones are decided by the pyramids that
+    sandwich them (see the module docstring), from :data:`SANDWICH_EDGES` ``[0]`` edges up, each
+    finer one only for the grasps the coarser could not tell. Every round is one batch
+    (:func:`graspopt.quality_many`).
+    """
+    verdicts: list[bool | None] = [None] * len(grasps)
+    plain = [k for k, g in enumerate(grasps) if g.cone != "exact" or mus[k] == 0.0]
+    probes = [grasps[k].replace(mu=mus[k]) for k in plain]
+    for k, v in zip(plain, closure_verdicts(probes), strict=True):
+        verdicts[k] = v
+    open_ = [k for k, g in enumerate(grasps) if g.cone == "exact" and mus[k] != 0.0]
+    for edges in SANDWICH_EDGES:
+        if not open_:
+            break
+        pairs = [grasps[k].sandwich_pyramids(edges, mus[k]) for k in open_]
+        inner = closure_verdicts([i for i, _ in pairs])
+        outer = closure_verdicts([o for _, o in pairs])
+        for k, i, o in zip(open_, inner, outer, strict=True):
+            verdicts[k] = True if i is True else False if o is False else None
+        open_ = [k for k in open_ if verdicts[k] is None]
+    return verdicts
+
+
+def closure_verdicts(grasps: Sequence[Grasp]) -> list[bool | None]:
+    """:func:`graspopt.force_closure` of each grasp, in one batch."""
+    return [r.force_closure for r in quality_many(grasps, "l1")] if grasps else []
+
+
+def bisection_mu_star(grasp: Grasp, *, rtol: float = BISECTION_RTOL) -> tuple[float, float]:
+    """A certified bracket ``(lower, upper]`` of μ* of one grasp (:func:`bisection_mu_stars`)."""
+    (lower,), (upper,) = bisection_mu_stars([grasp], rtol=rtol)
+    return float(lower), float(upper)
+
+
+def bisection_mu_stars(
+    grasps: Sequence[Grasp], *, rtol: float = BISECTION_RTOL
+) -> tuple[np.ndarray, np.ndarray]:
+    """Certified brackets ``(lower, upper]`` of μ* from the force-closure verdicts, for many
+    grasps at once (each round of the bisection is one batch, :func:`sandwich_verdicts`).
+
+    Force closure is certified true with ``μ = upper`` and false with ``μ = lower`` (``lower = 0``
+    included: a grasp force closure without friction has ``upper = 0``). A bracket narrows
+    until ``upper - lower <= rtol * upper`` or until a probe cannot be decided (then it is as
+    narrow as the verdicts could certify); ``upper = inf`` where the grasp is not force closure
+    at :data:`MU_MAX`.
+    """
+    n = len(grasps)
+    lo, hi = np.zeros(n), np.ones(n)
+    at_zero = sandwich_verdicts(grasps, [0.0] * n)
+    hi[[k for k in range(n) if at_zero[k]]] = 0.0
+    growing = [k for k in range(n) if not at_zero[k]]
+    while growing:  # (doubling until force closure: lo keeps the last certified miss)
+        verdicts = sandwich_verdicts([grasps[k] for k in growing], hi[growing].tolist())
+        for k, v in zip(growing, verdicts, strict=True):
+            if v is False:
+                lo[k] = hi[k]
+        growing = [k for k, v in zip(growing, verdicts, strict=True) if v is not True]
+        hi[growing] *= 2.0
+        beyond = [k for k in growing if hi[k] > MU_MAX]
+        hi[beyond] = np.inf
+        growing = [k for k in growing if hi[k] <= MU_MAX]
+    halving = [k for k in range(n) if np.isfinite(hi[k]) and hi[k] - lo[k] > rtol * hi[k]]
+    while halving:
+        mid = 0.5 * (lo[halving] + hi[halving])
+        verdicts = sandwich_verdicts([grasps[k] for k in halving], mid.tolist())
+        for k, m, v in zip(halving, mid, verdicts, strict=True):
+            if v is True:
+                hi[k] = m
+            elif v is False:
+                lo[k] = m
+        halving = [
+            k
+            for k, v in zip(halving, verdicts, strict=True)
+            if v is not None and hi[k] - lo[k] > rtol * hi[k]
+        ]
+    return lo, hi

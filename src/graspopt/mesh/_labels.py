@@ -1,0 +1,192 @@
+r"""Labels of parallel-jaw grasps on a mesh: Q1, Q∞, force closure and μ*, all exact.
+
+The jaws of every grasp are closed by one batched ray query, the contacts modelled
+(:mod:`.contacts`), and the qualities computed by :func:`graspopt.quality_many` on the whole array
+of grasps (so a compiled or parallel batch path there speeds this up too). μ* comes from the closed
+form for two soft fingers, else from the certified bisection (:mod:`.friction`).
+"""
+
+from __future__ import annotations
+
+import time
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from ..errors import InvalidGraspError
+from ..methods import quality_many
+from ._closing import close_jaws
+from ._contact_models import MeshGrasp, PerFinger, mesh_grasps
+from ._critical_friction import bisection_mu_stars, soft_pair_mu_star
+from ._gripper import ParallelJawGripper
+from ._objects import MeshObject
+from ._poses import GraspPoses
+from ._raycast import RayCaster
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+LABEL_MAX_ITERATIONS = 100
+"""Iteration cap of the exact method in labels (a two-finger grasp converges in under 75); a grasp
+that reaches it is computed again at ten times the tolerance, and its status says so."""
+CONVERGED = ("optimal", "not_force_closure", "degenerate", "error")
+
+POSE_COLUMNS = ["cx", "cy", "cz", "ax", "ay", "az", "angle"]
+CONTACT_COLUMNS = [f"{q}{k}_{c}" for k in (1, 2) for q in ("p", "n") for c in "xyz"]
+
+
+def poses_frame(poses: GraspPoses) -> pd.DataFrame:
+    import pandas as pd
+
+    return pd.DataFrame(
+        np.column_stack([poses.centers, poses.axes, poses.angles]), columns=POSE_COLUMNS
+    )
+
+
+def poses_from_frame(table: pd.DataFrame) -> GraspPoses:
+    missing = [c for c in POSE_COLUMNS if c not in table.columns]
+    if missing:
+        raise InvalidGraspError(f"the grasp table lacks the pose columns {', '.join(missing)}")
+    values = table[POSE_COLUMNS].to_numpy(dtype=float)
+    return GraspPoses(values[:, :3], values[:, 3:6], values[:, 6])
+
+
+def qualities(grasps: list[Any], norm: Any, tol: float, **batch: Any) -> list[Any]:
+    """:func:`quality_many` with the iteration cap, and one retry at ``10 * tol`` where it is hit.
+
+    A grasp whose evaluation raises a graspopt error gets ``status="error"`` and NaN values
+    (``errors="record"``); the others go on.
+    """
+    cap = LABEL_MAX_ITERATIONS
+    results = list(
+        quality_many(grasps, norm, tol=tol, max_iterations=cap, errors="record", **batch)
+    )
+    for k, r in enumerate(results):
+        if r.status not in CONVERGED:
+            again = quality_many([grasps[k]], norm, tol=10 * tol, max_iterations=cap)[0]
+            if again.status in CONVERGED or again.upper - again.lower < r.upper - r.lower:
+                results[k] = again
+    return results
+
+
+def mesh_qualities(items: list[MeshGrasp], norm: str, tol: float, **batch: Any) -> list[Any]:
+    """Q of each grasp, ``norm`` ``"l1"`` or ``"linf"`` (per finger for grasps with face contacts)."""
+    if norm == "l1":
+        return qualities([m.grasp for m in items], "l1", tol, **batch)
+    out: list[Any] = [None] * len(items)
+    groups: dict[tuple[int, ...] | None, list[int]] = {}
+    for k, m in enumerate(items):
+        groups.setdefault(None if m.is_soft_pair else m.fingers, []).append(k)
+    for fingers, members in groups.items():
+        force_set: str | PerFinger = "linf" if fingers is None else PerFinger(fingers)
+        results = qualities([items[k].grasp for k in members], force_set, tol, **batch)
+        for k, r in zip(members, results, strict=True):
+            out[k] = r
+    return out
+
+
+def mu_star_of(items: list[MeshGrasp], cone: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(μ*, lower, upper) per grasp: the closed form for soft pairs, else the bisection."""
+    n = len(items)
+    mu = np.full(n, np.nan)
+    lo = np.full(n, np.nan)
+    hi = np.full(n, np.nan)
+    pair = [i for i, m in enumerate(items) if m.is_soft_pair and cone == "exact"]
+    if pair:
+        g = [items[i].grasp for i in pair]
+        pts = np.stack([x.points for x in g])
+        nrm = np.stack([x.normals for x in g])
+        tor = np.stack([np.zeros(2) if x.torsion is None else x.torsion for x in g])
+        closed, solved = soft_pair_mu_star(pts, nrm, tor)
+        for j, i in enumerate(pair):
+            if solved[j]:
+                mu[i] = lo[i] = hi[i] = closed[j]
+    rest = [i for i in range(n) if np.isnan(mu[i])]
+    if rest:
+        lo[rest], hi[rest] = bisection_mu_stars([items[i].grasp for i in rest])
+        mu[rest] = hi[rest]
+    return mu, lo, hi
+
+
+def label_grasps(
+    obj: MeshObject,
+    poses: GraspPoses,
+    gripper: ParallelJawGripper,
+    *,
+    mu: float | None = None,
+    cone: str = "exact",
+    edges: int = 8,
+    faces: bool = True,
+    tol: float = 1e-6,
+    caster: RayCaster | None = None,
+    **batch: Any,
+) -> pd.DataFrame:
+    """One row per grasp: pose, width, contacts, Q1, Q∞, force closure, μ*, and the times."""
+    caster = caster or RayCaster(obj.vertices, obj.faces)
+    t0 = time.perf_counter()
+    jaws = close_jaws(
+        obj, caster, poses.centers, poses.axes, gripper.max_opening, gripper.min_opening
+    )
+    frames = poses.frames()
+    items = mesh_grasps(obj, jaws, frames, gripper, mu=mu, cone=cone, edges=edges, faces=faces)
+    t1 = time.perf_counter()
+    present = {i: m for i, m in enumerate(items) if m is not None}
+    # approach angles about one axis share their contacts: label each distinct grasp once
+    first: dict[bytes, int] = {}
+    unique: list[MeshGrasp] = []
+    same = np.full(len(items), -1)
+    for i, m in present.items():
+        key = m.grasp.points.tobytes() + m.grasp.normals.tobytes()
+        if key not in first:
+            first[key] = len(unique)
+            unique.append(m)
+        same[i] = first[key]
+    q1 = mesh_qualities(unique, "l1", tol, **batch)
+    t2 = time.perf_counter()
+    qinf = mesh_qualities(unique, "linf", tol, **batch)
+    t3 = time.perf_counter()
+    mu_u, lo_u, hi_u = mu_star_of(unique, cone)
+    t4 = time.perf_counter()
+    n = len(poses)
+    table = poses_frame(poses)
+    table.insert(0, "grasp_id", np.arange(n))
+    table.insert(0, "object", obj.name)
+    table["width"] = jaws.width
+    table["status"] = jaws.reason
+    contact = np.concatenate(
+        [jaws.points[:, 0], jaws.normals[:, 0], jaws.points[:, 1], jaws.normals[:, 1]], axis=1
+    )
+    for j, col in enumerate(CONTACT_COLUMNS):
+        table[col] = contact[:, j]
+    kinds = np.full((n, 2), "", dtype=object)
+    n_contacts = np.zeros(n, dtype=np.int64)
+    for i, m in present.items():
+        kinds[i] = m.kinds
+        n_contacts[i] = m.grasp.n_contacts
+    table["contact1"], table["contact2"] = kinds[:, 0], kinds[:, 1]
+    table["n_contacts"] = n_contacts
+    table["mu"] = float(gripper.mu if mu is None else mu)
+    rows = np.flatnonzero(same >= 0)
+    src = same[rows]
+
+    def spread(values: Any, fill: Any, dtype: Any = float) -> np.ndarray:
+        out = np.full(n, fill, dtype=dtype)
+        out[rows] = np.asarray(values, dtype=dtype)[src] if len(rows) else fill
+        return out
+
+    for name, results in (("q1", q1), ("qinf", qinf)):
+        table[name] = spread([r.value for r in results], np.nan)
+        table[f"{name}_lower"] = spread([r.lower for r in results], np.nan)
+        table[f"{name}_upper"] = spread([r.upper for r in results], np.nan)
+    table["force_closure"] = spread([bool(r.force_closure) for r in q1], False, bool)
+    table["q1_status"] = spread([r.status for r in q1], "", object)
+    table["qinf_status"] = spread([r.status for r in qinf], "", object)
+    table["mu_star"] = spread(mu_u, np.nan)
+    table["mu_star_lower"] = spread(lo_u, np.nan)
+    table["mu_star_upper"] = spread(hi_u, np.nan)
+    per = 1.0 / max(n, 1)
+    table["t_contacts"] = (t1 - t0) * per
+    table["t_q1"] = (t2 - t1) * per
+    table["t_qinf"] = (t3 - t2) * per
+    table["t_mu_star"] = (t4 - t3) * per
+    return table

@@ -1,0 +1,134 @@
+r"""Robust quality: the distribution of Q under Gaussian perturbations of pose and friction.
+
+For each grasp, ``samples`` perturbed grasps are drawn (one seeded generator):
+
+* the gripper: centre :math:`c + \delta_g`, frame :math:`\exp([\xi_g]_\times) R`,
+  :math:`\delta_g \sim N(0, \sigma_{g,t}^2 I)`, :math:`\xi_g \sim N(0, \sigma_{g,r}^2 I)`;
+* the object: moved by :math:`x \mapsto \exp([\xi_o]_\times)(x - c_o) + c_o + \delta_o` about its
+  centre of mass :math:`c_o`; the gripper is expressed in the moved object's frame;
+* the friction: :math:`\mu + \sigma_\mu \varepsilon`, clipped at 0.
+
+Each perturbed grasp is closed on the mesh again (one ray query for all of them) and evaluated
+with the exact method on the whole batch; a perturbed grasp whose jaws find no contact pair has
+Q = 0. The result per grasp: the mean of Q, a low quantile, and the probability of force closure.
+:data:`DEXNET` holds Dex-Net's defaults (gripper 5 mm / 0.001 rad, object 1 cm / 0.01 rad,
+friction 0.1, 25 samples): lengths are in metres, so load the object in metres.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from ._closing import close_jaws
+from ._contact_models import mesh_grasps
+from ._gripper import ParallelJawGripper
+from ._labels import mesh_qualities
+from ._objects import MeshObject
+from ._poses import GraspPoses, reference_directions
+from ._raycast import RayCaster
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+
+@dataclass(frozen=True)
+class Perturbation:
+    """Standard deviations of the perturbations (metres, radians) and the number of samples."""
+
+    gripper_translation: float = 0.005
+    gripper_rotation: float = 0.001
+    object_translation: float = 0.01
+    object_rotation: float = 0.01
+    friction: float = 0.1
+    samples: int = 25
+
+
+DEXNET = Perturbation()
+"""Dex-Net's robust-quality defaults."""
+
+
+def _rotations(rng: np.random.Generator, sigma: float, size: int) -> np.ndarray:
+    from scipy.spatial.transform import Rotation
+
+    return Rotation.from_rotvec(rng.normal(scale=sigma, size=(size, 3))).as_matrix()
+
+
+def perturbed_poses(
+    obj: MeshObject, poses: GraspPoses, perturbation: Perturbation, rng: np.random.Generator
+) -> tuple[GraspPoses, np.ndarray]:
+    """``samples`` perturbed poses per grasp (grasp-major order) and their frames."""
+    s = perturbation.samples
+    m = len(poses) * s
+    frames = np.repeat(poses.frames(), s, axis=0)
+    centers = np.repeat(poses.centers, s, axis=0)
+    Rg = _rotations(rng, perturbation.gripper_rotation, m)
+    tg = rng.normal(scale=perturbation.gripper_translation, size=(m, 3))
+    Ro = _rotations(rng, perturbation.object_rotation, m)
+    to = rng.normal(scale=perturbation.object_translation, size=(m, 3))
+    frames = Rg @ frames
+    centers = centers + tg
+    # the gripper in the frame of the moved object: x -> Ro^T (x - c_o - t_o) + c_o
+    RoT = np.transpose(Ro, (0, 2, 1))
+    centers = np.einsum("nij,nj->ni", RoT, centers - obj.center - to) + obj.center
+    frames = RoT @ frames
+    axes = frames[:, :, 1]
+    b0 = reference_directions(axes)
+    x = frames[:, :, 0]
+    angles = np.arctan2(np.einsum("ij,ij->i", x, np.cross(axes, b0)), np.einsum("ij,ij->i", x, b0))
+    out = GraspPoses(centers, axes, angles)
+    return out, out.frames()
+
+
+def robust_quality(
+    obj: MeshObject,
+    poses: GraspPoses,
+    gripper: ParallelJawGripper,
+    *,
+    perturbation: Perturbation = DEXNET,
+    norm: str = "l1",
+    quantile: float = 0.1,
+    seed: int = 0,
+    mu: float | None = None,
+    cone: str = "exact",
+    edges: int = 8,
+    tol: float = 1e-6,
+    caster: RayCaster | None = None,
+    **batch: Any,
+) -> pd.DataFrame:
+    """Robust quality of each grasp: ``robust_mean``, ``robust_q<quantile>``, ``robust_p_fc``."""
+    import pandas as pd
+
+    start = time.perf_counter()
+    caster = caster or RayCaster(obj.vertices, obj.faces)
+    rng = np.random.default_rng(seed)
+    s = perturbation.samples
+    moved, frames = perturbed_poses(obj, poses, perturbation, rng)
+    base_mu = gripper.mu if mu is None else float(mu)
+    mus = np.maximum(0.0, base_mu + perturbation.friction * rng.normal(size=len(moved)))
+    jaws = close_jaws(
+        obj, caster, moved.centers, moved.axes, gripper.max_opening, gripper.min_opening
+    )
+    items = mesh_grasps(obj, jaws, frames, gripper, mu=mus, cone=cone, edges=edges)
+    idx = [i for i, m in enumerate(items) if m is not None]
+    present = [m for m in items if m is not None]
+    q = np.zeros(len(moved))
+    fc = np.zeros(len(moved), dtype=bool)
+    for i, res in zip(idx, mesh_qualities(present, norm, tol, **batch), strict=True):
+        q[i], fc[i] = res.value, res.force_closure
+    values = q.reshape(len(poses), s)
+    closed = fc.reshape(len(poses), s)
+    elapsed = time.perf_counter() - start
+    label = f"robust_q{round(100 * quantile):02d}"
+    return pd.DataFrame(
+        {
+            "robust_mean": values.mean(axis=1),
+            label: np.quantile(values, quantile, axis=1),
+            "robust_p_fc": closed.mean(axis=1),
+            "robust_samples": s,
+            "t_robust": elapsed / max(len(poses), 1),
+        }
+    )

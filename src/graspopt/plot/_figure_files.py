@@ -1,0 +1,45 @@
+"""Where a figure may be written: checked before the work that draws it starts."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from .._optional import optional_import
+from ..errors import InvalidGraspError
+
+
+def figure_formats() -> dict[str, str]:
+    """The file formats matplotlib can save, by suffix (``{"png": "Portable Network Graphics"}``)."""
+    backend_bases = optional_import("matplotlib.backend_bases", "graspopt.plot")
+    formats: dict[str, str] = backend_bases.FigureCanvasBase.get_supported_filetypes()
+    return formats
+
+
+def check_figure_path(path: str | Path) -> Path:
+    """``path`` if a figure can be saved there: a suffix matplotlib knows, an existing folder,
+    not a folder itself. Otherwise an :class:`~graspopt.InvalidGraspError` saying which.
+
+    Examples
+    --------
+    >>> check_figure_path("plan.png").name
+    'plan.png'
+    >>> check_figure_path("plan.xyz")
+    Traceback (most recent call last):
+    graspopt.errors.InvalidGraspError: plan.xyz: a figure is one of .avif, .eps, ...; got '.xyz'
+    """
+    p = Path(path)
+    suffix = p.suffix.lower().lstrip(".")
+    formats = figure_formats()
+    if suffix not in formats:
+        known = ", ".join(f".{s}" for s in sorted(formats))
+        raise InvalidGraspError(
+            f"{p}: a figure is one of {known}; got {('.' + suffix) if suffix else 'no suffix'!r}"
+        )
+    if not p.parent.is_dir():
+        raise InvalidGraspError(f"{p}: the folder {str(p.parent)!r} does not exist")
+    if p.is_dir():
+        raise InvalidGraspError(f"{p}: is a folder, not a file")
+    return p
+
+
+__all__ = ["check_figure_path", "figure_formats"]

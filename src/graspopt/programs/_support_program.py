@@ -1,0 +1,95 @@
+r"""The support function of the wrench set as a program: the cross-check of the closed forms.
+
+.. math:: h_W(u) = \max\{u^\top M x : x \in \mathcal K,\ A_g\, g(x) \le b_g\}
+
+(the only way for custom force sets). :class:`SupportProgram` is built once and re-solved by
+updating the objective; it offers the same interface as
+:class:`~graspopt.core._support_function.SupportOracle`, so the exact method can run on it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+from numpy.typing import ArrayLike
+
+from ..core._arrays import FloatArray
+from ..core._forcesets import ForceSet, as_force_set
+from ..core._grasp import Grasp
+from ..errors import SolverError
+from ..solvers import Backend, Cone, ConicProgram, Solution, get_backend
+from ..solvers._base import INACCURATE, INFEASIBLE, OPTIMAL
+from ._friction import friction_rows, merged
+from ._variables import ForceVariables
+
+
+def support_conic_program(grasp: Grasp, force_set: ForceSet) -> tuple[ConicProgram, ForceVariables]:
+    """The support program: ``c = -M^T u`` is set per direction; the optimum is ``-h(u)``."""
+    fv = ForceVariables.of(grasp)
+    A_g, b_g = force_set.polyhedron(grasp.n_contacts)
+    friction = friction_rows(grasp, fv)
+    A = np.vstack([friction.A, A_g @ fv.normal])
+    b = np.concatenate([np.zeros(friction.size), b_g])
+    program = ConicProgram(
+        np.zeros(fv.size),
+        sp.csc_matrix(A),
+        b,
+        merged([*friction.cones, Cone("nonneg", A_g.shape[0])]),
+    )
+    return program, fv
+
+
+def _check(solution: Solution, what: str) -> None:
+    if solution.status not in (OPTIMAL, INACCURATE, INFEASIBLE):
+        raise SolverError(
+            f"{solution.solver} could not solve the {what}: status {solution.status!r}"
+        )
+
+
+class SupportProgram:
+    """:math:`h_W(u)` as a program, built once and re-solved by updating the objective."""
+
+    def __init__(
+        self, grasp: Grasp, norm: ForceSet | str = "l1", solver: str | Backend | None = None
+    ):
+        self.grasp = grasp
+        self.backend = get_backend(solver)
+        self.program, self.variables = support_conic_program(grasp, as_force_set(norm))
+        self.session = self.backend.open(self.program)
+
+    def solve(self, direction: ArrayLike) -> float:
+        """:math:`h_W(u)` for one direction (not normalised)."""
+        u = np.asarray(direction, dtype=float).reshape(-1)
+        return float(u @ self.point(u))
+
+    def point(self, direction: ArrayLike) -> FloatArray:
+        """A maximiser :math:`w^* = M x^*` of :math:`u^\\top w` over W."""
+        u = np.asarray(direction, dtype=float).reshape(-1)
+        sol = self.session.solve(c=-(self.variables.wrench.T @ u))
+        _check(sol, "support program")
+        if sol.status != OPTIMAL and sol.status != INACCURATE:
+            raise SolverError(
+                f"{sol.solver}: the support program is infeasible, which it cannot be"
+            )
+        return self.variables.wrench @ sol.x
+
+    # the oracle interface of the exact method (see graspopt.support.SupportOracle)
+
+    @property
+    def wrench_dim(self) -> int:
+        return self.grasp.wrench_dim
+
+    @property
+    def scale(self) -> float:
+        return float(np.max(np.linalg.norm(self.variables.wrench, axis=0)))
+
+    @property
+    def sample_wrenches(self) -> FloatArray:
+        """The wrenches of the program's force variables (their extent, for scales)."""
+        return np.ascontiguousarray(self.variables.wrench.T)
+
+    def support_point(self, direction: FloatArray) -> FloatArray:
+        return self.point(direction)
+
+    def support_points(self, directions: ArrayLike) -> FloatArray:
+        return np.array([self.point(u) for u in np.atleast_2d(np.asarray(directions, dtype=float))])
