@@ -144,7 +144,8 @@ def start_method() -> str:
 
 def shared_pool(workers: int) -> ProcessPoolExecutor:
     """The shared pool of ``workers`` worker processes (started on first use, by
-    :func:`start_method`)."""
+    :func:`start_method`).
+    """
     pool = _POOLS.get(workers)
     if pool is None:
         context = multiprocessing.get_context(start_method())
@@ -251,7 +252,8 @@ def _chunk_results(
 def check_scheduler_address(address: str) -> str:
     """``address`` if it is a Dask scheduler address (``tcp://HOST:PORT``, ``HOST:PORT``, or
     another scheme Dask knows); otherwise an :class:`~graspopt.InvalidGraspError` saying why.
-    Nothing is contacted: call it before long work, so a typo fails at once."""
+    Nothing is contacted: call it before long work, so a typo fails at once.
+    """
     addressing = optional_import("distributed.comm.addressing", "running on a Dask cluster")
     if not isinstance(address, str) or not address.strip():
         raise InvalidGraspError(

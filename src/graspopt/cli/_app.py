@@ -19,7 +19,8 @@ from ._research_commands import add_research_commands
 
 class OneLineErrors(argparse.ArgumentParser):
     """An argument parser whose usage errors are one line on stderr (exit status 2), naming the
-    command and pointing at its ``-h``, instead of the usage block followed by the error."""
+    command and pointing at its ``-h``, instead of the usage block followed by the error.
+    """
 
     def error(self, message: str) -> NoReturn:
         self.exit(EXIT_USAGE, f"{self.prog}: error: {one_line(message)} (see '{self.prog} -h')\n")

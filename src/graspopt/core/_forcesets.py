@@ -61,14 +61,16 @@ class ForceSet(ABC):
 
     def normalized(self) -> tuple[ForceSet, float]:
         """The set the methods solve and the factor its Q is multiplied by: the set itself and 1,
-        but for a weighted set (:meth:`Weighted.normalized`)."""
+        but for a weighted set (:meth:`Weighted.normalized`).
+        """
         return self, 1.0
 
     def reach(self, wrenches: FloatArray) -> FloatArray:
         """Each contact's wrenches (shape (..., n, m, p)) times its force limit for a box set, the
         wrenches themselves otherwise: how far W reaches along each coordinate, which is what the
         methods take their scaling metric from (a weighted set with limits of 1e200 is then as
-        well scaled as one of 1)."""
+        well scaled as one of 1).
+        """
         limits = self.contact_limits(wrenches.shape[-3])
         return wrenches if limits is None else wrenches * limits[:, None, None]
 
@@ -159,7 +161,8 @@ class Weighted(ForceSet):
         """The set with its limits divided by the power of two nearest their largest, and that
         power. W, and so Q, scales with the limits, and by a power of two without rounding: the
         methods solve the normalized set and multiply back, so that limits of 1e200 or 1e-200 are
-        solved at the scale of 1 (their squares would overflow or underflow)."""
+        solved at the scale of 1 (their squares would overflow or underflow).
+        """
         top = max(self.limits)
         if top == 0:
             return self, 1.0

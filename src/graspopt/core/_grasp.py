@@ -205,7 +205,8 @@ def _check_torques(
     points: FloatArray, center: FloatArray, lam: float, mu: FloatArray, torsion: FloatArray | None
 ) -> None:
     r"""Refuse a grasp whose wrenches overflow a float: every entry of a primitive wrench is at
-    most :math:`\max(1, \sqrt\lambda)\,(\|p - c\|\,(1 + \mu) + \gamma)`, which must be finite."""
+    most :math:`\max(1, \sqrt\lambda)\,(\|p - c\|\,(1 + \mu) + \gamma)`, which must be finite.
+    """
     with np.errstate(over="ignore", invalid="ignore"):
         offsets = points - center
         reach = float(np.max(np.max(np.abs(offsets), axis=1) * unit_rows(offsets)[1]))
@@ -477,7 +478,8 @@ class Grasp:
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> Grasp:
         """A grasp from the fields of :meth:`to_dict` (``points``, ``normals`` required; the rest
-        default as in the constructor). An unknown field is an error that lists the known ones."""
+        default as in the constructor). An unknown field is an error that lists the known ones.
+        """
         if not isinstance(data, Mapping):
             raise InvalidGraspError(
                 f"a grasp record must be a mapping of fields, got {type(data).__name__}"
@@ -544,13 +546,15 @@ class Grasp:
     @property
     def n_generators(self) -> int:
         """Number m of pyramid generators per contact (1 frictionless, 2 planar, ``edges`` hard,
-        ``2 * edges`` soft)."""
+        ``2 * edges`` soft).
+        """
         return generator_count(self.contact, self.dim, self.edges)
 
     @cached_property
     def wrench_shape(self) -> tuple[int, int, str, int]:
         """What must agree for grasps to be stacked into one array computation: contacts,
-        dimension, contact model, generators per contact."""
+        dimension, contact model, generators per contact.
+        """
         n, dim = self.points.shape
         return n, dim, self.contact, generator_count(self.contact, dim, self.edges)
 

@@ -147,7 +147,8 @@ class SupportOracle:
 
     def _cone_scores(self, local: FloatArray) -> tuple[FloatArray, FloatArray]:
         """Exact-cone scores :math:`u_n + \\mu\\|u_t\\| (+\\gamma|u_\\tau|)` and
-        :math:`\\|u_t\\|`, each (K, n), from the local components (K, n, k)."""
+        :math:`\\|u_t\\|`, each (K, n), from the local components (K, n, k).
+        """
         tangential = np.hypot(local[..., 1], local[..., 2])
         scores = local[..., 0] + self.mu * tangential
         if local.shape[2] == 4:
@@ -160,7 +161,8 @@ class SupportOracle:
 
     def support_point(self, direction: FloatArray) -> FloatArray:
         """A wrench :math:`w^* \\in W` with :math:`u^\\top w^* = h(u)`, for one direction
-        (the exact method's inner loop: the polyhedral case skips the batch machinery)."""
+        (the exact method's inner loop: the polyhedral case skips the batch machinery).
+        """
         if self.flat_wrenches is None:
             return self.support_points(direction[None, :])[0]
         if isinstance(self.force_set, L1):  # W = conv(0, w_ij): the best primitive wrench
@@ -172,7 +174,8 @@ class SupportOracle:
 
     def _best_generators(self, U: FloatArray) -> tuple[FloatArray, IntArray]:
         """Each contact's best generator along each direction of ``U`` ((K, p) or (p,)): the
-        scores (K, n) and the indices of those generators in :attr:`flat_wrenches`."""
+        scores (K, n) and the indices of those generators in :attr:`flat_wrenches`.
+        """
         assert self.flat_wrenches is not None and self.generator_wrenches is not None
         values = (self.flat_wrenches @ U.T).T  # (K, n m) or (n m,)
         shape = (*values.shape[:-1], *self.generator_wrenches.shape[:2])

@@ -29,7 +29,8 @@ LEVI_CIVITA[[0, 1, 2], [2, 0, 1], [1, 2, 0]] = -1.0  # odd ones
 
 def _cross(r: FloatArray, f: FloatArray) -> FloatArray:
     """Torques :math:`(r_i \\times f_{ij})_a = \\varepsilon_{abc} r_{ib} f_{ijc}` of r (n, d)
-    and f (n, k, d); planar vectors give the z-component, with a trailing axis of 1."""
+    and f (n, k, d); planar vectors give the z-component, with a trailing axis of 1.
+    """
     if r.shape[-1] == 2:
         return (r[:, None, 0] * f[..., 1] - r[:, None, 1] * f[..., 0])[..., None]
     rx, ry, rz = r[:, None, 0], r[:, None, 1], r[:, None, 2]
@@ -62,7 +63,8 @@ def _basis(
     arms: FloatArray, normals: FloatArray, tangents: FloatArray, root_lam: FloatArray, contact: str
 ) -> FloatArray:
     """:func:`contact_wrench_basis` of contacts given as arrays (lever arms p - c, normals,
-    tangents and the square root of each contact's torque weight), shape (N, p, k)."""
+    tangents and the square root of each contact's torque weight), shape (N, p, k).
+    """
     dirs = np.concatenate([normals[:, None, :], tangents], axis=1)  # (N, d, d)
     k_force = 1 if contact == "frictionless" else normals.shape[1]
     dirs = dirs[:, :k_force, :]

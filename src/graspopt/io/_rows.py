@@ -193,7 +193,8 @@ def read_records(path: str | Path) -> list[Record]:
 
 def cell_value(value: Any, where: str) -> Any:
     """A field's value as data: CSV text cells holding JSON arrays or numbers are parsed
-    (``"8"`` gives the integer 8, ``"0.5"`` the float, ``"[[1, 0]]"`` the list)."""
+    (``"8"`` gives the integer 8, ``"0.5"`` the float, ``"[[1, 0]]"`` the list).
+    """
     where = where if isinstance(where, str) else bounded_repr(where)
     if isinstance(value, np.ndarray):
         return value.tolist()
@@ -211,7 +212,7 @@ def cell_value(value: Any, where: str) -> Any:
 
 
 def _plain(value: Any) -> Any:
-    """numpy arrays and scalars as the lists and numbers JSON has."""
+    """NumPy arrays and scalars as the lists and numbers JSON has."""
     if isinstance(value, (np.ndarray, np.generic)):
         return value.tolist()
     raise TypeError(f"{type(value).__name__} is not JSON data")

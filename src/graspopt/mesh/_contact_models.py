@@ -171,7 +171,7 @@ def mesh_grasps(
     edges: int = 8,
     faces: bool = True,
 ) -> list[MeshGrasp | None]:
-    """graspopt grasps for closed jaws (``None`` where the jaws found no contact pair).
+    """The graspopt grasps for closed jaws (``None`` where the jaws found no contact pair).
 
     ``mu`` (scalar or one per grasp) defaults to the gripper's; ``faces=False`` models every
     contact as a soft finger.

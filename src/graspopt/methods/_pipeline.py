@@ -107,7 +107,8 @@ def check_method_options(method: str, options: dict[str, Any]) -> None:
 @dataclass(frozen=True)
 class ScaleOut:
     """Where a batch runs: in-process (the default), on ``processes`` local workers or on a Dask
-    ``client`` (see :func:`graspopt.parallel.parallel_map`)."""
+    ``client`` (see :func:`graspopt.parallel.parallel_map`).
+    """
 
     processes: int | None = None
     client: Any = None
@@ -242,7 +243,8 @@ class Evaluation:
     def compiled_batch(self, grasps: list[Grasp], scale_out: ScaleOut) -> list[QualityResult]:
         """The compiled loop over many grasps: stacked by shape into jobs (arrays only, cheap to
         send), run in-process, on the shared pool or on Dask, and their results built here while
-        the next jobs run."""
+        the next jobs run.
+        """
         start = time.perf_counter()
         settings = self.settings
         assert settings is not None
@@ -317,7 +319,8 @@ class Evaluation:
 @lru_cache(maxsize=64)
 def remembered_evaluation(key: tuple[Any, ...]) -> Evaluation:
     """:meth:`Evaluation.checked` of a request ``(norm, method, signed, errors, *options)`` whose
-    parts are all hashable names and numbers (a force set is remembered only by name)."""
+    parts are all hashable names and numbers (a force set is remembered only by name).
+    """
     norm, method, signed, errors, *options = key
     if not isinstance(norm, str) or not all(
         isinstance(v, (str, int, float, type(None))) for _, v in options
@@ -329,7 +332,8 @@ def remembered_evaluation(key: tuple[Any, ...]) -> Evaluation:
 def decided_alone(result: QualityResult, multiple: float) -> bool:
     """Whether a result's own bracket decides force closure as L1 would, for a set within
     ``multiple`` times :math:`W_{L_1}` (or it has no verdict to give: a run that stopped early,
-    an error, an upper bound)."""
+    an error, an upper bound).
+    """
     if result.status != "optimal":
         return True
     tau = FORCE_CLOSURE_RTOL

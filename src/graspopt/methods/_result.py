@@ -1,5 +1,6 @@
 """Results are data: a frozen dataclass that carries the value, its certificate and how it was got,
-and a batch of them."""
+and a batch of them.
+"""
 
 from __future__ import annotations
 
@@ -86,7 +87,8 @@ class QualityResult:
     def assembled(cls, **fields: Any) -> QualityResult:
         """The result with every field given (``details`` a :class:`Details`): what ``__init__``
         makes, without its frozen per-field ``object.__setattr__``, which costs a batch of the
-        compiled loop as much as the rest of building a result (tens of thousands a second)."""
+        compiled loop as much as the rest of building a result (tens of thousands a second).
+        """
         assert fields.keys() == FIELD_NAMES and type(fields["details"]) is Details
         result = cls.__new__(cls)
         result.__dict__.update(fields)
@@ -94,7 +96,8 @@ class QualityResult:
 
     def scaled(self, factor: float) -> QualityResult:
         """The result for the wrench set scaled by ``factor`` > 0 (Q, its bracket and value scale;
-        the direction, the verdict and the scaled set's bounds do not)."""
+        the direction, the verdict and the scaled set's bounds do not).
+        """
         return replace(
             self, value=self.value * factor, lower=self.lower * factor, upper=self.upper * factor
         )
@@ -170,7 +173,8 @@ class QualityBatch(list[QualityResult]):
 
     def to_frame(self) -> Any:
         """A pandas DataFrame with one row per grasp, indexed by ``id``, scalar columns only
-        (see :meth:`QualityResult.summary`)."""
+        (see :meth:`QualityResult.summary`).
+        """
         import pandas as pd
 
         rows = [r.summary() for r in self]

@@ -112,7 +112,8 @@ def grasp_of(contacts: tuple[JawContact, ...], obj: PlanarObject, mu: float | Fl
 
 def in_user_frame(candidate: Candidate, obj: PlanarObject) -> Candidate:
     """A candidate planned on ``obj.local()``, with its contacts, grasp and gripper numbers in
-    the user's frame of ``obj`` (its quality is unchanged: Q does not depend on the frame)."""
+    the user's frame of ``obj`` (its quality is unchanged: Q does not depend on the frame).
+    """
     frame = obj.local().frame
     contacts = tuple(
         JawContact(c.jaw, c.feature, c.index, frame.to_user(c.points), c.normal)

@@ -343,7 +343,8 @@ def _check_shape(geometry: Any) -> None:
 
 def hull_indices(points: FloatArray) -> IntArray:
     """Indices into ``points`` of its counter-clockwise convex hull, without collinear vertices
-    (monotone chain; of repeated points the first is used)."""
+    (monotone chain; of repeated points the first is used).
+    """
     _, first = np.unique(points, axis=0, return_index=True)  # sorted by x, then y
     pts = points[first]
     scale = float(np.max(np.ptp(pts, axis=0))) ** 2

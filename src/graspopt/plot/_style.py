@@ -47,7 +47,8 @@ def pyplot() -> Any:
 
 def new_figure(figsize: tuple[float, float], layout: str | None = None) -> Any:
     """A pyplot figure of ``figsize`` inches (so notebooks display it), with ``layout``
-    (e.g. ``"constrained"``)."""
+    (e.g. ``"constrained"``).
+    """
     return pyplot().figure(figsize=figsize, layout=layout)
 
 
@@ -114,7 +115,8 @@ def _clashes(axis: Any, pad: float) -> tuple[bool, list[int], bool]:
     """What crowds ``axis`` (after a draw): whether two of its tick labels touch; which of its
     tick labels touch a label of another axis or a tick label of an axis drawn before it (of
     two axes meeting at a 3-D corner, the later one gives way); whether its own label touches
-    its tick labels."""
+    its tick labels.
+    """
     axes = _axes_of(axis.axes)
     mine = [_box(t, pad) for t in drawn_tick_labels(axis)]
     before = axes[: axes.index(axis)]
@@ -128,7 +130,8 @@ def _clashes(axis: Any, pad: float) -> tuple[bool, list[int], bool]:
 
 def crowded(axis: Any, pad: float = TICK_GAP) -> bool:
     """Whether a tick label or the label of ``axis`` comes closer than ``pad`` points to another
-    tick label or label of the same axes (after a draw)."""
+    tick label or label of the same axes (after a draw).
+    """
     own, blocked, label = _clashes(axis, pad * axis.figure.dpi / 72)
     return own or bool(blocked) or label
 

@@ -422,7 +422,8 @@ def _draw_wrench_set(
     clip: float | None = None,
 ) -> Any:
     """Draw the (projected) wrench set on ``ax``, cut to the cube ``[-clip, clip]^3`` if given;
-    returns its artist."""
+    returns its artist.
+    """
     points = wrench_set_points(grasp, force_set, part)
     if clip is not None:
         points = _clipped(points, clip)
@@ -434,7 +435,8 @@ def _draw_wrench_set(
 
 def _clipped(points: FloatArray, half: float) -> FloatArray:
     r"""Vertices of :math:`\operatorname{conv}(points) \cap [-h, h]^3`, or ``points`` if qhull
-    cannot cut it (the origin must lie strictly inside the hull)."""
+    cannot cut it (the origin must lie strictly inside the hull).
+    """
     cube = np.hstack([np.vstack([np.eye(3), -np.eye(3)]), np.full((6, 1), -half)])
     try:
         planes = ConvexHull(points).equations

@@ -36,7 +36,8 @@ grasp is the least generator weight of a balanced combination with total normal 
 
 def _closure_program(grasp: Grasp, fv: ForceVariables) -> ConicProgram:
     """Variables ``(x, t)``: balance ``M x = 0``, forces at least t inside their cones
-    (:func:`~._friction.friction_rows` with its margin column), total normal force at most 1."""
+    (:func:`~._friction.friction_rows` with its margin column), total normal force at most 1.
+    """
     p, size = fv.wrench.shape
     friction = friction_rows(grasp, fv)
     A = np.vstack(

@@ -227,7 +227,8 @@ def _hyperplane(
     directions: list[FloatArray], oracle: SupportOracle, fs: ForceSet
 ) -> tuple[float, FloatArray | None]:
     """The best lower bound :math:`\\max_u \\min_{w \\in S} u^\top w` over the candidate unit
-    normals (0 and ``None`` when none separates)."""
+    normals (0 and ``None`` when none separates).
+    """
     best, normal = 0.0, None
     for d in directions:
         length = float(np.linalg.norm(d))

@@ -105,7 +105,8 @@ def _world_forces(grasp: Grasp, local: FloatArray) -> FloatArray:
 
 def l2_conic_program(grasp: Grasp, fv: ForceVariables) -> ConicProgram:
     r"""The least-squares program: :math:`\min \|L x\|^2` (L: the force components of every
-    contact) s.t. :math:`M x = -w` in rows ``0..p-1`` (``b`` holds :math:`-w`, zero here)."""
+    contact) s.t. :math:`M x = -w` in rows ``0..p-1`` (``b`` holds :math:`-w`, zero here).
+    """
     k_force = 1 if grasp.contact == "frictionless" else grasp.dim
     select = np.kron(np.eye(fv.n), np.eye(fv.k)[:k_force])  # force components of local coords
     L = select @ fv.local
@@ -209,7 +210,8 @@ class ResistProgram:
 
     def solve(self, wrench: ArrayLike) -> ResistResult:
         """The least forces that balance ``wrench`` (graspopt's convention, see
-        :func:`graspopt.wrench_from`)."""
+        :func:`graspopt.wrench_from`).
+        """
         start = time.perf_counter()
         p = self.grasp.wrench_dim
         w = numeric_array(wrench, "wrench", max_size=p).reshape(-1)

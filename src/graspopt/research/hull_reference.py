@@ -80,7 +80,8 @@ def _distance_full(Y: FloatArray, y: FloatArray) -> float:
 
 def _face_distance(V: FloatArray, y: FloatArray) -> float:
     """Distance to the projection of y on the affine hull of the rows of V, if it lies in their
-    convex hull (else infinity)."""
+    convex hull (else infinity).
+    """
     if V.shape[0] == 1:
         return float(np.linalg.norm(V[0] - y))
     D = (V[1:] - V[0]).T  # (r, k-1)

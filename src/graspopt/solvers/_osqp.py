@@ -262,7 +262,8 @@ class OSQPSession(Session):
 
     def _equality_solution(self, working: BoolArray, Ax: FloatArray) -> FloatArray | None:
         """The stationary point of the objective on the rows ``working`` held at the bound each
-        is nearer to, in the least-squares sense (P may be singular, the rows dependent)."""
+        is nearer to, in the least-squares sense (P may be singular, the rows dependent).
+        """
         rows = self.dense_A[working]
         m = rows.shape[0]
         near_upper = np.abs(self.upper - Ax) <= np.abs(Ax - self.lower)

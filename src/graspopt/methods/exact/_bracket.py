@@ -23,7 +23,8 @@ SEPARATED = (
 class Bracket:
     """The certified bracket of one run: Q's (original metric), and the scaled set's inradius
     bounds that decide force closure (``scaled_lower`` is the scaled inradius of the final inner
-    polytope, ``scaled_upper`` the least scaled support value asked)."""
+    polytope, ``scaled_upper`` the least scaled support value asked).
+    """
 
     lower: float = 0.0
     upper: float = math.inf

@@ -65,7 +65,8 @@ def compiled_kind(force_set: ForceSet) -> int | None:
 
 def handles(grasp: Grasp, force_set: ForceSet) -> bool:
     """Whether the compiled loop can evaluate this grasp under this force set (a grasp with too
-    few generators to be force closure is decided up front, by :func:`._loop.too_few_generators`)."""
+    few generators to be force closure is decided up front, by :func:`._loop.too_few_generators`).
+    """
     if type(force_set) not in SET_KINDS or not grasp.is_polyhedral:
         return False
     n, dim, _, m = grasp.wrench_shape
@@ -74,7 +75,8 @@ def handles(grasp: Grasp, force_set: ForceSet) -> bool:
 
 def batch_metric(wrenches: FloatArray) -> FloatArray:
     """The scaling metric of each grasp of a stack (G, n, m, p), as
-    :func:`~graspopt.core._tolerances.scaling_metric` gives it for one grasp."""
+    :func:`~graspopt.core._tolerances.scaling_metric` gives it for one grasp.
+    """
     G, _, _, p = wrenches.shape
     rows = wrenches.reshape(G, -1, p)
     metric = np.ones((G, p))
@@ -106,7 +108,8 @@ class Outcomes:
     @classmethod
     def empty(cls, G: int, p: int) -> Outcomes:
         """Zeroed rows for G grasps, as views of three blocks (for one grasp, ten arrays cost
-        a tenth of the call)."""
+        a tenth of the call).
+        """
         counts, values = np.zeros((4, G), dtype=np.int64), np.zeros((5, G))
         return cls(
             counts[0],
@@ -125,7 +128,8 @@ class Outcomes:
 @dataclass(frozen=True, eq=False)
 class StackJob:
     """One call of the compiled loop: a stack of grasps and the settings (picklable, so a worker
-    process can run it: :func:`run_stack_job`)."""
+    process can run it: :func:`run_stack_job`).
+    """
 
     stack: GraspStack
     kind: int
@@ -141,7 +145,8 @@ def stack_wrenches(stack: GraspStack) -> tuple[FloatArray, FloatArray]:
     """The primitive wrenches (G, n, m, p) and scaling metrics (G, p) of a stack, computed in C:
     :meth:`GraspStack.wrenches <graspopt.core._wrench.GraspStack.wrenches>` and
     :func:`batch_metric`, to rounding, without their NumPy calls (which cost more than the whole
-    loop for a single grasp)."""
+    loop for a single grasp).
+    """
     assert compiled_module is not None
     G, n, d = stack.arms.shape
     p = 3 if d == 2 else 6
@@ -170,7 +175,8 @@ def stack_wrenches(stack: GraspStack) -> tuple[FloatArray, FloatArray]:
 @dataclass(frozen=True)
 class KernelSettings:
     """What the compiled loop reads by name: the batch's settings and the loop's constants (the
-    Python loop's, so that one place sets them)."""
+    Python loop's, so that one place sets them).
+    """
 
     tol: float
     time_limit: float
@@ -192,7 +198,8 @@ _workspaces = threading.local()
 
 def thread_workspace() -> object:
     """This thread's workspace of the compiled loop (made on first use, kept for the next call:
-    a one-grasp call then reuses the arrays the last one grew)."""
+    a one-grasp call then reuses the arrays the last one grew).
+    """
     workspace = getattr(_workspaces, "workspace", None)
     if workspace is None:
         assert compiled_module is not None
@@ -266,7 +273,8 @@ def results_of(
     start: float,
 ) -> list[QualityResult]:
     """The :class:`QualityResult` of each grasp of a job from what the compiled loop wrote; a
-    grasp it handed back (``fallback``, ``no_memory``) is run by the Python loop."""
+    grasp it handed back (``fallback``, ``no_memory``) is run by the Python loop.
+    """
     columns = zip(
         out.status.tolist(),
         out.lower.tolist(),

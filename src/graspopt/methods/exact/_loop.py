@@ -132,7 +132,8 @@ def _via_hull(grasp: Grasp, force_set: ForceSet, start: float) -> QualityResult 
     """The hull's answer for a small planar set, or ``None`` when qhull could only build it on
     joggled input (accurate to the joggle, not to rounding) or not at all, or when the hull calls
     the set degenerate (its rank test, an SVD, can differ from the starting simplex's at the
-    threshold): the loop decides then, as the compiled loop does."""
+    threshold): the loop decides then, as the compiled loop does.
+    """
     try:
         reference = hull_quality(grasp, force_set)
     except SolverError:
@@ -153,7 +154,8 @@ def too_few_generators(grasp: Grasp, force_set: ForceSet, start: float) -> Quali
     :math:`\mathbb R^p`, so the grasp is not force closure. The certificate is a u with
     :math:`u^\top w_k \le 0` for every generator: a normal to their span when they do not span
     :math:`\mathbb R^p`, else :math:`u = -G^{-1}\mathbf 1` with the generators as the rows of G
-    (then :math:`u^\top w_k = -1`)."""
+    (then :math:`u^\top w_k = -1`).
+    """
     if not grasp.is_polyhedral or grasp.n_contacts * grasp.n_generators > grasp.wrench_dim:
         return None
     G = primitive_wrenches(grasp).reshape(-1, grasp.wrench_dim)  # (K, p), K <= p
@@ -205,7 +207,8 @@ def greedy_span(candidates: FloatArray, tol: float) -> tuple[list[int], FloatArr
 
 def normal_to_span(basis: FloatArray, p: int) -> FloatArray:
     """A unit vector orthogonal to the rows of ``basis``: the coordinate axis with the largest
-    residual, made orthogonal to them (twice, as in :func:`greedy_span`)."""
+    residual, made orthogonal to them (twice, as in :func:`greedy_span`).
+    """
     residual = np.eye(p)
     for _ in range(2):
         residual = residual - (residual @ basis.T) @ basis
@@ -402,7 +405,8 @@ class _Run:
 
     def _separating_direction(self, deadline: float) -> tuple[FloatArray, float, str] | None:
         """``(u, h(u), how)`` with ``h(u) <= tau`` certified by the cone's own support function,
-        from the force-closure program's dual or else from an outer pyramid; or ``None``."""
+        from the force-closure program's dual or else from an outer pyramid; or ``None``.
+        """
         from ...programs._closure import CLOSURE_LP_TOL, closure_certificate
 
         margin, direction = closure_certificate(self.grasp, self.solver)

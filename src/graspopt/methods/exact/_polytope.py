@@ -180,7 +180,8 @@ class InnerPolytope:
 
     def direction(self, facet: int) -> tuple[FloatArray, float]:
         """A facet's unit outward normal in the original coordinates, :math:`D a/\\lVert D a\rVert`,
-        and its distance from the origin there."""
+        and its distance from the origin there.
+        """
         n = self._normals[facet] * self.metric
         return n / np.linalg.norm(n), float(self._distances[facet])
 

@@ -63,7 +63,8 @@ def check_exact_options(
 @dataclass(frozen=True)
 class LoopSettings:
     """The compiled loop's settings for a batch, checked (:func:`.check_exact_options`),
-    with the default ``tol`` resolved."""
+    with the default ``tol`` resolved.
+    """
 
     tol: float
     max_iterations: int

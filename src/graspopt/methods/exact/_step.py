@@ -225,7 +225,8 @@ def _new_planes(
     scale: float,
 ) -> tuple[FloatArray, FloatArray, FloatArray] | None:
     """The new facets' planes and error bounds: the pencil plane where it is accurate enough,
-    else the plane through the facet's vertices (see :func:`step_numpy`); ``None`` if flat."""
+    else the plane through the facet's vertices (see :func:`step_numpy`); ``None`` if flat.
+    """
     dS, dO = beyond[inner], beyond[outer]
     pencil = dS[:, None] * normals[outer] - dO[:, None] * normals[inner]
     length = np.sqrt(np.einsum("hp,hp->h", pencil, pencil))

@@ -27,7 +27,8 @@ from ._preset import GraspSpec, ToolGrasp
 
 def spec_tangents(spec: GraspSpec) -> FloatArray | None:
     """The first tangent of each contact: the stated ``tangent``, else the ``frame`` rule's
-    (``None`` for planar or frictionless contacts and for graspopt's own default)."""
+    (``None`` for planar or frictionless contacts and for graspopt's own default).
+    """
     if spec.dim != 3 or spec.contact == "frictionless":
         return None
     if spec.tangent is not None:

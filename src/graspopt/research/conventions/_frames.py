@@ -110,7 +110,8 @@ def dexnet_tangents(normals: ArrayLike, samples: int = DEXNET_ANGLE_SAMPLES) -> 
 
 def x_projection_tangents(normals: ArrayLike) -> FloatArray:
     r""":math:`\hat x` projected on each tangent plane and normalised (graspopt's default rule
-    where :math:`n = \pm\hat x`), shape (n, 3)."""
+    where :math:`n = \pm\hat x`), shape (n, 3).
+    """
     n = _unit_normals(normals)
     t = X_AXIS - (n @ X_AXIS)[:, None] * n
     length = np.linalg.norm(t, axis=1)

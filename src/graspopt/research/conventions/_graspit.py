@@ -84,7 +84,8 @@ CAUSES = (
 
 def graspit_center(fields: Mapping[str, Any]) -> Any:
     """GraspIt!'s default centre of gravity from the mesh (``vertices`` and ``faces``; without
-    faces, the surface of the vertices' convex hull, which is the mesh of a convex object)."""
+    faces, the surface of the vertices' convex hull, which is the mesh of a convex object).
+    """
     from scipy.spatial import ConvexHull, QhullError
 
     vertices, faces = fields.get("vertices"), fields.get("faces")

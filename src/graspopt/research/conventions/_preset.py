@@ -181,7 +181,8 @@ class ToolGrasp:
 
     def quality(self, method: str = "exact", **options: Any) -> QualityResult:
         """graspopt's Q of the tool's wrench set (the exact method; the hull of the points for a
-        finite set with free wrenches). Cached per method."""
+        finite set with free wrenches). Cached per method.
+        """
         key = f"{method}{sorted(options.items())}"
         if key not in self._cache:
             self._cache[key] = self._quality(method, options)
@@ -288,7 +289,8 @@ class Convention:
     def reproduces(self, reported: float, number: ToolNumber, tol: Tolerance) -> str | None:
         """``""`` when ``reported`` equals the tool's number within ``tol``, an accuracy cause id
         when it is within the tool's known error of it only (a number the tool computes
-        numerically, not a constant of a rule), ``None`` otherwise."""
+        numerically, not a constant of a rule), ``None`` otherwise.
+        """
         return "" if tol.close(reported, number.value) else None
 
     def __repr__(self) -> str:

@@ -1,5 +1,6 @@
 """The presets by name: which :class:`~._preset.Convention` a tool's name or a row's ``source``
-means, and the one-call ``build`` of a tool's wrench set."""
+means, and the one-call ``build`` of a tool's wrench set.
+"""
 
 from __future__ import annotations
 
@@ -55,7 +56,8 @@ def resolve_spec(
     fields: Mapping[str, Any], convention: str | Convention | None = None
 ) -> GraspSpec:
     """The resolved :class:`GraspSpec` of a grasp description (``convention``: the preset; by
-    default the one of the ``source`` field, else ``graspopt``)."""
+    default the one of the ``source`` field, else ``graspopt``).
+    """
     preset = get_convention(convention or preset_name(fields.get("source")) or "graspopt")
     return preset.resolve(fields)
 

@@ -116,7 +116,7 @@ def torque_lambda(
     torque_scaling: float | None = None,
     max_radius: float | None = None,
 ) -> float:
-    r"""graspopt's torque weight :math:`\lambda = s^2` for a tool's torque convention.
+    r"""The graspopt torque weight :math:`\lambda = s^2` for a tool's torque convention.
 
     Examples
     --------
