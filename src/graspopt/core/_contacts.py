@@ -125,10 +125,10 @@ def edge_directions(edges: int) -> FloatArray:
 def local_generators(
     contact: str, mu: FloatArray, edges: int, dim: int, torsion: FloatArray
 ) -> FloatArray:
-    """Friction-pyramid generators in local coordinates, shape (n, k, m).
+    r"""Friction-pyramid generators in local coordinates, shape (n, k, m).
 
     Every generator has unit normal component (first coordinate 1), so a non-negative combination
-    :math:`\\sum_j \\alpha_{ij} e_{ij}` has normal force :math:`\\sum_j \\alpha_{ij}`.
+    :math:`\sum_j \alpha_{ij} e_{ij}` has normal force :math:`\sum_j \alpha_{ij}`.
     """
     n = mu.shape[0]
     if contact == "frictionless":

@@ -38,17 +38,17 @@ class ForceSet(ABC):
 
     @abstractmethod
     def polyhedron(self, n: int) -> tuple[FloatArray, FloatArray]:
-        """``(A, b)`` with :math:`P = \\{g \\ge 0 : A g \\le b\\}` for ``n`` contacts."""
+        r"""``(A, b)`` with :math:`P = \{g \ge 0 : A g \le b\}` for ``n`` contacts."""
 
     @abstractmethod
     def maximizer(self, scores: FloatArray) -> FloatArray:
-        """A maximiser :math:`g^*` of :math:`s^\\top g` over :math:`P`, for each row of ``scores``.
+        r"""A maximiser :math:`g^*` of :math:`s^\top g` over :math:`P`, for each row of ``scores``.
 
         ``scores`` has shape (..., n); the result has the same shape.
         """
 
     def support(self, scores: FloatArray) -> FloatArray:
-        """:math:`\\max_{g \\in P} s^\\top g` for each row of ``scores`` (shape (..., n))."""
+        r""":math:`\max_{g \in P} s^\top g` for each row of ``scores`` (shape (..., n))."""
         return np.sum(scores * self.maximizer(scores), axis=-1)
 
     def check(self, n: int) -> None:
@@ -56,7 +56,7 @@ class ForceSet(ABC):
         self.polyhedron(n)
 
     def contact_limits(self, n: int) -> FloatArray | None:
-        """Per-contact limits if the set is a box :math:`0 \\le g_i \\le b_i`, else ``None``."""
+        r"""Per-contact limits if the set is a box :math:`0 \le g_i \le b_i`, else ``None``."""
         return None
 
     def normalized(self) -> tuple[ForceSet, float]:

@@ -120,7 +120,7 @@ class SupportOracle:
         return self.force_set.support(self.scores(directions))
 
     def support_points(self, directions: ArrayLike) -> FloatArray:
-        """Wrenches :math:`w^*_k \\in W` with :math:`u_k^\\top w^*_k = h(u_k)`, shape (K, p)."""
+        r"""Wrenches :math:`w^*_k \in W` with :math:`u_k^\top w^*_k = h(u_k)`, shape (K, p)."""
         U = self._directions(directions)
         if self.flat_wrenches is not None:
             scores, best = self._best_generators(U)
@@ -146,8 +146,8 @@ class SupportOracle:
         return weighted.reshape(U.shape[0], -1) @ self.stacked_basis.T
 
     def _cone_scores(self, local: FloatArray) -> tuple[FloatArray, FloatArray]:
-        """Exact-cone scores :math:`u_n + \\mu\\|u_t\\| (+\\gamma|u_\\tau|)` and
-        :math:`\\|u_t\\|`, each (K, n), from the local components (K, n, k).
+        r"""Exact-cone scores :math:`u_n + \mu\|u_t\| (+\gamma|u_\tau|)` and
+        :math:`\|u_t\|`, each (K, n), from the local components (K, n, k).
         """
         tangential = np.hypot(local[..., 1], local[..., 2])
         scores = local[..., 0] + self.mu * tangential
@@ -156,11 +156,11 @@ class SupportOracle:
         return scores, tangential
 
     def _local(self, U: FloatArray) -> FloatArray:
-        """Each contact's local components :math:`B_i^\\top u` of each direction: (K, n, k)."""
+        r"""Each contact's local components :math:`B_i^\top u` of each direction: (K, n, k)."""
         return (U @ self.stacked_basis).reshape(U.shape[0], *self.basis.shape[::2])
 
     def support_point(self, direction: FloatArray) -> FloatArray:
-        """A wrench :math:`w^* \\in W` with :math:`u^\\top w^* = h(u)`, for one direction
+        r"""A wrench :math:`w^* \in W` with :math:`u^\top w^* = h(u)`, for one direction
         (the exact method's inner loop: the polyhedral case skips the batch machinery).
         """
         if self.flat_wrenches is None:

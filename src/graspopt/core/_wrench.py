@@ -28,7 +28,7 @@ LEVI_CIVITA[[0, 1, 2], [2, 0, 1], [1, 2, 0]] = -1.0  # odd ones
 
 
 def _cross(r: FloatArray, f: FloatArray) -> FloatArray:
-    """Torques :math:`(r_i \\times f_{ij})_a = \\varepsilon_{abc} r_{ib} f_{ijc}` of r (n, d)
+    r"""Torques :math:`(r_i \times f_{ij})_a = \varepsilon_{abc} r_{ib} f_{ijc}` of r (n, d)
     and f (n, k, d); planar vectors give the z-component, with a trailing axis of 1.
     """
     if r.shape[-1] == 2:

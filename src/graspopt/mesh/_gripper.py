@@ -21,11 +21,11 @@ from ..errors import InvalidGraspError
 
 @dataclass(frozen=True)
 class ParallelJawGripper:
-    """Dimensions (metres) and contact properties of a two-finger parallel gripper.
+    r"""Dimensions (metres) and contact properties of a two-finger parallel gripper.
 
     The defaults are those of a common 85 mm-stroke gripper. ``mu`` is the friction of the pads and
-    ``torsion`` the soft fingers' torsional friction coefficient :math:`\\gamma` (a length,
-    :math:`|\\tau_n| \\le \\gamma f_n`): 2 mm is :math:`\\tfrac23 \\mu r` for a uniform-pressure
+    ``torsion`` the soft fingers' torsional friction coefficient :math:`\gamma` (a length,
+    :math:`|\tau_n| \le \gamma f_n`): 2 mm is :math:`\tfrac23 \mu r` for a uniform-pressure
     contact disc of radius r = 6 mm at μ = 0.5.
     """
 

@@ -183,7 +183,7 @@ def _qhull(points: FloatArray, info: dict[str, Any]) -> ConvexHull:
 def hull_quality(
     grasp: Grasp, force_set: ForceSet, *, limit: int = HULL_POINT_LIMIT
 ) -> QualityResult:
-    """Q by the convex hull of the wrench set (the reference every other method is checked against).
+    r"""Q by the wrench set's convex hull (the reference every other method is checked against).
 
     Parameters
     ----------

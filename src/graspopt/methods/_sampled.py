@@ -35,9 +35,9 @@ of their boundary points, which the hull reference's own limit bounds."""
 
 
 def direction_set(p: int, count: int) -> FloatArray:
-    """A deterministic, well-spread set of ``count`` unit directions in R^p, in antipodal pairs.
+    r"""A deterministic, well-spread set of ``count`` unit directions in R^p, in antipodal pairs.
 
-    It starts with the 2p coordinate directions :math:`\\pm e_k`, then adds antipodal pairs of a
+    It starts with the 2p coordinate directions :math:`\pm e_k`, then adds antipodal pairs of a
     scrambled Sobol sequence (seed 0) mapped to the sphere through the normal quantile function
     (planar wrench space, p = 3, uses a Fibonacci spiral instead, which covers the sphere more
     evenly).

@@ -29,7 +29,7 @@ from ._sweep import Feature, features_at, normalised
 
 @dataclass(frozen=True, eq=False)
 class Candidate:
-    """One grasp configuration of the plan.
+    r"""One grasp configuration of the plan.
 
     Attributes
     ----------
@@ -37,8 +37,8 @@ class Candidate:
         The touched features, edges first: ``"edge-vertex"``, ``"edge-edge"``, ``"vertex-vertex"``
         (two jaws); ``"edge-vertex-vertex"``, ..., ``"vertex-vertex-vertex"`` (three jaws).
     orientation : float
-        Gripper orientation :math:`\\theta` in radians (jaw 0's outward normal is at angle
-        :math:`\\theta + \\varphi_0`), in the object's frame.
+        Gripper orientation :math:`\theta` in radians (jaw 0's outward normal is at angle
+        :math:`\theta + \varphi_0`), in the object's frame.
     contacts : tuple of JawContact
         Per jaw: feature, contact points (clipped to the jaw), inward normal.
     grasp : Grasp

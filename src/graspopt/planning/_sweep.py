@@ -78,13 +78,13 @@ def _vertex_at(obj: PlanarObject, direction_angle: float) -> int:
 def critical_orientations(
     obj: PlanarObject, jaw_angles: FloatArray, period: float = TWO_PI
 ) -> tuple[list[Critical], list[Interval]]:
-    """All critical orientations in [0, ``period``) and the intervals that start at them.
+    r"""All critical orientations in [0, ``period``) and the intervals that start at them.
 
     Parameters
     ----------
     obj : PlanarObject
     jaw_angles : ndarray, shape (k,)
-        Offsets :math:`\\varphi_k` (radians) of the jaws' outward normals.
+        Offsets :math:`\varphi_k` (radians) of the jaws' outward normals.
     period : float
         Symmetry period of the gripper (``2π`` if none).
 
@@ -163,10 +163,10 @@ def features_at(obj: PlanarObject, jaw_angles: FloatArray, theta: float) -> tupl
 def normalised(
     theta: float, features: tuple[Feature, ...], jaw_angles: FloatArray, period: float
 ) -> tuple[float, tuple[Feature, ...]]:
-    """The same configuration with its orientation brought into [0, ``period``).
+    r"""The same configuration with its orientation brought into [0, ``period``).
 
     Turning a symmetric gripper by its period maps jaw ``k`` onto the jaw ``j`` with
-    :math:`\varphi_j \\equiv \varphi_k + P`, so the features are relabelled accordingly.
+    :math:`\varphi_j \equiv \varphi_k + P`, so the features are relabelled accordingly.
     """
     turns = math.floor((theta + ANGLE_TOL) / period)
     if turns == 0:

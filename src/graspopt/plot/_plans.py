@@ -40,11 +40,11 @@ MIN_HEIGHT, MAX_HEIGHT = 2.2, 4.8
 def plot_plan(
     plan: Plan, candidate: Candidate | None = None, ax: Any = None, path: str | Path | None = None
 ) -> Any:
-    """Draw ``candidate`` (default the plan's best, else its first) of ``plan``.
+    r"""Draw ``candidate`` (default the plan's best, else its first) of ``plan``.
 
     The figure shows the polygon as given (and its convex hull if that differs), the centroid, the
     jaws at the grasp's orientation, every contact point with its friction cone (the edges
-    :math:`n \\pm \\mu t` drawn into the object) and, in the title, the kind, orientation and Q.
+    :math:`n \pm \mu t` drawn into the object) and, in the title, the kind, orientation and Q.
     Axes are labelled, sizes are a paper column's, and the legend sits below the axes, outside
     the drawing.
 

@@ -62,14 +62,14 @@ def direction_conic_program(
 
 @dataclass(frozen=True, eq=False)
 class DirectionResult:
-    """The local quality along one direction and the forces that reach it.
+    r"""The local quality along one direction and the forces that reach it.
 
     Attributes
     ----------
     direction : ndarray, (p,)
         The unit direction d.
     value : float
-        :math:`LQ(d) = \\max\\{t : t d \\in W\\}` (0 if d is outside the cone of W).
+        :math:`LQ(d) = \max\{t : t d \in W\}` (0 if d is outside the cone of W).
     local_forces : ndarray, (n, k)
         Contact forces in local coordinates at the boundary point :math:`t d`.
     normal_forces : ndarray, (n,)

@@ -29,7 +29,7 @@ from ._variables import ForceVariables
 
 @dataclass(frozen=True, eq=False)
 class FrictionRows:
-    """Rows :math:`-(A x + \\text{margin}\\; t) \\in K` of the friction cones (``b = 0``)."""
+    r"""Rows :math:`-(A x + \text{margin}\; t) \in K` of the friction cones (``b = 0``)."""
 
     A: FloatArray
     margin: FloatArray

@@ -226,7 +226,7 @@ NEGATIVE_WEIGHT = 1e-12
 def _hyperplane(
     directions: list[FloatArray], oracle: SupportOracle, fs: ForceSet
 ) -> tuple[float, FloatArray | None]:
-    """The best lower bound :math:`\\max_u \\min_{w \\in S} u^\top w` over the candidate unit
+    r"""The best lower bound :math:`\max_u \min_{w \in S} u^\top w` over the candidate unit
     normals (0 and ``None`` when none separates).
     """
     best, normal = 0.0, None

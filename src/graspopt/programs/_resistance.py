@@ -78,7 +78,7 @@ class ResistResult:
 
 
 def gauge_conic_program(grasp: Grasp, force_set: ForceSet) -> tuple[ConicProgram, ForceVariables]:
-    """The gauge program :math:`\\rho(d)` with variables ``(x, s)``; rows ``0..p-1`` hold ``d``."""
+    r"""The gauge program :math:`\rho(d)` with variables ``(x, s)``; rows ``0..p-1`` hold ``d``."""
     fv = ForceVariables.of(grasp)
     A_g, b_g = force_set.polyhedron(grasp.n_contacts)
     p = fv.wrench.shape[0]

@@ -63,7 +63,7 @@ class SupportProgram:
         return float(u @ self.point(u))
 
     def point(self, direction: ArrayLike) -> FloatArray:
-        """A maximiser :math:`w^* = M x^*` of :math:`u^\\top w` over W."""
+        r"""A maximiser :math:`w^* = M x^*` of :math:`u^\top w` over W."""
         u = np.asarray(direction, dtype=float).reshape(-1)
         sol = self.session.solve(c=-(self.variables.wrench.T @ u))
         _check(sol, "support program")

@@ -39,18 +39,18 @@ ACTIVE_RTOL = 1e-9
 
 @dataclass(frozen=True, eq=False)
 class KKTCertificate:
-    """The multipliers found for a point and how far the KKT conditions are from holding.
+    r"""The multipliers found for a point and how far the KKT conditions are from holding.
 
     Attributes
     ----------
     y : ndarray
         Multipliers in OSQP's sign convention (non-negative on active upper bounds).
     primal : float
-        Largest bound violation of :math:`Ax`, relative to :math:`\\max(1, \\|Ax\\|_\\infty)`.
+        Largest bound violation of :math:`Ax`, relative to :math:`\max(1, \|Ax\|_\infty)`.
     stationarity : float
-        :math:`\\|Px + c + A^\\top y\\|_\\infty` relative to :math:`\\max(1, \\|Px + c\\|_\\infty)`.
+        :math:`\|Px + c + A^\top y\|_\infty` relative to :math:`\max(1, \|Px + c\|_\infty)`.
     complementarity : float
-        :math:`|\\sum_r y_r \\cdot \\text{slack}_r|` relative to :math:`\\max(1, |(Px + c)^\\top x|)`.
+        :math:`|\sum_r y_r \cdot \text{slack}_r|` relative to :math:`\max(1, |(Px + c)^\top x|)`.
     """
 
     y: FloatArray

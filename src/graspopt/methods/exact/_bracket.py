@@ -53,7 +53,7 @@ def bracket_result(
     solver: str | None = None,
     seconds: float | None = None,
 ) -> QualityResult:
-    """The :class:`QualityResult` of a finished run (the Python loop's and the compiled one's).
+    r"""The :class:`QualityResult` of a finished run (the Python loop's and the compiled one's).
 
     The force-closure verdict is ``True`` when the scaled inradius exceeds :math:`\tau` =
     :data:`~graspopt.core._tolerances.FORCE_CLOSURE_RTOL`, ``False`` when a scaled support value

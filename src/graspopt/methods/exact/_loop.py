@@ -174,7 +174,7 @@ def too_few_generators(grasp: Grasp, force_set: ForceSet, start: float) -> Quali
 
 @cache
 def axis_directions(p: int) -> FloatArray:
-    """:math:`\\pm e_1, \\dots, \\pm e_p` as rows."""
+    r""":math:`\pm e_1, \dots, \pm e_p` as rows."""
     return np.vstack([np.eye(p), -np.eye(p)])
 
 

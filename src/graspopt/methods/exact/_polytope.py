@@ -179,7 +179,7 @@ class InnerPolytope:
         return self._nearest
 
     def direction(self, facet: int) -> tuple[FloatArray, float]:
-        """A facet's unit outward normal in the original coordinates, :math:`D a/\\lVert D a\rVert`,
+        r"""A facet's unit outward normal in the original coordinates, :math:`D a/\lVert D a\rVert`,
         and its distance from the origin there.
         """
         n = self._normals[facet] * self.metric

@@ -38,7 +38,7 @@ ATOL = 1e-9
 
 @dataclass(frozen=True)
 class Tolerance:
-    """When two numbers count as the same: :math:`|a - b| \\le` ``atol`` + ``rtol`` :math:`|b|`."""
+    r"""When two numbers count as the same: :math:`|a - b| \le` ``atol`` + ``rtol`` :math:`|b|`."""
 
     rtol: float = RTOL
     atol: float = ATOL
