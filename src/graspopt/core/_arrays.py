@@ -38,8 +38,9 @@ _SHORT.maxlevel, _SHORT.maxstring, _SHORT.maxother, _SHORT.maxlist = 3, 40, 40, 
 
 
 def bounded_repr(value: object) -> str:
-    """A ``repr`` of bounded length and nesting, safe for any value (a list nested 10,000 deep, a
-    huge array), for error messages.
+    """A ``repr`` of bounded length and nesting, for error messages.
+
+    It is safe for any value (a list nested 10,000 deep, a huge array).
 
     Examples
     --------
@@ -138,8 +139,10 @@ def real_number(
 
 
 def whole_number(value: object, name: str, *, minimum: int, maximum: int) -> int:
-    """``value`` as an int in ``[minimum, maximum]``: an integer, or a float with an integral value
-    (``8.0``, as JSON or pandas may give it); booleans and fractions are refused.
+    """``value`` as an int in ``[minimum, maximum]``.
+
+    ``value`` may be an integer, or a float with an integral value (``8.0``, as JSON or pandas
+    may give it); booleans and fractions are refused.
 
     Examples
     --------
@@ -165,8 +168,9 @@ def whole_number(value: object, name: str, *, minimum: int, maximum: int) -> int
 
 
 def id_strings(ids: object, count: int, what: str = "grasps") -> list[str]:
-    """``ids`` as one string per item: ``count`` names (text or integers) in a list, tuple,
-    array or pandas index.
+    """``ids`` as one string per item.
+
+    ``ids`` are ``count`` names (text or integers) in a list, tuple, array or pandas index.
 
     Examples
     --------
@@ -193,8 +197,10 @@ UNIT_RTOL = 4 * float(np.finfo(float).eps)
 
 
 def unit_rows(vectors: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """The rows of ``vectors`` scaled to unit length, and each row's length divided by its
-    largest absolute entry (in [1, sqrt(d)], or 0 for a zero row, which stays zero).
+    """The rows of ``vectors`` scaled to unit length, and a relative length for each row.
+
+    The relative length is the row's length divided by its largest absolute entry (in
+    [1, sqrt(d)], or 0 for a zero row, which stays zero).
 
     Each row is divided by its largest absolute entry before its norm is taken, so rows of any
     finite size (1e-300 or 1e300) normalise without overflow or underflow.

@@ -112,9 +112,10 @@ def generator_count(contact: str, dim: int, edges: int) -> int:
 
 @functools.lru_cache(maxsize=64)
 def edge_directions(edges: int) -> FloatArray:
-    r"""The unit tangent directions :math:`(\cos\theta_j, \sin\theta_j)`, :math:`\theta_j = 2\pi
-    j/m`, of a spatial pyramid's ``edges`` generators, shape (m, 2) (computed once per m, read-only:
-    the compiled wrenches take the same table).
+    r"""The unit tangent directions of a spatial pyramid's ``edges`` generators, shape (m, 2).
+
+    They are :math:`(\cos\theta_j, \sin\theta_j)`, :math:`\theta_j = 2\pi j/m` (computed once per
+    m, read-only: the compiled wrenches take the same table).
     """
     theta = 2.0 * np.pi * np.arange(edges) / edges
     table = np.stack([np.cos(theta), np.sin(theta)], axis=1)

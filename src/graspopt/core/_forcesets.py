@@ -60,24 +60,28 @@ class ForceSet(ABC):
         return None
 
     def normalized(self) -> tuple[ForceSet, float]:
-        """The set the methods solve and the factor its Q is multiplied by: the set itself and 1,
-        but for a weighted set (:meth:`Weighted.normalized`).
+        """The set the methods solve and the factor its Q is multiplied by.
+
+        These are the set itself and 1, but for a weighted set (:meth:`Weighted.normalized`).
         """
         return self, 1.0
 
     def reach(self, wrenches: FloatArray) -> FloatArray:
-        """Each contact's wrenches (shape (..., n, m, p)) times its force limit for a box set, the
-        wrenches themselves otherwise: how far W reaches along each coordinate, which is what the
-        methods take their scaling metric from (a weighted set with limits of 1e200 is then as
-        well scaled as one of 1).
+        """How far W reaches along each coordinate, from each contact's wrenches (..., n, m, p).
+
+        That is each contact's wrenches times its force limit for a box set, the wrenches
+        themselves otherwise. The methods take their scaling metric from it (a weighted set with
+        limits of 1e200 is then as well scaled as one of 1).
         """
         limits = self.contact_limits(wrenches.shape[-3])
         return wrenches if limits is None else wrenches * limits[:, None, None]
 
     def l1_multiple(self, n: int) -> float | None:
-        r"""The :math:`c` with :math:`W_{L_1} \subseteq W \subseteq c\,W_{L_1}` for every grasp of
-        ``n`` contacts, where both sets are scaled alike (``None`` when there is no such bound,
-        or the set reaches further than :math:`W_{L_1}` along some contact).
+        r"""The :math:`c` with :math:`W_{L_1} \subseteq W \subseteq c\,W_{L_1}` for ``n`` contacts.
+
+        The inclusions hold for every grasp of ``n`` contacts, where both sets are scaled alike.
+        The result is ``None`` when there is no such bound, or the set reaches further than
+        :math:`W_{L_1}` along some contact.
 
         Then :math:`Q_1 \le Q \le c\,Q_1`, and a bracket on this set's scaled inradius decides
         force closure as :math:`L_1`'s does unless it lies within a factor :math:`c` of the
@@ -158,10 +162,12 @@ class Weighted(ForceSet):
         return np.eye(n), self._limits(n)
 
     def normalized(self) -> tuple[Weighted, float]:
-        """The set with its limits divided by the power of two nearest their largest, and that
-        power. W, and so Q, scales with the limits, and by a power of two without rounding: the
-        methods solve the normalized set and multiply back, so that limits of 1e200 or 1e-200 are
-        solved at the scale of 1 (their squares would overflow or underflow).
+        """The set with its limits divided by a power of two, and that power.
+
+        The power of two is the one nearest the largest limit. W, and so Q, scales with the limits,
+        and by a power of two without rounding: the methods solve the normalized set and multiply
+        back, so that limits of 1e200 or 1e-200 are solved at the scale of 1 (their squares would
+        overflow or underflow).
         """
         top = max(self.limits)
         if top == 0:

@@ -204,8 +204,10 @@ def _tangent_array(tangent: ArrayLike, normals: FloatArray) -> FloatArray:
 def _check_torques(
     points: FloatArray, center: FloatArray, lam: float, mu: FloatArray, torsion: FloatArray | None
 ) -> None:
-    r"""Refuse a grasp whose wrenches overflow a float: every entry of a primitive wrench is at
-    most :math:`\max(1, \sqrt\lambda)\,(\|p - c\|\,(1 + \mu) + \gamma)`, which must be finite.
+    r"""Refuse a grasp whose wrenches overflow a float.
+
+    Every entry of a primitive wrench is at most
+    :math:`\max(1, \sqrt\lambda)\,(\|p - c\|\,(1 + \mu) + \gamma)`, which must be finite.
     """
     with np.errstate(over="ignore", invalid="ignore"):
         offsets = points - center
@@ -477,8 +479,10 @@ class Grasp:
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> Grasp:
-        """A grasp from the fields of :meth:`to_dict` (``points``, ``normals`` required; the rest
-        default as in the constructor). An unknown field is an error that lists the known ones.
+        """A grasp from the fields of :meth:`to_dict`.
+
+        ``points`` and ``normals`` are required; the rest default as in the constructor. An
+        unknown field is an error that lists the known ones.
         """
         if not isinstance(data, Mapping):
             raise InvalidGraspError(
@@ -545,15 +549,17 @@ class Grasp:
 
     @property
     def n_generators(self) -> int:
-        """Number m of pyramid generators per contact (1 frictionless, 2 planar, ``edges`` hard,
-        ``2 * edges`` soft).
+        """Number m of pyramid generators per contact.
+
+        It is 1 (frictionless), 2 (planar), ``edges`` (hard) or ``2 * edges`` (soft).
         """
         return generator_count(self.contact, self.dim, self.edges)
 
     @cached_property
     def wrench_shape(self) -> tuple[int, int, str, int]:
-        """What must agree for grasps to be stacked into one array computation: contacts,
-        dimension, contact model, generators per contact.
+        """What must agree for grasps to be stacked into one array computation.
+
+        That is: contacts, dimension, contact model, generators per contact.
         """
         n, dim = self.points.shape
         return n, dim, self.contact, generator_count(self.contact, dim, self.edges)

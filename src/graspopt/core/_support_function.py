@@ -146,8 +146,9 @@ class SupportOracle:
         return weighted.reshape(U.shape[0], -1) @ self.stacked_basis.T
 
     def _cone_scores(self, local: FloatArray) -> tuple[FloatArray, FloatArray]:
-        r"""Exact-cone scores :math:`u_n + \mu\|u_t\| (+\gamma|u_\tau|)` and
-        :math:`\|u_t\|`, each (K, n), from the local components (K, n, k).
+        r"""Exact-cone scores :math:`u_n + \mu\|u_t\| (+\gamma|u_\tau|)` and :math:`\|u_t\|`.
+
+        Each is (K, n), from the local components (K, n, k).
         """
         tangential = np.hypot(local[..., 1], local[..., 2])
         scores = local[..., 0] + self.mu * tangential
@@ -160,8 +161,9 @@ class SupportOracle:
         return (U @ self.stacked_basis).reshape(U.shape[0], *self.basis.shape[::2])
 
     def support_point(self, direction: FloatArray) -> FloatArray:
-        r"""A wrench :math:`w^* \in W` with :math:`u^\top w^* = h(u)`, for one direction
-        (the exact method's inner loop: the polyhedral case skips the batch machinery).
+        r"""A wrench :math:`w^* \in W` with :math:`u^\top w^* = h(u)`, for one direction.
+
+        This is the exact method's inner loop: the polyhedral case skips the batch machinery.
         """
         if self.flat_wrenches is None:
             return self.support_points(direction[None, :])[0]
@@ -173,8 +175,10 @@ class SupportOracle:
         return self.force_set.maximizer(scores) @ self.flat_wrenches[best]
 
     def _best_generators(self, U: FloatArray) -> tuple[FloatArray, IntArray]:
-        """Each contact's best generator along each direction of ``U`` ((K, p) or (p,)): the
-        scores (K, n) and the indices of those generators in :attr:`flat_wrenches`.
+        """Each contact's best generator along each direction of ``U`` ((K, p) or (p,)).
+
+        The result is the scores (K, n) and the indices of those generators in
+        :attr:`flat_wrenches`.
         """
         assert self.flat_wrenches is not None and self.generator_wrenches is not None
         values = (self.flat_wrenches @ U.T).T  # (K, n m) or (n m,)
@@ -185,9 +189,11 @@ class SupportOracle:
         return values[np.arange(values.shape[0])[:, None], best], best
 
     def one_contact_subset(self) -> SupportOracle | None:
-        r"""The oracle of the one-contact subset :math:`W_1 = \operatorname{conv}(0, b_i w_{ij})
-        \subset W`, the forces that push with one contact at a time, for L∞ and weighted sets
-        (per-contact limits :math:`b_i`) with pyramids; for L1 it is W itself, and ``None`` for
+        r"""The oracle of the one-contact subset :math:`W_1 \subset W`, or ``None``.
+
+        :math:`W_1 = \operatorname{conv}(0, b_i w_{ij}) \subset W` holds the forces that push with
+        one contact at a time. The oracle is given for L∞ and weighted sets (per-contact limits
+        :math:`b_i`) with pyramids; for L1 :math:`W_1` is W itself, and the result is ``None`` for
         other sets.
 
         :math:`W_1` has the same linear span as W and, since :math:`0 \in W_1 \subset W`, the

@@ -35,9 +35,10 @@ def part_scales(wrenches: FloatArray) -> tuple[float, float]:
 
 
 def largest_norm(rows: FloatArray) -> float:
-    """The largest Euclidean norm among ``rows`` (K, k), with the rows divided by their largest
-    entry first, so that their squares neither overflow nor underflow (wrenches of 1e200 or
-    1e-200 have their true size).
+    """The largest Euclidean norm among ``rows`` (K, k).
+
+    The rows are divided by their largest entry first, so that their squares neither overflow
+    nor underflow (wrenches of 1e200 or 1e-200 have their true size).
     """
     top = float(np.max(np.abs(rows), initial=0.0))
     if not (0.0 < top < np.inf):

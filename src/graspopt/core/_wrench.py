@@ -28,8 +28,10 @@ LEVI_CIVITA[[0, 1, 2], [2, 0, 1], [1, 2, 0]] = -1.0  # odd ones
 
 
 def _cross(r: FloatArray, f: FloatArray) -> FloatArray:
-    r"""Torques :math:`(r_i \times f_{ij})_a = \varepsilon_{abc} r_{ib} f_{ijc}` of r (n, d)
-    and f (n, k, d); planar vectors give the z-component, with a trailing axis of 1.
+    r"""Torques :math:`r_i \times f_{ij}` of r (n, d) and f (n, k, d).
+
+    Componentwise :math:`(r_i \times f_{ij})_a = \varepsilon_{abc} r_{ib} f_{ijc}`; planar vectors
+    give the z-component, with a trailing axis of 1.
     """
     if r.shape[-1] == 2:
         return (r[:, None, 0] * f[..., 1] - r[:, None, 1] * f[..., 0])[..., None]
@@ -62,8 +64,10 @@ def contact_wrench_basis(grasp: Grasp) -> FloatArray:
 def _basis(
     arms: FloatArray, normals: FloatArray, tangents: FloatArray, root_lam: FloatArray, contact: str
 ) -> FloatArray:
-    """:func:`contact_wrench_basis` of contacts given as arrays (lever arms p - c, normals,
-    tangents and the square root of each contact's torque weight), shape (N, p, k).
+    """:func:`contact_wrench_basis` of contacts given as arrays, shape (N, p, k).
+
+    The arrays are the lever arms p - c, normals, tangents and the square root of each contact's
+    torque weight.
     """
     dirs = np.concatenate([normals[:, None, :], tangents], axis=1)  # (N, d, d)
     k_force = 1 if contact == "frictionless" else normals.shape[1]
@@ -78,9 +82,10 @@ def _basis(
 
 @dataclass(frozen=True, eq=False)
 class GraspStack:
-    """Grasps of one shape (:attr:`Grasp.wrench_shape <graspopt.Grasp.wrench_shape>`) as stacked
-    arrays, G grasps of n contacts: all :func:`primitive_wrenches_many` needs, and cheap to send
-    to another process.
+    """Grasps of one shape as stacked arrays, G grasps of n contacts.
+
+    The shape is :attr:`Grasp.wrench_shape <graspopt.Grasp.wrench_shape>`. The arrays are all
+    :func:`primitive_wrenches_many` needs, and cheap to send to another process.
 
     ``arms`` are the lever arms p - c (G, n, d); ``tangents`` is ``None`` when every grasp uses
     the default tangent basis; ``torsion`` is ``None`` without soft contacts.
