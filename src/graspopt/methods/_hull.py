@@ -111,8 +111,10 @@ by at most this much."""
 
 
 def merge_near_duplicates(points: FloatArray, rtol: float = DUPLICATE_RTOL) -> FloatArray:
-    """``points`` without the rows that lie within ``rtol`` times the largest coordinate of an
-    earlier row (a subset, so its hull is inside the original one).
+    """``points`` without the rows that lie near an earlier row.
+
+    A row is dropped when it lies within ``rtol`` times the largest coordinate of an earlier row.
+    The result is a subset, so its hull is inside the original one.
     """
     scale = float(np.abs(points).max(initial=0.0))
     if points.shape[0] < 2 or scale == 0:

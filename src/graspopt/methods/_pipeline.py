@@ -106,8 +106,10 @@ def check_method_options(method: str, options: dict[str, Any]) -> None:
 
 @dataclass(frozen=True)
 class ScaleOut:
-    """Where a batch runs: in-process (the default), on ``processes`` local workers or on a Dask
-    ``client`` (see :func:`graspopt.parallel.parallel_map`).
+    """Where a batch runs.
+
+    A batch runs in-process (the default), on ``processes`` local workers or on a Dask ``client``
+    (see :func:`graspopt.parallel.parallel_map`).
     """
 
     processes: int | None = None
@@ -155,8 +157,9 @@ class Evaluation:
         errors: str = "raise",
         **options: Any,
     ) -> Evaluation:
-        """The evaluation of ``norm`` by ``method``, its options checked (an
-        :class:`~graspopt.InvalidGraspError` names a bad one).
+        """The evaluation of ``norm`` by ``method``, its options checked.
+
+        An :class:`~graspopt.InvalidGraspError` names a bad option.
 
         A request given by names and numbers only (``"l1"``, ``tol=1e-9``) is checked once and
         remembered (:func:`remembered_evaluation`): a one-grasp call pays its checks once.
@@ -241,9 +244,10 @@ class Evaluation:
         return [r for r in results if r is not None]
 
     def compiled_batch(self, grasps: list[Grasp], scale_out: ScaleOut) -> list[QualityResult]:
-        """The compiled loop over many grasps: stacked by shape into jobs (arrays only, cheap to
-        send), run in-process, on the shared pool or on Dask, and their results built here while
-        the next jobs run.
+        """The compiled loop over many grasps.
+
+        The grasps are stacked by shape into jobs (arrays only, cheap to send), run in-process, on
+        the shared pool or on Dask, and their results built here while the next jobs run.
         """
         start = time.perf_counter()
         settings = self.settings
@@ -281,8 +285,9 @@ class Evaluation:
     def verdicts(
         self, results: list[QualityResult], grasps: Sequence[Grasp], scale_out: ScaleOut
     ) -> None:
-        r"""The one force-closure verdict, in place: results whose bracket cannot tell take the
-        L1 verdict.
+        r"""The one force-closure verdict, in place.
+
+        Results whose bracket cannot tell take the L1 verdict.
 
         Force closure is one property of a grasp, so every norm and entry point must agree on it.
         Where :math:`W_{L_1} \subseteq W \subseteq c\,W_{L_1}` with both scaled alike
@@ -318,8 +323,10 @@ class Evaluation:
 
 @lru_cache(maxsize=64)
 def remembered_evaluation(key: tuple[Any, ...]) -> Evaluation:
-    """:meth:`Evaluation.checked` of a request ``(norm, method, signed, errors, *options)`` whose
-    parts are all hashable names and numbers (a force set is remembered only by name).
+    """:meth:`Evaluation.checked` of a request ``(norm, method, signed, errors, *options)``.
+
+    The request's parts are all hashable names and numbers (a force set is remembered only by
+    name).
     """
     norm, method, signed, errors, *options = key
     if not isinstance(norm, str) or not all(
@@ -330,9 +337,10 @@ def remembered_evaluation(key: tuple[Any, ...]) -> Evaluation:
 
 
 def decided_alone(result: QualityResult, multiple: float) -> bool:
-    """Whether a result's own bracket decides force closure as L1 would, for a set within
-    ``multiple`` times :math:`W_{L_1}` (or it has no verdict to give: a run that stopped early,
-    an error, an upper bound).
+    """Whether a result's own bracket decides force closure as L1 would.
+
+    The set is within ``multiple`` times :math:`W_{L_1}`. Also true when the result has no verdict
+    to give: a run that stopped early, an error, an upper bound.
     """
     if result.status != "optimal":
         return True

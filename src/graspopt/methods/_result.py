@@ -1,5 +1,6 @@
-"""Results are data: a frozen dataclass that carries the value, its certificate and how it was got,
-and a batch of them.
+"""Results are data: a frozen dataclass for one result, and a batch of them.
+
+The dataclass carries the value, its certificate and how it was got.
 """
 
 from __future__ import annotations
@@ -85,9 +86,11 @@ class QualityResult:
 
     @classmethod
     def assembled(cls, **fields: Any) -> QualityResult:
-        """The result with every field given (``details`` a :class:`Details`): what ``__init__``
-        makes, without its frozen per-field ``object.__setattr__``, which costs a batch of the
-        compiled loop as much as the rest of building a result (tens of thousands a second).
+        """The result with every field given (``details`` a :class:`Details`).
+
+        This is what ``__init__`` makes, without its frozen per-field ``object.__setattr__``,
+        which costs a batch of the compiled loop as much as the rest of building a result (tens of
+        thousands a second).
         """
         assert fields.keys() == FIELD_NAMES and type(fields["details"]) is Details
         result = cls.__new__(cls)
@@ -95,8 +98,10 @@ class QualityResult:
         return result
 
     def scaled(self, factor: float) -> QualityResult:
-        """The result for the wrench set scaled by ``factor`` > 0 (Q, its bracket and value scale;
-        the direction, the verdict and the scaled set's bounds do not).
+        """The result for the wrench set scaled by ``factor`` > 0.
+
+        Q, its bracket and value scale; the direction, the verdict and the scaled set's bounds do
+        not.
         """
         return replace(
             self, value=self.value * factor, lower=self.lower * factor, upper=self.upper * factor
@@ -172,8 +177,9 @@ class QualityBatch(list[QualityResult]):
         return list(self.ids) if self.ids is not None else [str(k) for k in range(len(self))]
 
     def to_frame(self) -> Any:
-        """A pandas DataFrame with one row per grasp, indexed by ``id``, scalar columns only
-        (see :meth:`QualityResult.summary`).
+        """A pandas DataFrame with one row per grasp, indexed by ``id``.
+
+        It has scalar columns only (see :meth:`QualityResult.summary`).
         """
         import pandas as pd
 

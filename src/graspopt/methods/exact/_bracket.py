@@ -21,9 +21,11 @@ SEPARATED = (
 
 @dataclass
 class Bracket:
-    """The certified bracket of one run: Q's (original metric), and the scaled set's inradius
-    bounds that decide force closure (``scaled_lower`` is the scaled inradius of the final inner
-    polytope, ``scaled_upper`` the least scaled support value asked).
+    """The certified bracket of one run.
+
+    It holds Q's bracket (original metric), and the scaled set's inradius bounds that decide force
+    closure (``scaled_lower`` is the scaled inradius of the final inner polytope, ``scaled_upper``
+    the least scaled support value asked).
     """
 
     lower: float = 0.0

@@ -64,8 +64,10 @@ def compiled_kind(force_set: ForceSet) -> int | None:
 
 
 def handles(grasp: Grasp, force_set: ForceSet) -> bool:
-    """Whether the compiled loop can evaluate this grasp under this force set (a grasp with too
-    few generators to be force closure is decided up front, by :func:`._loop.too_few_generators`).
+    """Whether the compiled loop can evaluate this grasp under this force set.
+
+    A grasp with too few generators to be force closure is decided up front, by
+    :func:`._loop.too_few_generators`.
     """
     if type(force_set) not in SET_KINDS or not grasp.is_polyhedral:
         return False
@@ -74,8 +76,9 @@ def handles(grasp: Grasp, force_set: ForceSet) -> bool:
 
 
 def batch_metric(wrenches: FloatArray) -> FloatArray:
-    """The scaling metric of each grasp of a stack (G, n, m, p), as
-    :func:`~graspopt.core._tolerances.scaling_metric` gives it for one grasp.
+    """The scaling metric of each grasp of a stack (G, n, m, p).
+
+    Each is as :func:`~graspopt.core._tolerances.scaling_metric` gives it for one grasp.
     """
     G, _, _, p = wrenches.shape
     rows = wrenches.reshape(G, -1, p)
@@ -107,8 +110,9 @@ class Outcomes:
 
     @classmethod
     def empty(cls, G: int, p: int) -> Outcomes:
-        """Zeroed rows for G grasps, as views of three blocks (for one grasp, ten arrays cost
-        a tenth of the call).
+        """Zeroed rows for G grasps, as views of three blocks.
+
+        For one grasp, ten arrays cost a tenth of the call.
         """
         counts, values = np.zeros((4, G), dtype=np.int64), np.zeros((5, G))
         return cls(
@@ -127,8 +131,9 @@ class Outcomes:
 
 @dataclass(frozen=True, eq=False)
 class StackJob:
-    """One call of the compiled loop: a stack of grasps and the settings (picklable, so a worker
-    process can run it: :func:`run_stack_job`).
+    """One call of the compiled loop: a stack of grasps and the settings.
+
+    It is picklable, so a worker process can run it: :func:`run_stack_job`.
     """
 
     stack: GraspStack
@@ -142,8 +147,9 @@ CONTACT_CODES = ("frictionless", "hard", "soft")
 
 
 def stack_wrenches(stack: GraspStack) -> tuple[FloatArray, FloatArray]:
-    """The primitive wrenches (G, n, m, p) and scaling metrics (G, p) of a stack, computed in C:
-    :meth:`GraspStack.wrenches <graspopt.core._wrench.GraspStack.wrenches>` and
+    """The primitive wrenches (G, n, m, p) and scaling metrics (G, p) of a stack, computed in C.
+
+    They are :meth:`GraspStack.wrenches <graspopt.core._wrench.GraspStack.wrenches>` and
     :func:`batch_metric`, to rounding, without their NumPy calls (which cost more than the whole
     loop for a single grasp).
     """
@@ -174,8 +180,9 @@ def stack_wrenches(stack: GraspStack) -> tuple[FloatArray, FloatArray]:
 
 @dataclass(frozen=True)
 class KernelSettings:
-    """What the compiled loop reads by name: the batch's settings and the loop's constants (the
-    Python loop's, so that one place sets them).
+    """What the compiled loop reads by name: the batch's settings and the loop's constants.
+
+    The constants are the Python loop's, so that one place sets them.
     """
 
     tol: float
@@ -197,8 +204,10 @@ _workspaces = threading.local()
 
 
 def thread_workspace() -> object:
-    """This thread's workspace of the compiled loop (made on first use, kept for the next call:
-    a one-grasp call then reuses the arrays the last one grew).
+    """The current thread's workspace of the compiled loop.
+
+    It is made on first use and kept for the next call: a one-grasp call then reuses the arrays
+    the last one grew.
     """
     workspace = getattr(_workspaces, "workspace", None)
     if workspace is None:
@@ -233,8 +242,10 @@ def run_stack_job(job: StackJob) -> Outcomes:
 
 
 def job_members(grasps: Sequence[Grasp], chunk: int, workers: int = 1) -> list[list[int]]:
-    """The grasps of each compiled-loop job, as indices into ``grasps``: grouped by shape
-    (contacts, dimension, contact model, generators); for one worker, ``chunk`` grasps a job.
+    """The grasps of each compiled-loop job, as indices into ``grasps``.
+
+    The grasps are grouped by shape (contacts, dimension, contact model, generators); for one
+    worker, ``chunk`` grasps a job.
 
     For several workers the jobs are guided: each takes ``1 / (2 workers)`` of its group's grasps
     still left, at least ``chunk``, so they shrink towards the end and the workers finish about
@@ -272,8 +283,9 @@ def results_of(
     settings: LoopSettings,
     start: float,
 ) -> list[QualityResult]:
-    """The :class:`QualityResult` of each grasp of a job from what the compiled loop wrote; a
-    grasp it handed back (``fallback``, ``no_memory``) is run by the Python loop.
+    """The :class:`QualityResult` of each grasp of a job from what the compiled loop wrote.
+
+    A grasp it handed back (``fallback``, ``no_memory``) is run by the Python loop.
     """
     columns = zip(
         out.status.tolist(),

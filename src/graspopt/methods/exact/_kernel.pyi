@@ -1,5 +1,7 @@
-"""Type stub of the compiled exact method (``kernel/*.c``); the contracts are in ``_step``
-(``step``) and ``_compiled`` (``solve``, ``wrenches``, ``workspace``).
+"""Type stub of the compiled exact method (``kernel/*.c``).
+
+The contracts are in ``_step`` (``step``) and ``_compiled`` (``solve``, ``wrenches``,
+``workspace``).
 """
 
 from typing import Protocol

@@ -129,10 +129,12 @@ def _small_planar(grasp: Grasp, force_set: ForceSet) -> bool:
 
 
 def _via_hull(grasp: Grasp, force_set: ForceSet, start: float) -> QualityResult | None:
-    """The hull's answer for a small planar set, or ``None`` when qhull could only build it on
-    joggled input (accurate to the joggle, not to rounding) or not at all, or when the hull calls
-    the set degenerate (its rank test, an SVD, can differ from the starting simplex's at the
-    threshold): the loop decides then, as the compiled loop does.
+    """The hull's answer for a small planar set, or ``None`` when the loop must decide.
+
+    It is ``None`` when qhull could only build the hull on joggled input (accurate to the joggle,
+    not to rounding) or not at all, or when the hull calls the set degenerate (its rank test, an
+    SVD, can differ from the starting simplex's at the threshold): the loop decides then, as the
+    compiled loop does.
     """
     try:
         reference = hull_quality(grasp, force_set)
@@ -149,8 +151,9 @@ def _via_hull(grasp: Grasp, force_set: ForceSet, start: float) -> QualityResult 
 
 
 def too_few_generators(grasp: Grasp, force_set: ForceSet, start: float) -> QualityResult | None:
-    r"""The answer, without building anything, for a grasp with fewer than p + 1 generators
-    (e.g. frictionless contacts, fewer than p + 1 of them): they cannot positively span
+    r"""The answer, without building anything, for a grasp with fewer than p + 1 generators.
+
+    Such generators (e.g. frictionless contacts, fewer than p + 1 of them) cannot positively span
     :math:`\mathbb R^p`, so the grasp is not force closure. The certificate is a u with
     :math:`u^\top w_k \le 0` for every generator: a normal to their span when they do not span
     :math:`\mathbb R^p`, else :math:`u = -G^{-1}\mathbf 1` with the generators as the rows of G
@@ -179,9 +182,10 @@ def axis_directions(p: int) -> FloatArray:
 
 
 def greedy_span(candidates: FloatArray, tol: float) -> tuple[list[int], FloatArray]:
-    """The rows a pivoted Gram–Schmidt picks, each the farthest from the span of those before (the
-    first on ties), until none is farther than ``tol``; and the orthonormal basis of their span.
-    The compiled twin picks the same rows.
+    """The rows a pivoted Gram–Schmidt picks, and the orthonormal basis of their span.
+
+    Each row picked is the farthest from the span of those before (the first on ties), until none
+    is farther than ``tol``. The compiled twin picks the same rows.
 
     Each basis vector is orthogonalised twice against those before ("twice is enough"): a row
     whose residual is 1e-8 of its size (a nearly frictionless contact, say) carries the rounding
@@ -206,8 +210,10 @@ def greedy_span(candidates: FloatArray, tol: float) -> tuple[list[int], FloatArr
 
 
 def normal_to_span(basis: FloatArray, p: int) -> FloatArray:
-    """A unit vector orthogonal to the rows of ``basis``: the coordinate axis with the largest
-    residual, made orthogonal to them (twice, as in :func:`greedy_span`).
+    """A unit vector orthogonal to the rows of ``basis``.
+
+    It is the coordinate axis with the largest residual, made orthogonal to them (twice, as in
+    :func:`greedy_span`).
     """
     residual = np.eye(p)
     for _ in range(2):
@@ -246,8 +252,10 @@ def initial_simplex(oracle: Oracle, metric: FloatArray) -> tuple[FloatArray | No
 
 
 def origin_facet(poly: InnerPolytope, oracle: Oracle) -> int | None:
-    r"""The facet to expand while the origin (vertex 0 of the starting simplex) is still a vertex
-    of the polytope, or ``None`` once it is not (then the loop expands the nearest facet).
+    r"""The facet to expand while the origin is still a vertex of the polytope, or ``None``.
+
+    The origin is vertex 0 of the starting simplex. Once it is no longer a vertex the result is
+    ``None`` (then the loop expands the nearest facet).
 
     While it is, the nearest facets all pass through the origin, at distance 0, and which of them
     is expanded decides how soon the run learns anything: of the live facets through the origin,
@@ -404,8 +412,10 @@ class _Run:
         return self._result("max_iterations", poly)
 
     def _separating_direction(self, deadline: float) -> tuple[FloatArray, float, str] | None:
-        """``(u, h(u), how)`` with ``h(u) <= tau`` certified by the cone's own support function,
-        from the force-closure program's dual or else from an outer pyramid; or ``None``.
+        """``(u, h(u), how)`` with ``h(u) <= tau``, or ``None``.
+
+        The bound is certified by the cone's own support function, from the force-closure
+        program's dual or else from an outer pyramid.
         """
         from ...programs._closure import CLOSURE_LP_TOL, closure_certificate
 

@@ -179,8 +179,9 @@ class InnerPolytope:
         return self._nearest
 
     def direction(self, facet: int) -> tuple[FloatArray, float]:
-        r"""A facet's unit outward normal in the original coordinates, :math:`D a/\lVert D a\rVert`,
-        and its distance from the origin there.
+        r"""A facet's unit outward normal in the original coordinates, and its distance there.
+
+        The normal is :math:`D a/\lVert D a\rVert`, and the distance is from the origin.
         """
         n = self._normals[facet] * self.metric
         return n / np.linalg.norm(n), float(self._distances[facet])

@@ -62,8 +62,9 @@ def check_exact_options(
 
 @dataclass(frozen=True)
 class LoopSettings:
-    """The compiled loop's settings for a batch, checked (:func:`.check_exact_options`),
-    with the default ``tol`` resolved.
+    """The compiled loop's settings for a batch, checked, with the default ``tol`` resolved.
+
+    The check is :func:`.check_exact_options`.
     """
 
     tol: float

@@ -224,8 +224,10 @@ def _new_planes(
     outer: IntArray,
     scale: float,
 ) -> tuple[FloatArray, FloatArray, FloatArray] | None:
-    """The new facets' planes and error bounds: the pencil plane where it is accurate enough,
-    else the plane through the facet's vertices (see :func:`step_numpy`); ``None`` if flat.
+    """The new facets' planes and error bounds; ``None`` if flat.
+
+    The plane is the pencil plane where it is accurate enough, else the plane through the facet's
+    vertices (see :func:`step_numpy`).
     """
     dS, dO = beyond[inner], beyond[outer]
     pencil = dS[:, None] * normals[outer] - dO[:, None] * normals[inner]
@@ -276,8 +278,10 @@ def vertex_planes(
 
 
 def planes_through(Y: FloatArray, interior: FloatArray) -> tuple[FloatArray, FloatArray] | None:
-    r"""Unit outward normals and offsets of the hyperplanes through each facet's vertices ``Y``
-    (F, p, p), oriented away from the ``interior`` point c; ``None`` if one of them is flat.
+    r"""Unit outward normals and offsets of the hyperplanes through each facet's vertices ``Y``.
+
+    ``Y`` is (F, p, p); the planes are oriented away from the ``interior`` point c. The result is
+    ``None`` if one of them is flat.
 
     The plane is :math:`a'^\top (y - c) = 1` with :math:`(Y - c)\,a' = \mathbf 1`, so
     :math:`a = a'/\lVert a'\rVert` and :math:`b = (1 + a'^\top c)/\lVert a'\rVert`. A facet is
