@@ -1,5 +1,7 @@
-"""A reference for the distance from a point to the convex hull of points that uses no
-optimisation solver: qhull's facets and exact projections onto every face of the visible ones.
+"""A solver-free reference for the distance from a point to the convex hull of points.
+
+It uses no optimisation solver: qhull's facets and exact projections onto every face of the
+visible ones.
 
 It checks :func:`graspopt.programs.closure_distance` (``tests/test_nearest_wrench.py``,
 ``benchmarks/bench_osqp.py``); like the hull method, it is for small point sets only (every face
@@ -79,8 +81,9 @@ def _distance_full(Y: FloatArray, y: FloatArray) -> float:
 
 
 def _face_distance(V: FloatArray, y: FloatArray) -> float:
-    """Distance to the projection of y on the affine hull of the rows of V, if it lies in their
-    convex hull (else infinity).
+    """Distance to the projection of y on the affine hull of the rows of V.
+
+    It is the distance if the projection lies in their convex hull, else infinity.
     """
     if V.shape[0] == 1:
         return float(np.linalg.norm(V[0] - y))

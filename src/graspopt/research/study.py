@@ -138,18 +138,22 @@ class Suite:
     description: str = ""
 
     def __post_init__(self) -> None:
+        """Refuse a suite without one id per grasp, or with duplicate ids."""
         if len(self.grasps) != len(self.ids):
             raise InvalidGraspError("a suite needs one id per grasp")
         if len(set(self.ids)) != len(self.ids):
             raise InvalidGraspError(f"suite {self.name!r} has duplicate grasp ids")
 
     def __len__(self) -> int:
+        """The number of grasps."""
         return len(self.grasps)
 
     def __iter__(self) -> Any:
+        """The ``(id, grasp)`` pairs, in order."""
         return iter(zip(self.ids, self.grasps, strict=True))
 
     def __repr__(self) -> str:
+        """The suite's name and number of grasps."""
         return f"Suite({self.name!r}, {len(self)} grasps)"
 
 
@@ -222,8 +226,10 @@ def _planner_of(gripper: str) -> Suite:
 
 
 def from_file(path: str | Path) -> Suite:
-    """A user's grasps from a ``.json``, ``.csv`` or ``.parquet`` file in the validation-table
-    schema (:mod:`graspopt.research.validation`; ``reported_q`` may be left out).
+    """A user's grasps from a ``.json``, ``.csv`` or ``.parquet`` file.
+
+    The file is in the validation-table schema (:mod:`graspopt.research.validation`;
+    ``reported_q`` may be left out).
 
     Each row is built through its preset (:mod:`graspopt.research.conventions`: the row's
     ``source``, else graspopt's own fields), so a GraspIt! or Dex-Net row gives that tool's

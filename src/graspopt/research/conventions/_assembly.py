@@ -26,8 +26,9 @@ from ._preset import GraspSpec, ToolGrasp
 
 
 def spec_tangents(spec: GraspSpec) -> FloatArray | None:
-    """The first tangent of each contact: the stated ``tangent``, else the ``frame`` rule's
-    (``None`` for planar or frictionless contacts and for graspopt's own default).
+    """The first tangent of each contact: the stated ``tangent``, else the ``frame`` rule's.
+
+    It is ``None`` for planar or frictionless contacts and for graspopt's own default.
     """
     if spec.dim != 3 or spec.contact == "frictionless":
         return None

@@ -109,8 +109,9 @@ def dexnet_tangents(normals: ArrayLike, samples: int = DEXNET_ANGLE_SAMPLES) -> 
 
 
 def x_projection_tangents(normals: ArrayLike) -> FloatArray:
-    r""":math:`\hat x` projected on each tangent plane and normalised (graspopt's default rule
-    where :math:`n = \pm\hat x`), shape (n, 3).
+    r""":math:`\hat x` projected on each tangent plane and normalised, shape (n, 3).
+
+    This is graspopt's default rule where :math:`n = \pm\hat x`.
     """
     n = _unit_normals(normals)
     t = X_AXIS - (n @ X_AXIS)[:, None] * n

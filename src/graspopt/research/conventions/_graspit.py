@@ -83,8 +83,10 @@ CAUSES = (
 
 
 def graspit_center(fields: Mapping[str, Any]) -> Any:
-    """GraspIt!'s default centre of gravity from the mesh (``vertices`` and ``faces``; without
-    faces, the surface of the vertices' convex hull, which is the mesh of a convex object).
+    """GraspIt!'s default centre of gravity from the mesh (``vertices`` and ``faces``).
+
+    Without faces, the mesh is the surface of the vertices' convex hull, which is the mesh of a
+    convex object.
     """
     from scipy.spatial import ConvexHull, QhullError
 

@@ -61,8 +61,9 @@ GENERIC_CAUSES = (
 
 
 def torque_fields(reader: FieldReader, spec_torque: str | None) -> dict[str, Any]:
-    """``torque``, ``lam``, ``torque_scaling`` and ``max_radius`` of a spec, from the row (the
-    torque kind ``spec_torque`` when the row states none).
+    """``torque``, ``lam``, ``torque_scaling`` and ``max_radius`` of a spec, from the row.
+
+    The torque kind is ``spec_torque`` when the row states none.
     """
     torque = reader.get("torque", spec_torque)
     lam_value = reader.get("lam")

@@ -1,5 +1,7 @@
-r"""What every convention preset shares: the resolved grasp description, the tool's wrench set,
-and the interface a tool model implements.
+r"""What every convention preset shares.
+
+That is the resolved grasp description, the tool's wrench set, and the interface a tool model
+implements.
 
 A preset (:class:`Convention`) turns the fields of a table row into a :class:`GraspSpec` — every
 choice the tool makes, filled from its defaults where the row is silent and never overriding what
@@ -180,8 +182,10 @@ class ToolGrasp:
         return int(np.prod([len(b) + 1 for b in self.contact_sets()], dtype=np.float64))
 
     def quality(self, method: str = "exact", **options: Any) -> QualityResult:
-        """graspopt's Q of the tool's wrench set (the exact method; the hull of the points for a
-        finite set with free wrenches). Cached per method.
+        """The graspopt Q of the tool's wrench set.
+
+        It is computed by the exact method, or by the hull of the points for a finite set with
+        free wrenches. Cached per method.
         """
         key = f"{method}{sorted(options.items())}"
         if key not in self._cache:
@@ -287,7 +291,9 @@ class Convention:
         return []
 
     def reproduces(self, reported: float, number: ToolNumber, tol: Tolerance) -> str | None:
-        """``""`` when ``reported`` equals the tool's number within ``tol``, an accuracy cause id
+        """Whether ``reported`` is the tool's number: ``""``, an accuracy cause id, or ``None``.
+
+        ``""`` when ``reported`` equals the tool's number within ``tol``, an accuracy cause id
         when it is within the tool's known error of it only (a number the tool computes
         numerically, not a constant of a rule), ``None`` otherwise.
         """

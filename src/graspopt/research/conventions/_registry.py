@@ -1,5 +1,6 @@
-"""The presets by name: which :class:`~._preset.Convention` a tool's name or a row's ``source``
-means, and the one-call ``build`` of a tool's wrench set.
+"""The presets by name, and the one-call ``build`` of a tool's wrench set.
+
+The registry says which :class:`~._preset.Convention` a tool's name or a row's ``source`` means.
 """
 
 from __future__ import annotations
@@ -55,8 +56,9 @@ def get_convention(name: str | Convention) -> Convention:
 def resolve_spec(
     fields: Mapping[str, Any], convention: str | Convention | None = None
 ) -> GraspSpec:
-    """The resolved :class:`GraspSpec` of a grasp description (``convention``: the preset; by
-    default the one of the ``source`` field, else ``graspopt``).
+    """The resolved :class:`GraspSpec` of a grasp description.
+
+    ``convention`` is the preset; by default the one of the ``source`` field, else ``graspopt``.
     """
     preset = get_convention(convention or preset_name(fields.get("source")) or "graspopt")
     return preset.resolve(fields)

@@ -43,8 +43,10 @@ class FieldReader:
         return name in self.fields
 
     def get(self, name: str, default: Any = None, *, note: bool = True) -> Any:
-        """The stated value, else ``default`` (recorded as filled when it is not ``None`` and
-        ``note``: a tool's choice, not a neutral default such as hard contacts).
+        """The stated value, else ``default``.
+
+        The default is recorded as filled when it is not ``None`` and ``note``: a tool's choice,
+        not a neutral default such as hard contacts.
         """
         if name in self.fields:
             return self.fields[name]
@@ -137,8 +139,9 @@ def contact_rows(value: Any, n: int, dim: int, name: str) -> FloatArray:
 
 
 def contact_arrays(reader: FieldReader, normals_point: str) -> tuple[FloatArray, FloatArray]:
-    """Contact points and *inward* normals, flipping ``normals_point: out`` (default: the
-    preset's ``normals_point``).
+    """Contact points and *inward* normals, flipping ``normals_point: out``.
+
+    ``normals_point`` defaults to the preset's.
     """
     points = float_array(reader.require("points", "the contact points"), "points", ndim=2)
     normals = float_array(reader.require("normals", "the contact normals"), "normals", ndim=2)

@@ -57,8 +57,10 @@ def max_radius(vertices: ArrayLike, center: ArrayLike) -> float:
 
 
 def surface_centroid(vertices: ArrayLike, faces: Iterable[Iterable[int]]) -> FloatArray:
-    r"""The area-weighted centroid of a triangle mesh's surface: GraspIt!'s default centre of
-    gravity (``computeDefaultCoG``), :math:`\sum_t A_t \bar v_t / \sum_t A_t`.
+    r"""The area-weighted centroid of a triangle mesh's surface.
+
+    This is GraspIt!'s default centre of gravity (``computeDefaultCoG``),
+    :math:`\sum_t A_t \bar v_t / \sum_t A_t`.
 
     Faces with more than three vertices are fanned into triangles from their first vertex.
 
@@ -88,8 +90,9 @@ def surface_centroid(vertices: ArrayLike, faces: Iterable[Iterable[int]]) -> Flo
 
 
 def dexnet_torque_scaling(bounding_box_max: ArrayLike) -> float:
-    r"""Dex-Net's fallback ``torque_scaling``, :math:`1/\operatorname{median}(b_{\max})`, from the
-    upper corner :math:`b_{\max}` of the mesh's bounding box (``mesh.bounding_box()[1]``).
+    r"""Dex-Net's fallback ``torque_scaling``, :math:`1/\operatorname{median}(b_{\max})`.
+
+    :math:`b_{\max}` is the upper corner of the mesh's bounding box (``mesh.bounding_box()[1]``).
 
     Examples
     --------

@@ -31,8 +31,10 @@ AGREEMENT_RTOL = 1e-8
 
 
 def hull_opinion(tool: ToolGrasp, limit: int = SECOND_OPINION_POINTS) -> float | None:
-    """The hull's Q of the tool's wrench list, or ``None`` when it has more than ``limit`` points
-    (or the cones are not polyhedral).
+    """The hull's Q of the tool's wrench list, or ``None``.
+
+    It is ``None`` when the list has more than ``limit`` points (or the cones are not
+    polyhedral).
     """
     from scipy.spatial import ConvexHull, QhullError
 

@@ -32,8 +32,9 @@ def needs_conventions(records: Sequence[Record]) -> bool:
 def score_records(
     records: Sequence[Record], norm: str, method: str = "exact", **options: Any
 ) -> list[tuple[str, QualityResult]]:
-    """``(id, result)`` per row: the Q of the row's tool wrench set under ``norm`` (a row that
-    cannot be read or built gets an ``error`` result saying why).
+    """``(id, result)`` per row: the Q of the row's tool wrench set under ``norm``.
+
+    A row that cannot be read or built gets an ``error`` result saying why.
     """
     out: list[tuple[str, QualityResult]] = []
     for record in records:
