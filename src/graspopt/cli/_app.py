@@ -18,8 +18,10 @@ from ._research_commands import add_research_commands
 
 
 class OneLineErrors(argparse.ArgumentParser):
-    """An argument parser whose usage errors are one line on stderr (exit status 2), naming the
-    command and pointing at its ``-h``, instead of the usage block followed by the error.
+    """An argument parser whose usage errors are one line on stderr (exit status 2).
+
+    The line names the command and points at its ``-h``, instead of the usage block followed by
+    the error.
     """
 
     def error(self, message: str) -> NoReturn:

@@ -1,5 +1,7 @@
-"""Argument types of the ``graspopt`` commands: every value is checked while the command line is
-parsed, before any work starts, and a bad one is a usage error (exit status 2, one line).
+"""Argument types of the ``graspopt`` commands.
+
+Every value is checked while the command line is parsed, before any work starts, and a bad one is
+a usage error (exit status 2, one line).
 
 Each function takes the text of one argument and returns its value, or raises
 :class:`argparse.ArgumentTypeError` with the reason (argparse prints it and exits with 2).

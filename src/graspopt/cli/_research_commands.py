@@ -1,5 +1,6 @@
-"""The research commands of ``graspopt``: ``compare`` (solver studies) and ``validate``
-(:mod:`graspopt.cli._validate_command`).
+"""The research commands of ``graspopt``: ``compare`` and ``validate``.
+
+``compare`` runs solver studies; ``validate`` is :mod:`graspopt.cli._validate_command`.
 
 :func:`add_research_commands` registers both on the ``graspopt`` parser; errors are
 :class:`~graspopt.GraspOptError` and are printed by :func:`graspopt.cli.main` without a traceback.

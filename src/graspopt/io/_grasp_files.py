@@ -79,8 +79,9 @@ def grasp_from_record(record: Mapping[str, Any], where: str = "record") -> Grasp
 
 
 def read_grasps(path: str | Path) -> GraspTable:
-    """Every grasp of a ``.json``, ``.csv`` or ``.parquet`` file; a bad record is reported in
-    :attr:`GraspTable.errors` and the others are still read.
+    """Every grasp of a ``.json``, ``.csv`` or ``.parquet`` file.
+
+    A bad record is reported in :attr:`GraspTable.errors` and the others are still read.
     """
     records = read_records(path)
     table = GraspTable([], [], [])

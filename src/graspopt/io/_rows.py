@@ -192,8 +192,9 @@ def read_records(path: str | Path) -> list[Record]:
 
 
 def cell_value(value: Any, where: str) -> Any:
-    """A field's value as data: CSV text cells holding JSON arrays or numbers are parsed
-    (``"8"`` gives the integer 8, ``"0.5"`` the float, ``"[[1, 0]]"`` the list).
+    """A field's value as data: CSV text cells holding JSON arrays or numbers are parsed.
+
+    ``"8"`` gives the integer 8, ``"0.5"`` the float, ``"[[1, 0]]"`` the list.
     """
     where = where if isinstance(where, str) else bounded_repr(where)
     if isinstance(value, np.ndarray):
