@@ -143,8 +143,9 @@ def start_method() -> str:
 
 
 def shared_pool(workers: int) -> ProcessPoolExecutor:
-    """The shared pool of ``workers`` worker processes (started on first use, by
-    :func:`start_method`).
+    """The shared pool of ``workers`` worker processes.
+
+    The pool is started on first use, by :func:`start_method`.
     """
     pool = _POOLS.get(workers)
     if pool is None:
@@ -250,9 +251,11 @@ def _chunk_results(
 
 
 def check_scheduler_address(address: str) -> str:
-    """``address`` if it is a Dask scheduler address (``tcp://HOST:PORT``, ``HOST:PORT``, or
-    another scheme Dask knows); otherwise an :class:`~graspopt.InvalidGraspError` saying why.
-    Nothing is contacted: call it before long work, so a typo fails at once.
+    """``address`` if it is a Dask scheduler address; otherwise an error saying why.
+
+    A scheduler address is ``tcp://HOST:PORT``, ``HOST:PORT``, or another scheme Dask knows; the
+    error is an :class:`~graspopt.InvalidGraspError`. Nothing is contacted: call it before long
+    work, so a typo fails at once.
     """
     addressing = optional_import("distributed.comm.addressing", "running on a Dask cluster")
     if not isinstance(address, str) or not address.strip():
@@ -382,9 +385,11 @@ def parallel_imap(
     min_items: int = SERIAL_BELOW,
     count: int | None = None,
 ) -> Iterator[R]:
-    """:func:`parallel_map` as an iterator: the results in order, each chunk's as soon as it is
-    done, so the caller can work on them while the workers compute the rest. The arguments are
-    checked when it is called; the work starts when it is first advanced.
+    """:func:`parallel_map` as an iterator: the results in order.
+
+    Each chunk's results come as soon as it is done, so the caller can work on them while the
+    workers compute the rest. The arguments are checked when it is called; the work starts when
+    it is first advanced.
 
     With ``count`` (the number of items), ``items`` is not materialised first but taken as the
     work is handed out, so that making the items (stacking arrays, say) overlaps the workers'

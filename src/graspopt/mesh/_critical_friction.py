@@ -225,8 +225,10 @@ def bisection_mu_star(grasp: Grasp, *, rtol: float = BISECTION_RTOL) -> tuple[fl
 def bisection_mu_stars(
     grasps: Sequence[Grasp], *, rtol: float = BISECTION_RTOL
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Certified brackets ``(lower, upper]`` of μ* from the force-closure verdicts, for many
-    grasps at once (each round of the bisection is one batch, :func:`sandwich_verdicts`).
+    """Certified brackets ``(lower, upper]`` of μ* from the force-closure verdicts, for many grasps.
+
+    The grasps are bracketed at once: each round of the bisection is one batch
+    (:func:`sandwich_verdicts`).
 
     Force closure is certified true with ``μ = upper`` and false with ``μ = lower`` (``lower = 0``
     included: a grasp force closure without friction has ``upper = 0``). A bracket narrows

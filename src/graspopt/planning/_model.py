@@ -111,8 +111,10 @@ def grasp_of(contacts: tuple[JawContact, ...], obj: PlanarObject, mu: float | Fl
 
 
 def in_user_frame(candidate: Candidate, obj: PlanarObject) -> Candidate:
-    """A candidate planned on ``obj.local()``, with its contacts, grasp and gripper numbers in
-    the user's frame of ``obj`` (its quality is unchanged: Q does not depend on the frame).
+    """A candidate planned on ``obj.local()``, brought into the user's frame of ``obj``.
+
+    Its contacts, grasp and gripper numbers are given in the user's frame; its quality is
+    unchanged (Q does not depend on the frame).
     """
     frame = obj.local().frame
     contacts = tuple(

@@ -342,8 +342,9 @@ def _check_shape(geometry: Any) -> None:
 
 
 def hull_indices(points: FloatArray) -> IntArray:
-    """Indices into ``points`` of its counter-clockwise convex hull, without collinear vertices
-    (monotone chain; of repeated points the first is used).
+    """Indices into ``points`` of its counter-clockwise convex hull, without collinear vertices.
+
+    The hull is found by monotone chain; of repeated points the first is used.
     """
     _, first = np.unique(points, axis=0, return_index=True)  # sorted by x, then y
     pts = points[first]
