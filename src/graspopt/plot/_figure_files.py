@@ -16,8 +16,10 @@ def figure_formats() -> dict[str, str]:
 
 
 def check_figure_path(path: str | Path) -> Path:
-    """``path`` if a figure can be saved there: a suffix matplotlib knows, an existing folder,
-    not a folder itself. Otherwise an :class:`~graspopt.InvalidGraspError` saying which.
+    """``path`` if a figure can be saved there; otherwise an error saying why not.
+
+    The path needs a suffix matplotlib knows and an existing folder, and must not be a folder
+    itself. Otherwise an :class:`~graspopt.InvalidGraspError` says which of these fails.
 
     Examples
     --------

@@ -1,5 +1,6 @@
-"""A matplotlib drawing of a plan (the paper's Figure 2): the polygon, the jaws at a grasp,
-contacts, cones.
+"""A matplotlib drawing of a plan (the paper's Figure 2).
+
+It shows the polygon, the jaws at a grasp, contacts, cones.
 
 matplotlib is imported inside :func:`plot_plan` only; without it the function raises
 :class:`~graspopt.errors.MissingDependencyError` with the command that installs it.

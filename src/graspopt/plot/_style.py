@@ -46,8 +46,9 @@ def pyplot() -> Any:
 
 
 def new_figure(figsize: tuple[float, float], layout: str | None = None) -> Any:
-    """A pyplot figure of ``figsize`` inches (so notebooks display it), with ``layout``
-    (e.g. ``"constrained"``).
+    """A pyplot figure of ``figsize`` inches (so notebooks display it), with ``layout``.
+
+    ``layout`` is e.g. ``"constrained"``.
     """
     return pyplot().figure(figsize=figsize, layout=layout)
 
@@ -112,10 +113,11 @@ def _box(text: Any, pad: float) -> Any:
 
 
 def _clashes(axis: Any, pad: float) -> tuple[bool, list[int], bool]:
-    """What crowds ``axis`` (after a draw): whether two of its tick labels touch; which of its
-    tick labels touch a label of another axis or a tick label of an axis drawn before it (of
-    two axes meeting at a 3-D corner, the later one gives way); whether its own label touches
-    its tick labels.
+    """What crowds ``axis`` (after a draw).
+
+    The result says whether two of its tick labels touch; which of its tick labels touch a label
+    of another axis or a tick label of an axis drawn before it (of two axes meeting at a 3-D
+    corner, the later one gives way); whether its own label touches its tick labels.
     """
     axes = _axes_of(axis.axes)
     mine = [_box(t, pad) for t in drawn_tick_labels(axis)]
@@ -129,16 +131,19 @@ def _clashes(axis: Any, pad: float) -> tuple[bool, list[int], bool]:
 
 
 def crowded(axis: Any, pad: float = TICK_GAP) -> bool:
-    """Whether a tick label or the label of ``axis`` comes closer than ``pad`` points to another
-    tick label or label of the same axes (after a draw).
+    """Whether a tick label or the label of ``axis`` is crowded (after a draw).
+
+    A label is crowded when it comes closer than ``pad`` points to another tick label or label of
+    the same axes.
     """
     own, blocked, label = _clashes(axis, pad * axis.figure.dpi / 72)
     return own or bool(blocked) or label
 
 
 def _declutter(axis: Any) -> bool:
-    """Fewer ticks on a crowded axis, its label moved off its tick labels; whether anything
-    changed.
+    """Fewer ticks on a crowded axis, its label moved off its tick labels.
+
+    The result says whether anything changed.
 
     Tick labels that touch one another: four or more keep every other one (0 among them when it
     is one), three keep the two ends (the extent), two are dropped. Tick labels that touch
@@ -172,8 +177,9 @@ def _declutter(axis: Any) -> bool:
 
 
 def fit_panels(fig: Any, cells: Sequence[tuple[Any, Any]], rounds: int = FIT_ROUNDS) -> None:
-    """Place each axes so that all it draws (ticks, labels, title) lies inside its cell, and thin
-    ticks whose labels touch.
+    """Fit each axes inside its cell, and thin ticks whose labels touch.
+
+    Each axes is placed so that all it draws (ticks, labels, title) lies inside its cell.
 
     matplotlib's layout engines do not see where a 3-D axes draws its axis labels, so these
     spill onto the neighbouring panel or off the figure, and a short slanted 3-D axis crowds its

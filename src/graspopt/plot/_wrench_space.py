@@ -421,8 +421,9 @@ def _draw_wrench_set(
     title: str | None,
     clip: float | None = None,
 ) -> Any:
-    """Draw the (projected) wrench set on ``ax``, cut to the cube ``[-clip, clip]^3`` if given;
-    returns its artist.
+    """Draw the (projected) wrench set on ``ax``, cut to the cube ``[-clip, clip]^3`` if given.
+
+    The result is its artist.
     """
     points = wrench_set_points(grasp, force_set, part)
     if clip is not None:
@@ -434,8 +435,10 @@ def _draw_wrench_set(
 
 
 def _clipped(points: FloatArray, half: float) -> FloatArray:
-    r"""Vertices of :math:`\operatorname{conv}(points) \cap [-h, h]^3`, or ``points`` if qhull
-    cannot cut it (the origin must lie strictly inside the hull).
+    r"""Vertices of :math:`\operatorname{conv}(points) \cap [-h, h]^3`, or ``points``.
+
+    The result is ``points`` if qhull cannot cut it (the origin must lie strictly inside the
+    hull).
     """
     cube = np.hstack([np.vstack([np.eye(3), -np.eye(3)]), np.full((6, 1), -half)])
     try:
@@ -734,8 +737,9 @@ def plot_projections(
     figsize: tuple[float, float] = (COLUMN_WIDTH, 2.5),
     **options: Any,
 ) -> Any:
-    """A spatial grasp's wrench set projected on its force part and its torque part, with the
-    ball's section (radius Q) in each.
+    """A spatial grasp's wrench set projected on its force part and its torque part.
+
+    Each projection shows the ball's section (radius Q).
 
     Examples
     --------
