@@ -35,7 +35,9 @@ grasp is the least generator weight of a balanced combination with total normal 
 
 
 def _closure_program(grasp: Grasp, fv: ForceVariables) -> ConicProgram:
-    """Variables ``(x, t)``: balance ``M x = 0``, forces at least t inside their cones
+    """The closure program, in variables ``(x, t)``.
+
+    Its constraints are: balance ``M x = 0``, forces at least t inside their cones
     (:func:`~._friction.friction_rows` with its margin column), total normal force at most 1.
     """
     p, size = fv.wrench.shape

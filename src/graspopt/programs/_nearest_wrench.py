@@ -1,5 +1,7 @@
-r"""The margin by which a grasp misses force closure: the wrench nearest to the origin in the hull
-of the contact wrenches *without* the origin.
+r"""The margin by which a grasp misses force closure.
+
+It comes from the wrench nearest to the origin in the hull of the contact wrenches *without* the
+origin.
 
 The wrench set always contains the origin (:math:`g = 0` is admissible), so its distance to the
 origin says nothing. The set that does is the one where every admissible normal-force vector is
@@ -226,8 +228,9 @@ NEGATIVE_WEIGHT = 1e-12
 def _hyperplane(
     directions: list[FloatArray], oracle: SupportOracle, fs: ForceSet
 ) -> tuple[float, FloatArray | None]:
-    r"""The best lower bound :math:`\max_u \min_{w \in S} u^\top w` over the candidate unit
-    normals (0 and ``None`` when none separates).
+    r"""The best lower bound :math:`\max_u \min_{w \in S} u^\top w` over the candidate unit normals.
+
+    The result is 0 and ``None`` when none separates.
     """
     best, normal = 0.0, None
     for d in directions:

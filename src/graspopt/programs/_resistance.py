@@ -104,8 +104,10 @@ def _world_forces(grasp: Grasp, local: FloatArray) -> FloatArray:
 
 
 def l2_conic_program(grasp: Grasp, fv: ForceVariables) -> ConicProgram:
-    r"""The least-squares program: :math:`\min \|L x\|^2` (L: the force components of every
-    contact) s.t. :math:`M x = -w` in rows ``0..p-1`` (``b`` holds :math:`-w`, zero here).
+    r"""The least-squares program: :math:`\min \|L x\|^2` s.t. :math:`M x = -w`.
+
+    L is the force components of every contact; the constraint is in rows ``0..p-1`` (``b``
+    holds :math:`-w`, zero here).
     """
     k_force = 1 if grasp.contact == "frictionless" else grasp.dim
     select = np.kron(np.eye(fv.n), np.eye(fv.k)[:k_force])  # force components of local coords
@@ -209,8 +211,9 @@ class ResistProgram:
             self.session = get_backend(name).open(self.program)
 
     def solve(self, wrench: ArrayLike) -> ResistResult:
-        """The least forces that balance ``wrench`` (graspopt's convention, see
-        :func:`graspopt.wrench_from`).
+        """The least forces that balance ``wrench``.
+
+        ``wrench`` is in graspopt's convention (see :func:`graspopt.wrench_from`).
         """
         start = time.perf_counter()
         p = self.grasp.wrench_dim

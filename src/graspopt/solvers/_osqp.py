@@ -261,8 +261,10 @@ class OSQPSession(Session):
         return None
 
     def _equality_solution(self, working: BoolArray, Ax: FloatArray) -> FloatArray | None:
-        """The stationary point of the objective on the rows ``working`` held at the bound each
-        is nearer to, in the least-squares sense (P may be singular, the rows dependent).
+        """The stationary point of the objective with the rows ``working`` held at a bound.
+
+        Each row is held at the bound it is nearer to; the point is found in the least-squares
+        sense (P may be singular, the rows dependent).
         """
         rows = self.dense_A[working]
         m = rows.shape[0]
