@@ -81,7 +81,7 @@ def test_an_inexact_solver_gives_an_ordered_uncertified_bracket(solver: str) -> 
 
 
 def test_contacts_far_out_with_the_same_weight_cannot_lower_q() -> None:
-    values = [quality(Grasp(V * s, -V), "l1") for s in (1e10, 1e12)]
+    values = [quality(Grasp(V * s, -V, lam=1.0), "l1") for s in (1e10, 1e12)]
     for r in values:
         assert_sound(r)
         assert r.status == "optimal" and r.force_closure is True

@@ -275,6 +275,7 @@ METHOD_SCALE = 1e100
 overflow: the methods normalise them, which is tested with the methods)."""
 
 
+@pytest.mark.filterwarnings("ignore::graspopt.errors.UnitsWarning")  # (hostile scales warn)
 @given(args=grasp_arguments(), norm=st.sampled_from(["l1", "linf"]))
 def test_grasps_from_hostile_arrays_build_or_refuse(args: dict[str, Any], norm: str) -> None:
     grasp = returns_or_raises_a_graspopt_error(lambda: Grasp(**args))

@@ -247,7 +247,7 @@ def test_every_top_level_error_is_a_graspopt_error() -> None:
     for name in graspopt.__all__:
         value = getattr(graspopt, name)
         if isinstance(value, type) and issubclass(value, Exception):
-            assert issubclass(value, GraspOptError), name
+            assert issubclass(value, GraspOptError) or issubclass(value, Warning), name
 
 
 def _deep(depth: int) -> object:

@@ -306,7 +306,7 @@ def test_torsion_can_beat_the_antipodal_criterion():
     mu, _ = soft_pair_mu_star(pts, nrm, np.array([[0.01, 0.01]]))
     assert antipodal_mu(pts, nrm)[0] == pytest.approx(np.tan(b))
     assert mu[0] < np.tan(b) * 0.99
-    g = Grasp(pts[0], nrm[0], mu=1.0, contact="soft", torsion=0.01, cone="exact")
+    g = Grasp(pts[0], nrm[0], mu=1.0, contact="soft", torsion=0.01, cone="exact", lam="auto")
     _, hi = bisection_mu_star(g, rtol=1e-8)
     assert mu[0] == pytest.approx(hi, rel=1e-5)
     assert soft_pair_mu_star(pts, nrm, np.zeros((1, 2)))[0][0] == np.inf  # hard fingers never close
@@ -318,7 +318,8 @@ def soft_pair_off_the_line() -> tuple[Grasp, float]:
     pts = np.array([[0, 0, 0], [0, 0, 0.05]])
     nrm = np.array([[np.sin(b), 0, np.cos(b)], [0, np.sin(b), -np.cos(b)]])
     mu, _ = soft_pair_mu_star(pts[None], nrm[None], np.array([[0.01, 0.01]]))
-    return Grasp(pts, nrm, mu=1.0, contact="soft", torsion=0.01, cone="exact"), float(mu[0])
+    grasp = Grasp(pts, nrm, mu=1.0, contact="soft", torsion=0.01, cone="exact", lam="auto")
+    return grasp, float(mu[0])
 
 
 def test_the_exact_cone_bisection_brackets_the_closed_form():

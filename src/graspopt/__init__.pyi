@@ -18,6 +18,7 @@ from .errors import ParallelError as ParallelError
 from .errors import ProblemTooLargeError as ProblemTooLargeError
 from .errors import SolverError as SolverError
 from .errors import SolverNotFoundError as SolverNotFoundError
+from .errors import UnitsWarning as UnitsWarning
 from .methods import QualityResult as QualityResult
 from .methods import force_closure as force_closure
 from .methods import quality as quality

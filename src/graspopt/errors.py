@@ -41,6 +41,16 @@ class ProblemTooLargeError(GraspOptError):
     """A method refuses a problem past its documented size limit (the message names the alternative)."""
 
 
+class UnitsWarning(UserWarning):
+    """A number whose meaning depends on the unit of length that the call left to a default.
+
+    Issued when a grasp's torque weight is left at its default of 1 while its contacts lie
+    farther than :data:`graspopt.core.UNIT_SCALE_RANGE` allows from the centre: Q then depends on
+    the unit the contacts are given in. ``lam="auto"`` or an explicit ``lam=`` says which weight
+    is meant (``warnings.simplefilter("ignore", UnitsWarning)`` silences it).
+    """
+
+
 __all__ = [
     "GraspOptError",
     "InvalidGeometryError",
@@ -50,4 +60,5 @@ __all__ = [
     "ProblemTooLargeError",
     "SolverError",
     "SolverNotFoundError",
+    "UnitsWarning",
 ]

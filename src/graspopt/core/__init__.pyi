@@ -12,6 +12,7 @@ from ._forcesets import LInf as LInf
 from ._forcesets import Polyhedral as Polyhedral
 from ._forcesets import Weighted as Weighted
 from ._forcesets import as_force_set as as_force_set
+from ._grasp import UNIT_SCALE_RANGE as UNIT_SCALE_RANGE
 from ._grasp import Grasp as Grasp
 from ._grasp import as_grasp as as_grasp
 from ._grasp import characteristic_length as characteristic_length

@@ -15,6 +15,7 @@ length of the object (see :func:`torque_weight`).
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from functools import cached_property
@@ -23,7 +24,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..errors import InvalidGraspError, ProblemTooLargeError
+from ..errors import InvalidGraspError, ProblemTooLargeError, UnitsWarning
 from ._arrays import (
     UNIT_RTOL,
     FloatArray,
@@ -89,6 +90,37 @@ def _point_rows(value: ArrayLike, name: str) -> FloatArray:
             f"{name} of contact {bad[0]} contains NaN or inf: {arr[bad[0]].tolist()}"
         )
     return arr
+
+
+class _DefaultWeight(float):
+    """The default torque weight, 1: a float that tells it was not given."""
+
+
+DEFAULT_LAM: float = _DefaultWeight(1.0)
+"""The default ``lam`` of a :class:`Grasp` (1; a grasp far from unit size then warns)."""
+
+UNIT_SCALE_RANGE = (0.1, 10.0)
+"""Contacts whose largest distance from the centre lies in this range are near unit size: the
+default torque weight of 1 is then a reasonable one, and no :class:`~graspopt.UnitsWarning` is
+issued."""
+
+
+def _warn_if_unit_dependent(points: FloatArray, center: FloatArray) -> None:
+    """Warn (:class:`~graspopt.UnitsWarning`) when the default ``lam=1`` meets contacts far from unit size.
+
+    A size that overflows gets nothing here: the grasp's own checks say so.
+    """
+    with np.errstate(over="ignore", invalid="ignore"):
+        rho = float(np.max(np.linalg.norm(points - center, axis=1)))
+    low, high = UNIT_SCALE_RANGE
+    if math.isfinite(rho) and rho > 0 and not low <= rho <= high:
+        warnings.warn(
+            f"lam defaults to 1, but the contacts lie up to {rho:.3g} from the centre: Q depends "
+            f"on the unit of length. Give lam='auto' (1/rho^2 = {1 / rho**2:.3g}, the same in "
+            "any unit) or lam=1 to keep this weight",
+            UnitsWarning,
+            stacklevel=3,
+        )
 
 
 def characteristic_length(points: ArrayLike, center: ArrayLike | None = None) -> float:
@@ -255,7 +287,7 @@ class Grasp:
     mu : float or array_like, shape (n,)
         Coulomb friction coefficient(s), >= 0.
     contact : {"frictionless", "hard", "soft"}
-        Contact model (see :mod:`graspopt.contacts`). ``"soft"`` is spatial only.
+        Contact model (see :mod:`graspopt.core`). ``"soft"`` is spatial only.
     cone : {"pyramid", "exact"}
         ``"pyramid"`` inscribes a pyramid with ``edges`` generators in each friction cone (a planar
         cone always uses its two exact edges); ``"exact"`` keeps the circular cone, for the conic
@@ -265,10 +297,13 @@ class Grasp:
         float such as ``8.0`` is accepted). All contacts together may have at most
         :data:`MAX_GENERATORS` generators, checked before any array is allocated
         (:class:`~graspopt.ProblemTooLargeError`).
-    lam : float or "auto"
+    lam : float or "auto", optional
         Torque weight :math:`\lambda` in :math:`\|w\|^2 = \|F\|^2 + \lambda\|\tau\|^2`, >= 0.
         ``"auto"`` takes :math:`1/\rho^2` with :math:`\rho` the largest contact distance from
-        ``center`` (see :func:`torque_weight`).
+        ``center`` (see :func:`torque_weight`): Q is then the same in any unit of length. The
+        default is 1, with a :class:`~graspopt.UnitsWarning` when the contacts lie outside
+        :data:`UNIT_SCALE_RANGE` from the centre (a grasp in metres a few centimetres across,
+        say, where torques would count for little).
     center : array_like, optional
         Reference point of torques (the paper: the centre of mass). Default the origin.
     torsion : float or array_like, optional
@@ -277,7 +312,7 @@ class Grasp:
     tangent : array_like, shape (n, 3), optional
         The first tangent :math:`t_1` of each spatial contact (projected onto the tangent plane
         and normalised), which fixes how the pyramid sits around the normal. Default: the
-        convention of :func:`graspopt.tangent_basis`. :meth:`transformed` rotates it with the
+        convention of :func:`graspopt.core.tangent_basis`. :meth:`transformed` rotates it with the
         grasp, so that a pyramid grasp's quality is invariant under rigid motion.
 
     Examples
@@ -307,7 +342,7 @@ class Grasp:
         contact: str = "hard",
         cone: str = "pyramid",
         edges: int = 8,
-        lam: float | str = 1.0,
+        lam: float | str = DEFAULT_LAM,
         center: ArrayLike | None = None,
         torsion: ArrayLike | None = None,
         tangent: ArrayLike | None = None,
@@ -350,6 +385,8 @@ class Grasp:
                 raise InvalidGraspError(
                     f"center must be a finite {dim}-vector for a {dim}-D grasp, got {c.tolist()}"
                 )
+        if lam is DEFAULT_LAM:
+            _warn_if_unit_dependent(pts, c)
         if isinstance(lam, str):
             if lam != "auto":
                 raise InvalidGraspError(f"lam={lam!r}: give a number >= 0 or 'auto'")
@@ -571,7 +608,7 @@ class Grasp:
 
     @cached_property
     def tangents(self) -> FloatArray:
-        """Tangent basis, shape (n, d - 1, d) (see :func:`graspopt.contacts.tangent_basis`)."""
+        """Tangent basis, shape (n, d - 1, d) (see :func:`graspopt.core.tangent_basis`)."""
         if self.tangent is None:
             return tangent_basis(self.normals)
         t2 = np.cross(self.normals, self.tangent)
