@@ -223,7 +223,22 @@ PAPER_FIGURES: dict[str, Callable[[], Any]] = {
     "composed": _composed,
     "plan-two-jaw": lambda: plot.plot_plan(graspopt.plan(HEXAGON, "two-jaw", method="hull")),
     "plan-three-jaw": lambda: plot.plot_plan(graspopt.plan(TRIANGLE, "three-jaw", method="hull")),
+    "grasp-spatial": lambda: plot.plot_grasp(examples.sphere_tetrahedron()).figure,
+    "mesh-grasps": lambda: _mesh_figure(),
 }
+
+
+def _mesh_figure() -> Any:
+    """The figure ``graspopt label ... --plot`` draws, of a real scan (the bunny, in metres)."""
+    pytest.importorskip("trimesh")
+    pytest.importorskip("fcl")
+    from graspopt import mesh
+
+    bunny = mesh.load_object(Path(__file__).parents[1] / "examples" / "meshes" / "bunny.ply")
+    gripper = mesh.ParallelJawGripper()
+    found = mesh.sample_grasps(bunny, gripper, 12, seed=1)
+    table = mesh.label_grasps(bunny, found.poses, gripper)
+    return plot.plot_mesh_grasps(bunny, table, gripper, top=5).figure
 
 
 @pytest.fixture(scope="module", params=sorted(PAPER_FIGURES))
@@ -233,6 +248,10 @@ def paper_figure(request: pytest.FixtureRequest) -> Any:
 
 
 def axes_of(ax: Any) -> list[Any]:
+    """The axes' axes that carry a scale (a colour bar's long one only)."""
+    bar = getattr(ax, "_colorbar", None)
+    if bar is not None:
+        return [ax.xaxis if bar.orientation == "horizontal" else ax.yaxis]
     return [ax.xaxis, ax.yaxis] + ([ax.zaxis] if ax.name == "3d" else [])
 
 
@@ -247,9 +266,14 @@ def drawn_tick_labels(axis: Any) -> list[Any]:
     ]
 
 
+PRINT_DPI = 300
+"""Figures are checked as saved for print (text extents are not quite proportional to the dpi)."""
+
+
 def drawn(fig: Any) -> Any:
     if not isinstance(fig.canvas, FigureCanvasAgg):  # closed by pyplot: draw it with Agg
         FigureCanvasAgg(fig)
+    fig.set_dpi(PRINT_DPI)
     fig.canvas.draw()
     return fig.canvas.get_renderer()
 
@@ -265,6 +289,25 @@ def test_tick_labels_do_not_overlap(paper_figure: Any) -> None:
         boxes = [(t.get_text(), t.get_window_extent(renderer)) for t in texts]
         for (a, box_a), (b, box_b) in itertools.combinations(boxes, 2):
             assert not box_a.overlaps(box_b), f"{ax.get_title()!r}: {a!r} overlaps {b!r}"
+
+
+CORNER_GAP_PT = 4.0
+"""Points kept between the labels of two axes (at a 3-D corner two axes' end labels would
+otherwise read as one)."""
+
+
+def test_labels_of_different_axes_keep_apart(paper_figure: Any) -> None:
+    renderer = drawn(paper_figure)
+    pad = CORNER_GAP_PT * paper_figure.dpi / 72 / 2
+    for ax in paper_figure.axes:
+        groups = [[axis.label, *drawn_tick_labels(axis)] for axis in axes_of(ax)]
+        boxes = [
+            [t.get_window_extent(renderer).padded(pad) for t in g if t.get_text()] for g in groups
+        ]
+        for (k, a), (j, b) in itertools.combinations(enumerate(boxes), 2):
+            for box_a in a:
+                for box_b in b:
+                    assert not box_a.overlaps(box_b), f"{ax.get_title()!r}: axes {k} and {j} touch"
 
 
 def test_every_axis_is_labelled(paper_figure: Any) -> None:

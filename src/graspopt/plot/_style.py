@@ -38,6 +38,9 @@ TICK_STEPS = [1, 2, 2.5, 4, 5, 10]
 """Tick spacings allowed (times a power of ten)."""
 TICK_GAP = 2.0
 """Points: the smallest gap between two tick labels of one axis."""
+CORNER_GAP = 9.0
+"""Points: the smallest gap between a tick label and a label of another axis (at a 3-D corner
+two axes' end labels otherwise read as one)."""
 
 
 def pyplot() -> Any:
@@ -121,11 +124,13 @@ def _clashes(axis: Any, pad: float) -> tuple[bool, list[int], bool]:
     """
     axes = _axes_of(axis.axes)
     mine = [_box(t, pad) for t in drawn_tick_labels(axis)]
+    corner = pad * CORNER_GAP / TICK_GAP
+    wide = [_box(t, corner) for t in drawn_tick_labels(axis)]
     before = axes[: axes.index(axis)]
-    blockers = [_box(t, pad) for a in before for t in drawn_tick_labels(a)]
-    blockers += [_box(a.label, pad) for a in axes if a is not axis and a.label.get_text()]
+    blockers = [_box(t, corner) for a in before for t in drawn_tick_labels(a)]
+    blockers += [_box(a.label, corner) for a in axes if a is not axis and a.label.get_text()]
     own = any(a.overlaps(b) for k, a in enumerate(mine) for b in mine[k + 1 :])
-    blocked = [k for k, box in enumerate(mine) if any(box.overlaps(b) for b in blockers)]
+    blocked = [k for k, box in enumerate(wide) if any(box.overlaps(b) for b in blockers)]
     label = bool(axis.label.get_text()) and any(_box(axis.label, pad).overlaps(b) for b in mine)
     return own, blocked, label
 

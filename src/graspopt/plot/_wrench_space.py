@@ -108,11 +108,15 @@ def _axes3d(ax: Any = None) -> Any:
     return ax
 
 
-def _fit_alone(ax: Any) -> None:
-    """Fit a panel that has its figure to itself (see :func:`~graspopt.plot._style.fit_panels`)."""
+def _fit_alone(ax: Any, bottom: float = 0.0) -> None:
+    """Fit a panel that has its figure to itself, above ``bottom``.
+
+    ``bottom`` is a figure fraction (a legend below the panel); see
+    :func:`~graspopt.plot._style.fit_panels`.
+    """
     from matplotlib.transforms import Bbox
 
-    fit_panels(ax.figure, [(ax, Bbox.unit())])
+    fit_panels(ax.figure, [(ax, Bbox.from_extents(0.0, bottom, 1.0, 1.0))])
 
 
 def _color(k: int) -> str:
@@ -346,12 +350,35 @@ def plot_grasp(
     ax.set_ylabel("$y$")
     if spatial:
         ax.set_zlabel("$z$")
+        drawn = [pts, centre[None, :], pts + grasp.normals * length, *(pts[:, None] + forces)]
+        _equal_scales(ax, np.vstack([np.reshape(d, (-1, 3)) for d in drawn]))
     else:
         ax.set_aspect("equal")
     paper_axes(ax, title=title)
     if alone:
-        _fit_alone(ax)
+        legend = ax.figure.legend(
+            handles=_legend_handles(grasp)[: grasp.n_contacts],
+            loc="lower center",
+            ncols=min(grasp.n_contacts, 4),
+            fontsize=LEGEND_SIZE,
+            frameon=False,
+            handlelength=1.5,
+        )
+        ax.figure.draw_without_rendering()
+        _fit_alone(
+            ax, bottom=legend.get_window_extent().transformed(ax.figure.transFigure.inverted()).y1
+        )
     return ax
+
+
+def _equal_scales(ax: Any, points: FloatArray) -> None:
+    """One scale on the three axes of a 3-D axes: a cube around ``points``, drawn as a cube."""
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    mid, half = 0.5 * (lo + hi), 0.55 * float(np.max(hi - lo))
+    ax.set_xlim(mid[0] - half, mid[0] + half)
+    ax.set_ylim(mid[1] - half, mid[1] + half)
+    ax.set_zlim(mid[2] - half, mid[2] + half)
+    ax.set_box_aspect((1, 1, 1))
 
 
 def _contact_frames(grasp: Grasp) -> FloatArray:
