@@ -94,7 +94,7 @@ def test_every_input_form_gives_the_same_object(tmp_path: Path) -> None:
 
 
 SHAPE_FILES = {  # name: hull vertices
-    "paper-triangle.json": 3,
+    "paper-triangle-polygon.json": 3,
     "hexagon.wkt": 6,
     "l-shape.geojson": 5,
     "ellipse-100.geojson": 100,
@@ -557,7 +557,7 @@ def test_cli_plan_prints_a_table_and_json(
 ) -> None:
     from graspopt.cli import main
 
-    shape = EXAMPLES / "paper-triangle.json"
+    shape = EXAMPLES / "paper-triangle-polygon.json"
     assert (
         main(["plan", str(shape), "--gripper", "three-jaw", "--norm", "linf", "--method", METHOD])
         == 0

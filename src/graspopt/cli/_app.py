@@ -33,10 +33,47 @@ def one_line(message: str) -> str:
     return "".join(c if c.isprintable() or c == " " else repr(c)[1:-1] for c in message)
 
 
+class HelpFormatter(argparse.HelpFormatter):
+    """Help that shows every option's default and keeps the paragraphs of the descriptions.
+
+    A default is shown unless the option's text speaks of it already; the descriptions and the
+    epilogues (the exit statuses) keep their paragraph breaks.
+    """
+
+    def _get_help_string(self, action: argparse.Action) -> str:
+        text = action.help or ""
+        default = action.default
+        if (
+            "default" in text
+            or default is None
+            or default is False
+            or default == argparse.SUPPRESS
+            or (action.option_strings == [] and action.nargs in ("?", "*"))
+        ):
+            return text
+        return f"{text} (default: %(default)s)"
+
+    def _fill_text(self, text: str, width: int, indent: str) -> str:
+        return "\n".join(
+            super(HelpFormatter, self)._fill_text(paragraph, width, indent)
+            for paragraph in text.split("\n\n")
+        ).replace("\n" + indent + "\n", "\n\n")
+
+
+EPILOG = """exit status: 0 success; 1 the command ran and found what it reports as a problem;
+2 bad usage or input; 3 an internal error (please report it with the --debug traceback); 141
+the reader of standard output went away."""
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``graspopt``."""
     parser: argparse.ArgumentParser = OneLineErrors(
-        prog="graspopt", description="Grasp quality by linear and conic programming."
+        prog="graspopt",
+        description="Grasp quality by linear and conic programming (Ferrari & Canny's Q1 and "
+        "Q-infinity), certified; a planner for polygons; grasps on meshes; checks of other "
+        "tools' numbers. 'graspopt COMMAND -h' describes each command.",
+        epilog=EPILOG,
+        formatter_class=HelpFormatter,
     )
     parser.add_argument("--version", action="version", version=f"graspopt {__version__}")
     parser.add_argument(
@@ -48,6 +85,8 @@ def build_parser() -> argparse.ArgumentParser:
     add_plan_command(sub)
     add_research_commands(sub)
     add_mesh_commands(sub)
+    for command in sub.choices.values():
+        command.formatter_class = HelpFormatter
     return parser
 
 

@@ -115,6 +115,12 @@ def _study_table(text: str) -> str:
     return text
 
 
+def _mesh_table(text: str) -> str:
+    if check_output_path(text) not in ("csv", "parquet"):
+        raise argparse.ArgumentTypeError(f"{text}: a mesh grasp table is .parquet or .csv")
+    return text
+
+
 def _figure(text: str) -> str:
     check_figure_path(text)
     return text
@@ -122,6 +128,9 @@ def _figure(text: str) -> str:
 
 output_table = _checked(_table)
 """An output table (.csv, .json, .parquet) in an existing folder."""
+
+mesh_table = _checked(_mesh_table)
+"""An output mesh grasp table (.parquet, .csv) in an existing folder."""
 
 study_table = _checked(_study_table)
 """An output study table (.csv, .parquet) in an existing folder."""
@@ -140,6 +149,7 @@ def optional_figure_path(text: str) -> str:
 
 __all__ = [
     "figure_path",
+    "mesh_table",
     "nonnegative_integer",
     "nonnegative_number",
     "optional_figure_path",

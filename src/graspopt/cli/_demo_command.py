@@ -82,7 +82,14 @@ def _plan_demo(figure: str) -> None:
 
 def add_demo_command(subparsers: Any) -> argparse.ArgumentParser:
     """Register ``graspopt demo``."""
-    demo = subparsers.add_parser("demo", help="evaluate the built-in example grasps and plan one")
+    demo = subparsers.add_parser(
+        "demo",
+        help="evaluate the built-in example grasps and plan one",
+        description="The main job on built-in examples: each example grasp's Q1 and Q-infinity "
+        "by the exact method and the hull reference, then the plans of a non-convex pentagon "
+        "with a two-jaw and a three-jaw gripper, and a figure of the best two-jaw grasp.",
+        epilog="exit status: 0 on success, 2 for bad usage.",
+    )
     demo.add_argument(
         "examples",
         nargs="*",

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import time
 from dataclasses import fields
+from typing import Any
 
 from ..mesh._dataset import read_table, write_table
 from ..mesh._gripper import ParallelJawGripper
@@ -13,22 +14,60 @@ from ..mesh._objects import load_object
 from ..mesh._raycast import ENGINES, RayCaster
 from ..mesh._robust import DEXNET, Perturbation, robust_quality
 from ..mesh._sampler import REJECT_REASONS, sample_grasps
+from ._arguments import (
+    figure_path,
+    mesh_table,
+    nonnegative_number,
+    positive_integer,
+    positive_number,
+    seed_value,
+)
 from ._output import print_table
 
 GRIPPER_OPTIONS = {f.name: f.default for f in fields(ParallelJawGripper)}
+GRIPPER_HELP = {
+    "max_opening": "the widest opening",
+    "min_opening": "the narrowest opening",
+    "finger_length": "the fingers' length along the approach",
+    "finger_width": "the fingers' width",
+    "finger_thickness": "the fingers' thickness along the closing axis",
+    "palm_depth": "the palm's depth behind the fingers",
+    "mu": "the friction coefficient of the fingers (of the labels, and of the sampler's cones)",
+    "torsion": "the soft fingers' torsional friction coefficient (a length)",
+}
+"""What each gripper option is (each is a field of :class:`~graspopt.mesh.ParallelJawGripper`)."""
+
+LARGE_OBJECT = 5.0
+"""Metres: an object that keeps no grasp and is larger than this is probably not in metres."""
+
+LABEL_COLUMNS = ("q1", "qinf", "mu_star", "robust_mean", "robust_q10", "robust_p_fc")
+"""The columns ``label --plot --by`` ranks by (the robust ones with ``--robust``)."""
 
 
 def _add_object_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("mesh", help="an OBJ, STL, PLY or GLB file")
-    p.add_argument("--scale", type=float, default=1.0, help="to metres (0.001 for millimetres)")
-    p.add_argument("--engine", choices=ENGINES, default="auto", help="ray casting engine")
+    p.add_argument(
+        "--scale",
+        type=positive_number,
+        default=1.0,
+        help="multiplies the mesh's coordinates into metres (0.001 for a mesh in millimetres)",
+    )
+    p.add_argument("--engine", choices=ENGINES, default="auto", help="the ray-casting engine")
 
 
 def _add_gripper_options(p: argparse.ArgumentParser, defaults: bool) -> None:
     g = p.add_argument_group("gripper (metres)")
     for name, default in GRIPPER_OPTIONS.items():
-        shown = f" (default {default})" if defaults else " (default: the grasp file's)"
-        g.add_argument(f"--{name.replace('_', '-')}", type=float, default=None, help=name + shown)
+        shown = f"default {default}" if defaults else "default: the grasp table's gripper"
+        g.add_argument(
+            f"--{name.replace('_', '-')}",
+            type=nonnegative_number
+            if name in ("min_opening", "mu", "torsion")
+            else positive_number,
+            default=None,
+            metavar="M" if name not in ("mu",) else "MU",
+            help=f"{GRIPPER_HELP[name]} ({shown})",
+        )
 
 
 def _gripper_of_args(
@@ -52,38 +91,56 @@ def _run_sample(args: argparse.Namespace) -> int:
     table["width"] = found.width
     write_table(table, args.out, gripper=gripper, extra={"seed": args.seed, "scale": args.scale})
     print(
-        f"{obj!r}: kept {len(table)} of {args.n} asked from {found.candidates} candidates "
+        f"{obj!r}: kept {len(table)} of {args.n} asked, from {found.candidates} candidate poses, "
         f"in {found.seconds:.2f} s ({caster.engine} rays) -> {args.out}"
     )
     rows = [(k, str(v), REJECT_REASONS.get(k, "")) for k, v in found.rejects.most_common()]
     if rows:
-        print_table(("rejected", "count", "why"), rows)
+        print_table(("rejected", "poses", "why"), rows)
+    if not len(table) and 2 * obj.length_scale > LARGE_OBJECT:
+        print(
+            f"note: the object is {2 * obj.length_scale:.3g} m across, against a gripper opening "
+            f"of {gripper.max_opening:g} m: if the mesh is in millimetres, give --scale 0.001"
+        )
     return 0 if len(table) == args.n else 1
+
+
+def _robust_columns(args: argparse.Namespace, obj: Any, poses: Any, gripper: Any) -> Any:
+    """The robust columns of the labels, at the labels' friction and cone model."""
+    perturbation = Perturbation(**{**DEXNET.__dict__, "samples": args.samples})
+    return robust_quality(
+        obj,
+        poses,
+        gripper,
+        perturbation=perturbation,
+        seed=args.seed,
+        mu=gripper.mu,
+        cone=args.cone,
+        caster=args.caster,
+    )
 
 
 def _run_label(args: argparse.Namespace) -> int:
     start = time.perf_counter()
+    if args.plot and args.by.startswith("robust") and not args.robust:
+        raise_usage(f"--by {args.by}: the robust labels need --robust")
     grasps, info = read_table(args.grasps)
     scale = args.scale if args.scale != 1.0 else float(info.get("scale", 1.0))
     obj = load_object(args.mesh, scale=scale)
     gripper = _gripper_of_args(args, info.get("gripper"))
-    caster = RayCaster(obj.vertices, obj.faces, args.engine)
+    args.caster = RayCaster(obj.vertices, obj.faces, args.engine)
     poses = poses_from_frame(grasps)
-    table = label_grasps(obj, poses, gripper, mu=args.mu_label, cone=args.cone, caster=caster)
+    table = label_grasps(obj, poses, gripper, cone=args.cone, caster=args.caster)
     if args.robust:
         import pandas as pd
 
-        perturbation = Perturbation(**{**DEXNET.__dict__, "samples": args.samples})
-        robust = robust_quality(
-            obj, poses, gripper, perturbation=perturbation, seed=args.seed, caster=caster
-        )
-        table = pd.concat([table, robust], axis=1)
+        table = pd.concat([table, _robust_columns(args, obj, poses, gripper)], axis=1)
     write_table(table, args.out, gripper=gripper, extra={"scale": scale})
     seconds = time.perf_counter() - start
     ok = table.status == "ok"
     print(
         f"{obj!r}: labelled {len(table)} grasps in {seconds:.2f} s "
-        f"({len(table) / seconds:.0f} grasps/s) -> {args.out}"
+        f"({len(table) / seconds:.0f} grasps/s) at mu = {gripper.mu:g} -> {args.out}"
     )
     print_table(
         ("contacts found", "force closure", "median Q1", "median Q-inf", "median mu*"),
@@ -100,32 +157,82 @@ def _run_label(args: argparse.Namespace) -> int:
     if args.plot:
         from ..plot._meshes import plot_mesh_grasps
 
-        plot_mesh_grasps(obj, table, gripper, top=args.top, path=args.plot)
-        print(f"figure -> {args.plot}")
+        plot_mesh_grasps(obj, table, gripper, by=args.by, top=args.top, path=args.plot)
+        print(f"figure of the best {args.top} by {args.by} -> {args.plot}")
     return 0 if bool(ok.all()) else 1
+
+
+def raise_usage(message: str) -> None:
+    """A usage error found after parsing (exit status 2)."""
+    from ..errors import InvalidGraspError
+
+    raise InvalidGraspError(message)
+
+
+SAMPLE_EPILOG = """exit status: 0 when n grasps were kept, 1 when fewer were (the table holds those,
+and the rejects say why), 2 for bad usage or an unreadable mesh."""
+
+LABEL_EPILOG = """exit status: 0 when every grasp's contacts were found, 1 when some were not (their
+rows say why), 2 for bad usage or an unreadable mesh or table."""
 
 
 def add_mesh_commands(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Register ``sample`` and ``label``."""
-    p = sub.add_parser("sample", help="sample antipodal parallel-jaw grasps on a mesh")
+    p = sub.add_parser(
+        "sample",
+        help="sample antipodal parallel-jaw grasps on a mesh",
+        description="Sample collision-free antipodal grasps of a parallel-jaw gripper on a mesh "
+        "(points by area, closing axes in the friction cone, approach angles about each axis, "
+        "de-duplicated) and write them as a grasp table; print the rejects by reason.",
+        epilog=SAMPLE_EPILOG,
+    )
     _add_object_options(p)
-    p.add_argument("--n", type=int, default=100, help="grasps to keep (default 100)")
-    p.add_argument("--out", required=True, help="grasp table (.parquet or .csv)")
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--approach-angles", type=int, default=8, help="per closing axis (default 8)")
+    p.add_argument("--n", type=positive_integer, default=100, help="grasps to keep")
+    p.add_argument(
+        "--out", type=mesh_table, required=True, help="the grasp table (.parquet or .csv)"
+    )
+    p.add_argument("--seed", type=seed_value, default=0, help="the sampler's seed")
+    p.add_argument(
+        "--approach-angles", type=positive_integer, default=8, help="poses per closing axis"
+    )
     _add_gripper_options(p, defaults=True)
     p.set_defaults(run=_run_sample)
 
-    q = sub.add_parser("label", help="label grasps on a mesh: Q1, Q-inf, force closure, mu*")
+    q = sub.add_parser(
+        "label",
+        help="label grasps on a mesh: Q1, Q-inf, force closure, mu*",
+        description="Close the jaws of each grasp of a table on the mesh and label it: Q1 and "
+        "Q-inf with their certified brackets, force closure, and mu* (the least friction at which "
+        "it is force closure); with --robust also the robust quality under Dex-Net's "
+        "perturbations. Every label is at the gripper's friction (--mu, default the table's).",
+        epilog=LABEL_EPILOG,
+    )
     _add_object_options(q)
     q.add_argument("grasps", help="a grasp table written by graspopt sample")
-    q.add_argument("--out", required=True, help="label table (.parquet or .csv)")
-    q.add_argument("--mu-label", type=float, default=None, help="friction (default the gripper's)")
-    q.add_argument("--cone", choices=("exact", "pyramid"), default="exact")
-    q.add_argument("--robust", action="store_true", help="add the robust quality (Dex-Net preset)")
-    q.add_argument("--samples", type=int, default=DEXNET.samples, help="robust samples per grasp")
-    q.add_argument("--seed", type=int, default=0, help="seed of the robust samples")
-    q.add_argument("--plot", default=None, help="save a figure of the best grasps (PNG)")
-    q.add_argument("--top", type=int, default=10, help="grasps in the figure")
+    q.add_argument(
+        "--out", type=mesh_table, required=True, help="the label table (.parquet or .csv)"
+    )
+    q.add_argument(
+        "--cone", choices=("exact", "pyramid"), default="exact", help="the friction-cone model"
+    )
+    q.add_argument(
+        "--robust",
+        action="store_true",
+        help="add the robust quality (Dex-Net's perturbations of poses and friction)",
+    )
+    q.add_argument(
+        "--samples", type=positive_integer, default=DEXNET.samples, help="robust samples a grasp"
+    )
+    q.add_argument("--seed", type=seed_value, default=0, help="the seed of the robust samples")
+    q.add_argument(
+        "--plot", type=figure_path, default=None, metavar="PATH", help="a figure of the best grasps"
+    )
+    q.add_argument(
+        "--by",
+        choices=LABEL_COLUMNS,
+        default="q1",
+        help="the label the figure ranks and colours the grasps by (mu_star: lowest first)",
+    )
+    q.add_argument("--top", type=positive_integer, default=10, help="grasps in the figure")
     _add_gripper_options(q, defaults=False)
     q.set_defaults(run=_run_label)

@@ -77,15 +77,25 @@ def add_plan_command(subparsers: Any) -> argparse.ArgumentParser:
         "plan",
         help="plan grasps of a polygon with a two-jaw or three-jaw gripper (paper §5)",
         description="Rank the grasps of a polygon (a JSON, WKT or GeoJSON file) by "
-        "Ferrari & Canny's Q. "
-        "Exit status 1 when no candidate is feasible.",
+        "Ferrari & Canny's Q: the critical orientations of a rotating-calipers sweep and the "
+        "vertex configurations between them (the paper's §5), or the best orientation in each "
+        "interval (--search continuous).",
+        epilog="exit status: 0 when a grasp is feasible, 1 when none is, 2 for bad usage or a "
+        "polygon that cannot be read.",
     )
     cmd.add_argument(
         "shape", metavar="SHAPE", help="polygon file (.json coordinates or GeoJSON, .wkt, .geojson)"
     )
-    cmd.add_argument("--gripper", choices=("two-jaw", "three-jaw"), default="two-jaw")
-    cmd.add_argument("--norm", choices=("l1", "linf"), default="l1")
-    cmd.add_argument("--search", choices=SEARCHES, default="candidates")
+    cmd.add_argument(
+        "--gripper", choices=("two-jaw", "three-jaw"), default="two-jaw", help="the gripper"
+    )
+    cmd.add_argument("--norm", choices=("l1", "linf"), default="l1", help="the force bound")
+    cmd.add_argument(
+        "--search",
+        choices=SEARCHES,
+        default="candidates",
+        help="the paper's candidates, or the best orientation of each interval",
+    )
     cmd.add_argument(
         "--method", default=None, help="quality method (default: the library's default)"
     )
@@ -96,16 +106,28 @@ def add_plan_command(subparsers: Any) -> argparse.ArgumentParser:
         "--lam", type=nonnegative_number, default=None, help="torque weight (default 1/rho^2)"
     )
     cmd.add_argument(
-        "--max-opening", type=positive_number, default=None, help="two-jaw: widest opening"
+        "--max-opening",
+        type=positive_number,
+        default=None,
+        help="two-jaw: the widest opening (default: none)",
     )
     cmd.add_argument(
-        "--jaw-width", type=positive_number, default=None, help="two-jaw: extent of each jaw"
+        "--jaw-width",
+        type=positive_number,
+        default=None,
+        help="two-jaw: each jaw's extent (default: unbounded)",
     )
     cmd.add_argument(
-        "--finger-length", type=positive_number, default=None, help="three-jaw: jaw length"
+        "--finger-length",
+        type=positive_number,
+        default=None,
+        help="three-jaw: each jaw's length (default: unbounded)",
     )
     cmd.add_argument(
-        "--top", type=positive_integer, default=None, help="show only the best N candidates"
+        "--top",
+        type=positive_integer,
+        default=None,
+        help="show only the best N candidates (default: all)",
     )
     cmd.add_argument(
         "--plot",

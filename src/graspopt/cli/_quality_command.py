@@ -19,6 +19,7 @@ from ..methods import METHODS, QualityBatch, quality_many
 from ..methods._pipeline import failed_result
 from ..research.validation._scoring import needs_conventions, score_records
 from ..research.validation._tables import read_table
+from ._arguments import nonnegative_number, worker_count
 from ._output import print_table, progress_wanted
 
 INLINE_FIELDS = GRASP_FIELDS
@@ -49,7 +50,8 @@ def _output_rows(
         if k in by_record:
             name, result = by_record[k]
         else:
-            name, result = str(k), failed_result(norm, method, table.errors[k])
+            name = table.error_ids.get(k, str(k))
+            result = failed_result(norm, method, table.errors[k])
         rows.append({"id": name, **result.summary(), "message": result.details.get("error", "")})
     return rows
 
@@ -120,7 +122,7 @@ def _print_rows(rows: list[dict[str, Any]]) -> None:
             f"{r['value']:.6g}",
             f"{r['lower']:.6g}",
             f"{r['upper']:.6g}",
-            "yes" if r["force_closure"] else "no",
+            "" if r["status"] == "error" else "yes" if r["force_closure"] else "no",
             r["status"] + (f": {r['message']}" if r["message"] else ""),
             f"{r['seconds'] * 1e3:.2f}",
         )
@@ -144,17 +146,29 @@ def add_quality_command(subparsers: Any) -> argparse.ArgumentParser:
         description="Score grasps with graspopt's quality measures. A FILE holds one grasp per "
         "record in graspopt.io's schema (points, normals, mu, contact, cone, edges, lam, center, "
         "torsion, tangent, id); rows that name a source or state a tool's conventions (the "
-        "validation-table schema) are scored in that tool's wrench set. Exit status: 0 all "
-        "evaluated, 1 some rows failed (reported as errors), 2 bad usage or unreadable file.",
+        "validation-table schema) are scored in that tool's wrench set.",
+        epilog="exit status: 0 when every grasp was evaluated, 1 when some rows could not be "
+        "(reported as errors, the others still), 2 for bad usage or an unreadable file.",
     )
     p.add_argument("file", nargs="?", default=None, metavar="FILE", help=".json, .csv or .parquet")
     p.add_argument("--norm", default="l1", help="l1, linf, or both as l1,linf (default l1)")
-    p.add_argument("--method", default="exact", choices=sorted(METHODS), help="default exact")
+    p.add_argument("--method", default="exact", choices=sorted(METHODS), help="the method")
     p.add_argument("--solver", default=None, help="a backend for the method's programs")
-    p.add_argument("--tol", type=float, default=None, help="the exact method's relative gap")
+    p.add_argument(
+        "--tol",
+        type=nonnegative_number,
+        default=None,
+        help="the exact method's relative gap (default: 1e-10 for pyramids, 1e-6 for cones)",
+    )
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
     p.add_argument("--out", default=None, metavar="FILE", help="write .csv, .json or .parquet")
-    p.add_argument("--processes", type=int, default=None, metavar="N", help="worker processes")
+    p.add_argument(
+        "--processes",
+        type=worker_count,
+        default=None,
+        metavar="N",
+        help="local worker processes (-1: all CPUs; default: in-process)",
+    )
     p.add_argument(
         "--progress",
         action=argparse.BooleanOptionalAction,
@@ -163,7 +177,9 @@ def add_quality_command(subparsers: Any) -> argparse.ArgumentParser:
     )
     inline = p.add_argument_group("a grasp given inline (JSON values)")
     for name in INLINE_FIELDS:
-        inline.add_argument(f"--{name}", type=_json_value, default=None, metavar="JSON")
+        inline.add_argument(
+            f"--{name}", type=_json_value, default=None, metavar="JSON", help=f"the grasp's {name}"
+        )
     inline.add_argument("--id", default="grasp", help="the inline grasp's name")
     p.set_defaults(run=run_quality)
     return p

@@ -114,6 +114,8 @@ def add_compare_command(subparsers: Any) -> argparse.ArgumentParser:
         description="Run suite × norms × methods × solvers × tolerances and print a "
         "qpbenchmark-style summary (success rate, shifted geometric mean of time normalised to "
         "the best, error percentiles against the exact reference).",
+        epilog="exit status: 0 when every run succeeded, 1 when some failed (reported, the "
+        "others still), 2 for bad usage or an unreadable suite file.",
     )
     p.add_argument(
         "--suite",
@@ -162,8 +164,14 @@ def add_compare_command(subparsers: Any) -> argparse.ArgumentParser:
         help="write the summary (.csv or .parquet)",
     )
     bar = p.add_mutually_exclusive_group()
-    bar.add_argument("--progress", dest="progress", action="store_true", default=None)
-    bar.add_argument("--no-progress", dest="progress", action="store_false")
+    bar.add_argument(
+        "--progress",
+        dest="progress",
+        action="store_true",
+        default=None,
+        help="a progress bar on stderr (default: when stderr is a terminal and the run is long)",
+    )
+    bar.add_argument("--no-progress", dest="progress", action="store_false", help="no bar")
     _add_scale_out(p)
     p.set_defaults(run=_run_compare)
     return p

@@ -64,8 +64,10 @@ def add_validate_command(subparsers: Any) -> argparse.ArgumentParser:
         description="Read grasps with the Q another tool reported (JSON, CSV or Parquet; the "
         "schema and the tools' field names: graspopt.research.validation._fields) and report, per "
         "row, graspopt's exact Q of the tool's own wrench set, an independent hull where it is "
-        "small, and match / explained (with a stable cause id) / unexplained / unreadable. "
-        "Exit status: 0 all match or are explained, 1 some are not, 2 bad usage or input.",
+        "small, and match / explained (with a stable cause id) / unexplained / unreadable.",
+        epilog="exit status: 0 when every row matches or is explained, 1 when a row stays "
+        "unexplained, cannot be read or fails (the others are still reported), 2 for bad usage "
+        "or a table that cannot be read.",
     )
     p.add_argument("table", metavar="TABLE", help="a .json, .csv or .parquet validation table")
     p.add_argument(

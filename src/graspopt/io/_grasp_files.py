@@ -21,7 +21,7 @@ Examples
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -39,8 +39,9 @@ class GraspTable:
     """The grasps of a file, and what could not be read.
 
     ``grasps[k]`` is the grasp of record ``rows[k]`` with id ``ids[k]``; ``errors`` maps the index
-    of a record that could not be read to the reason, and ``ignored`` lists fields not in the
-    schema (kept in ``extra``, per readable record).
+    of a record that could not be read to the reason (and ``error_ids`` to its id: its ``id``
+    field, else its index), and ``ignored`` lists fields not in the schema (kept in ``extra``,
+    per readable record).
     """
 
     ids: list[str]
@@ -49,6 +50,7 @@ class GraspTable:
     extra: list[dict[str, Any]] = field(default_factory=list)
     errors: dict[int, str] = field(default_factory=dict)
     ignored: tuple[str, ...] = ()
+    error_ids: dict[int, str] = field(default_factory=dict)
 
 
 def grasp_from_record(record: Mapping[str, Any], where: str = "record") -> Grasp:
@@ -92,6 +94,7 @@ def read_grasps(path: str | Path) -> GraspTable:
             grasp = grasp_from_record(record, f"{path} record {k} (id {name!r})")
         except GraspOptError as exc:
             table.errors[k] = str(exc)
+            table.error_ids[k] = name
             continue
         extra = {key: v for key, v in record.items() if key not in ROW_FIELDS}
         ignored.update(extra)
@@ -99,9 +102,7 @@ def read_grasps(path: str | Path) -> GraspTable:
         table.grasps.append(grasp)
         table.rows.append(k)
         table.extra.append(extra)
-    return GraspTable(
-        table.ids, table.grasps, table.rows, table.extra, table.errors, tuple(sorted(ignored))
-    )
+    return replace(table, ignored=tuple(sorted(ignored)))
 
 
 def write_grasps(

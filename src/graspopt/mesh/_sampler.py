@@ -39,6 +39,7 @@ NOT_ANTIPODAL = "not_antipodal"
 TOO_WIDE = "too_wide"
 COLLISION = "collision"
 DUPLICATE = "duplicate"
+NOT_NEEDED = "not_needed"
 REJECT_REASONS = {
     **{k: v for k, v in REASONS.items() if k != OK},
     TOO_WIDE: "the line through the sampled point does not leave the object within the maximum "
@@ -46,12 +47,18 @@ REJECT_REASONS = {
     NOT_ANTIPODAL: "a contact normal lies outside its friction cone about the closing axis",
     COLLISION: "the open gripper collides with the object",
     DUPLICATE: "closer than min_distance to a grasp kept already",
+    NOT_NEEDED: "sampled in the last round, after n grasps were kept",
 }
+"""Why candidate poses were not kept. Every count is of poses (a closing axis tried stands for
+its ``approach_angles`` poses), so the kept grasps and the rejects add up to the candidates."""
 
 
 @dataclass
 class SampleResult:
-    """The kept grasp poses, their contacts, and the count of rejects by reason."""
+    """The kept grasp poses, their contacts, and the count of rejects by reason.
+
+    ``candidates`` counts poses: ``len(poses) + sum(rejects.values()) == candidates``.
+    """
 
     poses: GraspPoses
     width: np.ndarray
@@ -136,27 +143,27 @@ def sample_grasps(
         p = tri[:, 0] + u[:, None] * (tri[:, 1] - tri[:, 0]) + v[:, None] * (tri[:, 2] - tri[:, 0])
         inward = -obj.face_normals[face]
         axes = _cone_directions(rng, inward, mu, rng.random(size) < flush_fraction)
-        total += size
+        k = max(approach_angles, 1)
+        total += size * k
         # 3. the chord through the object, from just inside p
         eps = 1e-9 * obj.length_scale
         exit_face, exit_t = caster.first_hits(p + eps * axes, axes, gripper.max_opening - eps)
         narrow = exit_face >= 0
-        rejects[TOO_WIDE] += int(np.sum(~narrow))
+        rejects[TOO_WIDE] += k * int(np.sum(~narrow))
         p, axes, exit_t = p[narrow], axes[narrow], exit_t[narrow]
         centers = p + (0.5 * (exit_t + eps))[:, None] * axes
         # 4. close the jaws, antipodal test
         jaws = close_jaws(obj, caster, centers, axes, gripper.max_opening, gripper.min_opening)
         for reason, count in Counter(jaws.reason[~jaws.ok]).items():
-            rejects[str(reason)] += int(count)
+            rejects[str(reason)] += k * int(count)
         ok = jaws.ok
         cos_mu = 1.0 / np.sqrt(1.0 + mu**2)
         c1 = np.einsum("ij,ij->i", np.nan_to_num(jaws.normals[:, 0]), axes)
         c2 = -np.einsum("ij,ij->i", np.nan_to_num(jaws.normals[:, 1]), axes)
         antipodal = ok & (c1 >= cos_mu) & (c2 >= cos_mu)
-        rejects[NOT_ANTIPODAL] += int(np.sum(ok & ~antipodal))
+        rejects[NOT_ANTIPODAL] += k * int(np.sum(ok & ~antipodal))
         centers, axes, width = centers[antipodal], axes[antipodal], jaws.width[antipodal]
         # 5. approach angles and collisions
-        k = max(approach_angles, 1)
         theta0 = 2 * np.pi * rng.random(len(centers))
         angles = (theta0[:, None] + 2 * np.pi * np.arange(k)[None, :] / k).reshape(-1)
         poses = GraspPoses(np.repeat(centers, k, axis=0), np.repeat(axes, k, axis=0), angles)
@@ -166,8 +173,9 @@ def sample_grasps(
         rejects[COLLISION] += int(hit.sum())
         keep = np.flatnonzero(~hit)
         # 6. de-duplicate against everything kept, in sampling order
-        for i in keep:
+        for done, i in enumerate(keep):
             if len(kept_centers) >= n:
+                rejects[NOT_NEEDED] += len(keep) - done
                 break
             if len(kept_centers):
                 near = np.linalg.norm(kept_centers - poses.centers[i], axis=1) < min_distance
