@@ -101,3 +101,17 @@ def test_notebook_runs_top_to_bottom_and_shows_its_figures(
         "".join(cell.source).splitlines()[0] for cell in figure_cells(book) if not images(cell)
     ]
     assert not blank, f"{path.name}: figure cells without an image: {blank}"
+    claims = [line for line in printed(book) if line.rstrip().endswith(": False")]
+    assert not claims, f"{path.name}: a check the text relies on prints False: {claims}"
+
+
+def printed(book: Any) -> list[str]:
+    """The lines the notebook's cells printed (a check printed as ``name: True`` must hold)."""
+    return [
+        line
+        for cell in book.cells
+        if cell.cell_type == "code"
+        for out in cell.outputs
+        if out.get("output_type") == "stream"
+        for line in out.get("text", "").splitlines()
+    ]

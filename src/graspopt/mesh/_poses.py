@@ -47,6 +47,11 @@ def frame_angle(frames_a: np.ndarray, frames_b: np.ndarray) -> np.ndarray:
     return np.arccos(np.clip((best - 1.0) / 2.0, -1.0, 1.0))
 
 
+UNIT_ROUNDING = 4 * float(np.finfo(float).eps)
+"""An axis whose length is 1 within this is unit already, and is not divided by its length
+again (which would move it by a unit in the last place, and the contacts found with it)."""
+
+
 @dataclass(frozen=True, eq=False)
 class GraspPoses:
     """Poses of ``n`` parallel-jaw grasps: centres, unit closing axes, approach angles."""
@@ -68,8 +73,9 @@ class GraspPoses:
         length = np.linalg.norm(a, axis=1)
         if np.any(length <= 1e-12):
             raise InvalidGraspError(f"grasp axis {int(np.argmin(length))} has zero length")
+        unit = np.abs(length - 1.0) <= UNIT_ROUNDING  # (kept as they are: a table round-trips)
         object.__setattr__(self, "centers", c)
-        object.__setattr__(self, "axes", a / length[:, None])
+        object.__setattr__(self, "axes", a / np.where(unit, 1.0, length)[:, None])
         object.__setattr__(self, "angles", t)
 
     def __len__(self) -> int:
