@@ -46,6 +46,20 @@ def test_no_function_shares_a_name_with_a_module() -> None:
     assert not clashes, f"functions named like a module: {clashes}"
 
 
+def test_no_definition_shares_a_name_with_a_module_in_the_source() -> None:
+    """The same rule read from the source, before any import: a function defined in a package's
+    ``__init__`` with its submodule's name is what ``from package import name`` gets until the
+    submodule has been imported (the import then replaces it)."""
+    leaves = {name.rsplit(".", 1)[-1] for name in all_modules()}
+    clashes = [
+        f"{path.relative_to(PACKAGE)}:{node.name}"
+        for path in PACKAGE.rglob("*.py")
+        for node in ast.parse(path.read_text()).body
+        if isinstance(node, (ast.FunctionDef, ast.ClassDef)) and node.name in leaves
+    ]
+    assert not clashes, f"definitions named like a module: {clashes}"
+
+
 def test_subpackages_are_attributes_of_the_package() -> None:
     for name in graspopt.SUBPACKAGES:
         assert getattr(graspopt, name).__name__ == f"graspopt.{name}"
@@ -53,7 +67,7 @@ def test_subpackages_are_attributes_of_the_package() -> None:
 
 
 def test_the_top_level_api_is_small_and_documented() -> None:
-    assert len(graspopt.__all__) <= 28  # (eight of them the errors)
+    assert len(graspopt.__all__) <= 29  # (nine of them the errors and the units warning)
     for name in graspopt.__all__:
         assert getattr(graspopt, name) is not None
 

@@ -2,13 +2,13 @@ r"""Closed-form support functions of the wrench set.
 
 For a unit direction :math:`u` in wrench space, contact i sees the local components
 :math:`u_i = B_i^\top u = (u_{n,i}, u_{t,i}[, u_{\tau,i}])` (:math:`B_i` from
-:func:`~graspopt.contact_wrench_basis`) and its *score* — the best it can push along :math:`u`
+:func:`~graspopt.core.contact_wrench_basis`) and its *score* — the best it can push along :math:`u`
 with unit normal force:
 
 * pyramid: :math:`s_i(u) = \max_j u_i^\top e_{ij}`;
 * exact cone: :math:`s_i(u) = u_{n,i} + \mu_i\|u_{t,i}\|` (soft finger: :math:`+\,\gamma_i|u_{\tau,i}|`).
 
-The force set turns scores into :math:`h(u)` (see :mod:`graspopt.forcesets`):
+The force set turns scores into :math:`h(u)` (see :class:`graspopt.core.ForceSet`):
 :math:`h_{L_1} = \max(0, \max_i s_i)`, :math:`h_{L_\infty} = \sum_i \max(0, s_i)`.
 """
 

@@ -1,9 +1,9 @@
 r"""Labels of parallel-jaw grasps on a mesh: Q1, Q∞, force closure and μ*, all exact.
 
 The jaws of every grasp are closed by one batched ray query, the contacts modelled
-(:mod:`.contacts`), and the qualities computed by :func:`graspopt.quality_many` on the whole array
+(:mod:`._contact_models`), and the qualities computed by :func:`graspopt.quality_many` on the whole array
 of grasps (so a compiled or parallel batch path there speeds this up too). μ* comes from the closed
-form for two soft fingers, else from the certified bisection (:mod:`.friction`).
+form for two soft fingers, else from the certified bisection (:mod:`._critical_friction`).
 """
 
 from __future__ import annotations

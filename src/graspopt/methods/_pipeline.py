@@ -5,7 +5,7 @@ one :class:`Evaluation` and run it on a list of grasps, and so do :func:`force_c
 planner, the mesh labels and the studies. An evaluation
 
 1. **routes** each grasp: to the compiled loop where it handles the grasp (``method="exact"``,
-   closed-form polyhedral support, no ``solver``, the compiled kernel: :mod:`.compiled`), in
+   closed-form polyhedral support, no ``solver``, the compiled kernel: :mod:`.exact`), in
    stacked jobs; every other grasp to its method's function (the Python loop of
    :func:`~.exact.exact_quality`, :func:`~._hull.hull_quality`, :func:`~._sampled.sampled_quality`).
    Either runs in-process, on the shared process pool or on Dask (:mod:`graspopt.parallel`), on
@@ -200,7 +200,7 @@ class Evaluation:
 
     @property
     def compiled_loop(self) -> bool:
-        """Whether the grasps the compiled loop :func:`~.compiled.handles` go to it."""
+        """Whether the grasps the compiled loop :func:`~.exact.handles` go to it."""
         kernel = self.options.get("kernel") or DEFAULT_KERNEL
         return self.method == "exact" and kernel == "compiled" and "solver" not in self.options
 

@@ -192,7 +192,7 @@ def plan(
         critical orientations, the orientation of largest Q found by
         :func:`~graspopt.planning._continuous.optimise_interval`.
     method : str, optional
-        Quality method; ``None`` takes ``graspopt.quality.DEFAULT_METHOD`` at call time.
+        Quality method; ``None`` takes ``graspopt.methods.DEFAULT_METHOD`` at call time.
     lam : float, "auto" or None
         Torque weight; default (``None`` or ``"auto"``) :math:`1/\rho^2`, :math:`\rho` the
         largest centroid-vertex distance.

@@ -73,7 +73,7 @@ class SupportProgram:
             )
         return self.variables.wrench @ sol.x
 
-    # the oracle interface of the exact method (see graspopt.support.SupportOracle)
+    # the oracle interface of the exact method (see graspopt.core.SupportOracle)
 
     @property
     def wrench_dim(self) -> int:

@@ -29,35 +29,35 @@ _INSTALL_HINT = {
 }
 
 
-def _clarabel() -> Backend:
+def _clarabel_backend() -> Backend:
     from ._clarabel import ClarabelBackend
 
     return ClarabelBackend()
 
 
-def _osqp() -> Backend:
+def _osqp_backend() -> Backend:
     from ._osqp import OSQPBackend
 
     return OSQPBackend()
 
 
-def _highs() -> Backend:
+def _highs_backend() -> Backend:
     from ._highs import HighsBackend
 
     return HighsBackend()
 
 
-def _cvxpy(solver: str | None = None) -> Backend:
+def _cvxpy_backend(solver: str | None = None) -> Backend:
     from ._cvxpy import DEFAULT_CVXPY_SOLVER, CvxpyBackend
 
     return CvxpyBackend(solver or DEFAULT_CVXPY_SOLVER)
 
 
 _FACTORIES: dict[str, tuple[str, Callable[..., Backend]]] = {
-    "clarabel": ("clarabel", _clarabel),
-    "osqp": ("osqp", _osqp),
-    "highs": ("scipy", _highs),
-    "cvxpy": ("cvxpy", _cvxpy),
+    "clarabel": ("clarabel", _clarabel_backend),
+    "osqp": ("osqp", _osqp_backend),
+    "highs": ("scipy", _highs_backend),
+    "cvxpy": ("cvxpy", _cvxpy_backend),
 }
 
 

@@ -5,8 +5,8 @@ under :class:`~graspopt.L1`, :class:`~graspopt.LInf` or :class:`~graspopt.Weight
 :mod:`._loop` runs in C (``_kernel.c``): the starting simplex, the support points, the
 beneath–beyond steps and the certified bracket, with the GIL released. Grasps of one shape are
 stacked and handed over in one call (:func:`job_members`, :func:`run_stack_job`; the pipeline,
-:meth:`~.pipeline.Evaluation.compiled_batch`, sends the jobs and builds the results). The
-Python loop of :mod:`.exact` stays the readable reference; the two are tested against each other
+:meth:`graspopt.methods._pipeline.Evaluation.compiled_batch`, sends the jobs and builds the results). The
+Python loop of :mod:`._loop` stays the readable reference; the two are tested against each other
 and agree to rounding, status for status.
 
 A grasp whose polytope the compiled loop cannot update (a step torn after its retries, where the
