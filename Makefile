@@ -8,7 +8,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP_RUN  := $(VENV)/.installed-run
 STAMP_TEST := $(VENV)/.installed-test
-EXTRAS := test,dev,dask,notebooks,parquet,mesh
+EXTRAS := test,dev,dask,notebooks,parquet,mesh,docs
 
 PY_VERSION := $(shell $(PYTHON) -c 'import sys; print("%d.%d" % sys.version_info[:2])')
 LOCK := requirements/lock-py$(PY_VERSION).txt
@@ -22,7 +22,7 @@ endif
 #  so the build backend is the locked one, not whatever the registry serves that day)
 PIP_INSTALL := $(BIN)/python -m pip install --quiet $(CONSTRAINTS)
 
-.PHONY: demo test checks fuzz lint bench upgrade clean
+.PHONY: demo test checks docs fuzz lint bench upgrade clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -47,13 +47,21 @@ test: $(STAMP_TEST)
 	@$(MAKE) --no-print-directory checks GRASPOPT_LOCK=$(wildcard $(LOCK))
 
 # lint, types, the architecture contract and the tests, with the tools of $(BIN)
-LINTED := src tests benchmarks setup.py
+LINTED := src tests benchmarks docs/conf.py setup.py
 checks:
 	$(BIN)/ruff check $(LINTED)
 	$(BIN)/ruff format --check $(LINTED)
 	$(BIN)/mypy
 	$(BIN)/lint-imports
 	GRASPOPT_LOCK=$(GRASPOPT_LOCK) GRASPOPT_REQUIRE_COMPILED=1 $(BIN)/python -m pytest -q
+
+# the user guide and the API reference, into docs/_build/html (a warning is an error)
+docs: $(STAMP_TEST)
+	@$(MAKE) --no-print-directory docs-build
+
+docs-build:
+	rm -rf docs/_build docs/api/generated
+	$(BIN)/sphinx-build -W --keep-going -q -b html docs docs/_build/html
 
 # Moving the lock is a deliberate, tested step: the newest releases go into a scratch environment,
 # every check runs there, and only when all pass is the lock rewritten from what was installed.
@@ -63,7 +71,7 @@ upgrade:
 	$(PYTHON) -m venv $(UPGRADE_VENV)
 	$(UPGRADE_VENV)/bin/python -m pip install --quiet --upgrade pip setuptools
 	$(UPGRADE_VENV)/bin/python -m pip install --quiet --upgrade --no-build-isolation -e ".[$(EXTRAS)]"
-	@$(MAKE) --no-print-directory checks BIN=$(UPGRADE_VENV)/bin GRASPOPT_LOCK=
+	@$(MAKE) --no-print-directory checks docs-build BIN=$(UPGRADE_VENV)/bin GRASPOPT_LOCK=
 	mkdir -p requirements
 	{ echo "# The environment make test runs in, for Python $(PY_VERSION): written by make upgrade"; \
 	  echo "# on $$(date -u +%F) from a virtual environment in which every check passed"; \
@@ -92,5 +100,5 @@ bench: $(STAMP_TEST)
 	$(BIN)/python benchmarks/bench_startup.py
 
 clean:
-	rm -rf $(VENV) $(UPGRADE_VENV) build dist src/*.egg-info src/graspopt/methods/exact/*.so \
+	rm -rf $(VENV) $(UPGRADE_VENV) build dist docs/_build docs/api/generated src/*.egg-info src/graspopt/methods/exact/*.so \
 		.pytest_cache .mypy_cache .ruff_cache

@@ -1,9 +1,10 @@
-"""Every ``graspopt ...`` command in the README's shell blocks runs, from a fresh directory.
+"""Every ``graspopt ...`` command in the shell blocks of the README and of the user guide
+(``docs/``) runs, from a fresh directory.
 
 A command runs with the optional extras hidden unless its line says which one it needs
 (``# needs graspopt[parquet]``), so the README cannot promise what ``make demo`` alone does not
-install. ``# exit N`` gives a command's expected exit status (default 0). The README's Python
-examples are doctests (``pytest README.md``).
+install. ``# exit N`` gives a command's expected exit status (default 0). Their Python examples
+are doctests (``pytest README.md docs``).
 """
 
 from __future__ import annotations
@@ -27,9 +28,12 @@ EXTRA_MODULES = {
 """The modules each extra adds (hidden from a command that does not name the extra)."""
 
 
+DOCUMENTS = [ROOT / "README.md", *sorted((ROOT / "docs").rglob("*.md"))]
+
+
 def readme_blocks() -> list[list[str]]:
     """The ``graspopt`` lines of each shell block (a block's lines run in order, in one folder)."""
-    text = (ROOT / "README.md").read_text()
+    text = "\n".join(path.read_text() for path in DOCUMENTS if "_build" not in path.parts)
     blocks = re.findall(r"^```sh\n(.*?)^```", text, flags=re.S | re.M)
     lines = [[ln for ln in block.splitlines() if ln.startswith("graspopt ")] for block in blocks]
     return [block for block in lines if block]
