@@ -227,8 +227,13 @@ FIXED_HOSTILE_VALUES: list[Any] = [
     {"a": 1},
     nested(3000),
     object(),
+    np.array([[1, 0], [255, 0]], dtype=np.uint8),
+    np.array([[0, 0, 1], [0, 1, 0], [1, 0, 0]], dtype=np.uint8),
+    np.array([-128, 127], dtype=np.int8),
+    np.array([[1e4, 0.5]], dtype=np.float16),
 ]
-"""The hostile values every argument of every entry point meets in ``make test``."""
+"""The hostile values every argument of every entry point meets in ``make test`` (small integer
+and half-precision arrays among them: arithmetic in their own type wraps or overflows)."""
 
 
 def _call_with(name: str, key: str, value: Any) -> None:

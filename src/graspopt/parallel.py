@@ -101,6 +101,10 @@ def pool_size(processes: int | None) -> int | None:
     return (os.cpu_count() or 1) if processes == -1 else processes
 
 
+MAX_PROCESSES = 256
+"""The most local worker processes a pool may have (a larger count is a typo, not a machine)."""
+
+
 def _check_positive(name: str, value: int | None) -> None:
     if value is None:
         return
@@ -108,6 +112,22 @@ def _check_positive(name: str, value: int | None) -> None:
         raise InvalidGraspError(
             f"{name} must be a positive integer or None, got {reprlib.repr(value)}"
         )
+    if name == "processes" and value > MAX_PROCESSES:
+        raise InvalidGraspError(
+            f"processes={value:,}: at most {MAX_PROCESSES} local worker processes "
+            f"(this machine has {os.cpu_count() or 1} CPUs; -1 uses them all)"
+        )
+
+
+def check_scale_out(processes: int | None, chunksize: int | None = None) -> None:
+    """Check a scale-out's ``processes`` and ``chunksize`` before any work.
+
+    ``processes`` must be ``None``, ``-1`` or 1 .. :data:`MAX_PROCESSES`, ``chunksize`` ``None``
+    or positive (the checks :func:`parallel_map` makes); otherwise an
+    :class:`~graspopt.InvalidGraspError` says which.
+    """
+    _check_positive("processes", pool_size(processes))
+    _check_positive("chunksize", chunksize)
 
 
 def _serial(func: Callable[[T], R], items: Iterable[T], total: int, progress: bool) -> Iterator[R]:
@@ -420,6 +440,7 @@ def parallel_imap(
 __all__ = [
     "CHUNKS_PER_WORKER",
     "SERIAL_BELOW",
+    "check_scale_out",
     "check_scheduler_address",
     "chunked",
     "default_chunksize",

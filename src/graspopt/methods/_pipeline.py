@@ -27,12 +27,21 @@ from dataclasses import dataclass, replace
 from functools import lru_cache
 from typing import Any
 
-from ..core._arrays import check_option, id_strings
+import numpy as np
+
+from ..core._arrays import bounded_repr, check_option, id_strings
 from ..core._forcesets import L1, ForceSet, as_force_set
 from ..core._grasp import Grasp, as_grasp
 from ..core._tolerances import FORCE_CLOSURE_RTOL
 from ..errors import GraspOptError, InvalidGraspError
-from ..parallel import SERIAL_BELOW, parallel_imap, parallel_map, pool_size, start_workers
+from ..parallel import (
+    SERIAL_BELOW,
+    check_scale_out,
+    parallel_imap,
+    parallel_map,
+    pool_size,
+    start_workers,
+)
 from ._hull import hull_quality
 from ._result import QualityBatch, QualityResult
 from ._sampled import sampled_quality
@@ -184,6 +193,8 @@ class Evaluation:
         force_set = as_force_set(norm)
         check_method_options(method, options)
         check_option("errors", errors, ERROR_MODES)
+        if not isinstance(signed, (bool, np.bool_)):
+            raise InvalidGraspError(f"signed must be True or False, got {bounded_repr(signed)}")
         settings = None
         if method == "exact":
             settings = LoopSettings.of(
@@ -526,6 +537,7 @@ def quality_many(
             f"quality_many takes a list of grasps, got a {type(grasps).__name__}"
         ) from None
     names = None if ids is None else id_strings(ids, len(items))
+    check_scale_out(processes, chunksize)
     evaluation = Evaluation.of(norm, method, signed=signed, errors=errors, **options)
     start = time.perf_counter()
     scale_out = ScaleOut(processes, client, chunksize, progress)

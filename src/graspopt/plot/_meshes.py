@@ -14,6 +14,7 @@ from .._optional import optional_import
 from ..errors import InvalidGraspError
 from ..mesh._gripper import ParallelJawGripper
 from ..mesh._labels import poses_from_frame
+from ._figure_files import check_figure_path
 from ._style import fit_panels, new_figure, paper_axes
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -95,6 +96,8 @@ def plot_mesh_grasps(
     art3d = optional_import("mpl_toolkits.mplot3d.art3d", "graspopt.plot")
     colormaps = optional_import("matplotlib", "graspopt.plot").colormaps
     colors = optional_import("matplotlib.colors", "graspopt.plot")
+    if path is not None:
+        path = check_figure_path(path)  # (before any drawing: a bad path fails at once)
     if by not in table.columns:
         raise InvalidGraspError(
             f"by={by!r} is not a column of the table; choose one of "

@@ -18,6 +18,7 @@ from .._optional import optional_import
 from ..planning import _three_jaw as three_jaw
 from ..planning import _two_jaw as two_jaw
 from ..planning._grippers import TwoJawGripper
+from ._figure_files import check_figure_path
 from ._style import COLUMN_WIDTH, LABEL_SIZE, LEGEND_SIZE, new_figure, paper_axes
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -70,6 +71,8 @@ def plot_plan(
     >>> fig.axes[0].get_title().startswith("two-jaw")
     True
     """
+    if path is not None:
+        path = check_figure_path(path)  # (before any drawing: a bad path fails at once)
     alone = ax is None
     if ax is None:
         fig = new_figure(FIGURE_SIZE, layout="constrained")

@@ -13,10 +13,10 @@ import numpy as np
 import scipy.sparse as sp
 from numpy.typing import ArrayLike
 
-from ..core._arrays import FloatArray
+from ..core._arrays import FloatArray, numeric_array
 from ..core._forcesets import ForceSet, as_force_set
 from ..core._grasp import Grasp
-from ..errors import SolverError
+from ..errors import InvalidGraspError, SolverError
 from ..solvers import Backend, Cone, ConicProgram, Solution, get_backend
 from ..solvers._base import INACCURATE, INFEASIBLE, OPTIMAL
 from ._friction import friction_rows, merged
@@ -59,12 +59,22 @@ class SupportProgram:
 
     def solve(self, direction: ArrayLike) -> float:
         """:math:`h_W(u)` for one direction (not normalised)."""
-        u = np.asarray(direction, dtype=float).reshape(-1)
+        u = self._direction(direction)
         return float(u @ self.point(u))
+
+    def _direction(self, direction: ArrayLike) -> FloatArray:
+        """``direction`` as a finite vector of the wrench space's dimension, or an error."""
+        u = numeric_array(direction, "direction", max_size=self.wrench_dim).reshape(-1)
+        if u.shape != (self.wrench_dim,) or not np.all(np.isfinite(u)):
+            raise InvalidGraspError(
+                f"direction must be a finite {self.wrench_dim}-vector (the wrench space of this "
+                f"grasp), got shape {u.shape}"
+            )
+        return u
 
     def point(self, direction: ArrayLike) -> FloatArray:
         r"""A maximiser :math:`w^* = M x^*` of :math:`u^\top w` over W."""
-        u = np.asarray(direction, dtype=float).reshape(-1)
+        u = self._direction(direction)
         sol = self.session.solve(c=-(self.variables.wrench.T @ u))
         _check(sol, "support program")
         if sol.status != OPTIMAL and sol.status != INACCURATE:

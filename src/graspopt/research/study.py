@@ -74,7 +74,8 @@ from typing import Any
 import numpy as np
 
 from .._optional import optional_import
-from ..core._grasp import Grasp
+from ..core._arrays import whole_number
+from ..core._grasp import MAX_EDGES, Grasp
 from ..errors import GraspOptError, InvalidGraspError
 from ..examples import random_grasp
 from ..parallel import parallel_map
@@ -280,6 +281,33 @@ SUITE_PATTERNS = (
 )
 
 
+def as_suite(value: Suite | str | Iterable[Grasp]) -> Suite:
+    """A suite from a suite, a suite's name (:func:`suite`), or a list of grasps.
+
+    A list's grasps get their indices as ids; anything else is an
+    :class:`~graspopt.InvalidGraspError`.
+    """
+    if isinstance(value, Suite):
+        return value
+    if isinstance(value, str):
+        return suite(value)
+    if isinstance(value, Grasp) or not isinstance(value, Iterable):
+        raise InvalidGraspError(
+            f"a study runs a Suite, a suite name or a list of grasps, got {type(value).__name__}"
+        )
+    grasps = list(value)
+    if not all(isinstance(g, Grasp) for g in grasps):
+        kinds = sorted({type(g).__name__ for g in grasps if not isinstance(g, Grasp)})
+        raise InvalidGraspError(f"a study's list holds grasps, not {', '.join(kinds)}")
+    return Suite("grasps", tuple(grasps), tuple(str(k) for k in range(len(grasps))))
+
+
+MAX_SUITE_CONTACTS = 1024
+"""The most contacts a grasp of a named random family may have."""
+MAX_SUITE_COUNT = 100_000
+"""The most grasps per friction value a named random family may have."""
+
+
 def suite(name: str, *, count: int | None = None, seed: int | None = None) -> Suite:
     """A named suite (see the module docstring for the names).
 
@@ -298,8 +326,10 @@ def suite(name: str, *, count: int | None = None, seed: int | None = None) -> Su
     >>> [g.n_contacts for g in s.grasps], s.grasps[0].edges
     ([4, 4, 4], 8)
     """
-    if count is not None and (isinstance(count, bool) or count < 1):
-        raise InvalidGraspError(f"count must be a positive integer, got {count!r}")
+    if count is not None:
+        count = whole_number(count, "count", minimum=1, maximum=MAX_SUITE_COUNT)
+    if not isinstance(name, str):
+        raise InvalidGraspError(f"a suite is named by text, got {type(name).__name__}")
     key = name.strip()
     if key.lower().endswith((".json", ".csv")):
         return from_file(key)
@@ -321,6 +351,11 @@ def suite(name: str, *, count: int | None = None, seed: int | None = None) -> Su
     else:
         n, edges, mu = int(match.group(6)), 8, match.group(7)
         dim = 2
+    if not 2 <= n <= MAX_SUITE_CONTACTS or not 1 <= edges <= MAX_EDGES:
+        raise InvalidGraspError(
+            f"suite {name!r}: a random family has 2 to {MAX_SUITE_CONTACTS} contacts and 1 to "
+            f"{MAX_EDGES:,} edges"
+        )
     mus = (float(mu),) if mu else MU_VALUES
     return random_family(
         n, dim, edges=edges, mus=mus, count=count or DEFAULT_COUNT, seed=seed, name=key
@@ -507,7 +542,7 @@ def run_study(
     """
     import pandas as pd
 
-    s = suite(the_suite) if isinstance(the_suite, str) else the_suite
+    s = as_suite(the_suite)
     norm_list = [str(n) for n in _split(norms)]
     runs = plan_runs(
         s,
@@ -636,7 +671,7 @@ def run_direction_study(
     """
     import pandas as pd
 
-    s = suite(the_suite) if isinstance(the_suite, str) else the_suite
+    s = as_suite(the_suite)
     solver_list = tuple(str(v) for v in _split(solvers))
     check_solvers([*solver_list, reference])
     units = [
@@ -789,6 +824,7 @@ __all__ = [
     "DirectionRuns",
     "Run",
     "Suite",
+    "as_suite",
     "check_export_path",
     "check_solvers",
     "evaluate_directions",
