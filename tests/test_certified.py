@@ -20,7 +20,7 @@ from graspopt.methods.exact._compiled import handles
 from graspopt.methods.exact._step import TORN
 from graspopt.programs import _closure as closure
 from suites import accuracy_suite
-from tolerances import CLOSED_FORM, EXACT_VS_HULL, INVARIANCE, ROUNDING
+from tolerances import CLOSED_FORM, EXACT_VS_HULL, INVARIANCE, ORDERING, ROUNDING
 
 V = np.array([[1, 1, 1], [1, -1, -1], [-1, 1, -1], [-1, -1, 1]]) / np.sqrt(3)
 """The sphere-tetrahedron contacts of the issue's examples."""
@@ -72,12 +72,12 @@ def test_a_tiny_but_certain_quality_is_force_closure_and_fast() -> None:
 
 
 @pytest.mark.parametrize("solver", ["cvxpy:SCS", "osqp", "cvxpy:ECOS", "cvxpy:OSQP"])
-def test_an_inexact_solver_gives_an_ordered_uncertified_bracket(solver: str) -> None:
+def test_an_inexact_solver_still_gives_a_certified_bracket(solver: str) -> None:
     if solver not in graspopt.available_solvers():
         pytest.skip(f"{solver} is not installed")
-    r = quality(tetrahedron(), "l1", solver=solver)
-    assert r.lower <= r.upper and not r.certified
-    assert quality(tetrahedron(), "l1").certified
+    r, exact = quality(tetrahedron(), "l1", solver=solver), quality(tetrahedron(), "l1")
+    assert r.certified and exact.certified
+    assert r.lower <= exact.value * (1 + ORDERING) and r.upper >= exact.value * (1 - ORDERING)
 
 
 def test_contacts_far_out_with_the_same_weight_cannot_lower_q() -> None:

@@ -126,13 +126,21 @@ def test_duals_give_a_supporting_hyperplane() -> None:
     assert r.normal_forces.sum() <= 1 + 1e-8 and np.all(r.normal_forces >= -1e-9)
 
 
+DECIDING_SOLVERS = [s for s in LP_SOLVERS if not s.startswith("cvxpy")]
+"""The backends accurate enough to decide force closure at its tolerance of 1e-10 (cvxpy's
+solvers run at cvxpy's tolerances, 1e-8, and may leave a verdict undecided)."""
+
+
 @pytest.mark.parametrize("solver", LP_SOLVERS)
 def test_force_closure_agrees_with_the_hull(solver: str) -> None:
     rng = np.random.default_rng(8)
     for k in range(12):
         dim = 2 if k % 2 else 3
         g = random_grasp(rng, int(rng.integers(2, 5)), dim=dim, edges=4, mu=(0.0, 0.8))
-        assert graspopt.force_closure(g, solver) == quality(g, method="hull").force_closure, k
+        verdict = graspopt.force_closure(g, solver)
+        if verdict is None and solver not in DECIDING_SOLVERS:
+            continue  # (undecided is honest; a wrong verdict is not)
+        assert verdict == quality(g, method="hull").force_closure, k
 
 
 def test_force_closure_of_exact_cones_and_frictionless() -> None:

@@ -104,7 +104,11 @@ def test_exact_on_each_backend_agrees_with_the_closed_forms(
     df = study.run_study(small, methods="exact", solvers=[solver])
     assert set(df["solver"]) == {solver}
     assert (df["status"] != "error").all(), df["message"].tolist()
-    assert (df["rel_error"] <= SOLVER_RTOL[solver]).all(), df[["grasp", "rel_error"]]
+    assert (df["verdict"] != "disagrees").all()
+    tol, judged = SOLVER_RTOL[solver], df["reference"] > 0  # (Q = 0 has no relative error)
+    assert (df.loc[judged, "rel_error"] <= tol).all(), df[["grasp", "rel_error"]]
+    assert (df.loc[~judged, "abs_error"] <= tol * df.loc[~judged, "scale"]).all()
+    assert df.loc[~judged, "rel_error"].isna().all()
 
 
 def test_hull_ignores_solvers_and_tolerances(small: study.Suite) -> None:
@@ -161,7 +165,11 @@ def _synthetic() -> Any:
                     "value": 1.0 + e,
                     "reference": 1.0,
                     "error": e,
+                    "abs_error": e,
                     "rel_error": e,
+                    "scale": 1e-3,  # (so that no error passes by the absolute tolerance)
+                    "certified": True,
+                    "verdict": "agrees",
                 }
             )
     return pd.DataFrame(rows)

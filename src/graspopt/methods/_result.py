@@ -47,8 +47,10 @@ class QualityResult:
     status : str
         How the computation ended; every status is listed in :data:`graspopt.methods.STATUSES`.
     certified : bool
-        Whether ``lower <= Q <= upper`` is a theorem (closed-form support values and exact
-        geometry) rather than as accurate as a solver's tolerances (``solver=`` given).
+        Whether ``lower <= Q <= upper`` is a theorem: closed-form support values and exact
+        geometry, or, for the exact method with ``solver=``, the solver's answers made rigorous
+        (:mod:`graspopt.programs._rigorous`). The sampled method's bounds are only as accurate as
+        its solver's values (``False``).
     scaled_lower, scaled_upper : float
         Bounds on the inradius of the scaled wrench set :math:`DW` (force and torque parts
         brought to unit size: :func:`~graspopt.core._tolerances.scaling_metric`), which decide

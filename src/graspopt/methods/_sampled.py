@@ -128,6 +128,7 @@ def sampled_quality(
         worst_direction=rows[best].direction,
         seconds=time.perf_counter() - start,
         iterations=len(rows),
+        certified=False,  # (its bounds are as accurate as the solver's values of LQ)
         status=("upper_bound" if closure else "not_force_closure")
         + ("" if np.all(good) else "_with_failures"),
         details={

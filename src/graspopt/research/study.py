@@ -21,14 +21,31 @@ a ``.json``/``.csv`` path   a user's grasps, in the validation-table schema of
 
 A **study** (:func:`run_study`) evaluates suite × norms × methods × solvers × tolerances and
 returns a tidy :class:`pandas.DataFrame`, one row per evaluation, with the columns of
-:data:`COLUMNS`: the grasp's id, the method, solver and tolerance, ``value``, ``lower``,
-``upper``, ``seconds``, ``status``, and ``error = value - reference`` against the exact reference
-(``method="exact"`` with its closed forms, or the hull if asked).
+:data:`COLUMNS`: the grasp's id and size (``scale``, its largest primitive wrench), the method,
+solver and tolerance, ``value``, ``lower``, ``upper``, ``seconds``, ``status``, the verdict, and
+the errors against the exact reference (``method="exact"`` with its closed forms, or the hull if
+asked). A solver's answers are checked, not trusted:
+
+* ``certified``: graspopt's own check (:mod:`graspopt.solvers._optimality`: primal and dual
+  feasibility and duality gap, measured on the returned point and multipliers) certified every
+  answer the run's solver gave (always ``True`` for closed forms and the hull, which ask none);
+* ``verdict``: ``"agrees"`` when the run's force-closure verdict is that of the reference and of
+  every certified run of the same grasp and norm, ``"disagrees"`` when one of them contradicts
+  it, ``"undecided"`` when the run left it open;
+* ``error = value - reference``, ``abs_error`` its size, and ``rel_error`` that relative to the
+  reference — only where the reference is not 0 (a grasp that is not force closure has no
+  relative error; its runs are judged by ``abs_error`` against :data:`SUCCESS_ATOL` times
+  ``scale``);
+* ``solver_tolerances``: the tolerances graspopt passed to the backend
+  (:attr:`graspopt.solvers.Backend.tolerances`).
 
 The **summary** (:func:`summarize`) follows qpbenchmark: per (norm, method, solver, tol),
 
-* ``success_rate``: the percentage of runs that returned without error and within ``rtol`` of the
-  reference (a sampled upper bound counts as a success only if it is that close);
+* ``success_rate``: the percentage of runs that returned without error, with a verdict that
+  agrees, and within ``rtol`` of the reference (``atol`` times ``scale`` where it is 0; a sampled
+  upper bound counts as a success only if it is that close);
+* ``certified_rate``, ``agreement_rate``: the percentages of runs whose solver answers were all
+  certified, and whose verdict agrees;
 * ``time_sgm``: the shifted geometric mean of the time,
   :math:`\bigl(\prod_k (t_k + s)\bigr)^{1/K} - s` with shift :math:`s` = :data:`TIME_SHIFT`,
   failed runs counted at :data:`FAIL_TIME_FACTOR` times the slowest run of the study;
@@ -36,7 +53,8 @@ The **summary** (:func:`summarize`) follows qpbenchmark: per (norm, method, solv
 * ``time_raw``: the shifted geometric mean of the time of the runs that returned, with no charge
   for inaccuracy (a sampled upper bound is never exact, so its ``time_sgm`` is mostly charges);
 * ``error_p50``, ``error_p90``, ``error_p99``, ``error_max``: percentiles of the relative error
-  :math:`|Q - Q_\text{ref}| / \max(Q_\text{ref}, \text{tiny})` over the runs that returned.
+  :math:`|Q - Q_\text{ref}| / Q_\text{ref}` over the runs that returned, where
+  :math:`Q_\text{ref} > 0`.
 
 A **direction-LP study** (:func:`run_direction_study`) looks one level down, at the programs a
 backend is given: for every grasp, norm and solver it solves the paper's LQ program
@@ -95,6 +113,10 @@ FAIL_TIME_FACTOR = 10.0
 SUCCESS_RTOL = 1e-6
 """Relative error to the reference within which a run counts as a success."""
 
+SUCCESS_ATOL = 1e-9
+"""Where the reference is 0, the absolute error (times the grasp's ``scale``) within which a run
+counts as a success."""
+
 PERCENTILES = (50, 90, 99)
 
 COLUMNS = (
@@ -104,6 +126,7 @@ COLUMNS = (
     "n_contacts",
     "edges",
     "mu",
+    "scale",
     "norm",
     "method",
     "solver",
@@ -115,9 +138,14 @@ COLUMNS = (
     "iterations",
     "status",
     "force_closure",
+    "certified",
+    "verdict",
     "reference",
+    "reference_closure",
     "error",
+    "abs_error",
     "rel_error",
+    "solver_tolerances",
     "message",
 )
 """Columns of the study table."""
@@ -381,6 +409,8 @@ class Run:
 
 def _grasp_columns(suite: str, grasp_id: str, g: Grasp) -> dict[str, Any]:
     """The columns that say which grasp a row is about (the same in every table of a study)."""
+    from ..core._wrench import primitive_wrenches
+
     return {
         "suite": suite,
         "grasp": grasp_id,
@@ -388,7 +418,31 @@ def _grasp_columns(suite: str, grasp_id: str, g: Grasp) -> dict[str, Any]:
         "n_contacts": g.n_contacts,
         "edges": g.edges if g.dim == 3 else 2,
         "mu": float(np.mean(g.mu)),
+        "scale": float(np.max(np.linalg.norm(primitive_wrenches(g), axis=-1))),
     }
+
+
+def _solver_tolerances(solver: str | None) -> str:
+    """The tolerances graspopt passes to ``solver``, as text (``"-"`` for no solver)."""
+    if solver is None:
+        return "-"
+    from ..solvers import get_backend
+
+    settings = get_backend(solver).tolerances
+    return ", ".join(f"{k}={v:g}" for k, v in settings.items()) or "the solver's defaults"
+
+
+def answers_certified(result: Any) -> bool:
+    """Whether graspopt's check certified every answer the solver of ``result`` gave."""
+    if result.solver is None:
+        return True
+    details = result.details
+    if "solver_answers" in details:
+        checked = details["solver_answers"]
+        return bool(checked["certified"] == checked["solves"])
+    if "inaccurate_directions" in details:  # (the sampled method)
+        return details["inaccurate_directions"] == 0 and details["failed_directions"] == 0
+    return False
 
 
 def evaluate_run(run: Run) -> dict[str, Any]:
@@ -402,6 +456,7 @@ def evaluate_run(run: Run) -> dict[str, Any]:
         "method": run.method,
         "solver": run.solver or NO_SOLVER.get(run.method, "default"),
         "tol": "-" if run.tol is None else f"{run.tol:g}",
+        "solver_tolerances": _solver_tolerances(run.solver),
     }
     options = dict(run.options)
     if run.solver is not None:
@@ -420,6 +475,7 @@ def evaluate_run(run: Run) -> dict[str, Any]:
             iterations=0,
             status="error",
             force_closure=None,
+            certified=False,
             message=f"{type(exc).__name__}: {exc}",
         )
         return row
@@ -431,6 +487,7 @@ def evaluate_run(run: Run) -> dict[str, Any]:
         iterations=result.iterations,
         status=result.status,
         force_closure=result.force_closure,
+        certified=answers_certified(result),
         message="",
     )
     return row
@@ -499,10 +556,37 @@ def plan_runs(
 
 def _references(
     the_suite: Suite, norms: Sequence[str], reference: str, **parallel: Any
-) -> dict[tuple[str, str], float]:
+) -> dict[tuple[str, str], dict[str, Any]]:
+    """Every grasp's and norm's reference row (its value and verdict)."""
     runs = [Run(the_suite.name, i, g, n, reference) for i, g in the_suite for n in norms]
     rows = parallel_map(_call, runs, **parallel)
-    return {(r["grasp"], r["norm"]): r["value"] for r in rows}
+    return {(r["grasp"], r["norm"]): r for r in rows}
+
+
+def compare_with_reference(rows: list[dict[str, Any]], refs: dict[Any, dict[str, Any]]) -> None:
+    """Fill each row's error and verdict columns (see the module docstring), in place."""
+    certified_verdicts: dict[Any, set[bool]] = {}
+    for key, ref in refs.items():
+        if ref["force_closure"] is not None:
+            certified_verdicts.setdefault(key, set()).add(bool(ref["force_closure"]))
+    for row in rows:
+        if row["certified"] and row["force_closure"] is not None:
+            key = (row["grasp"], row["norm"])
+            certified_verdicts.setdefault(key, set()).add(bool(row["force_closure"]))
+    for row in rows:
+        key = (row["grasp"], row["norm"])
+        ref = refs[key]
+        row["reference"], row["reference_closure"] = ref["value"], ref["force_closure"]
+        row["error"] = row["value"] - ref["value"]
+        row["abs_error"] = abs(row["error"])
+        row["rel_error"] = row["abs_error"] / ref["value"] if ref["value"] > 0 else math.nan
+        verdict = row["force_closure"]
+        if verdict is None:
+            row["verdict"] = "undecided"
+        elif (not verdict) in certified_verdicts.get(key, set()):
+            row["verdict"] = "disagrees"
+        else:
+            row["verdict"] = "agrees"
 
 
 def run_study(
@@ -555,11 +639,7 @@ def run_study(
     parallel = {"client": client, "processes": processes}
     refs = _references(s, norm_list, reference, **parallel)
     rows = parallel_map(_call, runs, progress=progress, **parallel)
-    for row in rows:
-        ref = refs[(row["grasp"], row["norm"])]
-        row["reference"] = ref
-        row["error"] = row["value"] - ref
-        row["rel_error"] = abs(row["error"]) / max(abs(ref), 1e-12)
+    compare_with_reference(rows, refs)
     return pd.DataFrame(rows, columns=list(COLUMNS))
 
 
@@ -568,8 +648,9 @@ def run_study(
 LP_RTOL = SUCCESS_RTOL
 """Relative tolerance within which a direction LP counts as solved."""
 
-LP_ATOL = 1e-9
-"""Absolute tolerance (times the grasp's largest primitive wrench) added to :data:`LP_RTOL`."""
+LP_ATOL = SUCCESS_ATOL
+"""Absolute tolerance (times the grasp's ``scale``) within which a direction LP counts as solved
+whatever its relative error (an LQ of 0, along a direction outside the cone of W, has none)."""
 
 DEFAULT_LP_DIRECTIONS = 50
 """Directions per grasp of a direction-LP study."""
@@ -598,26 +679,28 @@ class DirectionRuns:
 def evaluate_directions(unit: DirectionRuns) -> list[dict[str, Any]]:
     """The rows of one :class:`DirectionRuns` (see the module docstring)."""
     from ..core._support_function import support
-    from ..core._wrench import primitive_wrenches
     from ..methods._sampled import direction_set
     from ..programs._direction import DirectionProgram
 
     g = unit.grasp
     D = direction_set(g.wrench_dim, unit.directions)
-    scale = float(np.max(np.linalg.norm(primitive_wrenches(g), axis=2)))
-    floor = LP_ATOL * scale / LP_RTOL  # |error| / max(|ref|, floor) <= LP_RTOL: the success test
-    exact = DirectionProgram(g, unit.norm, unit.reference)
-    references = [exact.solve(d).value for d in D]
+    grasp_columns = _grasp_columns(unit.suite, unit.grasp_id, g)
     base = {
-        **_grasp_columns(unit.suite, unit.grasp_id, g),
+        **grasp_columns,
         "norm": unit.norm,
         "method": "lq",
         "tol": "-",
         "force_closure": None,
+        "verdict": None,
+        "reference_closure": None,
     }
+    floor = LP_ATOL * grasp_columns["scale"] / LP_RTOL  # (a support value near 0 has no relative error)
+    exact = DirectionProgram(g, unit.norm, unit.reference)
+    references = [exact.solve(d).value for d in D]
     rows = []
     for solver in unit.solvers:
         program = DirectionProgram(g, unit.norm, solver)
+        tolerances = _solver_tolerances(solver)
         for k, (d, ref) in enumerate(zip(D, references, strict=True)):
             r = program.solve(d)
             h = math.nan
@@ -634,9 +717,12 @@ def evaluate_directions(unit: DirectionRuns) -> list[dict[str, Any]]:
                     "seconds": r.seconds,
                     "iterations": r.iterations,
                     "status": r.status,
+                    "certified": r.status == "optimal",  # (the status is graspopt's check's)
                     "reference": ref,
                     "error": error,
-                    "rel_error": abs(error) / max(abs(ref), floor),
+                    "abs_error": abs(error),
+                    "rel_error": abs(error) / ref if ref > 0 else math.nan,
+                    "solver_tolerances": tolerances,
                     "message": "",
                     "direction": k,
                     "support_value": r.support_value,
@@ -705,19 +791,26 @@ def shifted_geometric_mean(values: Sequence[float], shift: float = TIME_SHIFT) -
 GROUP = ["norm", "method", "solver", "tol"]
 
 
-def summarize(table: Any, *, rtol: float = SUCCESS_RTOL, shift: float = TIME_SHIFT) -> Any:
+def summarize(
+    table: Any,
+    *,
+    rtol: float = SUCCESS_RTOL,
+    atol: float = SUCCESS_ATOL,
+    shift: float = TIME_SHIFT,
+) -> Any:
     """The qpbenchmark-style summary of a study table (see the module docstring).
 
     Returns a DataFrame indexed by (norm, method, solver, tol) with columns ``runs``,
-    ``success_rate`` (%), ``time_sgm`` (s), ``time_ratio``, ``time_raw`` (s), ``error_p50``,
-    ``error_p90``, ``error_p99`` and ``error_max``.
+    ``success_rate``, ``certified_rate`` and ``agreement_rate`` (%), ``time_sgm`` (s),
+    ``time_ratio``, ``time_raw`` (s), ``error_p50``, ``error_p90``, ``error_p99`` and
+    ``error_max``.
     """
     import pandas as pd
 
     df = table.copy()
     ok = df["status"] != "error"
-    close = df["rel_error"] <= rtol
-    df["success"] = ok & (close | df["reference"].isna())
+    close = (df["rel_error"] <= rtol) | (df["abs_error"] <= atol * df["scale"])
+    df["success"] = ok & (df["verdict"] != "disagrees") & (close | df["reference"].isna())
     slowest = float(df.loc[ok, "seconds"].max()) if ok.any() else 1.0
     df["charged"] = np.where(df["success"], df["seconds"], FAIL_TIME_FACTOR * slowest)
     rows = []
@@ -727,6 +820,8 @@ def summarize(table: Any, *, rtol: float = SUCCESS_RTOL, shift: float = TIME_SHI
         row = dict(zip(GROUP, key, strict=True))
         row["runs"] = len(group)
         row["success_rate"] = 100.0 * float(group["success"].mean())
+        row["certified_rate"] = 100.0 * float(group["certified"].astype(bool).mean())
+        row["agreement_rate"] = _agreement_rate(group["verdict"])
         row["time_sgm"] = shifted_geometric_mean(group["charged"].to_numpy(), shift)
         returned = group.loc[group["status"] != "error", "seconds"].to_numpy(dtype=float)
         row["time_raw"] = shifted_geometric_mean(returned, shift)
@@ -740,6 +835,12 @@ def summarize(table: Any, *, rtol: float = SUCCESS_RTOL, shift: float = TIME_SHI
     return out.set_index(GROUP)
 
 
+def _agreement_rate(verdicts: Any) -> float:
+    """The percentage of verdicts that agree (NaN for programs, which have none)."""
+    judged = verdicts.dropna()
+    return 100.0 * float((judged == "agrees").mean()) if len(judged) else math.nan
+
+
 def format_summary(summary: Any) -> str:
     """The summary as a plain-text table (for the command line and the README)."""
     header = [
@@ -749,6 +850,8 @@ def format_summary(summary: Any) -> str:
         "tol",
         "runs",
         "success %",
+        "certified %",
+        "agrees %",
         "time (sgm)",
         "ratio",
         "raw time",
@@ -764,6 +867,8 @@ def format_summary(summary: Any) -> str:
                 *map(str, key),
                 str(int(r["runs"])),
                 f"{r['success_rate']:.1f}",
+                f"{r['certified_rate']:.1f}",
+                "-" if math.isnan(r["agreement_rate"]) else f"{r['agreement_rate']:.1f}",
                 _seconds(r["time_sgm"]),
                 f"{r['time_ratio']:.2f}",
                 _seconds(r["time_raw"]),
@@ -821,12 +926,16 @@ __all__ = [
     "LP_RTOL",
     "MU_VALUES",
     "PLANNER_POLYGONS",
+    "SUCCESS_ATOL",
+    "SUCCESS_RTOL",
     "DirectionRuns",
     "Run",
     "Suite",
+    "answers_certified",
     "as_suite",
     "check_export_path",
     "check_solvers",
+    "compare_with_reference",
     "evaluate_directions",
     "evaluate_run",
     "export",

@@ -25,6 +25,7 @@ import scipy.sparse as sp
 
 from ..core._arrays import FloatArray, IntArray
 from ..errors import SolverError
+from ._optimality import UNCHECKED, OptimalityCheck, check_optimality
 
 ConeKind = Literal["zero", "nonneg", "soc"]
 
@@ -85,7 +86,7 @@ class ConicProgram:
 
 @dataclass(frozen=True, eq=False)
 class Solution:
-    """What a backend returns from one solve."""
+    """What a backend returns from one solve, with graspopt's own check of it."""
 
     x: FloatArray
     duals: FloatArray
@@ -95,10 +96,16 @@ class Solution:
     seconds: float
     primal_residual: float
     solver: str
+    check: OptimalityCheck = UNCHECKED
 
     @property
     def ok(self) -> bool:
         return self.status == OPTIMAL
+
+    @property
+    def certified(self) -> bool:
+        """Whether graspopt's own check certifies the answer (:class:`.OptimalityCheck`)."""
+        return self.check.certified
 
 
 class Session(ABC):
@@ -110,6 +117,8 @@ class Session(ABC):
     program: ConicProgram
     A: sp.csc_matrix
     b: FloatArray
+    current_c: FloatArray
+    """The objective of the last solve (``program.c`` until a solve replaces it)."""
 
     def _solution(
         self,
@@ -121,8 +130,16 @@ class Session(ABC):
         start: float,
         solver: str,
     ) -> Solution:
-        """The :class:`Solution` of a solve that began at ``start`` (residual when usable)."""
+        """The :class:`Solution` of a solve that began at ``start``, checked when usable.
+
+        An answer is ``"optimal"`` when graspopt's check certifies it and ``"inaccurate"`` when
+        it does not, whatever the solver called it (:mod:`._optimality`).
+        """
         usable = status in (OPTIMAL, INACCURATE)
+        c = getattr(self, "current_c", self.program.c)
+        check = check_optimality(self.program, x, duals, self.b, c, self.A) if usable else None
+        if check is not None:
+            status = OPTIMAL if check.certified else INACCURATE
         return Solution(
             x=x,
             duals=duals,
@@ -132,6 +149,7 @@ class Session(ABC):
             seconds=time.perf_counter() - start,
             primal_residual=residual(self.program, x, self.b, self.A) if usable else float("nan"),
             solver=solver,
+            check=UNCHECKED if check is None else check,
         )
 
     def solve(
@@ -153,6 +171,7 @@ class Session(ABC):
             self.b = np.asarray(b, dtype=float)
         if c is not None:
             c = np.asarray(c, dtype=float)
+            self.current_c = c
         self._update(b, c, a_values)
         return self._run(start)
 
@@ -172,6 +191,14 @@ class Backend(ABC):
 
     name: str
     handles_soc: bool = False
+
+    @property
+    def tolerances(self) -> dict[str, float]:
+        """The tolerances graspopt passes to the solver, by the solver's own names.
+
+        Empty when it passes none (the solver's defaults).
+        """
+        return {}
 
     def open(self, program: ConicProgram) -> Session:
         """Set ``program`` up for repeated solves."""

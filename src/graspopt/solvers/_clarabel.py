@@ -28,8 +28,11 @@ _STATUS = {
     "AlmostDualInfeasible": UNBOUNDED,
 }
 
-TOLERANCES = {"tol_gap_abs": 1e-10, "tol_gap_rel": 1e-10, "tol_feas": 1e-10}
-"""Tighter than Clarabel's defaults (1e-8): the answers are compared with exact ones."""
+TOLERANCES = {"tol_gap_abs": 1e-12, "tol_gap_rel": 1e-12, "tol_feas": 1e-12}
+"""Tighter than Clarabel's defaults (1e-8): the exact method's bracket with a solver is only as narrow as
+its answers are accurate (:mod:`graspopt.programs._rigorous`), and deciding force closure takes an
+error below the tolerance of 1e-10 (at 1e-10, 117 of 180 ``spatial-4x8`` runs stopped
+``"solver_limited"``; at 1e-12, 14, in the same time)."""
 
 
 def _cone(kind: str, dim: int) -> object:
@@ -87,6 +90,10 @@ class ClarabelSession(Session):
 class ClarabelBackend(Backend):
     name = "clarabel"
     handles_soc = True
+
+    @property
+    def tolerances(self) -> dict[str, float]:
+        return dict(TOLERANCES)
 
     def _open(self, program: ConicProgram) -> Session:
         return ClarabelSession(program)

@@ -28,6 +28,16 @@ from ._base import (
 )
 
 DEFAULT_CVXPY_SOLVER = "CLARABEL"
+
+TOLERANCES: dict[str, dict[str, float]] = {
+    "CLARABEL": {"tol_gap_abs": 1e-8, "tol_gap_rel": 1e-8, "tol_feas": 1e-8},
+    "ECOS": {"abstol": 1e-8, "reltol": 1e-8, "feastol": 1e-8},
+    "SCS": {"eps_abs": 1e-5, "eps_rel": 1e-5},
+    "OSQP": {"eps_abs": 1e-5, "eps_rel": 1e-5},
+}
+"""The tolerances ``cvxpy:NAME`` passes to NAME: the defaults cvxpy gives each solver (SCS 1e-5),
+passed explicitly so that a solver comparison states them and a new release cannot change them
+unseen (a solver not listed runs at its own defaults)."""
 _LP_ONLY = {"OSQP", "HIGHS", "SCIPY", "GLPK", "GLOP", "CBC", "PDLP"}
 _STATUS = {
     "optimal": OPTIMAL,
@@ -101,7 +111,7 @@ class CvxpySession(Session):
         try:
             with warnings.catch_warnings():  # ("may be inaccurate": the status says so)
                 warnings.filterwarnings("ignore", "Solution may be inaccurate", UserWarning)
-                self.problem.solve(solver=self.solver)
+                self.problem.solve(solver=self.solver, **TOLERANCES.get(self.solver, {}))
         except self.cp.error.SolverError as exc:
             raise SolverError(f"cvxpy:{self.solver} failed: {exc}") from exc
         status = _STATUS.get(str(self.problem.status), FAILED)
@@ -147,6 +157,10 @@ class CvxpyBackend(Backend):
         self.solver = solver
         self.name = f"cvxpy:{solver}"
         self.handles_soc = solver not in _LP_ONLY
+
+    @property
+    def tolerances(self) -> dict[str, float]:
+        return dict(TOLERANCES.get(self.solver, {}))
 
     def _open(self, program: ConicProgram) -> Session:
         return CvxpySession(program, self.solver)

@@ -16,6 +16,9 @@ from ._base import FAILED, INFEASIBLE, OPTIMAL, UNBOUNDED, Backend, ConicProgram
 
 _STATUS = {0: OPTIMAL, 2: INFEASIBLE, 3: UNBOUNDED}
 
+TOLERANCES = {"primal_feasibility_tolerance": 1e-7, "dual_feasibility_tolerance": 1e-7}
+"""HiGHS's own defaults, passed explicitly so that a new release cannot change them unseen."""
+
 
 class HighsSession(Session):
     def __init__(self, program: ConicProgram) -> None:
@@ -48,6 +51,7 @@ class HighsSession(Session):
             b_eq=self.b[self.zero] if self.zero.size else None,
             bounds=(None, None),
             method="highs",
+            options=dict(TOLERANCES),
         )
         status = _STATUS.get(int(res.status), FAILED)
         n = self.program.n_variables
@@ -66,6 +70,10 @@ class HighsSession(Session):
 class HighsBackend(Backend):
     name = "highs"
     handles_soc = False
+
+    @property
+    def tolerances(self) -> dict[str, float]:
+        return dict(TOLERANCES)
 
     def _open(self, program: ConicProgram) -> Session:
         return HighsSession(program)

@@ -338,6 +338,11 @@ class OSQPBackend(Backend):
     name = "osqp"
     handles_soc = False
 
+    @property
+    def tolerances(self) -> dict[str, float]:
+        """OSQP's tolerances of one proximal step, and the KKT residual that ends the steps."""
+        return {"eps_abs": SETTINGS["eps_abs"], "eps_rel": SETTINGS["eps_rel"], "kkt": OPTIMAL_KKT}
+
     def _open(self, program: ConicProgram) -> Session:
         return OSQPSession(program)
 

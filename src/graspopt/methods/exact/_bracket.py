@@ -62,8 +62,7 @@ def bracket_result(
     is at most :math:`\tau` (then Q is reported as 0, with the certified ``upper`` kept) and
     ``None`` otherwise; a degenerate set has Q = 0 with ``upper = 0``. Where the two bounds cross — by a few units in
     the last place when the nearest facet supports W exactly, or by a solver's error — they are
-    put back in order. With a solver the bracket is only as good as the solver's answers
-    (``certified=False``).
+    put back in order (with a solver, every bound is still one: its answers are made rigorous).
     """
     lower, upper = bracket.lower, bracket.upper
     tau = FORCE_CLOSURE_RTOL
@@ -81,7 +80,7 @@ def bracket_result(
             details.setdefault("reason", SEPARATED)
         value, lower, upper = 0.0, 0.0, max(0.0, upper)
     else:
-        if lower > upper:  # rounding (a few ulps), or an inexact solver's values: keep them ordered
+        if lower > upper:  # rounding (a few ulps): keep them ordered
             lower, upper = upper, lower
         value = 0.5 * (lower + upper)
     return QualityResult.assembled(
@@ -96,7 +95,7 @@ def bracket_result(
         seconds=time.perf_counter() - start if seconds is None else seconds,
         iterations=bracket.iterations,
         status=status,
-        certified=solver is None,
+        certified=True,
         scaled_lower=bracket.scaled_lower,
         scaled_upper=bracket.scaled_upper,
         details=details if type(details) is Details else Details(details),

@@ -302,8 +302,10 @@ def exact_quality(
         Stop with ``status="time_limit"`` after this many seconds (default :data:`TIME_LIMIT`).
     solver : str, optional
         Evaluate the support function with :class:`~graspopt.programs.SupportProgram` on this
-        backend instead of the closed forms (slower; the cross-check, and solver studies). The
-        bracket is then only as good as the solver's answers: ``certified`` is False.
+        backend instead of the closed forms (slower; the cross-check, and solver studies). Every
+        answer is made rigorous (:mod:`graspopt.programs._rigorous`), so the bracket is still a
+        theorem; an inexact solver only widens it (status ``"solver_limited"``). How many of the
+        solver's own answers graspopt's check certified is in ``details["solver_answers"]``.
     kernel : {"compiled", "numpy"}, optional
         The polytope step's kernel (default :data:`~._step.DEFAULT_KERNEL`). This is the
         Python loop; :func:`graspopt.quality` runs the whole loop compiled where it can
@@ -359,9 +361,23 @@ class _Run:
         subset = oracle.one_contact_subset() if isinstance(oracle, SupportOracle) else None
         self.simplex_oracle: Oracle = oracle if subset is None else subset
 
+    def support(self, u: FloatArray) -> tuple[FloatArray, float]:
+        r"""A point of W along u and an upper bound on :math:`h_W(u)`.
+
+        They are the closed-form support point and its value, or a solver's answer made rigorous
+        (:meth:`~graspopt.programs._support_program.SupportProgram.answer`).
+        """
+        if isinstance(self.oracle, SupportOracle):
+            point = self.oracle.support_point(u)
+            return point, float(u @ point)
+        answer = self.oracle.answer(u)
+        return answer.point, answer.bound
+
     def solve(self, max_iterations: int, time_limit: float, kernel: str | None) -> QualityResult:
         simplex, normal = initial_simplex(self.simplex_oracle, self.metric)
         if simplex is None:
+            if self.solver is not None and not self._flat_along(normal):
+                return self._finish("solver_limited")
             return self._zero(normal, "degenerate", reason=STATUSES["degenerate"])
         try:
             poly = InnerPolytope(simplex, self.metric, kernel)
@@ -377,12 +393,15 @@ class _Run:
             b.bound_below(poly.direction(nearest)[1])  # (every plane from its vertices: certified)
             through_origin = origin_facet(poly, self.oracle) if self._by_origin else None
             f = nearest if through_origin is None else through_origin
-            u = poly.direction(f)[0]
-            point = self.oracle.support_point(u)
-            b.bound_above(float(u @ point), u, self.metric)
+            u, offset = poly.direction(f)
+            point, h = self.support(u)
+            b.bound_above(h, u, self.metric)
             if b.scaled_upper <= self.tau:
                 return self._zero(b.direction, "not_force_closure", reason=SEPARATED, poly=poly)
             if b.lower > 0 and b.upper - b.lower <= self.tol * b.upper:
+                return self._result("optimal", poly)
+            if self.solver is not None and float(u @ point) - offset <= h - float(u @ point):
+                # the point adds no more than the solver's own error along u: nothing to learn
                 return self._result("optimal", poly)
             y = point * self.metric
             if poly.beyond(f, y) <= NOISE_RTOL * max(poly.scale, 1.0):
@@ -442,15 +461,28 @@ class _Run:
 
     def _certified_miss(self, candidates: FloatArray) -> tuple[FloatArray, float] | None:
         """The candidate u with the least :math:`h(u)`, if that is at most tau once scaled."""
-        values = np.array([float(u @ self.oracle.support_point(u)) for u in candidates])
+        values = np.array([self.support(u)[1] for u in candidates])
         k = int(np.argmin(values))
         if values[k] / float(np.linalg.norm(candidates[k] / self.metric)) > self.tau:
             return None  # (not accurate enough to certify: let the polytope go on)
         return candidates[k], float(values[k])
 
+    def _flat_along(self, normal: FloatArray) -> bool:
+        """Whether the solver's bounds confirm that W lies in the hyperplane normal to ``normal``.
+
+        Its points alone cannot: an inexact solver's point may fall short of the support.
+        """
+        for u in (normal, -normal):
+            self.bracket.bound_above(self.support(u)[1], u, self.metric)
+        return self.bracket.scaled_upper <= self.tau
+
     def _result(self, status: str, poly: InnerPolytope) -> QualityResult:
         self.details.update(vertices=poly.n_vertices, facets=poly.n_facets, rebuilds=poly.rebuilds)
         self.bracket.scaled_lower = max(0.0, float(poly.offsets[poly.alive].min()))
+        b = self.bracket
+        if status == "optimal" and self.solver is not None:
+            if not (b.lower > 0 and b.upper - b.lower <= self.tol * b.upper):
+                status = "solver_limited"  # (the polytope is done; the solver's bounds are not)
         return self._finish(status)
 
     def _zero(
@@ -469,7 +501,10 @@ class _Run:
         return self._finish(status)
 
     def _finish(self, status: str) -> QualityResult:
-        solver = None if self.solver is None else self.oracle.backend.name  # type: ignore[union-attr]
+        solver = None
+        if not isinstance(self.oracle, SupportOracle):
+            solver = self.oracle.backend.name
+            self.details["solver_answers"] = self.oracle.answers_checked()
         return bracket_result(
             self.bracket, status, self.force_set, self.start, self.details, solver=solver
         )

@@ -31,6 +31,8 @@ STATUSES = {
     "max_iterations": "stopped after max_iterations steps; the bracket is certified",
     "time_limit": "stopped after time_limit seconds; the bracket is certified",
     "stalled": "rounding kept defeating the polytope updates; the bracket is certified",
+    "solver_limited": "the solver's answers (solver=) bound Q no closer than this bracket, wider "
+    "than tol; the bracket is certified",
 }
 """Every status the exact method returns, and what it means."""
 
