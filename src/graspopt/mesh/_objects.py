@@ -30,7 +30,49 @@ MESH_SUFFIXES = (".obj", ".stl", ".ply", ".glb", ".gltf", ".off")
 
 @dataclass(frozen=True, eq=False)
 class MeshObject:
-    """A rigid object given by a triangle mesh (lengths in metres)."""
+    r"""A rigid object given by a triangle mesh (lengths in metres).
+
+    :func:`load_object` makes one: it scales and repairs the mesh and finds the centre and
+    :math:`\rho`. Calling the class directly checks nothing.
+
+    Attributes
+    ----------
+    mesh : trimesh.Trimesh
+        The triangle mesh, in metres (``scale`` already applied), with outward face normals.
+    name : str
+        The object's name, as in the ``object`` column of a grasp table.
+    center : ndarray, shape (3,)
+        The reference point of torques :math:`c` in metres (read-only): see ``center_source``.
+    center_source : {"volume", "surface", "given"}
+        Where ``center`` comes from: the volume centroid of a watertight mesh, the area-weighted
+        surface centroid of an open one, or the ``center=`` of :func:`load_object`.
+    rho : float
+        The characteristic length :math:`\rho` in metres (the torque weight is
+        :math:`\lambda = 1/\rho^2`).
+    scale : float
+        The factor the file's coordinates were multiplied by to give metres (default 1).
+    source : str or None
+        The path the mesh was read from; ``None`` (the default) for a mesh given as a
+        :class:`trimesh.Trimesh`.
+    lam : float
+        The torque weight :math:`\lambda = 1/\rho^2`, in 1/m².
+    watertight : bool
+        Whether the mesh is closed (trimesh's ``is_watertight``).
+    n_faces : int
+        The number of triangles.
+    length_scale : float
+        The length of the bounding-box diagonal, in metres.
+    vertices : ndarray, shape (m, 3)
+        The vertices, in metres.
+    faces : ndarray, shape (k, 3)
+        The vertex indices of each triangle (int64).
+    face_normals : ndarray, shape (k, 3)
+        The outward unit normal of each triangle.
+    triangles : ndarray, shape (k, 3, 3)
+        The three vertices of each triangle, in metres.
+    face_areas : ndarray, shape (k,)
+        The area of each triangle, in m².
+    """
 
     mesh: Any
     name: str
@@ -47,10 +89,12 @@ class MeshObject:
 
     @property
     def watertight(self) -> bool:
+        """Whether the mesh is closed (trimesh's ``is_watertight``)."""
         return bool(self.mesh.is_watertight)
 
     @property
     def n_faces(self) -> int:
+        """The number of triangles."""
         return len(self.mesh.faces)
 
     @property
@@ -60,10 +104,12 @@ class MeshObject:
 
     @cached_property
     def vertices(self) -> np.ndarray:
+        """The vertices (m, 3), in metres."""
         return np.asarray(self.mesh.vertices, dtype=float)
 
     @cached_property
     def faces(self) -> np.ndarray:
+        """The vertex indices (k, 3) of each triangle."""
         return np.asarray(self.mesh.faces, dtype=np.int64)
 
     @cached_property
@@ -73,14 +119,35 @@ class MeshObject:
 
     @cached_property
     def triangles(self) -> np.ndarray:
+        """The three vertices of each triangle (k, 3, 3), in metres."""
         return self.vertices[self.faces]
 
     @cached_property
     def face_areas(self) -> np.ndarray:
+        """The area of each triangle (k,), in square metres."""
         return np.asarray(self.mesh.area_faces, dtype=float)
 
     def transformed(self, rotation: Any, translation: Any = None) -> MeshObject:
-        """The same object moved by x -> R x + t (centre included; ρ unchanged)."""
+        """The same object moved by x -> R x + t (centre included; ρ unchanged).
+
+        Parameters
+        ----------
+        rotation : array_like, shape (3, 3)
+            The rotation R: orthonormal (to 1e-9) with determinant +1.
+        translation : array_like, shape (3,), optional
+            The translation t, in metres; default none.
+
+        Returns
+        -------
+        MeshObject
+            A moved copy of the mesh with the centre R c + t; ``name``, ``center_source``,
+            ``rho``, ``scale`` and ``source`` are kept.
+
+        Raises
+        ------
+        InvalidGeometryError
+            If ``rotation`` is not a 3x3 orthonormal matrix, or is a reflection.
+        """
         rot = np.asarray(rotation, dtype=float)
         t = np.zeros(3) if translation is None else np.asarray(translation, dtype=float)
         if rot.shape != (3, 3) or not np.allclose(rot @ rot.T, np.eye(3), atol=1e-9):
@@ -140,18 +207,40 @@ def load_object(
 ) -> MeshObject:
     """Load an OBJ/STL/PLY/GLB file (or take a :class:`trimesh.Trimesh`) as a :class:`MeshObject`.
 
+    The mesh is scaled to metres, its unreferenced vertices and faces of zero area are dropped,
+    an inconsistent winding is fixed and a watertight mesh turned inside out is flipped, so that
+    face normals point outwards. Then come the centre and ρ (see :mod:`._objects`).
+
     Parameters
     ----------
-    source : path or trimesh.Trimesh
+    source : str, path-like or trimesh.Trimesh
+        A mesh file that trimesh reads as one triangle mesh (OBJ, STL, PLY, GLB, glTF, OFF), or a
+        mesh, which is copied.
     scale : float
-        Multiplies the file's coordinates to give metres (0.001 for a file in millimetres).
-    center : array_like, optional
-        The centre of mass in the scaled frame; default the volume centroid of a watertight mesh,
-        else the area-weighted surface centroid.
+        Multiplies the file's coordinates to give metres (0.001 for a file in millimetres);
+        default 1.
+    center : array_like, shape (3,), optional
+        The centre of mass in metres, in the scaled frame; default the volume centroid of a
+        watertight mesh of positive volume, else the area-weighted surface centroid.
     rho : float, optional
-        The characteristic length; default the largest centre-to-vertex distance.
+        The characteristic length in metres; default the largest distance from the centre to a
+        vertex.
     name : str, optional
-        Default the file's stem.
+        The object's name; default the file's stem, or ``"mesh"`` for a :class:`trimesh.Trimesh`.
+
+    Returns
+    -------
+    MeshObject
+        The object, with ``center_source`` ``"volume"``, ``"surface"`` or ``"given"``.
+
+    Raises
+    ------
+    MissingDependencyError
+        If trimesh is not installed (``pip install "graspopt[mesh]"``).
+    InvalidGeometryError
+        If there is no file at ``source``, trimesh cannot read it or it holds no triangle mesh;
+        if ``scale`` or ``rho`` is not positive and finite, ``center`` is not a finite 3-vector,
+        or the mesh has no face of positive area or a vertex that is NaN or infinite.
     """
     trimesh = optional_import("trimesh", "loading a mesh")
     mesh, default_name, path = _read_mesh(source, trimesh)

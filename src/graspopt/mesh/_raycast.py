@@ -29,6 +29,13 @@ triangles are then hit by at least one of them."""
 
 
 def embree_available() -> bool:
+    """Whether the Embree engine can run: trimesh is installed and finds embreex.
+
+    Returns
+    -------
+    bool
+        ``True`` when ``RayCaster(..., engine="embree")`` works; ``"auto"`` then takes it.
+    """
     try:
         import trimesh.ray.ray_pyembree  # noqa: F401
         from trimesh.ray import has_embree
@@ -42,9 +49,28 @@ class RayCaster:
 
     Parameters
     ----------
-    vertices, faces : arrays of the mesh
+    vertices : array_like, shape (m, 3)
+        The mesh's vertices, in metres (:attr:`MeshObject.vertices`).
+    faces : array_like, shape (k, 3)
+        The vertex indices of each triangle (:attr:`MeshObject.faces`); every triangle must have
+        a positive area, as those of a :class:`MeshObject` have.
     engine : {"auto", "embree", "numpy"}
-        ``"auto"`` takes Embree when it is installed.
+        ``"auto"`` (the default) takes Embree when it is installed (:func:`embree_available`),
+        else NumPy.
+
+    Attributes
+    ----------
+    engine : {"embree", "numpy"}
+        The engine in use (``"auto"`` resolved).
+    vertices : ndarray, shape (m, 3)
+        The vertices, as floats.
+    faces : ndarray, shape (k, 3)
+        The triangles, as int64 indices.
+
+    Raises
+    ------
+    InvalidGeometryError
+        If ``engine`` is not one of the three, or is ``"embree"`` without embreex.
     """
 
     def __init__(self, vertices: np.ndarray, faces: np.ndarray, engine: str = "auto") -> None:
@@ -84,6 +110,15 @@ class RayCaster:
         self, origins: np.ndarray, directions: np.ndarray, max_distance: np.ndarray | float
     ) -> tuple[np.ndarray, np.ndarray]:
         """The first triangle hit by each segment ``o + t d``, ``0 < t <= max_distance``.
+
+        Parameters
+        ----------
+        origins : array_like, shape (n, 3)
+            The start ``o`` of each segment, in metres.
+        directions : array_like, shape (n, 3)
+            The direction ``d`` of each segment, of any nonzero length (it is normalised).
+        max_distance : float or array_like, shape (n,)
+            The length of each segment in metres (one for all, or one per segment).
 
         Returns
         -------
