@@ -27,6 +27,35 @@ class ParallelJawGripper:
     ``torsion`` the soft fingers' torsional friction coefficient :math:`\gamma` (a length,
     :math:`|\tau_n| \le \gamma f_n`): 2 mm is :math:`\tfrac23 \mu r` for a uniform-pressure
     contact disc of radius r = 6 mm at μ = 0.5.
+
+    Attributes
+    ----------
+    max_opening : float
+        The widest opening W (metres), the distance between the pads of the open gripper: the
+        jaws close from it, and the collision check is made with it. Default 0.085.
+    min_opening : float
+        The narrowest opening (metres): contacts closer than this are rejected as
+        ``"too_narrow"``. Default 0; it must be below ``max_opening``.
+    finger_length : float
+        Each finger's extent (metres) along the approach direction :math:`x`: the pad's length.
+        Default 0.04.
+    finger_width : float
+        Each finger's extent (metres) along :math:`x \times a`: the pad's width. Default 0.02.
+    finger_thickness : float
+        Each finger's extent (metres) along the closing axis :math:`a`. Default 0.01.
+    palm_depth : float
+        The palm's extent (metres) along :math:`x`, behind the fingers. Default 0.03.
+    mu : float
+        The pads' Coulomb friction coefficient. Default 0.5.
+    torsion : float
+        The soft fingers' torsional friction coefficient :math:`\gamma`, in metres.
+        Default 0.002.
+
+    Raises
+    ------
+    InvalidGraspError
+        If a field is negative or not finite, a length other than ``min_opening`` is zero, or
+        ``min_opening >= max_opening``.
     """
 
     max_opening: float = 0.085
@@ -57,12 +86,42 @@ class ParallelJawGripper:
             )
 
     def scaled(self, factor: float) -> ParallelJawGripper:
-        """The same gripper with every length multiplied by ``factor``."""
+        """The same gripper with every length multiplied by ``factor``.
+
+        The lengths are every field but ``mu``: the openings, the boxes and ``torsion``.
+
+        Parameters
+        ----------
+        factor : float
+            The factor, positive and finite.
+
+        Returns
+        -------
+        ParallelJawGripper
+            The scaled gripper, with the same ``mu``.
+
+        Raises
+        ------
+        InvalidGraspError
+            If a scaled length is invalid (``factor`` zero, negative or not finite).
+        """
         lengths = {k: v * factor for k, v in asdict(self).items() if k != "mu"}
         return ParallelJawGripper(**{**lengths, "mu": self.mu})
 
     def boxes(self, opening: float | None = None) -> list[tuple[np.ndarray, np.ndarray]]:
-        """(extents, centre) of the two fingers and the palm in the grasp frame (x, a, x × a)."""
+        """(extents, centre) of the two fingers and the palm in the grasp frame (x, a, x × a).
+
+        Parameters
+        ----------
+        opening : float, optional
+            The distance between the pads, in metres; default ``max_opening``.
+
+        Returns
+        -------
+        list of (ndarray, ndarray)
+            Finger 1 (the jaw at :math:`-a`), finger 2 and the palm, each as its side lengths
+            along x, a and x × a and its centre relative to the grasp centre, in metres.
+        """
         w = self.max_opening if opening is None else opening
         t, L, b = self.finger_thickness, self.finger_length, self.finger_width
         finger = np.array([L, t, b])
@@ -74,7 +133,24 @@ class ParallelJawGripper:
         ]
 
     def mesh(self, opening: float | None = None) -> Any:
-        """The gripper's boxes as one trimesh (grasp frame), for figures and cross-checks."""
+        """The gripper's boxes as one trimesh (grasp frame), for figures and cross-checks.
+
+        Parameters
+        ----------
+        opening : float, optional
+            The distance between the pads, in metres; default ``max_opening``.
+
+        Returns
+        -------
+        trimesh.Trimesh
+            The three boxes of :meth:`boxes`, in grasp-frame coordinates (the grasp centre at
+            the origin).
+
+        Raises
+        ------
+        MissingDependencyError
+            If trimesh is not installed.
+        """
         trimesh = optional_import("trimesh", "the gripper's mesh")
         parts = []
         for extents, centre in self.boxes(opening):
@@ -85,7 +161,22 @@ class ParallelJawGripper:
 
 
 class CollisionChecker:
-    """The gripper's boxes against one object's mesh, through python-fcl (one BVH per object)."""
+    """The gripper's boxes against one object's mesh, through python-fcl (one BVH per object).
+
+    Parameters
+    ----------
+    vertices : array_like, shape (m, 3)
+        The object's vertices, in metres (:attr:`MeshObject.vertices`).
+    faces : array_like, shape (k, 3)
+        The vertex indices of each triangle (:attr:`MeshObject.faces`).
+    gripper : ParallelJawGripper
+        The gripper, whose boxes at ``max_opening`` are checked.
+
+    Raises
+    ------
+    MissingDependencyError
+        If python-fcl is not installed (``pip install "graspopt[mesh]"``).
+    """
 
     def __init__(
         self, vertices: np.ndarray, faces: np.ndarray, gripper: ParallelJawGripper
@@ -104,7 +195,20 @@ class CollisionChecker:
         self._request = fcl.CollisionRequest()
 
     def in_collision(self, centers: np.ndarray, frames: np.ndarray) -> np.ndarray:
-        """Whether the open gripper at each pose touches the object."""
+        """Whether the open gripper at each pose touches the object.
+
+        Parameters
+        ----------
+        centers : array_like, shape (n, 3)
+            The grasp centres, in metres.
+        frames : array_like, shape (n, 3, 3)
+            The grasp frames (:meth:`GraspPoses.frames`).
+
+        Returns
+        -------
+        ndarray, shape (n,)
+            ``True`` where a finger or the palm, opened to ``max_opening``, touches a triangle.
+        """
         fcl = self._fcl
         out = np.zeros(len(centers), dtype=bool)
         for i, (c, R) in enumerate(zip(centers, frames, strict=True)):

@@ -29,7 +29,20 @@ def reference_directions(axes: np.ndarray) -> np.ndarray:
 
 
 def grasp_frames(axes: np.ndarray, angles: np.ndarray) -> np.ndarray:
-    """Rotation matrices (n, 3, 3) with columns approach, axis, approach × axis."""
+    r"""Rotation matrices (n, 3, 3) with columns approach, axis, approach × axis.
+
+    Parameters
+    ----------
+    axes : array_like, shape (n, 3)
+        The closing axes :math:`a`, of any nonzero length (they are normalised).
+    angles : array_like, shape (n,)
+        The approach angles :math:`\theta`, in radians.
+
+    Returns
+    -------
+    ndarray, shape (n, 3, 3)
+        :math:`R = [x(\theta), a, x(\theta) \times a]` of each grasp (see :mod:`._poses`).
+    """
     a = np.asarray(axes, dtype=float).reshape(-1, 3)
     a = a / np.linalg.norm(a, axis=1)[:, None]
     b0 = reference_directions(a)
@@ -54,7 +67,27 @@ again (which would move it by a unit in the last place, and the contacts found w
 
 @dataclass(frozen=True, eq=False)
 class GraspPoses:
-    """Poses of ``n`` parallel-jaw grasps: centres, unit closing axes, approach angles."""
+    r"""Poses of ``n`` parallel-jaw grasps: centres, unit closing axes, approach angles.
+
+    Each field is read as rows (``reshape(-1, 3)`` or ``reshape(-1)``), so one pose may be given
+    as flat 3-vectors and a scalar angle.
+
+    Attributes
+    ----------
+    centers : ndarray, shape (n, 3)
+        The grasp centres :math:`c`, in metres: the jaws close towards :math:`c` from
+        :math:`c \mp \tfrac{W}{2} a` (:func:`close_jaws`).
+    axes : ndarray, shape (n, 3)
+        The closing axes :math:`a`, from jaw 1 to jaw 2, normalised on input (an axis of unit
+        length within :data:`UNIT_ROUNDING` is kept as it is).
+    angles : ndarray, shape (n,)
+        The approach angles :math:`\theta` about the axes, in radians (see :mod:`._poses`).
+
+    Raises
+    ------
+    InvalidGraspError
+        If the fields do not have one row per grasp, hold NaN or inf, or an axis has zero length.
+    """
 
     centers: np.ndarray
     axes: np.ndarray
@@ -85,13 +118,39 @@ class GraspPoses:
         return f"GraspPoses({len(self)} grasps)"
 
     def frames(self) -> np.ndarray:
+        """The grasp frames (n, 3, 3): columns approach, axis, approach × axis."""
         return grasp_frames(self.axes, self.angles)
 
     def take(self, index: Any) -> GraspPoses:
+        """Some of the grasps: those ``index`` selects.
+
+        Parameters
+        ----------
+        index : int, slice or array_like of int or bool
+            A NumPy index into the grasps.
+
+        Returns
+        -------
+        GraspPoses
+            The selected poses, in the order of ``index``.
+        """
         return GraspPoses(self.centers[index], self.axes[index], self.angles[index])
 
     def transformed(self, rotation: Any, translation: Any = None) -> GraspPoses:
-        """The same grasps after the rigid motion x -> R x + t of the object they hold."""
+        """The same grasps after the rigid motion x -> R x + t of the object they hold.
+
+        Parameters
+        ----------
+        rotation : array_like, shape (3, 3)
+            The rotation R (not checked: pass a proper rotation).
+        translation : array_like, shape (3,), optional
+            The translation t, in metres; default none.
+
+        Returns
+        -------
+        GraspPoses
+            Centres R c + t, and axes and approach angles of the frames R [x, a, x × a].
+        """
         rot = np.asarray(rotation, dtype=float)
         t = np.zeros(3) if translation is None else np.asarray(translation, dtype=float)
         frames = rot[None] @ self.frames()
