@@ -31,7 +31,26 @@ REASONS = {
 
 @dataclass(frozen=True)
 class JawContacts:
-    """The contacts found by closing the jaws of ``n`` grasps (arrays over grasps)."""
+    """The contacts found by closing the jaws of ``n`` grasps (arrays over grasps).
+
+    Attributes
+    ----------
+    points : ndarray, shape (n, 2, 3)
+        The contact of jaw 1 and of jaw 2 of each grasp, in metres; NaN where the jaw's ray met
+        no triangle.
+    normals : ndarray, shape (n, 2, 3)
+        The inward unit normals at the contacts (minus the outward normal of the triangle hit);
+        NaN where there is no contact.
+    faces : ndarray, shape (n, 2)
+        The index of the triangle each jaw hit, -1 where none.
+    width : ndarray, shape (n,)
+        The distance between the two contacts, in metres; NaN unless both jaws hit a triangle.
+    reason : ndarray, shape (n,)
+        How each grasp closed, a key of :data:`REASONS`: ``"ok"``, ``"no_contact"``,
+        ``"back_face"`` or ``"too_narrow"``.
+    ok : ndarray, shape (n,)
+        ``reason == "ok"``: both jaws found a usable contact.
+    """
 
     points: np.ndarray  # (n, 2, 3)
     normals: np.ndarray  # (n, 2, 3) inward
@@ -41,6 +60,7 @@ class JawContacts:
 
     @property
     def ok(self) -> np.ndarray:
+        """Whether each grasp closed on the mesh (``reason == "ok"``)."""
         return self.reason == OK
 
     def __repr__(self) -> str:
@@ -55,7 +75,34 @@ def close_jaws(
     max_opening: float,
     min_opening: float = 0.0,
 ) -> JawContacts:
-    """Close the jaws of grasps ``(centers[i], axes[i])`` opened to ``max_opening``."""
+    """Close the jaws of grasps ``(centers[i], axes[i])`` opened to ``max_opening``.
+
+    Jaw 1 starts at ``c - W/2 a`` and moves along ``+a``, jaw 2 starts at ``c + W/2 a`` and moves
+    along ``-a``; each stops at the first triangle within ``W`` (one ray query for all ``2n``
+    jaws). A grasp is ``"no_contact"`` when a jaw meets no triangle, else ``"back_face"`` when a
+    jaw meets a triangle from behind, else ``"too_narrow"`` when its contacts are closer than
+    ``min_opening``, else ``"ok"``.
+
+    Parameters
+    ----------
+    obj : MeshObject
+        The object; the normals of the triangles hit give the contact normals.
+    caster : RayCaster
+        A ray caster built on ``obj``'s vertices and faces (this is not checked).
+    centers : array_like, shape (n, 3)
+        The grasp centres ``c``, in metres.
+    axes : array_like, shape (n, 3)
+        The closing axes ``a``, from jaw 1 to jaw 2, of any nonzero length (they are normalised).
+    max_opening : float
+        The opening ``W`` the jaws start from, in metres.
+    min_opening : float
+        The smallest distance between the contacts of an ``"ok"`` grasp, in metres; default 0.
+
+    Returns
+    -------
+    JawContacts
+        The contacts, normals, triangles, widths and reasons of the ``n`` grasps.
+    """
     c = np.asarray(centers, dtype=float).reshape(-1, 3)
     a = np.asarray(axes, dtype=float).reshape(-1, 3)
     a = a / np.linalg.norm(a, axis=1)[:, None]

@@ -46,12 +46,40 @@ class PerFinger(ForceSet):
     r"""Each finger's total normal force at most 1: :math:`\sum_{i \in F_k} g_i \le 1`.
 
     Support: :math:`h(u) = \sum_k \max(0, \max_{i \in F_k} s_i(u))`.
+
+    Attributes
+    ----------
+    fingers : tuple of int
+        The finger :math:`k` (0, 1, ...) of each contact, in the order of the grasp's contacts
+        (:attr:`MeshGrasp.fingers`).
+    name : str
+        ``"per-finger"`` (not an argument).
     """
 
     fingers: tuple[int, ...]
     name: str = field(default="per-finger", init=False)
 
     def polyhedron(self, n: int) -> tuple[np.ndarray, np.ndarray]:
+        r"""``(A, b)`` with :math:`P = \{g \ge 0 : A g \le b\}`: one row per finger.
+
+        Parameters
+        ----------
+        n : int
+            The number of contacts; it must be ``len(fingers)``.
+
+        Returns
+        -------
+        A : ndarray, shape (k, n)
+            Row :math:`k` is 1 at the contacts of finger :math:`k`, 0 elsewhere (``k`` is the
+            largest finger index plus one).
+        b : ndarray, shape (k,)
+            Ones.
+
+        Raises
+        ------
+        InvalidGraspError
+            If ``n`` is not the number of contacts in ``fingers``.
+        """
         groups = np.asarray(self.fingers)
         if groups.size != n:
             raise InvalidGraspError(f"PerFinger has {groups.size} contacts but the grasp has {n}")
@@ -59,6 +87,19 @@ class PerFinger(ForceSet):
         return (groups[None, :] == np.arange(k)[:, None]).astype(float), np.ones(k)
 
     def maximizer(self, scores: np.ndarray) -> np.ndarray:
+        r"""A maximiser :math:`g^*` of :math:`s^\top g` over :math:`P`, for each row of ``scores``.
+
+        Parameters
+        ----------
+        scores : ndarray, shape (..., n)
+            The contact scores :math:`s_i(u)`.
+
+        Returns
+        -------
+        ndarray, shape (..., n)
+            For each finger, 1 at its contact of the highest score if that score is positive,
+            and 0 at its other contacts.
+        """
         flat = scores.reshape(-1, scores.shape[-1])
         groups = np.asarray(self.fingers)
         g = np.zeros_like(flat)
@@ -70,12 +111,40 @@ class PerFinger(ForceSet):
         return g.reshape(scores.shape)
 
     def l1_multiple(self, n: int) -> float | None:
+        r"""The number of fingers :math:`K`: :math:`W_{L_1} \subseteq W \subseteq K\,W_{L_1}`.
+
+        Parameters
+        ----------
+        n : int
+            The number of contacts (not used: the bound holds for any number).
+
+        Returns
+        -------
+        float
+            The number of distinct fingers in ``fingers``.
+        """
         return float(len(set(self.fingers)))  # (each finger's total at most 1)
 
 
 @dataclass(frozen=True, eq=False)
 class MeshGrasp:
-    """One closed grasp as graspopt sees it: the contacts and how they were modelled."""
+    r"""One closed grasp as graspopt sees it: the contacts and how they were modelled.
+
+    Attributes
+    ----------
+    grasp : Grasp
+        The contacts as a :class:`~graspopt.Grasp`, with the object's ``lam`` and ``center``: two
+        soft contacts with the gripper's torsion for two soft fingers, else hard contacts.
+    kinds : tuple of str
+        ``"point"`` (a soft finger) or ``"face"`` (a pad face contact) for jaw 1 and jaw 2.
+    fingers : tuple of int
+        The jaw (0 or 1) of each contact of ``grasp``.
+    is_soft_pair : bool
+        Whether both jaws are soft fingers (``kinds == ("point", "point")``).
+    linf_set : str or PerFinger
+        The force set of :math:`Q_\infty`: ``"linf"`` for two soft fingers, else
+        ``PerFinger(fingers)``.
+    """
 
     grasp: Grasp
     kinds: tuple[str, str]  # "point" or "face" for jaw 1, jaw 2
@@ -83,10 +152,12 @@ class MeshGrasp:
 
     @property
     def is_soft_pair(self) -> bool:
+        """Whether both jaws are soft fingers (one point contact each)."""
         return self.kinds == ("point", "point")
 
     @property
     def linf_set(self) -> Any:
+        """The force set of Q∞: ``"linf"`` for two soft fingers, else :class:`PerFinger`."""
         return "linf" if self.is_soft_pair else PerFinger(self.fingers)
 
 
@@ -173,8 +244,42 @@ def mesh_grasps(
 ) -> list[MeshGrasp | None]:
     """The graspopt grasps for closed jaws (``None`` where the jaws found no contact pair).
 
-    ``mu`` (scalar or one per grasp) defaults to the gripper's; ``faces=False`` models every
-    contact as a soft finger.
+    A jaw whose inward normal lies within :data:`FLUSH_ANGLE` of its closing direction gets a
+    face contact when its pad patch (:func:`pad_patch`) is large enough; every other jaw is a
+    soft finger (see :mod:`._contact_models`).
+
+    Parameters
+    ----------
+    obj : MeshObject
+        The object the jaws were closed on.
+    jaws : JawContacts
+        The contacts of ``n`` grasps (:func:`close_jaws`).
+    frames : array_like, shape (n, 3, 3)
+        The frames of the same grasps (:meth:`GraspPoses.frames`): their axis gives the closing
+        direction of the flush test, their approach the pad rectangle's orientation.
+    gripper : ParallelJawGripper
+        The gripper: its ``mu`` (the default), ``torsion`` (of soft fingers), and
+        ``finger_length`` by ``finger_width`` (the pad).
+    mu : float or array_like, shape (n,), optional
+        The friction coefficient, one for all grasps or one per grasp; default ``gripper.mu``.
+    cone : {"exact", "pyramid"}
+        The friction cone model of the grasps (``Grasp(cone=)``); default ``"exact"``.
+    edges : int
+        The number of pyramid generators per contact, used with ``cone="pyramid"``; default 8.
+    faces : bool
+        Model a flush pad as a face contact (the default); ``False`` makes every contact a soft
+        finger.
+
+    Returns
+    -------
+    list of MeshGrasp or None
+        One item per grasp: ``None`` where ``jaws.reason`` is not ``"ok"``.
+
+    Raises
+    ------
+    InvalidGraspError
+        If ``mu``, ``cone`` or ``edges`` is invalid for a :class:`~graspopt.Grasp` (checked on the
+        grasps whose jaws closed).
     """
     n = len(jaws.reason)
     mus = np.broadcast_to(np.asarray(gripper.mu if mu is None else mu, dtype=float), (n,))
