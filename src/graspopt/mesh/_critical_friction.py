@@ -92,18 +92,19 @@ def soft_pair_mu_star(
 
     Parameters
     ----------
-    points, normals : (n, 2, 3)
-        Contact points and inward unit normals.
-    torsion : (n, 2)
-        Torsional friction coefficients γ.
+    points, normals : array_like, shape (n, 2, 3)
+        Contact points (metres) and inward unit normals (not normalised here) of the two
+        contacts of each grasp.
+    torsion : array_like, shape (n, 2)
+        Torsional friction coefficients γ of the two contacts, in metres.
 
     Returns
     -------
-    mu_star : (n,)
-        ``inf`` where no friction gives force closure.
-    solved : (n,) bool
-        False where the closed form does not apply (both normals at right angles to the line
-        between the contacts): use :func:`bisection_mu_star` there.
+    mu_star : ndarray, shape (n,)
+        μ*; ``inf`` where no friction gives force closure, NaN where ``solved`` is False.
+    solved : ndarray of bool, shape (n,)
+        False where the closed form does not apply (the contacts coincide, or both normals are
+        at right angles to the line between them): use :func:`bisection_mu_star` there.
     """
     p = np.asarray(points, dtype=float)
     nrm = np.asarray(normals, dtype=float)
@@ -175,7 +176,25 @@ def soft_pair_mu_star(
 
 
 def antipodal_mu(points: np.ndarray, normals: np.ndarray) -> np.ndarray:
-    r"""The friction the line between two contacts needs: :math:`\max_i \tan\angle(\pm e, n_i)`."""
+    r"""The friction the line between two contacts needs: :math:`\max_i \tan\angle(\pm e, n_i)`.
+
+    This is the antipodal test's μ (Nguyen's criterion): :math:`e` is the unit vector from the
+    first contact to the second, taken as :math:`+e` at the first and :math:`-e` at the second.
+    It bounds μ* of two soft fingers of positive torsion from above (:func:`soft_pair_mu_star`).
+
+    Parameters
+    ----------
+    points : ndarray, shape (n, 2, 3)
+        The two contact points of each grasp (an array: lists are not converted).
+    normals : ndarray, shape (n, 2, 3)
+        The inward unit normals at those contacts.
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        The tangent of the larger of the two angles; ``inf`` where a normal makes a right or
+        obtuse angle with its direction of the line.
+    """
     d = points[:, 1] - points[:, 0]
     e = d / np.linalg.norm(d, axis=1)[:, None]
     c1 = np.einsum("ij,ij->i", e, normals[:, 0])
@@ -217,7 +236,20 @@ def closure_verdicts(grasps: Sequence[Grasp]) -> list[bool | None]:
 
 
 def bisection_mu_star(grasp: Grasp, *, rtol: float = BISECTION_RTOL) -> tuple[float, float]:
-    """A certified bracket ``(lower, upper]`` of μ* of one grasp (:func:`bisection_mu_stars`)."""
+    """A certified bracket ``(lower, upper]`` of μ* of one grasp (:func:`bisection_mu_stars`).
+
+    Parameters
+    ----------
+    grasp : Grasp
+        The grasp; its friction is replaced by each probe's.
+    rtol : float
+        The relative width at which the bracket stops narrowing; default :data:`BISECTION_RTOL`.
+
+    Returns
+    -------
+    lower, upper : float
+        The bracket, as :func:`bisection_mu_stars` gives it.
+    """
     (lower,), (upper,) = bisection_mu_stars([grasp], rtol=rtol)
     return float(lower), float(upper)
 
@@ -235,6 +267,19 @@ def bisection_mu_stars(
     until ``upper - lower <= rtol * upper`` or until a probe cannot be decided (then it is as
     narrow as the verdicts could certify); ``upper = inf`` where the grasp is not force closure
     at :data:`MU_MAX`.
+
+    Parameters
+    ----------
+    grasps : sequence of Grasp
+        The grasps; each one's friction is replaced by its probes'.
+    rtol : float
+        The relative width ``(upper - lower) / upper`` at which a bracket stops narrowing;
+        default :data:`BISECTION_RTOL`.
+
+    Returns
+    -------
+    lower, upper : ndarray, shape (n,)
+        The brackets of the ``n`` grasps.
     """
     n = len(grasps)
     lo, hi = np.zeros(n), np.ones(n)
