@@ -58,6 +58,21 @@ class SampleResult:
     """The kept grasp poses, their contacts, and the count of rejects by reason.
 
     ``candidates`` counts poses: ``len(poses) + sum(rejects.values()) == candidates``.
+
+    Attributes
+    ----------
+    poses : GraspPoses
+        The kept grasps, in the order they were kept.
+    width : ndarray, shape (m,)
+        The distance between the two contacts of each kept grasp, in metres.
+    rejects : collections.Counter
+        The number of candidate poses rejected for each reason, a key of :data:`REJECT_REASONS`
+        (``"too_wide"``, ``"no_contact"``, ``"back_face"``, ``"too_narrow"``,
+        ``"not_antipodal"``, ``"collision"``, ``"duplicate"``, ``"not_needed"``).
+    candidates : int
+        The number of candidate poses: each closing axis tried counts its approach angles.
+    seconds : float
+        The wall time of the sampling.
     """
 
     poses: GraspPoses
@@ -109,7 +124,58 @@ def sample_grasps(
     caster: RayCaster | None = None,
     checker: CollisionChecker | None = None,
 ) -> SampleResult:
-    """Sample up to ``n`` collision-free antipodal grasps of ``obj`` (see the module notes)."""
+    r"""Sample up to ``n`` collision-free antipodal grasps of ``obj`` (see the module notes).
+
+    The rounds stop when ``n`` grasps are kept or after ``max_rounds`` rounds, so fewer than ``n``
+    grasps are returned when the rounds do not find them.
+
+    Parameters
+    ----------
+    obj : MeshObject
+        The object.
+    gripper : ParallelJawGripper
+        The gripper: its opening bounds the chords and closes the jaws, its boxes are checked for
+        collisions, and its ``mu`` is the default friction.
+    n : int
+        The number of grasps wanted.
+    seed : int
+        The seed of the one random generator; the same seed and arguments give the same grasps.
+        Default 0.
+    mu : float, optional
+        The friction coefficient of the cone the closing axes are drawn from and of the
+        antipodal test; default ``gripper.mu``.
+    approach_angles : int
+        The number k of approach angles tried about each closing axis, evenly spaced from a
+        random start (less than 1 counts as 1); default 8.
+    flush_fraction : float
+        The fraction of closing axes taken along the inward normal itself instead of drawn from
+        the cone; default 0.2.
+    min_distance : float, optional
+        The pose distance in metres, :math:`\|c - c'\| + r\,\angle(R, R')` with ``r`` half
+        the maximum opening, below which a pose duplicates one kept already; default 5 % of
+        ``gripper.max_opening``.
+    max_rounds : int
+        The largest number of rounds; default 20.
+    batch : int, optional
+        The number of surface points drawn in each round. Default ``max(64, 2 * n // k)`` in
+        the first round, then ``min(max(64, 1.5 * m / y), 50 * n)``: ``m`` the grasps still
+        wanted, ``y`` the grasps kept per candidate pose so far.
+    caster : RayCaster, optional
+        A ray caster built on ``obj``, to reuse; default a new one (engine ``"auto"``).
+    checker : CollisionChecker, optional
+        A collision checker built on ``obj`` and ``gripper``, to reuse; default a new one.
+
+    Returns
+    -------
+    SampleResult
+        The kept poses with their widths, the rejects by reason, the number of candidates and
+        the time.
+
+    Raises
+    ------
+    MissingDependencyError
+        If python-fcl is not installed and no ``checker`` is given.
+    """
     start = time.perf_counter()
     rng = np.random.default_rng(seed)
     mu = gripper.mu if mu is None else float(mu)
