@@ -36,6 +36,19 @@ CONTACT_COLUMNS = [f"{q}{k}_{c}" for k in (1, 2) for q in ("p", "n") for c in "x
 
 
 def poses_frame(poses: GraspPoses) -> pd.DataFrame:
+    """The poses as a table: one row per grasp, columns ``cx cy cz ax ay az angle``.
+
+    Parameters
+    ----------
+    poses : GraspPoses
+        The poses.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The centre (``cx``, ``cy``, ``cz``, metres), the unit closing axis (``ax``, ``ay``,
+        ``az``) and the approach angle (``angle``, radians) of each grasp.
+    """
     import pandas as pd
 
     return pd.DataFrame(
@@ -44,6 +57,27 @@ def poses_frame(poses: GraspPoses) -> pd.DataFrame:
 
 
 def poses_from_frame(table: pd.DataFrame) -> GraspPoses:
+    """The poses of a grasp table, from its columns ``cx cy cz ax ay az angle``.
+
+    The inverse of :func:`poses_frame`: a table of :func:`label_grasps`, also after a Parquet
+    round trip (:func:`write_table`, :func:`read_table`), gives back its poses bit for bit.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        A table with the pose columns; its other columns are ignored.
+
+    Returns
+    -------
+    GraspPoses
+        One pose per row.
+
+    Raises
+    ------
+    InvalidGraspError
+        If a pose column is missing, or the poses are invalid (NaN or inf, an axis of zero
+        length).
+    """
     missing = [c for c in POSE_COLUMNS if c not in table.columns]
     if missing:
         raise InvalidGraspError(f"the grasp table lacks the pose columns {', '.join(missing)}")
@@ -121,7 +155,79 @@ def label_grasps(
     caster: RayCaster | None = None,
     **batch: Any,
 ) -> pd.DataFrame:
-    """One row per grasp: pose, width, contacts, Q1, Q∞, force closure, μ*, and the times."""
+    """One row per grasp: pose, width, contacts, Q1, Q∞, force closure, μ*, and the times.
+
+    The jaws are closed (:func:`close_jaws`), the contacts modelled (:func:`mesh_grasps`), and
+    Q1 and Q∞ computed by the exact method in :func:`graspopt.quality_many` batches over the
+    distinct grasps (poses that give the same contacts, such as the approach angles of one axis
+    without face contacts, are evaluated once). μ* is the closed form for two soft fingers
+    with exact cones, else the certified bisection (:mod:`._critical_friction`).
+
+    Parameters
+    ----------
+    obj : MeshObject
+        The object.
+    poses : GraspPoses
+        The grasps.
+    gripper : ParallelJawGripper
+        The gripper: its openings close the jaws, its ``torsion`` is the soft fingers', its pad
+        (``finger_length`` by ``finger_width``) makes face contacts, and its ``mu`` is the
+        default friction.
+    mu : float, optional
+        The friction coefficient of every contact; default ``gripper.mu``.
+    cone : {"exact", "pyramid"}
+        The friction cone model; default ``"exact"`` (circular cones). With ``"pyramid"``, μ*
+        always comes from the bisection.
+    edges : int
+        The number of pyramid generators per contact, used with ``cone="pyramid"``; default 8.
+    faces : bool
+        Model a pad lying flush on a flat region as a face contact (the default); ``False``
+        makes every contact a soft finger.
+    tol : float
+        The exact method's relative tolerance on Q1 and Q∞; default 1e-6. A grasp that reaches
+        :data:`LABEL_MAX_ITERATIONS` iterations is computed once more at ``10 * tol``.
+    caster : RayCaster, optional
+        A ray caster built on ``obj``, to reuse; default a new one (engine ``"auto"``).
+    **batch
+        Passed to :func:`graspopt.quality_many` for the batches of Q1 and Q∞: ``processes``,
+        ``client``, ``chunksize``, ``progress``, and the exact method's ``solver``,
+        ``time_limit`` and ``kernel``; not ``tol``, ``max_iterations`` or ``errors``, which
+        ``label_grasps`` sets.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per pose, in the order of ``poses``, with the columns
+
+        * ``object`` (``obj.name``), ``grasp_id`` (0 to n - 1);
+        * ``cx cy cz ax ay az angle``: the pose (:func:`poses_frame`);
+        * ``width``: the distance between the contacts in metres (NaN unless both jaws hit);
+        * ``status``: how the jaws closed, ``"ok"``, ``"no_contact"``, ``"back_face"`` or
+          ``"too_narrow"`` (:class:`JawContacts`);
+        * ``p1_x`` … ``n2_z``: the contact point (metres) and inward normal of jaw 1 and of
+          jaw 2 (NaN where there is none);
+        * ``contact1``, ``contact2``: ``"point"`` (soft finger) or ``"face"`` for each jaw, and
+          ``n_contacts``, the grasp's contact points;
+        * ``mu``: the friction used;
+        * ``q1``, ``q1_lower``, ``q1_upper``, ``qinf``, ``qinf_lower``, ``qinf_upper``: Q1 and
+          Q∞ with their certified brackets;
+        * ``force_closure``: the verdict of Q1 (False when undecided);
+        * ``q1_status``, ``qinf_status``: the exact method's statuses (``"error"``, with NaN
+          values, for a grasp whose evaluation raised a graspopt error);
+        * ``mu_star``, ``mu_star_lower``, ``mu_star_upper``: μ* and its bracket (equal for the
+          closed form; ``mu_star`` is the upper end of a bisection's bracket);
+        * ``t_contacts``, ``t_q1``, ``t_qinf``, ``t_mu_star``: the seconds of each stage per
+          grasp (its wall time over the number of poses).
+
+        Where ``status`` is not ``"ok"`` the labels are NaN, ``force_closure`` False, the kinds
+        and statuses empty strings and ``n_contacts`` 0.
+
+    Raises
+    ------
+    InvalidGraspError
+        If ``mu``, ``cone`` or ``edges`` is invalid for a :class:`~graspopt.Grasp`, or ``batch``
+        holds an option :func:`graspopt.quality_many` does not take.
+    """
     caster = caster or RayCaster(obj.vertices, obj.faces)
     t0 = time.perf_counter()
     jaws = close_jaws(
