@@ -37,7 +37,28 @@ if TYPE_CHECKING:
 
 @dataclass(frozen=True)
 class Perturbation:
-    """Standard deviations of the perturbations (metres, radians) and the number of samples."""
+    r"""Standard deviations of the perturbations (metres, radians) and the number of samples.
+
+    The defaults are Dex-Net's (:data:`DEXNET`). The fields are not checked.
+
+    Attributes
+    ----------
+    gripper_translation : float
+        :math:`\sigma_{g,t}`, of each coordinate of the gripper's displacement, in metres;
+        default 0.005.
+    gripper_rotation : float
+        :math:`\sigma_{g,r}`, of each coordinate of the gripper's rotation vector, in radians;
+        default 0.001.
+    object_translation : float
+        The same for the object's displacement, in metres; default 0.01.
+    object_rotation : float
+        The same for the object's rotation vector about its centre of mass, in radians;
+        default 0.01.
+    friction : float
+        :math:`\sigma_\mu`, of the friction coefficient; default 0.1.
+    samples : int
+        The number of perturbed grasps drawn per grasp; default 25.
+    """
 
     gripper_translation: float = 0.005
     gripper_rotation: float = 0.001
@@ -99,7 +120,60 @@ def robust_quality(
     caster: RayCaster | None = None,
     **batch: Any,
 ) -> pd.DataFrame:
-    """Robust quality of each grasp: ``robust_mean``, ``robust_q<quantile>``, ``robust_p_fc``."""
+    """Robust quality of each grasp: ``robust_mean``, ``robust_q<quantile>``, ``robust_p_fc``.
+
+    Each grasp is perturbed ``perturbation.samples`` times (see :mod:`._robust`), every perturbed
+    grasp closed on the mesh again and its Q computed by the exact method in
+    :func:`graspopt.quality_many` batches; a perturbed grasp whose jaws find no contact pair has
+    Q = 0 and is not force closure.
+
+    Parameters
+    ----------
+    obj : MeshObject
+        The object.
+    poses : GraspPoses
+        The nominal grasps.
+    gripper : ParallelJawGripper
+        The gripper (its openings, ``torsion`` and pad, as in :func:`label_grasps`; its ``mu`` is
+        the default friction).
+    perturbation : Perturbation
+        The standard deviations and the number of samples; default :data:`DEXNET`.
+    norm : {"l1", "linf"}
+        Q1 or Q∞ (per finger for grasps with face contacts); default ``"l1"``.
+    quantile : float
+        The low quantile reported, between 0 and 1; default 0.1 (the column ``robust_q10``).
+    seed : int
+        The seed of the one generator of all the perturbations; default 0.
+    mu : float, optional
+        The nominal friction coefficient; default ``gripper.mu``. Each sample's is
+        ``mu + friction * N(0, 1)``, clipped at 0.
+    cone : {"exact", "pyramid"}
+        The friction cone model; default ``"exact"``.
+    edges : int
+        The number of pyramid generators per contact, used with ``cone="pyramid"``; default 8.
+    tol : float
+        The exact method's relative tolerance; default 1e-6 (with the retry of
+        :func:`label_grasps`).
+    caster : RayCaster, optional
+        A ray caster built on ``obj``, to reuse; default a new one (engine ``"auto"``).
+    **batch
+        Passed to :func:`graspopt.quality_many`, as for :func:`label_grasps`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per grasp, in the order of ``poses``, with the columns ``robust_mean`` (the mean
+        of Q over the samples), ``robust_qNN`` (its ``quantile``, ``NN`` being
+        ``round(100 * quantile)`` on at least two digits), ``robust_p_fc`` (the fraction of
+        samples that are force closure), ``robust_samples`` (the number of samples) and
+        ``t_robust`` (the wall time per grasp, in seconds).
+
+    Raises
+    ------
+    InvalidGraspError
+        If ``cone`` or ``edges`` is invalid for a :class:`~graspopt.Grasp`, or ``batch`` holds an
+        option :func:`graspopt.quality_many` does not take.
+    """
     import pandas as pd
 
     start = time.perf_counter()
