@@ -35,7 +35,29 @@ METADATA_KEY = b"graspopt.mesh"
 
 @dataclass(frozen=True)
 class LabelJob:
-    """What to do with one object (picklable, for process pools and Dask)."""
+    """What to do with one object (picklable, for process pools and Dask).
+
+    :func:`run_job` does it: load the mesh, sample ``n`` grasps, label them, and add the robust
+    quality when ``robust`` is given.
+
+    Attributes
+    ----------
+    mesh : str
+        The path of the mesh file (:func:`load_object`).
+    n : int
+        The number of grasps to sample (:func:`sample_grasps`).
+    gripper : ParallelJawGripper
+        The gripper; default ``ParallelJawGripper()``.
+    seed : int
+        The seed of the sampler and of the perturbations; default 0.
+    scale : float
+        The factor from the file's units to metres; default 1.
+    robust : Perturbation or None
+        The perturbations of the robust quality (:func:`robust_quality`); default ``None``, no
+        robust quality.
+    engine : {"auto", "embree", "numpy"}
+        The ray engine (:class:`RayCaster`); default ``"auto"``.
+    """
 
     mesh: str
     n: int
@@ -47,7 +69,28 @@ class LabelJob:
 
 
 def run_job(job: LabelJob) -> pd.DataFrame:
-    """Load, sample and label one object."""
+    """Load, sample and label one object.
+
+    Parameters
+    ----------
+    job : LabelJob
+        The object and what to do with it.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The columns of :func:`label_grasps`, then those of :func:`robust_quality` when
+        ``job.robust`` is set, then ``t_sample`` (the sampling's seconds per grasp). Its
+        ``attrs`` hold ``rejects`` (the sampler's rejects by reason, a dict) and ``seconds``
+        (the wall time).
+
+    Raises
+    ------
+    InvalidGeometryError
+        If the mesh cannot be loaded (:func:`load_object`) or ``job.engine`` is not available.
+    MissingDependencyError
+        If trimesh or python-fcl is not installed.
+    """
     import pandas as pd
 
     start = time.perf_counter()
@@ -80,7 +123,47 @@ def label_objects(
 ) -> pd.DataFrame:
     """Sample and label ``n`` grasps on each mesh, objects in parallel (a pool or a Dask client).
 
-    ``table.attrs`` holds ``seconds`` (wall time) and ``throughput`` (grasps per second).
+    Each mesh is one :class:`LabelJob` run by :func:`run_job`, one object per task of
+    :func:`graspopt.parallel.parallel_map`.
+
+    Parameters
+    ----------
+    meshes : list of str or path-like
+        The mesh files.
+    n : int
+        The number of grasps to sample on each mesh.
+    gripper : ParallelJawGripper, optional
+        The gripper; default ``ParallelJawGripper()``.
+    seed : int
+        The seed of the first mesh; the k-th mesh (from 0) is sampled and perturbed with
+        ``seed + k``. Default 0.
+    scale : float
+        The factor from the files' units to metres, the same for every mesh; default 1.
+    robust : Perturbation, optional
+        Add the robust quality with these perturbations; default none.
+    processes : int, optional
+        The number of local worker processes (``-1``: every CPU); default in-process. Fewer
+        meshes than :data:`graspopt.parallel.SERIAL_BELOW` (8) run in-process whatever it is.
+    client : dask.distributed.Client or str, optional
+        A Dask client or scheduler address to run on; it takes precedence over ``processes``.
+    progress : bool
+        Draw a progress bar on stderr; default False.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The tables of :func:`run_job`, one after the other in the order of ``meshes``, with a
+        new index. ``table.attrs`` holds ``seconds`` (wall time) and ``throughput`` (grasps per
+        second).
+
+    Raises
+    ------
+    InvalidGeometryError, MissingDependencyError
+        As :func:`run_job`; the first error, in the order of ``meshes``, propagates.
+    InvalidGraspError
+        If ``processes`` is not a positive whole number or -1.
+    ParallelError
+        If the process pool or the Dask cluster cannot run the jobs.
     """
     import pandas as pd
 
@@ -112,7 +195,29 @@ def write_table(
     gripper: ParallelJawGripper | None = None,
     extra: dict[str, Any] | None = None,
 ) -> None:
-    """Write a grasp table to Parquet (``.parquet``) or CSV (``.csv``), with the gripper."""
+    """Write a grasp table to Parquet (``.parquet``) or CSV (``.csv``), with the gripper.
+
+    A Parquet file keeps ``{"gripper": ..., **extra}`` as JSON in its metadata, which
+    :func:`read_table` gives back; a CSV file keeps the table only.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The table, e.g. of :func:`label_grasps`; its index is not written.
+    path : str or pathlib.Path
+        The file; its suffix, ``.parquet`` or ``.csv``, chooses the format.
+    gripper : ParallelJawGripper, optional
+        The gripper the table was made with, stored as its fields (Parquet only); default none.
+    extra : dict, optional
+        More JSON-serialisable metadata (Parquet only).
+
+    Raises
+    ------
+    InvalidGraspError
+        If the suffix of ``path`` is not ``.parquet`` or ``.csv``.
+    MissingDependencyError
+        If pyarrow is not installed (for Parquet).
+    """
     if _table_kind(path) == "csv":
         table.to_csv(path, index=False)
         return
@@ -132,7 +237,30 @@ def _table_kind(path: str | Path) -> str:
 
 
 def read_table(path: str | Path) -> tuple[pd.DataFrame, dict[str, Any]]:
-    """A grasp table and its metadata (``{"gripper": ParallelJawGripper or None, ...}``)."""
+    """A grasp table and its metadata (``{"gripper": ParallelJawGripper or None, ...}``).
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        A ``.parquet`` or ``.csv`` file, as :func:`write_table` writes them.
+
+    Returns
+    -------
+    table : pandas.DataFrame
+        The table.
+    info : dict
+        The metadata :func:`write_table` stored: ``"gripper"`` (a :class:`ParallelJawGripper`,
+        or ``None`` if none was stored) and the ``extra`` entries. A CSV file has none:
+        ``{"gripper": None}``.
+
+    Raises
+    ------
+    InvalidGraspError
+        If there is no file at ``path``, its suffix is not ``.parquet`` or ``.csv``, or pyarrow
+        cannot read it as Parquet.
+    MissingDependencyError
+        If pyarrow is not installed (for Parquet).
+    """
     import pandas as pd
 
     if not os.path.exists(path):
