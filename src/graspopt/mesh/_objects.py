@@ -61,7 +61,7 @@ class MeshObject:
     n_faces : int
         The number of triangles.
     length_scale : float
-        The length of the bounding-box diagonal, in metres.
+        The length of the bounding-box diagonal, in metres: the scale tolerances refer to.
     vertices : ndarray, shape (m, 3)
         The vertices, in metres.
     faces : ndarray, shape (k, 3)
@@ -84,7 +84,7 @@ class MeshObject:
 
     @property
     def lam(self) -> float:
-        r"""The torque weight :math:`\lambda = 1/\rho^2`."""
+        r"""The torque weight :math:`\lambda = 1/\rho^2`, in 1/m²."""
         return 1.0 / self.rho**2
 
     @property
@@ -99,7 +99,7 @@ class MeshObject:
 
     @property
     def length_scale(self) -> float:
-        """The length of the bounding-box diagonal: the scale tolerances refer to."""
+        """The length of the bounding-box diagonal, in metres: the scale tolerances refer to."""
         return float(np.linalg.norm(self.mesh.extents))
 
     @cached_property

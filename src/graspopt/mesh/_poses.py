@@ -118,7 +118,13 @@ class GraspPoses:
         return f"GraspPoses({len(self)} grasps)"
 
     def frames(self) -> np.ndarray:
-        """The grasp frames (n, 3, 3): columns approach, axis, approach × axis."""
+        """The grasp frames: columns approach, axis, approach × axis (:func:`grasp_frames`).
+
+        Returns
+        -------
+        ndarray, shape (n, 3, 3)
+            The rotation [x, a, x × a] of each grasp.
+        """
         return grasp_frames(self.axes, self.angles)
 
     def take(self, index: Any) -> GraspPoses:
