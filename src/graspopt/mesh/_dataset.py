@@ -161,7 +161,8 @@ def label_objects(
     InvalidGeometryError, MissingDependencyError
         As :func:`run_job`; the first error, in the order of ``meshes``, propagates.
     InvalidGraspError
-        If ``processes`` is not a positive whole number or -1.
+        If ``processes`` is not one :func:`graspopt.parallel.parallel_map` takes (a positive
+        whole number, or -1).
     ParallelError
         If the process pool or the Dask cluster cannot run the jobs.
     """
