@@ -108,6 +108,7 @@ def soft_pair_mu_star(
     """
     p = np.asarray(points, dtype=float)
     nrm = np.asarray(normals, dtype=float)
+    nrm = nrm / np.linalg.norm(nrm, axis=2, keepdims=True)
     gam = np.asarray(torsion, dtype=float)
     n1, n2 = nrm[:, 0], nrm[:, 1]
     d = p[:, 1] - p[:, 0]
@@ -117,16 +118,11 @@ def soft_pair_mu_star(
     parallel = np.linalg.norm(nu, axis=1) <= PARALLEL_TOL
     w = np.cross(nu, e)
     wlen = np.linalg.norm(w, axis=1)
-    solved = (L > 0) & (parallel | (wlen > PARALLEL_TOL))
+    solved = (L > 0) & (parallel | (wlen > PARALLEL_TOL * np.linalg.norm(nu, axis=1)))
     b = np.cross(w, e)
     blen = np.linalg.norm(b, axis=1)
     b = b / np.where(blen > 0, blen, 1.0)[:, None]
-    eb = np.cross(e, b)
-    c12 = np.einsum("ij,ij->i", n1, n2)
-    r1, r2 = np.einsum("ij,ij->i", eb, n1), np.einsum("ij,ij->i", eb, n2)
-    det = np.where(parallel, 1.0, 1.0 - c12**2)
-    alpha1 = (r1 - c12 * r2) / det
-    alpha2 = (r2 - c12 * r1) / det
+    alpha1, alpha2 = _plane_coordinates(np.cross(e, b), n1, n2, nu, parallel)
     A1, B1 = np.einsum("ij,ij->i", e, n1), np.einsum("ij,ij->i", b, n1)
     A2, B2 = -np.einsum("ij,ij->i", e, n2), -np.einsum("ij,ij->i", b, n2)
     La1, La2 = L * alpha1, L * alpha2
@@ -173,6 +169,25 @@ def soft_pair_mu_star(
     t2 = np.linalg.norm(np.cross(f, n2), axis=1) / np.maximum(-np.einsum("ij,ij->i", f, n2), 1e-300)
     mu = np.where(F > 0, np.maximum(t1, t2), np.inf)
     return np.where(solved, mu, np.nan), solved
+
+
+def _plane_coordinates(
+    v: np.ndarray, n1: np.ndarray, n2: np.ndarray, nu: np.ndarray, parallel: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    r"""The :math:`\alpha` with :math:`v = \alpha_1 n_1 + \alpha_2 n_2` (``v`` in their plane).
+
+    By Cramer's rule with cross products, :math:`\alpha_1 = (v \times n_2) \cdot \nu /
+    |\nu|^2` and :math:`\alpha_2 = (n_1 \times v) \cdot \nu / |\nu|^2`, :math:`\nu = n_1
+    \times n_2`: each product is accurate to rounding however nearly parallel the normals are,
+    where the Gram form :math:`(r_1 - c\, r_2) / (1 - c^2)`, :math:`c = n_1 \cdot n_2`, loses
+    every digit (:math:`1 - c^2` rounds to 0 once :math:`|\nu| < 10^{-8}`). ``parallel`` rows
+    get 0 (their branch does not use them).
+    """
+    area = np.einsum("ij,ij->i", nu, nu)
+    safe = np.where(parallel, 1.0, area)
+    alpha1 = np.einsum("ij,ij->i", np.cross(v, n2), nu) / safe
+    alpha2 = np.einsum("ij,ij->i", np.cross(n1, v), nu) / safe
+    return np.where(parallel, 0.0, alpha1), np.where(parallel, 0.0, alpha2)
 
 
 def antipodal_mu(points: np.ndarray, normals: np.ndarray) -> np.ndarray:
