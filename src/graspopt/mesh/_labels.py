@@ -9,6 +9,7 @@ form for two soft fingers, else from the certified bisection (:mod:`._critical_f
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -28,7 +29,9 @@ if TYPE_CHECKING:
 
 LABEL_MAX_ITERATIONS = 100
 """Iteration cap of the exact method in labels (a two-finger grasp converges in under 75); a grasp
-that reaches it is computed again at ten times the tolerance, and its status says so."""
+that reaches it is computed again at :data:`RETRY_TOL_FACTOR` times the tolerance, keeps the
+narrower of the two certified brackets (their intersection) and is marked ``retried``."""
+RETRY_TOL_FACTOR = 10.0
 CONVERGED = ("optimal", "not_force_closure", "degenerate", "error")
 
 POSE_COLUMNS = ["cx", "cy", "cz", "ax", "ay", "az", "angle"]
@@ -86,21 +89,35 @@ def poses_from_frame(table: pd.DataFrame) -> GraspPoses:
 
 
 def qualities(grasps: list[Any], norm: Any, tol: float, **batch: Any) -> list[Any]:
-    """:func:`quality_many` with the iteration cap, and one retry at ``10 * tol`` where it is hit.
+    """:func:`quality_many` with the iteration cap, and one retry where it is hit.
 
-    A grasp whose evaluation raises a graspopt error gets ``status="error"`` and NaN values
+    The grasps that reach :data:`LABEL_MAX_ITERATIONS` are computed again, in one batch, at
+    :data:`RETRY_TOL_FACTOR` times ``tol``: each keeps the intersection of its two certified
+    brackets, the retry's status if it converged, and ``details["retried_tol"]``. A grasp whose
+    evaluation raises a graspopt error gets ``status="error"`` and NaN values
     (``errors="record"``); the others go on.
     """
-    cap = LABEL_MAX_ITERATIONS
-    results = list(
-        quality_many(grasps, norm, tol=tol, max_iterations=cap, errors="record", **batch)
-    )
-    for k, r in enumerate(results):
-        if r.status not in CONVERGED:
-            again = quality_many([grasps[k]], norm, tol=10 * tol, max_iterations=cap)[0]
-            if again.status in CONVERGED or again.upper - again.lower < r.upper - r.lower:
-                results[k] = again
+    clash = sorted({"tol", "max_iterations", "errors"} & batch.keys())
+    if clash:
+        raise InvalidGraspError(f"labels set {', '.join(clash)} themselves: leave it out")
+    options = {"max_iterations": LABEL_MAX_ITERATIONS, "errors": "record", **batch}
+    results = list(quality_many(grasps, norm, tol=tol, **options))
+    capped = [k for k, r in enumerate(results) if r.status not in CONVERGED]
+    if capped:
+        retry_tol = RETRY_TOL_FACTOR * tol
+        again = quality_many([grasps[k] for k in capped], norm, tol=retry_tol, **options)
+        for k, r in zip(capped, again, strict=True):
+            results[k] = retried(results[k], r, retry_tol)
     return results
+
+
+def retried(first: Any, again: Any, retry_tol: float) -> Any:
+    """The label of a grasp computed twice: the narrowest bracket both runs certify."""
+    best = first if again.status == "error" else first.intersected(again)
+    status = again.status if again.status in CONVERGED and again.status != "error" else first.status
+    best = replace(best, status=status)
+    best.details["retried_tol"] = retry_tol
+    return best
 
 
 def mesh_qualities(items: list[MeshGrasp], norm: str, tol: float, **batch: Any) -> list[Any]:
@@ -185,7 +202,8 @@ def label_grasps(
         makes every contact a soft finger.
     tol : float
         The exact method's relative tolerance on Q1 and Q∞; default 1e-6. A grasp that reaches
-        :data:`LABEL_MAX_ITERATIONS` iterations is computed once more at ``10 * tol``.
+        :data:`LABEL_MAX_ITERATIONS` iterations is computed once more at
+        :data:`RETRY_TOL_FACTOR` times ``tol`` (``q1_retried``, ``qinf_retried``).
     caster : RayCaster, optional
         A ray caster built on ``obj``, to reuse; default a new one (engine ``"auto"``).
     **batch
@@ -214,6 +232,9 @@ def label_grasps(
         * ``force_closure``: the verdict of Q1 (False when undecided);
         * ``q1_status``, ``qinf_status``: the exact method's statuses (``"error"``, with NaN
           values, for a grasp whose evaluation raised a graspopt error);
+        * ``q1_retried``, ``qinf_retried``: whether the grasp reached
+          :data:`LABEL_MAX_ITERATIONS` and was computed again at :data:`RETRY_TOL_FACTOR` times
+          ``tol`` (its bracket is the narrower both runs certify, its status the retry's);
         * ``mu_star``, ``mu_star_lower``, ``mu_star_upper``: μ* and its bracket (equal for the
           closed form; ``mu_star`` is the upper end of a bisection's bracket);
         * ``t_contacts``, ``t_q1``, ``t_qinf``, ``t_mu_star``: the seconds of each stage per
@@ -287,6 +308,8 @@ def label_grasps(
     table["force_closure"] = spread([bool(r.force_closure) for r in q1], False, bool)
     table["q1_status"] = spread([r.status for r in q1], "", object)
     table["qinf_status"] = spread([r.status for r in qinf], "", object)
+    table["q1_retried"] = spread(["retried_tol" in r.details for r in q1], False, bool)
+    table["qinf_retried"] = spread(["retried_tol" in r.details for r in qinf], False, bool)
     table["mu_star"] = spread(mu_u, np.nan)
     table["mu_star_lower"] = spread(lo_u, np.nan)
     table["mu_star_upper"] = spread(hi_u, np.nan)

@@ -109,6 +109,30 @@ class QualityResult:
             self, value=self.value * factor, lower=self.lower * factor, upper=self.upper * factor
         )
 
+    def intersected(self, other: QualityResult) -> QualityResult:
+        """The narrowest bracket that this result and ``other``, two of the same Q, both prove.
+
+        Both brackets are theorems, so their intersection is one; a verdict either decided is
+        kept (two certified verdicts cannot differ). The fields but the bracket, the value and
+        the verdict are this result's.
+        """
+        lower, upper = max(self.lower, other.lower), min(self.upper, other.upper)
+        closure = self.force_closure if self.force_closure is not None else other.force_closure
+        if closure is False:
+            value, lower = 0.0, 0.0
+        else:
+            lower = min(lower, upper)  # (rounding: two exact brackets may cross by an ulp)
+            value = 0.5 * (lower + upper)
+        return replace(
+            self,
+            value=value,
+            lower=lower,
+            upper=upper,
+            force_closure=closure,
+            scaled_lower=max(self.scaled_lower, other.scaled_lower),
+            scaled_upper=min(self.scaled_upper, other.scaled_upper),
+        )
+
     def check(self, rtol: float = 1e-9) -> None:
         r"""Raise ``AssertionError`` unless the bracket is ordered and contains the value.
 
