@@ -25,10 +25,27 @@ empty and :math:`\mu^* = \infty`. The antipodal test (the line :math:`p_1p_2` in
 Nguyen's criterion used by Dex-Net and GraspNet) is the value at :math:`\psi = 0`, an upper bound:
 with torsion, tilting :math:`f` out of the line can lower the friction needed.
 
-**Anything else** (face contacts, pyramids): a bisection on the certified force-closure verdict
-(:func:`graspopt.force_closure`), in batched rounds over all grasps at once
-(:func:`bisection_mu_stars`), which returns the bracket ``lower < μ* <= upper`` it certified:
-not force closure at ``lower``, force closure at ``upper``. Exact cones are decided through the
+**Anything else** (face contacts, pyramids, more fingers): a program and two certificates
+(:func:`program_mu_star`). The friction margin :math:`v(\mu)`
+(:mod:`graspopt.programs._friction_margin`), how deep inside the cones balanced forces can be, is
+positive exactly where the grasp is force closure; Brent's method finds where it crosses
+:data:`MARGIN_LEVEL` in about a dozen solves of one program re-solved with new μ, and a bracket
+``lower < μ* <= upper`` around that estimate is then proved in the verdict's own terms (the
+scaled wrench set against :math:`\tau` =
+:data:`~graspopt.core._tolerances.FORCE_CLOSURE_RTOL`):
+
+* not force closure at ``lower`` (:func:`certified_miss`): the margin program's balance
+  multipliers give a direction u whose closed-form support value, scaled, is at most τ;
+* force closure at ``upper`` (:func:`certified_closure`): the local-quality programs along the
+  2p scaled coordinate directions give points of W (each program's forces moved into the cones,
+  :func:`~graspopt.programs._rigorous.feasible_forces`), and the ball inside their hull has a
+  scaled radius above τ.
+
+Each end steps out from the estimate by :data:`BRACKET_STEPS` until its certificate holds (the
+lower end tries 0 last). Where neither holds — the program failed, or a step of
+:math:`10^{-4}` was not enough — the grasp falls back to a bisection on the certified
+force-closure verdict (:func:`graspopt.force_closure`), in batched rounds over all such grasps
+at once (:func:`bisection_mu_stars`), which returns the bracket it certified. Exact cones are decided through the
 pyramids that sandwich them (:func:`sandwich_verdicts`): the regular :math:`E`-edge pyramid of
 friction :math:`\mu` lies inside the cone of :math:`\mu` and the one of friction
 :math:`\mu / \cos(\pi/E)` contains it, so force closure of the inner pyramid proves it for the
@@ -41,15 +58,32 @@ ends the bisection with the bracket certified so far.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import numpy as np
 
+from ..core._forcesets import L1
 from ..core._grasp import Grasp
+from ..core._support_function import SupportOracle
+from ..core._tolerances import FORCE_CLOSURE_RTOL, RANK_RTOL, scaling_metric
+from ..core._wrench import contact_wrench_basis
+from ..errors import GraspOptError
 from ..methods._pipeline import quality_many
+from ..programs._friction_margin import FrictionMargin
 
 MU_MAX = 1e3
-"""The bisection reports μ* = inf when the grasp is not force closure at this friction."""
+"""μ* is reported as infinite when the grasp is certainly not force closure at this friction."""
+MARGIN_LEVEL = 1e-9
+"""The friction margin whose μ is the program's estimate of μ* (just above 0: the margin can be 0
+over an interval below μ*)."""
+ESTIMATE_RTOL = 1e-10
+"""The relative accuracy of the estimate (Brent's ``rtol``), ten times finer than the first step."""
+NEGLIGIBLE_MU = 1e-6
+"""An estimate below this asks the exact verdict at μ = 0 for the lower end (flush pads on opposite
+faces close with any friction: their margin is 0 at 0, where its multipliers vanish)."""
+BRACKET_STEPS = (1e-9, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4)
+"""The relative distances from the estimate at which each end of the bracket is tried in turn."""
 BISECTION_RTOL = 1e-9
 """The bisection stops when upper - lower <= BISECTION_RTOL * upper."""
 PARALLEL_TOL = 1e-12
@@ -326,3 +360,186 @@ def bisection_mu_stars(
             if v is not None and hi[k] - lo[k] > rtol * hi[k]
         ]
     return lo, hi
+
+
+def mu_star_brackets(grasps: Sequence[Grasp]) -> tuple[np.ndarray, np.ndarray]:
+    """Certified brackets ``(lower, upper]`` of μ* for many grasps: the program, else bisection.
+
+    Each grasp of hard or soft contacts is first given to :func:`program_mu_star`; the grasps it
+    cannot bracket (and frictionless ones) are bisected together (:func:`bisection_mu_stars`).
+
+    Parameters
+    ----------
+    grasps : sequence of Grasp
+        The grasps; each one's friction is replaced by its probes'.
+
+    Returns
+    -------
+    lower, upper : ndarray, shape (n,)
+        The brackets.
+    """
+    n = len(grasps)
+    lower, upper = np.zeros(n), np.zeros(n)
+    rest = []
+    for k, g in enumerate(grasps):
+        bracket = program_mu_star(g) if g.contact != "frictionless" else None
+        if bracket is None:
+            rest.append(k)
+        else:
+            lower[k], upper[k] = bracket
+    if rest:
+        lower[rest], upper[rest] = bisection_mu_stars([grasps[k] for k in rest])
+    return lower, upper
+
+
+def program_mu_star(grasp: Grasp, solver: str | None = None) -> tuple[float, float] | None:
+    """A certified bracket ``(lower, upper]`` of μ* by the friction-margin program, or ``None``.
+
+    See the module docstring. ``upper = inf`` when the grasp is certainly not force closure at
+    :data:`MU_MAX`; ``lower = upper = 0`` when it is force closure without friction. ``None``
+    where no bracket could be proved (the caller bisects).
+
+    Parameters
+    ----------
+    grasp : Grasp
+        A grasp of hard or soft contacts; its friction is replaced by every probe's.
+    solver : str, optional
+        The backend of the programs (default ``"clarabel"``).
+
+    Returns
+    -------
+    tuple of float, or None
+        ``(lower, upper)``.
+    """
+    import scipy.optimize
+
+    margin = FrictionMargin(grasp, solver)
+
+    def excess(mu: float) -> float:
+        answer = margin.solve(mu)
+        if answer is None:
+            raise _Unsolved
+        return answer.value - MARGIN_LEVEL
+
+    if not spans_wrench_space(grasp):
+        return MU_MAX, math.inf  # (no friction makes W full-dimensional)
+    try:
+        if excess(0.0) > 0:
+            return (0.0, 0.0) if certified_closure(grasp, 0.0, solver) else None
+        high = 1.0
+        while excess(high) <= 0:
+            if high >= MU_MAX:
+                return (MU_MAX, math.inf) if certified_miss(grasp, margin, MU_MAX) else None
+            high = min(2.0 * high, MU_MAX)
+        estimate = float(scipy.optimize.brentq(excess, 0.0, high, xtol=1e-300, rtol=ESTIMATE_RTOL))
+    except _Unsolved:
+        return None
+    lows = [estimate * (1 - d) for d in BRACKET_STEPS]
+    lower = next((mu for mu in lows if certified_miss(grasp, margin, mu)), None)
+    if lower is None and estimate < NEGLIGIBLE_MU and _misses(grasp, 0.0):
+        lower = 0.0  # (pads that any friction closes: the margin is 0 at 0 and positive above)
+    highs = [estimate * (1 + d) for d in BRACKET_STEPS]
+    upper = next((mu for mu in highs if certified_closure(grasp, mu, solver)), None)
+    return None if lower is None or upper is None else (lower, upper)
+
+
+def spans_wrench_space(grasp: Grasp) -> bool:
+    """Whether the contacts' local forces span wrench space (in the scaled coordinates).
+
+    With friction, a grasp's wrench set spans what its contact wrench map spans, at any μ > 0;
+    where that is less than wrench space no friction makes it force closure.
+    """
+    _, metric = _scaled_support(grasp, 1.0)
+    scaled = metric[:, None] * np.hstack(list(contact_wrench_basis(grasp)))
+    values = np.linalg.svd(scaled, compute_uv=False)
+    return bool(values.size == grasp.wrench_dim and values[-1] > RANK_RTOL * values[0])
+
+
+def _misses(grasp: Grasp, mu: float) -> bool:
+    """The exact method's certified verdict at μ is "not force closure"."""
+    return closure_verdicts([grasp.replace(mu=mu)])[0] is False
+
+
+class _Unsolved(Exception):
+    """The margin program gave no usable answer (the caller falls back to the bisection)."""
+
+
+def _scaled_support(grasp: Grasp, mu: float) -> tuple[SupportOracle, np.ndarray]:
+    """The closed-form support of the grasp at friction μ, and the metric of its scaled set."""
+    oracle = SupportOracle.of(grasp.replace(mu=mu), L1())
+    return oracle, scaling_metric(np.asarray(oracle.sample_wrenches))
+
+
+def certified_miss(grasp: Grasp, margin: FrictionMargin, mu: float) -> bool:
+    r"""Whether the grasp is certainly not force closure at friction μ.
+
+    The margin program's balance multipliers y give :math:`u = \pm y / \|y\|`; the miss is
+    certified when the closed-form support value of one of them, in the scaled coordinates, is
+    at most τ (the exact method's certificate).
+
+    Parameters
+    ----------
+    grasp : Grasp
+        The grasp.
+    margin : FrictionMargin
+        Its margin program.
+    mu : float
+        The friction.
+
+    Returns
+    -------
+    bool
+        ``True`` only when the miss is proved.
+    """
+    answer = margin.solve(mu)
+    if answer is None:
+        return False
+    y = answer.balance_duals
+    length = float(np.linalg.norm(y))
+    if not length > 0:
+        return False
+    oracle, metric = _scaled_support(grasp, mu)
+    directions = np.vstack([y, -y]) / length
+    scaled = oracle.support(directions) / np.linalg.norm(directions / metric, axis=1)
+    return bool(np.min(scaled) <= FORCE_CLOSURE_RTOL)
+
+
+def certified_closure(grasp: Grasp, mu: float, solver: str | None = None) -> bool:
+    """Whether the grasp is certainly force closure at friction μ.
+
+    The local-quality programs along the 2p scaled coordinate directions give points of W (their
+    forces moved into the cones); force closure is certified when the ball inside their hull
+    has a scaled radius above τ.
+
+    Parameters
+    ----------
+    grasp : Grasp
+        The grasp.
+    mu : float
+        The friction.
+    solver : str, optional
+        The backend of the programs.
+
+    Returns
+    -------
+    bool
+        ``True`` only when force closure is proved.
+    """
+    from ..methods._hull import nearest_facet
+    from ..programs._direction import DirectionProgram
+
+    probe = grasp.replace(mu=mu)
+    _, metric = _scaled_support(grasp, mu)
+    p = probe.wrench_dim
+    program = DirectionProgram(probe, "l1", solver)
+    points = []
+    for axis in np.vstack([np.eye(p), -np.eye(p)]):
+        point = program.solve(axis / metric).point
+        if point is None:
+            return False
+        points.append(point * metric)
+    try:
+        radius, _, _ = nearest_facet(np.array(points))
+    except GraspOptError:
+        return False
+    return radius > FORCE_CLOSURE_RTOL

@@ -3,7 +3,8 @@ r"""Labels of parallel-jaw grasps on a mesh: Q1, Q∞, force closure and μ*, al
 The jaws of every grasp are closed by one batched ray query, the contacts modelled
 (:mod:`._contact_models`), and the qualities computed by :func:`graspopt.quality_many` on the whole array
 of grasps (so a compiled or parallel batch path there speeds this up too). μ* comes from the closed
-form for two soft fingers, else from the certified bisection (:mod:`._critical_friction`).
+form for two soft fingers, else from the friction-margin program and its certificates, else from
+the certified bisection (:mod:`._critical_friction`).
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ from ..errors import InvalidGraspError
 from ..methods import quality_many
 from ._closing import close_jaws
 from ._contact_models import MeshGrasp, PerFinger, mesh_grasps
-from ._critical_friction import bisection_mu_stars, soft_pair_mu_star
+from ._critical_friction import mu_star_brackets, soft_pair_mu_star
 from ._gripper import ParallelJawGripper
 from ._objects import MeshObject
 from ._poses import GraspPoses
@@ -137,7 +138,7 @@ def mesh_qualities(items: list[MeshGrasp], norm: str, tol: float, **batch: Any) 
 
 
 def mu_star_of(items: list[MeshGrasp], cone: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(μ*, lower, upper) per grasp: the closed form for soft pairs, else the bisection."""
+    """(μ*, lower, upper) per grasp: the closed form for soft pairs, else the program (or bisection)."""
     n = len(items)
     mu = np.full(n, np.nan)
     lo = np.full(n, np.nan)
@@ -154,7 +155,7 @@ def mu_star_of(items: list[MeshGrasp], cone: str) -> tuple[np.ndarray, np.ndarra
                 mu[i] = lo[i] = hi[i] = closed[j]
     rest = [i for i in range(n) if np.isnan(mu[i])]
     if rest:
-        lo[rest], hi[rest] = bisection_mu_stars([items[i].grasp for i in rest])
+        lo[rest], hi[rest] = mu_star_brackets([items[i].grasp for i in rest])
         mu[rest] = hi[rest]
     return mu, lo, hi
 
@@ -178,7 +179,8 @@ def label_grasps(
     Q1 and Q∞ computed by the exact method in :func:`graspopt.quality_many` batches over the
     distinct grasps (poses that give the same contacts, such as the approach angles of one axis
     without face contacts, are evaluated once). μ* is the closed form for two soft fingers
-    with exact cones, else the certified bisection (:mod:`._critical_friction`).
+    with exact cones, else the certified bracket of the friction-margin program (or, where it
+    cannot prove one, the bisection: :mod:`._critical_friction`).
 
     Parameters
     ----------
@@ -194,7 +196,7 @@ def label_grasps(
         The friction coefficient of every contact; default ``gripper.mu``.
     cone : {"exact", "pyramid"}
         The friction cone model; default ``"exact"`` (circular cones). With ``"pyramid"``, μ*
-        always comes from the bisection.
+        always comes from the program (or the bisection).
     edges : int
         The number of pyramid generators per contact, used with ``cone="pyramid"``; default 8.
     faces : bool
@@ -236,7 +238,7 @@ def label_grasps(
           :data:`LABEL_MAX_ITERATIONS` and was computed again at :data:`RETRY_TOL_FACTOR` times
           ``tol`` (its bracket is the narrower both runs certify, its status the retry's);
         * ``mu_star``, ``mu_star_lower``, ``mu_star_upper``: μ* and its bracket (equal for the
-          closed form; ``mu_star`` is the upper end of a bisection's bracket);
+          closed form; ``mu_star`` is the upper end of the certified bracket otherwise);
         * ``t_contacts``, ``t_q1``, ``t_qinf``, ``t_mu_star``: the seconds of each stage per
           grasp (its wall time over the number of poses).
 

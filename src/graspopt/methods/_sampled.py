@@ -10,7 +10,9 @@ best of K directions near the weakest one shrinks like the covering radius, abou
 gives the certified value.
 
 A lower bound comes free: the boundary points :math:`LQ(d_k) d_k` lie in W, so the ball inside
-their convex hull is inside W; it is reported as ``lower`` when qhull can build that hull.
+their convex hull is inside W; it is reported as ``lower`` when qhull can build that hull. (The
+points are each program's forces moved into the cones, so they lie in W whatever the solver's
+accuracy.)
 """
 
 from __future__ import annotations
@@ -104,7 +106,7 @@ def sampled_quality(
     closure = upper > FORCE_CLOSURE_RTOL * scale
     lower = 0.0
     if closure:
-        boundary = values[good, None] * np.array([r.direction for r in rows])[good]
+        boundary = np.array([r.point for r in rows if r.point is not None])
         q_in, _, _ = nearest_facet(boundary)
         lower = max(0.0, min(q_in, upper))
     table = [

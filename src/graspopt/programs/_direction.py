@@ -30,6 +30,7 @@ from ..errors import InvalidGraspError, SolverError
 from ..solvers import Backend, Cone, ConicProgram, Session, Solution, get_backend
 from ..solvers._base import INACCURATE, OPTIMAL
 from ._friction import friction_rows, merged
+from ._rigorous import feasible_forces
 from ._variables import ForceVariables
 
 
@@ -78,6 +79,10 @@ class DirectionResult:
         Unit normal u of a supporting hyperplane of W at :math:`t d` (from the dual).
     support_value : float
         :math:`h_W(u)`, an upper bound on Q no larger than ``value``.
+    point : ndarray, (p,) or None
+        The wrench of the solver's forces moved into the cones and the force set
+        (:func:`~graspopt.programs._rigorous.feasible_forces`): a point of W near
+        :math:`LQ(d)\, d`, whatever the solver's accuracy (``None`` if the solve failed).
     """
 
     direction: FloatArray
@@ -91,6 +96,7 @@ class DirectionResult:
     iterations: int
     seconds: float
     primal_residual: float
+    point: FloatArray | None = None
 
     def __repr__(self) -> str:
         return (
@@ -170,6 +176,7 @@ class DirectionProgram:
             iterations=sol.iterations,
             seconds=sol.seconds,
             primal_residual=sol.primal_residual,
+            point=fv.wrench @ feasible_forces(self.grasp, fv, self.force_set, x),
         )
 
 

@@ -19,13 +19,14 @@ threshold (:data:`CERTIFY_RTOL`) decides whether an answer is *certified*. The m
 from __future__ import annotations
 
 import math
+import weakref
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import scipy.sparse as sp
 
-from ..core._arrays import FloatArray
+from ..core._arrays import FloatArray, IntArray
 
 if TYPE_CHECKING:
     from ._base import ConicProgram
@@ -93,8 +94,9 @@ def check_optimality(
     with np.errstate(all="ignore"):
         Ax = A @ x
         Px = np.zeros_like(x) if program.P is None else program.P @ x
-        stationarity = Px + c + A.T @ z
-        primal, dual_cone = _cone_violations(program, b - Ax, z)
+        stationarity = Px + c + _transpose_times(A, z)
+        layout = _layout(program)
+        primal, dual_cone = layout.violation(b - Ax), layout.violation(z, dual=True)
         check = OptimalityCheck(
             primal=primal / max(1.0, _largest(b), _largest(Ax)),
             dual=max(
@@ -108,29 +110,61 @@ def check_optimality(
     return check
 
 
-def _cone_violations(program: ConicProgram, s: FloatArray, z: FloatArray) -> tuple[float, float]:
-    """How far ``s`` lies outside K and ``z`` outside K*.
+@dataclass(frozen=True, eq=False)
+class _ConeLayout:
+    """The rows of each kind of cone of a program, for vectorised distances."""
 
-    The cones are self-dual but the zero cone, whose dual is the whole space.
-    """
-    primal = dual = 0.0
-    start = 0
-    for cone in program.cones:
-        rows = slice(start, start + cone.dim)
-        primal = max(primal, cone_distance(cone.kind, s[rows]))
-        if cone.kind != "zero":
-            dual = max(dual, cone_distance(cone.kind, z[rows]))
-        start += cone.dim
-    return primal, dual
+    zero: IntArray
+    nonneg: IntArray
+    soc: tuple[IntArray, ...]
+    """One (m, d) array of rows per dimension d of second-order cone (the head first)."""
+
+    def violation(self, v: FloatArray, *, dual: bool = False) -> float:
+        """How far ``v`` lies outside K (``dual``: outside K*, where the zero cone is free)."""
+        worst = 0.0 if dual or not self.zero.size else _largest(v[self.zero])
+        if self.nonneg.size:
+            worst = max(worst, float(np.max(-v[self.nonneg], initial=0.0)))
+        for rows in self.soc:
+            block = v[rows]
+            gap = np.linalg.norm(block[:, 1:], axis=1) - block[:, 0]
+            worst = max(worst, float(np.max(gap, initial=0.0)))
+        return worst
 
 
-def cone_distance(kind: str, v: FloatArray) -> float:
-    """How far ``v`` lies outside the cone of ``kind`` (0 inside)."""
-    if kind == "zero":
-        return _largest(v)
-    if kind == "nonneg":
-        return float(np.max(-v, initial=0.0))
-    return max(0.0, float(np.linalg.norm(v[1:])) - float(v[0]))
+_LAYOUTS: weakref.WeakKeyDictionary[Any, _ConeLayout] = weakref.WeakKeyDictionary()
+
+
+def _layout(program: ConicProgram) -> _ConeLayout:
+    """The cone layout of ``program`` (computed once per program)."""
+    layout = _LAYOUTS.get(program)
+    if layout is None:
+        zero, nonneg, soc = [], [], {}  # type: ignore[var-annotated]
+        start = 0
+        for cone in program.cones:
+            rows = np.arange(start, start + cone.dim)
+            if cone.kind == "zero":
+                zero.append(rows)
+            elif cone.kind == "nonneg":
+                nonneg.append(rows)
+            else:
+                soc.setdefault(cone.dim, []).append(rows)
+            start += cone.dim
+        layout = _ConeLayout(
+            _joined(zero), _joined(nonneg), tuple(np.vstack(v) for v in soc.values())
+        )
+        _LAYOUTS[program] = layout
+    return layout
+
+
+def _joined(parts: list[IntArray]) -> IntArray:
+    return np.concatenate(parts) if parts else np.zeros(0, dtype=np.int64)
+
+
+def _transpose_times(A: sp.csc_matrix, z: FloatArray) -> FloatArray:
+    r""":math:`A^\top z` from the CSC arrays directly (scipy's ``A.T`` builds a matrix per call)."""
+    columns = np.repeat(np.arange(A.shape[1]), np.diff(A.indptr))
+    weights = A.data * z[A.indices]
+    return np.asarray(np.bincount(columns, weights=weights, minlength=A.shape[1]), dtype=float)
 
 
 def _largest(v: FloatArray) -> float:
