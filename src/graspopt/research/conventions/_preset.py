@@ -163,7 +163,10 @@ class ToolGrasp:
         """The points whose convex hull is the tool's wrench set.
 
         L1: the wrenches (and the origin if ``with_origin``); L∞: the Minkowski sum of each
-        contact's wrenches with the origin, :math:`(m+1)^n` points.
+        contact's wrenches with the origin, :math:`(m+1)^n` points, in the order of GraspIt!'s
+        ``minkowskiSum`` (contact 0 the outermost loop; each contact first without a
+        contribution, then its wrenches in order), which its planar mis-packing depends on
+        (:mod:`._graspit_planar`).
         """
         p = self.wrenches.shape[1]
         if self.spec.norm == "l1":
@@ -227,11 +230,14 @@ class ToolNumber:
     """What a tool reports for a wrench set, and the rule of the tool that produced it.
 
     ``rule`` is ``"quality"`` when the tool reports Q itself, otherwise the id of the tool
-    behaviour (e.g. ``"graspit_non_closure"``, ``"dexnet_slip"``).
+    behaviour (e.g. ``"graspit_non_closure"``, ``"dexnet_slip"``). ``wrench_dim`` is the
+    dimension of the wrench space the tool computed the number in, where the tool's accuracy
+    depends on it (GraspIt!'s qhull pre-merge bound); ``None`` when it does not.
     """
 
     value: float
     rule: str = "quality"
+    wrench_dim: int | None = field(default=None, repr=False, compare=False)
 
 
 @dataclass(frozen=True)
@@ -248,6 +254,8 @@ class Cause:
 
     ``kind`` is ``"tool"`` (the tool's own rule around Q, such as −1 without force closure),
     ``"accuracy"`` (the tool's number is off by its documented numerical error: the tool is
+    wrong, graspopt and an independent hull agree), ``"bug"`` (the tool's code computes another
+    set than the one it means, and the model of that defect reproduces its number: the tool is
     wrong, graspopt and an independent hull agree), ``"convention"`` (the table did not state, or
     mis-stated, a choice the tool made) or ``"generic"`` (what some other tool may do).
     """

@@ -76,7 +76,7 @@ def build(
 
     Parameters
     ----------
-    points, normals : array_like, shape (n, 3) (or (n, 2) for ``graspopt``)
+    points, normals : array_like, shape (n, 3) (or (n, 2) for ``graspopt`` and ``graspit``)
         Contacts, and their normals as the tool stores them (``normals_point`` defaults to the
         tool's: ``out`` for Dex-Net, ``in`` otherwise).
     mu : float or array_like

@@ -14,6 +14,9 @@ id                                      kind        meaning
                                                     GraspIt! reports a rounding-size positive
                                                     epsilon and calls it force closure
 ``graspit_qhull_premerge``              accuracy    within qhull's pre-merge error (C-0.0001)
+``graspit_planar_minkowski``            bug         a planar L∞ grasp: GraspIt!'s minkowskiSum
+                                                    mis-packs the sums; the modelled mis-packed
+                                                    hull reproduces its number
 ``dexnet_slip``                         tool        a closing direction outside its friction
                                                     cone: Dex-Net returns 0
 ``dexnet_outside_distance``             tool        origin outside the hull by less than
@@ -28,7 +31,9 @@ id                                      kind        meaning
 
 *tool*: the tool's own rule around Q (its number is what it means to print). *accuracy*: the
 tool's number is off by its documented numerical error; graspopt's value, confirmed by an
-independent hull where that is small, is the right one. *convention*: the table did not state (or
+independent hull where that is small, is the right one. *bug*: the tool's code builds another
+set than the one it means; a model of the defect reproduces its number, and graspopt's value,
+confirmed by an independent hull, is the right one. *convention*: the table did not state (or
 misstated) a choice the tool made.
 """
 

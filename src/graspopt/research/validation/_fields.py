@@ -14,7 +14,8 @@ FIELDS: dict[str, str] = {
     "source": "the tool that computed reported_q: graspit, dexnet, graspopt or any name; a "
     "modelled tool's preset fills the fields a row leaves out",
     "reported_q": "the Q the tool reported",
-    "points": "contact points, (n, 3) (or (n, 2) for the graspopt preset)",
+    "points": "contact points, (n, 3), or (n, 2) for the graspopt preset and for GraspIt!'s "
+    "planar wrench space (fx, fy, tz)",
     "normals": "contact normals, same shape",
     "normals_point": "in or out (default: the tool's; Dex-Net stores outward normals)",
     "mu": "friction, one number or one per contact",

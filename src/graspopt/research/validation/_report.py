@@ -73,6 +73,10 @@ COLUMNS = (
 )
 """The columns of :meth:`Validation.row` (and of ``--out`` files)."""
 
+TOOL_WRONG = ("tool-inaccurate", "tool-bug")
+"""Verdicts that call the tool's number wrong: the second opinion is their evidence (a larger
+hull is computed for them), and a hull that disagrees with graspopt makes them ``unsure``."""
+
 
 @dataclass(frozen=True)
 class Validation:
@@ -80,6 +84,8 @@ class Validation:
 
     ``verdict`` sums it up: ``agree`` (match), ``tool-rule`` (the tool's own rule around Q),
     ``tool-inaccurate`` (the tool is off by its known error; graspopt and the hull agree),
+    ``tool-bug`` (a defect of the tool's code, modelled, reproduces its number; graspopt and the
+    hull agree),
     ``convention`` (a choice the table did not state), ``unexplained``, ``unreadable``, ``error``.
     """
 
@@ -129,6 +135,8 @@ def _verdict(cause: str) -> str:
     kinds = cause_kinds(cause)
     if "convention" in kinds:
         return "convention"
+    if "bug" in kinds:
+        return "tool-bug"
     if "accuracy" in kinds:
         return "tool-inaccurate"
     return "tool-rule"
@@ -254,14 +262,14 @@ def _judge(
         else:
             status, verdict, predicted = "unexplained", "unexplained", math.nan
     limit = second_opinion
-    if verdict == "tool-inaccurate":
+    if verdict in TOOL_WRONG:
         limit = max(limit, ACCURACY_OPINION_POINTS)
     hull = hull_opinion(tool, limit) if limit > 0 else None
     if hull is None:
         opinion = f"skipped ({tool.hull_size():,} hull points)" if limit > 0 else ""
     else:
         opinion = "agrees" if agrees(ours, hull) else "disagrees"
-        if opinion == "disagrees" and verdict == "tool-inaccurate":
+        if opinion == "disagrees" and verdict in TOOL_WRONG:
             verdict = "unsure"
     return Validation(
         **base,
