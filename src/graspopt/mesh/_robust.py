@@ -2,27 +2,39 @@ r"""Robust quality: the distribution of Q under Gaussian perturbations of pose a
 
 For each grasp, ``samples`` perturbed grasps are drawn (one seeded generator):
 
-* the gripper: centre :math:`c + \delta_g`, frame :math:`\exp([\xi_g]_\times) R`,
-  :math:`\delta_g \sim N(0, \sigma_{g,t}^2 I)`, :math:`\xi_g \sim N(0, \sigma_{g,r}^2 I)`;
+* the gripper: centre :math:`c + \delta_g`, jaw axis :math:`\exp([\xi_g]_\times) a`, approach
+  angle kept, :math:`\delta_g \sim N(0, \sigma_{g,t}^2 I)`, :math:`\xi_g \sim N(0, \sigma_{g,r}^2 I)`;
 * the object: moved by :math:`x \mapsto \exp([\xi_o]_\times)(x - c_o) + c_o + \delta_o` about its
-  centre of mass :math:`c_o`; the gripper is expressed in the moved object's frame;
-* the friction: :math:`\mu + \sigma_\mu \varepsilon`, clipped at 0.
+  centre of mass :math:`c_o`, :math:`\delta_o \sim N(0, \sigma_{o,t}^2 I)`,
+  :math:`\xi_o \sim N(0, \sigma_{o,r}^2 I)`; the gripper is expressed in the moved object's frame.
+  With ``object_draws`` = k, k motions are drawn per call (per object) and sample j of every grasp
+  takes motion j mod k, as Dex-Net's preallocated object poses;
+* the friction: :math:`\max(0, \mu + \sigma_\mu \varepsilon)`, :math:`\varepsilon \sim N(0, 1)`.
+
+Every σ is a standard deviation.
 
 Each perturbed grasp is closed on the mesh again (one ray query for all of them) and evaluated
 with the exact method on the whole batch; a perturbed grasp whose jaws find no contact pair has
 Q = 0. The result per grasp: the mean of Q, a low quantile, and the probability of force closure.
-:data:`DEXNET` holds Dex-Net's defaults (gripper 5 mm / 0.001 rad, object 1 cm / 0.01 rad,
-friction 0.1, 25 samples): lengths are in metres, so load the object in metres.
+
+:data:`DEXNET` is Dex-Net's robust ``ferrari_canny_L1`` sampling, every parameter read from its
+configuration and code (listed in :class:`Perturbation`), in metres: load the object in metres.
+Not modelled: Dex-Net turns the object about its frame's origin (its meshes' bounding-box
+centre) and sets each sample's centre of mass to the moved origin (``sigma_obj_com`` defaults to
+1e-6, about 0); graspopt turns it about its centre of mass and keeps that. Its object scale
+(``sigma_obj_scale: 0.0``) and jaw widths (σ 1e-6 by default) do not vary.
 """
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ..core._arrays import whole_number
 from ._closing import close_jaws
 from ._contact_models import mesh_grasps
 from ._gripper import ParallelJawGripper
@@ -35,20 +47,75 @@ if TYPE_CHECKING:
     import pandas as pd
 
 
+DEXNET_SIGMA_FRICTION_COEF = 0.1
+"""Dex-Net's ``sigma_friction_coef``: the *variance* of its friction draws (see
+:class:`Perturbation`)."""
+
+
 @dataclass(frozen=True)
 class Perturbation:
-    """Standard deviations of the perturbations (metres, radians) and the number of samples."""
+    """Standard deviations of the perturbations (metres, radians) and the number of samples.
+
+    ``object_draws``: how many object motions are drawn per call and cycled over the samples
+    (sample j takes motion j mod ``object_draws``); ``None`` draws a fresh one per sample. The
+    defaults are Dex-Net's standard deviations and sample count with fresh draws; :data:`DEXNET`
+    is Dex-Net's sampling itself.
+
+    Dex-Net's values, :data:`DEXNET`, from BerkeleyAutomation/dex-net at ``cccf933``: its
+    configuration ``test/config.yaml`` (``metrics.robust_ferrari_canny``, the only one in the
+    repository with these keys), the random variables of
+    ``src/dexnet/grasping/random_variables.py`` and the loop of ``robust_grasp_quality.py``:
+
+    ``gripper_translation`` = 0.005 m
+        ``sigma_grasp_trans_{x,y,z}: 0.005``; ``ParallelJawGraspPoseGaussianRV`` draws the centre
+        from ``multivariate_normal(center, sigma_trans_**2)``: the covariance is its square.
+    ``gripper_rotation`` = 0.001 rad
+        ``sigma_grasp_rot_{x,y,z}: 0.001``, squared the same way: the jaw axis becomes
+        ``expm(skew(xi)) axis``; the approach angle is drawn apart, from
+        ``norm(approach_angle, sigma_approach_**2)`` with ``sigma_approach_`` 1e-6 by default: kept.
+    ``object_translation`` = 0.01 m, ``object_rotation`` = 0.01 rad
+        ``sigma_obj_trans_{x,y,z}: 0.01`` and ``sigma_obj_rot_{x,y,z}: 0.01``, squared the same
+        way in ``GraspableObjectPoseGaussianRV``.
+    ``friction`` = √0.1 ≈ 0.316
+        ``sigma_friction_coef: 0.1``: ``ParamsGaussianRV`` hands it to
+        ``multivariate_normal(friction_coef, 0.1)``, whose second argument is the *covariance*,
+        and keeps ``max(draw, 0)``: a negative draw is set to 0, not drawn again (the spread is
+        0.30 after that for μ = 0.5). The mean is the metric's ``friction_coef`` (0.5), here the
+        ``mu`` of :func:`robust_quality`, by default the gripper's (0.5).
+    ``samples`` = 25
+        ``num_quality_samples: 25``: ``MaxIterTerminationCondition(25)`` over
+        ``GaussianUniformAllocationMean``, 25 evaluations.
+    ``object_draws`` = 10
+        ``obj_uncertainty.num_prealloc_samples: 10``: autolab_core's ``RandomVariable`` draws 10
+        object poses when the quality function is made (once per object) and sample j reads pose
+        j mod 10; the gripper and friction draws are fresh (``num_prealloc_samples: 0``).
+    """
 
     gripper_translation: float = 0.005
     gripper_rotation: float = 0.001
     object_translation: float = 0.01
     object_rotation: float = 0.01
-    friction: float = 0.1
+    friction: float = math.sqrt(DEXNET_SIGMA_FRICTION_COEF)
     samples: int = 25
+    object_draws: int | None = None
+
+    def __post_init__(self) -> None:
+        if self.object_draws is not None:
+            draws = whole_number(self.object_draws, "object_draws", minimum=1, maximum=10**6)
+            object.__setattr__(self, "object_draws", draws)
 
 
-DEXNET = Perturbation()
-"""Dex-Net's robust-quality defaults."""
+DEXNET = Perturbation(
+    gripper_translation=0.005,
+    gripper_rotation=0.001,
+    object_translation=0.01,
+    object_rotation=0.01,
+    friction=math.sqrt(DEXNET_SIGMA_FRICTION_COEF),
+    samples=25,
+    object_draws=10,
+)
+"""Dex-Net's robust-quality sampling, each parameter from its configuration and code (listed in
+:class:`Perturbation`)."""
 
 
 def _rotations(rng: np.random.Generator, sigma: float, size: int) -> np.ndarray:
@@ -57,19 +124,46 @@ def _rotations(rng: np.random.Generator, sigma: float, size: int) -> np.ndarray:
     return Rotation.from_rotvec(rng.normal(scale=sigma, size=(size, 3))).as_matrix()
 
 
+def _object_motions(
+    rng: np.random.Generator, perturbation: Perturbation, grasps: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """The object's rotation and translation for each sample of each grasp (grasp-major)."""
+    s, draws = perturbation.samples, perturbation.object_draws
+    count = grasps * s if draws is None else draws
+    rotations = _rotations(rng, perturbation.object_rotation, count)
+    shifts = rng.normal(scale=perturbation.object_translation, size=(count, 3))
+    if draws is None:
+        return rotations, shifts
+    index = np.tile(np.arange(s) % draws, grasps)  # (Dex-Net's preallocated poses, in turn)
+    return rotations[index], shifts[index]
+
+
+def perturbed_friction(
+    mu: float, perturbation: Perturbation, rng: np.random.Generator, size: int
+) -> np.ndarray:
+    r"""``size`` friction coefficients :math:`\max(0, \mu + \sigma_\mu \varepsilon)`.
+
+    Dex-Net's ``ParamsGaussianRV``: a Gaussian draw around ``mu``, a negative one set to 0.
+    """
+    return np.maximum(0.0, mu + perturbation.friction * rng.normal(size=size))
+
+
 def perturbed_poses(
     obj: MeshObject, poses: GraspPoses, perturbation: Perturbation, rng: np.random.Generator
 ) -> tuple[GraspPoses, np.ndarray]:
-    """``samples`` perturbed poses per grasp (grasp-major order) and their frames."""
+    """``samples`` perturbed poses per grasp (grasp-major order) and their frames.
+
+    The gripper's jaw axis is turned and its approach angle kept, as Dex-Net's
+    ``ParallelJawGraspPoseGaussianRV`` does; then the object moves (see the module docstring).
+    """
     s = perturbation.samples
     m = len(poses) * s
-    frames = np.repeat(poses.frames(), s, axis=0)
     centers = np.repeat(poses.centers, s, axis=0)
     Rg = _rotations(rng, perturbation.gripper_rotation, m)
     tg = rng.normal(scale=perturbation.gripper_translation, size=(m, 3))
-    Ro = _rotations(rng, perturbation.object_rotation, m)
-    to = rng.normal(scale=perturbation.object_translation, size=(m, 3))
-    frames = Rg @ frames
+    Ro, to = _object_motions(rng, perturbation, len(poses))
+    axes = np.einsum("nij,nj->ni", Rg, np.repeat(poses.axes, s, axis=0))
+    frames = GraspPoses(centers, axes, np.repeat(poses.angles, s)).frames()
     centers = centers + tg
     # the gripper in the frame of the moved object: x -> Ro^T (x - c_o - t_o) + c_o
     RoT = np.transpose(Ro, (0, 2, 1))
@@ -108,7 +202,7 @@ def robust_quality(
     s = perturbation.samples
     moved, frames = perturbed_poses(obj, poses, perturbation, rng)
     base_mu = gripper.mu if mu is None else float(mu)
-    mus = np.maximum(0.0, base_mu + perturbation.friction * rng.normal(size=len(moved)))
+    mus = perturbed_friction(base_mu, perturbation, rng, len(moved))
     jaws = close_jaws(
         obj, caster, moved.centers, moved.axes, gripper.max_opening, gripper.min_opening
     )
