@@ -338,6 +338,29 @@ def test_the_premerge_bound_of_a_planar_hull_is_three_dimensional() -> None:
     assert far.status == "unexplained"
 
 
+def test_the_mispacked_hull_is_measured_on_its_vertices(monkeypatch: pytest.MonkeyPatch) -> None:
+    # without friction a contact's edges coincide and so do most sums (of 32 edges on 3 contacts,
+    # 32,768 of the 35,937 are one point): the nearest facet must not see the clusters, whose
+    # pairwise near-duplicate merging would take memory quadratic in their size
+    seen: list[int] = []
+    nearest = planar.nearest_facet
+
+    def counting(points: np.ndarray) -> Any:
+        seen.append(points.shape[0])
+        return nearest(points)
+
+    monkeypatch.setattr(planar, "nearest_facet", counting)
+    points, normals, _ = GRASPS["closure, both"]
+    w = edge_wrenches(points, normals, 0.0, [0, 0], RHO)
+    tool = conventions.build(
+        points, normals, 0.0, convention="graspit", center=[0, 0], max_radius=RHO, norm="linf"
+    )
+    number = conventions.GRASPIT.tool_number(tool, tool.quality())
+    packed = graspit_linf_array(w)
+    assert seen == [ConvexHull(packed).vertices.size] and seen[0] < len(packed) // 10
+    assert number.value == graspit_linf(w) == -1.0  # (three frictionless contacts: no closure)
+
+
 # -- fuzz: the model against the transcription on random planar grasps ----------------------------
 
 

@@ -47,7 +47,7 @@ import numpy as np
 from ...core._arrays import FloatArray
 from ...core._grasp import Grasp
 from ...errors import InvalidGraspError, ProblemTooLargeError
-from ...methods._hull import nearest_facet
+from ...methods._hull import nearest_facet, prune_to_vertices
 from ._assembly import assemble_tool_grasp, spec_cosines
 from ._closing import COSINE_ZERO
 from ._preset import GraspSpec, ToolGrasp
@@ -186,7 +186,10 @@ def mispacked_facet(tool: ToolGrasp) -> tuple[float, bool]:
         )
 
     def compute() -> tuple[float, bool]:
-        q, _, info = nearest_facet(mispacked_points(tool.hull_points(with_origin=True)))
+        # (pruned to the hull's vertices first: edges that coincide, as without friction, make
+        # large clusters of equal sums, whose pairwise merging would take memory quadratic in them)
+        points = prune_to_vertices(mispacked_points(tool.hull_points(with_origin=True)))
+        q, _, info = nearest_facet(points)
         return q, bool(info.get("degenerate", False))
 
     facet: tuple[float, bool] = tool.cached("mispacked", compute)
