@@ -24,6 +24,12 @@ def test_to_frame_has_one_row_of_scalars_per_grasp(batch: graspopt.methods.Quali
         assert all(np.isscalar(v) or v is None for v in frame[column]), column
 
 
+def test_an_empty_batch_has_the_columns_of_a_full_one(batch: graspopt.methods.QualityBatch) -> None:
+    empty = graspopt.quality_many([], "l1").to_frame()
+    assert len(empty) == 0 and list(empty.columns) == list(batch.to_frame().columns)
+    assert empty.index.name == "id"
+
+
 def test_reprs_are_summaries(batch: graspopt.methods.QualityBatch) -> None:
     text = repr(batch)
     assert len(text) < 300 and "300 results" in text and "grasps/s" in text

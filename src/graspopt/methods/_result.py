@@ -151,7 +151,10 @@ class QualityResult:
                 assert self.value == 0, (self.force_closure, self.value)
 
     def summary(self) -> dict[str, Any]:
-        """The scalar fields as a flat dict (a row of :meth:`QualityBatch.to_frame`)."""
+        """The scalar fields as a flat dict (a row of :meth:`QualityBatch.to_frame`).
+
+        Its keys are :data:`SUMMARY_COLUMNS`, in that order.
+        """
         return {
             "value": self.value,
             "lower": self.lower,
@@ -210,7 +213,7 @@ class QualityBatch(list[QualityResult]):
         import pandas as pd
 
         rows = [r.summary() for r in self]
-        frame = pd.DataFrame(rows, index=pd.Index(self.names(), name="id"))
+        frame = pd.DataFrame(rows, index=pd.Index(self.names(), name="id"), columns=SUMMARY_COLUMNS)
         frame.insert(0, "index", range(len(self)))
         return frame
 
@@ -228,6 +231,23 @@ class QualityBatch(list[QualityResult]):
             f"[{values[0]:.6g}, {values[-1]:.6g}]; {self.seconds:.3g} s, "
             f"{self.throughput:,.0f} grasps/s)"
         )
+
+
+SUMMARY_COLUMNS = (
+    "value",
+    "lower",
+    "upper",
+    "gap",
+    "force_closure",
+    "status",
+    "certified",
+    "norm",
+    "method",
+    "solver",
+    "iterations",
+    "seconds",
+)
+"""The columns of :meth:`QualityBatch.to_frame` after ``index`` (an empty batch has them too)."""
 
 
 class Details(dict[str, Any]):
