@@ -146,3 +146,19 @@ def test_weighted_limits_scale_each_contact(rng: np.random.Generator) -> None:
     assert np.isclose(quality(g, graspopt.Weighted([2, 2, 2]), method="hull").value, 2 * linf)
     with pytest.raises(InvalidGraspError, match="3 contacts"):
         quality(g, graspopt.Weighted([1, 1]), method="hull")
+
+
+def test_coincident_points_are_merged_without_a_pair_per_two_of_them() -> None:
+    import tracemalloc
+
+    from graspopt.methods._hull import merge_near_duplicates
+
+    rng = np.random.default_rng(4)
+    spread = rng.random((40, 3))
+    points = np.vstack([np.tile(spread[:1], (6000, 1)), spread, spread[5:9] * (1 + 1e-15)])
+    tracemalloc.start()
+    kept = merge_near_duplicates(points)
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    np.testing.assert_array_equal(kept, spread)  # (first occurrences, in their order)
+    assert peak < 50 * points.nbytes  # (the pair search of 6,000 coincident rows took 630 MB)

@@ -114,13 +114,17 @@ def merge_near_duplicates(points: FloatArray, rtol: float = DUPLICATE_RTOL) -> F
     """``points`` without the rows that lie near an earlier row.
 
     A row is dropped when it lies within ``rtol`` times the largest coordinate of an earlier row.
-    The result is a subset, so its hull is inside the original one.
+    The result is a subset, so its hull is inside the original one. Rows that repeat an earlier
+    one exactly go first, by sorting (a cluster of k coincident rows would give the pair search
+    k²/2 pairs: 6,000 coincident wrenches took 630 MB).
     """
     scale = float(np.abs(points).max(initial=0.0))
     if points.shape[0] < 2 or scale == 0:
         return points
     from scipy.spatial import cKDTree
 
+    _, first = np.unique(points, axis=0, return_index=True)
+    points = points[np.sort(first)]
     pairs = cKDTree(points).query_pairs(rtol * scale, output_type="ndarray")
     drop = np.unique(pairs.max(axis=1)) if pairs.size else np.zeros(0, dtype=np.int64)
     return np.delete(points, drop, axis=0)
