@@ -243,6 +243,18 @@ def test_the_checks_accept_numpy_scalars_and_refuse_text() -> None:
             numeric_array(bad, "x")
 
 
+@pytest.mark.parametrize(
+    "value",
+    [[True, 0, 0], [[1, 0], [False, 1]], [0.5, True], (np.True_, 1), [[np.bool_(False), 2.5]]],
+)
+def test_a_boolean_inside_a_list_is_not_a_number(value: Any) -> None:
+    # (numpy would make it a 1 or a 0: np.asarray([True, 0, 0]) has an integer dtype)
+    with pytest.raises(InvalidGraspError, match="must be a number"):
+        numeric_array(value, "x")
+    with pytest.raises(InvalidGraspError, match="points must be"):
+        graspopt.Grasp([value, value], [[1, 0, 0], [-1, 0, 0]])
+
+
 def test_every_top_level_error_is_a_graspopt_error() -> None:
     for name in graspopt.__all__:
         value = getattr(graspopt, name)

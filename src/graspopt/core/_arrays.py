@@ -59,6 +59,18 @@ def _describe(value: object) -> str:
     return f"{type(value).__name__} {bounded_repr(value)}"
 
 
+def _holds_bool(value: object) -> bool:
+    """Whether a (nested) list or tuple holds a boolean anywhere (iteratively)."""
+    stack = [value]
+    while stack:
+        item = stack.pop()
+        if isinstance(item, (list, tuple)):
+            stack.extend(item)
+        elif isinstance(item, (bool, np.bool_)):
+            return True
+    return False
+
+
 def numeric_array(value: object, name: str, *, max_size: int | None = None) -> FloatArray:
     """``value`` as a new float64 array, or an error naming ``name`` and what is wrong with it.
 
@@ -87,6 +99,8 @@ def numeric_array(value: object, name: str, *, max_size: int | None = None) -> F
     if max_size is not None and arr.size > max_size:
         raise InvalidGraspError(f"{name} has {arr.size:,} entries, more than {max_size:,}")
     if arr.dtype.kind in "iuf":
+        if not isinstance(value, np.ndarray) and _holds_bool(value):
+            raise InvalidGraspError(bad())  # (numpy made True a 1: [True, 0.5] is float)
         return np.array(arr, dtype=float)
     if arr.dtype.kind != "O":
         raise InvalidGraspError(bad())
