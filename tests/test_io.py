@@ -10,7 +10,7 @@ import pytest
 
 import graspopt
 from graspopt import InvalidGraspError, examples, io
-from graspopt.io._rows import MAX_JSON_DEPTH
+from graspopt.io._text import MAX_JSON_DEPTH
 
 FORMATS = ["json", "csv", "parquet"]
 

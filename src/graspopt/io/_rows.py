@@ -12,17 +12,24 @@ lists; on disk:
 
 Text files are read as UTF-8, with or without a byte-order mark, with any line ending; UTF-16
 with a byte-order mark is decoded too. Anything else (binary data, latin-1 bytes, JSON nested
-deeper than :data:`MAX_JSON_DEPTH`, a file over :data:`MAX_TABLE_BYTES`) is refused with an
-:class:`~graspopt.InvalidGraspError` that names the file and what is wrong, before any work starts.
+deeper than :data:`~graspopt.io._text.MAX_JSON_DEPTH`, a file over
+:data:`~graspopt.io._paths.MAX_TABLE_BYTES`, a CSV header or a JSON object that names a field
+twice) is refused with an :class:`~graspopt.InvalidGraspError` that names the file and what is
+wrong, before any work starts. Numbers are plain ASCII (:func:`~graspopt.io._text.number_value`):
+a CSV cell ``0_5`` or ``５`` is text, not 5. A CSV file may start with the metadata line of
+:mod:`graspopt.io._frames` (``# graspopt: {...}``), which is skipped.
+
+Writing, JSON is standard JSON (NaN and the infinities as ``null``); a value that cannot be
+written (a lone surrogate in CSV or Parquet text, an integer of more than
+:data:`~graspopt.io._text.MAX_INT_DIGITS` digits, an object of no JSON type) and a file the
+operating system refuses are errors naming the file, and the record and field where they can.
 """
 
 from __future__ import annotations
 
 import csv
 import io
-import json
 import math
-import os
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -32,33 +39,19 @@ import numpy as np
 from .._optional import optional_import
 from ..core._arrays import bounded_repr
 from ..errors import InvalidGraspError
+from ._paths import check_writable, file_path, input_file, read_bytes
+from ._text import decode_text, json_text, number_value, parse_json, plain_json, split_metadata
 
 FORMATS = {".json": "json", ".csv": "csv", ".parquet": "parquet", ".pq": "parquet"}
 """File suffixes and the formats they mean."""
 
-MAX_TABLE_BYTES = 512 * 2**20
-"""Largest table file read (512 MiB)."""
-
 MAX_CELL_BYTES = 64 * 2**20
 """Largest CSV cell (an object's vertices may be long); Python's csv default is 128 KiB."""
-
-MAX_JSON_DEPTH = 64
-"""Deepest nesting of JSON arrays and objects accepted (a grasp needs 3 levels)."""
 
 Record = dict[str, Any]
 
 EXTRA_CELLS = "__extra__"
 """The key under which a CSV row keeps the cells it has beyond the header's columns."""
-
-
-def file_path(path: str | os.PathLike[str]) -> Path:
-    """``path`` as a :class:`~pathlib.Path`: text or a path object without NUL characters."""
-    if not isinstance(path, (str, os.PathLike)):
-        raise InvalidGraspError(f"a file path is text or a pathlib.Path, got {type(path).__name__}")
-    p = Path(path)
-    if "\x00" in str(p) or not str(p).strip():
-        raise InvalidGraspError(f"{str(p)!r} is not a usable file path")
-    return p
 
 
 def table_format(path: str | Path) -> str:
@@ -74,64 +67,27 @@ def table_format(path: str | Path) -> str:
 def check_output_path(path: str | Path) -> str:
     """The format of an output table path, after checking that it can be written.
 
-    Call it before long work, so a bad ``--out`` fails at once (the folder must exist, the file
-    must not be a folder, Parquet needs pyarrow).
+    Call it before long work, so a bad ``--out`` fails at once: the suffix must be a table's,
+    Parquet needs pyarrow, and the file must be writable (:func:`~._paths.check_writable`).
     """
     p = file_path(path)
     kind = table_format(p)
-    if not p.parent.is_dir():
-        raise InvalidGraspError(f"{p}: the folder {str(p.parent)!r} does not exist")
-    if p.is_dir():
-        raise InvalidGraspError(f"{p}: is a folder, not a file")
     if kind == "parquet":
         optional_import("pyarrow", "writing Parquet")
+    check_writable(p)
     return kind
 
 
-def decode_text(data: bytes, where: str) -> str:
-    """UTF-8 (byte-order mark optional) or BOM-marked UTF-16 text; anything else is refused."""
-    if data.startswith((b"\xff\xfe", b"\xfe\xff")):
-        try:
-            return data.decode("utf-16")
-        except UnicodeDecodeError as exc:
-            raise InvalidGraspError(f"{where}: broken UTF-16 text ({exc.reason})") from exc
-    if b"\x00" in data[:4096]:
-        raise InvalidGraspError(f"{where}: binary data, not a JSON or CSV text table")
-    try:
-        return data.decode("utf-8-sig")
-    except UnicodeDecodeError as exc:
-        raise InvalidGraspError(
-            f"{where}: not UTF-8 text (byte {data[exc.start]:#04x} at offset {exc.start}); "
-            "save the table as UTF-8"
-        ) from exc
-
-
-def _depth(value: Any) -> int:
-    """Nesting depth of JSON data, iteratively (no recursion limit to hit)."""
-    deepest, stack = 0, [(value, 1)]
-    while stack:
-        item, depth = stack.pop()
-        if isinstance(item, (list, dict)):
-            deepest = max(deepest, depth)
-            if depth > MAX_JSON_DEPTH:
-                return depth
-            stack.extend(
-                (v, depth + 1) for v in (item.values() if isinstance(item, dict) else item)
+def check_unique(names: Sequence[str], where: str) -> None:
+    """Refuse a header that names a column twice (the last one would silently win)."""
+    seen: set[str] = set()
+    for name in names:
+        if name in seen and str(name).strip():
+            raise InvalidGraspError(
+                f"{where}: the column {bounded_repr(name)} appears twice in the header "
+                "(which one is meant?)"
             )
-    return deepest
-
-
-def parse_json(text: str, where: str) -> Any:
-    """JSON data, with errors (syntax, excessive nesting) that name ``where``."""
-    try:
-        data = json.loads(text)
-    except RecursionError as exc:
-        raise InvalidGraspError(f"{where}: JSON nested too deeply") from exc
-    except json.JSONDecodeError as exc:
-        raise InvalidGraspError(f"{where}: not valid JSON ({exc.msg}, line {exc.lineno})") from exc
-    if _depth(data) > MAX_JSON_DEPTH:
-        raise InvalidGraspError(f"{where}: JSON nested deeper than {MAX_JSON_DEPTH} levels")
-    return data
+        seen.add(name)
 
 
 def _json_records(text: str, where: str) -> list[Record]:
@@ -142,28 +98,51 @@ def _json_records(text: str, where: str) -> list[Record]:
     return rows
 
 
-def _csv_records(text: str, where: str) -> list[Record]:
+def csv_reader(text: str) -> Any:
+    """A :func:`csv.reader` over ``text``, with cells of up to :data:`MAX_CELL_BYTES`."""
     csv.field_size_limit(MAX_CELL_BYTES)
+    return csv.reader(io.StringIO(text, newline=""))
+
+
+def _csv_records(text: str, where: str) -> list[Record]:
+    _, body = split_metadata(text, where)
     try:
-        reader = csv.DictReader(io.StringIO(text, newline=""), restkey=EXTRA_CELLS)
-        rows = list(reader)
+        lines = list(csv_reader(body))
     except csv.Error as exc:
         raise InvalidGraspError(f"{where}: not a readable CSV table ({exc})") from exc
-    names = reader.fieldnames or []
+    names = lines[0] if lines else []
     if not any(name.strip() for name in names):
         raise InvalidGraspError(f"{where}: the CSV table has no header row of field names")
-    return [
-        {k: v for k, v in row.items() if v not in ("", None) or k == EXTRA_CELLS} for row in rows
-    ]
+    check_unique(names, where)
+    records = []
+    for cells in lines[1:]:
+        if not cells:  # (a blank line)
+            continue
+        record: Record = {k: v for k, v in zip(names, cells, strict=False) if v != ""}
+        if len(cells) > len(names):
+            record[EXTRA_CELLS] = cells[len(names) :]
+        records.append(record)
+    return records
 
 
-def _parquet_records(path: Path) -> list[Record]:
+def parquet_table(path: Path) -> Any:
+    """The pyarrow table of a Parquet file (a broken file is an error naming it)."""
     pq = optional_import("pyarrow.parquet", "reading Parquet")
     try:
         table = pq.read_table(path)
     except Exception as exc:  # pyarrow raises its own error types for broken files
         raise InvalidGraspError(f"{path}: not a readable Parquet file ({exc})") from exc
-    rows: list[Record] = table.to_pylist()
+    check_unique(table.column_names, str(path))
+    return table
+
+
+def _parquet_records(path: Path) -> list[Record]:
+    try:
+        rows: list[Record] = parquet_table(path).to_pylist()
+    except InvalidGraspError:
+        raise
+    except Exception as exc:  # (a column type that has no Python value)
+        raise InvalidGraspError(f"{path}: not a readable Parquet file ({exc})") from exc
     return [{k: v for k, v in row.items() if v is not None} for row in rows]
 
 
@@ -172,19 +151,14 @@ def read_records(path: str | Path) -> list[Record]:
 
     CSV cells come back as text (array cells still JSON text: see :func:`cell_value`); a CSV row
     with more cells than the header has them under the key ``"__extra__"``. Missing values are
-    left out of a record.
+    left out of a CSV or Parquet record.
     """
-    p = file_path(path)
-    kind = table_format(p)
-    if not p.is_file():
-        raise InvalidGraspError(f"table {str(p)!r} does not exist")
-    size = p.stat().st_size
-    if size > MAX_TABLE_BYTES:
-        raise InvalidGraspError(f"{p}: {size:,} bytes, more than {MAX_TABLE_BYTES:,}")
+    kind = table_format(path)
+    p = input_file(path)
     if kind == "parquet":
         rows = _parquet_records(p)
     else:
-        text = decode_text(p.read_bytes(), str(p))
+        text = decode_text(read_bytes(p), str(p))
         rows = _json_records(text, str(p)) if kind == "json" else _csv_records(text, str(p))
     if not rows:
         raise InvalidGraspError(f"{p}: the table has no records")
@@ -194,7 +168,8 @@ def read_records(path: str | Path) -> list[Record]:
 def cell_value(value: Any, where: str) -> Any:
     """A field's value as data: CSV text cells holding JSON arrays or numbers are parsed.
 
-    ``"8"`` gives the integer 8, ``"0.5"`` the float, ``"[[1, 0]]"`` the list.
+    ``"8"`` gives the integer 8, ``"0.5"`` the float, ``"[[1, 0]]"`` the list; a number is plain
+    ASCII notation (:func:`~._text.number_value`), so ``"0_5"`` stays text.
     """
     where = where if isinstance(where, str) else bounded_repr(where)
     if isinstance(value, np.ndarray):
@@ -204,80 +179,153 @@ def cell_value(value: Any, where: str) -> Any:
     text = value.strip()
     if text[:1] in ("[", "{"):
         return parse_json(text, where)
-    for kind in (int, float):
-        try:
-            return kind(text)
-        except ValueError:
-            continue
-    return text
+    number = number_value(text, where)
+    return text if number is None else number
 
 
-def _plain(value: Any) -> Any:
-    """NumPy arrays and scalars as the lists and numbers JSON has."""
-    if isinstance(value, (np.ndarray, np.generic)):
-        return value.tolist()
-    raise TypeError(f"{type(value).__name__} is not JSON data")
-
-
-def _json_text(value: Any, where: Path, indent: int | None = 1) -> str:
+def text_cell(value: str, where: str) -> str:
+    """``value`` if it can be written to a UTF-8 text table (no lone surrogate, no NUL)."""
     try:
-        return json.dumps(value, indent=indent, default=_plain)
-    except (TypeError, ValueError, RecursionError) as exc:
-        raise InvalidGraspError(f"{where}: a value cannot be written as JSON ({exc})") from None
-
-
-def _csv_cell(value: Any, where: Path) -> Any:
-    if value is None or (isinstance(value, float) and math.isnan(value)):
-        return ""
-    if isinstance(value, (list, tuple, dict, bool, np.ndarray)):
-        return _json_text(value, where, indent=None)
+        value.encode("utf-8")
+    except UnicodeEncodeError as exc:
+        raise InvalidGraspError(
+            f"{where}: text that cannot be written as UTF-8 ({exc.reason}: "
+            f"{value[exc.start : exc.end]!a} at {exc.start})"
+        ) from None
+    if "\x00" in value:
+        raise InvalidGraspError(f"{where}: a NUL character cannot be written to a text table")
     return value
 
 
-def write_records(records: Sequence[Mapping[str, Any]], path: str | Path) -> Path:
-    """Write records as ``.json``, ``.csv`` or ``.parquet`` (the format from the suffix)."""
-    p = file_path(path)
-    kind = check_output_path(p)
+def _csv_cell(value: Any, where: str) -> Any:
+    if isinstance(value, np.generic):
+        value = value.item()
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return ""
+    if isinstance(value, (list, tuple, dict, bool, np.ndarray)):
+        return json_text(value, where)
+    if isinstance(value, str):
+        return text_cell(value, where)
+    if isinstance(value, (int, float)):
+        return plain_json(value, where) if isinstance(value, int) else value
+    raise InvalidGraspError(
+        f"{where}: a value of type {type(value).__name__} cannot be written to a table"
+    )
+
+
+def write_text(path: Path, text: str) -> None:
+    """Write ``text`` as UTF-8 (a failure of the operating system is an error naming the file)."""
+    try:
+        data = text.encode("utf-8")
+    except UnicodeEncodeError as exc:
+        raise InvalidGraspError(f"{path}: cannot be written ({exc.reason})") from None
+    write_bytes(path, data)
+
+
+def write_bytes(path: Path, data: bytes) -> None:
+    """Write ``data`` (a failure of the operating system, a full disk, is an error naming it)."""
+    try:
+        with path.open("wb") as handle:
+            handle.write(data)
+    except OSError as exc:
+        raise InvalidGraspError(f"{path}: cannot be written ({exc.strerror or exc})") from None
+
+
+def write_parquet(table: Any, path: Path) -> None:
+    """Write a pyarrow table as Parquet, through :func:`write_bytes`.
+
+    (pyarrow writing to a path may report no error when the disk is full; a Python file does.)
+    """
+    pa = optional_import("pyarrow", "writing Parquet")
+    pq = optional_import("pyarrow.parquet", "writing Parquet")
+    sink = pa.BufferOutputStream()
+    try:
+        pq.write_table(table, sink)
+    except (pa.ArrowException, TypeError, ValueError) as exc:
+        raise InvalidGraspError(f"{path}: the table does not fit Parquet ({exc})") from exc
+    write_bytes(path, sink.getvalue().to_pybytes())
+
+
+def _csv_text(fields: list[str], rows: list[list[Any]]) -> str:
+    buffer = io.StringIO(newline="")
+    writer = csv.writer(buffer)
+    writer.writerow(fields)
+    writer.writerows(rows)
+    return buffer.getvalue()
+
+
+def _checked_rows(records: Sequence[Mapping[str, Any]]) -> list[Record]:
     if isinstance(records, (str, bytes, Mapping)) or not isinstance(records, Sequence):
         raise InvalidGraspError(f"records must be a list of mappings, got {type(records).__name__}")
     if not all(isinstance(r, Mapping) for r in records):
         raise InvalidGraspError("records must be a list of mappings (one per row)")
     rows = [dict(r) for r in records]
+    for k, row in enumerate(rows):
+        for key in row:
+            if not isinstance(key, str):
+                raise InvalidGraspError(
+                    f"record {k}: a field name is text, got {type(key).__name__} "
+                    f"{bounded_repr(key)}"
+                )
+    return rows
+
+
+def write_records(records: Sequence[Mapping[str, Any]], path: str | Path) -> Path:
+    """Write records as ``.json``, ``.csv`` or ``.parquet`` (the format from the suffix).
+
+    Raises
+    ------
+    InvalidGraspError
+        Before anything is written, for a path that cannot be written or a value that cannot be
+        (naming the record and field); for a failure while writing, naming the file.
+    """
+    p = file_path(path)
+    kind = check_output_path(p)
+    rows = _checked_rows(records)
     fields = list(dict.fromkeys(k for r in rows for k in r))
     if kind == "json":
-        p.write_text(_json_text(rows, p) + "\n", encoding="utf-8")
+        write_text(p, json_text(rows, str(p), indent=1) + "\n")
     elif kind == "csv":
-        cells = [{k: _csv_cell(v, p) for k, v in row.items()} for row in rows]
-        with p.open("w", newline="", encoding="utf-8") as handle:
-            writer = csv.DictWriter(handle, fieldnames=fields)
-            writer.writeheader()
-            writer.writerows(cells)
+        for name in fields:
+            text_cell(name, f"{p} field name")
+        cells = [
+            [_csv_cell(row[k], f"{p} record {i} field {k!r}") if k in row else "" for k in fields]
+            for i, row in enumerate(rows)
+        ]
+        write_text(p, _csv_text(fields, cells))
     else:
-        pa = optional_import("pyarrow", "writing Parquet")
-        pq = optional_import("pyarrow.parquet", "writing Parquet")
-        columns = {k: [r.get(k) for r in rows] for k in fields}
-        try:
-            table = pa.table(columns)
-        except (pa.ArrowInvalid, pa.ArrowTypeError) as exc:
-            raise InvalidGraspError(
-                f"{p}: these records do not fit Parquet columns ({exc})"
-            ) from exc
-        pq.write_table(table, p)
+        _write_parquet_records(rows, fields, p)
     return p
+
+
+def _write_parquet_records(rows: list[Record], fields: list[str], p: Path) -> None:
+    pa = optional_import("pyarrow", "writing Parquet")
+    for i, row in enumerate(rows):
+        for k, v in row.items():
+            if isinstance(v, str):
+                text_cell(v, f"{p} record {i} field {k!r}")
+    columns = {text_cell(k, f"{p} field name"): [r.get(k) for r in rows] for k in fields}
+    try:
+        table = pa.table(columns)
+    except (pa.ArrowInvalid, pa.ArrowTypeError, OverflowError) as exc:
+        raise InvalidGraspError(f"{p}: these records do not fit Parquet columns ({exc})") from exc
+    write_parquet(table, p)
 
 
 __all__ = [
     "EXTRA_CELLS",
     "FORMATS",
     "MAX_CELL_BYTES",
-    "MAX_JSON_DEPTH",
-    "MAX_TABLE_BYTES",
     "cell_value",
     "check_output_path",
-    "decode_text",
-    "file_path",
-    "parse_json",
+    "check_unique",
+    "csv_reader",
+    "parquet_table",
     "read_records",
     "table_format",
+    "text_cell",
+    "write_bytes",
+    "write_parquet",
     "write_records",
+    "write_text",
 ]

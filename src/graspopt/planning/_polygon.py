@@ -20,8 +20,8 @@ pairs; a WKT string; a GeoJSON string or mapping (a ``Polygon`` geometry, or a `
 one-feature ``FeatureCollection`` holding one); a path to a ``.wkt``, ``.json`` or ``.geojson``
 file holding any of these (a ``.json`` file may also hold a bare list of coordinates). Files are
 read as :mod:`graspopt.io` reads tables: UTF-8 (with or without a byte-order mark) or UTF-16 with
-one, at most :data:`~graspopt.io._rows.MAX_TABLE_BYTES`, JSON nested at most
-:data:`~graspopt.io._rows.MAX_JSON_DEPTH` deep; anything else is an
+one, at most :data:`~graspopt.io._paths.MAX_TABLE_BYTES`, JSON nested at most
+:data:`~graspopt.io._text.MAX_JSON_DEPTH` deep; anything else is an
 :class:`~graspopt.InvalidGeometryError`.
 """
 
@@ -39,7 +39,8 @@ from numpy.typing import ArrayLike
 from ..core._arrays import FloatArray, IntArray, bounded_repr, numeric_array, real_number
 from ..core._grasp import TORQUE_WEIGHT_RANGE, characteristic_length, torque_weight
 from ..errors import InvalidGeometryError, InvalidGraspError
-from ..io._rows import MAX_TABLE_BYTES, decode_text, parse_json
+from ..io._paths import MAX_TABLE_BYTES
+from ..io._text import decode_text, parse_json
 
 COLLINEAR_RTOL = 1e-9
 """A hull vertex whose turn (cross product of its two edges) is below this fraction of the squared

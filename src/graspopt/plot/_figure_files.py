@@ -6,6 +6,7 @@ from pathlib import Path
 
 from .._optional import optional_import
 from ..errors import InvalidGraspError
+from ..io._paths import check_writable, file_path
 
 
 def figure_formats() -> dict[str, str]:
@@ -18,8 +19,9 @@ def figure_formats() -> dict[str, str]:
 def check_figure_path(path: str | Path) -> Path:
     """``path`` if a figure can be saved there; otherwise an error saying why not.
 
-    The path needs a suffix matplotlib knows and an existing folder, and must not be a folder
-    itself. Otherwise an :class:`~graspopt.InvalidGraspError` says which of these fails.
+    The path needs a suffix matplotlib knows and an existing folder, must not be a folder itself,
+    and must be writable (:func:`graspopt.io.check_writable`). Otherwise an
+    :class:`~graspopt.InvalidGraspError` says which of these fails.
 
     Examples
     --------
@@ -29,7 +31,7 @@ def check_figure_path(path: str | Path) -> Path:
     Traceback (most recent call last):
     graspopt.errors.InvalidGraspError: plan.xyz: a figure is one of .avif, .eps, ...; got '.xyz'
     """
-    p = Path(path)
+    p = file_path(path)
     suffix = p.suffix.lower().lstrip(".")
     formats = figure_formats()
     if suffix not in formats:
@@ -37,11 +39,7 @@ def check_figure_path(path: str | Path) -> Path:
         raise InvalidGraspError(
             f"{p}: a figure is one of {known}; got {('.' + suffix) if suffix else 'no suffix'!r}"
         )
-    if not p.parent.is_dir():
-        raise InvalidGraspError(f"{p}: the folder {str(p.parent)!r} does not exist")
-    if p.is_dir():
-        raise InvalidGraspError(f"{p}: is a folder, not a file")
-    return p
+    return check_writable(p)
 
 
 __all__ = ["check_figure_path", "figure_formats"]
