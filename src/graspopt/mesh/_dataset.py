@@ -2,23 +2,27 @@ r"""Datasets: sample and label the grasps of many objects, as one tidy table, in
 
 One row per grasp: ``object``, ``grasp_id``, the pose (``cx cy cz``, ``ax ay az``, ``angle``), the
 ``width``, the contacts (``p1_x`` … ``n2_z``; inward normals), every label, and the times. Tables are
-written to Parquet with the gripper, the friction and the object's frame in the file's metadata,
-so that :func:`read_table` followed by :func:`~graspopt.mesh._labels.label_grasps` on the same mesh
-gives the same numbers.
+written to Parquet or CSV (:func:`graspopt.io.write_frame`: the same columns, dtypes and numbers
+read back) with the gripper's dimensions and friction and any ``extra`` metadata in the file (the
+command line stores the sampler's seed and the mesh's scale there), so that :func:`read_table`
+followed by :func:`~graspopt.mesh._labels.label_grasps` on the same mesh, loaded at the same scale,
+gives the same numbers. The object's frame (its centre and ``rho``) is not stored:
+:func:`load_object` derives it from the mesh and the scale again, so a ``center=`` or ``rho=``
+given to it must be given again.
 """
 
 from __future__ import annotations
 
-import json
 import os
 import time
-from dataclasses import asdict, dataclass, field
+from collections.abc import Mapping
+from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from .._optional import optional_import
-from ..errors import InvalidGraspError
-from ..io._rows import table_format
+from ..core._arrays import bounded_repr, real_number
+from ..errors import GraspOptError, InvalidGraspError
+from ..io import read_frame, write_frame
 from ..parallel import parallel_map
 from ._gripper import ParallelJawGripper
 from ._labels import label_grasps
@@ -29,8 +33,6 @@ from ._sampler import sample_grasps
 
 if TYPE_CHECKING:
     import pandas as pd
-
-METADATA_KEY = b"graspopt.mesh"
 
 
 @dataclass(frozen=True)
@@ -182,11 +184,8 @@ def label_objects(
     return out
 
 
-def _metadata(
-    gripper: ParallelJawGripper | None, extra: dict[str, Any] | None
-) -> dict[bytes, bytes]:
-    info: dict[str, Any] = {"gripper": asdict(gripper) if gripper else None, **(extra or {})}
-    return {METADATA_KEY: json.dumps(info).encode()}
+GRIPPER_KEY = "gripper"
+"""The metadata key of the gripper's fields (the other keys are ``extra``'s)."""
 
 
 def write_table(
@@ -194,47 +193,74 @@ def write_table(
     path: str | Path,
     *,
     gripper: ParallelJawGripper | None = None,
-    extra: dict[str, Any] | None = None,
+    extra: Mapping[str, Any] | None = None,
 ) -> None:
     """Write a grasp table to Parquet (``.parquet``) or CSV (``.csv``), with the gripper.
 
-    A Parquet file keeps ``{"gripper": ..., **extra}`` as JSON in its metadata, which
-    :func:`read_table` gives back; a CSV file keeps the table only.
+    Both formats keep ``{"gripper": ..., **extra}`` as JSON metadata, which :func:`read_table`
+    gives back (:func:`graspopt.io.write_frame`: Parquet's schema metadata, a CSV file's first
+    line), and the columns read back with the same dtypes and numbers.
 
     Parameters
     ----------
     table : pandas.DataFrame
-        The table, e.g. of :func:`label_grasps`; its index is not written.
+        The table, e.g. of :func:`label_grasps`: columns of numbers, booleans or text; its index
+        is not written.
     path : str or pathlib.Path
         The file; its suffix, ``.parquet`` or ``.csv``, chooses the format.
     gripper : ParallelJawGripper, optional
-        The gripper the table was made with, stored as its fields (Parquet only); default none.
-    extra : dict, optional
-        More JSON-serialisable metadata (Parquet only).
+        The gripper the table was made with, stored as its fields; default none.
+    extra : mapping, optional
+        More metadata, JSON data keyed by text (NumPy scalars and arrays are fine; NaN is not),
+        e.g. ``{"seed": 0, "scale": 0.001}``; it may not use the key ``"gripper"``.
 
     Raises
     ------
     InvalidGraspError
-        If the suffix of ``path`` is not ``.parquet`` or ``.csv``.
+        Before anything is written: if the suffix of ``path`` is not ``.parquet`` or ``.csv``,
+        the file cannot be written (a missing folder, a folder, no permission), ``gripper`` is not
+        a :class:`ParallelJawGripper`, ``extra`` is not a mapping of JSON data or names
+        ``"gripper"``, or a column cannot be written; and if writing fails (a full disk).
     MissingDependencyError
         If pyarrow is not installed (for Parquet).
     """
-    if _table_kind(path) == "csv":
-        table.to_csv(path, index=False)
-        return
-    pa = optional_import("pyarrow", "writing Parquet")
-    pq = optional_import("pyarrow.parquet", "writing Parquet")
-    arrow = pa.Table.from_pandas(table, preserve_index=False)
-    meta = dict(arrow.schema.metadata or {})
-    meta.update(_metadata(gripper, extra))
-    pq.write_table(arrow.replace_schema_metadata(meta), path)
+    if gripper is not None and not isinstance(gripper, ParallelJawGripper):
+        raise InvalidGraspError(
+            f"gripper must be a ParallelJawGripper or None, got {type(gripper).__name__}"
+        )
+    if extra is not None and not isinstance(extra, Mapping):
+        raise InvalidGraspError(
+            f"extra must be a mapping of metadata names to values, got {type(extra).__name__}"
+        )
+    if extra and GRIPPER_KEY in extra:
+        raise InvalidGraspError(
+            "extra may not hold the key 'gripper': the gripper= argument is stored under it"
+        )
+    metadata = {GRIPPER_KEY: asdict(gripper) if gripper else None, **(extra or {})}
+    write_frame(table, path, metadata)
 
 
-def _table_kind(path: str | Path) -> str:
-    kind = table_format(path)
-    if kind == "json":
-        raise InvalidGraspError(f"{path}: a mesh grasp table is .parquet or .csv")
-    return kind
+def _stored_gripper(data: Any, path: str | Path) -> ParallelJawGripper | None:
+    """The gripper a table's metadata holds (``None`` if none), each field checked."""
+    if data is None:
+        return None
+    where = f"{path} metadata 'gripper'"
+    names = [f.name for f in fields(ParallelJawGripper)]
+    if not isinstance(data, dict):
+        raise InvalidGraspError(
+            f"{where}: a JSON object of the gripper's fields, got {bounded_repr(data)}"
+        )
+    unknown = sorted(set(data) - set(names))
+    if unknown:
+        raise InvalidGraspError(
+            f"{where}: unknown field(s) {', '.join(map(bounded_repr, unknown))}; "
+            f"a gripper has {', '.join(names)}"
+        )
+    values = {k: real_number(v, f"{where} {k}", minimum=0.0) for k, v in data.items()}
+    try:
+        return ParallelJawGripper(**values)
+    except GraspOptError as exc:
+        raise InvalidGraspError(f"{where}: {exc}") from exc
 
 
 def read_table(path: str | Path) -> tuple[pd.DataFrame, dict[str, Any]]:
@@ -243,7 +269,8 @@ def read_table(path: str | Path) -> tuple[pd.DataFrame, dict[str, Any]]:
     Parameters
     ----------
     path : str or pathlib.Path
-        A ``.parquet`` or ``.csv`` file, as :func:`write_table` writes them.
+        A ``.parquet`` or ``.csv`` file, as :func:`write_table` writes them (a CSV file without
+        metadata, written by another program, is read too: :func:`graspopt.io.read_frame`).
 
     Returns
     -------
@@ -251,30 +278,21 @@ def read_table(path: str | Path) -> tuple[pd.DataFrame, dict[str, Any]]:
         The table.
     info : dict
         The metadata :func:`write_table` stored: ``"gripper"`` (a :class:`ParallelJawGripper`,
-        or ``None`` if none was stored) and the ``extra`` entries. A CSV file has none:
+        or ``None`` if none was stored) and the ``extra`` entries. A file without metadata gives
         ``{"gripper": None}``.
 
     Raises
     ------
     InvalidGraspError
-        If there is no file at ``path``, its suffix is not ``.parquet`` or ``.csv``, or pyarrow
-        cannot read it as Parquet.
+        If there is no file at ``path``, its suffix is not ``.parquet`` or ``.csv``, or it
+        cannot be read (empty, binary or not UTF-8, broken Parquet, a header naming a column
+        twice, a row of the wrong length, a cell not of its column's type, metadata that is not
+        a JSON object or a gripper that is not one); the message names the file, and the column
+        and row or the metadata key.
     MissingDependencyError
         If pyarrow is not installed (for Parquet).
     """
-    import pandas as pd
-
-    if not os.path.exists(path):
-        raise InvalidGraspError(f"no grasp table at {str(path)!r}")
-    if _table_kind(path) == "csv":
-        return pd.read_csv(path), {"gripper": None}
-    pq = optional_import("pyarrow.parquet", "reading Parquet")
-    try:
-        arrow = pq.read_table(path)
-    except Exception as exc:
-        raise InvalidGraspError(f"could not read {str(path)!r} as Parquet: {exc}") from exc
-    raw = (arrow.schema.metadata or {}).get(METADATA_KEY)
-    info: dict[str, Any] = json.loads(raw) if raw else {"gripper": None}
-    if info.get("gripper"):
-        info["gripper"] = ParallelJawGripper(**info["gripper"])
-    return arrow.to_pandas(), info
+    table, metadata = read_frame(path)
+    info: dict[str, Any] = {GRIPPER_KEY: None, **metadata}
+    info[GRIPPER_KEY] = _stored_gripper(info[GRIPPER_KEY], path)
+    return table, info
