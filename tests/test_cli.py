@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 import graspopt
@@ -57,7 +57,7 @@ def test_a_bad_row_is_reported_and_the_rest_run(
     assert main(["quality", str(path), "--json"]) == EXIT_FINDINGS
     rows = json.loads(capsys.readouterr().out)
     assert [r["status"] for r in rows] == ["optimal", "error"]
-    assert "zero length" in rows[1]["message"] and np.isnan(rows[1]["value"])
+    assert "zero length" in rows[1]["message"] and rows[1]["value"] is None
 
 
 @pytest.mark.parametrize(
@@ -84,7 +84,7 @@ def test_usage_errors_are_one_line_and_exit_2(
 ) -> None:
     assert main(argv) == EXIT_USAGE
     err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and err[0].startswith("graspopt: error:")
+    assert len(err) == 1 and re.match(r"graspopt( quality)?: error:", err[0])
 
 
 def test_debug_shows_the_traceback() -> None:

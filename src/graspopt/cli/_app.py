@@ -6,12 +6,13 @@ import argparse
 import os
 import sys
 from collections.abc import Sequence
-from typing import NoReturn
+from typing import NoReturn, TextIO
 
 from .. import __version__
 from ..errors import GraspOptError
 from ._demo_command import add_demo_command
 from ._mesh_commands import add_mesh_commands
+from ._output import GuardedStream, StandardOutputError, one_line
 from ._plan_command import add_plan_command
 from ._quality_command import add_quality_command
 from ._research_commands import add_research_commands
@@ -28,30 +29,34 @@ class OneLineErrors(argparse.ArgumentParser):
         self.exit(EXIT_USAGE, f"{self.prog}: error: {one_line(message)} (see '{self.prog} -h')\n")
 
 
-def one_line(message: str) -> str:
-    """A message on one line: line breaks inside it (from a file name, a cell) are escaped."""
-    return "".join(c if c.isprintable() or c == " " else repr(c)[1:-1] for c in message)
-
-
 class HelpFormatter(argparse.HelpFormatter):
-    """Help that shows every option's default and keeps the paragraphs of the descriptions.
+    """Help that shows every option's range and default, and keeps the paragraphs of the text.
 
-    A default is shown unless the option's text speaks of it already; the descriptions and the
-    epilogues (the exit statuses) keep their paragraph breaks.
+    A numeric option's range comes from its type (:class:`~._arguments.Number`); a default is
+    shown unless the option's text speaks of it already; the descriptions and the epilogues (the
+    exit statuses) keep their paragraph breaks.
     """
 
     def _get_help_string(self, action: argparse.Action) -> str:
         text = action.help or ""
+        notes = []
+        range_text = getattr(action.type, "range_text", None)
+        if callable(range_text):
+            notes.append(range_text(action.metavar or action.dest.upper()))
         default = action.default
-        if (
+        if not (
             "default" in text
             or default is None
             or default is False
             or default == argparse.SUPPRESS
             or (action.option_strings == [] and action.nargs in ("?", "*"))
         ):
+            notes.append("default: %(default)s")
+        if not notes:
             return text
-        return f"{text} (default: %(default)s)"
+        if text.endswith(")"):  # (one parenthesis: "the opening (default 0.085; a number, ...)")
+            return f"{text[:-1]}; {'; '.join(notes)})"
+        return f"{text} ({'; '.join(notes)})"
 
     def _fill_text(self, text: str, width: int, indent: str) -> str:
         return "\n".join(
@@ -61,8 +66,14 @@ class HelpFormatter(argparse.HelpFormatter):
 
 
 EPILOG = """exit status: 0 success; 1 the command ran and found what it reports as a problem;
-2 bad usage or input; 3 an internal error (please report it with the --debug traceback); 141
+2 bad usage or input, or an output that cannot be written (a missing folder, a full disk,
+standard output included); 3 an internal error (please report it with the --debug traceback); 141
 the reader of standard output went away."""
+
+COMMON_STATUSES = """Every command: 2 also for an output that cannot be written (--out, --plot or
+standard output: a missing folder, a full disk); 3 an internal error (please report it with the
+--debug traceback); 141 the reader of standard output went away."""
+"""The statuses every command shares, added to the end of each command's epilogue."""
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -87,6 +98,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_mesh_commands(sub)
     for command in sub.choices.values():
         command.formatter_class = HelpFormatter
+        command.epilog = f"{command.epilog}\n\n{COMMON_STATUSES}" if command.epilog else None
     return parser
 
 
@@ -98,16 +110,45 @@ graspopt (the message asks for ``--debug``); the reader of standard output went 
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of the ``graspopt`` console script (see :data:`EXIT_OK` and the others)."""
+    """Entry point of the ``graspopt`` console script (see :data:`EXIT_OK` and the others).
+
+    Standard output is written through :class:`~._output.GuardedStream` for the whole run (and
+    flushed before the status is returned), so an unencodable character is escaped and a stream
+    that fails is a one-line error with status 2 instead of a traceback.
+    """
+    stdout = sys.stdout
+    guarded = GuardedStream(stdout)
+    sys.stdout = guarded
+    debug = False
     try:
-        args = build_parser().parse_args(argv)
-    except SystemExit as exc:  # (a usage error, -h or --version: argparse has said why)
-        return exc.code if isinstance(exc.code, int) else EXIT_USAGE if exc.code else EXIT_OK
+        try:
+            args = build_parser().parse_args(argv)
+        except SystemExit as exc:  # (a usage error, -h or --version: argparse has said why)
+            code = exc.code if isinstance(exc.code, int) else EXIT_USAGE if exc.code else EXIT_OK
+        else:
+            debug = args.debug
+            code = _run(args)
+        guarded.flush()
+        return code
+    except BrokenPipeError:
+        _silence_stdout(stdout)
+        return EXIT_BROKEN_PIPE
+    except StandardOutputError as exc:
+        _silence_stdout(stdout)
+        if debug:
+            raise
+        print(f"graspopt: error: cannot write standard output: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    finally:
+        sys.stdout = stdout
+
+
+def _run(args: argparse.Namespace) -> int:
+    """The command's status; its errors become one line on stderr (tracebacks with --debug)."""
     try:
         return int(args.run(args))
-    except BrokenPipeError:
-        _silence_stdout()
-        return EXIT_BROKEN_PIPE
+    except (BrokenPipeError, StandardOutputError):
+        raise
     except GraspOptError as exc:
         if args.debug:
             raise
@@ -124,10 +165,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_INTERNAL
 
 
-def _silence_stdout() -> None:
+def _silence_stdout(stream: TextIO) -> None:
     """Point standard output at /dev/null, so flushing it at exit raises nothing more."""
-    devnull = os.open(os.devnull, os.O_WRONLY)
-    os.dup2(devnull, sys.stdout.fileno())
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, stream.fileno())
+    except (OSError, ValueError, AttributeError):  # (no file descriptor: a test's capture)
+        pass
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -3,26 +3,32 @@
 from __future__ import annotations
 
 import argparse
+import sys
 import time
 from dataclasses import fields
 from typing import Any
 
+from ..core._arrays import real_number
+from ..core._grasp import MAX_FRICTION
+from ..errors import GraspOptError, InvalidGraspError
+from ..io import numeric_columns
 from ..mesh._dataset import read_table, write_table
 from ..mesh._gripper import ParallelJawGripper
-from ..mesh._labels import label_grasps, poses_frame, poses_from_frame
+from ..mesh._labels import POSE_COLUMNS, label_grasps, poses_frame, poses_from_frame
 from ..mesh._objects import load_object
 from ..mesh._raycast import ENGINES, RayCaster
 from ..mesh._robust import DEXNET, Perturbation, robust_quality
 from ..mesh._sampler import REJECT_REASONS, sample_grasps
 from ._arguments import (
+    Number,
+    count_up_to,
     figure_path,
     mesh_table,
-    nonnegative_number,
     positive_integer,
     positive_number,
     seed_value,
 )
-from ._output import print_table
+from ._output import one_line, print_table
 
 GRIPPER_OPTIONS = {f.name: f.default for f in fields(ParallelJawGripper)}
 GRIPPER_HELP = {
@@ -40,30 +46,56 @@ GRIPPER_HELP = {
 LARGE_OBJECT = 5.0
 """Metres: an object that keeps no grasp and is larger than this is probably not in metres."""
 
+MAX_GRIPPER_LENGTH = 10.0
+"""Metres: the largest gripper dimension the command line takes."""
+
+MAX_SAMPLED = 100_000
+"""The most grasps ``sample --n`` keeps in one table (more: run it per part, or label_objects)."""
+
+MAX_APPROACH_ANGLES = 360
+"""The most approach angles about one closing axis (one a degree)."""
+
+MAX_ROBUST_SAMPLES = 10_000
+"""The most perturbed samples ``label --samples`` draws per grasp."""
+
+GRIPPER_TYPES = {
+    name: Number(0.0, MAX_FRICTION)
+    if name == "mu"
+    else Number(0.0, MAX_GRIPPER_LENGTH, above=name not in ("min_opening", "torsion"))
+    for name in GRIPPER_OPTIONS
+}
+"""The argparse type of each gripper option (metres, except mu)."""
+
 LABEL_COLUMNS = ("q1", "qinf", "mu_star", "robust_mean", "robust_q10", "robust_p_fc")
 """The columns ``label --plot --by`` ranks by (the robust ones with ``--robust``)."""
 
 
-def _add_object_options(p: argparse.ArgumentParser) -> None:
+SCALE_HELP = {
+    "sample": "multiplies the mesh's coordinates into metres (0.001 for a mesh in millimetres; "
+    "default 1)",
+    "label": "multiplies the mesh's coordinates into metres (default: the grasp table's scale, "
+    "else 1); the table's poses are in the frame of the mesh it was sampled on, so a value "
+    "other than the table's is refused",
+}
+
+
+def _add_object_options(p: argparse.ArgumentParser, command: str) -> None:
     p.add_argument("mesh", help="an OBJ, STL, PLY or GLB file")
-    p.add_argument(
-        "--scale",
-        type=positive_number,
-        default=1.0,
-        help="multiplies the mesh's coordinates into metres (0.001 for a mesh in millimetres)",
-    )
+    p.add_argument("--scale", type=positive_number, default=None, help=SCALE_HELP[command])
     p.add_argument("--engine", choices=ENGINES, default="auto", help="the ray-casting engine")
 
 
 def _add_gripper_options(p: argparse.ArgumentParser, defaults: bool) -> None:
     g = p.add_argument_group("gripper (metres)")
     for name, default in GRIPPER_OPTIONS.items():
-        shown = f"default {default}" if defaults else "default: the grasp table's gripper"
+        shown = (
+            f"default {default}"
+            if defaults
+            else "default: the grasp table's gripper; a value given here wins over the table's"
+        )
         g.add_argument(
             f"--{name.replace('_', '-')}",
-            type=nonnegative_number
-            if name in ("min_opening", "mu", "torsion")
-            else positive_number,
+            type=GRIPPER_TYPES[name],
             default=None,
             metavar="M" if name not in ("mu",) else "MU",
             help=f"{GRIPPER_HELP[name]} ({shown})",
@@ -75,12 +107,30 @@ def _gripper_of_args(
 ) -> ParallelJawGripper:
     given = {k: getattr(args, k) for k in GRIPPER_OPTIONS if getattr(args, k) is not None}
     start = {f.name: getattr(base, f.name) for f in fields(ParallelJawGripper)} if base else {}
-    return ParallelJawGripper(**{**start, **given})
+    try:
+        return ParallelJawGripper(**{**start, **given})
+    except GraspOptError as exc:
+        raise InvalidGraspError(f"the gripper options: {exc}") from exc
+
+
+def _label_scale(given: float | None, info: dict[str, Any], path: str) -> float:
+    """The scale to load the mesh at: the table's, which ``--scale`` may repeat but not change."""
+    if "scale" not in info:
+        return 1.0 if given is None else given
+    table = real_number(info["scale"], f"{path} metadata 'scale'", positive=True)
+    if given is not None and given != table:
+        raise InvalidGraspError(
+            f"--scale {given:g} differs from the scale {table:g} the grasp table {path} was "
+            "sampled at (its poses are in the frame of the mesh at that scale): leave --scale "
+            "out, or sample again at the scale you want"
+        )
+    return table
 
 
 def _run_sample(args: argparse.Namespace) -> int:
-    obj = load_object(args.mesh, scale=args.scale)
+    scale = 1.0 if args.scale is None else args.scale
     gripper = _gripper_of_args(args, None)
+    obj = load_object(args.mesh, scale=scale)
     caster = RayCaster(obj.vertices, obj.faces, args.engine)
     found = sample_grasps(
         obj, gripper, args.n, seed=args.seed, approach_angles=args.approach_angles, caster=caster
@@ -89,7 +139,7 @@ def _run_sample(args: argparse.Namespace) -> int:
     table.insert(0, "grasp_id", range(len(table)))
     table.insert(0, "object", obj.name)
     table["width"] = found.width
-    write_table(table, args.out, gripper=gripper, extra={"seed": args.seed, "scale": args.scale})
+    write_table(table, args.out, gripper=gripper, extra={"seed": args.seed, "scale": scale})
     print(
         f"{obj!r}: kept {len(table)} of {args.n} asked, from {found.candidates} candidate poses, "
         f"in {found.seconds:.2f} s ({caster.engine} rays) -> {args.out}"
@@ -120,16 +170,35 @@ def _robust_columns(args: argparse.Namespace, obj: Any, poses: Any, gripper: Any
     )
 
 
+def _read_grasps(path: str) -> tuple[Any, dict[str, Any]]:
+    """A grasp table and its metadata, its poses checked (a bad table names the file and cell)."""
+    grasps, info = read_table(path)
+    if not len(grasps):
+        raise InvalidGraspError(f"{path}: the grasp table has no rows")
+    numeric_columns(grasps, POSE_COLUMNS, path)
+    try:
+        poses = poses_from_frame(grasps)
+    except GraspOptError as exc:
+        raise InvalidGraspError(f"{path}: {exc}") from exc
+    return poses, info
+
+
 def _run_label(args: argparse.Namespace) -> int:
     start = time.perf_counter()
     if args.plot and args.by.startswith("robust") and not args.robust:
         raise_usage(f"--by {args.by}: the robust labels need --robust")
-    grasps, info = read_table(args.grasps)
-    scale = args.scale if args.scale != 1.0 else float(info.get("scale", 1.0))
+    poses, info = _read_grasps(args.grasps)
+    scale = _label_scale(args.scale, info, args.grasps)
+    if list(info) == ["gripper"] and info["gripper"] is None:
+        print(
+            f"graspopt: note: {one_line(args.grasps)} has no metadata (not written by graspopt "
+            f"sample): the mesh is loaded at scale {scale:g} and the gripper is the options' "
+            "and defaults'",
+            file=sys.stderr,
+        )
+    gripper = _gripper_of_args(args, info["gripper"])
     obj = load_object(args.mesh, scale=scale)
-    gripper = _gripper_of_args(args, info.get("gripper"))
     args.caster = RayCaster(obj.vertices, obj.faces, args.engine)
-    poses = poses_from_frame(grasps)
     table = label_grasps(obj, poses, gripper, cone=args.cone, caster=args.caster)
     if args.robust:
         import pandas as pd
@@ -164,8 +233,6 @@ def _run_label(args: argparse.Namespace) -> int:
 
 def raise_usage(message: str) -> None:
     """A usage error found after parsing (exit status 2)."""
-    from ..errors import InvalidGraspError
-
     raise InvalidGraspError(message)
 
 
@@ -173,7 +240,9 @@ SAMPLE_EPILOG = """exit status: 0 when n grasps were kept, 1 when fewer were (th
 and the rejects say why), 2 for bad usage or an unreadable mesh."""
 
 LABEL_EPILOG = """exit status: 0 when every grasp's contacts were found, 1 when some were not (their
-rows say why), 2 for bad usage or an unreadable mesh or table."""
+rows say why), 2 for bad usage, an unreadable mesh, or a grasp table that cannot be read (empty,
+not CSV or Parquet, a pose column missing or holding something other than finite numbers: the
+message names the file, the column and the row), or whose --scale conflicts with the table's."""
 
 
 def add_mesh_commands(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -186,14 +255,17 @@ def add_mesh_commands(sub: argparse._SubParsersAction[argparse.ArgumentParser]) 
         "de-duplicated) and write them as a grasp table; print the rejects by reason.",
         epilog=SAMPLE_EPILOG,
     )
-    _add_object_options(p)
-    p.add_argument("--n", type=positive_integer, default=100, help="grasps to keep")
+    _add_object_options(p, "sample")
+    p.add_argument("--n", type=count_up_to(MAX_SAMPLED), default=100, help="grasps to keep")
     p.add_argument(
         "--out", type=mesh_table, required=True, help="the grasp table (.parquet or .csv)"
     )
     p.add_argument("--seed", type=seed_value, default=0, help="the sampler's seed")
     p.add_argument(
-        "--approach-angles", type=positive_integer, default=8, help="poses per closing axis"
+        "--approach-angles",
+        type=count_up_to(MAX_APPROACH_ANGLES),
+        default=8,
+        help="poses per closing axis",
     )
     _add_gripper_options(p, defaults=True)
     p.set_defaults(run=_run_sample)
@@ -207,7 +279,7 @@ def add_mesh_commands(sub: argparse._SubParsersAction[argparse.ArgumentParser]) 
         "perturbations. Every label is at the gripper's friction (--mu, default the table's).",
         epilog=LABEL_EPILOG,
     )
-    _add_object_options(q)
+    _add_object_options(q, "label")
     q.add_argument("grasps", help="a grasp table written by graspopt sample")
     q.add_argument(
         "--out", type=mesh_table, required=True, help="the label table (.parquet or .csv)"
@@ -221,7 +293,10 @@ def add_mesh_commands(sub: argparse._SubParsersAction[argparse.ArgumentParser]) 
         help="add the robust quality (Dex-Net's perturbations of poses and friction)",
     )
     q.add_argument(
-        "--samples", type=positive_integer, default=DEXNET.samples, help="robust samples a grasp"
+        "--samples",
+        type=count_up_to(MAX_ROBUST_SAMPLES),
+        default=DEXNET.samples,
+        help="robust samples a grasp",
     )
     q.add_argument("--seed", type=seed_value, default=0, help="the seed of the robust samples")
     q.add_argument(

@@ -3,13 +3,15 @@
 from __future__ import annotations
 
 import argparse
-import json
 from typing import Any
 
+from ..core._grasp import MAX_FRICTION
+from ..methods import METHODS
 from ..planning._grippers import Gripper, ThreeJawGripper, TwoJawGripper
 from ..planning._planner import SEARCHES, Plan, plan
 from ..plot._plans import plot_plan
-from ._arguments import figure_path, nonnegative_number, positive_integer, positive_number
+from ._arguments import Number, figure_path, nonnegative_number, positive_integer, positive_number
+from ._output import print_json
 
 
 def _gripper_of_args(args: argparse.Namespace) -> Gripper:
@@ -63,7 +65,7 @@ def _run_plan(args: argparse.Namespace) -> int:
     if args.plot:
         plot_plan(result, path=args.plot)
     if args.json:
-        print(json.dumps(result.to_dict(), indent=2))
+        print_json(result.to_dict(), indent=2)
     else:
         print(format_plan(result, args.top))
         if args.plot:
@@ -97,13 +99,19 @@ def add_plan_command(subparsers: Any) -> argparse.ArgumentParser:
         help="the paper's candidates, or the best orientation of each interval",
     )
     cmd.add_argument(
-        "--method", default=None, help="quality method (default: the library's default)"
+        "--method",
+        default=None,
+        choices=sorted(METHODS),
+        help="quality method (default: the library's default)",
     )
     cmd.add_argument(
-        "--mu", type=nonnegative_number, default=0.5, help="friction coefficient (default 0.5)"
+        "--mu", type=Number(0.0, MAX_FRICTION), default=0.5, help="friction coefficient"
     )
     cmd.add_argument(
-        "--lam", type=nonnegative_number, default=None, help="torque weight (default 1/rho^2)"
+        "--lam",
+        type=nonnegative_number,
+        default=None,
+        help="torque weight (default 1/rho^2)",
     )
     cmd.add_argument(
         "--max-opening",

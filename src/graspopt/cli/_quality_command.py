@@ -7,20 +7,26 @@ rows say ``error`` and why; the others are reported), 2 for bad usage or an unre
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from typing import Any
 
 from ..core._grasp import GRASP_FIELDS
 from ..errors import InvalidGraspError
-from ..io import check_output_path, read_grasps, write_records
+from ..io import read_grasps, write_records
 from ..io._grasp_files import GraspTable, grasp_from_record
 from ..methods import METHODS, QualityBatch, quality_many
 from ..methods._pipeline import failed_result
 from ..research.validation._scoring import needs_conventions, score_records
 from ..research.validation._tables import read_table
-from ._arguments import nonnegative_number, worker_count
-from ._output import print_table, progress_wanted
+from ._arguments import (
+    json_value,
+    norm_names,
+    output_table,
+    relative_gap,
+    solver_name,
+    worker_count,
+)
+from ._output import one_line, print_json, print_table, progress_wanted
 
 INLINE_FIELDS = GRASP_FIELDS
 """The grasp fields that can be given inline (``--points '[[1, 0], [-1, 0]]'`` ...): all of them."""
@@ -52,8 +58,16 @@ def _output_rows(
         else:
             name = table.error_ids.get(k, str(k))
             result = failed_result(norm, method, table.errors[k])
-        rows.append({"id": name, **result.summary(), "message": result.details.get("error", "")})
+        rows.append(_row(name, result))
     return rows
+
+
+def _row(name: str, result: Any) -> dict[str, Any]:
+    """One output row; an error row has no verdict (``force_closure`` is ``None``)."""
+    row = {"id": name, **result.summary(), "message": result.details.get("error", "")}
+    if row["status"] == "error":
+        row["force_closure"] = None
+    return row
 
 
 def _grasp_count(table: GraspTable) -> int:
@@ -62,8 +76,6 @@ def _grasp_count(table: GraspTable) -> int:
 
 def run_quality(args: argparse.Namespace) -> int:
     """Evaluate the grasps and print (or write) one row per grasp and norm."""
-    if args.out:
-        check_output_path(args.out)
     if args.file is None and args.points is None:
         raise InvalidGraspError(
             "give a FILE of grasps, or a grasp inline with --points and --normals"
@@ -74,9 +86,10 @@ def run_quality(args: argparse.Namespace) -> int:
             return _write_output(args, _tool_rows(args, records))
     table = read_grasps(args.file) if args.file is not None else _inline_grasp(args)
     if table.ignored:
-        print(f"graspopt: note: fields ignored: {', '.join(table.ignored)}", file=sys.stderr)
+        ignored = ", ".join(map(one_line, table.ignored))
+        print(f"graspopt: note: fields ignored: {ignored}", file=sys.stderr)
     rows: list[dict[str, Any]] = []
-    for norm in args.norm.split(","):
+    for norm in args.norm:
         batch = quality_many(
             table.grasps,
             norm,
@@ -94,11 +107,9 @@ def run_quality(args: argparse.Namespace) -> int:
 def _tool_rows(args: argparse.Namespace, records: list[Any]) -> list[dict[str, Any]]:
     """Rows that state a tool's conventions, scored through their presets (one at a time)."""
     rows = []
-    for norm in args.norm.split(","):
+    for norm in args.norm:
         for name, result in score_records(records, norm, args.method, **_options(args)):
-            rows.append(
-                {"id": name, **result.summary(), "message": result.details.get("error", "")}
-            )
+            rows.append(_row(name, result))
     return rows
 
 
@@ -107,10 +118,14 @@ def _write_output(args: argparse.Namespace, rows: list[dict[str, Any]]) -> int:
         write_records(rows, args.out)
         print(f"results: {args.out}", file=sys.stderr)
     elif args.json:
-        print(json.dumps(rows, indent=1))
+        print_json(rows)
     else:
         _print_rows(rows)
     return 1 if any(r["status"] == "error" for r in rows) else 0
+
+
+CLOSURE_WORDS = {True: "yes", False: "no", None: "undecided"}
+"""How the table prints a force-closure verdict (``None``: a run stopped across the tolerance)."""
 
 
 def _print_rows(rows: list[dict[str, Any]]) -> None:
@@ -122,20 +137,13 @@ def _print_rows(rows: list[dict[str, Any]]) -> None:
             f"{r['value']:.6g}",
             f"{r['lower']:.6g}",
             f"{r['upper']:.6g}",
-            "" if r["status"] == "error" else "yes" if r["force_closure"] else "no",
+            "" if r["status"] == "error" else CLOSURE_WORDS[r["force_closure"]],
             r["status"] + (f": {r['message']}" if r["message"] else ""),
             f"{r['seconds'] * 1e3:.2f}",
         )
         for r in rows
     ]
     print_table(header, lines)
-
-
-def _json_value(text: str) -> Any:
-    try:
-        return json.loads(text)
-    except json.JSONDecodeError:
-        return text
 
 
 def add_quality_command(subparsers: Any) -> argparse.ArgumentParser:
@@ -148,20 +156,35 @@ def add_quality_command(subparsers: Any) -> argparse.ArgumentParser:
         "torsion, tangent, id); rows that name a source or state a tool's conventions (the "
         "validation-table schema) are scored in that tool's wrench set.",
         epilog="exit status: 0 when every grasp was evaluated, 1 when some rows could not be "
-        "(reported as errors, the others still), 2 for bad usage or an unreadable file.",
+        "(reported as errors, the others still; with --json their numbers are null and the "
+        "message says why), 2 for bad usage (an unknown --solver or --norm included) or an "
+        "unreadable file.",
     )
     p.add_argument("file", nargs="?", default=None, metavar="FILE", help=".json, .csv or .parquet")
-    p.add_argument("--norm", default="l1", help="l1, linf, or both as l1,linf (default l1)")
+    p.add_argument(
+        "--norm", type=norm_names, default="l1", help="l1, linf, or both as l1,linf (default l1)"
+    )
     p.add_argument("--method", default="exact", choices=sorted(METHODS), help="the method")
-    p.add_argument("--solver", default=None, help="a backend for the method's programs")
+    p.add_argument(
+        "--solver",
+        type=solver_name,
+        default=None,
+        help="an installed backend for the method's programs (see graspopt.available_solvers())",
+    )
     p.add_argument(
         "--tol",
-        type=nonnegative_number,
+        type=relative_gap,
         default=None,
         help="the exact method's relative gap (default: 1e-10 for pyramids, 1e-6 for cones)",
     )
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
-    p.add_argument("--out", default=None, metavar="FILE", help="write .csv, .json or .parquet")
+    p.add_argument(
+        "--out",
+        type=output_table,
+        default=None,
+        metavar="FILE",
+        help="write .csv, .json or .parquet",
+    )
     p.add_argument(
         "--processes",
         type=worker_count,
@@ -178,7 +201,7 @@ def add_quality_command(subparsers: Any) -> argparse.ArgumentParser:
     inline = p.add_argument_group("a grasp given inline (JSON values)")
     for name in INLINE_FIELDS:
         inline.add_argument(
-            f"--{name}", type=_json_value, default=None, metavar="JSON", help=f"the grasp's {name}"
+            f"--{name}", type=json_value, default=None, metavar="JSON", help=f"the grasp's {name}"
         )
     inline.add_argument("--id", default="grasp", help="the inline grasp's name")
     p.set_defaults(run=run_quality)

@@ -14,8 +14,11 @@ from pathlib import Path
 from typing import Any
 
 from ..core._forcesets import as_force_set
+from ..errors import InvalidGraspError
 from ..io._rows import FORMATS, read_records
+from ..methods._sampled import MAX_DIRECTIONS
 from ..research.study import (
+    MAX_SUITE_COUNT,
     SUCCESS_RTOL,
     SUITE_PATTERNS,
     export,
@@ -25,9 +28,10 @@ from ..research.study import (
     summarize,
 )
 from ._arguments import (
+    Number,
+    Numbers,
+    count_up_to,
     nonnegative_number,
-    positive_integer,
-    positive_numbers,
     scheduler_address,
     seed_value,
     study_table,
@@ -83,10 +87,18 @@ def _run_compare(args: argparse.Namespace) -> int:
         first = table.loc[table["status"] == "error", "message"].iloc[0]
         print(f"\n{errors} run(s) failed; first: {first}", file=sys.stderr)
     if args.out:
-        print(f"results: {export(table, args.out)}", file=sys.stderr)
+        print(f"results: {_export(table, args.out)}", file=sys.stderr)
     if args.summary_out:
-        print(f"summary: {export(summary, args.summary_out)}", file=sys.stderr)
+        print(f"summary: {_export(summary, args.summary_out)}", file=sys.stderr)
     return 1 if errors else 0
+
+
+def _export(table: Any, path: str) -> Path:
+    """:func:`~graspopt.research.study.export`, a failure to write (a full disk) named."""
+    try:
+        return export(table, path)
+    except OSError as exc:
+        raise InvalidGraspError(f"{path}: cannot be written ({exc.strerror or exc})") from None
 
 
 def _add_scale_out(parser: argparse.ArgumentParser) -> None:
@@ -123,7 +135,10 @@ def add_compare_command(subparsers: Any) -> argparse.ArgumentParser:
         help=f"suite name or grasp file: {', '.join(SUITE_PATTERNS)} (default: default, seconds)",
     )
     p.add_argument(
-        "--count", type=positive_integer, default=None, help="grasps per μ in random families"
+        "--count",
+        type=count_up_to(MAX_SUITE_COUNT),
+        default=None,
+        help="grasps per μ in random families",
     )
     p.add_argument("--seed", type=seed_value, default=None, help="override the suite's seed")
     p.add_argument("--methods", default="exact,sampled", help="comma-separated (exact,sampled)")
@@ -134,11 +149,14 @@ def add_compare_command(subparsers: Any) -> argparse.ArgumentParser:
     )
     p.add_argument("--norms", default="l1", help="comma-separated among l1,linf (default l1)")
     p.add_argument(
-        "--tol", type=positive_numbers, default=None, help="exact-method tolerances, e.g. 1e-9,1e-6"
+        "--tol",
+        type=Numbers(Number(0.0, 1.0, above=True, below=True)),
+        default=None,
+        help="exact-method tolerances (relative gaps), e.g. 1e-9,1e-6",
     )
     p.add_argument(
         "--directions",
-        type=positive_integer,
+        type=count_up_to(MAX_DIRECTIONS),
         default=None,
         help="directions of the sampled method",
     )

@@ -7,13 +7,16 @@ read or fails (the others are still reported), 2 for bad usage or a file that ca
 from __future__ import annotations
 
 import argparse
-import json
 import sys
+from dataclasses import replace
 from typing import Any
 
+from ..methods import METHODS
+from ..methods._hull import HULL_POINT_LIMIT
 from ..research.conventions import ATOL, CONVENTIONS, RTOL
 from ..research.validation import (
     SECOND_OPINION_POINTS,
+    Validation,
     counts,
     format_report,
     read_table,
@@ -21,13 +24,13 @@ from ..research.validation import (
     write_report,
 )
 from ._arguments import (
-    nonnegative_integer,
+    count_up_to,
     nonnegative_number,
     output_table,
     scheduler_address,
     worker_count,
 )
-from ._output import progress_wanted
+from ._output import one_line, print_json, progress_wanted
 
 
 def run_validate(args: argparse.Namespace) -> int:
@@ -47,13 +50,18 @@ def run_validate(args: argparse.Namespace) -> int:
         progress=progress_wanted(args.progress, len(records)),
     )
     if args.json:
-        print(json.dumps([v.row_dict() for v in results], indent=1))
+        print_json([v.row_dict() for v in results])
     else:
-        print(format_report(results))
+        print(format_report([_printable(v) for v in results]))
     if args.out:
         print(f"report: {write_report(results, args.out)}", file=sys.stderr)
     tally = counts(results)
     return 1 if any(tally.get(s) for s in ("unexplained", "unreadable", "error")) else 0
+
+
+def _printable(validation: Validation) -> Validation:
+    """A row whose id and message print on one line (their control characters escaped)."""
+    return replace(validation, id=one_line(validation.id), message=one_line(validation.message))
 
 
 def add_validate_command(subparsers: Any) -> argparse.ArgumentParser:
@@ -76,13 +84,11 @@ def add_validate_command(subparsers: Any) -> argparse.ArgumentParser:
         choices=sorted(CONVENTIONS),
         help="read every row with this tool's preset (default: each row's source, else graspopt)",
     )
+    p.add_argument("--rtol", type=nonnegative_number, default=RTOL, help="relative match tolerance")
+    p.add_argument("--atol", type=nonnegative_number, default=ATOL, help="absolute match tolerance")
     p.add_argument(
-        "--rtol", type=nonnegative_number, default=RTOL, help=f"match tolerance (default {RTOL:g})"
+        "--method", default="exact", choices=sorted(METHODS), help="graspopt's method for ours"
     )
-    p.add_argument(
-        "--atol", type=nonnegative_number, default=ATOL, help=f"absolute tolerance ({ATOL:g})"
-    )
-    p.add_argument("--method", default="exact", help="graspopt's method for ours (default exact)")
     p.add_argument(
         "--no-hypotheses",
         action="store_true",
@@ -91,7 +97,7 @@ def add_validate_command(subparsers: Any) -> argparse.ArgumentParser:
     p.add_argument("--no-pairs", action="store_true", help="do not try pairs of hypotheses")
     p.add_argument(
         "--second-opinion",
-        type=nonnegative_integer,
+        type=count_up_to(HULL_POINT_LIMIT, minimum=0),
         default=SECOND_OPINION_POINTS,
         metavar="N",
         help="largest independent hull (points) computed on every row; 0: none "
