@@ -540,3 +540,27 @@ def test_each_status_is_the_one_the_command_documents(
     assert main([command, *argv]) == status, capsys.readouterr().err
     err = capsys.readouterr().err
     assert "Traceback" not in err and "internal error" not in err, err
+
+
+def test_the_validate_report_keeps_one_line_per_row(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    row = {"reported_q": 0.5, **examples.antipodal_pair().to_dict()}
+    table = tmp_path / "table.json"
+    table.write_text(json.dumps([{**row, "id": "a\nb"}, {**row, "id": "c"}]))
+    main(["validate", str(table)])
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[2].startswith("a\\nb ") and lines[3].startswith("c "), lines
+
+
+def test_an_undecided_verdict_is_printed_as_such(capsys: pytest.CaptureFixture[str]) -> None:
+    from graspopt.cli._quality_command import _print_rows
+
+    row = {"id": "g", "norm": "l1", "value": 0.1, "lower": 0.0, "upper": 0.2, "message": ""}
+    rows = [
+        {**row, "force_closure": None, "status": "time_limit", "seconds": 1.0},
+        {**row, "force_closure": False, "status": "optimal", "seconds": 1.0},
+    ]
+    _print_rows(rows)
+    lines = capsys.readouterr().out.splitlines()
+    assert "undecided" in lines[2] and "  no  " in lines[3], lines

@@ -86,13 +86,14 @@ def _add_object_options(p: argparse.ArgumentParser, command: str) -> None:
 
 
 def _add_gripper_options(p: argparse.ArgumentParser, defaults: bool) -> None:
-    g = p.add_argument_group("gripper (metres)")
+    g = p.add_argument_group(
+        "gripper (metres)",
+        None
+        if defaults
+        else "Each defaults to the grasp table's gripper; an option given here wins over it.",
+    )
     for name, default in GRIPPER_OPTIONS.items():
-        shown = (
-            f"default {default}"
-            if defaults
-            else "default: the grasp table's gripper; a value given here wins over the table's"
-        )
+        shown = f"default {default}" if defaults else "default: the table's"
         g.add_argument(
             f"--{name.replace('_', '-')}",
             type=GRIPPER_TYPES[name],
