@@ -278,6 +278,17 @@ def test_what_cannot_be_written_is_refused_before_writing(
     assert not path.exists()
 
 
+@pytest.mark.filterwarnings("error")
+@pytest.mark.parametrize("suffix", [".csv", ".parquet"])
+def test_attrs_are_not_written(tmp_path: Path, suffix: str) -> None:
+    if suffix == ".parquet":
+        pytest.importorskip("pyarrow")
+    frame = pd.DataFrame({"cx": [0.0]})
+    frame.attrs = {"seconds": np.float64(1.5), "odd": object()}  # (pyarrow warned, then dropped)
+    back, _ = io.read_frame(io.write_frame(frame, tmp_path / f"t{suffix}"))
+    assert back.attrs == {} and frame.attrs["seconds"] == 1.5
+
+
 @pytest.mark.parametrize("suffix", [".csv", ".parquet"])
 def test_numpy_scalars_are_metadata(tmp_path: Path, suffix: str) -> None:
     if suffix == ".parquet":

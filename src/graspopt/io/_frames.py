@@ -1,6 +1,6 @@
 r"""Data-frame tables with metadata: CSV or Parquet files that read back as they were written.
 
-:func:`write_frame` writes the columns of a pandas DataFrame (not its index) and a mapping of
+:func:`write_frame` writes the columns of a pandas DataFrame (not its index or ``attrs``) and a mapping of
 metadata (JSON data: numbers, text, lists and mappings; NumPy scalars and arrays are fine);
 :func:`read_frame` gives both back, column types included. A column holds numbers (integers or
 floats), booleans or text; a missing value is NaN, ``None`` or ``pd.NA``.
@@ -184,6 +184,8 @@ def _csv_text(frame: pd.DataFrame, kinds: dict[str, str], header: str) -> str:
 
 def _write_parquet(frame: pd.DataFrame, path: Path, metadata: dict[str, Any]) -> None:
     pa = optional_import("pyarrow", "writing Parquet")
+    frame = frame.copy(deep=False)
+    frame.attrs = {}  # (not written in CSV either; pyarrow would warn about what JSON cannot hold)
     try:
         arrow = pa.Table.from_pandas(frame, preserve_index=False)
     except (pa.ArrowException, TypeError, ValueError, OverflowError) as exc:
@@ -206,7 +208,8 @@ def write_frame(
     Parameters
     ----------
     frame : pandas.DataFrame
-        Columns of numbers, booleans or text, with unique text names (the index is not written).
+        Columns of numbers, booleans or text, with unique text names (its index and its
+        ``attrs`` are not written).
     path : str or pathlib.Path
         The file; its suffix gives the format.
     metadata : mapping, optional
