@@ -60,7 +60,7 @@ def refuse_work(monkeypatch: pytest.MonkeyPatch) -> None:
 
     for module, names in [
         (demo, ["example", "quality", "plan"]),
-        (mesh, ["load_object", "read_table", "sample_grasps", "label_grasps"]),
+        (mesh, ["load_object", "sample_grasps"]),
         (plan, ["plan"]),
         (quality, ["read_grasps", "read_table", "quality_many"]),
         (research, ["suite", "run_study", "read_records"]),

@@ -1,4 +1,9 @@
-"""The ``graspopt sample`` and ``graspopt label`` subcommands (parallel-jaw grasps on meshes)."""
+"""The ``graspopt sample`` and ``graspopt label`` subcommands (parallel-jaw grasps on meshes).
+
+The table, label and robust-quality modules of :mod:`graspopt.mesh` load the programs and SciPy, so
+they are imported by the commands that run them, not when the parser is built (``--help`` stays
+light).
+"""
 
 from __future__ import annotations
 
@@ -12,12 +17,9 @@ from ..core._arrays import real_number
 from ..core._grasp import MAX_FRICTION
 from ..errors import GraspOptError, InvalidGraspError
 from ..io import numeric_columns
-from ..mesh._dataset import read_table, write_table
 from ..mesh._gripper import ParallelJawGripper
-from ..mesh._labels import POSE_COLUMNS, label_grasps, poses_frame, poses_from_frame
 from ..mesh._objects import load_object
 from ..mesh._raycast import ENGINES, RayCaster
-from ..mesh._robust import DEXNET, Perturbation, robust_quality
 from ..mesh._sampler import REJECT_REASONS, sample_grasps
 from ._arguments import (
     Number,
@@ -136,6 +138,9 @@ def _run_sample(args: argparse.Namespace) -> int:
     found = sample_grasps(
         obj, gripper, args.n, seed=args.seed, approach_angles=args.approach_angles, caster=caster
     )
+    from ..mesh._dataset import write_table
+    from ..mesh._labels import poses_frame
+
     table = poses_frame(found.poses)
     table.insert(0, "grasp_id", range(len(table)))
     table.insert(0, "object", obj.name)
@@ -158,7 +163,10 @@ def _run_sample(args: argparse.Namespace) -> int:
 
 def _robust_columns(args: argparse.Namespace, obj: Any, poses: Any, gripper: Any) -> Any:
     """The robust columns of the labels, at the labels' friction and cone model."""
-    perturbation = Perturbation(**{**DEXNET.__dict__, "samples": args.samples})
+    from ..mesh._robust import DEXNET, Perturbation, robust_quality
+
+    samples = DEXNET.samples if args.samples is None else args.samples
+    perturbation = Perturbation(**{**DEXNET.__dict__, "samples": samples})
     return robust_quality(
         obj,
         poses,
@@ -173,6 +181,9 @@ def _robust_columns(args: argparse.Namespace, obj: Any, poses: Any, gripper: Any
 
 def _read_grasps(path: str) -> tuple[Any, dict[str, Any]]:
     """A grasp table and its metadata, its poses checked (a bad table names the file and cell)."""
+    from ..mesh._dataset import read_table
+    from ..mesh._labels import POSE_COLUMNS, poses_from_frame
+
     grasps, info = read_table(path)
     if not len(grasps):
         raise InvalidGraspError(f"{path}: the grasp table has no rows")
@@ -200,6 +211,9 @@ def _run_label(args: argparse.Namespace) -> int:
     gripper = _gripper_of_args(args, info["gripper"])
     obj = load_object(args.mesh, scale=scale)
     args.caster = RayCaster(obj.vertices, obj.faces, args.engine)
+    from ..mesh._dataset import write_table
+    from ..mesh._labels import label_grasps
+
     table = label_grasps(obj, poses, gripper, cone=args.cone, caster=args.caster)
     if args.robust:
         import pandas as pd
@@ -296,8 +310,9 @@ def add_mesh_commands(sub: argparse._SubParsersAction[argparse.ArgumentParser]) 
     q.add_argument(
         "--samples",
         type=count_up_to(MAX_ROBUST_SAMPLES),
-        default=DEXNET.samples,
-        help="robust samples a grasp",
+        default=None,
+        help="robust samples a grasp (default: those of Dex-Net's preset, "
+        "graspopt.mesh.DEXNET.samples)",
     )
     q.add_argument("--seed", type=seed_value, default=0, help="the seed of the robust samples")
     q.add_argument(
