@@ -16,6 +16,10 @@ Two hard point contacts cannot resist a torque about the line joining them, so a
 
 :class:`PerFinger` bounds each finger's total normal force by 1, whatever its number of contact
 points: it is :math:`Q_\infty` of a grasp with face contacts (with point contacts it is ``"linf"``).
+
+The grasps are built in the object's frame centred on its centre of mass (contacts relative to
+:math:`c`, centre 0): Q, force closure and μ* depend on the contacts relative to :math:`c` only,
+and so do not change with the object's position (the table keeps the world contacts).
 """
 
 from __future__ import annotations
@@ -25,9 +29,11 @@ from typing import Any
 
 import numpy as np
 
+from ..core._arrays import bounded_repr, check_option, numeric_array, whole_number
 from ..core._forcesets import ForceSet
-from ..core._grasp import Grasp
+from ..core._grasp import MAX_EDGES, MIN_SPATIAL_EDGES, Grasp
 from ..errors import InvalidGraspError
+from ._checks import MAX_ROWS, flag, frame_stack, friction, instance
 from ._closing import JawContacts
 from ._gripper import ParallelJawGripper
 from ._objects import MeshObject
@@ -36,9 +42,12 @@ FLUSH_ANGLE = 1e-3
 """A pad within this angle (radians) of a triangle's plane lies flush on it."""
 COPLANAR_RTOL = 1e-9
 """Triangles whose vertices lie within this fraction of the object's size of the hit triangle's
-plane (and whose normals are within :data:`FLUSH_ANGLE` of it) belong to the same flat region."""
+plane (and whose normals are within :data:`FLUSH_ANGLE` of it) belong to the same flat region;
+the tolerance is never below the rounding of the world coordinates (:attr:`MeshObject.rounding`)."""
 MIN_PATCH_FRACTION = 0.05
 """A patch smaller than this fraction of the pad's area is a point contact."""
+CONES = ("exact", "pyramid")
+"""The friction-cone models of the mesh grasps (graspopt's ``cone=``)."""
 
 
 @dataclass(frozen=True)
@@ -54,10 +63,35 @@ class PerFinger(ForceSet):
         (:attr:`MeshGrasp.fingers`).
     name : str
         ``"per-finger"`` (not an argument).
+
+    Raises
+    ------
+    InvalidGraspError
+        If ``fingers`` is not a non-empty sequence of whole numbers >= 0.
+
+    Examples
+    --------
+    >>> PerFinger((0, 0, 1)).polyhedron(3)[0].tolist()
+    [[1.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
     """
 
     fingers: tuple[int, ...]
     name: str = field(default="per-finger", init=False)
+
+    def __post_init__(self) -> None:
+        kinds = (list, tuple, np.ndarray)
+        try:
+            arr = np.asarray(self.fingers) if isinstance(self.fingers, kinds) else None
+        except (ValueError, TypeError, RecursionError):
+            arr = None
+        if arr is None or arr.ndim != 1 or arr.size == 0 or arr.dtype.kind not in "iu":
+            raise InvalidGraspError(
+                f"fingers must be a sequence of finger numbers (int >= 0), one per contact, got "
+                f"{bounded_repr(self.fingers)}"
+            )
+        if np.any(arr < 0) or arr.size > MAX_ROWS:
+            raise InvalidGraspError("fingers must be whole numbers >= 0, one per contact")
+        object.__setattr__(self, "fingers", tuple(int(f) for f in arr))
 
     def polyhedron(self, n: int) -> tuple[np.ndarray, np.ndarray]:
         r"""``(A, b)`` with :math:`P = \{g \ge 0 : A g \le b\}`: one row per finger.
@@ -133,8 +167,10 @@ class MeshGrasp:
     Attributes
     ----------
     grasp : Grasp
-        The contacts as a :class:`~graspopt.Grasp`, with the object's ``lam`` and ``center``: two
-        soft contacts with the gripper's torsion for two soft fingers, else hard contacts.
+        The contacts as a :class:`~graspopt.Grasp`, with the object's ``lam``, in the object's
+        frame centred on its centre of mass (contacts relative to :attr:`MeshObject.center`,
+        centre 0): two soft contacts with the gripper's torsion for two soft fingers, else hard
+        contacts.
     kinds : tuple of str
         ``"point"`` (a soft finger) or ``"face"`` (a pad face contact) for jaw 1 and jaw 2.
     fingers : tuple of int
@@ -144,11 +180,34 @@ class MeshGrasp:
     linf_set : str or PerFinger
         The force set of :math:`Q_\infty`: ``"linf"`` for two soft fingers, else
         ``PerFinger(fingers)``.
+
+    Raises
+    ------
+    InvalidGraspError
+        If ``grasp`` is not a :class:`~graspopt.Grasp`, ``kinds`` not two of ``"point"`` and
+        ``"face"``, or ``fingers`` not the jaw (0 or 1) of each contact.
     """
 
     grasp: Grasp
-    kinds: tuple[str, str]  # "point" or "face" for jaw 1, jaw 2
-    fingers: tuple[int, ...]  # the jaw (0 or 1) of each contact
+    kinds: tuple[str, str]
+    fingers: tuple[int, ...]
+
+    def __post_init__(self) -> None:
+        instance(self.grasp, Grasp, "grasp")
+        if (
+            not isinstance(self.kinds, tuple)
+            or len(self.kinds) != 2
+            or not all(k in ("point", "face") for k in self.kinds)
+        ):
+            raise InvalidGraspError(
+                f"kinds must be two of 'point' and 'face', got {bounded_repr(self.kinds)}"
+            )
+        fingers = PerFinger(self.fingers).fingers
+        if len(fingers) != self.grasp.n_contacts or not set(fingers) <= {0, 1}:
+            raise InvalidGraspError(
+                f"fingers must give the jaw (0 or 1) of each of the {self.grasp.n_contacts} contacts"
+            )
+        object.__setattr__(self, "fingers", fingers)
 
     @property
     def is_soft_pair(self) -> bool:
@@ -164,7 +223,7 @@ class MeshGrasp:
 def _face_graph(obj: MeshObject) -> tuple[np.ndarray, np.ndarray]:
     cache = obj.__dict__.setdefault("_mesh_cache", {})
     if "adjacency" not in cache:
-        pairs = np.asarray(obj.mesh.face_adjacency, dtype=np.int64)
+        pairs = np.asarray(obj.mesh.face_adjacency, dtype=np.int64).reshape(-1, 2)
         both = np.concatenate([pairs, pairs[:, ::-1]])
         order = np.argsort(both[:, 0], kind="stable")
         both = both[order]
@@ -174,11 +233,15 @@ def _face_graph(obj: MeshObject) -> tuple[np.ndarray, np.ndarray]:
 
 
 def flat_region(obj: MeshObject, face: int, point: np.ndarray, radius: float) -> np.ndarray:
-    """Triangles coplanar with ``face``, connected to it, within ``radius`` of ``point``."""
+    """Triangles coplanar with ``face``, connected to it, within ``radius`` of ``point``.
+
+    ``point`` is relative to the object's centre (:attr:`MeshObject.local_triangles`).
+    """
     starts, neighbours = _face_graph(obj)
+    triangles = obj.local_triangles
     normal = obj.face_normals[face]
-    offset = float(normal @ obj.triangles[face, 0])
-    tol = COPLANAR_RTOL * obj.length_scale
+    offset = float(normal @ triangles[face, 0])
+    tol = max(COPLANAR_RTOL * obj.length_scale, obj.rounding)
     cos_tol = np.cos(FLUSH_ANGLE)
     seen = {face}
     stack = [face]
@@ -188,7 +251,7 @@ def flat_region(obj: MeshObject, face: int, point: np.ndarray, radius: float) ->
             g = int(g)
             if g in seen:
                 continue
-            tri = obj.triangles[g]
+            tri = triangles[g]
             if (
                 obj.face_normals[g] @ normal >= cos_tol
                 and np.all(np.abs(tri @ normal - offset) <= tol)
@@ -207,7 +270,11 @@ def pad_patch(
     frame: np.ndarray,
     gripper: ParallelJawGripper,
 ) -> np.ndarray | None:
-    """The vertices of the pad–face overlap's convex hull (k, 3), or ``None`` for a point contact."""
+    """The vertices ``(k, 3)`` of the pad–face overlap's convex hull, or ``None`` for a point contact.
+
+    ``point`` and the result are relative to the object's centre. The overlap is computed in
+    units of the pad (shapely), so its size does not matter.
+    """
     from shapely.geometry import Polygon, box
     from shapely.ops import unary_union
 
@@ -218,23 +285,42 @@ def pad_patch(
     half_l, half_w = gripper.finger_length / 2, gripper.finger_width / 2
     radius = float(np.hypot(half_l, half_w))
     region = flat_region(obj, face, point, radius)
-    tris = obj.triangles[region] - point
+    tris = (obj.local_triangles[region] - point) / radius
     uv = np.stack([tris @ e1, tris @ e2], axis=2)
     flat = unary_union([Polygon(t) for t in uv])
-    patch = flat.intersection(box(-half_l, -half_w, half_l, half_w))
-    if patch.is_empty or patch.area < MIN_PATCH_FRACTION * 4 * half_l * half_w:
+    hl, hw = half_l / radius, half_w / radius
+    patch = flat.intersection(box(-hl, -hw, hl, hw))
+    if patch.is_empty or patch.area < MIN_PATCH_FRACTION * 4 * hl * hw:
         return None
-    hull = np.asarray(patch.convex_hull.exterior.coords)[:-1]
+    hull = np.asarray(patch.convex_hull.exterior.coords)[:-1] * radius
     if len(hull) < 3:
         return None
-    plane_point = point - ((point - obj.triangles[face, 0]) @ normal) * normal
+    plane_point = point - ((point - obj.local_triangles[face, 0]) @ normal) * normal
     return plane_point + hull[:, :1] * e1 + hull[:, 1:] * e2
+
+
+def _frictions(mu: Any, gripper: ParallelJawGripper, n: int) -> np.ndarray:
+    """``mu`` as one friction coefficient per grasp (default the gripper's)."""
+    if mu is None:
+        return np.full(n, gripper.mu)
+    if not isinstance(mu, (list, tuple, np.ndarray)):
+        return np.full(n, friction(mu))
+    arr = numeric_array(mu, "mu", max_size=MAX_ROWS).reshape(-1)
+    if arr.shape == (1,):
+        arr = np.full(n, arr[0])
+    if arr.shape != (n,):
+        raise InvalidGraspError(
+            f"mu must be a number or one per grasp ({n}), got shape {arr.shape}"
+        )
+    for k in np.flatnonzero(~np.isfinite(arr) | (arr < 0))[:1]:
+        friction(float(arr[k]), f"mu[{k}]")
+    return arr
 
 
 def mesh_grasps(
     obj: MeshObject,
     jaws: JawContacts,
-    frames: np.ndarray,
+    frames: Any,
     gripper: ParallelJawGripper,
     *,
     mu: float | np.ndarray | None = None,
@@ -246,7 +332,9 @@ def mesh_grasps(
 
     A jaw whose inward normal lies within :data:`FLUSH_ANGLE` of its closing direction gets a
     face contact when its pad patch (:func:`pad_patch`) is large enough; every other jaw is a
-    soft finger (see :mod:`._contact_models`).
+    soft finger (see :mod:`._contact_models`). The grasps are in the object's frame centred on
+    its centre of mass (:attr:`JawContacts.offsets`), so that they do not depend on where the
+    object is.
 
     Parameters
     ----------
@@ -261,11 +349,13 @@ def mesh_grasps(
         The gripper: its ``mu`` (the default), ``torsion`` (of soft fingers), and
         ``finger_length`` by ``finger_width`` (the pad).
     mu : float or array_like, shape (n,), optional
-        The friction coefficient, one for all grasps or one per grasp; default ``gripper.mu``.
+        The friction coefficient (finite, ``>= 0``), one for all grasps or one per grasp;
+        default ``gripper.mu``.
     cone : {"exact", "pyramid"}
         The friction cone model of the grasps (``Grasp(cone=)``); default ``"exact"``.
     edges : int
-        The number of pyramid generators per contact, used with ``cone="pyramid"``; default 8.
+        The number of pyramid generators per contact (3 .. 65,536), used with
+        ``cone="pyramid"``; default 8.
     faces : bool
         Model a flush pad as a face contact (the default); ``False`` makes every contact a soft
         finger.
@@ -278,47 +368,70 @@ def mesh_grasps(
     Raises
     ------
     InvalidGraspError
-        If ``mu``, ``cone`` or ``edges`` is invalid for a :class:`~graspopt.Grasp` (checked on the
-        grasps whose jaws closed).
+        If an argument has the wrong type, ``frames`` are not ``n`` proper rotations, ``mu`` is
+        negative, not finite or of another length, or ``cone``, ``edges`` or ``faces`` is
+        invalid (all checked before any grasp is built).
     """
+    instance(obj, MeshObject, "obj")
+    instance(jaws, JawContacts, "jaws")
+    instance(gripper, ParallelJawGripper, "gripper")
     n = len(jaws.reason)
-    mus = np.broadcast_to(np.asarray(gripper.mu if mu is None else mu, dtype=float), (n,))
-    out: list[MeshGrasp | None] = []
-    for i in range(n):
-        if jaws.reason[i] != "ok":
-            out.append(None)
-            continue
-        points, normals, torsion, fingers, kinds = [], [], [], [], []
-        for k in (0, 1):
-            direction = frames[i][:, 1] * (1.0 if k == 0 else -1.0)
-            patch = None
-            if faces and jaws.normals[i, k] @ direction >= np.cos(FLUSH_ANGLE):
-                patch = pad_patch(obj, int(jaws.faces[i, k]), jaws.points[i, k], frames[i], gripper)
-            if patch is None:
-                points.append(jaws.points[i, k][None, :])
-                normals.append(jaws.normals[i, k][None, :])
-                torsion.append([gripper.torsion])
-                fingers.append([k])
-                kinds.append("point")
-            else:
-                points.append(patch)
-                normals.append(np.repeat(jaws.normals[i, k][None, :], len(patch), axis=0))
-                torsion.append([0.0] * len(patch))
-                fingers.append([k] * len(patch))
-                kinds.append("face")
-        soft = kinds == ["point", "point"]
-        g = Grasp(
-            np.concatenate(points),
-            np.concatenate(normals),
-            float(mus[i]),
-            contact="soft" if soft else "hard",
-            torsion=np.concatenate(torsion) if soft else None,
-            cone=cone,
-            edges=edges,
-            lam=obj.lam,
-            center=obj.center,
+    frame = frame_stack(frames, "frames", n)
+    mus = _frictions(mu, gripper, n)
+    check_option("cone", cone, CONES)
+    edge_count = whole_number(edges, "edges", minimum=MIN_SPATIAL_EDGES, maximum=MAX_EDGES)
+    use_faces = flag(faces, "faces")
+    return [
+        None
+        if jaws.reason[i] != "ok"
+        else _mesh_grasp(
+            obj, jaws, i, frame[i], gripper, float(mus[i]), cone, edge_count, use_faces
         )
-        out.append(
-            MeshGrasp(g, (kinds[0], kinds[1]), tuple(int(f) for f in np.concatenate(fingers)))
-        )
-    return out
+        for i in range(n)
+    ]
+
+
+def _mesh_grasp(
+    obj: MeshObject,
+    jaws: JawContacts,
+    i: int,
+    frame: np.ndarray,
+    gripper: ParallelJawGripper,
+    mu: float,
+    cone: str,
+    edges: int,
+    faces: bool,
+) -> MeshGrasp:
+    """The contacts of grasp ``i`` of ``jaws``, modelled (see the module notes)."""
+    points, normals, torsion, fingers, kinds = [], [], [], [], []
+    for k in (0, 1):
+        direction = frame[:, 1] * (1.0 if k == 0 else -1.0)
+        local = jaws.offsets[i, k]
+        patch = None
+        if faces and jaws.normals[i, k] @ direction >= np.cos(FLUSH_ANGLE):
+            patch = pad_patch(obj, int(jaws.faces[i, k]), local, frame, gripper)
+        if patch is None:
+            points.append(local[None, :])
+            normals.append(jaws.normals[i, k][None, :])
+            torsion.append([gripper.torsion])
+            fingers.append([k])
+            kinds.append("point")
+        else:
+            points.append(patch)
+            normals.append(np.repeat(jaws.normals[i, k][None, :], len(patch), axis=0))
+            torsion.append([0.0] * len(patch))
+            fingers.append([k] * len(patch))
+            kinds.append("face")
+    soft = kinds == ["point", "point"]
+    g = Grasp(
+        np.concatenate(points),
+        np.concatenate(normals),
+        mu,
+        contact="soft" if soft else "hard",
+        torsion=np.concatenate(torsion) if soft else None,
+        cone=cone,
+        edges=edges,
+        lam=obj.lam,
+        center=np.zeros(3),
+    )
+    return MeshGrasp(g, (kinds[0], kinds[1]), tuple(int(f) for f in np.concatenate(fingers)))

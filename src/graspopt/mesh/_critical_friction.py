@@ -47,6 +47,7 @@ import numpy as np
 
 from ..core._grasp import Grasp
 from ..methods._pipeline import quality_many
+from ._checks import bisection_rtol, contact_pairs, grasp_sequence, instance, torsion_pairs
 
 MU_MAX = 1e3
 """The bisection reports μ* = inf when the grasp is not force closure at this friction."""
@@ -93,10 +94,10 @@ def soft_pair_mu_star(
     Parameters
     ----------
     points, normals : array_like, shape (n, 2, 3)
-        Contact points (metres) and inward unit normals (not normalised here) of the two
-        contacts of each grasp.
+        Contact points (metres; finite) and inward normals (non-zero; normalised here) of the
+        two contacts of each grasp.
     torsion : array_like, shape (n, 2)
-        Torsional friction coefficients γ of the two contacts, in metres.
+        Torsional friction coefficients γ of the two contacts, in metres (finite, >= 0).
 
     Returns
     -------
@@ -105,7 +106,15 @@ def soft_pair_mu_star(
     solved : ndarray of bool, shape (n,)
         False where the closed form does not apply (the contacts coincide, or both normals are
         at right angles to the line between them): use :func:`bisection_mu_star` there.
+
+    Raises
+    ------
+    InvalidGraspError
+        If an array does not have its shape or is not finite, a normal is zero or a torsion
+        negative.
     """
+    points, normals = contact_pairs(points, normals)
+    torsion = torsion_pairs(torsion, len(points))
     p = np.asarray(points, dtype=float)
     nrm = np.asarray(normals, dtype=float)
     gam = np.asarray(torsion, dtype=float)
@@ -184,17 +193,23 @@ def antipodal_mu(points: np.ndarray, normals: np.ndarray) -> np.ndarray:
 
     Parameters
     ----------
-    points : ndarray, shape (n, 2, 3)
-        The two contact points of each grasp (an array: lists are not converted).
-    normals : ndarray, shape (n, 2, 3)
-        The inward unit normals at those contacts.
+    points : array_like, shape (n, 2, 3)
+        The two contact points of each grasp (finite).
+    normals : array_like, shape (n, 2, 3)
+        The inward normals at those contacts (non-zero; normalised here).
 
     Returns
     -------
     ndarray, shape (n,)
         The tangent of the larger of the two angles; ``inf`` where a normal makes a right or
         obtuse angle with its direction of the line.
+
+    Raises
+    ------
+    InvalidGraspError
+        If an array does not have its shape or is not finite, or a normal is zero.
     """
+    points, normals = contact_pairs(points, normals)
     d = points[:, 1] - points[:, 0]
     e = d / np.linalg.norm(d, axis=1)[:, None]
     c1 = np.einsum("ij,ij->i", e, normals[:, 0])
@@ -243,13 +258,20 @@ def bisection_mu_star(grasp: Grasp, *, rtol: float = BISECTION_RTOL) -> tuple[fl
     grasp : Grasp
         The grasp; its friction is replaced by each probe's.
     rtol : float
-        The relative width at which the bracket stops narrowing; default :data:`BISECTION_RTOL`.
+        The relative width at which the bracket stops narrowing, in 1e-15 .. 0.5; default
+        :data:`BISECTION_RTOL`.
 
     Returns
     -------
     lower, upper : float
         The bracket, as :func:`bisection_mu_stars` gives it.
+
+    Raises
+    ------
+    InvalidGraspError
+        If ``grasp`` is not a :class:`~graspopt.Grasp` or ``rtol`` is out of its range.
     """
+    instance(grasp, Grasp, "grasp")
     (lower,), (upper,) = bisection_mu_stars([grasp], rtol=rtol)
     return float(lower), float(upper)
 
@@ -273,14 +295,22 @@ def bisection_mu_stars(
     grasps : sequence of Grasp
         The grasps; each one's friction is replaced by its probes'.
     rtol : float
-        The relative width ``(upper - lower) / upper`` at which a bracket stops narrowing;
-        default :data:`BISECTION_RTOL`.
+        The relative width ``(upper - lower) / upper`` at which a bracket stops narrowing, in
+        1e-15 .. 0.5 (a narrower bracket is below a double's resolution); default
+        :data:`BISECTION_RTOL`.
 
     Returns
     -------
     lower, upper : ndarray, shape (n,)
         The brackets of the ``n`` grasps.
+
+    Raises
+    ------
+    InvalidGraspError
+        If ``grasps`` is not a sequence of :class:`~graspopt.Grasp` or ``rtol`` is out of its
+        range.
     """
+    grasps, rtol = grasp_sequence(grasps), bisection_rtol(rtol)
     n = len(grasps)
     lo, hi = np.zeros(n), np.ones(n)
     at_zero = sandwich_verdicts(grasps, [0.0] * n)

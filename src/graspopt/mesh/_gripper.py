@@ -16,7 +16,25 @@ from typing import Any
 import numpy as np
 
 from .._optional import optional_import
+from ..core._arrays import FloatArray, real_number
 from ..errors import InvalidGraspError
+from ._checks import (
+    frame_stack,
+    friction,
+    instance,
+    opening_floor,
+    vector_rows,
+)
+from ._cleaning import checked_arrays
+from ._local_frame import LocalFrame
+
+LENGTH_RANGE = (1e-9, 1e3)
+"""Every length of a gripper lies in this range (metres): from a nanometre to a kilometre. Past
+it the collision check's numbers (box volumes, its tolerances) stop meaning anything: a gripper
+with 1e300 m fingers collided with nothing."""
+
+LENGTHS = ("max_opening", "finger_length", "finger_width", "finger_thickness", "palm_depth")
+"""The dimensions of a gripper that must be positive (``min_opening`` and ``torsion`` may be 0)."""
 
 
 @dataclass(frozen=True)
@@ -54,8 +72,15 @@ class ParallelJawGripper:
     Raises
     ------
     InvalidGraspError
-        If a field is negative or not finite, a length other than ``min_opening`` is zero, or
-        ``min_opening >= max_opening``.
+        If a field is not a finite number (text, a bool, NaN or inf included), a length other
+        than ``min_opening`` and ``torsion`` is not positive, a length lies outside
+        :data:`LENGTH_RANGE` (:math:`10^{-9}` to :math:`10^3` m; ``min_opening`` and
+        ``torsion`` may also be 0), ``min_opening >= max_opening``, or ``mu`` is negative.
+
+    Examples
+    --------
+    >>> ParallelJawGripper().scaled(0.5).max_opening
+    0.0425
     """
 
     max_opening: float = 0.085
@@ -68,22 +93,13 @@ class ParallelJawGripper:
     torsion: float = 0.002
 
     def __post_init__(self) -> None:
-        for name, value in asdict(self).items():
-            if not np.isfinite(value) or value < 0:
-                raise InvalidGraspError(f"gripper {name} must be finite and >= 0, got {value}")
-        for name in (
-            "max_opening",
-            "finger_length",
-            "finger_width",
-            "finger_thickness",
-            "palm_depth",
-        ):
-            if getattr(self, name) <= 0:
-                raise InvalidGraspError(f"gripper {name} must be positive")
-        if self.min_opening >= self.max_opening:
-            raise InvalidGraspError(
-                f"min_opening {self.min_opening} must be below max_opening {self.max_opening}"
-            )
+        for name in LENGTHS:
+            object.__setattr__(self, name, gripper_length(getattr(self, name), name))
+        for name in ("min_opening", "torsion"):
+            value = real_number(getattr(self, name), f"gripper {name}", minimum=0.0)
+            object.__setattr__(self, name, 0.0 if value == 0 else gripper_length(value, name))
+        object.__setattr__(self, "mu", friction(self.mu, "gripper mu"))
+        opening_floor(self.min_opening, self.max_opening)
 
     def scaled(self, factor: float) -> ParallelJawGripper:
         """The same gripper with every length multiplied by ``factor``.
@@ -103,9 +119,11 @@ class ParallelJawGripper:
         Raises
         ------
         InvalidGraspError
-            If a scaled length is invalid (``factor`` zero, negative or not finite).
+            If ``factor`` is not a positive finite number, or a scaled length leaves
+            :data:`LENGTH_RANGE`.
         """
-        lengths = {k: v * factor for k, v in asdict(self).items() if k != "mu"}
+        k = real_number(factor, "factor", positive=True)
+        lengths = {key: v * k for key, v in asdict(self).items() if key != "mu"}
         return ParallelJawGripper(**{**lengths, "mu": self.mu})
 
     def boxes(self, opening: float | None = None) -> list[tuple[np.ndarray, np.ndarray]]:
@@ -121,8 +139,13 @@ class ParallelJawGripper:
         list of (ndarray, ndarray)
             Finger 1 (the jaw at :math:`-a`), finger 2 and the palm, each as its side lengths
             along x, a and x × a and its centre relative to the grasp centre, in metres.
+
+        Raises
+        ------
+        InvalidGraspError
+            If ``opening`` is not a positive length in :data:`LENGTH_RANGE`.
         """
-        w = self.max_opening if opening is None else opening
+        w = self.max_opening if opening is None else gripper_length(opening, "opening")
         t, L, b = self.finger_thickness, self.finger_length, self.finger_width
         finger = np.array([L, t, b])
         palm = np.array([self.palm_depth, w + 2 * t, b])
@@ -150,6 +173,8 @@ class ParallelJawGripper:
         ------
         MissingDependencyError
             If trimesh is not installed.
+        InvalidGraspError
+            If ``opening`` is not a positive length in :data:`LENGTH_RANGE`.
         """
         trimesh = optional_import("trimesh", "the gripper's mesh")
         parts = []
@@ -160,8 +185,24 @@ class ParallelJawGripper:
         return trimesh.util.concatenate(parts)
 
 
+def gripper_length(value: Any, name: str) -> float:
+    """A gripper dimension: a positive finite length in :data:`LENGTH_RANGE` (metres)."""
+    length = real_number(value, f"gripper {name}", positive=True)
+    low, high = LENGTH_RANGE
+    if not low <= length <= high:
+        raise InvalidGraspError(
+            f"gripper {name} = {length:g} m is outside {low:g} .. {high:g} m (LENGTH_RANGE): "
+            "lengths are in metres"
+        )
+    return length
+
+
 class CollisionChecker:
     """The gripper's boxes against one object's mesh, through python-fcl (one BVH per object).
+
+    The mesh and the boxes are placed in the mesh's local, normalised frame
+    (:mod:`._local_frame`), so the check is the same wherever the object is and whatever its
+    size.
 
     Parameters
     ----------
@@ -172,43 +213,77 @@ class CollisionChecker:
     gripper : ParallelJawGripper
         The gripper, whose boxes at ``max_opening`` are checked.
 
+    Attributes
+    ----------
+    vertices : ndarray, shape (m, 3)
+        The vertices, as floats.
+    faces : ndarray, shape (k, 3)
+        The triangles, as int64 indices.
+    gripper : ParallelJawGripper
+        The gripper.
+    frame : LocalFrame
+        The local, normalised frame of the check.
+
     Raises
     ------
     MissingDependencyError
         If python-fcl is not installed (``pip install "graspopt[mesh]"``).
+    InvalidGraspError
+        If ``gripper`` is not a :class:`ParallelJawGripper`.
+    InvalidGeometryError
+        If the vertices or faces do not have those shapes, a vertex is not finite or a face
+        refers to a vertex that does not exist.
     """
 
-    def __init__(
-        self, vertices: np.ndarray, faces: np.ndarray, gripper: ParallelJawGripper
-    ) -> None:
+    def __init__(self, vertices: Any, faces: Any, gripper: ParallelJawGripper) -> None:
+        instance(gripper, ParallelJawGripper, "gripper")
         fcl = optional_import("fcl", "the gripper's collision check")
+        v, f = checked_arrays(vertices, faces, "the collision check's mesh")
+        self.vertices, self.faces, self.gripper = v, f, gripper
         self._fcl = fcl
+        self.frame = LocalFrame.around(v)
         bvh = fcl.BVHModel()
-        bvh.beginModel(len(vertices), len(faces))
-        bvh.addSubModel(np.asarray(vertices, dtype=float), np.asarray(faces, dtype=np.int32))
+        bvh.beginModel(len(v), len(f))
+        bvh.addSubModel(self.frame.to_local(v), f.astype(np.int32))
         bvh.endModel()
         self._object = fcl.CollisionObject(bvh, fcl.Transform())
+        k = self.frame.scale
         self._boxes = [
-            (fcl.CollisionObject(fcl.Box(*extents), fcl.Transform()), centre)
+            (fcl.CollisionObject(fcl.Box(*(extents * k)), fcl.Transform()), centre * k)
             for extents, centre in gripper.boxes()
         ]
         self._request = fcl.CollisionRequest()
 
-    def in_collision(self, centers: np.ndarray, frames: np.ndarray) -> np.ndarray:
+    def in_collision(self, centers: Any, frames: Any, *, relative_to: Any = None) -> np.ndarray:
         """Whether the open gripper at each pose touches the object.
 
         Parameters
         ----------
         centers : array_like, shape (n, 3)
-            The grasp centres, in metres.
+            The grasp centres, in metres (world coordinates, or relative to ``relative_to``).
         frames : array_like, shape (n, 3, 3)
-            The grasp frames (:meth:`GraspPoses.frames`).
+            The grasp frames (:meth:`GraspPoses.frames`): proper rotations.
+        relative_to : array_like, shape (3,), optional
+            The point ``centers`` are given relative to, in metres (default the world origin).
 
         Returns
         -------
         ndarray, shape (n,)
             ``True`` where a finger or the palm, opened to ``max_opening``, touches a triangle.
+
+        Raises
+        ------
+        InvalidGraspError
+            If an argument does not have its shape or is not finite, or a frame is not a proper
+            rotation.
         """
+        c = vector_rows(centers, "centers")
+        R = frame_stack(frames, "frames", len(c))
+        shift = None if relative_to is None else vector_rows(relative_to, "relative_to", n=1)[0]
+        local = self.frame.to_local(c, shift)
+        return self._collide(local, R)
+
+    def _collide(self, centers: FloatArray, frames: FloatArray) -> np.ndarray:
         fcl = self._fcl
         out = np.zeros(len(centers), dtype=bool)
         for i, (c, R) in enumerate(zip(centers, frames, strict=True)):

@@ -15,10 +15,12 @@ import numpy as np
 
 from ..errors import InvalidGraspError
 from ..methods import quality_many
+from ._checks import instance
 from ._closing import close_jaws
 from ._contact_models import MeshGrasp, PerFinger, mesh_grasps
 from ._critical_friction import bisection_mu_stars, soft_pair_mu_star
 from ._gripper import ParallelJawGripper
+from ._label_arguments import check_label_arguments, numeric_pose_columns
 from ._objects import MeshObject
 from ._poses import GraspPoses
 from ._raycast import RayCaster
@@ -48,7 +50,13 @@ def poses_frame(poses: GraspPoses) -> pd.DataFrame:
     pandas.DataFrame
         The centre (``cx``, ``cy``, ``cz``, metres), the unit closing axis (``ax``, ``ay``,
         ``az``) and the approach angle (``angle``, radians) of each grasp.
+
+    Raises
+    ------
+    InvalidGraspError
+        If ``poses`` is not a :class:`GraspPoses`.
     """
+    instance(poses, GraspPoses, "poses")
     import pandas as pd
 
     return pd.DataFrame(
@@ -75,9 +83,10 @@ def poses_from_frame(table: pd.DataFrame) -> GraspPoses:
     Raises
     ------
     InvalidGraspError
-        If a pose column is missing, or the poses are invalid (NaN or inf, an axis of zero
-        length).
+        If ``table`` is not a DataFrame, a pose column is missing or not of numbers, or the
+        poses are invalid (NaN or inf, an axis of zero length).
     """
+    numeric_pose_columns(table, POSE_COLUMNS)
     missing = [c for c in POSE_COLUMNS if c not in table.columns]
     if missing:
         raise InvalidGraspError(f"the grasp table lacks the pose columns {', '.join(missing)}")
@@ -225,9 +234,24 @@ def label_grasps(
     Raises
     ------
     InvalidGraspError
-        If ``mu``, ``cone`` or ``edges`` is invalid for a :class:`~graspopt.Grasp`, or ``batch``
-        holds an option :func:`graspopt.quality_many` does not take.
+        If an argument has the wrong type or value (``mu`` negative or not finite, ``cone``
+        not one of the two, ``edges`` out of 3 .. 65,536, ``faces`` not a bool, ``tol`` not in
+        [0, 0.1), a ``caster`` of another mesh), or ``batch`` holds an option the labels do not
+        pass on or a bad value of one (an unknown solver, say); all checked before any ray is
+        cast (:func:`~._label_arguments.check_label_arguments`).
     """
+    check_label_arguments(
+        obj,
+        poses,
+        gripper,
+        mu=mu,
+        cone=cone,
+        edges=edges,
+        faces=faces,
+        tol=tol,
+        caster=caster,
+        batch=batch,
+    )
     caster = caster or RayCaster(obj.vertices, obj.faces)
     t0 = time.perf_counter()
     jaws = close_jaws(

@@ -17,38 +17,69 @@ from typing import Any
 
 import numpy as np
 
+from ..core._arrays import FloatArray, numeric_array
 from ..errors import InvalidGraspError
+from ._checks import MAX_ROWS, direction_rows, rigid_motion, vector_rows
 
 
 def reference_directions(axes: np.ndarray) -> np.ndarray:
-    """:math:`b_0`, a unit vector orthogonal to each axis (the approach at θ = 0)."""
+    """:math:`b_0`, a unit vector orthogonal to each (unit) axis: the approach at θ = 0."""
     ref = np.cross(axes, np.array([0.0, 0.0, 1.0]))
     small = np.linalg.norm(ref, axis=1) < 1e-6
     ref[small] = np.cross(axes[small], np.array([1.0, 0.0, 0.0]))
     return ref / np.linalg.norm(ref, axis=1)[:, None]
 
 
-def grasp_frames(axes: np.ndarray, angles: np.ndarray) -> np.ndarray:
+def _angle_rows(value: Any, n: int) -> FloatArray:
+    """Approach angles: one finite number per grasp (a single number for every grasp)."""
+    arr = numeric_array(value, "angles", max_size=MAX_ROWS)
+    if arr.ndim == 0:
+        arr = np.full(n, float(arr))
+    if arr.shape != (n,):
+        raise InvalidGraspError(
+            f"angles must have one value per grasp ({n}), got shape {arr.shape}"
+        )
+    bad = np.flatnonzero(~np.isfinite(arr))
+    if bad.size:
+        raise InvalidGraspError(f"angles has {bad.size} NaN or inf value(s) (grasp {bad[0]})")
+    return arr
+
+
+def _frames_of(axes: FloatArray, angles: FloatArray) -> FloatArray:
+    b0 = reference_directions(axes)
+    x = np.cos(angles)[:, None] * b0 + np.sin(angles)[:, None] * np.cross(axes, b0)
+    return np.stack([x, axes, np.cross(x, axes)], axis=2)
+
+
+def grasp_frames(axes: Any, angles: Any) -> np.ndarray:
     r"""Rotation matrices (n, 3, 3) with columns approach, axis, approach × axis.
 
     Parameters
     ----------
     axes : array_like, shape (n, 3)
-        The closing axes :math:`a`, of any nonzero length (they are normalised).
+        The closing axes :math:`a`, of any nonzero finite length (they are normalised, each
+        divided by its largest entry first: ``[1e200, 1e200, 0]`` is as good as ``[1, 1, 0]``).
     angles : array_like, shape (n,)
-        The approach angles :math:`\theta`, in radians.
+        The approach angles :math:`\theta`, in radians (one number: every grasp's).
 
     Returns
     -------
     ndarray, shape (n, 3, 3)
         :math:`R = [x(\theta), a, x(\theta) \times a]` of each grasp (see :mod:`._poses`).
+
+    Raises
+    ------
+    InvalidGraspError
+        If an axis is zero, NaN or inf, an angle is not finite, or the counts differ.
+
+    Examples
+    --------
+    >>> R = grasp_frames([[0.0, 0.0, 2.0]], [0.3])[0]
+    >>> R[:, 1].tolist(), bool(np.allclose(R.T @ R, np.eye(3))), bool(np.linalg.det(R) > 0)
+    ([0.0, 0.0, 1.0], True, True)
     """
-    a = np.asarray(axes, dtype=float).reshape(-1, 3)
-    a = a / np.linalg.norm(a, axis=1)[:, None]
-    b0 = reference_directions(a)
-    ang = np.asarray(angles, dtype=float).reshape(-1)
-    x = np.cos(ang)[:, None] * b0 + np.sin(ang)[:, None] * np.cross(a, b0)
-    return np.stack([x, a, np.cross(x, a)], axis=2)
+    a = direction_rows(axes, "axes")
+    return _frames_of(a, _angle_rows(angles, len(a)))
 
 
 def frame_angle(frames_a: np.ndarray, frames_b: np.ndarray) -> np.ndarray:
@@ -60,17 +91,12 @@ def frame_angle(frames_a: np.ndarray, frames_b: np.ndarray) -> np.ndarray:
     return np.arccos(np.clip((best - 1.0) / 2.0, -1.0, 1.0))
 
 
-UNIT_ROUNDING = 4 * float(np.finfo(float).eps)
-"""An axis whose length is 1 within this is unit already, and is not divided by its length
-again (which would move it by a unit in the last place, and the contacts found with it)."""
-
-
 @dataclass(frozen=True, eq=False)
 class GraspPoses:
     r"""Poses of ``n`` parallel-jaw grasps: centres, unit closing axes, approach angles.
 
-    Each field is read as rows (``reshape(-1, 3)`` or ``reshape(-1)``), so one pose may be given
-    as flat 3-vectors and a scalar angle.
+    ``centers`` and ``axes`` are ``(n, 3)`` arrays (one pose may be given as 3-vectors) and
+    ``angles`` has one number per pose (or one for all).
 
     Attributes
     ----------
@@ -78,15 +104,23 @@ class GraspPoses:
         The grasp centres :math:`c`, in metres: the jaws close towards :math:`c` from
         :math:`c \mp \tfrac{W}{2} a` (:func:`close_jaws`).
     axes : ndarray, shape (n, 3)
-        The closing axes :math:`a`, from jaw 1 to jaw 2, normalised on input (an axis of unit
-        length within :data:`UNIT_ROUNDING` is kept as it is).
+        The closing axes :math:`a`, from jaw 1 to jaw 2, normalised on input at any magnitude
+        (each divided by its largest entry before its length is taken); an axis of unit length
+        within 4 ulps is kept as it is, so a table read back gives the same poses bit for bit.
     angles : ndarray, shape (n,)
         The approach angles :math:`\theta` about the axes, in radians (see :mod:`._poses`).
 
     Raises
     ------
     InvalidGraspError
-        If the fields do not have one row per grasp, hold NaN or inf, or an axis has zero length.
+        If a field is not numeric or does not have its shape, the fields do not have one row
+        per grasp, hold NaN or inf, or an axis has zero length.
+
+    Examples
+    --------
+    >>> poses = GraspPoses([[0, 0, 0]], [[1e200, 1e200, 0]], [0.0])
+    >>> poses.axes.round(12).tolist()
+    [[0.707106781187, 0.707106781187, 0.0]]
     """
 
     centers: np.ndarray
@@ -94,22 +128,16 @@ class GraspPoses:
     angles: np.ndarray
 
     def __post_init__(self) -> None:
-        c = np.asarray(self.centers, dtype=float).reshape(-1, 3)
-        a = np.asarray(self.axes, dtype=float).reshape(-1, 3)
-        t = np.asarray(self.angles, dtype=float).reshape(-1)
-        if not (len(c) == len(a) == len(t)):
+        c = vector_rows(self.centers, "centers")
+        a = direction_rows(self.axes, "axes")
+        if len(a) != len(c):
             raise InvalidGraspError(
-                f"centers, axes and angles must have one row per grasp: {len(c)}, {len(a)}, {len(t)}"
+                f"centers, axes and angles must have one row per grasp: {len(c)} centres, "
+                f"{len(a)} axes"
             )
-        if not (np.all(np.isfinite(c)) and np.all(np.isfinite(a)) and np.all(np.isfinite(t))):
-            raise InvalidGraspError("grasp poses contain NaN or inf")
-        length = np.linalg.norm(a, axis=1)
-        if np.any(length <= 1e-12):
-            raise InvalidGraspError(f"grasp axis {int(np.argmin(length))} has zero length")
-        unit = np.abs(length - 1.0) <= UNIT_ROUNDING  # (kept as they are: a table round-trips)
         object.__setattr__(self, "centers", c)
-        object.__setattr__(self, "axes", a / np.where(unit, 1.0, length)[:, None])
-        object.__setattr__(self, "angles", t)
+        object.__setattr__(self, "axes", a)
+        object.__setattr__(self, "angles", _angle_rows(self.angles, len(c)))
 
     def __len__(self) -> int:
         return len(self.centers)
@@ -125,7 +153,7 @@ class GraspPoses:
         ndarray, shape (n, 3, 3)
             The rotation [x, a, x × a] of each grasp.
         """
-        return grasp_frames(self.axes, self.angles)
+        return _frames_of(self.axes, self.angles)
 
     def take(self, index: Any) -> GraspPoses:
         """Some of the grasps: those ``index`` selects.
@@ -139,8 +167,18 @@ class GraspPoses:
         -------
         GraspPoses
             The selected poses, in the order of ``index``.
+
+        Raises
+        ------
+        InvalidGraspError
+            If ``index`` is not an index of the ``n`` grasps.
         """
-        return GraspPoses(self.centers[index], self.axes[index], self.angles[index])
+        try:
+            rows = np.arange(len(self))[index]
+        except (IndexError, TypeError, ValueError) as exc:
+            raise InvalidGraspError(f"index does not select poses of {len(self)}: {exc}") from None
+        rows = np.atleast_1d(rows)
+        return GraspPoses(self.centers[rows], self.axes[rows], self.angles[rows])
 
     def transformed(self, rotation: Any, translation: Any = None) -> GraspPoses:
         """The same grasps after the rigid motion x -> R x + t of the object they hold.
@@ -148,7 +186,8 @@ class GraspPoses:
         Parameters
         ----------
         rotation : array_like, shape (3, 3)
-            The rotation R (not checked: pass a proper rotation).
+            The rotation R: orthonormal (to 1e-9) with determinant +1 (a scaling or a
+            reflection is not a rigid motion, and is refused).
         translation : array_like, shape (3,), optional
             The translation t, in metres; default none.
 
@@ -156,9 +195,13 @@ class GraspPoses:
         -------
         GraspPoses
             Centres R c + t, and axes and approach angles of the frames R [x, a, x × a].
+
+        Raises
+        ------
+        InvalidGraspError
+            If ``rotation`` is not a proper rotation, or ``translation`` not a finite 3-vector.
         """
-        rot = np.asarray(rotation, dtype=float)
-        t = np.zeros(3) if translation is None else np.asarray(translation, dtype=float)
+        rot, t = rigid_motion(rotation, translation)
         frames = rot[None] @ self.frames()
         axes = frames[:, :, 1]
         b0 = reference_directions(axes)

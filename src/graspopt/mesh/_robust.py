@@ -18,28 +18,36 @@ friction 0.1, 25 samples): lengths are in metres, so load the object in metres.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ._closing import close_jaws
+from ..core._arrays import check_option, real_number, whole_number
+from ._checks import fraction, instance, seed_number
+from ._closing import contacts_in_object_frame
 from ._contact_models import mesh_grasps
 from ._gripper import ParallelJawGripper
+from ._label_arguments import check_label_arguments
 from ._labels import mesh_qualities
 from ._objects import MeshObject
-from ._poses import GraspPoses, reference_directions
+from ._poses import GraspPoses, grasp_frames, reference_directions
 from ._raycast import RayCaster
 
 if TYPE_CHECKING:
     import pandas as pd
+
+MAX_SAMPLES = 100_000
+"""The most perturbed samples per grasp."""
+NORMS = ("l1", "linf")
+"""The qualities a robust label can be the distribution of."""
 
 
 @dataclass(frozen=True)
 class Perturbation:
     r"""Standard deviations of the perturbations (metres, radians) and the number of samples.
 
-    The defaults are Dex-Net's (:data:`DEXNET`). The fields are not checked.
+    The defaults are Dex-Net's (:data:`DEXNET`).
 
     Attributes
     ----------
@@ -57,7 +65,18 @@ class Perturbation:
     friction : float
         :math:`\sigma_\mu`, of the friction coefficient; default 0.1.
     samples : int
-        The number of perturbed grasps drawn per grasp; default 25.
+        The number of perturbed grasps drawn per grasp (1 .. :data:`MAX_SAMPLES`); default 25.
+
+    Raises
+    ------
+    InvalidGraspError
+        If a standard deviation is not a finite number >= 0, or ``samples`` not a whole number
+        in its range.
+
+    Examples
+    --------
+    >>> Perturbation(samples=3).samples
+    3
     """
 
     gripper_translation: float = 0.005
@@ -66,6 +85,14 @@ class Perturbation:
     object_rotation: float = 0.01
     friction: float = 0.1
     samples: int = 25
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            if f.name != "samples":
+                value = real_number(getattr(self, f.name), f.name, minimum=0.0)
+                object.__setattr__(self, f.name, value)
+        count = whole_number(self.samples, "samples", minimum=1, maximum=MAX_SAMPLES)
+        object.__setattr__(self, "samples", count)
 
 
 DEXNET = Perturbation()
@@ -80,28 +107,31 @@ def _rotations(rng: np.random.Generator, sigma: float, size: int) -> np.ndarray:
 
 def perturbed_poses(
     obj: MeshObject, poses: GraspPoses, perturbation: Perturbation, rng: np.random.Generator
-) -> tuple[GraspPoses, np.ndarray]:
-    """``samples`` perturbed poses per grasp (grasp-major order) and their frames."""
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``samples`` perturbed poses per grasp (grasp-major order), in the object's centred frame.
+
+    Returns the centres relative to ``obj.center``, the unit axes and the frames.
+    """
     s = perturbation.samples
     m = len(poses) * s
     frames = np.repeat(poses.frames(), s, axis=0)
-    centers = np.repeat(poses.centers, s, axis=0)
+    offsets = np.repeat(poses.centers - obj.center, s, axis=0)
     Rg = _rotations(rng, perturbation.gripper_rotation, m)
     tg = rng.normal(scale=perturbation.gripper_translation, size=(m, 3))
     Ro = _rotations(rng, perturbation.object_rotation, m)
     to = rng.normal(scale=perturbation.object_translation, size=(m, 3))
     frames = Rg @ frames
-    centers = centers + tg
+    offsets = offsets + tg
     # the gripper in the frame of the moved object: x -> Ro^T (x - c_o - t_o) + c_o
     RoT = np.transpose(Ro, (0, 2, 1))
-    centers = np.einsum("nij,nj->ni", RoT, centers - obj.center - to) + obj.center
+    offsets = np.einsum("nij,nj->ni", RoT, offsets - to)
     frames = RoT @ frames
     axes = frames[:, :, 1]
     b0 = reference_directions(axes)
     x = frames[:, :, 0]
     angles = np.arctan2(np.einsum("ij,ij->i", x, np.cross(axes, b0)), np.einsum("ij,ij->i", x, b0))
-    out = GraspPoses(centers, axes, angles)
-    return out, out.frames()
+    frames = grasp_frames(axes, angles)
+    return offsets, frames[:, :, 1], frames
 
 
 def robust_quality(
@@ -143,16 +173,16 @@ def robust_quality(
     quantile : float
         The low quantile reported, between 0 and 1; default 0.1 (the column ``robust_q10``).
     seed : int
-        The seed of the one generator of all the perturbations; default 0.
+        The seed of the one generator of all the perturbations (a whole number >= 0); default 0.
     mu : float, optional
-        The nominal friction coefficient; default ``gripper.mu``. Each sample's is
+        The nominal friction coefficient (finite, >= 0); default ``gripper.mu``. Each sample's is
         ``mu + friction * N(0, 1)``, clipped at 0.
     cone : {"exact", "pyramid"}
         The friction cone model; default ``"exact"``.
     edges : int
         The number of pyramid generators per contact, used with ``cone="pyramid"``; default 8.
     tol : float
-        The exact method's relative tolerance; default 1e-6 (with the retry of
+        The exact method's relative tolerance, in [0, 0.1); default 1e-6 (with the retry of
         :func:`label_grasps`).
     caster : RayCaster, optional
         A ray caster built on ``obj``, to reuse; default a new one (engine ``"auto"``).
@@ -171,36 +201,53 @@ def robust_quality(
     Raises
     ------
     InvalidGraspError
-        If ``cone`` or ``edges`` is invalid for a :class:`~graspopt.Grasp`, or ``batch`` holds an
-        option :func:`graspopt.quality_many` does not take.
+        If an argument has the wrong type or value: those of :func:`label_grasps`, and
+        ``perturbation`` not a :class:`Perturbation`, ``norm`` not ``"l1"`` or ``"linf"``,
+        ``quantile`` outside [0, 1] or ``seed`` not a whole number >= 0 (all checked before
+        any sample is drawn).
     """
     import pandas as pd
 
     start = time.perf_counter()
+    check_label_arguments(
+        obj,
+        poses,
+        gripper,
+        mu=mu,
+        cone=cone,
+        edges=edges,
+        faces=True,
+        tol=tol,
+        caster=caster,
+        batch=batch,
+    )
+    instance(perturbation, Perturbation, "perturbation")
+    check_option("norm", norm, NORMS)
+    q_level = fraction(quantile, "quantile")
+    rng = np.random.default_rng(seed_number(seed))
     caster = caster or RayCaster(obj.vertices, obj.faces)
-    rng = np.random.default_rng(seed)
     s = perturbation.samples
-    moved, frames = perturbed_poses(obj, poses, perturbation, rng)
+    offsets, axes, frames = perturbed_poses(obj, poses, perturbation, rng)
     base_mu = gripper.mu if mu is None else float(mu)
-    mus = np.maximum(0.0, base_mu + perturbation.friction * rng.normal(size=len(moved)))
-    jaws = close_jaws(
-        obj, caster, moved.centers, moved.axes, gripper.max_opening, gripper.min_opening
+    mus = np.maximum(0.0, base_mu + perturbation.friction * rng.normal(size=len(offsets)))
+    jaws = contacts_in_object_frame(
+        obj, caster, offsets, axes, gripper.max_opening, gripper.min_opening
     )
     items = mesh_grasps(obj, jaws, frames, gripper, mu=mus, cone=cone, edges=edges)
     idx = [i for i, m in enumerate(items) if m is not None]
     present = [m for m in items if m is not None]
-    q = np.zeros(len(moved))
-    fc = np.zeros(len(moved), dtype=bool)
+    q = np.zeros(len(offsets))
+    fc = np.zeros(len(offsets), dtype=bool)
     for i, res in zip(idx, mesh_qualities(present, norm, tol, **batch), strict=True):
         q[i], fc[i] = res.value, res.force_closure
     values = q.reshape(len(poses), s)
     closed = fc.reshape(len(poses), s)
     elapsed = time.perf_counter() - start
-    label = f"robust_q{round(100 * quantile):02d}"
+    label = f"robust_q{round(100 * q_level):02d}"
     return pd.DataFrame(
         {
             "robust_mean": values.mean(axis=1),
-            label: np.quantile(values, quantile, axis=1),
+            label: np.quantile(values, q_level, axis=1),
             "robust_p_fc": closed.mean(axis=1),
             "robust_samples": s,
             "t_robust": elapsed / max(len(poses), 1),
