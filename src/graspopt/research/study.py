@@ -694,7 +694,9 @@ def evaluate_directions(unit: DirectionRuns) -> list[dict[str, Any]]:
         "verdict": None,
         "reference_closure": None,
     }
-    floor = LP_ATOL * grasp_columns["scale"] / LP_RTOL  # (a support value near 0 has no relative error)
+    floor = (
+        LP_ATOL * grasp_columns["scale"] / LP_RTOL
+    )  # (a support value near 0 has no relative error)
     exact = DirectionProgram(g, unit.norm, unit.reference)
     references = [exact.solve(d).value for d in D]
     rows = []
