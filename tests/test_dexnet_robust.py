@@ -38,6 +38,7 @@ trimesh = pytest.importorskip("trimesh")
 
 from graspopt.errors import InvalidGraspError  # noqa: E402
 from graspopt.mesh import DEXNET, GraspPoses, Perturbation, load_object  # noqa: E402
+from graspopt.mesh._poses import grasp_frames  # noqa: E402
 from graspopt.mesh._robust import perturbed_friction, perturbed_poses  # noqa: E402
 
 SIGMA_FRICTION_COEF = 0.1
@@ -124,26 +125,33 @@ def only(name: str, **changes: object) -> Perturbation:
     return replace(QUIET, **{name: getattr(DEXNET, name)}, **changes)
 
 
+def moved_poses(box, grasps, perturbation, rng) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The perturbed centres (in the mesh's frame), axes and frames."""
+    offsets, axes, frames = perturbed_poses(box, grasps, perturbation, rng)
+    return offsets + box.center, axes, frames
+
+
 def test_gripper_noise_is_dexnets(box) -> None:
     grasps = nominal(DRAWS)
     rng = np.random.default_rng(7)
-    moved, _ = perturbed_poses(box, grasps, only("gripper_translation"), rng)
+    centers, _, _ = moved_poses(box, grasps, only("gripper_translation"), rng)
     for k in range(3):
-        gaussian(moved.centers[:, k] - grasps.centers[:, k], GRIPPER_TRANSLATION, f"centre {k}")
-    moved, _ = perturbed_poses(box, grasps, only("gripper_rotation"), rng)
+        gaussian(centers[:, k] - grasps.centers[:, k], GRIPPER_TRANSLATION, f"centre {k}")
+    _, axes, frames = moved_poses(box, grasps, only("gripper_rotation"), rng)
     # axis x turned by expm(skew(xi)): to first order xi x (1, 0, 0) = (0, xi_z, -xi_y)
     for k in (1, 2):
-        gaussian(moved.axes[:, k], GRIPPER_ROTATION, f"axis component {k}")
-    np.testing.assert_allclose(moved.angles, grasps.angles, rtol=0, atol=1e-12)  # kept
+        gaussian(axes[:, k], GRIPPER_ROTATION, f"axis component {k}")
+    kept = grasp_frames(axes, grasps.angles)  # the approach angle is kept
+    np.testing.assert_allclose(frames, kept, rtol=0, atol=1e-12)
 
 
 def test_object_noise_is_dexnets(box) -> None:
     grasps = nominal(DRAWS)
     rng = np.random.default_rng(11)
-    moved, _ = perturbed_poses(box, grasps, only("object_translation"), rng)
+    centers, _, _ = moved_poses(box, grasps, only("object_translation"), rng)
     for k in range(3):  # the gripper seen from an object moved by t: its centre moves by -t
-        gaussian(moved.centers[:, k] - grasps.centers[:, k], OBJECT_TRANSLATION, f"shift {k}")
-    moved, frames = perturbed_poses(box, grasps, only("object_rotation"), rng)
+        gaussian(centers[:, k] - grasps.centers[:, k], OBJECT_TRANSLATION, f"shift {k}")
+    _, _, frames = moved_poses(box, grasps, only("object_rotation"), rng)
     turn = Rotation.from_matrix(grasps.frames() @ np.transpose(frames, (0, 2, 1))).as_rotvec()
     for k in range(3):
         gaussian(turn[:, k], OBJECT_ROTATION, f"rotation {k}")
@@ -152,8 +160,8 @@ def test_object_noise_is_dexnets(box) -> None:
 def test_object_poses_are_ten_draws_in_turn_shared_by_the_grasps(box) -> None:
     grasps = nominal(4)
     cycle = only("object_translation", samples=DEXNET.samples, object_draws=DEXNET.object_draws)
-    moved, _ = perturbed_poses(box, grasps, cycle, np.random.default_rng(3))
-    shifts = (moved.centers - np.repeat(grasps.centers, 25, axis=0)).reshape(4, 25, 3)
+    centers, _, _ = moved_poses(box, grasps, cycle, np.random.default_rng(3))
+    shifts = (centers - np.repeat(grasps.centers, 25, axis=0)).reshape(4, 25, 3)
     for j in range(25):
         np.testing.assert_array_equal(shifts[:, j], shifts[:1, j % OBJECT_PREALLOC].repeat(4, 0))
     assert len(np.unique(shifts.reshape(-1, 3), axis=0)) == OBJECT_PREALLOC
