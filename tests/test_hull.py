@@ -162,3 +162,26 @@ def test_coincident_points_are_merged_without_a_pair_per_two_of_them() -> None:
     tracemalloc.stop()
     np.testing.assert_array_equal(kept, spread)  # (first occurrences, in their order)
     assert peak < 50 * points.nbytes  # (the pair search of 6,000 coincident rows took 630 MB)
+
+
+@pytest.mark.parametrize("dim", [3, 6])
+def test_a_joggled_hull_is_refitted_to_the_points_it_was_given(dim: int) -> None:
+    # a cube [-1, 1]^dim with many points on its faces: the nearest facet is at distance 1
+    rng = np.random.default_rng(dim)
+    corners = np.array(list(itertools.product([-1.0, 1.0], repeat=dim)))
+    faces = rng.uniform(-1, 1, size=(40 * dim, dim))
+    axis = rng.integers(dim, size=len(faces))
+    faces[np.arange(len(faces)), axis] = rng.choice([-1.0, 1.0], size=len(faces))
+    points = np.vstack([corners, faces])
+    from scipy.spatial import ConvexHull
+
+    from graspopt.methods._hull import refitted_facets
+
+    joggled = ConvexHull(points, qhull_options="QJ1e-6")  # a joggle far above rounding
+    moved = float((-joggled.equations[:, -1]).min())
+    assert abs(moved - 1.0) > 1e-9  # (the joggle is visible: the test can fail)
+    refitted = refitted_facets(points, joggled.simplices, joggled.equations)
+    np.testing.assert_allclose(np.linalg.norm(refitted[:, :-1], axis=1), 1.0, rtol=1e-12)
+    CLOSED_FORM.assert_close(float((-refitted[:, -1]).min()), 1.0, "refitted inradius")
+    support = (refitted[:, :-1] @ points.T).max(axis=1)  # each is a support plane of the points
+    np.testing.assert_allclose(support, -refitted[:, -1], rtol=0, atol=1e-12)

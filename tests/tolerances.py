@@ -29,9 +29,10 @@ CLOSED_FORM = Tolerance("hull against a derived closed form", rtol=1e-9, atol=1e
 INVARIANCE = Tolerance("same quality after a rigid motion or rescaling", rtol=1e-7, atol=1e-10)
 EXACT_VS_HULL = Tolerance("exact method against the hull on polyhedral sets", rtol=1e-9, atol=1e-11)
 JOGGLED_HULL = Tolerance(
-    "exact method against a hull qhull built from joggled input (QJ): the joggle moves the points",
-    rtol=1e-6,
-    atol=1e-8,
+    "exact method against a hull qhull built from joggled input (QJ), its facets refitted to the "
+    "points: a refitted facet that mixes two near-coplanar true facets is still a support plane",
+    rtol=1e-8,
+    atol=1e-10,
 )
 ORDERING = 1e-9
 """Slack allowed in inequalities such as Q_inf >= Q1 (relative to the larger value)."""

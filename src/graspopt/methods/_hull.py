@@ -16,20 +16,17 @@ contact, and refused with :class:`~graspopt.ProblemTooLargeError` once a step wo
 from __future__ import annotations
 
 import time
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
-from ..core._arrays import FloatArray
+from ..core._arrays import FloatArray, IntArray
 from ..core._forcesets import L1, ForceSet
 from ..core._grasp import Grasp
 from ..core._tolerances import FORCE_CLOSURE_RTOL, RANK_RTOL, null_direction, scaling_metric
 from ..core._wrench import primitive_wrenches
 from ..errors import InvalidGraspError, ProblemTooLargeError, SolverError
 from ._result import QualityResult
-
-if TYPE_CHECKING:
-    from scipy.spatial import ConvexHull
 
 HULL_POINT_LIMIT = 7_000
 """Largest point set the hull reference accepts: the L1 point set, or one Minkowski step of the
@@ -158,22 +155,28 @@ def nearest_facet(
         info["scaled_inradius"] = 0.0
         normal = null_direction(scaled) * d
         return 0.0, normal / np.linalg.norm(normal), info
-    hull = _qhull(scaled, info)
-    normals = hull.equations[:, :-1] * d  # the facet planes in the original coordinates
+    equations, vertices = _qhull(scaled, info)
+    normals = equations[:, :-1] * d  # the facet planes in the original coordinates
     length = np.linalg.norm(normals, axis=1)
-    distances = -hull.equations[:, -1] / length
+    distances = -equations[:, -1] / length
     k = int(np.argmin(distances))
-    info["scaled_inradius"] = float((-hull.equations[:, -1]).min())
+    info["scaled_inradius"] = float((-equations[:, -1]).min())
     info["facets"] = int(distances.size)
-    info["vertices"] = int(hull.vertices.size)
+    info["vertices"] = int(vertices)
     return float(distances[k]), normals[k] / length[k], info
 
 
-def _qhull(points: FloatArray, info: dict[str, Any]) -> ConvexHull:
+def _qhull(points: FloatArray, info: dict[str, Any]) -> tuple[FloatArray, int]:
+    """The hull's facet equations ``[n, -b]`` (``n . x <= b``, unit ``n``) and vertex count.
+
+    When qhull fails on the points as they are, it is asked again with joggled input (``QJ``), and
+    each facet of that hull is refitted to the points themselves (:func:`refitted_facets`).
+    """
     from scipy.spatial import ConvexHull, QhullError
 
     try:
-        return ConvexHull(points)
+        hull = ConvexHull(points)
+        return hull.equations, int(hull.vertices.size)
     except QhullError as first:
         try:
             hull = ConvexHull(points, qhull_options="QJ")
@@ -182,8 +185,40 @@ def _qhull(points: FloatArray, info: dict[str, Any]) -> ConvexHull:
                 f"qhull could not build the hull of {points.shape[0]} points, even with joggled "
                 f"input: {str(exc).splitlines()[0].strip()}"
             ) from exc
-        info["qhull"] = f"joggled input (QJ) after: {str(first).splitlines()[0].strip()}"
-        return hull
+        info["qhull"] = (
+            "joggled input (QJ), its facets refitted to the points, after: "
+            f"{str(first).splitlines()[0].strip()}"
+        )
+        return refitted_facets(points, hull.simplices, hull.equations), int(hull.vertices.size)
+
+
+REFIT_CHUNK = 4096
+"""Facets refitted at a time (the support values take chunk × points floats)."""
+
+
+def refitted_facets(points: FloatArray, simplices: IntArray, joggled: FloatArray) -> FloatArray:
+    r"""Facet equations of a joggled hull, moved back onto the points qhull was given.
+
+    qhull's ``QJ`` moves every point by a random amount (about 1e-11 of the set's size, more when
+    it must retry) and returns the hull of the moved points: its distances are off by the joggle,
+    not by rounding (2.5e-7 on a 256-edge soft tetrahedron). Each facet's vertices are points of
+    the set; the hyperplane through the *unmoved* vertices has the unit normal :math:`n` of least
+    singular value of the centred vertices (oriented as the joggled facet's), and its offset is
+    the exact support value :math:`b = h(n) = \max_x n \cdot x` over all the points. Every
+    refitted equation is a supporting hyperplane of the true hull, so no distance is below the
+    true one; a facet of the true hull, triangulated by the joggle, is found again exactly (its
+    vertices lie on it), so the smallest refitted distance is the true one to rounding.
+    """
+    facets = points[simplices]  # (F, p, p): each facet's p vertices
+    centred = facets - facets.mean(axis=1, keepdims=True)
+    normals = np.linalg.svd(centred)[2][:, -1, :]
+    flip = np.einsum("fj,fj->f", normals, joggled[:, :-1]) < 0
+    normals[flip] *= -1.0
+    offsets = np.empty(len(normals))
+    for start in range(0, len(normals), REFIT_CHUNK):
+        block = normals[start : start + REFIT_CHUNK]
+        offsets[start : start + REFIT_CHUNK] = (block @ points.T).max(axis=1)
+    return np.column_stack([normals, -offsets])
 
 
 def hull_quality(
