@@ -125,6 +125,19 @@ def test_label_refuses_a_scale_other_than_the_tables(
     assert main(["label", BLOCK, grasps, "--scale", SCALE, "--out", out]) == EXIT_OK
 
 
+def test_label_refuses_a_table_of_another_object(
+    sampled: dict[str, Path], tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    import shutil
+
+    other = tmp_path / "other_block.STL"  # the same mesh under another name: another object
+    shutil.copy(BLOCK, other)
+    grasps = str(sampled[".csv"])
+    out = str(tmp_path / "l.csv")
+    assert main(["label", str(other), grasps, "--out", out]) == EXIT_USAGE
+    one_line_error(capsys, "not of 'other_block'", grasps)
+
+
 def test_a_gripper_option_given_to_label_wins_over_the_tables(
     sampled: dict[str, Path], tmp_path: Path
 ) -> None:

@@ -46,8 +46,16 @@ def test_errors_can_be_recorded_per_grasp() -> None:
     assert batch[0].status == "optimal"
     assert batch[1].status == "error" and "limit" in batch[1].details["error"]
     assert np.isnan(batch[1].value) and not batch[1].force_closure
+    assert batch[0].certified and not batch[1].certified  # (an error proves no bracket)
+    assert not batch.to_frame().certified.iloc[1]
     with pytest.raises(graspopt.ProblemTooLargeError):
         graspopt.quality_many(grasps, "linf", method="hull", limit=1_000)
+
+
+def test_an_unknown_solver_is_refused_before_any_grasp_even_when_errors_are_recorded() -> None:
+    grasps = [examples.paper_triangle()] * 3
+    with pytest.raises(graspopt.SolverNotFoundError, match="nope"):
+        graspopt.quality_many(grasps, errors="record", solver="nope")
 
 
 def test_ids_must_match_the_grasps() -> None:

@@ -222,6 +222,19 @@ def test_export_csv_and_parquet(tmp_path: Path) -> None:
         study.export(df, tmp_path / "r.xlsx")
 
 
+def test_export_names_a_path_it_cannot_write(tmp_path: Path, monkeypatch: Any) -> None:
+    df = _synthetic()
+    with pytest.raises(graspopt.InvalidGraspError, match="does not exist"):
+        study.export(df, tmp_path / "missing" / "r.csv")
+
+    def full_disk(*args: Any, **kwargs: Any) -> None:
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(pd.DataFrame, "to_csv", full_disk)
+    with pytest.raises(graspopt.InvalidGraspError, match="could not be written"):
+        study.export(df, tmp_path / "r.csv")
+
+
 def test_parquet_without_pyarrow_names_the_install(tmp_path: Path, monkeypatch: Any) -> None:
     monkeypatch.setitem(sys.modules, "pyarrow", None)
     with pytest.raises(MissingDependencyError, match="pyarrow"):

@@ -192,7 +192,19 @@ def _read_grasps(path: str) -> tuple[Any, dict[str, Any]]:
         poses = poses_from_frame(grasps)
     except GraspOptError as exc:
         raise InvalidGraspError(f"{path}: {exc}") from exc
-    return poses, info
+    objects = grasps["object"].astype(str).unique() if "object" in grasps.columns else []
+    return poses, {**info, "objects": sorted(objects)}
+
+
+def _check_same_object(objects: list[str], name: str, path: str) -> None:
+    """Refuse a grasp table whose ``object`` column names another object than the mesh."""
+    if objects and objects != [name]:
+        shown = ", ".join(repr(one_line(o)) for o in objects[:3]) + (", ..." * (len(objects) > 3))
+        raise InvalidGraspError(
+            f"{path}: the grasps are of {shown}, not of {name!r} (the mesh's file name): a pose "
+            "is in its own object's frame, so label a table on the mesh it was sampled on (or "
+            "rename its object column)"
+        )
 
 
 def _run_label(args: argparse.Namespace) -> int:
@@ -201,7 +213,7 @@ def _run_label(args: argparse.Namespace) -> int:
         raise_usage(f"--by {args.by}: the robust labels need --robust")
     poses, info = _read_grasps(args.grasps)
     scale = _label_scale(args.scale, info, args.grasps)
-    if list(info) == ["gripper"] and info["gripper"] is None:
+    if set(info) == {"gripper", "objects"} and info["gripper"] is None:
         print(
             f"graspopt: note: {one_line(args.grasps)} has no metadata (not written by graspopt "
             f"sample): the mesh is loaded at scale {scale:g} and the gripper is the options' "
@@ -210,6 +222,7 @@ def _run_label(args: argparse.Namespace) -> int:
         )
     gripper = _gripper_of_args(args, info["gripper"])
     obj = load_object(args.mesh, scale=scale)
+    _check_same_object(info["objects"], obj.name, args.grasps)
     args.caster = RayCaster(obj.vertices, obj.faces, args.engine)
     from ..mesh._dataset import write_table
     from ..mesh._labels import label_grasps
@@ -257,7 +270,8 @@ and the rejects say why), 2 for bad usage or an unreadable mesh."""
 LABEL_EPILOG = """exit status: 0 when every grasp's contacts were found, 1 when some were not (their
 rows say why), 2 for bad usage, an unreadable mesh, or a grasp table that cannot be read (empty,
 not CSV or Parquet, a pose column missing or holding something other than finite numbers: the
-message names the file, the column and the row), or whose --scale conflicts with the table's."""
+message names the file, the column and the row), whose --scale conflicts with the table's, or
+whose object column names another object than the mesh."""
 
 
 def add_mesh_commands(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:

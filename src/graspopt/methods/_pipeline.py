@@ -98,7 +98,15 @@ def failed_result(norm: str | ForceSet, method: str, message: str) -> QualityRes
     nan = float("nan")
     name = norm.name if isinstance(norm, ForceSet) else str(norm).lower()
     return QualityResult(
-        nan, nan, nan, False, name, method, status="error", details={"error": message}
+        nan,
+        nan,
+        nan,
+        False,
+        name,
+        method,
+        status="error",
+        certified=False,
+        details={"error": message},
     )
 
 
@@ -193,6 +201,10 @@ class Evaluation:
         force_set = as_force_set(norm)
         check_method_options(method, options)
         check_option("errors", errors, ERROR_MODES)
+        if options.get("solver") is not None:
+            from ..solvers import get_backend  # (unknown or not installed: before any grasp)
+
+            get_backend(options["solver"])
         if not isinstance(signed, (bool, np.bool_)):
             raise InvalidGraspError(f"signed must be True or False, got {bounded_repr(signed)}")
         settings = None

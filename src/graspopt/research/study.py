@@ -910,12 +910,24 @@ def check_export_path(path: str | Path) -> str:
 
 
 def export(table: Any, path: str | Path) -> Path:
-    """Write a study table (or a summary) to ``.csv`` or ``.parquet`` (the latter needs pyarrow)."""
+    """Write a study table (or a summary) to ``.csv`` or ``.parquet`` (the latter needs pyarrow).
+
+    The CSV is plain (``pandas.read_csv`` reads it; a summary's index is its first columns). A
+    path that cannot be written is an :class:`~graspopt.InvalidGraspError` naming it, before
+    anything is written, and so is a failure while writing.
+    """
+    from ..io import check_writable
+
     p = Path(path)
-    if check_export_path(p) == "csv":
-        table.to_csv(p, index=table.index.name is not None or table.index.nlevels > 1)
-    else:
-        table.to_parquet(p)
+    kind = check_export_path(p)
+    check_writable(p)
+    try:
+        if kind == "csv":
+            table.to_csv(p, index=table.index.name is not None or table.index.nlevels > 1)
+        else:
+            table.to_parquet(p)
+    except OSError as exc:
+        raise InvalidGraspError(f"{p}: the table could not be written ({exc})") from exc
     return p
 
 
