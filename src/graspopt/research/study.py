@@ -42,7 +42,7 @@ asked). A solver's answers are checked, not trusted:
 The **summary** (:func:`summarize`) follows qpbenchmark: per (norm, method, solver, tol),
 
 * ``success_rate``: the percentage of runs that returned without error, with a verdict that
-  agrees, and within ``rtol`` of the reference (``atol`` times ``scale`` where it is 0; a sampled
+  does not contradict the reference's (undecided is not a contradiction), and within ``rtol`` of the reference (``atol`` times ``scale`` where it is 0; a sampled
   upper bound counts as a success only if it is that close);
 * ``certified_rate``, ``agreement_rate``: the percentages of runs whose solver answers were all
   certified, and whose verdict agrees;
