@@ -219,6 +219,24 @@ def test_non_finite_vertices_of_binary_files_are_refused(tmp_path, suffix):
     assert str(path) in str(info.value)
 
 
+@pytest.mark.parametrize("suffix", [".stl", ".ply"])
+def test_a_single_precision_file_too_far_from_its_origin_is_refused(tmp_path, suffix):
+    # 100 km away, float32 rounds the box's corners to 7.8 mm: the file holds another shape
+    far = box()
+    far.apply_translation([1e5, 0.0, 0.0])
+    path = tmp_path / f"far{suffix}"
+    far.export(path)
+    with pytest.raises(InvalidGeometryError, match="single-precision") as info:
+        load_object(path)
+    assert str(path) in str(info.value)
+    near = box()
+    near.apply_translation([1.0, 0.0, 0.0])  # (spacing 1.2e-7 at 1 m: the shape is kept)
+    near.export(path)
+    load_object(path)
+    write_obj(tmp_path / "far.obj", far.vertices, far.faces)  # (text keeps double precision)
+    assert load_object(tmp_path / "far.obj").mesh.is_watertight
+
+
 def test_a_scale_that_overflows_the_vertices_is_refused():
     huge = trimesh.Trimesh(box().vertices * 1e300, box().faces, process=False)
     with pytest.raises(InvalidGeometryError, match="8 of 8 vertices are not finite after scale"):

@@ -88,6 +88,35 @@ def non_finite(vertices: FloatArray, where: str, after: str = "") -> None:
         )
 
 
+SINGLE_PRECISION_RTOL = 1e-3
+"""Single-precision coordinates (an STL, a PLY of floats) whose spacing exceeds this fraction of
+the object's size have lost its shape in the file."""
+
+
+def coarse_single_precision(vertices: FloatArray, where: str) -> None:
+    r"""Refuse a mesh whose file could not hold its shape where it lies.
+
+    An STL (and most PLY files) stores each coordinate in single precision, whose spacing near
+    :math:`x` is about :math:`6 \cdot 10^{-8} |x|`: a 4 cm box saved 100 km from the file's origin
+    has its corners rounded to 7.8 mm, and 10,000 km away it is a flat sliver. When every
+    coordinate is a single-precision number and that spacing at the largest coordinate exceeds
+    :data:`SINGLE_PRECISION_RTOL` of the object's size, the shape in the file is not the object's,
+    and no label of it could be right: the error says so instead.
+    """
+    size = float(np.max(np.ptp(vertices, axis=0), initial=0.0))
+    if size == 0 or not np.array_equal(vertices.astype(np.float32), vertices):
+        return
+    largest = float(np.abs(vertices).max())
+    spacing = float(np.spacing(np.float32(largest)))
+    if spacing > SINGLE_PRECISION_RTOL * size:
+        raise InvalidGeometryError(
+            f"{where}: its coordinates are single-precision numbers, whose spacing near the "
+            f"largest, {largest:.3g}, is {spacing:.3g}: {spacing / size:.2g} of the object's size "
+            f"{size:.3g}, so the file has lost the shape (it lies too far from its origin). "
+            "Save the mesh moved near its origin, or in a double-precision format such as OBJ"
+        )
+
+
 def cleaned(vertices: FloatArray, faces: IntArray) -> tuple[FloatArray, IntArray]:
     """The mesh after the steps of the module notes (vertex values are kept, never rounded)."""
     frame = LocalFrame.around(vertices)

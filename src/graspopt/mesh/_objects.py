@@ -34,7 +34,7 @@ from ..core._arrays import FloatArray, IntArray, bounded_repr, numeric_array, re
 from ..core._grasp import torque_weight
 from ..errors import InvalidGeometryError, InvalidGraspError
 from ._checks import geometry_errors, rigid_motion
-from ._cleaning import checked_arrays, cleaned, non_finite
+from ._cleaning import checked_arrays, cleaned, coarse_single_precision, non_finite
 from ._local_frame import LocalFrame
 from ._triangles import surface_centroid, triangle_areas, triangle_normals, volume_centroid
 
@@ -430,6 +430,7 @@ def load_object(
     label = name or default_name
     where = repr(path if path is not None else label)
     vertices, faces = checked_arrays(raw_vertices, raw_faces, where)
+    coarse_single_precision(vertices, where)
     if s != 1.0:
         with np.errstate(over="ignore", under="ignore"):
             vertices = vertices * s
