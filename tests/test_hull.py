@@ -18,7 +18,7 @@ from closed_forms import (
 from conftest import random_rotation
 from graspopt import Grasp, InvalidGraspError, ProblemTooLargeError, quality
 from graspopt.examples import random_grasp
-from tolerances import CLOSED_FORM, INVARIANCE, ORDERING
+from tolerances import CLOSED_FORM, EXACT_VS_HULL, INVARIANCE, ORDERING
 
 CASES = [(0.2, 1.0, 1.0), (0.5, 1.0, 1.0), (1.3, 2.0, 0.5), (0.7, 0.3, 4.0)]
 
@@ -185,3 +185,15 @@ def test_a_joggled_hull_is_refitted_to_the_points_it_was_given(dim: int) -> None
     CLOSED_FORM.assert_close(float((-refitted[:, -1]).min()), 1.0, "refitted inradius")
     support = (refitted[:, :-1] @ points.T).max(axis=1)  # each is a support plane of the points
     np.testing.assert_allclose(support, -refitted[:, -1], rtol=0, atol=1e-12)
+
+
+def test_a_thin_set_with_an_inradius_above_the_tolerance_is_not_called_flat() -> None:
+    # (found by make fuzz) two antipodal planar contacts with mu = 1e-8, the centre far off: the
+    # torque direction is 1e-10 thin in scaled units, and the singular-value ratio called the set
+    # rank 2 (degenerate, not force closure) while the exact method certified force closure
+    g = Grasp([[0.03125, 0.0], [0.0, 0.0]], [[-1.0, 0.0], [1.0, 0.0]], 1e-8, center=[0.75, 0.75])
+    exact, hull = quality(g, "l1"), quality(g, "l1", method="hull")
+    assert exact.force_closure and exact.scaled_lower > exact.details["tau"]
+    assert hull.status == "optimal" and hull.force_closure
+    scale = float(np.max(np.linalg.norm(graspopt.core.primitive_wrenches(g), axis=2)))
+    EXACT_VS_HULL.assert_close(hull.value / scale, exact.value / scale, "hull / exact")

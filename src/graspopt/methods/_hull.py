@@ -43,6 +43,26 @@ def _span(points: FloatArray) -> tuple[int, FloatArray]:
     return rank, vt[:rank]
 
 
+def _flat_rank(scaled: FloatArray) -> int:
+    """The rank of a scaled point set, counting a thin direction only where it is flat.
+
+    :func:`_span` drops a direction whose singular value is below :data:`RANK_RTOL` of the
+    largest, which grows with the square root of the number of points: a set with an inradius
+    above the force-closure tolerance could be called flat (two antipodal planar contacts with
+    μ = 1e-8: inradius 1.2e-10 > 1e-10 in scaled units, rank 2 by the ratio). A dropped direction
+    counts as flat only when every point lies within :data:`FORCE_CLOSURE_RTOL` of the span, the
+    same bound the verdict uses: no set with a larger inradius is flat, and a flat one's inradius
+    is at most it.
+    """
+    rank, _ = _span(scaled)
+    p = scaled.shape[1]
+    if rank < p:
+        dropped = np.linalg.svd(scaled, full_matrices=False)[2][rank:]
+        if np.abs(scaled @ dropped.T).max() > FORCE_CLOSURE_RTOL:
+            return p
+    return rank
+
+
 def prune_to_vertices(points: FloatArray) -> FloatArray:
     """The points that are vertices of their convex hull (all points if qhull cannot tell).
 
@@ -147,7 +167,7 @@ def nearest_facet(
     p = points.shape[1]
     d = np.ones(p) if metric is None else metric
     scaled = merge_near_duplicates(points * d)
-    rank, _ = _span(scaled)
+    rank = _flat_rank(scaled)
     info: dict[str, Any] = {"points": int(points.shape[0])}
     if rank < p:
         info["reason"] = f"the wrench set spans only {rank} of {p} dimensions"
