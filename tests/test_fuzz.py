@@ -123,8 +123,17 @@ def test_q_is_invariant_under_rigid_motion(g: graspopt.Grasp, norm: str, seed: i
         INVARIANCE.assert_close(a.value, b.value, "after a rigid motion")
 
 
-@given(grasps(), st.sampled_from(["l1", "linf"]), st.sampled_from([1e-9, 1e-4, 1e4, 1e9]))
+@given(
+    grasps(),
+    st.sampled_from(["l1", "linf"]),
+    st.sampled_from([2.0**-30, 2.0**-13, 2.0**13, 2.0**30]),
+)
 def test_q_is_invariant_under_scaling(g: graspopt.Grasp, norm: str, s: float) -> None:
+    """Powers of two, near 1e-9, 1e-4, 1e4 and 1e9, scale the stored numbers exactly. (A decimal
+    scale moves each by half an ulp: on a grasp whose verdict rests on torques as small as that
+    rounding, such as an antipodal pair with mu = 1e-8, where the normal forces' torque about the
+    contact line is 1e-16 of the wrench and the friction's 1e-8, the scaled metric sees it at 1e-8
+    and two such grasps are two different grasps, found by make fuzz.)"""
     scaled = g.replace(points=g.points * s, center=g.center * s, lam=g.lam / s**2)
     a, b = quality(g, norm), quality(scaled, norm)
     assert a.force_closure == b.force_closure or None in (a.force_closure, b.force_closure)
