@@ -32,9 +32,16 @@ from ._arguments import (
 )
 from ._output import one_line, print_json, progress_wanted
 
+GRASPNET = "graspnet"
+"""``--convention graspnet``: a table of GraspNet-1Billion scores (not Q values)."""
+
 
 def run_validate(args: argparse.Namespace) -> int:
     """Validate the table and print (and write) the report."""
+    if args.convention == GRASPNET:
+        from ..research.validation import validate_graspnet
+
+        return _print_report(validate_graspnet(args.table), args)
     records = read_table(args.table)
     results = validate(
         records,
@@ -49,6 +56,11 @@ def run_validate(args: argparse.Namespace) -> int:
         processes=args.processes,
         progress=progress_wanted(args.progress, len(records)),
     )
+    return _print_report(results, args)
+
+
+def _print_report(results: list[Validation], args: argparse.Namespace) -> int:
+    """Print (and write) the report; the exit status."""
     if args.json:
         print_json([v.row_dict() for v in results])
     else:
@@ -81,8 +93,10 @@ def add_validate_command(subparsers: Any) -> argparse.ArgumentParser:
     p.add_argument(
         "--convention",
         default=None,
-        choices=sorted(CONVENTIONS),
-        help="read every row with this tool's preset (default: each row's source, else graspopt)",
+        choices=sorted([*CONVENTIONS, GRASPNET]),
+        help="read every row with this tool's preset (default: each row's source, else graspopt); "
+        "graspnet: a table of GraspNet-1Billion scores, each row naming its mesh, whose OBJ and "
+        "SDF files sit in the folder named like the table without its suffix",
     )
     p.add_argument("--rtol", type=nonnegative_number, default=RTOL, help="relative match tolerance")
     p.add_argument("--atol", type=nonnegative_number, default=ATOL, help="absolute match tolerance")

@@ -14,5 +14,8 @@ from ._rows import check_output_path as check_output_path
 from ._rows import read_records as read_records
 from ._rows import table_format as table_format
 from ._rows import write_records as write_records
+from ._sdf_files import SdfGrid as SdfGrid
+from ._sdf_files import read_sdf as read_sdf
+from ._sdf_files import write_sdf as write_sdf
 from ._text import json_text as json_text
 from ._text import number_value as number_value

@@ -7,6 +7,7 @@ from ._closing import cosine_force_set as cosine_force_set
 from ._closing import slipping_contacts as slipping_contacts
 from ._dexnet import DEXNET as DEXNET
 from ._dexnet import DexNetConvention as DexNetConvention
+from ._dexnet_sdf import DexNetSdf as DexNetSdf
 from ._frames import FRAME_RULES as FRAME_RULES
 from ._frames import dexnet_tangents as dexnet_tangents
 from ._frames import frame_tangents as frame_tangents
@@ -14,6 +15,12 @@ from ._frames import graspit_tangents as graspit_tangents
 from ._frames import x_projection_tangents as x_projection_tangents
 from ._graspit import GRASPIT as GRASPIT
 from ._graspit import GraspItConvention as GraspItConvention
+from ._graspnet import GRASPNET_MUS as GRASPNET_MUS
+from ._graspnet import GraspNetScores as GraspNetScores
+from ._graspnet import dexnet_grasps as dexnet_grasps
+from ._graspnet import graspnet_scores as graspnet_scores
+from ._graspnet_fingers import FingerContacts as FingerContacts
+from ._graspnet_fingers import close_fingers as close_fingers
 from ._native import NATIVE as NATIVE
 from ._native import NativeConvention as NativeConvention
 from ._point_sets import affine_dimension as affine_dimension

@@ -11,6 +11,7 @@ from typing import Any
 from ...errors import InvalidGraspError
 from ._dexnet import DEXNET
 from ._graspit import GRASPIT
+from ._graspnet import CAUSES as GRASPNET_CAUSES
 from ._native import NATIVE
 from ._preset import Cause, Convention, GraspSpec, ToolGrasp
 
@@ -99,4 +100,5 @@ def all_causes() -> dict[str, Cause]:
     out: dict[str, Cause] = {}
     for preset in CONVENTIONS.values():
         out.update({c.id: c for c in preset.causes})
+    out.update({c.id: c for c in GRASPNET_CAUSES})  # (GraspNet's score: not a wrench set)
     return out

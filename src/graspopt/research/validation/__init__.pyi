@@ -5,6 +5,11 @@ from ._crosscheck import SECOND_OPINION_POINTS as SECOND_OPINION_POINTS
 from ._crosscheck import hull_opinion as hull_opinion
 from ._fields import ALIASES as ALIASES
 from ._fields import FIELDS as FIELDS
+from ._graspnet_audit import MeshScores as MeshScores
+from ._graspnet_audit import audit_causes as audit_causes
+from ._graspnet_audit import graspnet_mesh as graspnet_mesh
+from ._graspnet_audit import mesh_scores as mesh_scores
+from ._graspnet_table import validate_graspnet as validate_graspnet
 from ._hypotheses import EDGE_CANDIDATES as EDGE_CANDIDATES
 from ._hypotheses import explain_by_hypotheses as explain_by_hypotheses
 from ._report import COLUMNS as COLUMNS

@@ -23,6 +23,22 @@ id                                      kind        meaning
                                                     wrench_norm_thresh: Dex-Net reports that
                                                     distance as Q
 ``dexnet_qp_accuracy``                  accuracy    within cvxopt's default accuracy
+``graspnet_passed_through``             bug         GraspNet: a jaw meets the mesh, but the SDF
+                                                    search finds no contact (flat face)
+``graspnet_behind_surface``             bug         GraspNet: the SDF contact is more than a cell
+                                                    behind the first surface
+``graspnet_off_surface``                tool        GraspNet: the zero crossing is off its surface
+                                                    threshold when its normal is looked up
+``graspnet_near_miss``                  tool        GraspNet: the ray misses, the line passes
+                                                    within 0.707·dx of the SDF surface
+``graspnet_unsigned_normal``            tool        GraspNet: its test takes abs(n·d); a mesh
+                                                    normal facing away passes
+``graspnet_normal_estimate``            tool        GraspNet: its plane-fit normals give another
+                                                    score than the faces'
+``graspnet_contact_offset``             tool        GraspNet: the SDF's zero crossings shift the
+                                                    angles
+``graspnet_mu_threshold``               tool        GraspNet: the two needed μ straddle a grid
+                                                    value within 0.05
 ``non_closure_minus_one``               generic     a tool's −1 without force closure
 ``signed_facet_distance``               generic     a tool's signed facet distance (negative)
 ``boundary_rounding``                   generic     a tool's tiny positive value at Q = 0
