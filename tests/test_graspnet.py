@@ -277,3 +277,63 @@ def test_dexnet_grasps_take_one_grasp_too() -> None:
     one = grasp_rows([[0.0, 0, 0]], [[0.0, 1.0, 0]], 0.05)[0]
     g = dexnet_grasps(one)
     np.testing.assert_allclose(g.axes, [[0.0, 1.0, 0.0]], atol=1e-15)
+
+
+# -- graspopt sdf: Dex-Net's layout from a mesh ---------------------------------------------------
+
+
+def box_sdf(points: np.ndarray, half: np.ndarray) -> np.ndarray:
+    """The exact signed distance of an axis-aligned box centred at 0 (negative inside)."""
+    q = np.abs(points) - half
+    outside = np.linalg.norm(np.maximum(q, 0.0), axis=-1)
+    return outside + np.minimum(np.max(q, axis=-1), 0.0)
+
+
+def test_a_box_grid_has_dexnets_layout_exact_distances_and_signs() -> None:
+    import trimesh
+
+    from graspopt.mesh import load_object, signed_distance_grid
+
+    half = np.array([0.02, 0.03, 0.025])
+    box = load_object(trimesh.creation.box(2 * half))
+    dims, padding = 30, 3
+    grid = signed_distance_grid(box, dims=dims, padding=padding)
+    assert grid.dims == (dims, dims, dims)
+    assert grid.dx == pytest.approx(2 * half.max() / (dims - 2 * padding), rel=1e-12)
+    np.testing.assert_allclose(grid.origin + dims / 2 * grid.dx, 0.0, atol=1e-15)  # (centred)
+    axis = [grid.origin[k] + grid.dx * np.arange(dims) for k in range(3)]
+    cells = np.stack(np.meshgrid(*axis, indexing="ij"), axis=-1)
+    exact = box_sdf(cells, half)
+    band = np.abs(exact) <= 3 * grid.dx
+    np.testing.assert_allclose(grid.values[band], exact[band], atol=1e-9)  # (1e-6 of a cell)
+    clear = np.abs(exact) > 1e-9
+    assert np.array_equal(grid.values[clear] < 0, exact[clear] < 0)
+    far = ~band
+    assert np.all(grid.values[far] * np.sign(exact[far]) >= np.abs(exact[far]) - 1e-12)
+
+
+def test_the_sdf_command_writes_a_file_graspnets_reader_reads(tmp_path: Path) -> None:
+    import trimesh
+
+    mesh = tmp_path / "box.stl"
+    trimesh.creation.box([0.04, 0.06, 0.05]).export(mesh)
+    out = tmp_path / "box.sdf.gz"
+    assert main(["sdf", str(mesh), "--out", str(out), "--dims", "20", "--padding", "2"]) == 0
+    grid = read_sdf(out)
+    assert grid.dims == (20, 20, 20)
+    assert grid.values[10, 10, 10] < 0 < grid.values[0, 0, 0]
+    assert main(["sdf", str(mesh), "--out", str(tmp_path / "box.txt")]) == 2
+
+
+def test_graspnet_scores_on_graspopts_sdf_agree_with_graspnet_on_its_own() -> None:
+    from graspopt.mesh import signed_distance_grid
+    from graspopt.research.validation import graspnet_mesh
+
+    rows = ROWS["fuze"]
+    grid = signed_distance_grid(graspnet_mesh(OBJECTS / "fuze.obj.gz"))
+    reference = read_sdf(OBJECTS / "fuze.sdf.gz")
+    np.testing.assert_allclose(grid.origin, reference.origin, atol=1e-9)
+    assert grid.dx == pytest.approx(reference.dx, rel=1e-9)
+    result = graspnet_scores(DexNetSdf(grid, 0), np.array([r["grasp"] for r in rows]))
+    agree = np.mean(result.scores == np.array([r["score"] for r in rows]))
+    assert agree >= 0.95  # (open3d's distances and signs differ from these near a few cells)

@@ -30,3 +30,4 @@ from ._robust import Perturbation as Perturbation
 from ._robust import robust_quality as robust_quality
 from ._sampler import SampleResult as SampleResult
 from ._sampler import sample_grasps as sample_grasps
+from ._sdf import signed_distance_grid as signed_distance_grid
