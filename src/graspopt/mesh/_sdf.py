@@ -224,6 +224,11 @@ def signed_distance_grid(
     caster : RayCaster, optional
         A ray caster built on ``obj`` (default: one is built).
 
+    Returns
+    -------
+    SdfGrid
+        The grid, in metres, negative inside (:func:`graspopt.io.write_sdf` writes it).
+
     Raises
     ------
     InvalidGraspError
