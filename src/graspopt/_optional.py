@@ -13,6 +13,8 @@ EXTRAS = {
     "trimesh": 'pip install "graspopt[mesh]"',
     "fcl": 'pip install "graspopt[mesh]"',
     "nbclient": 'pip install "graspopt[notebooks]"',
+    "h5py": 'pip install "graspopt[datasets]"',
+    "yaml": 'pip install "graspopt[datasets]"',
 }
 """The install hint of each optional module; core dependencies get ``pip install <module>``."""
 

@@ -1,5 +1,8 @@
 # The names of graspopt.io, for type checkers and, at run time, lazy_loader.attach_stub:
 # each module is imported on first use of one of its names.
+from ._acronym_files import AcronymGrasps as AcronymGrasps
+from ._acronym_files import read_acronym as read_acronym
+from ._acronym_files import write_acronym as write_acronym
 from ._frames import numeric_columns as numeric_columns
 from ._frames import read_frame as read_frame
 from ._frames import write_frame as write_frame
@@ -8,6 +11,14 @@ from ._grasp_files import GraspTable as GraspTable
 from ._grasp_files import grasp_from_record as grasp_from_record
 from ._grasp_files import read_grasps as read_grasps
 from ._grasp_files import write_grasps as write_grasps
+from ._graspnet_files import GraspLabels as GraspLabels
+from ._graspnet_files import read_grasp_group as read_grasp_group
+from ._graspnet_files import read_grasp_labels as read_grasp_labels
+from ._graspnet_files import write_grasp_group as write_grasp_group
+from ._graspnet_files import write_grasp_labels as write_grasp_labels
+from ._isaac_files import IsaacGrasps as IsaacGrasps
+from ._isaac_files import read_isaac_grasps as read_isaac_grasps
+from ._isaac_files import write_isaac_grasps as write_isaac_grasps
 from ._paths import check_writable as check_writable
 from ._rows import cell_value as cell_value
 from ._rows import check_output_path as check_output_path

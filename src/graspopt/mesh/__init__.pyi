@@ -14,6 +14,14 @@ from ._dataset import label_objects as label_objects
 from ._dataset import read_table as read_table
 from ._dataset import run_job as run_job
 from ._dataset import write_table as write_table
+from ._dataset_poses import FRANKA_TCP_DEPTH as FRANKA_TCP_DEPTH
+from ._dataset_poses import acronym_poses as acronym_poses
+from ._dataset_poses import acronym_transforms as acronym_transforms
+from ._dataset_poses import graspnet_array as graspnet_array
+from ._dataset_poses import graspnet_poses as graspnet_poses
+from ._dataset_poses import isaac_frames as isaac_frames
+from ._dataset_poses import isaac_poses as isaac_poses
+from ._dataset_poses import poses_from_frames as poses_from_frames
 from ._gripper import CollisionChecker as CollisionChecker
 from ._gripper import ParallelJawGripper as ParallelJawGripper
 from ._labels import label_grasps as label_grasps

@@ -24,7 +24,7 @@ cause                              kind    meaning
 ``graspnet_behind_surface``        bug     GraspNet's contact is more than one cell behind
                                            the first surface the jaw meets
 ``graspnet_unsigned_normal``       tool    a mesh normal faces away from its jaw (the jaw
-                                           starts inside): GraspNet's test takes |n·d| and
+                                           starts inside): GraspNet's test takes ``|n·d|`` and
                                            passes it
 ``graspnet_normal_estimate``       tool    the contacts agree; GraspNet's plane-fit normals
                                            (few distinct values) give another score than the

@@ -1,0 +1,322 @@
+r"""The grasp poses of other datasets' files in graspopt's terms, and back.
+
+graspopt's pose (:class:`~._poses.GraspPoses`) is a centre :math:`c` (where the jaws close), a
+unit closing axis :math:`a` and an approach angle; its frame is :math:`R = [x, a, x \times a]`,
+:math:`x` the approach. Each dataset's gripper frame maps onto it so:
+
+GraspNet (17 floats: R, t, depth :math:`d`)
+    gripper frame x approach, y closing, z height: axis :math:`R e_y`, approach
+    :math:`R e_x`, centre :math:`t + d\,R e_x`.
+ACRONYM (``grasps/transforms`` T, the Franka hand)
+    +z approach, x closing: axis :math:`T e_x`, approach :math:`T e_z`, centre
+    :math:`T\,(0, 0, h)` with :math:`h` = :data:`FRANKA_TCP_DEPTH` (the hand's tool centre
+    point).
+isaac_grasp (position p, quaternion q of ``panda_hand``)
+    +z approach, y closing: axis :math:`R(q)\,e_y`, approach :math:`R(q)\,e_z`, centre
+    :math:`p + h\,R(q)\,e_z`.
+
+A frame that is not right-handed in this order is refused; a round trip is the identity to
+rounding (the frames are rebuilt from the axis and the approach angle).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from ..core._arrays import FloatArray, numeric_array
+from ..errors import InvalidGraspError
+from ..io._acronym_files import check_transforms
+from ._poses import GraspPoses, reference_directions
+
+FRANKA_TCP_DEPTH = 0.1034
+"""Metres from the Franka hand's frame to its tool centre point along +z (franka_description's
+``panda_hand_tcp``): where its fingertips close."""
+
+GRASPNET_HEIGHT = 0.02
+"""GraspNet's gripper height (metres), written when none is given."""
+
+
+def poses_from_frames(centers: Any, approach: Any, axes: Any) -> GraspPoses:
+    """Poses from centres, approach directions and closing axes.
+
+    Parameters
+    ----------
+    centers : array_like, shape (n, 3)
+        Where the jaws close, in metres.
+    approach : array_like, shape (n, 3)
+        The approach directions (palm to fingertips), of any length.
+    axes : array_like, shape (n, 3)
+        The closing axes, of any length, orthogonal to the approaches.
+
+    Returns
+    -------
+    GraspPoses
+        The poses whose frames are ``[approach, axis, approach x axis]``.
+
+    Raises
+    ------
+    InvalidGraspError
+        If the shapes differ, or an approach is not orthogonal to its axis (to 1e-6).
+    """
+    c = numeric_array(centers, "centers")
+    x = numeric_array(approach, "approach")
+    a = numeric_array(axes, "axes")
+    if not (c.shape == x.shape == a.shape and c.ndim == 2 and c.shape[1] == 3):
+        raise InvalidGraspError(
+            f"centers, approach and axes must be (n, 3) each, got {c.shape}, {x.shape}, {a.shape}"
+        )
+    a = a / np.linalg.norm(a, axis=1)[:, None]
+    x = x / np.linalg.norm(x, axis=1)[:, None]
+    skew = np.abs(np.einsum("ij,ij->i", x, a)) > 1e-6
+    if skew.any():
+        raise InvalidGraspError(
+            f"grasp {int(np.argmax(skew))}: its approach is not orthogonal to its axis"
+        )
+    b0 = reference_directions(a)
+    angles = np.arctan2(np.einsum("ij,ij->i", x, np.cross(a, b0)), np.einsum("ij,ij->i", x, b0))
+    return GraspPoses(c, a, angles)
+
+
+def _proper(rotations: FloatArray, where: str) -> None:
+    off = np.abs(rotations.transpose(0, 2, 1) @ rotations - np.eye(3)).max(axis=(1, 2)) > 1e-5
+    off |= np.linalg.det(rotations) < 0
+    if off.any():
+        raise InvalidGraspError(f"{where}: grasp {int(np.argmax(off))} has no proper rotation")
+
+
+def graspnet_poses(array: Any) -> tuple[GraspPoses, FloatArray, FloatArray]:
+    r"""The poses, widths and depths of GraspNet grasps.
+
+    Parameters
+    ----------
+    array : array_like, shape (n, 17)
+        GraspNet's grasps (a ``GraspGroup`` array).
+
+    Returns
+    -------
+    poses : GraspPoses
+        Centres :math:`t + d\,R e_x`, axes :math:`R e_y`, approaches :math:`R e_x`.
+    widths, depths : ndarray, shape (n,)
+        The grasps' widths and depths, in metres.
+
+    Raises
+    ------
+    InvalidGraspError
+        If the array is not (n, 17) or a rotation is not proper.
+    """
+    g = numeric_array(array, "grasps")
+    if g.ndim != 2 or g.shape[1] != 17:
+        raise InvalidGraspError(f"grasps must have shape (n, 17), got {g.shape}")
+    rotations = g[:, 4:13].reshape(-1, 3, 3)
+    _proper(rotations, "grasps")
+    depths = g[:, 3]
+    centers = g[:, 13:16] + depths[:, None] * rotations[:, :, 0]
+    return poses_from_frames(centers, rotations[:, :, 0], rotations[:, :, 1]), g[:, 1], depths
+
+
+def graspnet_array(
+    poses: GraspPoses,
+    widths: Any,
+    depths: Any,
+    *,
+    heights: Any = GRASPNET_HEIGHT,
+    scores: Any = 0.0,
+    object_ids: Any = 0,
+) -> FloatArray:
+    """GraspNet's 17 floats of graspopt poses (the inverse of :func:`graspnet_poses`).
+
+    Parameters
+    ----------
+    poses : GraspPoses
+        The poses.
+    widths, depths : float or array_like, shape (n,)
+        The widths and depths, in metres.
+    heights : float or array_like, shape (n,)
+        The gripper heights (default GraspNet's 0.02 m).
+    scores : float or array_like, shape (n,)
+        The scores (default 0).
+    object_ids : float or array_like, shape (n,)
+        The object ids (default 0).
+
+    Returns
+    -------
+    ndarray, shape (n, 17)
+        One GraspNet grasp a row.
+    """
+    n = len(poses)
+    frames = poses.frames()
+    columns = [
+        np.broadcast_to(numeric_array(v, k), (n,))
+        for k, v in (
+            ("scores", scores),
+            ("widths", widths),
+            ("heights", heights),
+            ("depths", depths),
+        )
+    ]
+    translation = poses.centers - columns[3][:, None] * frames[:, :, 0]
+    ids = np.broadcast_to(numeric_array(object_ids, "object_ids"), (n,))
+    return np.column_stack([*columns, frames.reshape(n, 9), translation, ids])
+
+
+def acronym_poses(transforms: Any, tcp_depth: float = FRANKA_TCP_DEPTH) -> GraspPoses:
+    """The poses of ACRONYM's Franka hand transforms.
+
+    Parameters
+    ----------
+    transforms : array_like, shape (n, 4, 4)
+        ``grasps/transforms``: the hand's poses in the object frame.
+    tcp_depth : float
+        The tool centre point along the hand's +z (default :data:`FRANKA_TCP_DEPTH`).
+
+    Returns
+    -------
+    GraspPoses
+        Centres :math:`T (0, 0, h)`, axes :math:`T e_x`, approaches :math:`T e_z`.
+
+    Raises
+    ------
+    InvalidGraspError
+        If a transform is not a finite rigid motion.
+    """
+    check_transforms(transforms, "transforms")
+    t = np.asarray(transforms, dtype=float)
+    approach = t[:, :3, 2]
+    return poses_from_frames(t[:, :3, 3] + tcp_depth * approach, approach, t[:, :3, 0])
+
+
+def acronym_transforms(poses: GraspPoses, tcp_depth: float = FRANKA_TCP_DEPTH) -> FloatArray:
+    """ACRONYM's hand transforms of graspopt poses (the inverse of ``acronym_poses``).
+
+    Parameters
+    ----------
+    poses : GraspPoses
+        The poses.
+    tcp_depth : float
+        The tool centre point along the hand's +z (default :data:`FRANKA_TCP_DEPTH`).
+
+    Returns
+    -------
+    ndarray, shape (n, 4, 4)
+        The hand's poses: columns closing axis, approach x axis, approach; origin
+        :math:`c - h x`.
+    """
+    frames = poses.frames()
+    x, a = frames[:, :, 0], frames[:, :, 1]
+    out = np.zeros((len(poses), 4, 4))
+    out[:, :3, 0], out[:, :3, 1], out[:, :3, 2] = a, np.cross(x, a), x
+    out[:, :3, 3] = poses.centers - tcp_depth * x
+    out[:, 3, 3] = 1.0
+    return out
+
+
+def quaternion_matrices(quaternions: Any) -> FloatArray:
+    """Rotation matrices (n, 3, 3) of unit quaternions ``(w, x, y, z)`` (normalised first)."""
+    q = numeric_array(quaternions, "quaternions").reshape(-1, 4)
+    q = q / np.linalg.norm(q, axis=1)[:, None]
+    w, x, y, z = q.T
+    return np.stack(
+        [
+            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)], axis=1),
+            np.stack([2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)], axis=1),
+            np.stack([2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)], axis=1),
+        ],
+        axis=1,
+    )
+
+
+def matrix_quaternions(rotations: FloatArray) -> FloatArray:
+    """Unit quaternions ``(w, x, y, z)``, ``w >= 0``, of rotation matrices (n, 3, 3)."""
+    r = np.asarray(rotations, dtype=float)
+    out = np.empty((len(r), 4))
+    for k, m in enumerate(r):  # (Shepperd's method: the largest of the four first)
+        diagonal = [np.trace(m), m[0, 0], m[1, 1], m[2, 2]]
+        i = int(np.argmax(diagonal))
+        if i == 0:
+            s = 2 * np.sqrt(1 + diagonal[0])
+            q = [s / 4, (m[2, 1] - m[1, 2]) / s, (m[0, 2] - m[2, 0]) / s, (m[1, 0] - m[0, 1]) / s]
+        else:
+            j, k2 = (i % 3) + 1, ((i + 1) % 3) + 1
+            a, b, c = i - 1, j - 1, k2 - 1
+            s = 2 * np.sqrt(1 + m[a, a] - m[b, b] - m[c, c])
+            q = [0.0] * 4
+            q[0] = (m[c, b] - m[b, c]) / s
+            q[i] = s / 4
+            q[j] = (m[b, a] + m[a, b]) / s
+            q[k2] = (m[c, a] + m[a, c]) / s
+        out[k] = q if q[0] >= 0 else [-v for v in q]
+    return out
+
+
+def isaac_poses(
+    positions: Any, quaternions: Any, tcp_depth: float = FRANKA_TCP_DEPTH
+) -> GraspPoses:
+    """The poses of ``isaac_grasp`` gripper frames (``panda_hand``: +z approach, y closing).
+
+    Parameters
+    ----------
+    positions : array_like, shape (n, 3)
+        The gripper frames' origins in the object frame.
+    quaternions : array_like, shape (n, 4)
+        Their rotations ``(w, x, y, z)``.
+    tcp_depth : float
+        The tool centre point along the frame's +z (default :data:`FRANKA_TCP_DEPTH`).
+
+    Returns
+    -------
+    GraspPoses
+        Centres :math:`p + h R e_z`, axes :math:`R e_y`, approaches :math:`R e_z`.
+
+    Raises
+    ------
+    InvalidGraspError
+        If the counts differ.
+    """
+    p = numeric_array(positions, "positions").reshape(-1, 3)
+    r = quaternion_matrices(quaternions)
+    if len(r) != len(p):
+        raise InvalidGraspError(f"{len(p)} positions but {len(r)} orientations")
+    approach = r[:, :, 2]
+    return poses_from_frames(p + tcp_depth * approach, approach, r[:, :, 1])
+
+
+def isaac_frames(
+    poses: GraspPoses, tcp_depth: float = FRANKA_TCP_DEPTH
+) -> tuple[FloatArray, FloatArray]:
+    """``isaac_grasp`` positions and quaternions of graspopt poses (inverse of isaac_poses).
+
+    Parameters
+    ----------
+    poses : GraspPoses
+        The poses.
+    tcp_depth : float
+        The tool centre point along the frame's +z (default :data:`FRANKA_TCP_DEPTH`).
+
+    Returns
+    -------
+    positions : ndarray, shape (n, 3)
+        The gripper frames' origins :math:`c - h x`.
+    quaternions : ndarray, shape (n, 4)
+        Their rotations ``(w, x, y, z)``, ``w >= 0``.
+    """
+    frames = poses.frames()
+    x, a = frames[:, :, 0], frames[:, :, 1]
+    rotations = np.stack([np.cross(a, x), a, x], axis=2)
+    return poses.centers - tcp_depth * x, matrix_quaternions(rotations)
+
+
+__all__ = [
+    "FRANKA_TCP_DEPTH",
+    "GRASPNET_HEIGHT",
+    "acronym_poses",
+    "acronym_transforms",
+    "graspnet_array",
+    "graspnet_poses",
+    "isaac_frames",
+    "isaac_poses",
+    "matrix_quaternions",
+    "poses_from_frames",
+    "quaternion_matrices",
+]

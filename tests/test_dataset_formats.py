@@ -1,0 +1,262 @@
+"""Other datasets' grasp files: GraspNet's .npy / .npz, ACRONYM's HDF5, NVIDIA's isaac_grasp YAML.
+
+Each format round-trips exactly, is read the way its own reference code reads it (graspnetAPI:
+``np.load``; ACRONYM: ``h5py`` by key), refuses a malformed file with an error naming the key,
+and maps onto graspopt's poses by the frame conversions of :mod:`graspopt.mesh._dataset_poses`.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from graspopt.errors import InvalidGraspError
+from graspopt.io import (
+    AcronymGrasps,
+    GraspLabels,
+    read_acronym,
+    read_grasp_group,
+    read_grasp_labels,
+    read_isaac_grasps,
+    write_acronym,
+    write_grasp_group,
+    write_grasp_labels,
+    write_isaac_grasps,
+)
+from graspopt.mesh import (
+    FRANKA_TCP_DEPTH,
+    GraspPoses,
+    acronym_poses,
+    acronym_transforms,
+    graspnet_array,
+    graspnet_poses,
+    isaac_frames,
+    isaac_poses,
+)
+from validation_tables import DATA
+
+h5py = pytest.importorskip("h5py")
+yaml = pytest.importorskip("yaml")
+
+
+def random_poses(n: int = 12, seed: int = 3) -> GraspPoses:
+    rng = np.random.default_rng(seed)
+    return GraspPoses(rng.normal(0, 0.05, (n, 3)), rng.normal(size=(n, 3)), rng.uniform(-3, 3, n))
+
+
+def same_poses(a: GraspPoses, b: GraspPoses, tol: float = 1e-12) -> None:
+    np.testing.assert_allclose(a.centers, b.centers, atol=tol)
+    np.testing.assert_allclose(a.frames(), b.frames(), atol=tol)
+
+
+# -- GraspNet ---------------------------------------------------------------------------------------
+
+
+def test_grasp_groups_round_trip_and_are_what_graspnetapi_loads(tmp_path: Path) -> None:
+    poses = random_poses()
+    array = graspnet_array(poses, np.full(12, 0.05), np.full(12, 0.02), scores=0.4)
+    for dtype in (np.float64, np.float32):
+        path = write_grasp_group(array, tmp_path / f"g-{np.dtype(dtype).name}.npy", dtype=dtype)
+        back = read_grasp_group(path)
+        assert back.dtype == dtype
+        assert np.array_equal(back, array.astype(dtype))
+        assert np.array_equal(np.load(path), back)  # (GraspGroup.from_npy is np.load)
+    again, widths, depths = graspnet_poses(read_grasp_group(tmp_path / "g-float64.npy"))
+    same_poses(again, poses)
+    assert np.all(widths == 0.05) and np.all(depths == 0.02)
+
+
+def test_graspnet_poses_put_the_centre_where_graspnets_own_conversion_does() -> None:
+    rows = json.loads((DATA / "graspnet-dev.json").read_text())[:20]
+    poses, widths, _ = graspnet_poses([r["grasp"] for r in rows])
+    for k, row in enumerate(rows):
+        np.testing.assert_allclose(poses.centers[k], row["dexnet_grasp"]["center"], atol=1e-9)
+        np.testing.assert_allclose(poses.axes[k], row["dexnet_grasp"]["axis"], atol=1e-9)
+        assert widths[k] == pytest.approx(row["dexnet_grasp"]["open_width"], abs=1e-9)
+
+
+def test_bad_grasp_groups_are_refused_naming_what(tmp_path: Path) -> None:
+    np.save(tmp_path / "short.npy", np.zeros((3, 16)))
+    with pytest.raises(InvalidGraspError, match=r"short\.npy.*\(n, 17\)"):
+        read_grasp_group(tmp_path / "short.npy")
+    bad = np.zeros((3, 17))
+    bad[1, 5] = np.nan
+    np.save(tmp_path / "nan.npy", bad)
+    with pytest.raises(InvalidGraspError, match="row 1 is not finite"):
+        read_grasp_group(tmp_path / "nan.npy")
+    (tmp_path / "text.npy").write_text("not numpy")
+    with pytest.raises(InvalidGraspError, match=r"text\.npy"):
+        read_grasp_group(tmp_path / "text.npy")
+    reflected = graspnet_array(random_poses(2), 0.05, 0.02)
+    reflected[:, 4:13] *= -1
+    with pytest.raises(InvalidGraspError, match="proper rotation"):
+        graspnet_poses(reflected)
+
+
+def labels(n: int = 4, collision: bool = True) -> GraspLabels:
+    rng = np.random.default_rng(1)
+    offsets = rng.uniform(0, 0.1, (n, 3, 2, 4, 3)).astype(np.float32)
+    scores = rng.choice([-1.0, 0.2, 0.4, 1.2], size=(n, 3, 2, 4)).astype(np.float32)
+    hits = rng.random((n, 3, 2, 4)) < 0.3 if collision else None
+    return GraspLabels(rng.normal(size=(n, 3)).astype(np.float32), offsets, scores, hits)
+
+
+@pytest.mark.parametrize("collision", [True, False])
+def test_label_files_round_trip_and_name_a_missing_key(tmp_path: Path, collision: bool) -> None:
+    written = labels(collision=collision)
+    path = write_grasp_labels(written, tmp_path / "000_labels.npz")
+    back = read_grasp_labels(path)
+    for key in ("points", "offsets", "scores"):
+        assert np.array_equal(getattr(back, key), getattr(written, key))
+    assert (back.collision is None) == (not collision)
+    if collision:
+        assert np.array_equal(back.collision, written.collision)
+    with np.load(path) as archive:  # (graspnetAPI's loadGraspLabels)
+        assert np.array_equal(archive["scores"], written.scores)
+    np.savez(tmp_path / "001_labels.npz", points=written.points, offsets=written.offsets)
+    with pytest.raises(InvalidGraspError, match=r"missing key.*'scores'"):
+        read_grasp_labels(tmp_path / "001_labels.npz")
+    np.savez(
+        tmp_path / "002_labels.npz",
+        points=written.points,
+        offsets=written.offsets,
+        scores=written.scores[:, :2],
+    )
+    with pytest.raises(InvalidGraspError, match="'scores' must have shape"):
+        read_grasp_labels(tmp_path / "002_labels.npz")
+
+
+# -- ACRONYM ----------------------------------------------------------------------------------------
+
+
+def acronym_file(path: Path, transforms: np.ndarray, drop: str = "") -> Path:
+    """A file laid out as ACRONYM's (keys, dtypes), as its dataset's files are."""
+    with h5py.File(path, "w") as f:
+        items = {
+            "object/file": "meshes/Mug/10f6e0.obj",
+            "object/scale": 0.00026,
+            "object/mass": 0.4,
+            "gripper/type": "panda",
+            "grasps/transforms": transforms,
+            "grasps/qualities/flex/object_in_gripper": (np.arange(len(transforms)) % 2),
+        }
+        for key, value in items.items():
+            if key == drop:
+                continue
+            if isinstance(value, str):
+                f.create_dataset(key, data=value, dtype=h5py.string_dtype())
+            else:
+                f.create_dataset(key, data=value)
+    return path
+
+
+def test_acronym_files_round_trip_field_by_field(tmp_path: Path) -> None:
+    poses = random_poses()
+    transforms = acronym_transforms(poses)
+    source = acronym_file(tmp_path / "mug.h5", transforms)
+    grasps = read_acronym(source)
+    assert grasps.mesh_file == "meshes/Mug/10f6e0.obj" and grasps.scale == 0.00026
+    assert np.array_equal(grasps.transforms, transforms)
+    assert grasps.extra["gripper/type"] == "panda"
+    same_poses(acronym_poses(grasps.transforms), poses)
+    copy = write_acronym(grasps, tmp_path / "copy.h5")
+    with h5py.File(copy, "r") as data:  # (ACRONYM's load_mesh and load_grasps, key by key)
+        assert data["object/file"][()].decode("utf-8") == grasps.mesh_file
+        assert data["object/scale"][()] == grasps.scale
+        assert np.array_equal(np.array(data["grasps/transforms"]), transforms)
+        success = np.array(data["grasps/qualities/flex/object_in_gripper"])
+        assert np.array_equal(success, grasps.success)
+        assert data["object/mass"][()] == 0.4
+
+
+def test_the_franka_hand_frame_maps_onto_graspopts_pose() -> None:
+    t = np.eye(4)[None].copy()
+    t[0, :3, 3] = [0.1, 0.2, 0.3]
+    pose = acronym_poses(t)
+    np.testing.assert_allclose(pose.centers[0], [0.1, 0.2, 0.3 + FRANKA_TCP_DEPTH], atol=1e-15)
+    np.testing.assert_allclose(pose.axes[0], [1, 0, 0], atol=1e-15)  # closing along x
+    np.testing.assert_allclose(pose.frames()[0][:, 0], [0, 0, 1], atol=1e-15)  # approach +z
+
+
+def test_bad_acronym_files_name_the_key(tmp_path: Path) -> None:
+    transforms = acronym_transforms(random_poses(3))
+    path = acronym_file(tmp_path / "a.h5", transforms, drop="grasps/transforms")
+    with pytest.raises(InvalidGraspError, match=r"missing key.*'grasps/transforms'"):
+        read_acronym(path)
+    squashed = transforms.copy()
+    squashed[1, :3, :3] *= 2
+    with pytest.raises(InvalidGraspError, match="grasp 1 is not a rigid motion"):
+        read_acronym(acronym_file(tmp_path / "b.h5", squashed))
+    (tmp_path / "c.h5").write_text("text")
+    with pytest.raises(InvalidGraspError, match="not an HDF5 file"):
+        read_acronym(tmp_path / "c.h5")
+    with pytest.raises(InvalidGraspError, match="one value per grasp"):
+        AcronymGrasps("m.obj", 1.0, transforms, np.zeros(2))
+
+
+# -- isaac_grasp ------------------------------------------------------------------------------------
+
+SPEC_EXAMPLE = """\
+format: isaac_grasp
+format_version: 1.0
+
+# These reference frames come from a grasp authored in USD
+object_frame: /World/mug
+gripper_frame: /World/panda_hand
+
+grasps:
+  "grasp_0":
+    confidence: 1.0
+    position: [-0.04346, 0.06759, 0.19895]
+    orientation: {w: 0.00332, xyz: [0.98453, 0.16837, 0.04837]}
+    cspace_position:
+      panda_finger_joint1: 0.00943
+    pregrasp_cspace_position:
+      panda_finger_joint1: 0.04
+"""
+"""The example of the isaac_grasp specification (Isaac ROS documentation)."""
+
+
+def test_the_specifications_example_is_read_and_round_trips(tmp_path: Path) -> None:
+    source = tmp_path / "mug.yaml"
+    source.write_text(SPEC_EXAMPLE)
+    grasps = read_isaac_grasps(source)
+    assert grasps.names == ["grasp_0"] and grasps.gripper_frame == "/World/panda_hand"
+    np.testing.assert_array_equal(grasps.positions, [[-0.04346, 0.06759, 0.19895]])
+    np.testing.assert_array_equal(grasps.quaternions, [[0.00332, 0.98453, 0.16837, 0.04837]])
+    assert grasps.cspace == [{"panda_finger_joint1": 0.00943}]
+    back = read_isaac_grasps(write_isaac_grasps(grasps, tmp_path / "copy.yaml"))
+    assert back.names == grasps.names and back.pregrasp == grasps.pregrasp
+    assert np.array_equal(back.quaternions, grasps.quaternions)
+    assert np.array_equal(back.positions, grasps.positions)
+
+
+def test_isaac_frames_round_trip_through_graspopts_poses() -> None:
+    poses = random_poses()
+    positions, quaternions = isaac_frames(poses)
+    np.testing.assert_allclose(np.linalg.norm(quaternions, axis=1), 1.0, atol=1e-15)
+    same_poses(isaac_poses(positions, quaternions), poses)
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        (
+            lambda t: t.replace("    position: [-0.04346, 0.06759, 0.19895]\n", ""),
+            "grasp_0.*'position'",
+        ),
+        (lambda t: t.replace("0.06759, ", ""), r"grasps\.grasp_0\.position must be a list of 3"),
+        (lambda t: t.replace("w: 0.00332", "w: 3.0"), "unit quaternion"),
+        (lambda t: t.replace("format: isaac_grasp", "format: other"), "'format' must be"),
+        (lambda t: t.replace("0.00943", "abc"), r"cspace_position\.panda_finger_joint1"),
+        (lambda t: t + "  : [\n", "not YAML"),
+    ],
+)
+def test_bad_isaac_files_name_the_key(tmp_path: Path, change: object, message: str) -> None:
+    path = tmp_path / "bad.yaml"
+    path.write_text(change(SPEC_EXAMPLE))  # type: ignore[operator]
+    with pytest.raises(InvalidGraspError, match=message):
+        read_isaac_grasps(path)
