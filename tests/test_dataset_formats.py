@@ -16,12 +16,15 @@ import pytest
 from graspopt.errors import InvalidGraspError
 from graspopt.io import (
     AcronymGrasps,
+    DexNetGraspSet,
     GraspLabels,
     read_acronym,
+    read_dexnet_grasps,
     read_grasp_group,
     read_grasp_labels,
     read_isaac_grasps,
     write_acronym,
+    write_dexnet_grasps,
     write_grasp_group,
     write_grasp_labels,
     write_isaac_grasps,
@@ -31,6 +34,8 @@ from graspopt.mesh import (
     GraspPoses,
     acronym_poses,
     acronym_transforms,
+    dexnet_configurations,
+    dexnet_poses,
     graspnet_array,
     graspnet_poses,
     isaac_frames,
@@ -260,3 +265,100 @@ def test_bad_isaac_files_name_the_key(tmp_path: Path, change: object, message: s
     path.write_text(change(SPEC_EXAMPLE))  # type: ignore[operator]
     with pytest.raises(InvalidGraspError, match=message):
         read_isaac_grasps(path)
+
+
+# -- Dex-Net ----------------------------------------------------------------------------------------
+
+
+def dexnet_group(path: Path, configurations: np.ndarray, drop: str = "") -> Path:
+    """A grasps group laid out as Dex-Net's ``Hdf5ObjectFactory.write_grasps`` writes it."""
+    with h5py.File(path, "w") as f:
+        data = f.create_group("grasps/yumi_metal_spline")
+        data.attrs.create("num_grasps", len(configurations))
+        for i, config in enumerate(configurations):
+            g = data.create_group(f"grasp_{i}")
+            for key, value in (
+                ("id", i),
+                ("type", "ParallelJawPtGrasp3D"),
+                ("configuration", config),
+                ("frame", "object"),
+            ):
+                if not (key == drop and i == 1):
+                    g.attrs.create(key, value)
+            g.create_group("metrics").attrs.create("robust_ferrari_canny", 0.001 * i)
+    return path
+
+
+def test_dexnet_groups_round_trip_and_keep_their_metrics(tmp_path: Path) -> None:
+    poses = random_poses()
+    configurations = dexnet_configurations(poses, 0.05)
+    source = dexnet_group(tmp_path / "db.hdf5", configurations)
+    grasps = read_dexnet_grasps(source, "grasps/yumi_metal_spline")
+    assert np.array_equal(grasps.configurations, configurations)
+    assert grasps.metrics[3] == {"robust_ferrari_canny": 0.003}
+    again, widths = dexnet_poses(grasps.configurations)
+    same_poses(again, poses)
+    assert np.all(widths == 0.05)
+    copy = read_dexnet_grasps(write_dexnet_grasps(grasps, tmp_path / "copy.hdf5"), "grasps")
+    assert np.array_equal(copy.configurations, grasps.configurations)
+    assert copy.metrics == grasps.metrics and copy.frames == grasps.frames
+
+
+def test_dexnet_approach_angles_turn_as_dexnets_grasp_frame() -> None:
+    # Dex-Net's rotated_full_axis: R = [x0, a, x0 x a] R_y(theta), R_y's columns (c, 0, s),
+    # (0, 1, 0), (-s, 0, c): the approach is cos(theta) x0 + sin(theta) (x0 x a)
+    rng = np.random.default_rng(8)
+    axes = rng.normal(size=(20, 3))
+    axes /= np.linalg.norm(axes, axis=1)[:, None]
+    axes[0] = [0, 0, 1]  # (x0 = (a_y, -a_x, 0) is 0: Dex-Net takes e_x)
+    theta = rng.uniform(0, 2 * np.pi, 20)
+    configurations = np.column_stack(
+        [np.zeros((20, 3)), axes, np.full(20, 0.05), theta, np.zeros((20, 2))]
+    )
+    poses, _ = dexnet_poses(configurations)
+    for k in range(20):
+        x0 = np.array([axes[k, 1], -axes[k, 0], 0.0])
+        x0 = np.array([1.0, 0, 0]) if np.linalg.norm(x0) == 0 else x0 / np.linalg.norm(x0)
+        unrotated = np.column_stack([x0, axes[k], np.cross(x0, axes[k])])
+        c, s_ = np.cos(theta[k]), np.sin(theta[k])
+        rotation_y = np.column_stack([[c, 0, s_], [0, 1, 0], [-s_, 0, c]])
+        np.testing.assert_allclose(
+            poses.frames()[k][:, 0], (unrotated @ rotation_y)[:, 0], atol=1e-12
+        )
+    back = dexnet_configurations(poses, 0.05)
+    np.testing.assert_allclose(back[:, 7], theta, atol=1e-9)
+
+
+def test_graspnets_dexnet_angles_turn_the_other_way() -> None:
+    # graspnetAPI's matrix_to_dexnet_params takes sin(theta) = -approach . (x0 x a): its angle
+    # is minus Dex-Net's (harmless for its scores, which do not use the approach)
+    rows = json.loads((DATA / "graspnet-dev.json").read_text())[:30]
+    configurations = [
+        [
+            *r["dexnet_grasp"]["center"],
+            *r["dexnet_grasp"]["axis"],
+            r["dexnet_grasp"]["open_width"],
+            -r["dexnet_grasp"]["approach_angle"],
+            0,
+            0,
+        ]
+        for r in rows
+    ]
+    poses, _ = dexnet_poses(configurations)
+    approach = np.array([np.reshape(r["grasp"][4:13], (3, 3))[:, 0] for r in rows])
+    np.testing.assert_allclose(poses.frames()[:, :, 0], approach, atol=1e-8)
+
+
+def test_bad_dexnet_groups_name_the_key(tmp_path: Path) -> None:
+    configurations = dexnet_configurations(random_poses(3), 0.05)
+    path = dexnet_group(tmp_path / "a.hdf5", configurations, drop="configuration")
+    with pytest.raises(InvalidGraspError, match=r"grasp_1 has no attribute 'configuration'"):
+        read_dexnet_grasps(path, "grasps/yumi_metal_spline")
+    with pytest.raises(InvalidGraspError, match="no group 'nothing'"):
+        read_dexnet_grasps(path, "nothing")
+    with pytest.raises(InvalidGraspError, match="no attribute 'num_grasps'"):
+        read_dexnet_grasps(path, "grasps")
+    bent = configurations.copy()
+    bent[0, 3:6] *= 1.1
+    with pytest.raises(InvalidGraspError, match="axis of a configuration must have length 1"):
+        DexNetGraspSet(np.arange(3), bent)

@@ -3,6 +3,9 @@
 from ._acronym_files import AcronymGrasps as AcronymGrasps
 from ._acronym_files import read_acronym as read_acronym
 from ._acronym_files import write_acronym as write_acronym
+from ._dexnet_files import DexNetGraspSet as DexNetGraspSet
+from ._dexnet_files import read_dexnet_grasps as read_dexnet_grasps
+from ._dexnet_files import write_dexnet_grasps as write_dexnet_grasps
 from ._frames import numeric_columns as numeric_columns
 from ._frames import read_frame as read_frame
 from ._frames import write_frame as write_frame

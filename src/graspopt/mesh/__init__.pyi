@@ -17,6 +17,8 @@ from ._dataset import write_table as write_table
 from ._dataset_poses import FRANKA_TCP_DEPTH as FRANKA_TCP_DEPTH
 from ._dataset_poses import acronym_poses as acronym_poses
 from ._dataset_poses import acronym_transforms as acronym_transforms
+from ._dataset_poses import dexnet_configurations as dexnet_configurations
+from ._dataset_poses import dexnet_poses as dexnet_poses
 from ._dataset_poses import graspnet_array as graspnet_array
 from ._dataset_poses import graspnet_poses as graspnet_poses
 from ._dataset_poses import isaac_frames as isaac_frames

@@ -11,6 +11,11 @@ ACRONYM (``grasps/transforms`` T, the Franka hand)
     +z approach, x closing: axis :math:`T e_x`, approach :math:`T e_z`, centre
     :math:`T\,(0, 0, h)` with :math:`h` = :data:`FRANKA_TCP_DEPTH` (the hand's tool centre
     point).
+Dex-Net (``configuration``: centre c, axis a, width, approach angle :math:`\theta`)
+    its approach :math:`\cos\theta\, x_0 + \sin\theta\, (x_0 \times a)`, :math:`x_0 =
+    (a_y, -a_x, 0)` normalised (:math:`e_x` when it is 0; ``unrotated_full_axis``), the centre
+    and axis as they are. (graspopt's own angle turns the other way and has another fallback
+    axis, so the conversion goes through the approach direction.)
 isaac_grasp (position p, quaternion q of ``panda_hand``)
     +z approach, y closing: axis :math:`R(q)\,e_y`, approach :math:`R(q)\,e_z`, centre
     :math:`p + h\,R(q)\,e_z`.
@@ -212,6 +217,77 @@ def acronym_transforms(poses: GraspPoses, tcp_depth: float = FRANKA_TCP_DEPTH) -
     return out
 
 
+def _dexnet_reference(axes: FloatArray) -> FloatArray:
+    """Dex-Net's ``unrotated_full_axis`` x: (a_y, -a_x, 0) normalised, e_x when it is 0."""
+    x0 = np.stack([axes[:, 1], -axes[:, 0], np.zeros(len(axes))], axis=1)
+    length = np.linalg.norm(x0, axis=1)
+    x0[length == 0] = [1.0, 0.0, 0.0]
+    return np.asarray(x0 / np.linalg.norm(x0, axis=1)[:, None])
+
+
+def dexnet_poses(configurations: Any) -> tuple[GraspPoses, FloatArray]:
+    r"""The poses and open widths of Dex-Net grasp configurations.
+
+    Parameters
+    ----------
+    configurations : array_like, shape (n, 9) or (n, 10)
+        Centre, unit axis, open width, approach angle (and jaw width, min width).
+
+    Returns
+    -------
+    poses : GraspPoses
+        The poses (approach :math:`\cos\theta\, x_0 + \sin\theta\, (x_0 \times a)`).
+    widths : ndarray, shape (n,)
+        The open widths.
+
+    Raises
+    ------
+    InvalidGraspError
+        If the configurations do not have 9 or 10 columns.
+    """
+    c = numeric_array(configurations, "configurations")
+    if c.ndim != 2 or c.shape[1] not in (9, 10):
+        raise InvalidGraspError(f"configurations must have shape (n, 9) or (n, 10), got {c.shape}")
+    axes = c[:, 3:6] / np.linalg.norm(c[:, 3:6], axis=1)[:, None]
+    x0 = _dexnet_reference(axes)
+    theta = c[:, 7]
+    approach = np.cos(theta)[:, None] * x0 + np.sin(theta)[:, None] * np.cross(x0, axes)
+    return poses_from_frames(c[:, :3], approach, axes), c[:, 6].copy()
+
+
+def dexnet_configurations(
+    poses: GraspPoses, widths: Any, *, jaw_width: float = 0.0, min_width: float = 0.0
+) -> FloatArray:
+    """Dex-Net's 10-float configurations of graspopt poses (the inverse of ``dexnet_poses``).
+
+    Parameters
+    ----------
+    poses : GraspPoses
+        The poses.
+    widths : float or array_like, shape (n,)
+        The open widths.
+    jaw_width, min_width : float
+        Dex-Net's jaw width and minimum width (default 0).
+
+    Returns
+    -------
+    ndarray, shape (n, 10)
+        Centre, axis, width, approach angle in [0, 2π), jaw width, min width.
+    """
+    n = len(poses)
+    frames = poses.frames()
+    x, a = frames[:, :, 0], frames[:, :, 1]
+    x0 = _dexnet_reference(a)
+    theta = np.mod(
+        np.arctan2(np.einsum("ij,ij->i", x, np.cross(x0, a)), np.einsum("ij,ij->i", x, x0)),
+        2 * np.pi,
+    )
+    width = np.broadcast_to(numeric_array(widths, "widths"), (n,))
+    return np.column_stack(
+        [poses.centers, a, width, theta, np.full(n, jaw_width), np.full(n, min_width)]
+    )
+
+
 def quaternion_matrices(quaternions: Any) -> FloatArray:
     """Rotation matrices (n, 3, 3) of unit quaternions ``(w, x, y, z)`` (normalised first)."""
     q = numeric_array(quaternions, "quaternions").reshape(-1, 4)
@@ -312,6 +388,8 @@ __all__ = [
     "GRASPNET_HEIGHT",
     "acronym_poses",
     "acronym_transforms",
+    "dexnet_configurations",
+    "dexnet_poses",
     "graspnet_array",
     "graspnet_poses",
     "isaac_frames",
