@@ -18,6 +18,7 @@ from ..core._grasp import MAX_FRICTION
 from ..errors import GraspOptError, InvalidGraspError
 from ..io import numeric_columns
 from ..mesh._gripper import ParallelJawGripper
+from ..mesh._gripper_presets import GRIPPER_PRESETS
 from ..mesh._objects import load_object
 from ..mesh._raycast import ENGINES, RayCaster
 from ..mesh._sampler import REJECT_REASONS, sample_grasps
@@ -94,6 +95,17 @@ def _add_gripper_options(p: argparse.ArgumentParser, defaults: bool) -> None:
         if defaults
         else "Each defaults to the grasp table's gripper; an option given here wins over it.",
     )
+    g.add_argument(
+        "--gripper",
+        choices=sorted(GRIPPER_PRESETS),
+        default=None,
+        metavar="NAME",
+        help="start from this dataset's gripper: "
+        + ", ".join(sorted(GRIPPER_PRESETS))
+        + " (graspopt.mesh._gripper_presets; the options below win over it"
+        + ("" if defaults else ", and it wins over the table's")
+        + ")",
+    )
     for name, default in GRIPPER_OPTIONS.items():
         shown = f"default {default}" if defaults else "default: the table's"
         g.add_argument(
@@ -109,6 +121,8 @@ def _gripper_of_args(
     args: argparse.Namespace, base: ParallelJawGripper | None
 ) -> ParallelJawGripper:
     given = {k: getattr(args, k) for k in GRIPPER_OPTIONS if getattr(args, k) is not None}
+    if getattr(args, "gripper", None):
+        base = GRIPPER_PRESETS[args.gripper]
     start = {f.name: getattr(base, f.name) for f in fields(ParallelJawGripper)} if base else {}
     try:
         return ParallelJawGripper(**{**start, **given})

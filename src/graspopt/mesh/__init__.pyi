@@ -26,6 +26,8 @@ from ._dataset_poses import isaac_poses as isaac_poses
 from ._dataset_poses import poses_from_frames as poses_from_frames
 from ._gripper import CollisionChecker as CollisionChecker
 from ._gripper import ParallelJawGripper as ParallelJawGripper
+from ._gripper_presets import GRIPPER_PRESETS as GRIPPER_PRESETS
+from ._gripper_presets import gripper_preset as gripper_preset
 from ._labels import label_grasps as label_grasps
 from ._labels import poses_frame as poses_frame
 from ._labels import poses_from_frame as poses_from_frame
