@@ -362,3 +362,27 @@ def test_bad_dexnet_groups_name_the_key(tmp_path: Path) -> None:
     bent[0, 3:6] *= 1.1
     with pytest.raises(InvalidGraspError, match="axis of a configuration must have length 1"):
         DexNetGraspSet(np.arange(3), bent)
+
+
+def test_dexnet_and_acronym_values_of_the_wrong_kind_name_the_key(tmp_path: Path) -> None:
+    path = tmp_path / "d.hdf5"
+    with h5py.File(path, "w") as f:
+        f.create_group("g").attrs["num_grasps"] = "many"
+    with pytest.raises(InvalidGraspError, match="'num_grasps' must be a whole number"):
+        read_dexnet_grasps(path, "g")
+    with h5py.File(path, "w") as f:
+        g = f.create_group("g")
+        g.attrs["num_grasps"] = 1
+        entry = g.create_group("grasp_0")
+        entry.attrs.update({"id": 0, "type": "ParallelJawPtGrasp3D", "configuration": "abc"})
+    with pytest.raises(InvalidGraspError, match="grasp_0 configuration must be numbers"):
+        read_dexnet_grasps(path, "g")
+    with h5py.File(tmp_path / "a.h5", "w") as f:
+        f.create_dataset("object/file", data="m.obj", dtype=h5py.string_dtype())
+        f["object/scale"] = 1.0
+        f["grasps/transforms"] = np.tile(np.eye(4), (2, 1, 1))
+        f.create_dataset(
+            "grasps/qualities/flex/object_in_gripper", data=["a", "b"], dtype=h5py.string_dtype()
+        )
+    with pytest.raises(InvalidGraspError, match="object_in_gripper' must be numbers"):
+        read_acronym(tmp_path / "a.h5")

@@ -64,12 +64,16 @@ class AcronymGrasps:
 
     def __post_init__(self) -> None:
         check_transforms(self.transforms, TRANSFORMS)
+        if np.asarray(self.success).dtype.kind not in "biuf":
+            raise InvalidGraspError(f"{SUCCESS!r} must be numbers")
         if np.shape(self.success) != (len(self.transforms),):
             raise InvalidGraspError(
                 f"{SUCCESS!r} must have one value per grasp ({len(self.transforms)}), got shape "
                 f"{np.shape(self.success)}"
             )
-        if not (np.isfinite(self.scale) and self.scale > 0):
+        if not (
+            isinstance(self.scale, (int, float)) and np.isfinite(self.scale) and self.scale > 0
+        ):
             raise InvalidGraspError(f"{MESH_SCALE!r} must be positive, got {self.scale!r}")
 
 

@@ -86,6 +86,16 @@ def _decoded(value: Any) -> Any:
     return value
 
 
+def _whole(value: Any, where: str) -> int:
+    try:
+        number = int(value)
+    except (TypeError, ValueError, OverflowError):
+        raise InvalidGraspError(f"{where} must be a whole number, got {value!r}") from None
+    if number < 0 or number != value:
+        raise InvalidGraspError(f"{where} must be a whole number >= 0, got {value!r}")
+    return number
+
+
 def read_dexnet_grasps(path: str | os.PathLike[str], group: str = "/") -> DexNetGraspSet:
     """The grasps of the grasps group ``group`` of a Dex-Net HDF5 file, in ``grasp_<i>`` order.
 
@@ -113,7 +123,8 @@ def read_dexnet_grasps(path: str | os.PathLike[str], group: str = "/") -> DexNet
         if "num_grasps" not in data.attrs:
             raise InvalidGraspError(f"{p}: {group!r} has no attribute 'num_grasps'")
         ids, configurations, frames, metrics = [], [], [], []
-        for i in range(int(data.attrs["num_grasps"])):
+        count = _whole(data.attrs["num_grasps"], f"{p}: {group!r} attribute 'num_grasps'")
+        for i in range(count):
             key = f"grasp_{i}"
             if key not in data:
                 continue
@@ -123,12 +134,17 @@ def read_dexnet_grasps(path: str | os.PathLike[str], group: str = "/") -> DexNet
                     raise InvalidGraspError(f"{p}: {group}/{key} has no attribute {name!r}")
             if _decoded(attrs["type"]) != GRASP_TYPE:
                 continue  # (Dex-Net reads back parallel-jaw grasps only)
-            config = np.asarray(attrs["configuration"], dtype=float).ravel()
+            try:
+                config = np.asarray(attrs["configuration"], dtype=float).ravel()
+            except (TypeError, ValueError):
+                raise InvalidGraspError(
+                    f"{p}: {group}/{key} configuration must be numbers"
+                ) from None
             if config.size not in CONFIGURATION_SIZES:
                 raise InvalidGraspError(
                     f"{p}: {group}/{key} configuration must have 9 or 10 floats, got {config.size}"
                 )
-            ids.append(int(_decoded(attrs["id"])))
+            ids.append(_whole(_decoded(attrs["id"]), f"{p}: {group}/{key} attribute 'id'"))
             configurations.append(np.concatenate([config, np.zeros(10 - config.size)]))
             frames.append(str(_decoded(attrs.get("frame", "object"))))
             found = data[key]["metrics"].attrs if "metrics" in data[key] else {}
