@@ -386,3 +386,37 @@ def test_dexnet_and_acronym_values_of_the_wrong_kind_name_the_key(tmp_path: Path
         )
     with pytest.raises(InvalidGraspError, match="object_in_gripper' must be numbers"):
         read_acronym(tmp_path / "a.h5")
+
+
+# -- graspopt label --format ------------------------------------------------------------------------
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+BLOCK = str(EXAMPLES / "meshes" / "angle_block.STL")
+ACRONYM_EXAMPLE = EXAMPLES / "datasets" / "angle_block-acronym.h5"
+
+
+def test_label_writes_its_labels_into_a_copy_of_an_acronym_file(tmp_path: Path) -> None:
+    pytest.importorskip("trimesh")
+    from graspopt.cli import main
+    from graspopt.mesh import read_table
+
+    out = tmp_path / "labelled.h5"
+    argv = ["label", BLOCK, str(ACRONYM_EXAMPLE), "--format", "acronym", "--gripper", "franka"]
+    assert main([*argv, "--out", str(out)]) == 0  # (the scale is the file's object/scale)
+    source, labelled = read_acronym(ACRONYM_EXAMPLE), read_acronym(out)
+    assert np.array_equal(labelled.transforms, source.transforms)
+    assert labelled.extra["gripper/type"] == "panda"
+    q1 = labelled.extra["grasps/qualities/graspopt/q1"]
+    table = tmp_path / "labels.csv"
+    assert main([*argv, "--out", str(table)]) == 0
+    frame, _ = read_table(table)
+    assert np.array_equal(q1, frame.q1.to_numpy())
+    assert main([*argv, "--scale", "0.1", "--out", str(tmp_path / "x.csv")]) == 2
+    npy = write_grasp_group(
+        graspnet_array(acronym_poses(source.transforms), 0.08, 0.0), tmp_path / "g.npy"
+    )
+    graspnet_argv = ["label", BLOCK, str(npy), "--format", "graspnet", "--scale", "0.05"]
+    assert main([*graspnet_argv, "--gripper", "franka", "--out", str(tmp_path / "g.csv")]) == 0
+    again, _ = read_table(tmp_path / "g.csv")
+    np.testing.assert_allclose(again.q1.to_numpy(), frame.q1.to_numpy(), rtol=1e-5)
+    assert main([*graspnet_argv, "--out", str(tmp_path / "g.h5")]) == 2  # (.h5: ACRONYM only)

@@ -31,6 +31,14 @@ from ._arguments import (
     positive_number,
     seed_value,
 )
+from ._label_formats import (
+    TABLE,
+    add_format_option,
+    check_format_output,
+    label_output,
+    read_format_grasps,
+    write_acronym_labels,
+)
 from ._output import one_line, print_table
 
 GRIPPER_OPTIONS = {f.name: f.default for f in fields(ParallelJawGripper)}
@@ -213,9 +221,13 @@ def _run_label(args: argparse.Namespace) -> int:
     start = time.perf_counter()
     if args.plot and args.by.startswith("robust") and not args.robust:
         raise_usage(f"--by {args.by}: the robust labels need --robust")
-    poses, info = _read_grasps(args.grasps)
+    check_format_output(args)
+    if args.format == TABLE:
+        poses, info = _read_grasps(args.grasps)
+    else:
+        poses, info = read_format_grasps(args)
     scale = _label_scale(args.scale, info, args.grasps)
-    if list(info) == ["gripper"] and info["gripper"] is None:
+    if args.format == TABLE and list(info) == ["gripper"] and info["gripper"] is None:
         print(
             f"graspopt: note: {one_line(args.grasps)} has no metadata (not written by graspopt "
             f"sample): the mesh is loaded at scale {scale:g} and the gripper is the options' "
@@ -233,7 +245,10 @@ def _run_label(args: argparse.Namespace) -> int:
         import pandas as pd
 
         table = pd.concat([table, _robust_columns(args, obj, poses, gripper)], axis=1)
-    write_table(table, args.out, gripper=gripper, extra={"scale": scale})
+    if str(args.out).lower().endswith((".h5", ".hdf5")):
+        write_acronym_labels(info["source"], table, args.out)
+    else:
+        write_table(table, args.out, gripper=gripper, extra={"scale": scale})
     seconds = time.perf_counter() - start
     ok = table.status == "ok"
     print(
@@ -309,10 +324,16 @@ def add_mesh_commands(sub: argparse._SubParsersAction[argparse.ArgumentParser]) 
         epilog=LABEL_EPILOG,
     )
     _add_object_options(q, "label")
-    q.add_argument("grasps", help="a grasp table written by graspopt sample")
     q.add_argument(
-        "--out", type=mesh_table, required=True, help="the label table (.parquet or .csv)"
+        "grasps", help="a grasp table written by graspopt sample (or a dataset's file: --format)"
     )
+    q.add_argument(
+        "--out",
+        type=label_output,
+        required=True,
+        help="the label table (.parquet or .csv; .h5: a copy of an ACRONYM file with the labels)",
+    )
+    add_format_option(q)
     q.add_argument(
         "--cone", choices=("exact", "pyramid"), default="exact", help="the friction-cone model"
     )

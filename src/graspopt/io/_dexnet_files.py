@@ -96,8 +96,26 @@ def _whole(value: Any, where: str) -> int:
     return number
 
 
-def read_dexnet_grasps(path: str | os.PathLike[str], group: str = "/") -> DexNetGraspSet:
+def grasp_groups(handle: Any) -> list[str]:
+    """The paths of the groups of an open HDF5 file that have a ``num_grasps`` attribute."""
+    found: list[str] = []
+    if "num_grasps" in handle.attrs:
+        found.append("/")
+    handle.visititems(
+        lambda name, obj: (
+            found.append(name)
+            if hasattr(obj, "attrs") and "num_grasps" in obj.attrs and hasattr(obj, "keys")
+            else None
+        )
+    )
+    return found
+
+
+def read_dexnet_grasps(path: str | os.PathLike[str], group: str | None = None) -> DexNetGraspSet:
     """The grasps of the grasps group ``group`` of a Dex-Net HDF5 file, in ``grasp_<i>`` order.
+
+    ``group`` defaults to the file's one group with a ``num_grasps`` attribute (a database of
+    several objects or grippers must name it).
 
     Like Dex-Net's ``Hdf5ObjectFactory.grasps``, grasps ``0 .. num_grasps - 1`` are read and a
     missing ``grasp_<i>`` is skipped.
@@ -117,6 +135,15 @@ def read_dexnet_grasps(path: str | os.PathLike[str], group: str = "/") -> DexNet
     except OSError as exc:
         raise InvalidGraspError(f"{p}: not an HDF5 file ({exc})") from None
     with handle:
+        if group is None:
+            groups = grasp_groups(handle)
+            if len(groups) != 1:
+                raise InvalidGraspError(
+                    f"{p}: {'no group' if not groups else f'{len(groups)} groups'} with "
+                    f"'num_grasps'{': ' + ', '.join(map(repr, groups[:5])) if groups else ''}; "
+                    "name the grasps group"
+                )
+            group = groups[0]
         if group not in handle:
             raise InvalidGraspError(f"{p}: no group {group!r}")
         data = handle[group]
@@ -183,4 +210,10 @@ def write_dexnet_grasps(
     return p
 
 
-__all__ = ["GRASP_TYPE", "DexNetGraspSet", "read_dexnet_grasps", "write_dexnet_grasps"]
+__all__ = [
+    "GRASP_TYPE",
+    "DexNetGraspSet",
+    "grasp_groups",
+    "read_dexnet_grasps",
+    "write_dexnet_grasps",
+]

@@ -288,6 +288,50 @@ def dexnet_configurations(
     )
 
 
+DATASET_FORMATS = ("graspnet", "acronym", "dexnet", "isaac")
+"""The dataset files :func:`read_dataset_poses` reads."""
+
+
+def read_dataset_poses(fmt: str, path: Any) -> tuple[GraspPoses, dict[str, Any]]:
+    """The grasp poses of a dataset's file, and what else the file says.
+
+    Parameters
+    ----------
+    fmt : {"graspnet", "acronym", "dexnet", "isaac"}
+        The file's format: a GraspNet ``GraspGroup`` ``.npy``, an ACRONYM HDF5 file, a Dex-Net
+        HDF5 grasps group, an ``isaac_grasp`` YAML file.
+    path : str or path-like
+        The file.
+
+    Returns
+    -------
+    poses : GraspPoses
+        One pose per grasp, in the file's order.
+    info : dict
+        ``source`` (what the reader returned), and ``scale`` for ACRONYM (its ``object/scale``).
+
+    Raises
+    ------
+    InvalidGraspError
+        If ``fmt`` is not one of those, or the file cannot be read (naming the key).
+    """
+    from ..io import read_acronym, read_dexnet_grasps, read_grasp_group, read_isaac_grasps
+
+    if fmt == "graspnet":
+        array = read_grasp_group(path)
+        return graspnet_poses(array)[0], {"source": array}
+    if fmt == "acronym":
+        grasps = read_acronym(path)
+        return acronym_poses(grasps.transforms), {"source": grasps, "scale": grasps.scale}
+    if fmt == "dexnet":
+        found = read_dexnet_grasps(path)
+        return dexnet_poses(found.configurations)[0], {"source": found}
+    if fmt == "isaac":
+        isaac = read_isaac_grasps(path)
+        return isaac_poses(isaac.positions, isaac.quaternions), {"source": isaac}
+    raise InvalidGraspError(f"format {fmt!r} is not one of {', '.join(map(repr, DATASET_FORMATS))}")
+
+
 def quaternion_matrices(quaternions: Any) -> FloatArray:
     """Rotation matrices (n, 3, 3) of unit quaternions ``(w, x, y, z)`` (normalised first)."""
     q = numeric_array(quaternions, "quaternions").reshape(-1, 4)
@@ -384,6 +428,7 @@ def isaac_frames(
 
 
 __all__ = [
+    "DATASET_FORMATS",
     "FRANKA_TCP_DEPTH",
     "GRASPNET_HEIGHT",
     "acronym_poses",
@@ -397,4 +442,5 @@ __all__ = [
     "matrix_quaternions",
     "poses_from_frames",
     "quaternion_matrices",
+    "read_dataset_poses",
 ]
