@@ -337,3 +337,14 @@ def test_graspnet_scores_on_graspopts_sdf_agree_with_graspnet_on_its_own() -> No
     result = graspnet_scores(DexNetSdf(grid, 0), np.array([r["grasp"] for r in rows]))
     agree = np.mean(result.scores == np.array([r["score"] for r in rows]))
     assert agree >= 0.95  # (open3d's distances and signs differ from these near a few cells)
+
+
+def test_an_unseeded_model_is_deterministic() -> None:
+    # GraspNet's own unseeded runs draw the cells for lookups past the grid from numpy's global
+    # state; graspopt's default takes seed 0, so two runs give one answer
+    grid = sphere_grid(dims=20, padding=3)
+    one, two = DexNetSdf(grid), DexNetSdf(grid)
+    assert np.array_equal(one.surface_sample, two.surface_sample)
+    assert np.array_equal(one.surface_sample, DexNetSdf(grid, 0).surface_sample)
+    far = np.array([[-5.0, 3.0, 40.0], [25.0, 25.0, 25.0]])  # (past the 20-cell grid)
+    assert np.array_equal(one.values(far), two.values(far))

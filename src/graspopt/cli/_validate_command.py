@@ -96,7 +96,8 @@ def add_validate_command(subparsers: Any) -> argparse.ArgumentParser:
         choices=sorted([*CONVENTIONS, GRASPNET]),
         help="read every row with this tool's preset (default: each row's source, else graspopt); "
         "graspnet: a table of GraspNet-1Billion scores, each row naming its mesh, whose OBJ and "
-        "SDF files sit in the folder named like the table without its suffix",
+        "SDF files sit in the folder named like the table without its suffix (--rtol, --atol, "
+        "--method, the hypotheses, --processes and --scheduler do not apply to it)",
     )
     p.add_argument("--rtol", type=nonnegative_number, default=RTOL, help="relative match tolerance")
     p.add_argument("--atol", type=nonnegative_number, default=ATOL, help="absolute match tolerance")

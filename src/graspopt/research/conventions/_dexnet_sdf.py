@@ -83,10 +83,12 @@ class DexNetSdf:
     ----------
     grid : SdfGrid
         The grid as read from the SDFGen file.
-    seed : int
+    seed : int, optional
         The seed of ``np.random.seed`` set before Dex-Net loaded the SDF: it fixes the 1,000
-        surface cells used outside the grid (GraspNet's own runs leave numpy's global state as it
-        is; the development tables record the seed in ``sdf.np_random_seed``).
+        surface cells used outside the grid (the development tables record it in
+        ``sdf.np_random_seed``). GraspNet's own runs leave numpy's global state as it is, so
+        their lookups past the grid are not reproducible; ``None`` takes 0, so that graspopt's
+        answer is.
     """
 
     grid: SdfGrid
@@ -109,7 +111,7 @@ class DexNetSdf:
             raise InvalidGraspError(
                 "the SDF has no cell within dx*sqrt(2)/2 of the surface: Dex-Net cannot use it"
             )
-        rng = np.random.RandomState(self.seed)
+        rng = np.random.RandomState(0 if self.seed is None else self.seed)
         inv_scale = 1.0 / res
         set_ = object.__setattr__
         set_(self, "data", data)
