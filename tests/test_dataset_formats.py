@@ -384,7 +384,9 @@ def test_dexnet_and_acronym_values_of_the_wrong_kind_name_the_key(tmp_path: Path
         f.create_dataset(
             "grasps/qualities/flex/object_in_gripper", data=["a", "b"], dtype=h5py.string_dtype()
         )
-    with pytest.raises(InvalidGraspError, match="object_in_gripper' must be numbers"):
+    with pytest.raises(
+        InvalidGraspError, match="object_in_gripper must be a number or an array of numbers"
+    ):
         read_acronym(tmp_path / "a.h5")
 
 

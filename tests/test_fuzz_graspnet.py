@@ -134,3 +134,100 @@ def test_poses_survive_every_datasets_frames(
     for back in conversions:
         np.testing.assert_allclose(back.centers, poses.centers, atol=1e-12)
         np.testing.assert_allclose(back.frames(), poses.frames(), atol=1e-9)
+
+
+# -- every argument of the new readers, writers and records, one hostile value at a time ----------
+
+IO_SCRATCH = Path(tempfile.mkdtemp())
+GRID = SdfGrid(np.zeros((3, 3, 3)) - 0.1, [0.0, 0.0, 0.0], 0.1)
+G17 = np.zeros((2, 17))
+G17[:, 4:13] = np.eye(3).ravel()
+
+
+def _io_entry_points() -> dict[str, tuple[object, dict[str, object]]]:
+    pytest.importorskip("h5py")
+    pytest.importorskip("yaml")
+    labels = gio.GraspLabels(np.zeros((1, 3)), np.zeros((1, 1, 1, 1, 3)), np.zeros((1, 1, 1, 1)))
+    acronym = gio.AcronymGrasps("m.obj", 1.0, np.tile(np.eye(4), (2, 1, 1)), np.ones(2))
+    isaac = gio.IsaacGrasps(
+        ["a"], np.ones(1), np.zeros((1, 3)), np.array([[1.0, 0, 0, 0]]), [{}], [{}]
+    )
+    config = np.array([[0, 0, 0, 1, 0, 0, 0.05, 0, 0, 0.0]])
+    dexnet = gio.DexNetGraspSet(np.arange(1), config)
+    points = {
+        "SdfGrid": (gio.SdfGrid, {"values": np.zeros((3, 3, 3)), "origin": [0, 0, 0], "dx": 0.1}),
+        "write_sdf": (gio.write_sdf, {"grid": GRID, "path": IO_SCRATCH / "a.sdf", "digits": 6}),
+        "write_grasp_group": (
+            gio.write_grasp_group,
+            {"array": G17, "path": IO_SCRATCH / "g.npy", "dtype": np.float32},
+        ),
+        "GraspLabels": (
+            gio.GraspLabels,
+            {
+                "points": np.zeros((1, 3)),
+                "offsets": np.zeros((1, 1, 1, 1, 3)),
+                "scores": np.zeros((1, 1, 1, 1)),
+                "collision": None,
+            },
+        ),
+        "write_grasp_labels": (
+            gio.write_grasp_labels,
+            {"labels": labels, "path": IO_SCRATCH / "l.npz"},
+        ),
+        "AcronymGrasps": (
+            gio.AcronymGrasps,
+            {
+                "mesh_file": "m.obj",
+                "scale": 1.0,
+                "transforms": np.tile(np.eye(4), (2, 1, 1)),
+                "success": np.ones(2),
+                "extra": {},
+            },
+        ),
+        "write_acronym": (gio.write_acronym, {"grasps": acronym, "path": IO_SCRATCH / "a.h5"}),
+        "IsaacGrasps": (
+            gio.IsaacGrasps,
+            {
+                "names": ["a"],
+                "confidence": np.ones(1),
+                "positions": np.zeros((1, 3)),
+                "quaternions": np.array([[1.0, 0, 0, 0]]),
+                "cspace": [{}],
+                "pregrasp": [{}],
+                "object_frame": "",
+                "gripper_frame": "",
+                "extra": {},
+            },
+        ),
+        "write_isaac_grasps": (
+            gio.write_isaac_grasps,
+            {"grasps": isaac, "path": IO_SCRATCH / "i.yaml"},
+        ),
+        "DexNetGraspSet": (
+            gio.DexNetGraspSet,
+            {"ids": np.arange(1), "configurations": config, "frames": ["object"], "metrics": [{}]},
+        ),
+        "write_dexnet_grasps": (
+            gio.write_dexnet_grasps,
+            {"grasps": dexnet, "path": IO_SCRATCH / "x.hdf5", "group": "grasps"},
+        ),
+    }
+    for call, arguments in points.values():
+        call(**arguments)  # (the base arguments are valid)
+    points["read_dexnet_grasps"] = (
+        gio.read_dexnet_grasps,
+        {"path": IO_SCRATCH / "x.hdf5", "group": "grasps"},
+    )
+    points["read_sdf"] = (gio.read_sdf, {"path": IO_SCRATCH / "a.sdf"})
+    return points
+
+
+def test_every_argument_of_the_dataset_io_refuses_hostile_values() -> None:
+    from test_fuzz_inputs import FIXED_HOSTILE_VALUES, returns_or_raises_a_graspopt_error
+
+    for call, arguments in _io_entry_points().values():
+        for key in arguments:
+            for value in FIXED_HOSTILE_VALUES:
+                returns_or_raises_a_graspopt_error(
+                    lambda: call(**{**arguments, key: value})  # type: ignore[operator]  # noqa: B023
+                )

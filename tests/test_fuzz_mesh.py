@@ -17,6 +17,8 @@ them for the properties that label twice).
 from __future__ import annotations
 
 import math
+import tempfile
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -41,19 +43,31 @@ from graspopt.mesh import (  # noqa: E402
     Perturbation,
     RayCaster,
     SampleResult,
+    acronym_poses,
+    acronym_transforms,
     antipodal_mu,
     bisection_mu_star,
     bisection_mu_stars,
     close_jaws,
+    dexnet_configurations,
+    dexnet_poses,
     grasp_frames,
+    graspnet_array,
+    graspnet_poses,
+    gripper_preset,
+    isaac_frames,
+    isaac_poses,
     label_grasps,
     load_object,
     mesh_grasps,
     poses_frame,
     poses_from_frame,
+    poses_from_frames,
+    read_dataset_poses,
     read_table,
     robust_quality,
     sample_grasps,
+    signed_distance_grid,
     soft_pair_mu_star,
     write_table,
 )
@@ -363,6 +377,53 @@ functions (``label_objects``, ``run_job``, ``LabelJob``, ``read_table``, ``write
 the io engineer's, with their own sweep; the labels' scale-out options (``processes``,
 ``client``) start pools or connect to clusters and are checked in ``test_mesh_inputs.py``."""
 
+DATASET_FILE = Path(tempfile.mkdtemp()) / "grasps.npy"
+np.save(DATASET_FILE, graspnet_array(POSES, 0.05, 0.02))
+TRANSFORMS = acronym_transforms(POSES)
+ENTRY_POINTS.update(
+    {
+        "signed_distance_grid": (
+            signed_distance_grid,
+            {"obj": OBJ, "dims": 8, "padding": 1, "band": 2, "caster": CASTER},
+        ),
+        "gripper_preset": (gripper_preset, {"name": "graspnet"}),
+        "poses_from_frames": (
+            poses_from_frames,
+            {"centers": [[0, 0, 0]], "approach": [[0, 0, 1]], "axes": [[1, 0, 0]]},
+        ),
+        "graspnet_poses": (graspnet_poses, {"array": graspnet_array(POSES, 0.05, 0.02)}),
+        "graspnet_array": (
+            graspnet_array,
+            {
+                "poses": POSES,
+                "widths": 0.05,
+                "depths": 0.02,
+                "heights": 0.02,
+                "scores": 0.0,
+                "object_ids": 0,
+            },
+        ),
+        "acronym_poses": (acronym_poses, {"transforms": TRANSFORMS, "tcp_depth": 0.1034}),
+        "acronym_transforms": (acronym_transforms, {"poses": POSES, "tcp_depth": 0.1034}),
+        "dexnet_poses": (dexnet_poses, {"configurations": dexnet_configurations(POSES, 0.05)}),
+        "dexnet_configurations": (
+            dexnet_configurations,
+            {"poses": POSES, "widths": 0.05, "jaw_width": 0.0, "min_width": 0.0},
+        ),
+        "isaac_poses": (
+            isaac_poses,
+            {
+                "positions": isaac_frames(POSES)[0],
+                "quaternions": isaac_frames(POSES)[1],
+                "tcp_depth": 0.1034,
+            },
+        ),
+        "isaac_frames": (isaac_frames, {"poses": POSES, "tcp_depth": 0.1034}),
+        "read_dataset_poses": (read_dataset_poses, {"fmt": "graspnet", "path": DATASET_FILE}),
+    }
+)
+
+
 ARGUMENTS = [(name, key) for name, (_, kwargs) in sorted(ENTRY_POINTS.items()) for key in kwargs]
 
 
@@ -390,6 +451,6 @@ def test_the_sweep_covers_the_mesh_api() -> None:
 
     covered = {name.split(".")[0] for name in ENTRY_POINTS}
     datasets = {"label_objects", "run_job", "LabelJob", "read_table", "write_table"}
-    skipped = datasets | {"DEXNET", "embree_available"}  # (data, no arguments)
+    skipped = datasets | {"DEXNET", "embree_available", "FRANKA_TCP_DEPTH", "GRIPPER_PRESETS"}
     for name in mesh.__all__:
         assert name in covered | skipped, f"{name} is not in the hostile-input sweep"

@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 
 from .._optional import optional_import
+from ..core._arrays import numeric_array, real_number
 from ..errors import InvalidGraspError
 from ._paths import check_writable, input_file
 
@@ -63,18 +64,20 @@ class AcronymGrasps:
     extra: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
-        check_transforms(self.transforms, TRANSFORMS)
-        if np.asarray(self.success).dtype.kind not in "biuf":
-            raise InvalidGraspError(f"{SUCCESS!r} must be numbers")
-        if np.shape(self.success) != (len(self.transforms),):
+        if not isinstance(self.mesh_file, str):
+            raise InvalidGraspError(f"{MESH_FILE!r} must be text")
+        object.__setattr__(self, "scale", real_number(self.scale, MESH_SCALE, positive=True))
+        transforms = numeric_array(self.transforms, TRANSFORMS)
+        check_transforms(transforms, TRANSFORMS)
+        object.__setattr__(self, "transforms", transforms)
+        success = numeric_array(self.success, SUCCESS)
+        if success.shape != (len(transforms),):
             raise InvalidGraspError(
-                f"{SUCCESS!r} must have one value per grasp ({len(self.transforms)}), got shape "
-                f"{np.shape(self.success)}"
+                f"{SUCCESS!r} must have one value per grasp ({len(transforms)}), got shape "
+                f"{success.shape}"
             )
-        if not (
-            isinstance(self.scale, (int, float)) and np.isfinite(self.scale) and self.scale > 0
-        ):
-            raise InvalidGraspError(f"{MESH_SCALE!r} must be positive, got {self.scale!r}")
+        if not isinstance(self.extra, dict):
+            raise InvalidGraspError("extra must be a dict of datasets by path")
 
 
 def check_transforms(transforms: Any, where: str) -> None:

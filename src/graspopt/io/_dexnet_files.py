@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 
 from .._optional import optional_import
+from ..core._arrays import bounded_repr, numeric_array
 from ..errors import InvalidGraspError
 from ._paths import check_writable, input_file
 
@@ -57,7 +58,7 @@ class DexNetGraspSet:
     metrics: list[dict[str, Any]] = field(default_factory=list)
 
     def __post_init__(self) -> None:
-        c = np.asarray(self.configurations, dtype=float)
+        c = numeric_array(self.configurations, "configurations")
         if c.ndim != 2 or c.shape[1] != 10:
             raise InvalidGraspError(f"configurations must have shape (n, 10), got {c.shape}")
         axis = np.linalg.norm(c[:, 3:6], axis=1)
@@ -68,12 +69,18 @@ class DexNetGraspSet:
                 f"(Dex-Net refuses it), got {axis[np.argmax(off)]:.9g}"
             )
         n = len(c)
-        frames = list(self.frames) or ["object"] * n
-        metrics = list(self.metrics) or [{} for _ in range(n)]
-        if len(np.asarray(self.ids)) != n or len(frames) != n or len(metrics) != n:
+        ids = numeric_array(self.ids, "ids")
+        if ids.shape != (n,) or not np.all(ids == np.round(ids)):
+            raise InvalidGraspError(f"ids must be {n} whole numbers")
+        for name, value in (("frames", self.frames), ("metrics", self.metrics)):
+            if value is not None and not isinstance(value, (list, tuple)):
+                raise InvalidGraspError(f"{name} must be a list, got {bounded_repr(value)}")
+        frames = list(self.frames or []) or ["object"] * n
+        metrics = list(self.metrics or []) or [{} for _ in range(n)]
+        if len(frames) != n or len(metrics) != n:
             raise InvalidGraspError("ids, configurations, frames and metrics differ in length")
         object.__setattr__(self, "configurations", c)
-        object.__setattr__(self, "ids", np.asarray(self.ids, dtype=np.int64))
+        object.__setattr__(self, "ids", ids.astype(np.int64))
         object.__setattr__(self, "frames", frames)
         object.__setattr__(self, "metrics", metrics)
 
@@ -128,6 +135,8 @@ def read_dexnet_grasps(path: str | os.PathLike[str], group: str | None = None) -
     MissingDependencyError
         If h5py is not installed.
     """
+    if group is not None and (not isinstance(group, str) or not group):
+        raise InvalidGraspError(f"group must be a group's path, got {bounded_repr(group)}")
     h5py = optional_import("h5py", "reading Dex-Net databases")
     p = input_file(path, "Dex-Net database")
     try:
@@ -190,6 +199,8 @@ def write_dexnet_grasps(
     """Write ``grasps`` as a Dex-Net grasps group ``group`` of a new HDF5 file."""
     if not isinstance(grasps, DexNetGraspSet):
         raise InvalidGraspError(f"grasps must be a DexNetGraspSet, got {type(grasps).__name__}")
+    if not isinstance(group, str) or not group.strip("/"):
+        raise InvalidGraspError(f"group must be a group's path, got {bounded_repr(group)}")
     h5py = optional_import("h5py", "writing Dex-Net databases")
     p = check_writable(path)
     try:

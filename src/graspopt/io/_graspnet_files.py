@@ -26,6 +26,7 @@ from typing import Any
 
 import numpy as np
 
+from ..core._arrays import bounded_repr, numeric_array
 from ..errors import InvalidGraspError
 from ._paths import check_writable, input_file, read_bytes
 
@@ -77,7 +78,14 @@ def write_grasp_group(array: Any, path: str | os.PathLike[str], *, dtype: Any = 
     It is float32 by default, as GraspNet's networks write them; ``dtype=np.float64`` keeps every
     digit.
     """
-    rows = _grasp_rows(np.asarray(array, dtype=dtype), "grasps")
+    try:
+        kind = np.dtype(dtype)
+    except (TypeError, ValueError, RecursionError):
+        kind = None
+    if kind not in (np.dtype(np.float32), np.dtype(np.float64)):
+        raise InvalidGraspError(f"dtype must be float32 or float64, got {bounded_repr(dtype)}")
+    with np.errstate(over="ignore"):
+        rows = _grasp_rows(numeric_array(array, "grasps").astype(kind), "grasps")
     p = check_writable(path)
     buffer = io.BytesIO()
     np.save(buffer, rows)
@@ -132,6 +140,10 @@ def _check_labels(
         raise InvalidGraspError(
             f"{where}: 'scores' must have shape {offsets.shape[:-1]}, got {scores.shape}"
         )
+    if collision is not None and (
+        not isinstance(collision, np.ndarray) or collision.dtype.kind not in "biuf"
+    ):
+        raise InvalidGraspError(f"{where}: 'collision' must be an array of flags")
     if collision is not None and np.shape(collision) != scores.shape:
         raise InvalidGraspError(
             f"{where}: 'collision' must have shape {scores.shape}, got {np.shape(collision)}"

@@ -29,6 +29,7 @@ from typing import Any
 import numpy as np
 
 from .._optional import optional_import
+from ..core._arrays import bounded_repr, numeric_array
 from ..errors import InvalidGraspError
 from ._paths import check_writable, input_file, read_bytes
 from ._text import decode_text
@@ -71,16 +72,40 @@ class IsaacGrasps:
     gripper_frame: str = ""
     extra: dict[str, Any] = field(default_factory=dict)
 
+    def __post_init__(self) -> None:
+        n = len(self.names) if isinstance(self.names, (list, tuple)) else -1
+        if n < 0 or not all(isinstance(v, str) for v in self.names):
+            raise InvalidGraspError("names must be a list of text")
+        shapes = {"confidence": (n,), "positions": (n, 3), "quaternions": (n, 4)}
+        for name, shape in shapes.items():
+            value = numeric_array(getattr(self, name), name)
+            if value.shape != shape or not np.all(np.isfinite(value)):
+                raise InvalidGraspError(f"{name} must be {shape} finite numbers")
+            object.__setattr__(self, name, value)
+        for name in ("cspace", "pregrasp"):
+            value = getattr(self, name)
+            if not isinstance(value, (list, tuple)) or len(value) != n:
+                raise InvalidGraspError(f"{name} must be a list of {n} joint mappings")
+            for entry in value:
+                _joints(entry, name)
+        for name in ("object_frame", "gripper_frame"):
+            if not isinstance(getattr(self, name), str):
+                raise InvalidGraspError(f"{name} must be text")
+        if not isinstance(self.extra, dict):
+            raise InvalidGraspError("extra must be a dict")
+
 
 def _number(value: Any, where: str) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise InvalidGraspError(f"{where} must be a finite number, got {value!r}")
+        raise InvalidGraspError(f"{where} must be a finite number, got {bounded_repr(value)}")
     return float(value)
 
 
 def _vector(value: Any, size: int, where: str) -> list[float]:
     if not isinstance(value, list) or len(value) != size:
-        raise InvalidGraspError(f"{where} must be a list of {size} numbers, got {value!r}")
+        raise InvalidGraspError(
+            f"{where} must be a list of {size} numbers, got {bounded_repr(value)}"
+        )
     return [_number(v, f"{where}[{k}]") for k, v in enumerate(value)]
 
 
@@ -88,7 +113,9 @@ def _joints(value: Any, where: str) -> dict[str, float]:
     if value is None:
         return {}
     if not isinstance(value, dict):
-        raise InvalidGraspError(f"{where} must map joint names to numbers, got {value!r}")
+        raise InvalidGraspError(
+            f"{where} must map joint names to numbers, got {bounded_repr(value)}"
+        )
     return {str(k): _number(v, f"{where}.{k}") for k, v in value.items()}
 
 
@@ -139,10 +166,12 @@ def read_isaac_grasps(path: str | os.PathLike[str]) -> IsaacGrasps:
     if not isinstance(data, dict):
         raise InvalidGraspError(f"{p}: an isaac_grasp file is a YAML mapping")
     if data.get("format") != FORMAT:
-        raise InvalidGraspError(f"{p}: 'format' must be {FORMAT!r}, got {data.get('format')!r}")
+        raise InvalidGraspError(
+            f"{p}: 'format' must be {FORMAT!r}, got {bounded_repr(data.get('format'))}"
+        )
     if data.get("format_version") != FORMAT_VERSION:
         raise InvalidGraspError(
-            f"{p}: 'format_version' {data.get('format_version')!r} is not the {FORMAT_VERSION} read here"
+            f"{p}: 'format_version' {bounded_repr(data.get('format_version'))} is not the {FORMAT_VERSION} read here"
         )
     grasps = data.get("grasps")
     if not isinstance(grasps, dict):

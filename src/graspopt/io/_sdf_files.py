@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..core._arrays import FloatArray
+from ..core._arrays import FloatArray, numeric_array, real_number, whole_number
 from ..errors import InvalidGeometryError, InvalidGraspError
 from ._paths import check_writable, input_file, read_bytes
 
@@ -60,23 +60,23 @@ class SdfGrid:
     dx: float
 
     def __post_init__(self) -> None:
-        values = np.asarray(self.values, dtype=float)
-        origin = np.asarray(self.origin, dtype=float)
+        values = numeric_array(self.values, "SDF values", max_size=MAX_SDF_CELLS)
+        origin = numeric_array(self.origin, "SDF origin")
         if values.ndim != 3 or min(values.shape) < 2:
             raise InvalidGeometryError(
                 f"SDF values must be a 3-D grid of at least 2 cells a side, got shape {values.shape}"
             )
         if origin.shape != (3,) or not np.all(np.isfinite(origin)):
             raise InvalidGeometryError(f"SDF origin must be 3 finite numbers, got {origin!r}")
-        if not (np.isfinite(self.dx) and self.dx > 0):
-            raise InvalidGeometryError(
-                f"SDF cell size dx must be positive and finite, got {self.dx!r}"
-            )
+        try:
+            dx = real_number(self.dx, "SDF cell size dx", positive=True)
+        except InvalidGraspError as exc:
+            raise InvalidGeometryError(str(exc)) from None
         if not np.all(np.isfinite(values)):
             raise InvalidGeometryError("SDF values must be finite")
         object.__setattr__(self, "values", values)
         object.__setattr__(self, "origin", origin)
-        object.__setattr__(self, "dx", float(self.dx))
+        object.__setattr__(self, "dx", dx)
 
     @property
     def dims(self) -> tuple[int, int, int]:
@@ -168,8 +168,7 @@ def write_sdf(grid: SdfGrid, path: str | os.PathLike[str], *, digits: int = 6) -
     """
     if not isinstance(grid, SdfGrid):
         raise InvalidGraspError(f"grid must be an SdfGrid, got {type(grid).__name__}")
-    if not isinstance(digits, int) or isinstance(digits, bool) or not 1 <= digits <= 17:
-        raise InvalidGraspError(f"digits must be a whole number from 1 to 17, got {digits!r}")
+    digits = whole_number(digits, "digits", minimum=1, maximum=17)
     p = check_writable(path)
     nx, ny, nz = grid.dims
     header = (

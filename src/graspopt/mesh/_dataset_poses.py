@@ -30,9 +30,10 @@ from typing import Any
 
 import numpy as np
 
-from ..core._arrays import FloatArray, numeric_array
+from ..core._arrays import FloatArray, bounded_repr, numeric_array, real_number
 from ..errors import InvalidGraspError
 from ..io._acronym_files import check_transforms
+from ._checks import MAX_ROWS, instance
 from ._poses import GraspPoses, reference_directions
 
 FRANKA_TCP_DEPTH = 0.1034
@@ -41,6 +42,37 @@ FRANKA_TCP_DEPTH = 0.1034
 
 GRASPNET_HEIGHT = 0.02
 """GraspNet's gripper height (metres), written when none is given."""
+
+
+def _rows(value: Any, name: str, width: int) -> FloatArray:
+    """``value`` as an (n, width) array of finite numbers (one row may be given flat)."""
+    arr = numeric_array(value, name, max_size=MAX_ROWS * width)
+    if arr.ndim == 1 and arr.size == width:
+        arr = arr[None, :]
+    if arr.ndim != 2 or arr.shape[1] != width or arr.shape[0] == 0:
+        raise InvalidGraspError(f"{name} must have shape (n, {width}), n >= 1, got {arr.shape}")
+    bad = np.flatnonzero(~np.all(np.isfinite(arr), axis=1))
+    if bad.size:
+        raise InvalidGraspError(f"{name} row {bad[0]} is not finite")
+    return arr
+
+
+def _per_grasp(value: Any, name: str, n: int) -> FloatArray:
+    """One finite number per grasp (a single number for all)."""
+    arr = numeric_array(value, name, max_size=MAX_ROWS)
+    if arr.ndim == 0:
+        arr = np.full(n, float(arr))
+    if arr.shape != (n,):
+        raise InvalidGraspError(
+            f"{name} must be one number or one per grasp ({n}), got {arr.shape}"
+        )
+    if not np.all(np.isfinite(arr)):
+        raise InvalidGraspError(f"{name} must be finite")
+    return arr
+
+
+def _depth(value: Any) -> float:
+    return real_number(value, "tcp_depth", minimum=0.0)
 
 
 def poses_from_frames(centers: Any, approach: Any, axes: Any) -> GraspPoses:
@@ -65,15 +97,22 @@ def poses_from_frames(centers: Any, approach: Any, axes: Any) -> GraspPoses:
     InvalidGraspError
         If the shapes differ, or an approach is not orthogonal to its axis (to 1e-6).
     """
-    c = numeric_array(centers, "centers")
-    x = numeric_array(approach, "approach")
-    a = numeric_array(axes, "axes")
-    if not (c.shape == x.shape == a.shape and c.ndim == 2 and c.shape[1] == 3):
+    c = _rows(centers, "centers", 3)
+    x = _rows(approach, "approach", 3)
+    a = _rows(axes, "axes", 3)
+    if not c.shape == x.shape == a.shape:
         raise InvalidGraspError(
             f"centers, approach and axes must be (n, 3) each, got {c.shape}, {x.shape}, {a.shape}"
         )
-    a = a / np.linalg.norm(a, axis=1)[:, None]
-    x = x / np.linalg.norm(x, axis=1)[:, None]
+    for name, v in (("approach", x), ("axes", a)):
+        zero = np.linalg.norm(v, axis=1) == 0
+        if zero.any():
+            raise InvalidGraspError(f"{name} row {int(np.argmax(zero))} has zero length")
+    with np.errstate(over="ignore", invalid="ignore"):
+        a = a / np.linalg.norm(a, axis=1)[:, None]
+        x = x / np.linalg.norm(x, axis=1)[:, None]
+    if not (np.all(np.isfinite(a)) and np.all(np.isfinite(x))):
+        raise InvalidGraspError("approach and axes must have lengths a float can hold")
     skew = np.abs(np.einsum("ij,ij->i", x, a)) > 1e-6
     if skew.any():
         raise InvalidGraspError(
@@ -111,9 +150,7 @@ def graspnet_poses(array: Any) -> tuple[GraspPoses, FloatArray, FloatArray]:
     InvalidGraspError
         If the array is not (n, 17) or a rotation is not proper.
     """
-    g = numeric_array(array, "grasps")
-    if g.ndim != 2 or g.shape[1] != 17:
-        raise InvalidGraspError(f"grasps must have shape (n, 17), got {g.shape}")
+    g = _rows(array, "grasps", 17)
     rotations = g[:, 4:13].reshape(-1, 3, 3)
     _proper(rotations, "grasps")
     depths = g[:, 3]
@@ -150,10 +187,11 @@ def graspnet_array(
     ndarray, shape (n, 17)
         One GraspNet grasp a row.
     """
+    instance(poses, GraspPoses, "poses")
     n = len(poses)
     frames = poses.frames()
     columns = [
-        np.broadcast_to(numeric_array(v, k), (n,))
+        _per_grasp(v, k, n)
         for k, v in (
             ("scores", scores),
             ("widths", widths),
@@ -162,7 +200,7 @@ def graspnet_array(
         )
     ]
     translation = poses.centers - columns[3][:, None] * frames[:, :, 0]
-    ids = np.broadcast_to(numeric_array(object_ids, "object_ids"), (n,))
+    ids = _per_grasp(object_ids, "object_ids", n)
     return np.column_stack([*columns, frames.reshape(n, 9), translation, ids])
 
 
@@ -186,10 +224,12 @@ def acronym_poses(transforms: Any, tcp_depth: float = FRANKA_TCP_DEPTH) -> Grasp
     InvalidGraspError
         If a transform is not a finite rigid motion.
     """
-    check_transforms(transforms, "transforms")
-    t = np.asarray(transforms, dtype=float)
+    t = numeric_array(transforms, "transforms", max_size=MAX_ROWS * 16)
+    if t.ndim == 2:
+        t = t[None]
+    check_transforms(t, "transforms")
     approach = t[:, :3, 2]
-    return poses_from_frames(t[:, :3, 3] + tcp_depth * approach, approach, t[:, :3, 0])
+    return poses_from_frames(t[:, :3, 3] + _depth(tcp_depth) * approach, approach, t[:, :3, 0])
 
 
 def acronym_transforms(poses: GraspPoses, tcp_depth: float = FRANKA_TCP_DEPTH) -> FloatArray:
@@ -208,11 +248,13 @@ def acronym_transforms(poses: GraspPoses, tcp_depth: float = FRANKA_TCP_DEPTH) -
         The hand's poses: columns closing axis, approach x axis, approach; origin
         :math:`c - h x`.
     """
+    instance(poses, GraspPoses, "poses")
+    depth = _depth(tcp_depth)
     frames = poses.frames()
     x, a = frames[:, :, 0], frames[:, :, 1]
     out = np.zeros((len(poses), 4, 4))
     out[:, :3, 0], out[:, :3, 1], out[:, :3, 2] = a, np.cross(x, a), x
-    out[:, :3, 3] = poses.centers - tcp_depth * x
+    out[:, :3, 3] = poses.centers - depth * x
     out[:, 3, 3] = 1.0
     return out
 
@@ -245,10 +287,13 @@ def dexnet_poses(configurations: Any) -> tuple[GraspPoses, FloatArray]:
     InvalidGraspError
         If the configurations do not have 9 or 10 columns.
     """
-    c = numeric_array(configurations, "configurations")
-    if c.ndim != 2 or c.shape[1] not in (9, 10):
-        raise InvalidGraspError(f"configurations must have shape (n, 9) or (n, 10), got {c.shape}")
-    axes = c[:, 3:6] / np.linalg.norm(c[:, 3:6], axis=1)[:, None]
+    arr = numeric_array(configurations, "configurations", max_size=MAX_ROWS * 10)
+    c = _rows(arr, "configurations", 10 if arr.shape[-1:] == (10,) else 9)
+    length = np.linalg.norm(c[:, 3:6], axis=1)
+    if np.any(np.abs(length - 1) > 1e-5):
+        k = int(np.argmax(np.abs(length - 1) > 1e-5))
+        raise InvalidGraspError(f"configurations row {k}: the axis must have length 1 (Dex-Net's)")
+    axes = c[:, 3:6] / length[:, None]
     x0 = _dexnet_reference(axes)
     theta = c[:, 7]
     approach = np.cos(theta)[:, None] * x0 + np.sin(theta)[:, None] * np.cross(x0, axes)
@@ -274,6 +319,7 @@ def dexnet_configurations(
     ndarray, shape (n, 10)
         Centre, axis, width, approach angle in [0, 2π), jaw width, min width.
     """
+    instance(poses, GraspPoses, "poses")
     n = len(poses)
     frames = poses.frames()
     x, a = frames[:, :, 0], frames[:, :, 1]
@@ -282,10 +328,10 @@ def dexnet_configurations(
         np.arctan2(np.einsum("ij,ij->i", x, np.cross(x0, a)), np.einsum("ij,ij->i", x, x0)),
         2 * np.pi,
     )
-    width = np.broadcast_to(numeric_array(widths, "widths"), (n,))
-    return np.column_stack(
-        [poses.centers, a, width, theta, np.full(n, jaw_width), np.full(n, min_width)]
-    )
+    width = _per_grasp(widths, "widths", n)
+    jaw = real_number(jaw_width, "jaw_width", minimum=0.0)
+    least = real_number(min_width, "min_width", minimum=0.0)
+    return np.column_stack([poses.centers, a, width, theta, np.full(n, jaw), np.full(n, least)])
 
 
 DATASET_FORMATS = ("graspnet", "acronym", "dexnet", "isaac")
@@ -317,6 +363,10 @@ def read_dataset_poses(fmt: str, path: Any) -> tuple[GraspPoses, dict[str, Any]]
     """
     from ..io import read_acronym, read_dexnet_grasps, read_grasp_group, read_isaac_grasps
 
+    if not isinstance(fmt, str) or fmt not in DATASET_FORMATS:
+        raise InvalidGraspError(
+            f"format {bounded_repr(fmt)} is not one of {', '.join(map(repr, DATASET_FORMATS))}"
+        )
     if fmt == "graspnet":
         array = read_grasp_group(path)
         return graspnet_poses(array)[0], {"source": array}
@@ -334,8 +384,11 @@ def read_dataset_poses(fmt: str, path: Any) -> tuple[GraspPoses, dict[str, Any]]
 
 def quaternion_matrices(quaternions: Any) -> FloatArray:
     """Rotation matrices (n, 3, 3) of unit quaternions ``(w, x, y, z)`` (normalised first)."""
-    q = numeric_array(quaternions, "quaternions").reshape(-1, 4)
-    q = q / np.linalg.norm(q, axis=1)[:, None]
+    q = _rows(quaternions, "quaternions", 4)
+    length = np.linalg.norm(q, axis=1)
+    if np.any(length == 0) or not np.all(np.isfinite(length)):
+        raise InvalidGraspError("quaternions must have a finite, non-zero length")
+    q = q / length[:, None]
     w, x, y, z = q.T
     return np.stack(
         [
@@ -394,12 +447,12 @@ def isaac_poses(
     InvalidGraspError
         If the counts differ.
     """
-    p = numeric_array(positions, "positions").reshape(-1, 3)
+    p = _rows(positions, "positions", 3)
     r = quaternion_matrices(quaternions)
     if len(r) != len(p):
         raise InvalidGraspError(f"{len(p)} positions but {len(r)} orientations")
     approach = r[:, :, 2]
-    return poses_from_frames(p + tcp_depth * approach, approach, r[:, :, 1])
+    return poses_from_frames(p + _depth(tcp_depth) * approach, approach, r[:, :, 1])
 
 
 def isaac_frames(
@@ -421,10 +474,12 @@ def isaac_frames(
     quaternions : ndarray, shape (n, 4)
         Their rotations ``(w, x, y, z)``, ``w >= 0``.
     """
+    instance(poses, GraspPoses, "poses")
+    depth = _depth(tcp_depth)
     frames = poses.frames()
     x, a = frames[:, :, 0], frames[:, :, 1]
     rotations = np.stack([np.cross(a, x), a, x], axis=2)
-    return poses.centers - tcp_depth * x, matrix_quaternions(rotations)
+    return poses.centers - depth * x, matrix_quaternions(rotations)
 
 
 __all__ = [

@@ -24,6 +24,7 @@ model:
 
 from __future__ import annotations
 
+from ..core._arrays import bounded_repr
 from ..errors import InvalidGraspError
 from ._gripper import ParallelJawGripper
 
@@ -69,7 +70,7 @@ def gripper_preset(name: str) -> ParallelJawGripper:
     """
     if not isinstance(name, str) or name not in GRIPPER_PRESETS:
         raise InvalidGraspError(
-            f"unknown gripper {name!r}; choose one of {', '.join(map(repr, GRIPPER_PRESETS))}"
+            f"unknown gripper {bounded_repr(name)}; choose one of {', '.join(map(repr, GRIPPER_PRESETS))}"
         )
     return GRIPPER_PRESETS[name]
 
