@@ -231,3 +231,59 @@ def test_every_argument_of_the_dataset_io_refuses_hostile_values() -> None:
                 returns_or_raises_a_graspopt_error(
                     lambda: call(**{**arguments, key: value})  # type: ignore[operator]  # noqa: B023
                 )
+
+
+def _research_entry_points() -> dict[str, tuple[object, dict[str, object]]]:
+    pytest.importorskip("trimesh")
+    import trimesh
+
+    from graspopt.mesh import RayCaster, load_object
+    from graspopt.research.conventions import dexnet_grasps
+    from graspopt.research.validation import (
+        audit_causes,
+        graspnet_mesh,
+        mesh_scores,
+        validate_graspnet,
+    )
+
+    grasps = G17[:1].copy()
+    grasps[0, 1] = 0.05
+    result = graspnet_scores(SPHERE, grasps)
+    ball = load_object(trimesh.creation.icosphere(radius=0.03))
+    caster = RayCaster(ball.vertices, ball.faces)
+    grid = (1.2, 1.0, 0.8, 0.6, 0.4, 0.2)
+    row = {"mesh": "x.ply", "grasp": grasps[0].tolist(), "score": -1}
+    return {
+        "DexNetSdf": (DexNetSdf, {"grid": SPHERE.grid, "seed": 1}),
+        "graspnet_scores": (
+            graspnet_scores,
+            {"sdf": SPHERE, "grasps": grasps, "seed": None, "mus": grid},
+        ),
+        "dexnet_grasps": (dexnet_grasps, {"grasps": grasps}),
+        "validate_graspnet": (validate_graspnet, {"table": [row], "folder": str(IO_SCRATCH)}),
+        "graspnet_mesh": (graspnet_mesh, {"path": str(IO_SCRATCH / "none.obj"), "name": None}),
+        "mesh_scores": (
+            mesh_scores,
+            {"obj": ball, "caster": caster, "graspnet": result, "mus": grid},
+        ),
+        "audit_causes": (
+            audit_causes,
+            {
+                "graspnet": result,
+                "mesh": mesh_scores(ball, caster, result),
+                "dx": SPHERE.dx,
+                "mus": grid,
+            },
+        ),
+    }
+
+
+def test_every_argument_of_the_graspnet_model_refuses_hostile_values() -> None:
+    from test_fuzz_inputs import FIXED_HOSTILE_VALUES, returns_or_raises_a_graspopt_error
+
+    for call, arguments in _research_entry_points().values():
+        for key in arguments:
+            for value in FIXED_HOSTILE_VALUES:
+                returns_or_raises_a_graspopt_error(
+                    lambda: call(**{**arguments, key: value})  # type: ignore[operator]  # noqa: B023
+                )

@@ -20,7 +20,6 @@ from ._graspnet import GraspNetScores as GraspNetScores
 from ._graspnet import dexnet_grasps as dexnet_grasps
 from ._graspnet import graspnet_scores as graspnet_scores
 from ._graspnet_fingers import FingerContacts as FingerContacts
-from ._graspnet_fingers import close_fingers as close_fingers
 from ._native import NATIVE as NATIVE
 from ._native import NativeConvention as NativeConvention
 from ._point_sets import affine_dimension as affine_dimension

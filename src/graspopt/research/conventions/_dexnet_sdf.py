@@ -32,7 +32,7 @@ from typing import Any
 
 import numpy as np
 
-from ...core._arrays import FloatArray
+from ...core._arrays import FloatArray, whole_number
 from ...errors import InvalidGraspError
 from ...io._sdf_files import SdfGrid
 
@@ -111,7 +111,12 @@ class DexNetSdf:
             raise InvalidGraspError(
                 "the SDF has no cell within dx*sqrt(2)/2 of the surface: Dex-Net cannot use it"
             )
-        rng = np.random.RandomState(0 if self.seed is None else self.seed)
+        seed = (
+            0
+            if self.seed is None
+            else whole_number(self.seed, "seed", minimum=0, maximum=2**32 - 1)
+        )
+        rng = np.random.RandomState(seed)
         inv_scale = 1.0 / res
         set_ = object.__setattr__
         set_(self, "data", data)

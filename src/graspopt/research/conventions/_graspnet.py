@@ -40,7 +40,7 @@ from typing import Any
 
 import numpy as np
 
-from ...core._arrays import FloatArray, numeric_array
+from ...core._arrays import FloatArray, bounded_repr, numeric_array
 from ...errors import InvalidGraspError
 from ...io._sdf_files import SdfGrid, read_sdf
 from ._dexnet_sdf import DexNetSdf
@@ -126,6 +126,17 @@ class DexNetGrasps:
     widths: FloatArray
     depths: FloatArray
     approach_angles: FloatArray
+
+
+def friction_grid(mus: Any) -> tuple[float, ...]:
+    """``mus`` as GraspNet's scan needs it: positive finite numbers, largest first, distinct."""
+    bad = f"mus must be positive numbers, largest first, got {bounded_repr(mus)}"
+    values = numeric_array(mus, "mus")
+    if values.ndim != 1 or values.size == 0 or not np.all(np.isfinite(values)):
+        raise InvalidGraspError(bad)
+    if np.any(values <= 0) or np.any(np.diff(values) >= 0):
+        raise InvalidGraspError(bad)
+    return tuple(float(v) for v in values)
 
 
 def graspnet_grasp_array(grasps: Any, name: str = "grasps") -> FloatArray:
@@ -303,6 +314,7 @@ def graspnet_scores(
         If a grasp is not 17 finite numbers with a positive width and a unit closing axis, or the
         SDF cannot be read (checked before any contact is searched).
     """
+    grid = friction_grid(mus)
     dex = dexnet_grasps(grasps)
     model = as_dexnet_sdf(sdf, seed)
     contacts = close_fingers(model, dex.centers, dex.axes, dex.widths)
@@ -310,8 +322,8 @@ def graspnet_scores(
     both = contacts.both
     angles[~both] = np.nan
     coincident = np.all(contacts.points[:, 0] == contacts.points[:, 1], axis=1)
-    passed = passes(angles, coincident, mus) & both[:, None]
-    return GraspNetScores(scan_scores(passed, mus), contacts, angles, dex)
+    passed = passes(angles, coincident, grid) & both[:, None]
+    return GraspNetScores(scan_scores(passed, grid), contacts, angles, dex)
 
 
 __all__ = [
@@ -324,6 +336,7 @@ __all__ = [
     "antipodal_angles",
     "as_dexnet_sdf",
     "dexnet_grasps",
+    "friction_grid",
     "graspnet_grasp_array",
     "graspnet_scores",
     "passes",

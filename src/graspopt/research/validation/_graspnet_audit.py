@@ -45,16 +45,18 @@ from pathlib import Path
 
 import numpy as np
 
-from ...core._arrays import FloatArray
+from ...core._arrays import FloatArray, real_number
 from ...errors import InvalidGeometryError
 from ...io._paths import input_file, read_bytes
 from ...mesh import MeshObject, RayCaster, antipodal_mu, load_object
+from ...mesh._checks import instance
 from ..conventions._graspnet import (
     CAUSES,
     GRASPNET_MUS,
     NO_SCORE,
     GraspNetScores,
     antipodal_angles,
+    friction_grid,
     passes,
     scan_scores,
 )
@@ -116,6 +118,10 @@ def mesh_scores(
     mus: tuple[float, ...] = GRASPNET_MUS,
 ) -> MeshScores:
     """The exact-mesh scores of the grasps GraspNet scored (same centres, axes and widths)."""
+    instance(obj, MeshObject, "obj")
+    instance(caster, RayCaster, "caster")
+    instance(graspnet, GraspNetScores, "graspnet")
+    mus = friction_grid(mus)
     g = graspnet.grasps
     n = len(g.widths)
     half = g.widths / 2
@@ -158,6 +164,10 @@ def audit_causes(
 
     A grasp differs when the scores differ or one model finds both contacts and the other not.
     """
+    instance(graspnet, GraspNetScores, "graspnet")
+    instance(mesh, MeshScores, "mesh")
+    dx = real_number(dx, "dx", positive=True)
+    mus = friction_grid(mus)
     sdf = graspnet.contacts
     out: list[str] = []
     swapped = _score_of(sdf.points, -mesh.normals, mus)

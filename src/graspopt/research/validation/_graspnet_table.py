@@ -80,6 +80,10 @@ class GraspNetRow:
 
 def read_graspnet_row(row: Mapping[str, Any], index: int) -> GraspNetRow:
     """A row of a GraspNet table, checked (an error names the row and the field)."""
+    if not isinstance(row, Mapping):
+        raise InvalidGraspError(
+            f"row {index} must be a mapping of fields, got {type(row).__name__}"
+        )
     name = str(row.get("id", index))
     where = f"row {index} (id {name!r})"
     missing = [k for k in ("mesh", "grasp", "score") if k not in row]
@@ -223,11 +227,15 @@ def validate_graspnet(
     if isinstance(table, (str, Path)):
         path = file_path(table)
         records = list(read_records(path))
-        where = Path(folder) if folder is not None else path.with_suffix("")
+        where = file_path(folder) if folder is not None else path.with_suffix("")
     else:
         if folder is None:
             raise InvalidGraspError("folder is required when the table is given as rows")
-        records, where = list(table), Path(folder)
+        if isinstance(table, (str, bytes, Mapping)) or not isinstance(table, Sequence):
+            raise InvalidGraspError(
+                f"table must be a file path or a list of rows, got {type(table).__name__}"
+            )
+        records, where = list(table), file_path(folder)
     results: dict[int, Validation] = {}
     groups: dict[tuple[str, int | None], list[GraspNetRow]] = {}
     for index, record in enumerate(records):
