@@ -109,6 +109,13 @@ def test_validate_reports_every_row_match_or_explained(tmp_path: Path, capsys: A
         assert v.tool_value == by_id[v.id]["score"] == v.reported
         assert (v.status == "match") == (v.cause == "")
     assert out.read_text().count("\n") == len(rows) + 1
+    again = tmp_path / "again.csv"
+    assert main(["validate", str(TABLE), "--out", str(again)]) == 0  # (recognised as GraspNet's)
+    import pandas as pd
+
+    first, second = pd.read_csv(out), pd.read_csv(again)
+    assert first.drop(columns="seconds").equals(second.drop(columns="seconds"))
+    assert set(second.convention) == {"graspnet"}
 
 
 # -- the quirks, on analytic fields ---------------------------------------------------------------

@@ -36,8 +36,20 @@ GRASPNET = "graspnet"
 """``--convention graspnet``: a table of GraspNet-1Billion scores (not Q values)."""
 
 
+def _is_graspnet_table(path: str) -> bool:
+    """Whether every row of the table is a GraspNet row (a ``grasp`` and a ``mesh``, no contacts)."""
+    from ..io import read_records
+
+    rows = read_records(path)
+    return bool(rows) and all(
+        isinstance(r, dict) and "grasp" in r and "mesh" in r and "points" not in r for r in rows
+    )
+
+
 def run_validate(args: argparse.Namespace) -> int:
     """Validate the table and print (and write) the report."""
+    if args.convention is None and _is_graspnet_table(args.table):
+        args.convention = GRASPNET  # (rows of GraspNet scores: nothing else reads them)
     if args.convention == GRASPNET:
         from ..research.validation import validate_graspnet
 
@@ -97,7 +109,8 @@ def add_validate_command(subparsers: Any) -> argparse.ArgumentParser:
         help="read every row with this tool's preset (default: each row's source, else graspopt); "
         "graspnet: a table of GraspNet-1Billion scores, each row naming its mesh, whose OBJ and "
         "SDF files sit in the folder named like the table without its suffix (--rtol, --atol, "
-        "--method, the hypotheses, --processes and --scheduler do not apply to it)",
+        "--method, the hypotheses, --processes and --scheduler do not apply to it; a table whose "
+        "rows all have a grasp and a mesh and no points is read so by default)",
     )
     p.add_argument("--rtol", type=nonnegative_number, default=RTOL, help="relative match tolerance")
     p.add_argument("--atol", type=nonnegative_number, default=ATOL, help="absolute match tolerance")
