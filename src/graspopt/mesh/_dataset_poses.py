@@ -44,7 +44,7 @@ GRASPNET_HEIGHT = 0.02
 """GraspNet's gripper height (metres), written when none is given."""
 
 
-def _rows(value: Any, name: str, width: int) -> FloatArray:
+def _finite_rows(value: Any, name: str, width: int) -> FloatArray:
     """``value`` as an (n, width) array of finite numbers (one row may be given flat)."""
     arr = numeric_array(value, name, max_size=MAX_ROWS * width)
     if arr.ndim == 1 and arr.size == width:
@@ -97,9 +97,9 @@ def poses_from_frames(centers: Any, approach: Any, axes: Any) -> GraspPoses:
     InvalidGraspError
         If the shapes differ, or an approach is not orthogonal to its axis (to 1e-6).
     """
-    c = _rows(centers, "centers", 3)
-    x = _rows(approach, "approach", 3)
-    a = _rows(axes, "axes", 3)
+    c = _finite_rows(centers, "centers", 3)
+    x = _finite_rows(approach, "approach", 3)
+    a = _finite_rows(axes, "axes", 3)
     if not c.shape == x.shape == a.shape:
         raise InvalidGraspError(
             f"centers, approach and axes must be (n, 3) each, got {c.shape}, {x.shape}, {a.shape}"
@@ -150,7 +150,7 @@ def graspnet_poses(array: Any) -> tuple[GraspPoses, FloatArray, FloatArray]:
     InvalidGraspError
         If the array is not (n, 17) or a rotation is not proper.
     """
-    g = _rows(array, "grasps", 17)
+    g = _finite_rows(array, "grasps", 17)
     rotations = g[:, 4:13].reshape(-1, 3, 3)
     _proper(rotations, "grasps")
     depths = g[:, 3]
@@ -288,7 +288,7 @@ def dexnet_poses(configurations: Any) -> tuple[GraspPoses, FloatArray]:
         If the configurations do not have 9 or 10 columns.
     """
     arr = numeric_array(configurations, "configurations", max_size=MAX_ROWS * 10)
-    c = _rows(arr, "configurations", 10 if arr.shape[-1:] == (10,) else 9)
+    c = _finite_rows(arr, "configurations", 10 if arr.shape[-1:] == (10,) else 9)
     length = np.linalg.norm(c[:, 3:6], axis=1)
     if np.any(np.abs(length - 1) > 1e-5):
         k = int(np.argmax(np.abs(length - 1) > 1e-5))
@@ -384,7 +384,7 @@ def read_dataset_poses(fmt: str, path: Any) -> tuple[GraspPoses, dict[str, Any]]
 
 def quaternion_matrices(quaternions: Any) -> FloatArray:
     """Rotation matrices (n, 3, 3) of unit quaternions ``(w, x, y, z)`` (normalised first)."""
-    q = _rows(quaternions, "quaternions", 4)
+    q = _finite_rows(quaternions, "quaternions", 4)
     length = np.linalg.norm(q, axis=1)
     if np.any(length == 0) or not np.all(np.isfinite(length)):
         raise InvalidGraspError("quaternions must have a finite, non-zero length")
@@ -447,7 +447,7 @@ def isaac_poses(
     InvalidGraspError
         If the counts differ.
     """
-    p = _rows(positions, "positions", 3)
+    p = _finite_rows(positions, "positions", 3)
     r = quaternion_matrices(quaternions)
     if len(r) != len(p):
         raise InvalidGraspError(f"{len(p)} positions but {len(r)} orientations")
