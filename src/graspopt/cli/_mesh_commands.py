@@ -18,6 +18,7 @@ from ..core._grasp import MAX_FRICTION
 from ..errors import GraspOptError, InvalidGraspError
 from ..io import numeric_columns
 from ..mesh._gripper import ParallelJawGripper
+from ..mesh._gripper_presets import GRIPPER_PRESETS
 from ..mesh._objects import load_object
 from ..mesh._raycast import ENGINES, RayCaster
 from ..mesh._sampler import REJECT_REASONS, sample_grasps
@@ -29,6 +30,14 @@ from ._arguments import (
     positive_integer,
     positive_number,
     seed_value,
+)
+from ._label_formats import (
+    TABLE,
+    add_format_option,
+    check_format_output,
+    label_output,
+    read_format_grasps,
+    write_acronym_labels,
 )
 from ._output import one_line, print_table
 
@@ -94,6 +103,17 @@ def _add_gripper_options(p: argparse.ArgumentParser, defaults: bool) -> None:
         if defaults
         else "Each defaults to the grasp table's gripper; an option given here wins over it.",
     )
+    g.add_argument(
+        "--gripper",
+        choices=sorted(GRIPPER_PRESETS),
+        default=None,
+        metavar="NAME",
+        help="start from this dataset's gripper: "
+        + ", ".join(sorted(GRIPPER_PRESETS))
+        + " (graspopt.mesh._gripper_presets; the options below win over it"
+        + ("" if defaults else ", and it wins over the table's")
+        + ")",
+    )
     for name, default in GRIPPER_OPTIONS.items():
         shown = f"default {default}" if defaults else "default: the table's"
         g.add_argument(
@@ -109,6 +129,8 @@ def _gripper_of_args(
     args: argparse.Namespace, base: ParallelJawGripper | None
 ) -> ParallelJawGripper:
     given = {k: getattr(args, k) for k in GRIPPER_OPTIONS if getattr(args, k) is not None}
+    if getattr(args, "gripper", None):
+        base = GRIPPER_PRESETS[args.gripper]
     start = {f.name: getattr(base, f.name) for f in fields(ParallelJawGripper)} if base else {}
     try:
         return ParallelJawGripper(**{**start, **given})
@@ -211,9 +233,13 @@ def _run_label(args: argparse.Namespace) -> int:
     start = time.perf_counter()
     if args.plot and args.by.startswith("robust") and not args.robust:
         raise_usage(f"--by {args.by}: the robust labels need --robust")
-    poses, info = _read_grasps(args.grasps)
+    check_format_output(args)
+    if args.format == TABLE:
+        poses, info = _read_grasps(args.grasps)
+    else:
+        poses, info = read_format_grasps(args)
     scale = _label_scale(args.scale, info, args.grasps)
-    if set(info) == {"gripper", "objects"} and info["gripper"] is None:
+    if args.format == TABLE and set(info) == {"gripper", "objects"} and info["gripper"] is None:
         print(
             f"graspopt: note: {one_line(args.grasps)} has no metadata (not written by graspopt "
             f"sample): the mesh is loaded at scale {scale:g} and the gripper is the options' "
@@ -222,7 +248,7 @@ def _run_label(args: argparse.Namespace) -> int:
         )
     gripper = _gripper_of_args(args, info["gripper"])
     obj = load_object(args.mesh, scale=scale)
-    _check_same_object(info["objects"], obj.name, args.grasps)
+    _check_same_object(info.get("objects", []), obj.name, args.grasps)
     args.caster = RayCaster(obj.vertices, obj.faces, args.engine)
     from ..mesh._dataset import write_table
     from ..mesh._labels import label_grasps
@@ -232,7 +258,10 @@ def _run_label(args: argparse.Namespace) -> int:
         import pandas as pd
 
         table = pd.concat([table, _robust_columns(args, obj, poses, gripper)], axis=1)
-    write_table(table, args.out, gripper=gripper, extra={"scale": scale})
+    if str(args.out).lower().endswith((".h5", ".hdf5")):
+        write_acronym_labels(info["source"], table, args.out)
+    else:
+        write_table(table, args.out, gripper=gripper, extra={"scale": scale})
     seconds = time.perf_counter() - start
     ok = table.status == "ok"
     print(
@@ -309,10 +338,16 @@ def add_mesh_commands(sub: argparse._SubParsersAction[argparse.ArgumentParser]) 
         epilog=LABEL_EPILOG,
     )
     _add_object_options(q, "label")
-    q.add_argument("grasps", help="a grasp table written by graspopt sample")
     q.add_argument(
-        "--out", type=mesh_table, required=True, help="the label table (.parquet or .csv)"
+        "grasps", help="a grasp table written by graspopt sample (or a dataset's file: --format)"
     )
+    q.add_argument(
+        "--out",
+        type=label_output,
+        required=True,
+        help="the label table (.parquet or .csv; .h5: a copy of an ACRONYM file with the labels)",
+    )
+    add_format_option(q)
     q.add_argument(
         "--cone", choices=("exact", "pyramid"), default="exact", help="the friction-cone model"
     )

@@ -14,8 +14,21 @@ from ._dataset import label_objects as label_objects
 from ._dataset import read_table as read_table
 from ._dataset import run_job as run_job
 from ._dataset import write_table as write_table
+from ._dataset_poses import FRANKA_TCP_DEPTH as FRANKA_TCP_DEPTH
+from ._dataset_poses import acronym_poses as acronym_poses
+from ._dataset_poses import acronym_transforms as acronym_transforms
+from ._dataset_poses import dexnet_configurations as dexnet_configurations
+from ._dataset_poses import dexnet_poses as dexnet_poses
+from ._dataset_poses import graspnet_array as graspnet_array
+from ._dataset_poses import graspnet_poses as graspnet_poses
+from ._dataset_poses import isaac_frames as isaac_frames
+from ._dataset_poses import isaac_poses as isaac_poses
+from ._dataset_poses import poses_from_frames as poses_from_frames
+from ._dataset_poses import read_dataset_poses as read_dataset_poses
 from ._gripper import CollisionChecker as CollisionChecker
 from ._gripper import ParallelJawGripper as ParallelJawGripper
+from ._gripper_presets import GRIPPER_PRESETS as GRIPPER_PRESETS
+from ._gripper_presets import gripper_preset as gripper_preset
 from ._labels import label_grasps as label_grasps
 from ._labels import poses_frame as poses_frame
 from ._labels import poses_from_frame as poses_from_frame
@@ -30,3 +43,4 @@ from ._robust import Perturbation as Perturbation
 from ._robust import robust_quality as robust_quality
 from ._sampler import SampleResult as SampleResult
 from ._sampler import sample_grasps as sample_grasps
+from ._sdf import signed_distance_grid as signed_distance_grid
