@@ -1,5 +1,8 @@
 # The names of graspopt.methods, for type checkers and lazy_loader.attach_stub (each module is
 # imported on first use: a worker that runs the compiled loop loads neither the programs nor qhull).
+from ._gradient_result import GRADIENT_STATUSES as GRADIENT_STATUSES
+from ._gradient_result import ContactGradient as ContactGradient
+from ._gradient_result import QualityGradient as QualityGradient
 from ._hull import HULL_POINT_LIMIT as HULL_POINT_LIMIT
 from ._hull import hull_quality as hull_quality
 from ._pipeline import DEFAULT_METHOD as DEFAULT_METHOD

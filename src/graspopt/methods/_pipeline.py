@@ -14,7 +14,8 @@ planner, the mesh labels and the studies. An evaluation
 2. **finishes** every result in one place, in this order: scaled back to the force set asked for;
    the one force-closure verdict (an L∞ bracket that cannot tell, within a factor n of the
    tolerance, takes the L1 verdict: one more batch of those grasps, :meth:`Evaluation.verdicts`);
-   the signed distance of a certified miss (``signed=True``).
+   the signed distance of a certified miss (``signed=True``); the derivatives
+   (``gradient=True``: :mod:`.gradient`, in this process, all grasps of the batch at once).
 """
 
 from __future__ import annotations
@@ -30,7 +31,7 @@ from typing import Any
 import numpy as np
 
 from ..core._arrays import bounded_repr, check_option, id_strings
-from ..core._forcesets import L1, ForceSet, as_force_set
+from ..core._forcesets import L1, ForceSet, LInf, as_force_set
 from ..core._grasp import Grasp, as_grasp
 from ..core._tolerances import FORCE_CLOSURE_RTOL
 from ..errors import GraspOptError, InvalidGraspError
@@ -155,6 +156,8 @@ class Evaluation:
     errors: str = "raise"
     settings: LoopSettings | None = None
     """The compiled loop's settings, checked (``method="exact"``)."""
+    gradient: bool = False
+    """Attach each result's :class:`~graspopt.methods.QualityGradient` (:mod:`.gradient`)."""
 
     @classmethod
     def of(
@@ -164,6 +167,7 @@ class Evaluation:
         *,
         signed: bool = False,
         errors: str = "raise",
+        gradient: bool = False,
         **options: Any,
     ) -> Evaluation:
         """The evaluation of ``norm`` by ``method``, its options checked.
@@ -173,11 +177,13 @@ class Evaluation:
         A request given by names and numbers only (``"l1"``, ``tol=1e-9``) is checked once and
         remembered (:func:`remembered_evaluation`): a one-grasp call pays its checks once.
         """
-        key = (norm, method, signed, errors, *sorted(options.items()))
+        key = (norm, method, signed, errors, gradient, *sorted(options.items()))
         try:
             return remembered_evaluation(key)
         except TypeError:  # (an unhashable option, a force-set object: checked every time)
-            return cls.checked(norm, method, signed=signed, errors=errors, **options)
+            return cls.checked(
+                norm, method, signed=signed, errors=errors, gradient=gradient, **options
+            )
 
     @classmethod
     def checked(
@@ -187,6 +193,7 @@ class Evaluation:
         *,
         signed: bool = False,
         errors: str = "raise",
+        gradient: bool = False,
         **options: Any,
     ) -> Evaluation:
         """:meth:`of`, checked anew."""
@@ -195,6 +202,10 @@ class Evaluation:
         check_option("errors", errors, ERROR_MODES)
         if not isinstance(signed, (bool, np.bool_)):
             raise InvalidGraspError(f"signed must be True or False, got {bounded_repr(signed)}")
+        if not isinstance(gradient, (bool, np.bool_)):
+            raise InvalidGraspError(f"gradient must be True or False, got {bounded_repr(gradient)}")
+        if gradient:
+            check_gradient_request(force_set, method, options)
         settings = None
         if method == "exact":
             settings = LoopSettings.of(
@@ -207,7 +218,17 @@ class Evaluation:
 
             normal_force_rows(force_set, 1)  # (a set without a distance is refused before work)
         solved, factor = force_set.normalized()
-        return cls(force_set, solved, factor, method, dict(options), bool(signed), errors, settings)
+        return cls(
+            force_set,
+            solved,
+            factor,
+            method,
+            dict(options),
+            bool(signed),
+            errors,
+            settings,
+            bool(gradient),
+        )
 
     @property
     def compiled_loop(self) -> bool:
@@ -225,6 +246,10 @@ class Evaluation:
         self.verdicts(results, grasps, scale_out)
         if self.signed:
             results = [self.signed_distance(r, g) for r, g in zip(results, grasps, strict=True)]
+        if self.gradient:
+            from .gradient import with_gradients
+
+            results = with_gradients(results, list(grasps), self.force_set, self.errors)
         return results
 
     def raw_results(self, grasps: Sequence[Grasp], scale_out: ScaleOut) -> list[QualityResult]:
@@ -339,12 +364,38 @@ def remembered_evaluation(key: tuple[Any, ...]) -> Evaluation:
     The request's parts are all hashable names and numbers (a force set is remembered only by
     name).
     """
-    norm, method, signed, errors, *options = key
+    norm, method, signed, errors, gradient, *options = key
     if not isinstance(norm, str) or not all(
         isinstance(v, (str, int, float, type(None))) for _, v in options
     ):
         raise TypeError("not a plain request")
-    return Evaluation.checked(norm, method, signed=signed, errors=errors, **dict(options))
+    return Evaluation.checked(
+        norm, method, signed=signed, errors=errors, gradient=gradient, **dict(options)
+    )
+
+
+GRADIENT_SETS = (L1, LInf)
+"""The force sets whose quality ``gradient=True`` differentiates."""
+
+
+def check_gradient_request(force_set: ForceSet, method: str, options: dict[str, Any]) -> None:
+    r"""Raise :class:`~graspopt.InvalidGraspError` unless ``gradient=True`` can be given.
+
+    The derivatives come from the exact method's certified face (closed-form support, no
+    ``solver``), of the :math:`L_1` and :math:`L_\infty` qualities.
+    """
+    if method != "exact":
+        raise InvalidGraspError(
+            f"gradient=True needs method='exact' (its certified nearest facet), not {method!r}"
+        )
+    if type(force_set) not in GRADIENT_SETS:
+        raise InvalidGraspError(
+            f"gradient=True differentiates the 'l1' and 'linf' qualities, not {force_set.name!r}"
+        )
+    if "solver" in options:
+        raise InvalidGraspError(
+            "gradient=True uses the closed-form support function: leave solver= unset"
+        )
 
 
 def decided_alone(result: QualityResult, multiple: float) -> bool:
@@ -432,6 +483,7 @@ def quality(
     method: str = DEFAULT_METHOD,
     *,
     signed: bool = False,
+    gradient: bool = False,
     **options: Any,
 ) -> QualityResult:
     r"""The quality Q of a grasp: the radius of the largest origin-centred ball in its wrench set.
@@ -453,6 +505,12 @@ def quality(
     signed : bool
         Report a grasp that is certified not force closure with minus the distance by which it
         misses (:mod:`graspopt.methods._signed`; L1, L∞ and Weighted force sets) instead of 0.
+    gradient : bool
+        Attach the derivatives of Q with respect to each contact's point, normal and friction,
+        with a status saying whether Q is differentiable there (``result.gradient``, a
+        :class:`~graspopt.methods.QualityGradient`: :mod:`graspopt.methods.gradient`); a grasp
+        that misses force closure gets those of its signed quality. ``"l1"`` and ``"linf"``,
+        ``method="exact"``.
     **options
         ``exact``: ``tol``, ``max_iterations``, ``time_limit``, ``solver`` (evaluate the support
         function by a program on that backend instead of the closed form), ``kernel``;
@@ -475,7 +533,7 @@ def quality(
     (0.0, -0.885438)
     """
     g = as_grasp(grasp)
-    return Evaluation.of(norm, method, signed=signed, **options).run([g])[0]
+    return Evaluation.of(norm, method, signed=signed, gradient=gradient, **options).run([g])[0]
 
 
 def quality_many(
@@ -490,6 +548,7 @@ def quality_many(
     ids: Sequence[str] | None = None,
     errors: str = "raise",
     signed: bool = False,
+    gradient: bool = False,
     **options: Any,
 ) -> QualityBatch:
     """:func:`quality` over many grasps, in-process, on a local process pool, or on Dask.
@@ -497,7 +556,7 @@ def quality_many(
     Parameters
     ----------
     grasps : iterable of Grasp
-    norm, method, signed, **options
+    norm, method, signed, gradient, **options
         As for :func:`quality`.
     processes : int, optional
         Local worker processes (``-1``: all CPUs); default in-process.
@@ -538,7 +597,9 @@ def quality_many(
         ) from None
     names = None if ids is None else id_strings(ids, len(items))
     check_scale_out(processes, chunksize)
-    evaluation = Evaluation.of(norm, method, signed=signed, errors=errors, **options)
+    evaluation = Evaluation.of(
+        norm, method, signed=signed, errors=errors, gradient=gradient, **options
+    )
     start = time.perf_counter()
     scale_out = ScaleOut(processes, client, chunksize, progress)
     batch = QualityBatch(evaluation.run(items, scale_out))

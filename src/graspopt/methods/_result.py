@@ -7,11 +7,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, fields, replace
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..core._arrays import FloatArray
+
+if TYPE_CHECKING:
+    from ._gradient_result import QualityGradient
 
 
 @dataclass(frozen=True)
@@ -59,6 +62,9 @@ class QualityResult:
         :math:`\lambda` or on the force set's scale.
     details : dict
         Method-specific information (facet counts, per-direction tables, the reason for Q = 0).
+    gradient : QualityGradient or None
+        The derivatives of Q with respect to the contacts, with their status
+        (``quality(..., gradient=True)``: :mod:`graspopt.methods.gradient`); ``None`` otherwise.
     """
 
     value: float
@@ -76,6 +82,7 @@ class QualityResult:
     scaled_lower: float = 0.0
     scaled_upper: float = math.inf
     details: dict[str, Any] = field(default_factory=dict, compare=False, repr=False)
+    gradient: QualityGradient | None = field(default=None, compare=False, repr=False)
 
     @property
     def gap(self) -> float:

@@ -99,4 +99,5 @@ def bracket_result(
         scaled_lower=bracket.scaled_lower,
         scaled_upper=bracket.scaled_upper,
         details=details if type(details) is Details else Details(details),
+        gradient=None,
     )

@@ -1,0 +1,356 @@
+r"""The derivatives of each result of a batch: faces, weights, the chain rule, certificates.
+
+For each grasp (see :mod:`graspopt.methods.gradient` for the derivation):
+
+1. the value V and direction a of its finished result: Q and ``worst_direction`` for a
+   force-closure grasp, :math:`-D` and minus the separating normal for a certified miss (the
+   distance to the 0-less set S, :func:`~graspopt.programs._nearest_wrench.closure_distance`);
+2. the face touched and the weights of its foot point (:mod:`._faces`; a miss's foot point is then
+   made exact: the point of the face's affine hull nearest the origin);
+3. :math:`\partial V/\partial w_{ij} = \lambda_{ij} a`, chained through the wrenches
+   (:mod:`graspopt.core._wrench_derivatives`);
+4. for force-closure grasps with a unique face, the certificate that no other facet is as near
+   (:mod:`._uniqueness`), all grasps of the batch at once.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from ...core._arrays import FloatArray
+from ...core._forcesets import ForceSet, LInf
+from ...core._grasp import Grasp
+from ...core._wrench import primitive_wrenches
+from ...core._wrench_derivatives import (
+    ActiveForces,
+    ContactDerivatives,
+    wrench_functional_derivatives,
+)
+from ...errors import GraspOptError
+from .._gradient_result import ContactGradient, QualityGradient
+from .._result import QualityResult
+from ._faces import ACTIVE_RTOL, Face, FootSystem, candidate_groups, face_of
+from ._forces import generator_units, pyramid_forces
+from ._uniqueness import MAX_ROUNDS, Touch, pushed_runs
+
+AXIS_RTOL = 1e-9
+"""A spatial pyramid on the default tangent frame whose two smallest normal components are this
+close sits where the frame's axis switches (its pyramid turns by a jump): uncertified there."""
+
+MISSED = ("not_force_closure", "degenerate")
+
+
+@dataclass
+class Pending:
+    """A grasp's derivative being made: its value, direction, face and (for a tie check) touch."""
+
+    grasp: Grasp
+    value: float
+    direction: FloatArray
+    face: Face | None
+    status: str = ""
+    reason: str = ""
+    touch: Touch | None = None
+    tied_faces: list[Face] = field(default_factory=list)
+    tied_directions: list[FloatArray] = field(default_factory=list)
+    margin: float = 0.0
+    complete: bool = True
+    forces: ActiveForces | None = None
+    """The active forces of a curved set's face (pyramids: from the face's weights)."""
+
+
+def with_gradients(
+    results: list[QualityResult], grasps: list[Grasp], force_set: ForceSet, errors: str = "raise"
+) -> list[QualityResult]:
+    """Each result with its :class:`~graspopt.methods.QualityGradient`.
+
+    A result that records an error keeps ``gradient=None``; with ``errors="record"``, so does one
+    whose derivative raised a graspopt error (its message in ``details["gradient_error"]``).
+    """
+    linf = isinstance(force_set, LInf)
+    pending: list[Pending | None] = []
+    failures: dict[int, str] = {}
+    for k, (r, g) in enumerate(zip(results, grasps, strict=True)):
+        try:
+            pending.append(start(r, g, force_set, linf))
+        except GraspOptError as exc:
+            if errors == "raise":
+                raise
+            pending.append(None)
+            failures[k] = str(exc)
+    certify([p for p in pending if p is not None and p.touch is not None])
+    out = []
+    for k, (r, p) in enumerate(zip(results, pending, strict=True)):
+        if k in failures:
+            out.append(replace(r, details={**r.details, "gradient_error": failures[k]}))
+        else:
+            out.append(r if p is None else replace(r, gradient=finished(p)))
+    return out
+
+
+def start(result: QualityResult, grasp: Grasp, force_set: ForceSet, linf: bool) -> Pending | None:
+    """The value, direction and face of one result (and its touch, if a certificate is due)."""
+    if result.status == "error" or result.worst_direction is None:
+        return None
+    if not grasp.is_polyhedral:
+        from ._curved import curved_start
+
+        return curved_start(result, grasp, force_set, linf)
+    wrenches = primitive_wrenches(grasp)
+    scale = float(np.abs(wrenches).max(initial=0.0)) or 1.0
+    if result.force_closure:
+        value, direction = result.value, np.asarray(result.worst_direction, dtype=float)
+        tol = max(ACTIVE_RTOL * scale, 2.0 * result.gap)
+        face = face_of(
+            wrenches,
+            generator_units(grasp),
+            direction,
+            value,
+            linf=linf,
+            with_origin=True,
+            tol=tol,
+            scale=scale,
+        )
+        p = Pending(grasp, value, direction, face)
+        if face is None:
+            p.status, p.reason = "uncertified", "the direction and the value do not agree"
+        elif result.status != "optimal":
+            p.status, p.reason = "uncertified", f"the run ended {result.status!r}"
+        elif axis_switch(grasp):
+            p.status, p.reason = "uncertified", "the default tangent axis switches here"
+        elif face.unique:
+            p.touch = Touch(
+                wrenches, generator_units(grasp), value, linf, tol, [direction], [face.radius]
+            )
+        else:
+            p.status, p.reason = "nondifferentiable", face.reason
+        return p
+    if result.status not in MISSED:
+        return Pending(
+            grasp,
+            result.value,
+            np.asarray(result.worst_direction, dtype=float),
+            None,
+            "uncertified",
+            f"the run ended {result.status!r} without a verdict",
+        )
+    return missed_start(result, grasp, force_set, linf, wrenches, scale)
+
+
+def missed_start(
+    result: QualityResult,
+    grasp: Grasp,
+    force_set: ForceSet,
+    linf: bool,
+    wrenches: FloatArray,
+    scale: float,
+) -> Pending:
+    r"""The signed value :math:`-D` of a miss, its direction and face (the foot made exact)."""
+    miss = result.details.get("closure_distance")
+    if miss is None:
+        from ...programs._nearest_wrench import closure_distance
+
+        miss = closure_distance(grasp, force_set)
+    nearest = np.asarray(miss.nearest_wrench, dtype=float)
+    distance = float(np.linalg.norm(nearest))
+    if not distance > ACTIVE_RTOL * scale:
+        u = np.asarray(result.worst_direction, dtype=float)
+        return Pending(
+            grasp, 0.0, u, None, "nondifferentiable", "the origin is on the boundary of the set"
+        )
+    direction = -nearest / distance
+    tol = max(ACTIVE_RTOL * scale, 2.0 * float(miss.gap))
+    units = generator_units(grasp)
+    face = face_of(
+        wrenches, units, direction, -distance, linf=linf, with_origin=False, tol=tol, scale=scale
+    )
+    if face is not None and face.unique:
+        exact = exact_foot(wrenches, units, direction, -distance, linf, tol)
+        if exact is not None:
+            foot, refined = exact
+            distance = float(np.linalg.norm(foot))
+            direction = -foot / distance
+            face = refined
+    p = Pending(grasp, -distance, direction, face)
+    if face is None:
+        p.status, p.reason = "uncertified", "the nearest wrench and its face do not agree"
+    elif face.unique:
+        p.status, p.reason = "differentiable", "a unique nearest point of S, inside its face"
+        p.margin = face.gap
+    else:
+        p.status, p.reason = "nondifferentiable", face.reason
+    return p
+
+
+def exact_foot(
+    wrenches: FloatArray,
+    units: FloatArray,
+    direction: FloatArray,
+    value: float,
+    linf: bool,
+    tol: float,
+) -> tuple[FloatArray, Face] | None:
+    r"""The point of the face's affine hull nearest the origin, and the face there.
+
+    The weights solve :math:`\min \lVert x_0 + C\lambda\rVert^2` subject to the group sums
+    (:class:`~._faces.FootSystem`), a small KKT system; the face is then found again at the
+    exact direction.
+    """
+    scale = float(np.abs(wrenches).max())
+    groups, _, _ = candidate_groups(wrenches @ direction, value, linf, False, tol)
+    system = FootSystem.of(wrenches, groups, np.zeros(wrenches.shape[-1]), units)
+    k, g = system.free, system.matrix.shape[0] - wrenches.shape[-1]
+    base = -system.rhs[: wrenches.shape[-1]]  # (the fixed candidates' sum)
+    C, E = system.columns, system.matrix[wrenches.shape[-1] :]
+    kkt = np.block([[C.T @ C, E.T], [E, np.zeros((g, g))]])
+    try:
+        solved = np.linalg.solve(kkt, np.concatenate([-C.T @ base, np.ones(g)]))
+    except np.linalg.LinAlgError:
+        return None
+    foot = base + C @ solved[:k]
+    length = float(np.linalg.norm(foot))
+    if not length > 0:
+        return None
+    face = face_of(
+        wrenches,
+        units,
+        -foot / length,
+        -length,
+        linf=linf,
+        with_origin=False,
+        tol=tol,
+        scale=scale,
+    )
+    return (foot, face) if face is not None and face.unique else None
+
+
+def axis_switch(grasp: Grasp) -> bool:
+    """Whether a spatial pyramid on the default frame sits where its tangent axis switches."""
+    if grasp.dim != 3 or grasp.tangent is not None or grasp.contact == "frictionless":
+        return False
+    sizes = np.sort(np.abs(grasp.normals), axis=1)
+    return bool(np.any(sizes[:, 1] - sizes[:, 0] <= AXIS_RTOL))
+
+
+def certify(pending: list[Pending]) -> None:
+    """The pushed runs of :mod:`._uniqueness` for every touch, round by round, in place."""
+    live = list(pending)
+    for _ in range(MAX_ROUNDS):
+        touches = [p.touch for p in live if p.touch is not None]
+        if not touches:
+            break
+        pushed_runs(touches)
+        still = []
+        for p in live:
+            t = p.touch
+            assert t is not None
+            if t.verdict == "tied":
+                for u in t.found:
+                    add_tie(p, u)
+                if p.touch is not None:
+                    t.verdict = "pending"
+                    still.append(p)
+            elif t.verdict == "pending":
+                still.append(p)
+        live = still
+    for p in pending:
+        t = p.touch
+        assert t is not None
+        if t.verdict == "unique" and not p.tied_faces:
+            p.status, p.reason = (
+                "differentiable",
+                "a unique nearest facet, its foot point inside it",
+            )
+        elif t.verdict == "unique":
+            p.status, p.reason = "nondifferentiable", f"{1 + len(p.tied_faces)} facets nearest"
+        elif p.tied_faces:
+            p.status = "nondifferentiable"
+            p.reason = f"{1 + len(p.tied_faces)} facets nearest (maybe more: not certified)"
+        else:
+            p.status, p.reason = "uncertified", "no certificate that the facet is the only nearest"
+        face = p.face
+        assert face is not None
+        p.margin = min(t.margin, face.gap, face.radius) if t.verdict == "unique" else 0.0
+        p.complete = t.verdict == "unique"
+
+
+def add_tie(p: Pending, u: FloatArray) -> None:
+    """Another nearest facet, along u: its face joins the pending derivative and its touch."""
+    t = p.touch
+    assert t is not None
+    scale = float(np.abs(t.wrenches).max())
+    face = face_of(
+        t.wrenches,
+        t.units,
+        u,
+        t.value,
+        linf=t.linf,
+        with_origin=True,
+        tol=t.tie_tol,
+        scale=scale,
+    )
+    if face is None or not face.unique:
+        t.verdict = "uncertified"
+        if face is not None:
+            p.tied_faces.append(face)
+            p.tied_directions.append(u)
+        return
+    p.tied_faces.append(face)
+    p.tied_directions.append(u)
+    t.directions.append(u)
+    t.radii.append(face.radius)
+
+
+def finished(p: Pending) -> QualityGradient:
+    """The :class:`QualityGradient` of a pending derivative."""
+    grasp = p.grasp
+    if p.face is None:
+        nan_points = np.full(grasp.points.shape, math.nan)
+        return QualityGradient(
+            p.value,
+            nan_points,
+            nan_points.copy(),
+            np.full(grasp.n_contacts, math.nan),
+            p.status,
+            p.direction,
+            np.zeros((grasp.n_contacts, grasp.n_generators)),
+            reason=p.reason,
+        )
+    main = derivatives(grasp, p.direction, p.forces or pyramid_forces(grasp, p.face.weights))
+    pieces: list[ContactGradient] = []
+    if p.status == "nondifferentiable":
+        if p.face.alternatives and p.forces is None:
+            pieces = [
+                derivatives(grasp, p.direction, pyramid_forces(grasp, w))
+                for w in p.face.alternatives
+            ]
+        else:
+            pieces = [main]
+        for face, u in zip(p.tied_faces, p.tied_directions, strict=True):
+            pieces.append(derivatives(grasp, u, pyramid_forces(grasp, face.weights)))
+    complete = p.complete and p.face.complete
+    return QualityGradient(
+        p.value,
+        main.points,
+        main.normals,
+        main.mu,
+        p.status,
+        p.direction,
+        p.face.weights,
+        margin=p.margin,
+        subgradients=tuple(pieces),
+        complete=complete if p.status == "nondifferentiable" else p.status == "differentiable",
+        reason=p.reason,
+    )
+
+
+def derivatives(grasp: Grasp, direction: FloatArray, forces: ActiveForces) -> ContactGradient:
+    """The chain rule for one face's forces (:mod:`graspopt.core._wrench_derivatives`)."""
+    d: ContactDerivatives = wrench_functional_derivatives(grasp, direction, forces)
+    return ContactGradient(d.points, d.normals, d.mu)
+
+
+__all__ = ["with_gradients"]

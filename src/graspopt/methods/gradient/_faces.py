@@ -1,0 +1,367 @@
+r"""The face of a wrench set that a quality value touches, and the weights of its foot point.
+
+At the end of an exact run the value :math:`V` (Q, or :math:`-D` for a miss) and its unit
+direction :math:`a` are known: :math:`V = h_S(a)` and the foot point :math:`V a` lies on the face
+:math:`F = \{x \in S : a^\top x = V\}`. For the sets graspopt measures, F is a sum over the
+contacts of faces :math:`F_i` of each contact's set, spanned by the *candidates* of contact i —
+the points of its set whose score :math:`a^\top c` is the largest:
+
+* :math:`L_1` (:math:`S = \operatorname{conv}(\{0\} \cup \{w_{ij}\})`, or without the 0 for a
+  miss): one group, the primitive wrenches with :math:`a^\top w_{ij} = V`;
+* :math:`L_\infty` (:math:`S = \oplus_i \operatorname{conv}(\{0\} \cup \{w_{ij}\}_j)`, or without
+  the 0s): one group per contact, its generators of the largest score :math:`h_i`, and its
+  origin when :math:`h_i = 0`.
+
+The foot point is :math:`V a = \sum_{ij} \lambda_{ij} c_{ij}` with :math:`\lambda \ge 0` and
+:math:`\sum_j \lambda_{ij} = 1` in each group: a linear system solved here in least squares.
+By the envelope theorem :math:`\partial V/\partial c_{ij} = \lambda_{ij} a`. The weights need
+not be unique for that: the generators of one pyramid are always coplanar (a whole pyramid base
+can lie in a facet, and stays there as the contact moves), and the derivatives depend on the
+weights only through each contact's aggregate local force :math:`x_i = \sum_j \lambda_{ij}
+e_{ij}` (``units``, :func:`~._forces.generator_units`). So the face counts as unique when these
+aggregates are (the rank of the system does not grow when they are appended to it) and some
+weights with every :math:`\lambda > 0` rebuild the foot point (it is strictly inside F; a small
+LP finds them when least squares does not). Otherwise the basic solutions
+(:func:`basic_weights`) give the pieces met at this point.
+
+"Largest" is decided to within ``tol`` (:data:`ACTIVE_RTOL` of the set's scale, or the run's
+bracket if wider); ``gap`` is how far the best candidate left out falls below.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ...core._arrays import FloatArray
+
+ACTIVE_RTOL = 1e-9
+"""A point is a candidate of the face when its score is within this fraction of the set's scale
+of the largest (or within the run's bracket, if wider)."""
+
+WEIGHT_RTOL = 1e-9
+"""A weight at most this (they sum to 1 in each group) counts as zero: the foot point is then on
+the edge of the face, not strictly inside it."""
+
+RESIDUAL_RTOL = 1e-8
+"""The foot point must be rebuilt from the weights to this fraction of the set's scale, or the
+direction and the face do not agree."""
+
+MAX_BASES = 4096
+"""At most this many subsets of candidates are tried for the basic solutions of a degenerate face
+(beyond it the list of pieces is marked incomplete)."""
+
+
+@dataclass
+class Face:
+    """The face touched, its foot point's weights, and how robustly it is the face.
+
+    ``weights`` is (n, m) over the candidates' generators (the origin's weight is left out);
+    ``alternatives`` the basic solutions when they are not unique; ``gap`` the score margin of the
+    points left out; ``radius`` a lower bound on the distance from the foot point to the face's
+    relative boundary (0 unless unique).
+    """
+
+    weights: FloatArray
+    unique: bool
+    gap: float
+    radius: float = 0.0
+    alternatives: list[FloatArray] = field(default_factory=list)
+    complete: bool = True
+    reason: str = ""
+
+
+def candidate_groups(
+    scores: FloatArray, value: float, linf: bool, with_origin: bool, tol: float
+) -> tuple[list[list[tuple[int, int]]], float, float]:
+    """The candidate groups of the face, the score margin of the rest, and the face's value.
+
+    ``scores`` is (n, m); a candidate is ``(i, j)``, with ``j = -1`` for contact i's origin. The
+    value is what the groups' best scores add up to (it must be ``value``).
+    """
+    n = scores.shape[0]
+    if not linf:
+        best = float(scores.max())
+        top = max(best, 0.0) if with_origin else best
+        chosen = scores >= top - tol
+        group = [(int(i), int(j)) for i, j in zip(*np.nonzero(chosen), strict=True)]
+        if with_origin and top <= tol:
+            group.append((-1, -1))
+        rest = scores[~chosen]
+        gap = top - float(rest.max()) if rest.size else math.inf
+        if with_origin and top > tol:
+            gap = min(gap, top)
+        return [group], gap, top
+    groups, gap, total = [], math.inf, 0.0
+    for i in range(n):
+        row = scores[i]
+        best = float(row.max())
+        top = max(best, 0.0) if with_origin else best
+        chosen = row >= top - tol
+        group = [(i, int(j)) for j in np.flatnonzero(chosen)]
+        if with_origin and top <= tol:
+            group.append((i, -1))
+        rest = row[~chosen]
+        if rest.size:
+            gap = min(gap, top - float(rest.max()))
+        if with_origin and top > tol:
+            gap = min(gap, top)
+        groups.append(group)
+        total += top
+    return groups, gap, total
+
+
+def face_of(
+    wrenches: FloatArray,
+    units: FloatArray,
+    direction: FloatArray,
+    value: float,
+    *,
+    linf: bool,
+    with_origin: bool,
+    tol: float,
+    scale: float,
+) -> Face | None:
+    """The face of the set of ``wrenches`` (n, m, p) along ``direction`` at ``value``.
+
+    ``units`` (n, m, k) are the generators' local forces without friction
+    (:func:`~._forces.generator_units`). The result is ``None`` when the direction and the value
+    do not agree (no weights rebuild the foot point).
+    """
+    scores = wrenches @ direction
+    groups, gap, top = candidate_groups(scores, value, linf, with_origin, tol)
+    if abs(top - value) > max(tol, RESIDUAL_RTOL * scale):
+        return None
+    system = FootSystem.of(wrenches, groups, value * direction, units)
+    solution = system.solve(scale)
+    if solution is None:
+        return None
+    weights, rank = solution
+    n, m = scores.shape
+    unique = rank == system.aggregate_rank()
+    inside = weights if system.smallest(weights) > WEIGHT_RTOL else system.interior_weights()
+    if unique and inside is not None:
+        radius = system.inner_radius(inside, wrenches.shape[-1])
+        return Face(system.weights(inside, n, m), True, gap, radius)
+    alternatives, complete = basic_weights(system, rank, scale, n, m)
+    reason = (
+        "the foot point's forces are not unique (a non-simplicial facet)"
+        if not unique
+        else "the foot point is on the edge of its face (a weight is zero)"
+    )
+    first = alternatives[0] if alternatives else system.weights(weights, n, m)
+    return Face(first, False, gap, 0.0, alternatives, complete, reason)
+
+
+@dataclass
+class FootSystem:
+    r"""The linear system of the foot point's weights.
+
+    :math:`\sum \lambda_k c_k = V a` and one row :math:`\sum_{k \in g} \lambda_k = 1` per group,
+    over the candidates of the groups with more than one; a group of one has weight 1 and is
+    moved to the right-hand side.
+    """
+
+    matrix: FloatArray  # (p + groups, free)
+    rhs: FloatArray
+    free_candidates: list[tuple[int, int]]
+    free_groups: list[int]  # (the group of each free candidate, numbered among free groups)
+    fixed: list[tuple[int, int]]
+    columns: FloatArray  # (p, free): the free candidates' points
+    free: int
+    aggregates: FloatArray  # (n k, free): each free candidate's contribution to its contact's x_i
+
+    @classmethod
+    def of(
+        cls,
+        wrenches: FloatArray,
+        groups: list[list[tuple[int, int]]],
+        foot: FloatArray,
+        units: FloatArray,
+    ) -> FootSystem:
+        p = wrenches.shape[-1]
+        rhs_top = foot.copy()
+        free_candidates: list[tuple[int, int]] = []
+        free_groups: list[int] = []
+        fixed: list[tuple[int, int]] = []
+        count = 0
+        for group in groups:
+            if len(group) == 1:
+                i, j = group[0]
+                fixed.append((i, j))
+                if j >= 0:
+                    rhs_top -= wrenches[i, j]
+                continue
+            free_candidates.extend(group)
+            free_groups.extend([count] * len(group))
+            count += 1
+        columns = np.zeros((p, len(free_candidates)))
+        for k, (i, j) in enumerate(free_candidates):
+            if j >= 0:
+                columns[:, k] = wrenches[i, j]
+        ones = np.zeros((count, len(free_candidates)))
+        ones[free_groups, np.arange(len(free_candidates))] = 1.0
+        matrix = np.vstack([columns, ones])
+        rhs = np.concatenate([rhs_top, np.ones(count)])
+        n, _, k = units.shape
+        aggregates = np.zeros((n * k, len(free_candidates)))
+        for c, (i, j) in enumerate(free_candidates):
+            if j >= 0:
+                aggregates[i * k : (i + 1) * k, c] = units[i, j]
+        return cls(
+            matrix,
+            rhs,
+            free_candidates,
+            free_groups,
+            fixed,
+            columns,
+            len(free_candidates),
+            aggregates,
+        )
+
+    def aggregate_rank(self) -> int:
+        """The rank of the system with the contacts' aggregate forces appended to it.
+
+        It equals the system's own rank exactly when every solution has the same aggregates.
+        """
+        if self.free == 0:
+            return 0
+        return int(np.linalg.matrix_rank(np.vstack([self.matrix, self.aggregates])))
+
+    def interior_weights(self) -> FloatArray | None:
+        r"""Weights that rebuild the foot point with the largest least weight, if it is positive.
+
+        The LP :math:`\max t` s.t. the system holds and every weight is at least t.
+        """
+        if self.free == 0:
+            return None
+        from scipy.optimize import linprog
+
+        k = self.free
+        cost = np.zeros(k + 1)
+        cost[-1] = -1.0
+        equality = np.hstack([self.matrix, np.zeros((self.matrix.shape[0], 1))])
+        upper = np.hstack([-np.eye(k), np.ones((k, 1))])  # t - lambda_k <= 0
+        found = linprog(
+            cost,
+            A_ub=upper,
+            b_ub=np.zeros(k),
+            A_eq=equality,
+            b_eq=self.rhs,
+            bounds=[(None, None)] * k + [(None, 1.0)],
+            method="highs",
+        )
+        if found.status != 0 or not -found.fun > WEIGHT_RTOL:
+            return None
+        weights = np.asarray(found.x[:k], dtype=float)
+        return weights if np.abs(self.matrix @ weights - self.rhs).max() <= 1e-9 else None
+
+    def solve(self, scale: float) -> tuple[FloatArray, int] | None:
+        """The least-squares weights and the system's rank; ``None`` if they miss the foot."""
+        if self.free == 0:
+            residual = float(np.abs(self.rhs).max(initial=0.0))
+            return (np.zeros(0), 0) if residual <= RESIDUAL_RTOL * max(scale, 1.0) else None
+        weights, _, rank, _ = np.linalg.lstsq(self.matrix, self.rhs, rcond=None)
+        residual = float(np.abs(self.matrix @ weights - self.rhs).max())
+        if residual > RESIDUAL_RTOL * max(scale, 1.0):
+            return None
+        return np.asarray(weights, dtype=float), int(rank)
+
+    def smallest(self, weights: FloatArray) -> float:
+        return float(weights.min(initial=1.0))
+
+    def weights(self, free_weights: FloatArray, n: int, m: int) -> FloatArray:
+        """The (n, m) generator weights: the free ones, and 1 for each fixed generator."""
+        out = np.zeros((n, m))
+        for (i, j), w in zip(self.free_candidates, free_weights, strict=True):
+            if j >= 0:
+                out[i, j] += w
+        for i, j in self.fixed:
+            if j >= 0 and i >= 0:
+                out[i, j] += 1.0
+        return out
+
+    def inner_radius(self, weights: FloatArray, p: int) -> float:
+        r"""A lower bound on the distance from the foot point to the face's relative boundary.
+
+        Moving the weights by :math:`Z\xi` (Z an orthonormal basis of the directions that keep
+        each group's sum) keeps them non-negative while :math:`\lVert\xi\rVert \le r =
+        \min_k \lambda_k / \sqrt{1 - 1/|g_k|}`, and moves the foot point by :math:`C Z \xi`, so
+        the face holds the ball of radius :math:`\sigma_{p-1}(CZ)\, r` around it in the span of
+        CZ (the (p - 1)-th singular value: coplanar generators make CZ wider than its rank), which
+        is the facet's hyperplane when that rank is p - 1; otherwise the bound is 0.
+        """
+        if self.free == 0:
+            return 0.0
+        blocks = []
+        sizes = np.bincount(self.free_groups)
+        limit = math.inf
+        for g, size in enumerate(sizes):
+            members = [k for k, h in enumerate(self.free_groups) if h == g]
+            basis = np.linalg.svd(np.ones((1, size)))[2][1:].T  # (size, size - 1), sum-zero
+            block = np.zeros((self.free, size - 1))
+            block[members] = basis
+            blocks.append(block)
+            limit = min(limit, float(weights[members].min()) / math.sqrt(1.0 - 1.0 / size))
+        Z = np.hstack(blocks)
+        if Z.shape[1] == 0:
+            return 0.0
+        sv = np.linalg.svd(self.columns @ Z, compute_uv=False)
+        if sv.size < p - 1:
+            return 0.0
+        return float(sv[p - 2]) * limit
+
+
+def basic_weights(
+    system: FootSystem, rank: int, scale: float, n: int, m: int
+) -> tuple[list[FloatArray], bool]:
+    """The basic solutions of the foot system: non-negative weights on independent subsets.
+
+    Each is the foot point written with ``rank`` candidates (fewer candidates could not span the
+    face); the list is complete unless :data:`MAX_BASES` subsets did not cover them all.
+    """
+    found: list[FloatArray] = []
+    seen: set[tuple[float, ...]] = set()
+    combos = itertools.combinations(range(system.free), rank) if rank else iter([()])
+    complete = True
+    for count, subset in enumerate(combos):
+        if count >= MAX_BASES:
+            complete = False
+            break
+        cols = list(subset)
+        sub = system.matrix[:, cols]
+        if cols and np.linalg.matrix_rank(sub) < len(cols):
+            continue
+        weights = np.zeros(system.free)
+        if cols:
+            solved, *_ = np.linalg.lstsq(sub, system.rhs, rcond=None)
+            weights[cols] = solved
+        if np.abs(system.matrix @ weights - system.rhs).max(initial=0.0) > RESIDUAL_RTOL * max(
+            scale, 1.0
+        ):
+            continue
+        if weights.min(initial=0.0) < -WEIGHT_RTOL:
+            continue
+        weights = np.maximum(weights, 0.0)
+        key = tuple(np.round(system.aggregates @ weights, 12))
+        if key in seen:
+            continue
+        seen.add(key)
+        found.append(system.weights(weights, n, m))
+    return found, complete
+
+
+__all__ = [
+    "ACTIVE_RTOL",
+    "MAX_BASES",
+    "RESIDUAL_RTOL",
+    "WEIGHT_RTOL",
+    "Face",
+    "FootSystem",
+    "basic_weights",
+    "candidate_groups",
+    "face_of",
+]
