@@ -16,7 +16,7 @@ For each grasp (see :mod:`graspopt.methods.gradient` for the derivation):
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import replace
 
 import numpy as np
 
@@ -32,8 +32,10 @@ from ...core._wrench_derivatives import (
 from ...errors import GraspOptError
 from .._gradient_result import ContactGradient, QualityGradient
 from .._result import QualityResult
+from ._curved import curved_start
 from ._faces import ACTIVE_RTOL, Face, FootSystem, candidate_groups, face_of
 from ._forces import generator_units, pyramid_forces
+from ._pending import Pending
 from ._uniqueness import MAX_ROUNDS, Touch, pushed_runs
 
 AXIS_RTOL = 1e-9
@@ -41,25 +43,6 @@ AXIS_RTOL = 1e-9
 close sits where the frame's axis switches (its pyramid turns by a jump): uncertified there."""
 
 MISSED = ("not_force_closure", "degenerate")
-
-
-@dataclass
-class Pending:
-    """A grasp's derivative being made: its value, direction, face and (for a tie check) touch."""
-
-    grasp: Grasp
-    value: float
-    direction: FloatArray
-    face: Face | None
-    status: str = ""
-    reason: str = ""
-    touch: Touch | None = None
-    tied_faces: list[Face] = field(default_factory=list)
-    tied_directions: list[FloatArray] = field(default_factory=list)
-    margin: float = 0.0
-    complete: bool = True
-    forces: ActiveForces | None = None
-    """The active forces of a curved set's face (pyramids: from the face's weights)."""
 
 
 def with_gradients(
@@ -96,8 +79,6 @@ def start(result: QualityResult, grasp: Grasp, force_set: ForceSet, linf: bool) 
     if result.status == "error" or result.worst_direction is None:
         return None
     if not grasp.is_polyhedral:
-        from ._curved import curved_start
-
         return curved_start(result, grasp, force_set, linf)
     wrenches = primitive_wrenches(grasp)
     scale = float(np.abs(wrenches).max(initial=0.0)) or 1.0

@@ -39,6 +39,7 @@ import numpy as np
 
 from ...core._arrays import FloatArray
 from ...core._forcesets import L1, LInf
+from ...core._support_function import SupportOracle
 from ...core._tolerances import FORCE_CLOSURE_RTOL
 from ..exact._compiled import KernelSettings, Outcomes, batch_metric, thread_workspace
 from ..exact._settings import LoopSettings
@@ -82,6 +83,10 @@ class Touch:
     verdict: str = "pending"  # "unique", "tied" (pushed again), "uncertified"
     margin: float = 0.0
     found: list[FloatArray] = field(default_factory=list)  # (new tied directions this round)
+    oracle: SupportOracle | None = None
+    """A curved set's support function (its pushed runs go to the Python loop)."""
+    grasp: Grasp | None = None
+    """A curved set's grasp (the Python loop's force-closure check reads it)."""
 
     def __post_init__(self) -> None:
         if not self.epsilon:
@@ -90,6 +95,8 @@ class Touch:
 
     def support(self, u: FloatArray) -> float:
         """:math:`h_W(u)` of the original set."""
+        if self.oracle is not None:
+            return float(self.oracle.support(u[None, :])[0])
         scores = self.wrenches @ u
         if self.linf:
             return float(np.maximum(scores.max(axis=1), 0.0).sum())
@@ -137,7 +144,13 @@ class Touch:
             if far > self.tie_tol:
                 self.verdict, self.margin = "unique", float(far)
                 return
-        if status not in ("optimal", "max_iterations", "time_limit"):
+        if status not in ("optimal", "max_iterations", "time_limit") or self.oracle is not None:
+            # (a curved set's ties are not pushed: its faces are not facets)
+            if status == "optimal" and self.oracle is not None:
+                u = np.asarray(upper_direction, dtype=float)
+                if self.support(u) <= q + self.tie_tol:
+                    self.found = [u / np.linalg.norm(u)]
+            self.verdict = "uncertified"
             self.verdict = "uncertified"
             return
         u = np.asarray(upper_direction, dtype=float)
@@ -155,6 +168,10 @@ class Touch:
 
 def pushed_runs(touches: list[Touch]) -> None:
     """One pushed exact run for each touch, batched by shape; each touch decides in place."""
+    for t in touches:
+        if t.oracle is not None:
+            t.decide(*_curved_run(t))
+    touches = [t for t in touches if t.oracle is None]
     pushed = [np.concatenate([t.wrenches, t.pushed_generators()], axis=0) for t in touches]
     groups: dict[tuple[tuple[int, ...], bool], list[int]] = {}
     for k, t in enumerate(touches):
@@ -204,7 +221,6 @@ def _python_loop(
     """:func:`_solve` by the Python loop of the exact method (an oracle over the generators)."""
     import time
 
-    from ...core._support_function import SupportOracle
     from ..exact._loop import _Run
 
     G, n, _, p = wrenches.shape
@@ -221,6 +237,74 @@ def _python_loop(
         directions[g] = r.worst_direction if r.worst_direction is not None else 0.0
         names.append(r.status)
     return lower, directions, names
+
+
+CURVED_CHECK_TOL = 1e-7
+"""The relative tolerance of a curved set's pushed run (the Python loop converges to it)."""
+
+
+def _curved_run(touch: Touch) -> tuple[float, FloatArray, str]:
+    """The pushed run of a curved set, by the Python loop on a :class:`PushedOracle`."""
+    import time
+
+    from ..exact._loop import _Run
+
+    assert touch.oracle is not None
+    oracle = PushedOracle.around(touch)
+    assert touch.grasp is not None
+    run = _Run(
+        touch.grasp, touch.oracle.force_set, oracle, None, CURVED_CHECK_TOL, time.perf_counter()
+    )
+    r = run.solve(20_000, 10.0, None)
+    u = r.worst_direction if r.worst_direction is not None else touch.directions[0]
+    return float(r.lower), np.asarray(u, dtype=float), r.status
+
+
+@dataclass(frozen=True, eq=False)
+class PushedOracle(SupportOracle):
+    r"""A curved set's support function with its known nearest directions pushed out.
+
+    :math:`L_1`: :math:`\max(h(u), (Q + \varepsilon) u^\top a_k)` and its point;
+    :math:`L_\infty`: :math:`h(u) + \varepsilon\max(0, \max_k u^\top a_k)`.
+    """
+
+    pushed: FloatArray | None = None  # (K, p): the pushed points
+    linf: bool = False
+
+    @classmethod
+    def around(cls, touch: Touch) -> PushedOracle:
+        base = touch.oracle
+        assert base is not None
+        reach = touch.epsilon if touch.linf else touch.value + touch.epsilon
+        return cls(
+            base.basis,
+            base.mu,
+            base.torsion,
+            base.force_set,
+            None,
+            base.sample_wrenches,
+            np.array([reach * a for a in touch.directions]),
+            touch.linf,
+        )
+
+    def support_points(self, directions: FloatArray) -> FloatArray:  # type: ignore[override]
+        U = np.atleast_2d(np.asarray(directions, dtype=float))
+        points = super().support_points(U)
+        assert self.pushed is not None
+        along = U @ self.pushed.T  # (K, P)
+        best = along.argmax(axis=1)
+        extra = self.pushed[best]
+        top = along[np.arange(U.shape[0]), best]
+        if self.linf:
+            return points + np.where(top[:, None] > 0, extra, 0.0)
+        base = np.einsum("kp,kp->k", U, points)
+        return np.where((top > base)[:, None], extra, points)
+
+    def support_point(self, direction: FloatArray) -> FloatArray:
+        return self.support_points(direction[None, :])[0]
+
+    def one_contact_subset(self) -> SupportOracle | None:
+        return None
 
 
 class _PolyhedralStandIn:

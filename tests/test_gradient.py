@@ -1,0 +1,453 @@
+"""Issue 22: certified derivatives of Q (``quality(..., gradient=True)``).
+
+Three independent references:
+
+* central finite differences of the certified value on random smooth points, for Q1 and Q∞,
+  pyramids (hard, soft, planar, frictionless), exact cones and soft fingers, force closure or not;
+* the closed forms of the planar antipodal pair (``closed_forms.py``), differentiated by hand;
+* an exact rational hull: every facet of a planar grasp's wrench set over ``fractions.Fraction``,
+  its nearest facets, their foot points and barycentric weights, with no rounding.
+
+Step sizes: :data:`STEP` (1e-6) for pyramids, whose Q is evaluated exact to rounding
+(``tol=0``), so the central difference errs by about ``eps * Q / STEP`` ≈ 1e-10 relative plus
+``STEP**2`` truncation; :data:`CURVED_STEP` (1e-5) for exact cones, whose values are the
+Newton-refined Q the derivative reports (checked to lie in the run's certified bracket; the bracket
+itself is only 1e-13 wide, which would leave 1e-8 / 1e-5 of noise).
+"""
+
+from __future__ import annotations
+
+import math
+from fractions import Fraction
+from itertools import combinations, product
+from typing import Any
+
+import numpy as np
+import pytest
+from hypothesis import given, note
+from hypothesis import strategies as st
+
+import graspopt
+from closed_forms import antipodal_grasp, antipodal_q1, antipodal_qinf
+from graspopt import Grasp, InvalidGraspError, quality, quality_many
+from graspopt.core._support_function import SupportOracle
+from graspopt.core._wrench import primitive_wrenches
+from graspopt.examples import random_grasp
+from graspopt.methods import GRADIENT_STATUSES, QualityGradient
+from graspopt.methods.gradient._curved import refine
+from tolerances import Tolerance
+
+STEP = 1e-6
+CURVED_STEP = 1e-5
+
+FINITE_DIFFERENCES = Tolerance("gradient against central finite differences", rtol=1e-6)
+HAND_DERIVED = Tolerance("gradient against a derivative taken by hand", rtol=1e-9, atol=1e-12)
+RATIONAL = Tolerance("foot-point weights against the exact rational hull", rtol=0, atol=1e-12)
+
+FIELDS = ("points", "normals", "mu")
+
+
+def value_of(grasp: Grasp, norm: str, curved: bool) -> float:
+    """The value the finite differences take: exact to rounding, or Newton-refined (curved)."""
+    if curved:  # (the refinement alone: the derivative's certificate is not needed here)
+        r = quality(grasp, norm, tol=1e-8)  # (Newton closes the rest)
+        oracle = SupportOracle.of(grasp, norm)
+        refined = refine(oracle, r.worst_direction, r.value, norm == "linf", oracle.scale)
+        assert not isinstance(refined, str), refined
+        return refined[1]
+    return quality(grasp, norm, tol=0.0, signed=True).value
+
+
+def finite_differences(grasp: Grasp, norm: str, step: float, curved: bool) -> dict[str, Any]:
+    """Central differences of the value in every coordinate of the points, normals, frictions.
+
+    The normals' differences are projected on the tangent space of the sphere (a normal is
+    normalised when the grasp is built, so its radial change does nothing).
+    """
+    out = {}
+    for name in FIELDS:
+        base = np.array(getattr(grasp, name), dtype=float)
+        diff = np.zeros_like(base)
+        for idx in np.ndindex(base.shape):
+            up, down = base.copy(), base.copy()
+            up[idx] += step
+            down[idx] -= step
+            diff[idx] = (
+                value_of(grasp.replace(**{name: up}), norm, curved)
+                - value_of(grasp.replace(**{name: down}), norm, curved)
+            ) / (2 * step)
+        if name == "normals":
+            diff -= np.einsum("id,id->i", diff, grasp.normals)[:, None] * grasp.normals
+        out[name] = diff
+    return out
+
+
+def relative_error(gradient: QualityGradient, fd: dict[str, Any]) -> float:
+    top = max(float(np.abs(getattr(gradient, k)).max()) for k in FIELDS)
+    err = max(float(np.abs(getattr(gradient, k) - fd[k]).max()) for k in FIELDS)
+    return err / max(top, 1e-300)
+
+
+CASES = {
+    "planar": dict(dim=2),
+    "spatial hard": dict(dim=3, edges=6),
+    "spatial soft": dict(dim=3, edges=5, contact="soft", torsion=0.2),
+    "spatial frictionless": dict(dim=3, contact="frictionless", n=8, tilt=1.5),
+    "exact cone": dict(dim=3, cone="exact"),
+    "soft exact cone": dict(dim=3, cone="exact", contact="soft", torsion=0.2),
+}
+
+
+def grasps_of(case: str, seed: int, count: int, closure: bool = True) -> list[Grasp]:
+    """``count`` random grasps of a case that are (or are not) force closure."""
+    options = dict(CASES[case])
+    dim = int(options.pop("dim"))
+    n = int(options.pop("n", 4 if dim == 3 else 3))
+    tilt = float(options.pop("tilt", 0.3))
+    rng = np.random.default_rng(seed)
+    out: list[Grasp] = []
+    for _ in range(500):
+        extra: dict[str, Any] = {}
+        if dim == 3 and options.get("contact") != "frictionless":
+            extra["tangent"] = rng.normal(size=(n, 3))  # (the default frame's axis switches)
+        grasp = random_grasp(rng, n, dim, (0.4, 0.9), tilt=tilt, **options, **extra)
+        if graspopt.force_closure(grasp) is closure:
+            out.append(grasp)
+            if len(out) == count:
+                return out
+    raise AssertionError(f"fewer than {count} {case} grasps with force closure {closure}")
+
+
+@pytest.mark.parametrize("closure", [True, False], ids=["closure", "miss"])
+@pytest.mark.parametrize("norm", ["l1", "linf"])
+@pytest.mark.parametrize("case", list(CASES))
+def test_gradient_matches_central_differences(case: str, norm: str, closure: bool) -> None:
+    """Force-closure grasps differentiate Q, misses their signed quality -D."""
+    if not closure and CASES[case].get("cone") == "exact":
+        pytest.skip("the signed quality of exact cones is not differentiated (status uncertified)")
+    curved = CASES[case].get("cone") == "exact"
+    step = CURVED_STEP if curved else STEP
+    checked, count = 0, 3
+    for grasp in grasps_of(case, seed=22, count=count, closure=closure):
+        r = quality(grasp, norm, gradient=True)
+        g = r.gradient
+        assert g is not None and g.status in GRADIENT_STATUSES
+        if g.status != "differentiable":
+            continue
+        fd = finite_differences(grasp, norm, step, curved)
+        error = relative_error(g, fd)
+        assert error <= FINITE_DIFFERENCES.rtol, (case, norm, r, g, error)
+        checked += 1
+    assert checked >= 2, f"only {checked} of {count} {case} grasps were differentiable ({norm})"
+
+
+@pytest.mark.parametrize("norm", ["l1", "linf"])
+def test_misses_report_the_signed_quality(norm: str) -> None:
+    for grasp in grasps_of("spatial hard", seed=5, count=2, closure=False):
+        r = quality(grasp, norm, gradient=True)
+        assert r.value == 0.0 and r.gradient is not None
+        assert r.gradient.value == pytest.approx(quality(grasp, norm, signed=True).value, rel=1e-9)
+        assert r.gradient.value < 0
+
+
+def test_curved_misses_are_uncertified() -> None:
+    (grasp,) = grasps_of("exact cone", seed=5, count=1, closure=False)
+    g = quality(grasp, "l1", gradient=True).gradient
+    assert g is not None and g.status == "uncertified" and np.all(np.isnan(g.points))
+
+
+def test_gradient_is_the_same_from_quality_and_quality_many() -> None:
+    grasps = grasps_of("spatial hard", seed=3, count=3)
+    batch = quality_many(grasps, "linf", gradient=True)
+    for grasp, r in zip(grasps, batch, strict=True):
+        one = quality(grasp, "linf", gradient=True)
+        assert one.gradient is not None and r.gradient is not None
+        assert one.gradient.status == r.gradient.status
+        np.testing.assert_allclose(one.gradient.points, r.gradient.points, rtol=1e-12, atol=1e-15)
+    assert list(batch.to_frame().columns)[:3] == ["index", "value", "lower"]
+
+
+# -- the planar antipodal pair, by hand -------------------------------------------------------
+
+
+def antipodal_derivatives(norm: str, mu: float, s: float) -> tuple[float, float]:
+    r"""dQ/dμ and dQ/ds of the closed forms, differentiated by hand.
+
+    With :math:`D = 1 + s^2 + c^2\mu^2 s^2` (c = 1 for Q1, 2 for Q∞) and
+    :math:`Q = c\mu s/\sqrt D`:
+
+    .. math:: \frac{\partial Q}{\partial\mu} = \frac{c s (1 + s^2)}{D^{3/2}}, \qquad
+              \frac{\partial Q}{\partial s} = \frac{c\mu}{D^{3/2}}.
+    """
+    c = 1.0 if norm == "l1" else 2.0
+    D = 1.0 + s**2 + c**2 * mu**2 * s**2
+    return c * s * (1 + s**2) / D**1.5, c * mu / D**1.5
+
+
+@pytest.mark.parametrize("norm", ["l1", "linf"])
+@pytest.mark.parametrize(
+    ("mu", "radius", "lam"), [(0.5, 1.0, 1.0), (0.3, 2.0, 0.5), (1.2, 0.7, 3.0)]
+)
+def test_antipodal_pair_against_its_closed_form(
+    norm: str, mu: float, radius: float, lam: float
+) -> None:
+    """Its nearest facets tie (the wrench set is symmetric): every subgradient found has the
+    hand-derived derivative along the symmetric changes (both frictions, both contacts outwards),
+    along which Q is differentiable."""
+    grasp = antipodal_grasp(mu, radius, lam)
+    s = math.sqrt(lam) * radius
+    closed = antipodal_q1 if norm == "l1" else antipodal_qinf
+    r = quality(grasp, norm, gradient=True)
+    g = r.gradient
+    assert g is not None
+    HAND_DERIVED.assert_close(g.value, closed(mu, s), "Q")
+    assert g.status == "nondifferentiable"
+    assert len(g.subgradients) >= 2
+    if norm == "l1":
+        assert g.complete and len(g.subgradients) == 4  # (the tetrahedron's four faces)
+    d_mu, d_s = antipodal_derivatives(norm, mu, s)
+    outwards = np.array([[1.0, 0.0], [-1.0, 0.0]])
+    for piece in g.subgradients:
+        HAND_DERIVED.assert_close(piece.dot(mu=np.ones(2)), d_mu, "dQ/dmu")
+        HAND_DERIVED.assert_close(piece.dot(points=outwards), math.sqrt(lam) * d_s, "dQ/dR")
+
+
+def test_antipodal_pair_is_not_differentiable_across_its_ties() -> None:
+    """The status is right to refuse: one-sided differences in a contact's friction disagree."""
+    grasp = antipodal_grasp(0.5, 1.0, 1.0)
+    q = quality(grasp, "l1", tol=0.0).value
+    h = 1e-6
+    up = (quality(grasp.replace(mu=[0.5 + h, 0.5]), "l1", tol=0.0).value - q) / h
+    down = (q - quality(grasp.replace(mu=[0.5 - h, 0.5]), "l1", tol=0.0).value) / h
+    assert abs(up - down) > 1e-3
+    pieces = quality(grasp, "l1", gradient=True).gradient
+    assert pieces is not None
+    slopes = sorted(p.mu[0] for p in pieces.subgradients)
+    assert slopes[0] == pytest.approx(min(up, down), abs=1e-5)
+    assert slopes[-1] == pytest.approx(max(up, down), abs=1e-5)
+
+
+# -- an exact rational hull ---------------------------------------------------------------------
+
+
+def rational_wrenches(
+    points: list[tuple[Fraction, ...]],
+    normals: list[tuple[Fraction | int, ...]],
+    mu: list[Fraction],
+) -> list[list[tuple[Fraction, ...]]]:
+    """Planar primitive wrenches over the rationals (lam = 1), from their definition."""
+    out = []
+    for (px, py), (nx, ny), m in zip(points, normals, mu, strict=True):
+        tx, ty = -ny, nx
+        row = []
+        for sign in (1, -1):
+            fx, fy = nx + sign * m * tx, ny + sign * m * ty
+            row.append((Fraction(fx), Fraction(fy), px * fy - py * fx))
+        out.append(row)
+    return out
+
+
+def exact_facets(points: list[tuple[Fraction, ...]]) -> list[tuple[Fraction, tuple[Fraction, ...]]]:
+    """Every facet plane a'.x = 1 of the hull of ``points`` (3-D, origin inside), exactly.
+
+    Brute force: each triple's plane, kept when no point lies beyond it. The squared distance
+    from the origin is 1/|a'|^2.
+    """
+    facets = {}
+    for tri in combinations(points, 3):
+        A = [list(p) for p in tri]
+        a = solve3(A, [Fraction(1)] * 3)
+        if a is None:
+            continue
+        if all(sum(ai * xi for ai, xi in zip(a, x, strict=True)) <= 1 for x in points):
+            facets[a] = 1 / sum(ai * ai for ai in a)
+    return [(d2, a) for a, d2 in facets.items()]
+
+
+def solve3(A: list[list[Fraction]], b: list[Fraction]) -> tuple[Fraction, ...] | None:
+    """Cramer's rule over the rationals (None when singular)."""
+
+    def det(M: list[list[Fraction]]) -> Fraction:
+        return (
+            M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1])
+            - M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0])
+            + M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0])
+        )
+
+    d = det(A)
+    if d == 0:
+        return None
+    out = []
+    for k in range(3):
+        M = [row[:] for row in A]
+        for i in range(3):
+            M[i][k] = b[i]
+        out.append(det(M) / d)
+    return tuple(out)
+
+
+RATIONAL_GRASPS = {
+    "three contacts": (
+        [(Fraction(1), Fraction(0)), (Fraction(-1), Fraction(1, 2)), (Fraction(0), Fraction(-1))],
+        [(-1, 0), (1, 0), (0, 1)],
+        [Fraction(1, 2), Fraction(1, 3), Fraction(2, 5)],
+    ),
+    "skew triangle": (
+        [(Fraction(2), Fraction(0)), (Fraction(-1), Fraction(1)), (Fraction(0), Fraction(-2))],
+        [(-1, 0), (0, -1), (0, 1)],
+        [Fraction(3, 4), Fraction(1, 2), Fraction(3, 5)],
+    ),
+    "pythagorean normal": (
+        [(Fraction(1), Fraction(1)), (Fraction(-1), Fraction(0)), (Fraction(1, 2), Fraction(-1))],
+        [(Fraction(-4, 5), Fraction(-3, 5)), (1, 0), (0, 1)],
+        [Fraction(1, 2), Fraction(1, 4), Fraction(3, 4)],
+    ),
+    "antipodal pair": (
+        [(Fraction(1), Fraction(0)), (Fraction(-1), Fraction(0))],
+        [(-1, 0), (1, 0)],
+        [Fraction(1, 2), Fraction(1, 2)],
+    ),
+}
+
+
+@pytest.mark.parametrize("norm", ["l1", "linf"])
+@pytest.mark.parametrize("name", list(RATIONAL_GRASPS))
+def test_against_the_exact_rational_hull(name: str, norm: str) -> None:
+    """The nearest facets of the exact hull decide the status; a unique one's foot point
+    :math:`Q^2 a'` and barycentric weights are the derivative's direction and weights."""
+    pts, nrm, mu = RATIONAL_GRASPS[name]
+    W = rational_wrenches(pts, nrm, mu)
+    zero = (Fraction(0),) * 3
+    if norm == "l1":
+        cloud = [zero] + [w for row in W for w in row]
+    else:
+        cloud = [
+            tuple(sum(c[k] for c in choice) for k in range(3))
+            for choice in product(*[[zero, *row] for row in W])
+        ]
+    facets = exact_facets(list(set(cloud)))  # (every one of these grasps is force closure)
+    nearest = min(d2 for d2, _ in facets)
+    ties = [a for d2, a in facets if d2 == nearest]
+    grasp = Grasp(
+        [[float(c) for c in p] for p in pts],
+        [list(n) for n in nrm],
+        [float(m) for m in mu],
+        lam=1.0,
+    )
+    r = quality(grasp, norm, gradient=True)
+    g = r.gradient
+    assert g is not None
+    RATIONAL.assert_close(g.value**2, float(nearest), "Q^2")
+    if len(ties) > 1:
+        assert g.status == "nondifferentiable"
+        if g.complete:
+            assert len(g.subgradients) >= len(ties)
+        return
+    (a,) = ties
+    foot = [nearest * ai for ai in a]  # (Q a = Q^2 a', exactly)
+    on = [x for x in set(cloud) if sum(ai * xi for ai, xi in zip(a, x, strict=True)) == 1]
+    if norm == "l1":  # (three vertices: a simplex; more: two whole contacts, by accident)
+        assert g.status == ("differentiable" if len(on) == 3 else "nondifferentiable")
+    else:  # (a sum of segments is a parallelogram for any contacts: differentiable)
+        assert g.status == "differentiable"
+    np.testing.assert_allclose(g.value * g.direction, [float(f) for f in foot], atol=1e-12)
+    if norm == "l1" and len(on) == 3:  # the weights of the three vertices, exactly
+        lam = solve3([[x[k] for x in on] for k in range(3)], foot)
+        assert lam is not None and min(lam) > 0
+        wrenches = primitive_wrenches(grasp)
+        for x, weight in zip(on, lam, strict=True):
+            i, j = next((i, j) for i, row in enumerate(W) for j, w in enumerate(row) if w == x)
+            RATIONAL.assert_close(g.weights[i, j], float(weight), f"weight of w[{i}, {j}]")
+            np.testing.assert_allclose(wrenches[i, j], [float(c) for c in x], atol=1e-15)
+
+
+# -- the status never claims too much --------------------------------------------------------
+
+
+@pytest.mark.fuzz
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    n=st.integers(2, 4),
+    dim=st.sampled_from([2, 3]),
+    norm=st.sampled_from(["l1", "linf"]),
+    symmetric=st.booleans(),
+)
+def test_differentiable_means_one_sided_differences_agree(
+    seed: int, n: int, dim: int, norm: str, symmetric: bool
+) -> None:
+    """Where the status says differentiable, forward and backward differences along a random
+    direction agree with each other and with the gradient; symmetric grasps (ties) included."""
+    rng = np.random.default_rng(seed)
+    if symmetric:
+        angles = 2 * np.pi * np.arange(n) / n
+        base = np.stack([np.cos(angles), np.sin(angles)], axis=1)
+        pts = base if dim == 2 else np.hstack([base, np.zeros((n, 1))])
+        grasp = Grasp(
+            pts,
+            -pts,
+            0.5,
+            lam=1.0,
+            edges=4,
+            **({} if dim == 2 else {"tangent": np.tile([0, 0, 1.0], (n, 1))}),
+        )
+    else:
+        extra = {} if dim == 2 else {"tangent": rng.normal(size=(n, 3))}
+        grasp = random_grasp(rng, n, dim, (0.2, 0.9), 5, tilt=0.5, **extra)
+    r = quality(grasp, norm, gradient=True)
+    g = r.gradient
+    assert g is not None
+    note(f"{r} {g} {g.reason}")
+    if g.status != "differentiable":
+        return
+    dp, dn, dm = (
+        rng.normal(size=grasp.points.shape),
+        rng.normal(size=grasp.points.shape),
+        rng.normal(size=n),
+    )
+    h = 1e-6
+    q0 = quality(grasp, norm, tol=0.0, signed=True).value
+
+    def moved(t: float) -> float:
+        return quality(
+            grasp.replace(
+                points=grasp.points + t * dp,
+                normals=grasp.normals + t * dn,
+                mu=np.maximum(grasp.mu + t * dm, 0.0),
+            ),
+            norm,
+            tol=0.0,
+            signed=True,
+        ).value
+
+    forward, backward = (moved(h) - q0) / h, (q0 - moved(-h)) / h
+    tangent = dn - np.einsum("id,id->i", dn, grasp.normals)[:, None] * grasp.normals
+    slope = g.dot(points=dp, normals=tangent, mu=dm)
+    size = max(abs(slope), float(np.abs(g.points).max()), 1e-12)
+    assert abs(forward - backward) <= 1e-4 * size, (forward, backward, slope)
+    assert abs(0.5 * (forward + backward) - slope) <= 1e-4 * size
+
+
+# -- arguments ------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("options", "message"),
+    [
+        ({"gradient": "yes"}, "gradient must be True or False"),
+        ({"gradient": True, "method": "hull"}, "method='exact'"),
+        ({"gradient": True, "norm": graspopt.Weighted([1.0, 2.0])}, "'l1' and 'linf'"),
+        ({"gradient": True, "solver": "osqp"}, "leave solver= unset"),
+    ],
+)
+def test_bad_gradient_requests_are_refused(options: dict[str, Any], message: str) -> None:
+    grasp = antipodal_grasp(0.5, 1.0, 1.0)
+    norm = options.pop("norm", "l1")
+    with pytest.raises(InvalidGraspError, match=message):
+        quality(grasp, norm, **options)
+    with pytest.raises(InvalidGraspError, match=message):
+        quality_many([grasp], norm, **options)
+
+
+def test_no_gradient_unless_asked() -> None:
+    r = quality(antipodal_grasp(0.5, 1.0, 1.0), "l1")
+    assert r.gradient is None
