@@ -167,6 +167,28 @@ def test_gradient_is_the_same_from_quality_and_quality_many() -> None:
     assert list(batch.to_frame().columns)[:3] == ["index", "value", "lower"]
 
 
+def test_coupled_contacts_have_one_derivative() -> None:
+    """Q∞'s nearest facet can hold two contacts' whole wrench sets (the direction is the torque
+    about the line through them): their forces along that line trade off, so the foot point's
+    forces are not unique, yet every split gives the same derivative, and Q is differentiable."""
+    found = 0
+    for seed in range(200):
+        grasp = random_grasp(np.random.default_rng(seed), 4, 3, 0.6, 8, tilt=0.3)
+        r = quality(grasp, "linf", gradient=True)
+        if r.force_closure is not True or r.gradient is None:
+            continue
+        scores = primitive_wrenches(grasp) @ r.worst_direction
+        if np.sum(np.abs(scores).max(axis=1) <= 1e-9) < 2:  # (not two whole contacts)
+            continue
+        assert r.gradient.status == "differentiable", r.gradient.reason
+        fd = finite_differences(grasp, "linf", STEP, False)
+        assert relative_error(r.gradient, fd) <= FINITE_DIFFERENCES.rtol
+        found += 1
+        if found == 2:
+            return
+    raise AssertionError("no grasp with two coupled contacts among the seeds")
+
+
 # -- the planar antipodal pair, by hand -------------------------------------------------------
 
 

@@ -41,6 +41,7 @@ the number the grasp resolved it to).
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 
 import numpy as np
@@ -90,7 +91,15 @@ class ContactDerivatives:
 
 
 def _cross(a: FloatArray, b: FloatArray) -> FloatArray:
-    return np.cross(a, b)
+    """Row-wise cross products of (n, 3) arrays (np.cross costs more than the rest here)."""
+    return np.stack(
+        [
+            a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1],
+            a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2],
+            a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0],
+        ],
+        axis=1,
+    )
 
 
 def _turn(v: FloatArray) -> FloatArray:
@@ -109,6 +118,35 @@ def frame_axes(grasp: Grasp) -> FloatArray:
     return np.eye(3)[np.argmin(np.abs(grasp.normals), axis=1)]
 
 
+@dataclass(frozen=True)
+class ContactArrays:
+    """The contacts of one or more grasps of one dimension, as the chain rule reads them.
+
+    ``arms`` p - c, ``normals``, ``tangents`` (N, d - 1, d), ``mu`` and ``root`` (the square root
+    of each contact's grasp's torque weight), ``axes`` (:func:`frame_axes`, spatial only).
+    """
+
+    arms: FloatArray
+    normals: FloatArray
+    tangents: FloatArray
+    mu: FloatArray
+    root: FloatArray
+    axes: FloatArray | None
+
+    @classmethod
+    def of(cls, grasps: list[Grasp]) -> ContactArrays:
+        """The contacts of ``grasps`` (one dimension), grasp after grasp."""
+        spatial = grasps[0].dim == 3
+        return cls(
+            np.concatenate([g.points - g.center for g in grasps]),
+            np.concatenate([g.normals for g in grasps]),
+            np.concatenate([g.tangents for g in grasps]),
+            np.concatenate([g.mu for g in grasps]),
+            np.concatenate([np.full(g.n_contacts, np.sqrt(g.lam)) for g in grasps]),
+            np.concatenate([frame_axes(g) for g in grasps]) if spatial else None,
+        )
+
+
 def wrench_functional_derivatives(
     grasp: Grasp, direction: FloatArray, forces: ActiveForces
 ) -> ContactDerivatives:
@@ -122,42 +160,68 @@ def wrench_functional_derivatives(
     forces : ActiveForces
         The weights' aggregates per contact.
     """
-    d = grasp.dim
-    root = float(np.sqrt(grasp.lam))
-    n = grasp.normals
-    r = grasp.points - grasp.center
-    mu = grasp.mu
-    t = grasp.tangents  # (n, d - 1, d)
-    a_force, a_torque = direction[:d], direction[d:]
+    (out,) = derivatives_many([grasp], [direction], [forces])
+    return out
+
+
+def derivatives_many(
+    grasps: list[Grasp], directions: list[FloatArray], forces: list[ActiveForces]
+) -> list[ContactDerivatives]:
+    """:func:`wrench_functional_derivatives` of many grasps of one dimension and frame, at once."""
+    contacts = ContactArrays.of(grasps)
+    d = grasps[0].dim
+    counts = [g.n_contacts for g in grasps]
+    a = np.repeat(np.array(directions), counts, axis=0)  # (N, p): each contact's grasp's a
+    joined = ActiveForces(
+        np.concatenate([f.normal for f in forces]),
+        np.concatenate([f.tangential for f in forces]),
+        np.concatenate([f.torsion for f in forces]),
+        forces[0].frame,
+    )
+    d_points, d_normals, d_mu = contact_derivatives(contacts, a[:, :d], a[:, d:], joined)
+    bounds = np.cumsum([0, *counts])
+    return [
+        ContactDerivatives(d_points[b:e], d_normals[b:e], d_mu[b:e])
+        for b, e in itertools.pairwise(bounds)
+    ]
+
+
+def contact_derivatives(
+    c: ContactArrays, a_force: FloatArray, a_torque: FloatArray, forces: ActiveForces
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """The chain rule on contact arrays: derivatives by point, normal and friction of each."""
+    d = c.normals.shape[1]
+    n, r, root, mu = c.normals, c.arms, c.root, c.mu
     y = forces.tangential
-    tangential = np.einsum("ik,ikd->id", y, t)  # T = y1 t1 + y2 t2
+    tangential = np.einsum("ik,ikd->id", y, c.tangents)  # T = y1 t1 + y2 t2
     force = forces.normal[:, None] * n + mu[:, None] * tangential
     if d == 2:
-        k = a_force[None, :] + root * a_torque[0] * _turn(r)
-        d_points = root * a_torque[0] * np.stack([force[:, 1], -force[:, 0]], axis=1)
+        k = a_force + (root * a_torque[:, 0])[:, None] * _turn(r)
+        d_points = (root * a_torque[:, 0])[:, None] * np.stack([force[:, 1], -force[:, 0]], axis=1)
     else:
-        k = a_force[None, :] + root * _cross(np.broadcast_to(a_torque, r.shape), r)
-        d_points = root * _cross(force, np.broadcast_to(a_torque, force.shape))
+        k = a_force + root[:, None] * _cross(a_torque, r)
+        d_points = root[:, None] * _cross(force, a_torque)
     d_mu = np.einsum("id,id->i", tangential, k)
-    turned = _tangent_turn(grasp, forces, tangential, k)
+    turned = _tangent_turn(c, forces, tangential, k)
     d_normals = forces.normal[:, None] * k + mu[:, None] * turned
     if d == 3:
-        d_normals = d_normals + root * forces.torsion[:, None] * a_torque[None, :]
+        d_normals = d_normals + (root * forces.torsion)[:, None] * a_torque
     d_normals = d_normals - np.einsum("id,id->i", d_normals, n)[:, None] * n
-    return ContactDerivatives(d_points, d_normals, d_mu)
+    return d_points, d_normals, d_mu
 
 
 def _tangent_turn(
-    grasp: Grasp, forces: ActiveForces, tangential: FloatArray, k: FloatArray
+    c: ContactArrays, forces: ActiveForces, tangential: FloatArray, k: FloatArray
 ) -> FloatArray:
-    r""":math:`(\partial T/\partial n)^\top k` for each contact, (n, d)."""
-    n = grasp.normals
+    r""":math:`(\partial T/\partial n)^\top k` for each contact, (N, d)."""
+    n = c.normals
     if forces.frame == "free":
         return -np.einsum("id,id->i", n, k)[:, None] * tangential
     y = forces.tangential
-    if grasp.dim == 2:  # t = R n, so T = y R n and (dT/dn)^T k = y R^T k
+    if n.shape[1] == 2:  # t = R n, so T = y R n and (dT/dn)^T k = y R^T k
         return y[:, :1] * -_turn(k)
-    e = frame_axes(grasp)
+    assert c.axes is not None
+    e = c.axes
     s = e - np.einsum("id,id->i", e, n)[:, None] * n
     length = np.linalg.norm(s, axis=1)
     t1 = s / length[:, None]
@@ -174,7 +238,10 @@ def _tangent_turn(
 __all__ = [
     "FRAMES",
     "ActiveForces",
+    "ContactArrays",
     "ContactDerivatives",
+    "contact_derivatives",
+    "derivatives_many",
     "frame_axes",
     "wrench_functional_derivatives",
 ]

@@ -16,6 +16,7 @@ For each grasp (see :mod:`graspopt.methods.gradient` for the derivation):
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import replace
 
 import numpy as np
@@ -23,10 +24,11 @@ import numpy as np
 from ...core._arrays import FloatArray
 from ...core._forcesets import ForceSet, LInf
 from ...core._grasp import Grasp
-from ...core._wrench import primitive_wrenches
+from ...core._wrench import primitive_wrenches, primitive_wrenches_many
 from ...core._wrench_derivatives import (
     ActiveForces,
     ContactDerivatives,
+    derivatives_many,
     wrench_functional_derivatives,
 )
 from ...errors import GraspOptError
@@ -54,33 +56,76 @@ def with_gradients(
     whose derivative raised a graspopt error (its message in ``details["gradient_error"]``).
     """
     linf = isinstance(force_set, LInf)
+    wrenches = stacked_wrenches(grasps)
     pending: list[Pending | None] = []
     failures: dict[int, str] = {}
     for k, (r, g) in enumerate(zip(results, grasps, strict=True)):
         try:
-            pending.append(start(r, g, force_set, linf))
+            pending.append(start(r, g, force_set, linf, wrenches[k]))
         except GraspOptError as exc:
             if errors == "raise":
                 raise
             pending.append(None)
             failures[k] = str(exc)
     certify([p for p in pending if p is not None and p.touch is not None])
+    mains = main_derivatives(pending)
     out = []
     for k, (r, p) in enumerate(zip(results, pending, strict=True)):
         if k in failures:
             out.append(replace(r, details={**r.details, "gradient_error": failures[k]}))
         else:
-            out.append(r if p is None else replace(r, gradient=finished(p)))
+            out.append(r if p is None else replace(r, gradient=finished(p, mains.get(k))))
     return out
 
 
-def start(result: QualityResult, grasp: Grasp, force_set: ForceSet, linf: bool) -> Pending | None:
+def main_derivatives(pending: list[Pending | None]) -> dict[int, ContactGradient]:
+    """The derivatives of each pending face, all grasps of one dimension and frame at once."""
+    groups: dict[tuple[int, str], list[tuple[int, Pending, ActiveForces]]] = {}
+    for k, p in enumerate(pending):
+        if p is None or p.face is None:
+            continue
+        forces = p.forces or pyramid_forces(p.grasp, p.face.weights)
+        groups.setdefault((p.grasp.dim, forces.frame), []).append((k, p, forces))
+    out = {}
+    for members in groups.values():
+        found = derivatives_many(
+            [p.grasp for _, p, _ in members],
+            [p.direction for _, p, _ in members],
+            [f for _, _, f in members],
+        )
+        for (k, _, _), d in zip(members, found, strict=True):
+            out[k] = ContactGradient(d.points, d.normals, d.mu)
+    return out
+
+
+def stacked_wrenches(grasps: list[Grasp]) -> list[FloatArray | None]:
+    """Each pyramid grasp's primitive wrenches, computed a stack of one shape at a time."""
+    out: list[FloatArray | None] = [None] * len(grasps)
+    groups: dict[tuple[int, int, str, int], list[int]] = {}
+    for k, g in enumerate(grasps):
+        if g.is_polyhedral:
+            groups.setdefault(g.wrench_shape, []).append(k)
+    for members in groups.values():
+        stack = primitive_wrenches_many([grasps[k] for k in members])
+        for k, w in zip(members, stack, strict=True):
+            out[k] = w
+    return out
+
+
+def start(
+    result: QualityResult,
+    grasp: Grasp,
+    force_set: ForceSet,
+    linf: bool,
+    wrenches: FloatArray | None = None,
+) -> Pending | None:
     """The value, direction and face of one result (and its touch, if a certificate is due)."""
     if result.status == "error" or result.worst_direction is None:
         return None
     if not grasp.is_polyhedral:
         return curved_start(result, grasp, force_set, linf)
-    wrenches = primitive_wrenches(grasp)
+    if wrenches is None:
+        wrenches = primitive_wrenches(grasp)
     scale = float(np.abs(wrenches).max(initial=0.0)) or 1.0
     if result.force_closure:
         value, direction = result.value, np.asarray(result.worst_direction, dtype=float)
@@ -94,6 +139,7 @@ def start(result: QualityResult, grasp: Grasp, force_set: ForceSet, linf: bool) 
             with_origin=True,
             tol=tol,
             scale=scale,
+            inert=inert_for(grasp, direction),
         )
         p = Pending(grasp, value, direction, face)
         if face is None:
@@ -146,7 +192,15 @@ def missed_start(
     tol = max(ACTIVE_RTOL * scale, 2.0 * float(miss.gap))
     units = generator_units(grasp)
     face = face_of(
-        wrenches, units, direction, -distance, linf=linf, with_origin=False, tol=tol, scale=scale
+        wrenches,
+        units,
+        direction,
+        -distance,
+        linf=linf,
+        with_origin=False,
+        tol=tol,
+        scale=scale,
+        inert=inert_for(grasp, direction),
     )
     if face is not None and face.unique:
         exact = exact_foot(wrenches, units, direction, -distance, linf, tol)
@@ -206,6 +260,26 @@ def exact_foot(
         scale=scale,
     )
     return (foot, face) if face is not None and face.unique else None
+
+
+INERT_RTOL = 1e-9
+"""A change of weights that keeps the foot point changes no derivative when the chain rule gives
+it at most this times the grasp's wrench scale."""
+
+
+def inert_for(grasp: Grasp, direction: FloatArray) -> Callable[[list[FloatArray]], bool]:
+    """Whether weight changes (n, m) each leave every derivative of this grasp along a unchanged."""
+    scale = max(1.0, float(np.abs(grasp.points - grasp.center).max()))
+
+    def inert(changes: list[FloatArray]) -> bool:
+        for w in changes:
+            d = wrench_functional_derivatives(grasp, direction, pyramid_forces(grasp, w))
+            size = max(np.abs(d.points).max(), np.abs(d.normals).max(), np.abs(d.mu).max())
+            if size > INERT_RTOL * scale * max(1.0, float(np.abs(w).max())):
+                return False
+        return True
+
+    return inert
 
 
 def axis_switch(grasp: Grasp) -> bool:
@@ -285,8 +359,8 @@ def add_tie(p: Pending, u: FloatArray) -> None:
     t.radii.append(face.radius)
 
 
-def finished(p: Pending) -> QualityGradient:
-    """The :class:`QualityGradient` of a pending derivative."""
+def finished(p: Pending, main: ContactGradient | None = None) -> QualityGradient:
+    """The :class:`QualityGradient` of a pending derivative (``main``: its face's, if known)."""
     grasp = p.grasp
     if p.face is None:
         nan_points = np.full(grasp.points.shape, math.nan)
@@ -300,7 +374,8 @@ def finished(p: Pending) -> QualityGradient:
             np.zeros((grasp.n_contacts, grasp.n_generators)),
             reason=p.reason,
         )
-    main = derivatives(grasp, p.direction, p.forces or pyramid_forces(grasp, p.face.weights))
+    if main is None:
+        main = derivatives(grasp, p.direction, p.forces or pyramid_forces(grasp, p.face.weights))
     pieces: list[ContactGradient] = []
     if p.status == "nondifferentiable":
         if p.face.alternatives and p.forces is None:

@@ -30,8 +30,10 @@ bracket if wider); ``gap`` is how far the best candidate left out falls below.
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -50,7 +52,11 @@ RESIDUAL_RTOL = 1e-8
 """The foot point must be rebuilt from the weights to this fraction of the set's scale, or the
 direction and the face do not agree."""
 
-MAX_BASES = 4096
+INTERIOR_PUSHES = (1.0, 1e-2, 1e-4, 1e-6)
+"""The pushes tried by :meth:`FootSystem.interior_weights`, deepest first: a foot point at least
+the last one inside its face (relative to its contacts' forces) gets positive weights."""
+
+MAX_BASES = 512
 """At most this many subsets of candidates are tried for the basic solutions of a degenerate face
 (beyond it the list of pieces is marked incomplete)."""
 
@@ -124,12 +130,18 @@ def face_of(
     with_origin: bool,
     tol: float,
     scale: float,
+    inert: Callable[[list[FloatArray]], bool] | None = None,
 ) -> Face | None:
     """The face of the set of ``wrenches`` (n, m, p) along ``direction`` at ``value``.
 
     ``units`` (n, m, k) are the generators' local forces without friction
     (:func:`~._forces.generator_units`). The result is ``None`` when the direction and the value
     do not agree (no weights rebuild the foot point).
+
+    When the contacts' aggregate forces are not unique either (two contacts whose wrench spaces
+    meet, say), ``inert`` is asked whether the changes of weights that keep the foot point, (n, m)
+    each, change no derivative (the chain rule is linear in the weights): then the derivative is
+    unique all the same.
     """
     scores = wrenches @ direction
     groups, gap, top = candidate_groups(scores, value, linf, with_origin, tol)
@@ -141,8 +153,13 @@ def face_of(
         return None
     weights, rank = solution
     n, m = scores.shape
-    unique = rank == system.aggregate_rank()
-    inside = weights if system.smallest(weights) > WEIGHT_RTOL else system.interior_weights()
+    unique = rank == system.free or rank == system.aggregate_rank()  # (unique weights: done)
+    coupled = False
+    if not unique and inert is not None:
+        coupled = unique = inert(system.null_weights(rank, n, m))
+    inside: FloatArray | None = weights
+    if system.smallest(weights) <= WEIGHT_RTOL:
+        inside = system.lp_interior_weights() if coupled else system.interior_weights(weights)
     if unique and inside is not None:
         radius = system.inner_radius(inside, wrenches.shape[-1])
         return Face(system.weights(inside, n, m), True, gap, radius)
@@ -173,6 +190,7 @@ class FootSystem:
     columns: FloatArray  # (p, free): the free candidates' points
     free: int
     aggregates: FloatArray  # (n k, free): each free candidate's contribution to its contact's x_i
+    local_size: int  # k
 
     @classmethod
     def of(
@@ -220,6 +238,7 @@ class FootSystem:
             columns,
             len(free_candidates),
             aggregates,
+            k,
         )
 
     def aggregate_rank(self) -> int:
@@ -231,33 +250,59 @@ class FootSystem:
             return 0
         return int(np.linalg.matrix_rank(np.vstack([self.matrix, self.aggregates])))
 
-    def interior_weights(self) -> FloatArray | None:
-        r"""Weights that rebuild the foot point with the largest least weight, if it is positive.
+    def interior_weights(self, weights: FloatArray) -> FloatArray | None:
+        r"""Positive weights with the same aggregates as ``weights``, if the foot is inside.
 
-        The LP :math:`\max t` s.t. the system holds and every weight is at least t.
+        The aggregates being unique, the contacts decouple: contact i's aggregate
+        :math:`x_i = \sum_j \lambda_{ij} e_{ij}` must be a positive combination of its
+        candidates, with normal force :math:`N_i` in (0, 1) when its origin is a candidate too.
+        Pushed away from the candidates' centroid :math:`\bar e` by :data:`INTERIOR_PUSH`,
+        :math:`x' = x + s(x - N\bar e)` must still be a non-negative combination (NNLS); then
+        :math:`x = (x' + sN\bar e)/(1 + s)` is a positive one. ``None`` when the foot point is
+        on the edge of its face (to that depth).
         """
-        if self.free == 0:
-            return None
-        from scipy.optimize import linprog
+        from scipy.optimize import nnls
 
-        k = self.free
-        cost = np.zeros(k + 1)
-        cost[-1] = -1.0
-        equality = np.hstack([self.matrix, np.zeros((self.matrix.shape[0], 1))])
-        upper = np.hstack([-np.eye(k), np.ones((k, 1))])  # t - lambda_k <= 0
-        found = linprog(
-            cost,
-            A_ub=upper,
-            b_ub=np.zeros(k),
-            A_eq=equality,
-            b_eq=self.rhs,
-            bounds=[(None, None)] * k + [(None, 1.0)],
-            method="highs",
-        )
-        if found.status != 0 or not -found.fun > WEIGHT_RTOL:
+        out = np.zeros(self.free)
+        for members, units, origin in self.contact_blocks():
+            x = units.T @ weights[members]
+            normal = float(x[0])
+            if not normal > WEIGHT_RTOL or (origin and not normal < 1.0 - WEIGHT_RTOL):
+                return None
+            if len(members) == 1:  # (one candidate: its weight is the normal force)
+                out[members] = normal
+                continue
+            centroid = normal * units.mean(axis=0)
+            for push in INTERIOR_PUSHES:  # (the deepest that works: weights well inside)
+                pushed = x + push * (x - centroid)
+                beta, residual = nnls(units.T, pushed)
+                if residual <= RESIDUAL_RTOL * max(1.0, float(np.abs(pushed).max())):
+                    out[members] = (beta + push * normal / len(members)) / (1 + push)
+                    break
+            else:
+                return None
+        for k, (_, j) in enumerate(self.free_candidates):
+            if j < 0:  # (an origin: the rest of its group's unit)
+                group = [c for c, g in enumerate(self.free_groups) if g == self.free_groups[k]]
+                out[k] = 1.0 - sum(out[c] for c in group if c != k)
+        if out.min() <= WEIGHT_RTOL or np.abs(self.matrix @ out - self.rhs).max() > 1e-9:
             return None
-        weights = np.asarray(found.x[:k], dtype=float)
-        return weights if np.abs(self.matrix @ weights - self.rhs).max() <= 1e-9 else None
+        return out
+
+    def contact_blocks(self) -> list[tuple[list[int], FloatArray, bool]]:
+        """Each contact's free generator candidates, their units, and whether its origin is one."""
+        k = self.local_size
+        blocks: dict[int, list[int]] = {}
+        origins: set[int] = set()
+        for c, (i, j) in enumerate(self.free_candidates):
+            if j >= 0:
+                blocks.setdefault(i, []).append(c)
+            elif i >= 0:
+                origins.add(i)
+        return [
+            (members, self.aggregates[i * k : (i + 1) * k, members].T, i in origins)
+            for i, members in blocks.items()
+        ]
 
     def solve(self, scale: float) -> tuple[FloatArray, int] | None:
         """The least-squares weights and the system's rank; ``None`` if they miss the foot."""
@@ -269,6 +314,43 @@ class FootSystem:
         if residual > RESIDUAL_RTOL * max(scale, 1.0):
             return None
         return np.asarray(weights, dtype=float), int(rank)
+
+    def null_weights(self, rank: int, n: int, m: int) -> list[FloatArray]:
+        """A basis of the weight changes that keep the foot point, each as (n, m) weights."""
+        _, _, vt = np.linalg.svd(self.matrix)
+        out = []
+        for v in vt[rank:]:
+            w = np.zeros((n, m))
+            for (i, j), x in zip(self.free_candidates, v, strict=True):
+                if j >= 0:
+                    w[i, j] += x
+            out.append(w)
+        return out
+
+    def lp_interior_weights(self) -> FloatArray | None:
+        r"""Weights rebuilding the foot point with the largest least weight, if that is positive.
+
+        The LP :math:`\max t` s.t. the system holds and every weight is at least t (for the faces
+        whose contacts' forces are coupled, where :meth:`interior_weights` does not apply).
+        """
+        from scipy.optimize import linprog
+
+        k = self.free
+        cost = np.zeros(k + 1)
+        cost[-1] = -1.0
+        found = linprog(
+            cost,
+            A_ub=np.hstack([-np.eye(k), np.ones((k, 1))]),
+            b_ub=np.zeros(k),
+            A_eq=np.hstack([self.matrix, np.zeros((self.matrix.shape[0], 1))]),
+            b_eq=self.rhs,
+            bounds=[(None, None)] * k + [(None, 1.0)],
+            method="highs",
+        )
+        if found.status != 0 or not -found.fun > WEIGHT_RTOL:
+            return None
+        weights = np.asarray(found.x[:k], dtype=float)
+        return weights if np.abs(self.matrix @ weights - self.rhs).max() <= 1e-9 else None
 
     def smallest(self, weights: FloatArray) -> float:
         return float(weights.min(initial=1.0))
@@ -301,7 +383,7 @@ class FootSystem:
         limit = math.inf
         for g, size in enumerate(sizes):
             members = [k for k, h in enumerate(self.free_groups) if h == g]
-            basis = np.linalg.svd(np.ones((1, size)))[2][1:].T  # (size, size - 1), sum-zero
+            basis = sum_zero_basis(int(size))
             block = np.zeros((self.free, size - 1))
             block[members] = basis
             blocks.append(block)
@@ -313,6 +395,14 @@ class FootSystem:
         if sv.size < p - 1:
             return 0.0
         return float(sv[p - 2]) * limit
+
+
+@functools.lru_cache(maxsize=64)
+def sum_zero_basis(size: int) -> FloatArray:
+    """An orthonormal basis (columns) of the vectors of ``size`` entries that sum to 0."""
+    basis = np.linalg.svd(np.ones((1, size)))[2][1:].T
+    basis.setflags(write=False)
+    return basis
 
 
 def basic_weights(

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from ...core._arrays import FloatArray
@@ -37,26 +39,32 @@ def pyramid_forces(grasp: Grasp, weights: FloatArray) -> ActiveForces:
 
 
 def generator_units(grasp: Grasp) -> FloatArray:
-    r"""Each generator's local force with the friction taken out, (n, m, k).
+    r"""Each generator's local force with the friction taken out, (n, m, k) (read-only).
 
     :math:`(1, \cos\theta_j, \sin\theta_j[, \sigma_j])` (planar :math:`(1, \pm 1)`,
     frictionless :math:`(1)`): the weights' aggregates :class:`ActiveForces` are linear in these,
     so two weight vectors with the same aggregates have the same derivatives (the generators of
     one pyramid are coplanar: many weights give one force).
     """
-    n, d = grasp.n_contacts, grasp.dim
-    if grasp.contact == "frictionless":
-        return np.ones((n, 1, 1))
-    if d == 2:
-        return np.broadcast_to(np.array([[1.0, 1.0], [1.0, -1.0]]), (n, 2, 2)).copy()
-    directions = edge_directions(grasp.edges)
-    m = grasp.edges
-    cone = np.concatenate([np.ones((m, 1)), directions], axis=1)
-    if grasp.contact == "soft":
-        plus = np.concatenate([cone, np.ones((m, 1))], axis=1)
-        minus = np.concatenate([cone, -np.ones((m, 1))], axis=1)
-        cone = np.concatenate([plus, minus], axis=0)
-    return np.broadcast_to(cone, (n, *cone.shape)).copy()
+    table = unit_table(grasp.contact, grasp.dim, grasp.edges)
+    return np.broadcast_to(table, (grasp.n_contacts, *table.shape))
 
 
-__all__ = ["generator_units", "pyramid_forces"]
+@functools.lru_cache(maxsize=64)
+def unit_table(contact: str, dim: int, edges: int) -> FloatArray:
+    """One contact's generator units (m, k) (see :func:`generator_units`)."""
+    if contact == "frictionless":
+        table = np.ones((1, 1))
+    elif dim == 2:
+        table = np.array([[1.0, 1.0], [1.0, -1.0]])
+    else:
+        table = np.concatenate([np.ones((edges, 1)), edge_directions(edges)], axis=1)
+        if contact == "soft":
+            plus = np.concatenate([table, np.ones((edges, 1))], axis=1)
+            minus = np.concatenate([table, -np.ones((edges, 1))], axis=1)
+            table = np.concatenate([plus, minus], axis=0)
+    table.setflags(write=False)
+    return table
+
+
+__all__ = ["generator_units", "pyramid_forces", "unit_table"]
