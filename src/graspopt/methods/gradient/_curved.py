@@ -230,7 +230,7 @@ def _layout(oracle: SupportOracle, u: FloatArray, linf: bool, select: float) -> 
     return Layout(free, full, flat, level, 0.0 if linf else 1.0)
 
 
-def _forces(
+def _local_forces(
     oracle: SupportOracle,
     layout: Layout,
     local: FloatArray,
@@ -305,7 +305,7 @@ def _refine_with(
     reason = _consistent(oracle, layout, scores, local, t, weights, extra, linf, scale)
     if reason:
         return reason
-    x = _forces(oracle, layout, local, weights, extra)
+    x = _local_forces(oracle, layout, local, weights, extra)
     curvature = reduced_curvature(oracle, layout, order, u, t, weights, extra, local)
     return u, float(t), weights.copy(), local, curvature, x
 
@@ -364,7 +364,7 @@ def _conditions(
 ) -> tuple[FloatArray, FloatArray]:
     """The residual and Jacobian of the optimality conditions in ``(u, t, slots)``."""
     _, p, k = oracle.basis.shape
-    x = _forces(oracle, layout, local, weights, extra)
+    x = _local_forces(oracle, layout, local, weights, extra)
     foot = np.einsum("ipk,ik->p", oracle.basis, x)
     H = hessians(oracle, local)
     curved_weights = np.where(layout.taking_part & ~layout.flat, weights, 0.0)
