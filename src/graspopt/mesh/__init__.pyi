@@ -21,6 +21,8 @@ from ._labels import poses_frame as poses_frame
 from ._labels import poses_from_frame as poses_from_frame
 from ._objects import MeshObject as MeshObject
 from ._objects import load_object as load_object
+from ._pose_derivatives import JawDerivatives as JawDerivatives
+from ._pose_derivatives import jaw_derivatives as jaw_derivatives
 from ._poses import GraspPoses as GraspPoses
 from ._poses import grasp_frames as grasp_frames
 from ._raycast import RayCaster as RayCaster
