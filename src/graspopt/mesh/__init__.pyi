@@ -16,6 +16,8 @@ from ._dataset import run_job as run_job
 from ._dataset import write_table as write_table
 from ._gripper import CollisionChecker as CollisionChecker
 from ._gripper import ParallelJawGripper as ParallelJawGripper
+from ._jaw_ascent import JawAscent as JawAscent
+from ._jaw_ascent import ascend_jaws as ascend_jaws
 from ._labels import label_grasps as label_grasps
 from ._labels import poses_frame as poses_frame
 from ._labels import poses_from_frame as poses_from_frame

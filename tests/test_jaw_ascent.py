@@ -1,0 +1,99 @@
+"""Issue 22: the first jaw optimiser, gradient ascent on the certified Q1 from sampled seeds."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import pytest
+
+import graspopt
+from graspopt import InvalidGraspError
+from tolerances import EXACT_VS_HULL
+
+trimesh = pytest.importorskip("trimesh")
+pytest.importorskip("fcl")
+
+from graspopt.mesh import (  # noqa: E402
+    CollisionChecker,
+    GraspPoses,
+    ParallelJawGripper,
+    RayCaster,
+    ascend_jaws,
+    close_jaws,
+    load_object,
+    sample_grasps,
+)
+from graspopt.mesh._jaw_ascent import soft_pair  # noqa: E402
+
+GRIPPER = ParallelJawGripper()
+
+
+@pytest.fixture(scope="module")
+def climbed() -> Any:
+    mesh = trimesh.creation.icosphere(subdivisions=2, radius=0.04)
+    mesh.apply_transform(np.diag([1.0, 0.7, 1.3, 1.0]))
+    obj = load_object(mesh)
+    seeds = sample_grasps(obj, GRIPPER, 6, seed=0).poses
+    return obj, seeds, ascend_jaws(obj, GRIPPER, seeds, rounds=12)
+
+
+def test_the_ascent_never_lowers_the_certified_quality(climbed: Any) -> None:
+    _, seeds, result = climbed
+    before = np.array([r.value for r in result.seed_quality])
+    after = np.array([r.value for r in result.quality])
+    assert np.all(after >= before - 1e-12 * np.maximum(1.0, before))
+    assert np.sum(after > before * (1 + 1e-6)) >= len(before) // 2, (before, after)
+    assert np.all(result.steps >= 0) and len(result.poses) == len(seeds)
+    np.testing.assert_array_equal(result.poses.angles, seeds.angles)
+
+
+def test_returned_grasps_close_collision_free_within_the_opening(climbed: Any) -> None:
+    obj, _, result = climbed
+    poses = result.poses
+    jaws = close_jaws(
+        obj,
+        RayCaster(obj.vertices, obj.faces),
+        poses.centers,
+        poses.axes,
+        GRIPPER.max_opening,
+        GRIPPER.min_opening,
+    )
+    assert jaws.ok.all() and np.all(jaws.width <= GRIPPER.max_opening)
+    checker = CollisionChecker(obj.vertices, obj.faces, GRIPPER)
+    assert not checker.in_collision(poses.centers, poses.frames()).any()
+
+
+def test_the_reported_quality_is_that_of_the_returned_grasp(climbed: Any) -> None:
+    """Re-evaluated from the returned pose by the hull reference (another path)."""
+    obj, _, result = climbed
+    poses = result.poses
+    jaws = close_jaws(
+        obj, RayCaster(obj.vertices, obj.faces), poses.centers, poses.axes, GRIPPER.max_opening
+    )
+    for i, reported in enumerate(result.quality):
+        grasp = soft_pair(obj, GRIPPER, jaws, i, GRIPPER.mu, 8)
+        hull = graspopt.quality(grasp, "l1", method="hull")
+        assert reported.status in ("optimal", "not_force_closure") and reported.certified
+        EXACT_VS_HULL.assert_close(reported.value, hull.value, f"grasp {i}")
+
+
+@pytest.mark.parametrize(
+    ("options", "message"),
+    [
+        ({"norm": "l2"}, "choose 'l1' or 'linf'"),
+        ({"rounds": 0}, "rounds"),
+        ({"mu": -1.0}, "mu must be"),
+    ],
+)
+def test_bad_arguments_are_refused(climbed: Any, options: dict[str, Any], message: str) -> None:
+    obj, seeds, _ = climbed
+    with pytest.raises(InvalidGraspError, match=message):
+        ascend_jaws(obj, GRIPPER, seeds, **options)
+
+
+def test_a_seed_that_does_not_close_is_refused(climbed: Any) -> None:
+    obj, _, _ = climbed
+    far = GraspPoses(obj.center + np.array([[1.0, 1.0, 1.0]]), [[1.0, 0.0, 0.0]], [0.0])
+    with pytest.raises(InvalidGraspError, match="seed 0 does not close"):
+        ascend_jaws(obj, GRIPPER, far)
