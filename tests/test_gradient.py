@@ -189,6 +189,35 @@ def test_coupled_contacts_have_one_derivative() -> None:
     raise AssertionError("no grasp with two coupled contacts among the seeds")
 
 
+def test_batched_faces_are_those_of_one_grasp_at_a_time() -> None:
+    from graspopt.methods.gradient import _driver
+    from graspopt.methods.gradient._faces import face_of
+    from graspopt.methods.gradient._forces import generator_units
+
+    grasps = grasps_of("spatial hard", seed=9, count=12)
+    results = list(quality_many(grasps, "l1"))
+    wrenches = _driver.stacked_wrenches(grasps)
+    fast = _driver.batched_l1_faces(results, grasps, wrenches)
+    assert fast, "no simplicial face among the grasps"
+    for k, face in fast.items():
+        r, w = results[k], wrenches[k]
+        assert w is not None
+        scale = float(np.abs(w).max())
+        one = face_of(
+            w,
+            generator_units(grasps[k]),
+            r.worst_direction,
+            r.value,
+            linf=False,
+            with_origin=True,
+            tol=max(1e-9 * scale, 2 * r.gap),
+            scale=scale,
+        )
+        assert one is not None and one.unique and face.unique
+        np.testing.assert_allclose(face.weights, one.weights, atol=1e-10)
+        assert face.radius == pytest.approx(one.radius, rel=1e-9)
+
+
 # -- the planar antipodal pair, by hand -------------------------------------------------------
 
 

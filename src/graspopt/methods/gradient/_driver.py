@@ -35,7 +35,14 @@ from ...errors import GraspOptError
 from .._gradient_result import ContactGradient, QualityGradient
 from .._result import QualityResult
 from ._curved import curved_start
-from ._faces import ACTIVE_RTOL, Face, FootSystem, candidate_groups, face_of
+from ._faces import (
+    ACTIVE_RTOL,
+    Face,
+    FootSystem,
+    candidate_groups,
+    face_of,
+    simplicial_l1_faces,
+)
 from ._forces import generator_units, pyramid_forces
 from ._pending import Pending
 from ._uniqueness import MAX_ROUNDS, Touch, pushed_runs
@@ -57,11 +64,12 @@ def with_gradients(
     """
     linf = isinstance(force_set, LInf)
     wrenches = stacked_wrenches(grasps)
+    faces = {} if linf else batched_l1_faces(results, grasps, wrenches)
     pending: list[Pending | None] = []
     failures: dict[int, str] = {}
     for k, (r, g) in enumerate(zip(results, grasps, strict=True)):
         try:
-            pending.append(start(r, g, force_set, linf, wrenches[k]))
+            pending.append(start(r, g, force_set, linf, wrenches[k], faces.get(k)))
         except GraspOptError as exc:
             if errors == "raise":
                 raise
@@ -112,14 +120,44 @@ def stacked_wrenches(grasps: list[Grasp]) -> list[FloatArray | None]:
     return out
 
 
+def batched_l1_faces(
+    results: list[QualityResult], grasps: list[Grasp], wrenches: list[FloatArray | None]
+) -> dict[int, Face]:
+    """The simplicial faces of the optimal force-closure L1 results, a stack of one shape at once.
+
+    :func:`~._faces.simplicial_l1_faces`; the others are left to :func:`~._faces.face_of`.
+    """
+    groups: dict[tuple[int, ...], list[int]] = {}
+    for k, (r, w) in enumerate(zip(results, wrenches, strict=True)):
+        if w is not None and r.force_closure and r.status == "optimal":
+            groups.setdefault(w.shape, []).append(k)
+    out: dict[int, Face] = {}
+    for members in groups.values():
+        stack = np.array([wrenches[k] for k in members])
+        scale = np.maximum(np.abs(stack).max(axis=(1, 2, 3)), 1e-300)
+        gaps = np.array([results[k].gap for k in members])
+        found = simplicial_l1_faces(
+            stack,
+            np.array([results[k].worst_direction for k in members]),
+            np.array([results[k].value for k in members]),
+            np.maximum(ACTIVE_RTOL * scale, 2.0 * gaps),
+        )
+        out.update({k: f for k, f in zip(members, found, strict=True) if f is not None})
+    return out
+
+
 def start(
     result: QualityResult,
     grasp: Grasp,
     force_set: ForceSet,
     linf: bool,
     wrenches: FloatArray | None = None,
+    known: Face | None = None,
 ) -> Pending | None:
-    """The value, direction and face of one result (and its touch, if a certificate is due)."""
+    """The value, direction and face of one result (and its touch, if a certificate is due).
+
+    ``known`` is its face when :func:`batched_l1_faces` found it.
+    """
     if result.status == "error" or result.worst_direction is None:
         return None
     if not grasp.is_polyhedral:
@@ -130,7 +168,7 @@ def start(
     if result.force_closure:
         value, direction = result.value, np.asarray(result.worst_direction, dtype=float)
         tol = max(ACTIVE_RTOL * scale, 2.0 * result.gap)
-        face = face_of(
+        face = known or face_of(
             wrenches,
             generator_units(grasp),
             direction,

@@ -397,6 +397,52 @@ class FootSystem:
         return float(sv[p - 2]) * limit
 
 
+def simplicial_l1_faces(
+    wrenches: FloatArray, directions: FloatArray, values: FloatArray, tols: FloatArray
+) -> list[Face | None]:
+    r"""The faces of many force-closure :math:`L_1` grasps of one shape at once, where simple.
+
+    ``wrenches`` (G, n, m, p), ``directions`` (G, p), ``values`` and ``tols`` (G,). A grasp whose
+    face has exactly p candidates (a simplex: the common case) gets its :class:`Face` from one
+    batched solve of :math:`[C; \mathbf 1^\top]\lambda = (Q a, 1)` (normal equations, checked
+    by their residual) and one batched SVD for the inner radius; every other grasp gets ``None``
+    (:func:`face_of` decides it). The faces are those :func:`face_of` finds.
+    """
+    G, n, m, p = wrenches.shape
+    out: list[Face | None] = [None] * G
+    scores = np.einsum("gimp,gp->gim", wrenches, directions).reshape(G, -1)
+    chosen = scores >= (values - tols)[:, None]
+    simple = np.flatnonzero(chosen.sum(axis=1) == p)
+    if simple.size == 0:
+        return out
+    flat = wrenches.reshape(G, -1, p)[simple]
+    picks = np.nonzero(chosen[simple])[1].reshape(-1, p)  # (S, p): the candidates, in order
+    C = np.take_along_axis(flat, picks[:, :, None], axis=1).transpose(0, 2, 1)  # (S, p, p)
+    M = np.concatenate([C, np.ones((simple.size, 1, p))], axis=1)  # (S, p + 1, p)
+    rhs = np.concatenate(
+        [values[simple, None] * directions[simple], np.ones((simple.size, 1))], axis=1
+    )
+    MtM = np.einsum("sij,sik->sjk", M, M)
+    try:
+        weights = np.linalg.solve(MtM, np.einsum("sij,si->sj", M, rhs)[..., None])[..., 0]
+    except np.linalg.LinAlgError:
+        return out
+    residual = np.abs(np.einsum("sij,sj->si", M, weights) - rhs).max(axis=1)
+    rest = np.where(chosen[simple], -np.inf, scores[simple])
+    gaps = values[simple] - np.maximum(rest.max(axis=1), 0.0)
+    Z = sum_zero_basis(p)
+    sv = np.linalg.svd(C @ Z, compute_uv=False)  # (S, p - 1)
+    radii = sv[:, -1] * weights.min(axis=1) / math.sqrt(1.0 - 1.0 / p)
+    scale = np.abs(flat).max(axis=(1, 2))
+    for s, g in enumerate(simple):
+        if residual[s] > RESIDUAL_RTOL * max(scale[s], 1.0) or weights[s].min() <= WEIGHT_RTOL:
+            continue  # (face_of decides it: a degenerate or edge case)
+        full = np.zeros(n * m)
+        full[picks[s]] = weights[s]
+        out[int(g)] = Face(full.reshape(n, m), True, float(gaps[s]), float(radii[s]))
+    return out
+
+
 @functools.lru_cache(maxsize=64)
 def sum_zero_basis(size: int) -> FloatArray:
     """An orthonormal basis (columns) of the vectors of ``size`` entries that sum to 0."""
@@ -454,4 +500,5 @@ __all__ = [
     "basic_weights",
     "candidate_groups",
     "face_of",
+    "simplicial_l1_faces",
 ]
