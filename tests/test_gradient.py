@@ -499,6 +499,16 @@ def test_bad_gradient_requests_are_refused(options: dict[str, Any], message: str
         quality_many([grasp], norm, **options)
 
 
+def test_a_remembered_request_does_not_answer_one_of_another_type() -> None:
+    """Requests are remembered by value: ``signed=1`` equals ``signed=True`` as a key, and was
+    answered by it without its check."""
+    grasp = antipodal_grasp(0.5, 1.0, 1.0)
+    quality_many([grasp], signed=True, gradient=True)
+    for options in ({"signed": 1}, {"gradient": 1}):
+        with pytest.raises(InvalidGraspError, match="must be True or False"):
+            quality_many([grasp], **options)
+
+
 def test_no_gradient_unless_asked() -> None:
     r = quality(antipodal_grasp(0.5, 1.0, 1.0), "l1")
     assert r.gradient is None

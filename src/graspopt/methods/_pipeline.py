@@ -177,7 +177,12 @@ class Evaluation:
         A request given by names and numbers only (``"l1"``, ``tol=1e-9``) is checked once and
         remembered (:func:`remembered_evaluation`): a one-grasp call pays its checks once.
         """
-        key = (norm, method, signed, errors, gradient, *sorted(options.items()))
+        items = sorted(options.items())
+        # (the types too: a cached signed=True must not answer signed=1, nor tol=1 tol=True)
+        types = tuple(
+            type(v) for v in (norm, method, signed, errors, gradient, *dict(items).values())
+        )
+        key: tuple[Any, ...] = (types, norm, method, signed, errors, gradient, *items)
         try:
             return remembered_evaluation(key)
         except TypeError:  # (an unhashable option, a force-set object: checked every time)
@@ -359,12 +364,12 @@ class Evaluation:
 
 @lru_cache(maxsize=64)
 def remembered_evaluation(key: tuple[Any, ...]) -> Evaluation:
-    """:meth:`Evaluation.checked` of a request ``(norm, method, signed, errors, *options)``.
+    """:meth:`Evaluation.checked` of a request ``(types, norm, method, signed, errors, *options)``.
 
     The request's parts are all hashable names and numbers (a force set is remembered only by
     name).
     """
-    norm, method, signed, errors, gradient, *options = key
+    _, norm, method, signed, errors, gradient, *options = key
     if not isinstance(norm, str) or not all(
         isinstance(v, (str, int, float, type(None))) for _, v in options
     ):
