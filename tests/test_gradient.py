@@ -503,10 +503,10 @@ def test_a_remembered_request_does_not_answer_one_of_another_type() -> None:
     """Requests are remembered by value: ``signed=1`` equals ``signed=True`` as a key, and was
     answered by it without its check."""
     grasp = antipodal_grasp(0.5, 1.0, 1.0)
-    quality_many([grasp], signed=True, gradient=True)
-    for options in ({"signed": 1}, {"gradient": 1}):
+    for name in ("signed", "gradient"):
+        quality_many([grasp], **{name: True})  # (remembered)
         with pytest.raises(InvalidGraspError, match="must be True or False"):
-            quality_many([grasp], **options)
+            quality_many([grasp], **{name: 1})
 
 
 def test_no_gradient_unless_asked() -> None:
