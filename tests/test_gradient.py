@@ -35,6 +35,7 @@ from graspopt.core._wrench import primitive_wrenches
 from graspopt.examples import random_grasp
 from graspopt.methods import GRADIENT_STATUSES, QualityGradient
 from graspopt.methods.gradient._curved import refine
+from hostile import grasp_arguments
 from tolerances import Tolerance
 
 STEP = 1e-6
@@ -427,7 +428,8 @@ def test_differentiable_means_one_sided_differences_agree(
     seed: int, n: int, dim: int, norm: str, symmetric: bool
 ) -> None:
     """Where the status says differentiable, forward and backward differences along a random
-    direction agree with each other and with the gradient; symmetric grasps (ties) included."""
+    direction close in on each other as the step shrinks (at a kink they stay apart) and their
+    mean is the gradient's slope; symmetric grasps (ties) included."""
     rng = np.random.default_rng(seed)
     if symmetric:
         angles = 2 * np.pi * np.arange(n) / n
@@ -455,7 +457,7 @@ def test_differentiable_means_one_sided_differences_agree(
         rng.normal(size=grasp.points.shape),
         rng.normal(size=n),
     )
-    h = 1e-6
+    h = 1e-5
     q0 = quality(grasp, norm, tol=0.0, signed=True).value
 
     def moved(t: float) -> float:
@@ -470,12 +472,45 @@ def test_differentiable_means_one_sided_differences_agree(
             signed=True,
         ).value
 
-    forward, backward = (moved(h) - q0) / h, (q0 - moved(-h)) / h
+    gaps, central = [], 0.0
+    for step in (h, h / 10):  # (a kink keeps the one-sided slopes apart; curvature, by O(h))
+        forward, backward = (moved(step) - q0) / step, (q0 - moved(-step)) / step
+        gaps.append(abs(forward - backward))
+        central = 0.5 * (forward + backward)
     tangent = dn - np.einsum("id,id->i", dn, grasp.normals)[:, None] * grasp.normals
     slope = g.dot(points=dp, normals=tangent, mu=dm)
     size = max(abs(slope), float(np.abs(g.points).max()), 1e-12)
-    assert abs(forward - backward) <= 1e-4 * size, (forward, backward, slope)
-    assert abs(0.5 * (forward + backward) - slope) <= 1e-4 * size
+    assert gaps[1] <= 0.2 * gaps[0] + 1e-6 * size, (gaps, slope)
+    assert abs(central - slope) <= 1e-4 * size, (central, slope)
+
+
+@pytest.mark.fuzz
+@pytest.mark.filterwarnings("ignore::graspopt.UnitsWarning")
+@given(args=grasp_arguments(hostile=False), norm=st.sampled_from(["l1", "linf"]))
+def test_gradients_of_any_grasp_return_or_raise_a_graspopt_error(
+    args: dict[str, Any], norm: str
+) -> None:
+    """Extreme but valid grasps (degenerate, frictionless, huge or tiny): the derivative comes
+    back with a status, or a graspopt error is raised; nothing else escapes, and a
+    differentiable one has finite arrays."""
+    try:
+        grasp = Grasp(**args)
+    except graspopt.GraspOptError:
+        return
+    wrenches = primitive_wrenches(grasp)
+    if not np.all(np.isfinite(wrenches)) or np.max(np.abs(wrenches), initial=0.0) > 1e100:
+        return  # (the methods' scale-free numerics are fuzzed in test_fuzz.py)
+    try:
+        r = quality(grasp, norm, gradient=True, time_limit=2.0)
+    except graspopt.GraspOptError:
+        return
+    g = r.gradient
+    assert g is not None and g.status in GRADIENT_STATUSES, r
+    note(f"{r} {g} {g.reason}")
+    if g.status == "differentiable":
+        assert all(np.all(np.isfinite(getattr(g, k))) for k in FIELDS)
+        for piece in g.subgradients:
+            assert np.all(np.isfinite(piece.points))
 
 
 # -- arguments ------------------------------------------------------------------------------

@@ -111,9 +111,9 @@ class QualityGradient:
         return self.contact_gradient.dot(points, normals, mu)
 
     def __repr__(self) -> str:
-        norm = math.sqrt(
-            float(np.sum(self.points**2) + np.sum(self.normals**2) + np.sum(self.mu**2))
-        )
+        entries = np.concatenate([self.points.ravel(), self.normals.ravel(), self.mu.ravel()])
+        top = float(np.max(np.abs(entries), initial=0.0))
+        norm = top * math.sqrt(float(np.sum((entries / top) ** 2))) if 0 < top < math.inf else top
         extra = f", {len(self.subgradients)} subgradients" if self.subgradients else ""
         return (
             f"QualityGradient(value={self.value:.6g}, status={self.status!r}, "

@@ -173,7 +173,8 @@ def refine(
     """
     reason = "no contact is active"
     for rtol in SELECT_RTOLS:
-        out = _refine_with(oracle, u, value, linf, scale, rtol * scale)
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+            out = _refine_with(oracle, u, value, linf, scale, rtol * scale)
         if isinstance(out, str):
             reason = out if reason not in EDGES else reason
             continue
@@ -284,6 +285,8 @@ def _refine_with(
         residual, jacobian = _conditions(oracle, layout, order, u, t, weights, extra, local)
         if np.abs(residual).max() <= NEWTON_RTOL * scale:
             break
+        if not (np.all(np.isfinite(residual)) and np.all(np.isfinite(jacobian))):
+            return "Newton did not converge on the optimality conditions"
         try:
             step = np.linalg.solve(jacobian, -residual)
         except np.linalg.LinAlgError:
@@ -301,6 +304,8 @@ def _refine_with(
     else:
         return "Newton did not converge on the optimality conditions"
     u = u / np.linalg.norm(u)
+    if not (np.all(np.isfinite(u)) and math.isfinite(t)):
+        return "Newton did not converge on the optimality conditions"
     scores, _, local = scores_and_points(oracle, u)
     reason = _consistent(oracle, layout, scores, local, t, weights, extra, linf, scale)
     if reason:
