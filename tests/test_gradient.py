@@ -52,6 +52,10 @@ def value_of(grasp: Grasp, norm: str, curved: bool) -> float:
     """The value the finite differences take: exact to rounding, or Newton-refined (curved)."""
     if curved:  # (the refinement alone: the derivative's certificate is not needed here)
         r = quality(grasp, norm, tol=1e-8)  # (Newton closes the rest)
+        if not r.force_closure:  # (a miss: the refined -D of its derivative)
+            missed = quality(grasp, norm, gradient=True).gradient
+            assert missed is not None
+            return missed.value
         oracle = SupportOracle.of(grasp, norm)
         refined = refine(oracle, r.worst_direction, r.value, norm == "linf", oracle.scale)
         assert not isinstance(refined, str), refined
@@ -124,8 +128,6 @@ def grasps_of(case: str, seed: int, count: int, closure: bool = True) -> list[Gr
 @pytest.mark.parametrize("case", list(CASES))
 def test_gradient_matches_central_differences(case: str, norm: str, closure: bool) -> None:
     """Force-closure grasps differentiate Q, misses their signed quality -D."""
-    if not closure and CASES[case].get("cone") == "exact":
-        pytest.skip("the signed quality of exact cones is not differentiated (status uncertified)")
     curved = CASES[case].get("cone") == "exact"
     step = CURVED_STEP if curved else STEP
     checked, count = 0, 3
@@ -149,12 +151,6 @@ def test_misses_report_the_signed_quality(norm: str) -> None:
         assert r.value == 0.0 and r.gradient is not None
         assert r.gradient.value == pytest.approx(quality(grasp, norm, signed=True).value, rel=1e-9)
         assert r.gradient.value < 0
-
-
-def test_curved_misses_are_uncertified() -> None:
-    (grasp,) = grasps_of("exact cone", seed=5, count=1, closure=False)
-    g = quality(grasp, "l1", gradient=True).gradient
-    assert g is not None and g.status == "uncertified" and np.all(np.isnan(g.points))
 
 
 def test_gradient_is_the_same_from_quality_and_quality_many() -> None:

@@ -63,15 +63,7 @@ def curved_start(result: QualityResult, grasp: Grasp, force_set: ForceSet, linf:
     """The pending derivative of a curved set's result (see :mod:`._driver`)."""
     direction = np.asarray(result.worst_direction, dtype=float)
     if not result.force_closure:
-        return Pending(
-            grasp,
-            result.value,
-            direction,
-            None,
-            "uncertified",
-            "the signed quality of a curved set is not differentiated (exact cones that miss "
-            "force closure)",
-        )
+        return curved_miss(result, grasp, force_set, linf)
     oracle = SupportOracle.of(grasp, force_set)
     scale = oracle.scale
     slack = BRACKET_SLACK * max(result.value, 1e-300) + 2.0 * result.gap
@@ -99,6 +91,51 @@ def curved_start(result: QualityResult, grasp: Grasp, force_set: ForceSet, linf:
             oracle=oracle,
             grasp=grasp,
         )
+    return p
+
+
+MISSED = ("not_force_closure", "degenerate")
+
+
+def curved_miss(result: QualityResult, grasp: Grasp, force_set: ForceSet, linf: bool) -> Pending:
+    r"""The derivative of a curved miss's signed quality :math:`-D`.
+
+    :math:`-D = \min_{\lVert u\rVert = 1} h_S(u)` over the 0-less set S (its support has no
+    :math:`\max(0, \cdot)`), a convex problem with a unique minimiser; the nearest wrench of
+    :func:`~graspopt.programs._nearest_wrench.closure_distance` gives the start, refined as for
+    force-closure grasps (:func:`refine` with ``with_origin=False``), kept inside the distance's
+    certified bracket.
+    """
+    direction = np.asarray(result.worst_direction, dtype=float)
+    if result.status not in MISSED:
+        return Pending(
+            grasp, result.value, direction, None, "uncertified", f"the run ended {result.status!r}"
+        )
+    miss = result.details.get("closure_distance")
+    if miss is None:
+        from ...programs._nearest_wrench import closure_distance
+
+        miss = closure_distance(grasp, force_set)
+    oracle = SupportOracle.of(grasp, force_set)
+    scale = oracle.scale
+    nearest = np.asarray(miss.nearest_wrench, dtype=float)
+    distance = float(np.linalg.norm(nearest))
+    if not distance > ACTIVE_RTOL * scale:
+        return Pending(
+            grasp, 0.0, direction, None, "nondifferentiable", "the origin is on the boundary"
+        )
+    slack = BRACKET_SLACK * distance + 2.0 * float(miss.gap) + 1e-9 * scale
+    bracket = (-float(miss.distance) - slack, -float(miss.lower) + slack)
+    refined = refine(
+        oracle, -nearest / distance, -distance, linf, scale, bracket, with_origin=False
+    )
+    if isinstance(refined, str):
+        status = "nondifferentiable" if refined in EDGES else "uncertified"
+        return Pending(grasp, -distance, -nearest / distance, None, status, refined)
+    u, value, alpha, _, _, x = refined
+    face = Face(alpha[:, None], True, gap=scale)
+    p = Pending(grasp, value, u, face, forces=support_forces(oracle, x))
+    p.status, p.reason = "differentiable", "a unique nearest point of S, inside its face"
     return p
 
 
@@ -163,6 +200,8 @@ def refine(
     linf: bool,
     scale: float,
     bracket: tuple[float, float] = (-math.inf, math.inf),
+    *,
+    with_origin: bool = True,
 ) -> tuple[FloatArray, float, FloatArray, FloatArray, float, FloatArray] | str:
     """Newton on the optimality conditions: ``(u, Q, alpha, local, curvature)`` or a reason.
 
@@ -174,7 +213,7 @@ def refine(
     reason = "no contact is active"
     for rtol in SELECT_RTOLS:
         with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-            out = _refine_with(oracle, u, value, linf, scale, rtol * scale)
+            out = _refine_with(oracle, u, value, linf, scale, rtol * scale, with_origin)
         if isinstance(out, str):
             reason = out if reason not in EDGES else reason
             continue
@@ -215,9 +254,13 @@ class Layout:
         return out
 
 
-def _layout(oracle: SupportOracle, u: FloatArray, linf: bool, select: float) -> Layout | None:
+def _layout(
+    oracle: SupportOracle, u: FloatArray, linf: bool, select: float, with_origin: bool = True
+) -> Layout | None:
     scores, _, local = scores_and_points(oracle, u)
-    if linf:
+    if linf and not with_origin:  # (the 0-less sum: every contact pushes in full)
+        free, full = np.zeros(scores.size, dtype=bool), np.ones(scores.size, dtype=bool)
+    elif linf:
         free, full = np.abs(scores) <= select, scores > select
     else:
         free, full = scores >= float(scores.max()) - select, np.zeros(scores.size, dtype=bool)
@@ -258,7 +301,13 @@ def _local_forces(
 
 
 def _refine_with(
-    oracle: SupportOracle, u: FloatArray, value: float, linf: bool, scale: float, select: float
+    oracle: SupportOracle,
+    u: FloatArray,
+    value: float,
+    linf: bool,
+    scale: float,
+    select: float,
+    with_origin: bool = True,
 ) -> tuple[FloatArray, float, FloatArray, FloatArray, float, FloatArray] | str:
     r""":func:`refine` with the contacts told apart at ``select``.
 
@@ -270,7 +319,7 @@ def _refine_with(
     unknowns, with :math:`B_{t,i}^\top u = 0`); likewise the torsion range when
     :math:`u_{\tau,i} = 0`.
     """
-    layout = _layout(oracle, u, linf, select)
+    layout = _layout(oracle, u, linf, select, with_origin)
     if layout is None:
         return "no contact is active"
     slots = _slots_start(oracle, layout, u, value)
@@ -307,7 +356,9 @@ def _refine_with(
     if not (np.all(np.isfinite(u)) and math.isfinite(t)):
         return "Newton did not converge on the optimality conditions"
     scores, _, local = scores_and_points(oracle, u)
-    reason = _consistent(oracle, layout, scores, local, t, weights, extra, linf, scale)
+    reason = _consistent(
+        oracle, layout, scores, local, t, weights, extra, linf and with_origin, scale
+    )
     if reason:
         return reason
     x = _local_forces(oracle, layout, local, weights, extra)
