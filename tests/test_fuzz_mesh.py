@@ -29,11 +29,14 @@ from scipy.spatial.transform import Rotation
 trimesh = pytest.importorskip("trimesh")
 pytest.importorskip("fcl")
 
+import graspopt  # noqa: E402
 from graspopt import Grasp  # noqa: E402
 from graspopt.mesh import (  # noqa: E402
     CollisionChecker,
     GraspPoses,
+    JawAscent,
     JawContacts,
+    JawDerivatives,
     MeshGrasp,
     MeshObject,
     ParallelJawGripper,
@@ -42,10 +45,12 @@ from graspopt.mesh import (  # noqa: E402
     RayCaster,
     SampleResult,
     antipodal_mu,
+    ascend_jaws,
     bisection_mu_star,
     bisection_mu_stars,
     close_jaws,
     grasp_frames,
+    jaw_derivatives,
     label_grasps,
     load_object,
     mesh_grasps,
@@ -188,6 +193,7 @@ PLANAR = Grasp([[1, 0], [-1, 0]], [[-0.8, 0.6], [1, 0]])
 SOFT_PAIR = Grasp(
     [[0, 0, 0], [0, 0, 0.05]], [[0, 0, 1.0], [0, 0, -1.0]], contact="soft", torsion=0.01, lam="auto"
 )
+DERIVATIVES = jaw_derivatives(OBJ, JAWS, POSES.centers, POSES.axes)
 PAIR_POINTS = np.array([[[0, 0, 0], [0, 0, 0.05]]])
 PAIR_NORMALS = np.array([[[0.1, 0, 1.0], [0, 0.1, -1.0]]])
 
@@ -355,6 +361,52 @@ ENTRY_POINTS: dict[str, tuple[Any, dict[str, Any]]] = {
             "edges": 8,
             "tol": 1e-6,
             "caster": CASTER,
+        },
+    ),
+    "jaw_derivatives": (
+        jaw_derivatives,
+        {"obj": OBJ, "jaws": JAWS, "centers": POSES.centers, "axes": POSES.axes, "smooth": False},
+    ),
+    "JawDerivatives": (
+        JawDerivatives,
+        {
+            "points_center": DERIVATIVES.points_center,
+            "points_axis": DERIVATIVES.points_axis,
+            "points_angle": DERIVATIVES.points_angle,
+            "normals_center": DERIVATIVES.normals_center,
+            "normals_axis": DERIVATIVES.normals_axis,
+            "edge_margin": DERIVATIVES.edge_margin,
+            "one_sided": DERIVATIVES.one_sided,
+        },
+    ),
+    "JawDerivatives.pose_gradient": (
+        DERIVATIVES.pose_gradient,
+        {"d_points": np.zeros((1, 2, 3)), "d_normals": np.zeros((1, 2, 3))},
+    ),
+    "ascend_jaws": (
+        ascend_jaws,
+        {
+            "obj": OBJ,
+            "gripper": GRIPPER,
+            "seeds": POSES,
+            "norm": "l1",
+            "rounds": 1,
+            "mu": 0.5,
+            "edges": 4,
+            "caster": CASTER,
+            "checker": None,
+            "progress": False,
+        },
+    ),
+    "JawAscent": (
+        JawAscent,
+        {
+            "poses": POSES,
+            "quality": graspopt.quality_many([SOFT_PAIR]),
+            "seed_quality": graspopt.quality_many([SOFT_PAIR]),
+            "steps": np.zeros(1, dtype=np.int64),
+            "iterations": 0,
+            "seconds": 0.0,
         },
     ),
 }

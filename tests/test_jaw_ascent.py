@@ -81,9 +81,10 @@ def test_the_reported_quality_is_that_of_the_returned_grasp(climbed: Any) -> Non
 @pytest.mark.parametrize(
     ("options", "message"),
     [
-        ({"norm": "l2"}, "choose 'l1' or 'linf'"),
+        ({"norm": "l2"}, "choose one of 'l1', 'linf'"),
         ({"rounds": 0}, "rounds"),
-        ({"mu": -1.0}, "mu must be"),
+        ({"mu": -1.0}, "mu"),
+        ({"progress": "yes"}, "progress must be True or False"),
     ],
 )
 def test_bad_arguments_are_refused(climbed: Any, options: dict[str, Any], message: str) -> None:

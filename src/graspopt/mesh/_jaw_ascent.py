@@ -26,11 +26,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..core._arrays import FloatArray, whole_number
+from ..core._arrays import FloatArray, check_option, whole_number
 from ..core._grasp import Grasp
 from ..errors import InvalidGraspError
 from ..methods import QualityBatch, quality_many
-from ._checks import instance
+from ._checks import flag, friction, instance, same_mesh
 from ._closing import JawContacts, close_jaws
 from ._gripper import CollisionChecker, ParallelJawGripper
 from ._objects import MeshObject
@@ -191,19 +191,27 @@ def ascend_jaws(
     instance(obj, MeshObject, "obj")
     instance(gripper, ParallelJawGripper, "gripper")
     instance(seeds, GraspPoses, "seeds")
-    if not isinstance(norm, str) or norm not in NORMS:
-        raise InvalidGraspError(f"norm={norm!r}: choose 'l1' or 'linf'")
+    check_option("norm", norm, NORMS)
     rounds = whole_number(rounds, "rounds", minimum=1, maximum=10_000)
-    friction = gripper.mu if mu is None else mu
-    if not isinstance(friction, (int, float)) or not 0 <= friction < np.inf:
-        raise InvalidGraspError(f"mu must be a finite number >= 0, got {friction!r}")
+    coefficient = gripper.mu if mu is None else friction(mu)
+    show = flag(progress, "progress")
+    if caster is None:
+        caster = RayCaster(obj.vertices, obj.faces)
+    same_mesh(instance(caster, RayCaster, "caster"), obj, "caster")
+    if checker is None:
+        checker = CollisionChecker(obj.vertices, obj.faces, gripper)
+    same_mesh(instance(checker, CollisionChecker, "checker"), obj, "checker")
+    if checker.gripper != gripper:
+        raise InvalidGraspError(
+            f"checker was built for another gripper ({checker.gripper}) than {gripper}"
+        )
     setup = _Setup(
         obj,
         gripper,
-        caster if caster is not None else RayCaster(obj.vertices, obj.faces),
-        checker if checker is not None else CollisionChecker(obj.vertices, obj.faces, gripper),
+        caster,
+        checker,
         norm,
-        float(friction),
+        coefficient,
         whole_number(edges, "edges", minimum=3, maximum=2**16),
     )
     centers, axes, angles = seeds.centers.copy(), seeds.axes.copy(), seeds.angles.copy()
@@ -246,7 +254,7 @@ def ascend_jaws(
         steps[kept] += 1
         radius[kept] = np.minimum(2.0 * radius[kept], MAX_RADIUS)
         radius[live[~better]] *= 0.5
-        if progress:
+        if show:
             print(
                 f"round {iterations}: {live.size} grasps stepping, {better.sum()} kept, "
                 f"median Q {np.median(values):.5g}",

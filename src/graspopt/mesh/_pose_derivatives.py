@@ -33,9 +33,9 @@ from typing import Any
 
 import numpy as np
 
-from ..core._arrays import FloatArray
+from ..core._arrays import FloatArray, numeric_array
 from ..errors import InvalidGraspError
-from ._checks import direction_rows, instance, vector_rows
+from ._checks import MAX_ROWS, direction_rows, flag, instance, vector_rows
 from ._closing import JawContacts
 from ._objects import MeshObject
 
@@ -72,6 +72,24 @@ class JawDerivatives:
     edge_margin: FloatArray
     one_sided: np.ndarray
 
+    def __post_init__(self) -> None:
+        n = _rows(self.edge_margin)
+        shapes = {
+            "points_center": (n, 2, 3, 3),
+            "points_axis": (n, 2, 3, 3),
+            "points_angle": (n, 2, 3),
+            "normals_center": (n, 2, 3, 3),
+            "normals_axis": (n, 2, 3, 3),
+            "edge_margin": (n, 2),
+            "one_sided": (n, 2),
+        }
+        for name, shape in shapes.items():
+            value = getattr(self, name)
+            if not isinstance(value, np.ndarray) or value.shape != shape:
+                raise InvalidGraspError(
+                    f"JawDerivatives.{name} must be an array of shape {shape} (n = {n} grasps)"
+                )
+
     def pose_gradient(
         self, d_points: Any, d_normals: Any
     ) -> tuple[FloatArray, FloatArray, FloatArray]:
@@ -103,10 +121,17 @@ class JawDerivatives:
         return center, axis, angle
 
 
+def _rows(value: Any) -> int:
+    """The number of grasps an ``edge_margin`` array describes (-1 when it is not one)."""
+    return value.shape[0] if isinstance(value, np.ndarray) and value.ndim == 2 else -1
+
+
 def _contact_rows(value: Any, name: str, n: int) -> FloatArray:
-    arr = np.asarray(value, dtype=float) if not isinstance(value, str) else None
-    if arr is None or arr.shape != (n, 2, 3) or not np.all(np.isfinite(arr)):
-        raise InvalidGraspError(f"{name} must be a finite array of shape ({n}, 2, 3)")
+    arr = numeric_array(value, name, max_size=MAX_ROWS * 6)
+    if arr.shape != (n, 2, 3) or not np.all(np.isfinite(arr)):
+        raise InvalidGraspError(
+            f"{name} must be a finite array of shape ({n}, 2, 3), got shape {arr.shape}"
+        )
     return arr
 
 
@@ -161,9 +186,13 @@ def jaw_derivatives(
             f"grasp {bad} did not close on the mesh ({jaws.reason[bad]}): it has no contacts to "
             "differentiate"
         )
-    if not isinstance(smooth, (bool, np.bool_)):
-        raise InvalidGraspError(f"smooth must be True or False, got {type(smooth).__name__}")
+    flag(smooth, "smooth")
     faces = jaws.faces  # (n, 2)
+    if faces.max(initial=0) >= obj.n_faces:
+        raise InvalidGraspError(
+            f"jaws hit triangle {int(faces.max())}, but the object has {obj.n_faces}: they were "
+            "closed on another mesh"
+        )
     nu = obj.face_normals[faces]  # (n, 2, 3): outward
     axis = np.broadcast_to(a[:, None, :], nu.shape)
     along = np.einsum("nki,nki->nk", nu, axis)  # (nonzero: a jaw meets the front of its triangle)
