@@ -73,7 +73,7 @@ class JawDerivatives:
     one_sided: np.ndarray
 
     def __post_init__(self) -> None:
-        n = _rows(self.edge_margin)
+        n = _grasp_count(self.edge_margin)
         shapes = {
             "points_center": (n, 2, 3, 3),
             "points_axis": (n, 2, 3, 3),
@@ -121,7 +121,7 @@ class JawDerivatives:
         return center, axis, angle
 
 
-def _rows(value: Any) -> int:
+def _grasp_count(value: Any) -> int:
     """The number of grasps an ``edge_margin`` array describes (-1 when it is not one)."""
     return value.shape[0] if isinstance(value, np.ndarray) and value.ndim == 2 else -1
 
