@@ -343,7 +343,7 @@ def certify(pending: list[Pending]) -> None:
             if t.verdict == "tied":
                 for u in t.found:
                     add_tie(p, u)
-                if p.touch is not None:
+                if t.verdict == "tied":  # (add_tie leaves it "uncertified" for a degenerate one)
                     t.verdict = "pending"
                     still.append(p)
             elif t.verdict == "pending":
