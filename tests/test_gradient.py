@@ -275,6 +275,32 @@ def test_antipodal_pair_is_not_differentiable_across_its_ties() -> None:
     assert slopes[-1] == pytest.approx(max(up, down), abs=1e-5)
 
 
+def test_a_symmetric_spatial_grasp_lists_all_its_nearest_facets() -> None:
+    """The sphere tetrahedron (tangents given, so no frame switch): Q1 is a minimum of the
+    pieces of its tied facets, so a one-sided slope along any direction is the least (forward)
+    or the greatest (backward) of the subgradients' slopes: the list is complete."""
+    v = np.array([[1, 1, 1], [1, -1, -1], [-1, 1, -1], [-1, -1, 1]]) / np.sqrt(3)
+    tangents = np.cross(v, [0.0, 0.0, 1.0])
+    grasp = Grasp(v, -v, 0.5, edges=6, tangent=tangents, lam=1.0)
+    g = quality(grasp, "l1", gradient=True).gradient
+    assert g is not None and g.status == "nondifferentiable" and g.complete
+    assert len(g.subgradients) >= 2
+    rng = np.random.default_rng(4)
+    q0 = quality(grasp, "l1", tol=0.0).value
+    h = 1e-7
+    for _ in range(3):
+        dp = rng.normal(size=(4, 3))
+
+        def moved(t: float, dp: np.ndarray = dp) -> float:
+            return quality(grasp.replace(points=grasp.points + t * dp), "l1", tol=0.0).value
+
+        slopes = [piece.dot(points=dp) for piece in g.subgradients]
+        forward, backward = (moved(h) - q0) / h, (q0 - moved(-h)) / h
+        size = max(abs(x) for x in slopes)
+        assert forward == pytest.approx(min(slopes), abs=1e-5 * size)
+        assert backward == pytest.approx(max(slopes), abs=1e-5 * size)
+
+
 # -- an exact rational hull ---------------------------------------------------------------------
 
 
