@@ -29,11 +29,15 @@ from ._gripper import CollisionChecker as CollisionChecker
 from ._gripper import ParallelJawGripper as ParallelJawGripper
 from ._gripper_presets import GRIPPER_PRESETS as GRIPPER_PRESETS
 from ._gripper_presets import gripper_preset as gripper_preset
+from ._jaw_ascent import JawAscent as JawAscent
+from ._jaw_ascent import ascend_jaws as ascend_jaws
 from ._labels import label_grasps as label_grasps
 from ._labels import poses_frame as poses_frame
 from ._labels import poses_from_frame as poses_from_frame
 from ._objects import MeshObject as MeshObject
 from ._objects import load_object as load_object
+from ._pose_derivatives import JawDerivatives as JawDerivatives
+from ._pose_derivatives import jaw_derivatives as jaw_derivatives
 from ._poses import GraspPoses as GraspPoses
 from ._poses import grasp_frames as grasp_frames
 from ._raycast import RayCaster as RayCaster
