@@ -45,10 +45,13 @@ contains a ball of radius :math:`\tau` = :data:`~graspopt.core._tolerances.FORCE
 support value certainly is at most :math:`\tau` (``scaled_upper`` ≤ :math:`\tau`),
 and undecided (``None``) in between — only when a run stops early. A grasp that is not force
 closure stops as soon as such a direction is found, and it is the certificate. A curved W (exact cones, soft fingers) whose polytope does not yet
-contain the ball of radius :math:`\tau` after :data:`CLOSURE_CHECK_AFTER` steps is put to the
-force-closure program once, whose dual gives that u where the loop would only creep towards it;
-when the dual is not accurate enough to certify :math:`h(u) \le \tau`, the pyramids that
-contain the cones (:data:`OUTER_PYRAMID_EDGES`) give it instead.
+contain the ball of radius :math:`\tau` after :data:`CLOSURE_CHECK_AFTER` steps is checked
+once: first against two pyramid grasps (:func:`sandwich_grasps`) — if the inscribed pyramid is
+force closure there is no miss to find and the loop goes on, if the pyramid around the cones
+misses, its separating u is checked against the cones' support function — then by the
+force-closure program, whose dual gives that u where the loop would only creep towards it; when
+the dual is not accurate enough to certify :math:`h(u) \le \tau`, finer pyramids that contain
+the cones (:data:`OUTER_PYRAMID_EDGES`) give it instead.
 
 Only the support function is needed: closed forms for L1, L∞ and weighted sets with pyramids,
 exact cones and soft fingers, and a small LP in the normal forces for general polyhedral sets.
@@ -88,19 +91,41 @@ from ._step import KERNELS
 
 CLOSURE_CHECK_AFTER = 20
 """A curved wrench set (exact cones, soft fingers) whose polytope does not yet hold the ball of
-radius tau after this many iterations is put to the force-closure program once. Where the origin
-lies on the boundary of a curved W, the support values only creep towards 0 (1e-3, 1e-4, 1e-5
-after 100, 300, 1000 iterations on a measured grasp) and no h(u) <= 0 would be found; the program
-decides at once, and its dual gives the separating direction. (At 50, the soft-finger pairs of a
-robust-quality run that miss force closure spent two thirds of its time, with qhull rebuilds,
-getting there; a force-closure grasp still undecided here costs one program, about 2 ms.)"""
+radius tau after this many iterations is checked once (:meth:`_Run.certify_miss`). Where the
+origin lies on the boundary of a curved W, the support values only creep towards 0 (1e-3, 1e-4,
+1e-5 after 100, 300, 1000 iterations on a measured grasp) and no h(u) <= 0 would be found; the
+pyramids of :func:`sandwich_grasps` or the program decide at once, and give the separating
+direction. (At 50, the soft-finger pairs of a robust-quality run that miss force closure spent two
+thirds of its time, with qhull rebuilds, getting there. The two pyramids cost two runs of the
+loop on pyramids; the program about 2 ms.)"""
 
 OUTER_PYRAMID_EDGES = (16, 128, 1024)
-r"""When the force-closure program's dual cannot certify a miss, the regular pyramids with these
-many edges and friction :math:`\mu / \cos(\pi/E)`, which contain the exact cones, are tried in
-turn: if such a pyramid grasp is not force closure, neither is the cone grasp, and the pyramid's
-separating direction is checked against the cone's own support function. The band this cannot
-decide is :math:`1/\cos(\pi/E) - 1` of μ (5e-6 at 1,024 edges)."""
+r"""The regular pyramids with these many edges and friction :math:`\mu / \cos(\pi/E)`, which
+contain the exact cones: the first is asked before the force-closure program
+(:func:`sandwich_grasps`), the others when the program's dual cannot certify a miss. If such a
+pyramid grasp is not force closure, neither is the cone grasp, and the pyramid's separating
+direction is checked against the cone's own support function. The band this cannot decide is
+:math:`1/\cos(\pi/E) - 1` of μ (5e-6 at 1,024 edges)."""
+
+SANDWICH_TOL = 0.5
+"""The ``tol`` of the pyramid runs of the force-closure check: only their verdicts are used."""
+
+Sandwich: TypeAlias = tuple[QualityResult, QualityResult]
+"""The results of the inscribed pyramid and the first pyramid around the cones
+(:func:`sandwich_grasps`)."""
+
+
+def sandwich_grasps(grasp: Grasp) -> tuple[Grasp, Grasp]:
+    r"""The pyramid grasps the force-closure check of exact cones asks first.
+
+    They are the inscribed pyramid (the grasp's own ``edges``, whose wrenches the scaling metric
+    is taken from, so that its scaled coordinates are the cone set's) and the regular pyramid
+    with ``OUTER_PYRAMID_EDGES[0]`` edges and friction :math:`\mu/\cos(\pi/E)` around the cones
+    (:meth:`~graspopt.Grasp.sandwich_pyramids`).
+    """
+    _, outer = grasp.sandwich_pyramids(OUTER_PYRAMID_EDGES[0])
+    return grasp.replace(cone="pyramid"), outer
+
 
 MAX_REBUILDS = 100
 """Stop (status ``"stalled"``, bracket kept) once the polytope has needed this many qhull rebuilds."""
@@ -334,6 +359,25 @@ def exact_quality(
     return run.solve(max_iterations, time_limit, kernel)
 
 
+def certify_curved_miss(
+    grasp: Grasp,
+    force_set: ForceSet,
+    bracket: Bracket,
+    deadline: float,
+    sandwich: Sandwich | None = None,
+) -> str | None:
+    """The force-closure check of a curved set, for a run of the compiled loop.
+
+    The compiled loop stops a curved set still undecided after :data:`CLOSURE_CHECK_AFTER` steps
+    (with the bracket so far) where this loop makes its force-closure check: this is that check,
+    :meth:`_Run.certify_miss`, on the compiled loop's ``bracket`` (updated in place on a miss);
+    ``sandwich`` holds the results of the :func:`sandwich_grasps` if they were run already.
+    """
+    run = _Run(grasp, force_set, SupportOracle.of(grasp, force_set), None, SMOOTH_TOL, 0.0)
+    run.bracket = bracket
+    return run.certify_miss(deadline, sandwich)
+
+
 class _Run:
     """One evaluation of the exact method: the loop, and the result it ends with."""
 
@@ -409,12 +453,14 @@ class _Run:
                 return self._result("optimal", poly)
             undecided = float(poly.offsets[nearest]) <= self.tau  # (the nearest facet, scaled)
             if it == CLOSURE_CHECK_AFTER and undecided and not self.grasp.is_polyhedral:
-                separated = self._separating_direction(deadline)
-                if separated is not None:
-                    u, value, certificate = separated
-                    b.bound_above(value, u, self.metric)
+                certificate = self.certify_miss(deadline)
+                if certificate is not None:
                     return self._zero(
-                        u, "not_force_closure", reason=SEPARATED, poly=poly, certificate=certificate
+                        None,
+                        "not_force_closure",
+                        reason=SEPARATED,
+                        poly=poly,
+                        certificate=certificate,
                     )
             try:
                 poly.add(y, seed=f, deadline=deadline)
@@ -430,34 +476,85 @@ class _Run:
                 return self._result("time_limit", poly)
         return self._result("max_iterations", poly)
 
-    def _separating_direction(self, deadline: float) -> tuple[FloatArray, float, str] | None:
+    def certify_miss(self, deadline: float, sandwich: Sandwich | None = None) -> str | None:
+        """How a miss of a curved set still undecided was certified, or ``None``.
+
+        This is the check at :data:`CLOSURE_CHECK_AFTER` steps (``sandwich``: see
+        :meth:`_separating_direction`). On a certified miss the bracket takes the separating
+        direction and its support value.
+        """
+        separated = self._separating_direction(deadline, sandwich)
+        if separated is None:
+            return None
+        u, value, certificate = separated
+        self.bracket.bound_above(value, u, self.metric)
+        self.bracket.direction = u
+        return certificate
+
+    def _separating_direction(
+        self, deadline: float, sandwich: Sandwich | None = None
+    ) -> tuple[FloatArray, float, str] | None:
         """``(u, h(u), how)`` with ``h(u) <= tau``, or ``None``.
 
-        The bound is certified by the cone's own support function, from the force-closure
-        program's dual or else from an outer pyramid.
+        The bound is certified by the cone's own support function. For exact cones the pyramids
+        of :func:`sandwich_grasps` are asked first (``sandwich``: their results, if run already):
+        when the inscribed one certainly holds the ball of radius tau, so does W, which contains
+        it, in the same scaled coordinates, and no u has h(u) at most tau — there is no miss to
+        find; when the one around the cones misses, its separating direction is checked. Then the
+        force-closure program's dual is tried, and the finer pyramids around the cones.
         """
         from ...programs._closure import CLOSURE_LP_TOL, closure_certificate
 
+        curved = self.solver is None and self.grasp.cone == "exact"
+        outer_edges: tuple[int, ...] = OUTER_PYRAMID_EDGES if curved else ()
+        if outer_edges:
+            if sandwich is None:
+                sandwich = self._sandwich(deadline)
+            if sandwich is None:
+                return None  # (no time left)
+            inner, outer = sandwich
+            if inner.force_closure is True:
+                return None
+            found = self._outer_miss(outer, outer_edges[0])
+            if found is not None or outer.force_closure is None:
+                return found
+            outer_edges = outer_edges[1:]
         margin, direction = closure_certificate(self.grasp, self.solver)
         if margin <= CLOSURE_LP_TOL and direction is not None:
-            found = self._certified_miss(np.vstack([direction, -direction]))
-            if found is not None:
-                return (*found, "the dual of the force-closure program")
-        if self.solver is not None or self.grasp.cone != "exact":
-            return None
-        for edges in OUTER_PYRAMID_EDGES:
-            _, outer = self.grasp.sandwich_pyramids(edges)
+            dual = self._certified_miss(np.vstack([direction, -direction]))
+            if dual is not None:
+                return (*dual, "the dual of the force-closure program")
+        for edges in outer_edges:
+            _, around = self.grasp.sandwich_pyramids(edges)
             left = deadline - time.perf_counter()
             if left <= 0:
                 return None
-            r = exact_quality(outer, self.force_set, tol=0.5, time_limit=left)
-            if r.force_closure is False and r.worst_direction is not None:
-                found = self._certified_miss(r.worst_direction[None, :])
-                if found is not None:
-                    return (*found, f"the {edges}-edge pyramid around the cones misses too")
-            if r.force_closure is None:
-                return None
+            r = exact_quality(around, self.force_set, tol=SANDWICH_TOL, time_limit=left)
+            found = self._outer_miss(r, edges)
+            if found is not None or r.force_closure is None:
+                return found
         return None
+
+    def _sandwich(self, deadline: float) -> Sandwich | None:
+        """The results of the :func:`sandwich_grasps` (``None`` if the deadline passes first)."""
+        results = []
+        for pyramid in sandwich_grasps(self.grasp):
+            left = deadline - time.perf_counter()
+            if left <= 0:
+                return None
+            results.append(
+                exact_quality(pyramid, self.force_set, tol=SANDWICH_TOL, time_limit=left)
+            )
+        return results[0], results[1]
+
+    def _outer_miss(self, outer: QualityResult, edges: int) -> tuple[FloatArray, float, str] | None:
+        r"""The separating direction of a missing pyramid grasp around the cones, if certified."""
+        if outer.force_closure is not False or outer.worst_direction is None:
+            return None
+        found = self._certified_miss(outer.worst_direction[None, :])
+        if found is None:
+            return None
+        return (*found, f"the {edges}-edge pyramid around the cones misses too")
 
     def _certified_miss(self, candidates: FloatArray) -> tuple[FloatArray, float] | None:
         """The candidate u with the least :math:`h(u)`, if that is at most tau once scaled."""
