@@ -159,9 +159,9 @@ def test_a_result_says_which_kernel_and_loop_ran(kernel: str) -> None:
     result = graspopt.quality(graspopt.examples.sphere_tetrahedron(), "l1", kernel=kernel)
     assert result.details["kernel"] == kernel
     assert result.details["loop"] == ("compiled" if kernel == "compiled" else "python")
-    cones = graspopt.examples.sphere_tetrahedron().replace(cone="exact")  # (no compiled loop)
+    cones = graspopt.examples.sphere_tetrahedron().replace(cone="exact")  # (compiled too)
     curved = graspopt.quality(cones, "l1", kernel=kernel)
-    assert curved.details["kernel"] == kernel and curved.details["loop"] == "python"
+    assert curved.details["kernel"] == kernel and curved.details["loop"] == result.details["loop"]
 
 
 def _stack_of(contact: str, dim: int, explicit_tangents: bool) -> graspopt.core._wrench.GraspStack:
@@ -333,4 +333,4 @@ def test_the_compiled_statuses_are_the_python_loops() -> None:
     from graspopt.methods.exact import STATUSES
     from graspopt.methods.exact._compiled import STATUS_NAMES
 
-    assert set(STATUS_NAMES) - set(STATUSES) == {"fallback", "no_memory"}
+    assert set(STATUS_NAMES) - set(STATUSES) == {"fallback", "no_memory", "closure_check"}

@@ -1,9 +1,15 @@
 r"""The exact method's whole loop in compiled code, for one grasp or a batch.
 
-For polyhedral wrench sets with closed-form support — pyramids (and planar or frictionless cones)
-under :class:`~graspopt.L1`, :class:`~graspopt.LInf` or :class:`~graspopt.Weighted` — the loop of
-:mod:`._loop` runs in C (``_kernel.c``): the starting simplex, the support points, the
-beneath–beyond steps and the certified bracket, with the GIL released. Grasps of one shape are
+For wrench sets with closed-form support under :class:`~graspopt.L1`, :class:`~graspopt.LInf` or
+:class:`~graspopt.Weighted` — pyramids (and planar or frictionless cones), and exact friction
+cones of hard and soft fingers — the loop of :mod:`._loop` runs in C (``kernel/*.c``): the
+starting simplex, the support points, the beneath–beyond steps and the certified bracket, with the
+GIL released. An exact cone's support point is its closed form: contact i's local components
+:math:`a = B_i^\top u` score :math:`a_n + \mu_i\|a_t\| (+\,\gamma_i|a_\tau|)`, reached by the
+unit normal force with :math:`\mu_i` along :math:`a_t/\|a_t\|` (and the torsion
+:math:`\gamma_i\operatorname{sign} a_\tau`); L1 takes the best contact, L∞ and weighted sets
+the sum over the contacts with a positive score
+(:meth:`~graspopt.core._support_function.SupportOracle.support_points`). Grasps of one shape are
 stacked and handed over in one call (:func:`job_members`, :func:`run_stack_job`; the pipeline,
 :meth:`graspopt.methods._pipeline.Evaluation.compiled_batch`, sends the jobs and builds the results). The
 Python loop of :mod:`._loop` stays the readable reference; the two are tested against each other
@@ -11,26 +17,41 @@ and agree to rounding, status for status.
 
 A grasp whose polytope the compiled loop cannot update (a step torn after its retries, where the
 Python loop rebuilds the polytope with qhull) is run by the Python loop instead; so is every grasp
-when the extension was not built (no C compiler at install).
+when the extension was not built (no C compiler at install). A curved set still undecided after
+:data:`~._loop.CLOSURE_CHECK_AFTER` steps comes back with its bracket so far (``closure_check``),
+where the Python loop asks the force-closure program: the same check is made here
+(:func:`~._loop.certify_curved_miss`), and if it certifies no miss the grasp runs again with the
+check off, as the Python loop goes on (:func:`closure_checked`).
 """
 
 from __future__ import annotations
 
+import math
 import threading
+import time
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from typing import overload
 
 import numpy as np
 
 from ...core._arrays import FloatArray, IntArray
-from ...core._contacts import edge_directions, generator_count
+from ...core._contacts import edge_directions, generator_count, local_dimension
 from ...core._forcesets import L1, ForceSet, LInf, Weighted
 from ...core._grasp import Grasp
 from ...core._tolerances import FORCE_CLOSURE_RTOL, METRIC_SIZES, RANK_RTOL, wrench_parts
 from ...core._wrench import GraspStack
 from .._result import Details, QualityResult
-from ._bracket import Bracket, bracket_result
-from ._loop import exact_quality
+from ._bracket import SEPARATED, Bracket, bracket_result
+from ._loop import (
+    CLOSURE_CHECK_AFTER,
+    OUTER_PYRAMID_EDGES,
+    SANDWICH_TOL,
+    Sandwich,
+    certify_curved_miss,
+    exact_quality,
+    sandwich_grasps,
+)
 from ._polytope import (
     INITIAL_ROWS,
     NOISE_RTOL,
@@ -42,8 +63,9 @@ from ._settings import STATUSES, LoopSettings
 from ._step import compiled_module
 
 STATUS_NAMES: tuple[str, ...] = () if compiled_module is None else compiled_module.SOLVE_STATUSES
-"""The compiled loop's statuses, by code, as the kernel names them: the Python loop's names, and
-``fallback`` and ``no_memory``, which send the grasp to the Python loop."""
+"""The compiled loop's statuses, by code, as the kernel names them: the Python loop's names,
+``fallback`` and ``no_memory``, which send the grasp to the Python loop, and ``closure_check``, the
+force-closure check of a curved set (:func:`closure_checked`)."""
 
 
 SET_KINDS: dict[type, int] = (
@@ -66,11 +88,14 @@ def compiled_kind(force_set: ForceSet) -> int | None:
 def handles(grasp: Grasp, force_set: ForceSet) -> bool:
     """Whether the compiled loop can evaluate this grasp under this force set.
 
-    A grasp with too few generators to be force closure is decided up front, by
-    :func:`._loop.too_few_generators`.
+    It can for pyramids, planar and frictionless cones, and exact cones (hard or soft fingers),
+    under L1, L∞ and weighted sets. A polyhedral grasp with too few generators to be force closure
+    is decided up front, by :func:`._loop.too_few_generators`.
     """
-    if type(force_set) not in SET_KINDS or not grasp.is_polyhedral:
+    if type(force_set) not in SET_KINDS:
         return False
+    if not grasp.is_polyhedral:
+        return True
     n, dim, _, m = grasp.wrench_shape
     return n * m > (3 if dim == 2 else 6)
 
@@ -140,18 +165,27 @@ class StackJob:
     kind: int
     limits: FloatArray | None  # (n,) for a weighted set
     settings: LoopSettings
+    curved: bool = False
+    """Exact cones (hard or soft fingers): the kernel is given each contact's wrench basis."""
+    closure_check_after: int = CLOSURE_CHECK_AFTER
+    """A curved set still undecided after this many steps comes back for the force-closure check
+    (0: never, for the run that goes on after it)."""
 
 
 CONTACT_CODES = ("frictionless", "hard", "soft")
 """The compiled wrenches' contact-model codes (``CONTACT_FRICTIONLESS`` = 0, ...)."""
 
 
-def stack_wrenches(stack: GraspStack) -> tuple[FloatArray, FloatArray]:
+def stack_wrenches(
+    stack: GraspStack, basis: FloatArray | None = None
+) -> tuple[FloatArray, FloatArray]:
     """The primitive wrenches (G, n, m, p) and scaling metrics (G, p) of a stack, computed in C.
 
     They are :meth:`GraspStack.wrenches <graspopt.core._wrench.GraspStack.wrenches>` and
     :func:`batch_metric`, to rounding, without their NumPy calls (which cost more than the whole
-    loop for a single grasp).
+    loop for a single grasp). ``basis``, if given, a C-contiguous float array (G n k, p), gets
+    each contact's wrench basis, :func:`~graspopt.core.contact_wrench_basis` transposed (row
+    ``(g n + i) k + c`` is column c of contact i of grasp g).
     """
     assert compiled_module is not None
     G, n, d = stack.arms.shape
@@ -174,6 +208,7 @@ def stack_wrenches(stack: GraspStack) -> tuple[FloatArray, FloatArray]:
         stack.edges,
         wrenches.reshape(-1, p),
         metric,
+        basis,
     )
     return wrenches, metric
 
@@ -188,6 +223,7 @@ class KernelSettings:
     tol: float
     time_limit: float
     max_iterations: int
+    closure_check_after: int = 0
     rank_rtol: float = RANK_RTOL
     visible_rtol: float = VISIBLE_RTOL
     noise_rtol: float = NOISE_RTOL
@@ -196,8 +232,12 @@ class KernelSettings:
     initial_rows: int = INITIAL_ROWS
 
     @classmethod
-    def of(cls, settings: LoopSettings) -> KernelSettings:
-        return cls(settings.tol, settings.time_limit, settings.max_iterations)
+    def of(
+        cls, settings: LoopSettings, curved: bool = False, check_after: int = 0
+    ) -> KernelSettings:
+        """The kernel's settings for a job of polyhedral or ``curved`` sets."""
+        tol = settings.tol_for(curved)
+        return cls(tol, settings.time_limit, settings.max_iterations, check_after if curved else 0)
 
 
 _workspaces = threading.local()
@@ -219,7 +259,19 @@ def thread_workspace() -> object:
 def run_stack_job(job: StackJob) -> Outcomes:
     """Primitive wrenches, scales and the compiled loop for every grasp of ``job.stack``."""
     assert compiled_module is not None
-    wrenches, metric = stack_wrenches(job.stack)
+    stack = job.stack
+    cones: dict[str, FloatArray | None] = {}
+    basis = None
+    if job.curved:
+        G, n, d = stack.arms.shape
+        basis = np.empty((G * n * local_dimension(stack.contact, d), 3 if d == 2 else 6))
+        torsion = None if stack.torsion is None else stack.torsion.reshape(-1)
+        cones = {
+            "basis": basis,
+            "mu": np.ascontiguousarray(stack.mu.reshape(-1), dtype=float),
+            "torsion": None if torsion is None else np.ascontiguousarray(torsion, dtype=float),
+        }
+    wrenches, metric = stack_wrenches(stack, basis)
     if job.limits is not None:  # (scaled as the set reaches: ForceSet.reach)
         metric = batch_metric(wrenches * job.limits[:, None, None])
     G, n, m, p = wrenches.shape
@@ -234,9 +286,10 @@ def run_stack_job(job: StackJob) -> Outcomes:
         limits,
         metric,
         tau,
-        KernelSettings.of(job.settings),
+        KernelSettings.of(job.settings, job.curved, job.closure_check_after),
         out,
         thread_workspace(),
+        **cones,
     )
     return out
 
@@ -244,8 +297,8 @@ def run_stack_job(job: StackJob) -> Outcomes:
 def job_members(grasps: Sequence[Grasp], chunk: int, workers: int = 1) -> list[list[int]]:
     """The grasps of each compiled-loop job, as indices into ``grasps``.
 
-    The grasps are grouped by shape (contacts, dimension, contact model, generators); for one
-    worker, ``chunk`` grasps a job.
+    The grasps are grouped by shape (contacts, dimension, contact model, generators) and by
+    whether their cones are exact; for one worker, ``chunk`` grasps a job.
 
     For several workers the jobs are guided: each takes ``1 / (2 workers)`` of its group's grasps
     still left, at least ``chunk``, so they shrink towards the end and the workers finish about
@@ -253,9 +306,9 @@ def job_members(grasps: Sequence[Grasp], chunk: int, workers: int = 1) -> list[l
     ran the last job alone: at 4 x 8 on 20,000 grasps, two processes made 1.56-1.65x the
     in-process rate with eight equal jobs per worker, 1.71-1.83x guided).
     """
-    groups: dict[tuple[int, int, str, int], list[int]] = {}
+    groups: dict[tuple[tuple[int, int, str, int], bool], list[int]] = {}
     for k, g in enumerate(grasps):
-        groups.setdefault(g.wrench_shape, []).append(k)
+        groups.setdefault((g.wrench_shape, g.is_polyhedral), []).append(k)
     jobs = []
     for members in groups.values():
         begin = 0
@@ -273,7 +326,7 @@ def stack_job(grasps: Sequence[Grasp], force_set: ForceSet, settings: LoopSettin
     assert kind is not None
     n = grasps[0].n_contacts
     limits = force_set.contact_limits(n) if isinstance(force_set, Weighted) else None
-    return StackJob(GraspStack.of(grasps), kind, limits, settings)
+    return StackJob(GraspStack.of(grasps), kind, limits, settings, not grasps[0].is_polyhedral)
 
 
 def results_of(
@@ -282,10 +335,14 @@ def results_of(
     out: Outcomes,
     settings: LoopSettings,
     start: float,
+    curved: bool | None = None,
 ) -> list[QualityResult]:
     """The :class:`QualityResult` of each grasp of a job from what the compiled loop wrote.
 
-    A grasp it handed back (``fallback``, ``no_memory``) is run by the Python loop.
+    A grasp it handed back (``fallback``, ``no_memory``) is run by the Python loop; a curved set
+    it stopped for the force-closure check (``closure_check``) goes to :func:`closure_checked`.
+    The grasps of a job are all polyhedral or all ``curved`` (:func:`job_members`; by default
+    the first grasp says which). ``grasps`` is indexed only for those handed back.
     """
     columns = zip(
         out.status.tolist(),
@@ -300,23 +357,22 @@ def results_of(
         out.scaled_upper.tolist(),
         strict=True,
     )
-    results = []
-    common = {
-        "kernel": "compiled",
-        "loop": "compiled",
-        "tol": settings.tol,
-        "tau": FORCE_CLOSURE_RTOL,
-    }
-    for grasp, (code, lower, upper, u, its, vertices, facets, seconds, s_low, s_up) in zip(
-        grasps, columns, strict=True
+    results: list[QualityResult | None] = []
+    checks: list[tuple[int, Bracket, Details, float]] = []
+    if curved is None:
+        curved = bool(grasps) and not grasps[0].is_polyhedral
+    tol = settings.tol_for(curved)
+    common = {"kernel": "compiled", "loop": "compiled", "tol": tol, "tau": FORCE_CLOSURE_RTOL}
+    for k, (code, lower, upper, u, its, vertices, facets, seconds, s_low, s_up) in enumerate(
+        columns
     ):
         status = STATUS_NAMES[code]
         if status in ("fallback", "no_memory"):  # (the Python loop can rebuild with qhull)
             results.append(
                 exact_quality(
-                    grasp,
+                    grasps[k],
                     force_set,
-                    tol=settings.tol,
+                    tol=tol,
                     max_iterations=settings.max_iterations,
                     time_limit=settings.time_limit,
                     kernel="numpy",
@@ -329,8 +385,108 @@ def results_of(
         else:
             details.update(vertices=vertices, facets=facets, rebuilds=0)
         bracket = Bracket(lower, upper, u, its, s_low, s_up)
+        if status == "closure_check":
+            checks.append((len(results), bracket, details, seconds))
+            results.append(None)
+            continue
         results.append(bracket_result(bracket, status, force_set, start, details, seconds=seconds))
-    return results
+    if checks:
+        chosen = [grasps[k] for k, *_ in checks]
+        for (k, bracket, details, seconds), grasp, sandwich in zip(
+            checks, chosen, sandwiches(chosen, force_set, settings), strict=True
+        ):
+            results[k] = closure_checked(
+                grasp, force_set, bracket, details, settings, seconds, sandwich
+            )
+    return [r for r in results if r is not None]
+
+
+def sandwiches(grasps: list[Grasp], force_set: ForceSet, settings: LoopSettings) -> list[Sandwich]:
+    """The results of the :func:`~._loop.sandwich_grasps` of curved grasps, by the compiled loop.
+
+    They are the first answers of the force-closure check (:meth:`~._loop._Run.certify_miss`),
+    run here as two stacked jobs instead of two Python loops per grasp.
+    """
+    stack = GraspStack.of(grasps)
+    edges = OUTER_PYRAMID_EDGES[0]
+    outer = replace(stack, mu=stack.mu / math.cos(math.pi / edges), edges=edges)
+    quick = replace(settings, tol=SANDWICH_TOL)
+    limits = (
+        force_set.contact_limits(stack.arms.shape[1]) if isinstance(force_set, Weighted) else None
+    )
+    kind = SET_KINDS[type(force_set)]
+    start = time.perf_counter()
+    sides = []
+    for side, pyramids in enumerate((stack, outer)):  # (the stacks of the pyramids, no Grasp made)
+        out = run_stack_job(StackJob(pyramids, kind, limits, quick))
+        chosen = SandwichGrasps(grasps, side)  # (a Grasp is made only for a run handed back)
+        sides.append(results_of(chosen, force_set, out, quick, start, curved=False))
+    return list(zip(sides[0], sides[1], strict=True))
+
+
+@dataclass(frozen=True)
+class SandwichGrasps(Sequence[Grasp]):
+    """The inscribed (``side`` 0) or outer (1) pyramids of :func:`~._loop.sandwich_grasps`.
+
+    Each grasp is made on first use: the compiled loop runs their stacks, and only a run it hands
+    back needs a :class:`~graspopt.Grasp`.
+    """
+
+    grasps: Sequence[Grasp]
+    side: int
+
+    def __len__(self) -> int:
+        return len(self.grasps)
+
+    @overload
+    def __getitem__(self, k: int) -> Grasp: ...
+    @overload
+    def __getitem__(self, k: slice) -> Sequence[Grasp]: ...
+    def __getitem__(self, k: int | slice) -> Grasp | Sequence[Grasp]:
+        if isinstance(k, slice):
+            return [sandwich_grasps(g)[self.side] for g in self.grasps[k]]
+        return sandwich_grasps(self.grasps[k])[self.side]
+
+
+def closure_checked(
+    grasp: Grasp,
+    force_set: ForceSet,
+    bracket: Bracket,
+    details: Details,
+    settings: LoopSettings,
+    seconds: float,
+    sandwich: Sandwich | None = None,
+) -> QualityResult:
+    """The result of a curved set the compiled loop stopped for the force-closure check.
+
+    The check is the Python loop's (:func:`~._loop.certify_curved_miss`, within what is left of
+    ``time_limit`` after the loop's ``seconds``). A certified miss ends the run; otherwise the
+    loop goes on, as the Python loop's does: the grasp is run again with the check off (the
+    compiled loop repeats its first steps exactly, in a fraction of the check's time), and that
+    run's result, its time added, is the grasp's.
+    """
+    began = time.perf_counter()
+    deadline = began + settings.time_limit - seconds
+    certificate = certify_curved_miss(grasp, force_set, bracket, deadline, sandwich)
+    spent = seconds + time.perf_counter() - began
+    if certificate is not None:
+        bracket.scaled_lower = 0.0  # (as the Python loop leaves it on a miss)
+        details.update(reason=SEPARATED, certificate=certificate)
+        return bracket_result(bracket, "not_force_closure", force_set, 0.0, details, seconds=spent)
+    left = settings.time_limit - (spent - seconds)
+    if not left > 0:
+        return bracket_result(bracket, "time_limit", force_set, 0.0, details, seconds=spent)
+    job = StackJob(
+        GraspStack.of([grasp]),
+        SET_KINDS[type(force_set)],
+        force_set.contact_limits(grasp.n_contacts) if isinstance(force_set, Weighted) else None,
+        replace(settings, time_limit=left),
+        curved=True,
+        closure_check_after=0,
+    )
+    out = run_stack_job(job)
+    (result,) = results_of([grasp], force_set, out, job.settings, 0.0)
+    return replace(result, seconds=result.seconds + spent)
 
 
 __all__ = [
@@ -341,11 +497,13 @@ __all__ = [
     "Outcomes",
     "StackJob",
     "batch_metric",
+    "closure_checked",
     "compiled_kind",
     "handles",
     "job_members",
     "results_of",
     "run_stack_job",
+    "sandwiches",
     "stack_job",
     "stack_wrenches",
 ]

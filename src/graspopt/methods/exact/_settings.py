@@ -66,14 +66,23 @@ def check_exact_options(
 class LoopSettings:
     """The compiled loop's settings for a batch, checked, with the default ``tol`` resolved.
 
-    The check is :func:`.check_exact_options`.
+    The check is :func:`.check_exact_options`. ``tol`` is for polyhedral sets, ``curved_tol`` for
+    exact cones and soft fingers (the same unless ``tol`` was left at its default:
+    :data:`POLYHEDRAL_TOL` and :data:`SMOOTH_TOL`, as :func:`~._loop.exact_quality` resolves them).
     """
 
     tol: float
     max_iterations: int
     time_limit: float
+    curved_tol: float = SMOOTH_TOL
 
     @classmethod
     def of(cls, tol: float | None, max_iterations: int, time_limit: float) -> LoopSettings:
         tol, max_iterations, time_limit = check_exact_options(tol, max_iterations, time_limit)
-        return cls(POLYHEDRAL_TOL if tol is None else tol, max_iterations, time_limit)
+        if tol is None:
+            return cls(POLYHEDRAL_TOL, max_iterations, time_limit, SMOOTH_TOL)
+        return cls(tol, max_iterations, time_limit, tol)
+
+    def tol_for(self, curved: bool) -> float:
+        """The relative gap a run stops at: ``curved_tol`` for a curved set, else ``tol``."""
+        return self.curved_tol if curved else self.tol

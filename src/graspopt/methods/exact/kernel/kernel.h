@@ -5,8 +5,8 @@
  *   step.c      one beneath-beyond step of the inner polytope (the twin of
  *               graspopt.methods.exact._step.step_numpy: same contract, statuses and constants)
  *   wrenches.c  the primitive wrenches and scaling metric of a stack of grasps
- *   support.c   support points of L1, L-infinity and weighted sets over pyramids, and the
- *               starting simplex
+ *   support.c   support points of L1, L-infinity and weighted sets over pyramids and over exact
+ *               cones (hard or soft fingers), and the starting simplex
  *   heap.c      the radix heap of facets by distance
  *   loop.c      the polytope's memory and the whole loop for one grasp (solve_one)
  *   module.c    the Python entry points: step(), wrenches(), solve(), workspace()
@@ -17,7 +17,10 @@
  * keeps lower = the largest nearest-facet distance seen (a certified inner ball: P only grows) and
  * upper = the least support value h(u) asked, and stops as the Python loop does. Where the Python
  * loop would rebuild the polytope with qhull (a step torn after its retries), solve() reports
- * FALLBACK for that grasp and the Python loop runs it instead.
+ * FALLBACK for that grasp and the Python loop runs it instead. Where the Python loop would put a
+ * curved set to the force-closure program (still undecided after closure_check_after steps),
+ * solve() reports CLOSURE_CHECK with the bracket so far: the caller asks the program, and if it
+ * cannot certify a miss runs the grasp again with the check off.
  */
 #ifndef GRASPOPT_KERNEL_H
 #define GRASPOPT_KERNEL_H
@@ -38,7 +41,7 @@ enum { OK = 0, NOT_SEEN = 1, TORN = 2, FULL = 3, TOO_MANY_VERTICES = 4, NO_MEMOR
 /* solve statuses (graspopt.methods.exact._compiled; their names: solve_status_names in module.c) */
 enum {
     S_OPTIMAL = 0, S_NOT_FORCE_CLOSURE = 1, S_DEGENERATE = 2, S_MAX_ITERATIONS = 3,
-    S_TIME_LIMIT = 4, S_FALLBACK = 5, S_NO_MEMORY = 6
+    S_TIME_LIMIT = 4, S_FALLBACK = 5, S_NO_MEMORY = 6, S_CLOSURE_CHECK = 7
 };
 /* force sets solve() handles */
 enum { SET_L1 = 0, SET_LINF = 1, SET_WEIGHTED = 2 };
@@ -76,6 +79,12 @@ static inline long long vertex_limit(Py_ssize_t p) {
 /* contact models (graspopt.core._contacts.CONTACT_MODELS) */
 enum { CONTACT_FRICTIONLESS = 0, CONTACT_HARD = 1, CONTACT_SOFT = 2 };
 
+/* Local force coordinates per contact (graspopt.core._contacts.local_dimension): 1 frictionless,
+ * d hard, 4 soft (spatial only). */
+static inline Py_ssize_t local_dimension(Py_ssize_t d, int contact) {
+    return contact == CONTACT_FRICTIONLESS ? 1 : contact == CONTACT_SOFT ? 4 : d;
+}
+
 /* -- the polytope and one step ------------------------------------------------------------------ */
 
 typedef struct {
@@ -104,19 +113,28 @@ typedef struct {
     uint32_t stamp;
 } Scratch;
 
-/* -- the whole loop for polyhedral closed-form support ---------------------------------------------- */
+/* -- the whole loop for closed-form support ---------------------------------------------------------- */
 
 typedef struct { /* one grasp's wrench set */
     Py_ssize_t n, m, p;
-    const double *W;      /* (n m, p) generator wrenches, contact-major */
+    const double *W;      /* (n m, p) generator wrenches, contact-major (of the inscribed pyramid for
+                             exact cones: only the scaling metric is taken from them then) */
     int kind;             /* SET_L1, SET_LINF, SET_WEIGHTED */
     const double *limits; /* (n,) for SET_WEIGHTED */
-    double *columns;      /* (n, p, m) the same wrenches, each contact's by component */
+    double *columns;      /* (n, p, m) the same wrenches, each contact's by component (pyramids) */
+    /* exact cones (curved sets) when k > 0: each contact's wrench basis B_i as k rows of p (the wrench
+     * of the unit normal force, of the unit tangent forces t1, t2 and, for a soft finger, of the unit
+     * torsional moment: graspopt.core._wrench.contact_wrench_basis, transposed), friction mu_i and,
+     * for k = 4, the torsion coefficient gamma_i */
+    Py_ssize_t k;         /* 0 (pyramids), 3 (hard fingers) or 4 (soft fingers) */
+    const double *basis;  /* (n k, p) */
+    const double *mu, *torsion; /* (n,) each */
 } WrenchSet;
 
 typedef struct { /* the loop's settings (graspopt.methods.exact and .polytope) */
     double tol, time_limit, rank_rtol, visible_rtol, noise_rtol, retry_factor;
     Py_ssize_t max_iterations, retries, initial_rows;
+    Py_ssize_t closure_check_after; /* curved sets: CLOSURE_CHECK after this many steps (0: never) */
 } Settings;
 
 typedef struct { /* what the loop ends with */
@@ -205,7 +223,7 @@ KERNEL_HIDDEN void scratch_free(Scratch *scratch);
 /* wrenches.c */
 KERNEL_HIDDEN void contact_wrenches(Py_ssize_t d, int contact, Py_ssize_t edges, const double *r,
                                     const double *n, const double *tangents, double mu, double torsion,
-                                    double root_lam, const double *cos_sin, double *out);
+                                    double root_lam, const double *cos_sin, double *out, double *basis);
 KERNEL_HIDDEN void wrench_metric(const double *W, Py_ssize_t rows, Py_ssize_t p, double *metric);
 
 /* support.c */

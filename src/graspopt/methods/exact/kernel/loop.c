@@ -225,8 +225,8 @@ KERNEL_HIDDEN void solve_one(const WrenchSet *S, const double *metric, double ta
     if (!heap_fill(&heap, &P, 0, INFINITY)) status = S_NO_MEMORY;
     Py_ssize_t nearest = heap_nearest(&heap, &P);
     if (nearest < 0) status = S_NO_MEMORY, nearest = 0; /* (the simplex's rows are live) */
-    int origin_phase = origin_keys_ready(ws, P.capacity, 0, P.n_slots);
-    if (!origin_phase) status = S_NO_MEMORY;
+    int origin_phase = 0; /* (polyhedral sets only, as in the Python loop) */
+    if (!S->k && !(origin_phase = origin_keys_ready(ws, P.capacity, 0, P.n_slots))) status = S_NO_MEMORY;
     facet_direction(&P, nearest, out->direction); /* (the first nearest facet's, as the Python loop starts with) */
     for (Py_ssize_t it = 1; it <= cfg->max_iterations && status != S_NO_MEMORY; it++) {
         out->iterations = it;
@@ -257,6 +257,10 @@ KERNEL_HIDDEN void solve_one(const WrenchSet *S, const double *metric, double ta
         double size, seed_beyond = scaled_beyond(&P, f, point, y, &size);
         if (seed_beyond <= cfg->noise_rtol * fmax(scale, 1.0)) {
             status = S_OPTIMAL;
+            break;
+        }
+        if (S->k && it == cfg->closure_check_after && P.offsets[nearest] <= tau) {
+            status = S_CLOSURE_CHECK; /* (a curved set still undecided: the caller asks the program) */
             break;
         }
         if (P.n_vertices == P.vertex_capacity) {

@@ -78,14 +78,15 @@ done:
 /* -- primitive wrenches ----------------------------------------------------------------------------- */
 
 static PyObject *py_wrenches(PyObject *self, PyObject *args) {
-    PyObject *ao, *no, *to, *mo, *go, *lo, *co, *wo, *so;
+    PyObject *ao, *no, *to, *mo, *go, *lo, *co, *wo, *so, *bo = Py_None;
     Py_ssize_t n, edges;
     int contact;
     (void)self;
-    if (!PyArg_ParseTuple(args, "OOOOOOOninOO", &ao, &no, &to, &mo, &go, &lo, &co, &n, &contact,
-                          &edges, &wo, &so))
+    if (!PyArg_ParseTuple(args, "OOOOOOOninOO|O", &ao, &no, &to, &mo, &go, &lo, &co, &n, &contact,
+                          &edges, &wo, &so, &bo))
         return NULL;
     Py_buffer ab = {0}, nb = {0}, tb = {0}, mb = {0}, gb = {0}, lb = {0}, cb = {0}, wb = {0}, sb = {0};
+    Py_buffer bb = {0};
     PyObject *result = NULL;
     if (!get_buffer(ao, &ab, 'd', -1, 0, "arms")) goto done;
     Py_ssize_t N = ab.shape[0], d = ab.shape[1], p = d == 2 ? 3 : 6;
@@ -93,27 +94,28 @@ static PyObject *py_wrenches(PyObject *self, PyObject *args) {
         !get_buffer(lo, &lb, 'd', 0, 0, "lam") || !get_buffer(co, &cb, 'd', 2, 0, "cos_sin") ||
         !get_buffer(wo, &wb, 'd', p, 1, "wrenches") || !get_buffer(so, &sb, 'd', p, 1, "metric") ||
         (to != Py_None && !get_buffer(to, &tb, 'd', d, 0, "tangents")) ||
-        (go != Py_None && !get_buffer(go, &gb, 'd', 0, 0, "torsion")))
+        (go != Py_None && !get_buffer(go, &gb, 'd', 0, 0, "torsion")) ||
+        (bo != Py_None && !get_buffer(bo, &bb, 'd', p, 1, "basis")))
         goto done;
-    Py_ssize_t G = n > 0 ? N / n : 0;
+    Py_ssize_t G = n > 0 ? N / n : 0, k = local_dimension(d, contact);
     Py_ssize_t m = contact == CONTACT_FRICTIONLESS ? 1 : d == 2 ? 2 : contact == CONTACT_SOFT ? 2 * edges : edges;
     if ((d != 2 && d != 3) || n < 1 || G * n != N || edges < 1 || contact < CONTACT_FRICTIONLESS ||
         contact > CONTACT_SOFT || (contact == CONTACT_SOFT && (d != 3 || !gb.obj)) ||
         nb.shape[0] != N || mb.shape[0] != N || lb.shape[0] != G || (gb.obj && gb.shape[0] != N) ||
         (tb.obj && (d != 3 || tb.shape[0] != 2 * N)) || (d == 3 && contact != CONTACT_FRICTIONLESS && cb.shape[0] < edges) ||
-        wb.shape[0] != N * m || sb.shape[0] != G) {
+        wb.shape[0] != N * m || sb.shape[0] != G || (bb.obj && bb.shape[0] != N * k)) {
         PyErr_SetString(PyExc_ValueError, "wrenches: inconsistent arrays or settings");
         goto done;
     }
     const double *A = ab.buf, *Nr = nb.buf, *T = tb.obj ? tb.buf : NULL, *Mu = mb.buf;
     const double *Ga = gb.obj ? gb.buf : NULL, *L = lb.buf, *CS = cb.buf;
-    double *W = wb.buf, *S = sb.buf;
+    double *W = wb.buf, *S = sb.buf, *Bs = bb.obj ? bb.buf : NULL;
     Py_BEGIN_ALLOW_THREADS
     for (Py_ssize_t g = 0; g < G; g++) {
         double root_lam = sqrt(L[g]);
         for (Py_ssize_t i = g * n; i < (g + 1) * n; i++)
             contact_wrenches(d, contact, edges, A + i * d, Nr + i * d, T ? T + i * 2 * d : NULL, Mu[i],
-                             Ga ? Ga[i] : 0.0, root_lam, CS, W + i * m * p);
+                             Ga ? Ga[i] : 0.0, root_lam, CS, W + i * m * p, Bs ? Bs + i * k * p : NULL);
         wrench_metric(W + g * n * m * p, n * m, p, S + g * p);
     }
     Py_END_ALLOW_THREADS
@@ -121,7 +123,7 @@ static PyObject *py_wrenches(PyObject *self, PyObject *args) {
     result = Py_None;
 done:
     release(&ab), release(&nb), release(&tb), release(&mb), release(&gb), release(&lb);
-    release(&cb), release(&wb), release(&sb);
+    release(&cb), release(&wb), release(&sb), release(&bb);
     return result;
 }
 
@@ -131,7 +133,7 @@ done:
 static const char *const solve_status_names[] = {
     [S_OPTIMAL] = "optimal", [S_NOT_FORCE_CLOSURE] = "not_force_closure", [S_DEGENERATE] = "degenerate",
     [S_MAX_ITERATIONS] = "max_iterations", [S_TIME_LIMIT] = "time_limit", [S_FALLBACK] = "fallback",
-    [S_NO_MEMORY] = "no_memory",
+    [S_NO_MEMORY] = "no_memory", [S_CLOSURE_CHECK] = "closure_check",
 };
 
 /* A workspace owned by Python (a capsule, made by workspace()): the memory of the loop, kept
@@ -173,7 +175,7 @@ static int read_settings(PyObject *obj, Settings *cfg) {
     };
     struct { const char *name; Py_ssize_t *value; } counts[] = {
         {"max_iterations", &cfg->max_iterations}, {"retries", &cfg->retries},
-        {"initial_rows", &cfg->initial_rows},
+        {"initial_rows", &cfg->initial_rows}, {"closure_check_after", &cfg->closure_check_after},
     };
     for (size_t k = 0; k < sizeof(reals) / sizeof(reals[0]); k++) {
         PyObject *v = PyObject_GetAttrString(obj, reals[k].name);
@@ -190,7 +192,7 @@ static int read_settings(PyObject *obj, Settings *cfg) {
         if (*counts[k].value == -1 && PyErr_Occurred()) return 0;
     }
     if (cfg->max_iterations < 1 || !(cfg->time_limit > 0) || !(cfg->tol >= 0) || cfg->retries < 0 ||
-        cfg->initial_rows < 1) {
+        cfg->initial_rows < 1 || cfg->closure_check_after < 0) {
         PyErr_SetString(PyExc_ValueError, "solve: settings out of range");
         return 0;
     }
@@ -222,17 +224,36 @@ static int get_output(PyObject *out, int k, Py_ssize_t G, Py_ssize_t p, Py_buffe
     return ok;
 }
 
+/* The exact cones of a stack (solve()'s basis, mu, torsion): each contact's wrench basis as k rows of
+ * p (k = 3 hard, 4 soft fingers), friction and torsion per contact; 0 with an exception set if they
+ * are inconsistent. */
+static int get_cones(PyObject *bo, PyObject *uo, PyObject *go, Py_ssize_t G, Py_ssize_t n, Py_ssize_t p,
+                     Py_buffer *bb, Py_buffer *ub, Py_buffer *gb, Py_ssize_t *k) {
+    if (!get_buffer(bo, bb, 'd', p, 0, "basis") || !get_buffer(uo, ub, 'd', 0, 0, "mu") ||
+        (go != Py_None && !get_buffer(go, gb, 'd', 0, 0, "torsion")))
+        return 0;
+    *k = G * n > 0 ? bb->shape[0] / (G * n) : 0;
+    if ((*k != 3 && *k != 4) || bb->shape[0] != G * n * *k || ub->shape[0] != G * n ||
+        (*k == 4) != (gb->obj != NULL) || (gb->obj && gb->shape[0] != G * n)) {
+        PyErr_SetString(PyExc_ValueError, "solve: inconsistent exact cones (basis, mu, torsion)");
+        return 0;
+    }
+    return 1;
+}
+
 static PyObject *py_solve(PyObject *self, PyObject *args, PyObject *kwargs) {
     static char *keywords[] = {"wrenches", "n", "m", "kind", "limits", "metric", "tau", "settings",
-                               "out", "workspace", NULL};
+                               "out", "workspace", "basis", "mu", "torsion", NULL};
     PyObject *wo, *lo, *mo, *to, *settings, *out, *capsule = Py_None;
-    Py_ssize_t n, m;
+    PyObject *bo = Py_None, *uo = Py_None, *go = Py_None;
+    Py_ssize_t n, m, k = 0;
     int kind;
     (void)self;
-    if (!PyArg_ParseTupleAndKeywords(args, kwargs, "OnniOOOOO|O", keywords, &wo, &n, &m, &kind, &lo,
-                                     &mo, &to, &settings, &out, &capsule))
+    if (!PyArg_ParseTupleAndKeywords(args, kwargs, "OnniOOOOO|O$OOO", keywords, &wo, &n, &m, &kind, &lo,
+                                     &mo, &to, &settings, &out, &capsule, &bo, &uo, &go))
         return NULL;
     Py_buffer wb = {0}, lb = {0}, mb = {0}, tb = {0}, ob[N_OUTPUTS] = {{0}};
+    Py_buffer bb = {0}, ub = {0}, gb = {0};
     PyObject *result = NULL;
     Settings cfg;
     HeldWorkspace *held = NULL;
@@ -240,9 +261,10 @@ static PyObject *py_solve(PyObject *self, PyObject *args, PyObject *kwargs) {
     if (!read_settings(settings, &cfg) || !get_buffer(mo, &mb, 'd', -1, 0, "metric")) goto done;
     Py_ssize_t G = mb.shape[0], p = mb.shape[1];
     if (!get_buffer(wo, &wb, 'd', p, 0, "wrenches") || !get_buffer(to, &tb, 'd', 0, 0, "tau")) goto done;
-    for (int k = 0; k < N_OUTPUTS; k++)
-        if (!get_output(out, k, G, p, &ob[k])) goto done;
+    for (int j = 0; j < N_OUTPUTS; j++)
+        if (!get_output(out, j, G, p, &ob[j])) goto done;
     if (kind == SET_WEIGHTED && !get_buffer(lo, &lb, 'd', n, 0, "limits")) goto done;
+    if (bo != Py_None && !get_cones(bo, uo, go, G, n, p, &bb, &ub, &gb, &k)) goto done;
     if (p < 2 || p > MAX_DIMENSION || n < 1 || m < 1 || wb.shape[0] != G * n * m || tb.shape[0] != G ||
         (kind == SET_WEIGHTED && lb.shape[0] != G) || kind < SET_L1 || kind > SET_WEIGHTED) {
         PyErr_SetString(PyExc_ValueError, "solve: inconsistent arrays");
@@ -258,8 +280,11 @@ static PyObject *py_solve(PyObject *self, PyObject *args, PyObject *kwargs) {
     Py_BEGIN_ALLOW_THREADS
     for (Py_ssize_t g = 0; g < G; g++) {
         WrenchSet S = {n, m, p, (const double *)wb.buf + g * n * m * p, kind,
-                       kind == SET_WEIGHTED ? (const double *)lb.buf + g * n : NULL, columns};
-        wrench_columns(&S);
+                       kind == SET_WEIGHTED ? (const double *)lb.buf + g * n : NULL, columns,
+                       k, k ? (const double *)bb.buf + g * n * k * p : NULL,
+                       k ? (const double *)ub.buf + g * n : NULL,
+                       k == 4 ? (const double *)gb.buf + g * n : NULL};
+        if (!k) wrench_columns(&S);
         Outcome o = {0};
         o.direction = (double *)ob[OUT_DIRECTION].buf + g * p;
         solve_one(&S, (const double *)mb.buf + g * p, ((const double *)tb.buf)[g], &cfg, ws, &o);
@@ -283,8 +308,8 @@ static PyObject *py_solve(PyObject *self, PyObject *args, PyObject *kwargs) {
     Py_INCREF(Py_None);
     result = Py_None;
 done:
-    release(&wb), release(&lb), release(&mb), release(&tb);
-    for (int k = 0; k < N_OUTPUTS; k++) release(&ob[k]);
+    release(&wb), release(&lb), release(&mb), release(&tb), release(&bb), release(&ub), release(&gb);
+    for (int j = 0; j < N_OUTPUTS; j++) release(&ob[j]);
     return result;
 }
 
@@ -301,16 +326,19 @@ static PyMethodDef methods[] = {
      "index, seed, eps) -> (status, seen, new, nearest)\n\nOne beneath-beyond step in place; see "
      "graspopt.methods.exact._step.step_numpy for the contract."},
     {"solve", (PyCFunction)(void (*)(void))py_solve, METH_VARARGS | METH_KEYWORDS,
-     "solve(wrenches, n, m, kind, limits, metric, tau, settings, out, workspace=None) -> None\n\n"
+     "solve(wrenches, n, m, kind, limits, metric, tau, settings, out, workspace=None, *, basis=None, "
+     "mu=None, torsion=None) -> None\n\n"
      "The exact method for a stack of grasps of one shape: settings and out are read by name (the "
      "loop's settings; the output arrays, written in place), workspace is one made by "
-     "workspace(); see graspopt.methods.exact._compiled."},
+     "workspace(); basis, mu (and torsion for soft fingers) make the cones exact; see "
+     "graspopt.methods.exact._compiled."},
     {"workspace", py_workspace, METH_NOARGS,
      "workspace() -> a workspace for solve(), whose memory is kept between the calls given it."},
     {"wrenches", py_wrenches, METH_VARARGS,
      "wrenches(arms, normals, tangents, mu, torsion, lam, cos_sin, n, contact, edges, wrenches, "
-     "metric) -> None\n\nThe primitive wrenches and scaling metric of a stack of grasps (written in "
-     "place); see graspopt.methods.exact._compiled.stack_wrenches."},
+     "metric, basis=None) -> None\n\nThe primitive wrenches and scaling metric of a stack of grasps "
+     "(written in place), and each contact's wrench basis as k rows if basis is given; see "
+     "graspopt.methods.exact._compiled.stack_wrenches."},
     {"vertex_limit", py_vertex_limit, METH_O,
      "vertex_limit(p) -> int: vertex indices below it fit a sub-ridge key (0: no limit)."},
     {NULL, NULL, 0, NULL},
@@ -330,7 +358,7 @@ PyMODINIT_FUNC PyInit__kernel(void) {
         {"SOLVE_OPTIMAL", S_OPTIMAL}, {"SOLVE_NOT_FORCE_CLOSURE", S_NOT_FORCE_CLOSURE},
         {"SOLVE_DEGENERATE", S_DEGENERATE}, {"SOLVE_MAX_ITERATIONS", S_MAX_ITERATIONS},
         {"SOLVE_TIME_LIMIT", S_TIME_LIMIT}, {"SOLVE_FALLBACK", S_FALLBACK},
-        {"SOLVE_NO_MEMORY", S_NO_MEMORY}, {"SET_L1", SET_L1}, {"SET_LINF", SET_LINF},
+        {"SOLVE_NO_MEMORY", S_NO_MEMORY}, {"SOLVE_CLOSURE_CHECK", S_CLOSURE_CHECK}, {"SET_L1", SET_L1}, {"SET_LINF", SET_LINF},
         {"SET_WEIGHTED", SET_WEIGHTED}, {"CONTACT_FRICTIONLESS", CONTACT_FRICTIONLESS},
         {"CONTACT_HARD", CONTACT_HARD}, {"CONTACT_SOFT", CONTACT_SOFT},
     };

@@ -1,5 +1,5 @@
-/* Support points of L1, L-infinity and weighted sets over pyramids (closed forms), and the
- * starting simplex of the loop. */
+/* Support points of L1, L-infinity and weighted sets over pyramids and over exact cones (closed
+ * forms), and the starting simplex of the loop. */
 #include "kernel.h"
 
 /* Each contact's wrenches by component (columns[(i p + k) m + j] = W[(i m + j) p + k]), so that
@@ -76,7 +76,72 @@ static double support_point_6(const WrenchSet *S, const double *u, double *point
     return support_point_impl(6, S, u, point, one_contact);
 }
 
+/* -- exact cones (graspopt.core._support_function.SupportOracle.support_points) --------------------- */
+
+/* Contact i's local components a = B_i^T u (normal, tangents[, torsion]) in `local`, its tangential
+ * size |a_t| in `tangential`, and its score, the most it pushes along u with unit normal force:
+ * a_n + mu |a_t| (+ gamma |a_tau| for a soft finger, whose torsion is bounded apart from the
+ * tangential force: |tau_n| <= gamma f_n). */
+static ALWAYS_INLINE double cone_score(const Py_ssize_t p, const WrenchSet *S, Py_ssize_t i, const double *u,
+                                       double *local, double *tangential) {
+    const double *B = S->basis + i * S->k * p;
+    for (Py_ssize_t c = 0; c < S->k; c++) local[c] = dot(p, B + c * p, u);
+    *tangential = hypot(local[1], local[2]);
+    double score = local[0] + S->mu[i] * *tangential;
+    if (S->k == 4) score += S->torsion[i] * fabs(local[3]);
+    return score;
+}
+
+/* point += weight B_i f with contact i's maximiser on the section f_n = 1: the unit normal force, mu
+ * along the unit tangential direction a_t / |a_t| (none when a_t = 0) and, for a soft finger, the
+ * torsion gamma sign(a_tau). */
+static ALWAYS_INLINE void add_cone_force(const Py_ssize_t p, const WrenchSet *S, Py_ssize_t i,
+                                         const double *local, double tangential, double weight,
+                                         double *point) {
+    double f[4] = {1.0, 0.0, 0.0, 0.0};
+    if (tangential > 0) f[1] = local[1] / tangential * S->mu[i], f[2] = local[2] / tangential * S->mu[i];
+    if (S->k == 4) f[3] = S->torsion[i] * (local[3] > 0 ? 1.0 : local[3] < 0 ? -1.0 : 0.0);
+    const double *B = S->basis + i * S->k * p;
+    for (Py_ssize_t c = 0; c < S->k; c++) {
+        double scaled = weight * f[c];
+        for (Py_ssize_t q = 0; q < p; q++) point[q] += scaled * B[c * p + q];
+    }
+}
+
+/* A support point w*(u) of an exact-cone set and h(u) = u.w*: for L1 the best contact's maximiser
+ * (the first on ties) if its score is positive, else 0; for L-infinity and weighted sets the sum of
+ * the maximisers of the contacts with a positive score, times their limits. (The starting simplex of
+ * a curved set is built from the set's own support points, as the Python loop builds it: the
+ * one-contact subset is the pyramids'.) */
+static ALWAYS_INLINE double cone_support_impl(const Py_ssize_t p, const WrenchSet *S, const double *u,
+                                              double *point) {
+    double local[4], tangential, best_score = -INFINITY;
+    Py_ssize_t best = -1;
+    memset(point, 0, sizeof(double) * p);
+    for (Py_ssize_t i = 0; i < S->n; i++) {
+        double score = cone_score(p, S, i, u, local, &tangential);
+        if (S->kind == SET_L1) {
+            if (score > best_score) best_score = score, best = i;
+            continue;
+        }
+        double limit = S->kind == SET_WEIGHTED ? S->limits[i] : 1.0;
+        if (score > 0 && limit != 0.0) add_cone_force(p, S, i, local, tangential, limit, point);
+    }
+    if (S->kind == SET_L1 && best >= 0 && best_score > 0) {
+        cone_score(p, S, best, u, local, &tangential);
+        add_cone_force(p, S, best, local, tangential, 1.0, point);
+    }
+    double h = 0.0;
+    for (Py_ssize_t k = 0; k < p; k++) h += u[k] * point[k];
+    return h;
+}
+
+static double cone_support_6(const WrenchSet *S, const double *u, double *point) {
+    return cone_support_impl(6, S, u, point);
+}
+
 KERNEL_HIDDEN double support_point(const WrenchSet *S, const double *u, double *point, int one_contact) {
+    if (S->k) return S->p == 6 ? cone_support_6(S, u, point) : cone_support_impl(S->p, S, u, point);
     if (S->p == 6) return support_point_6(S, u, point, one_contact);
     if (S->p == 3) return support_point_3(S, u, point, one_contact);
     return support_point_impl(S->p, S, u, point, one_contact);
@@ -149,7 +214,7 @@ KERNEL_HIDDEN double max_abs(const double *x, Py_ssize_t count) {
 }
 
 /* The starting simplex (p + 1 rows, 0 first) in scaled coordinates, of support points of the
- * one-contact subset W1 (which has W's span); 0 if W is degenerate (then `normal` is the
+ * one-contact subset W1 (which has W's span; of W itself for exact cones); 0 if W is degenerate (then `normal` is the
  * certificate, in the original coordinates). */
 KERNEL_HIDDEN int starting_simplex(const WrenchSet *S, const double *metric, const Settings *cfg,
                             double *simplex, double *normal) {

@@ -19,15 +19,13 @@ static void default_tangents(const double *n, double *t1, double *t2) {
     for (int j = 0; j < 3; j++) t2[j] = n[(j + 1) % 3] * t1[(j + 2) % 3] - n[(j + 2) % 3] * t1[(j + 1) % 3];
 }
 
-/* One contact's m primitive wrenches (graspopt.core._wrench.GraspStack.wrenches): the columns of
- * its wrench basis B -- each local force direction with its torque sqrt(lam) r x f, and for a soft
- * finger the twist (0, sqrt(lam) n) -- combined with the generators e_j = (1, mu cos, mu sin
- * [, +-gamma]) (planar: (1, +-mu)), summed in the order of the basis columns. */
-KERNEL_HIDDEN void contact_wrenches(Py_ssize_t d, int contact, Py_ssize_t edges, const double *r,
-                             const double *n, const double *tangents, double mu, double gamma,
-                             double root_lam, const double *cos_sin, double *out) {
-    Py_ssize_t p = d == 2 ? 3 : 6, k_count = contact == CONTACT_FRICTIONLESS ? 1 : d;
-    double B[4][6] = {{0}}, t[2][3];
+/* One contact's wrench basis B (graspopt.core._wrench.contact_wrench_basis, transposed): k rows of p,
+ * the wrench of each local force direction with its torque sqrt(lam) r x f -- the normal, then the
+ * tangents -- and for a soft finger the twist (0, sqrt(lam) n). Returns k. */
+static Py_ssize_t contact_basis(Py_ssize_t d, int contact, const double *r, const double *n,
+                                const double *tangents, double root_lam, double B[4][6]) {
+    Py_ssize_t k_count = contact == CONTACT_FRICTIONLESS ? 1 : d;
+    double t[2][3];
     if (d == 2) {
         t[0][0] = -n[1], t[0][1] = n[0];
     } else if (tangents) {
@@ -50,6 +48,21 @@ KERNEL_HIDDEN void contact_wrenches(Py_ssize_t d, int contact, Py_ssize_t edges,
         for (Py_ssize_t j = 0; j < 3; j++) B[3][3 + j] = root_lam * n[j];
         k_count = 4;
     }
+    return k_count;
+}
+
+/* One contact's m primitive wrenches (graspopt.core._wrench.GraspStack.wrenches): the columns of
+ * its wrench basis B combined with the generators e_j = (1, mu cos, mu sin [, +-gamma]) (planar:
+ * (1, +-mu)), summed in the order of the basis columns; and B itself, as k rows of p, in `basis`
+ * unless that is NULL. */
+KERNEL_HIDDEN void contact_wrenches(Py_ssize_t d, int contact, Py_ssize_t edges, const double *r,
+                             const double *n, const double *tangents, double mu, double gamma,
+                             double root_lam, const double *cos_sin, double *out, double *basis) {
+    Py_ssize_t p = d == 2 ? 3 : 6;
+    double B[4][6] = {{0}};
+    Py_ssize_t k_count = contact_basis(d, contact, r, n, tangents, root_lam, B);
+    if (basis)
+        for (Py_ssize_t k = 0; k < k_count; k++) memcpy(basis + k * p, B[k], sizeof(double) * p);
     Py_ssize_t m = contact == CONTACT_FRICTIONLESS ? 1 : d == 2 ? 2 : contact == CONTACT_SOFT ? 2 * edges : edges;
     for (Py_ssize_t j = 0; j < m; j++) {
         double e[4] = {1.0, 0.0, 0.0, 0.0};
