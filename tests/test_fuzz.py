@@ -28,10 +28,11 @@ coordinates = st.floats(-10, 10, allow_nan=False, allow_subnormal=False)
 
 
 @st.composite
-def grasps(draw: st.DrawFn, cones: bool = False) -> graspopt.Grasp:
-    """A random grasp: planar or spatial, 1 to 7 contacts, friction 0 to 2 (often small), 3 to 8
-    pyramid edges, with now and then a near-duplicate contact or contacts on one plane."""
-    dim = draw(st.sampled_from([2, 3]))
+def grasps(draw: st.DrawFn, cones: bool = False, dims: tuple[int, ...] = (2, 3)) -> graspopt.Grasp:
+    """A random grasp: planar or spatial (``dims``), 1 to 7 contacts, friction 0 to 2 (often
+    small), 3 to 8 pyramid edges, with now and then a near-duplicate contact or contacts on one
+    plane."""
+    dim = draw(st.sampled_from(dims))
     n = draw(st.integers(1, 7))
     points = draw(hnp.arrays(float, (n, dim), elements=coordinates))
     noise = draw(hnp.arrays(float, (n, dim), elements=coordinates))
@@ -107,6 +108,27 @@ def test_the_compiled_and_python_loops_agree(g: graspopt.Grasp, norm: str) -> No
     assert compiled.status == python.status and compiled.force_closure == python.force_closure
     slack = max(compiled.gap, python.gap, 1e-9 * abs(python.value), 1e-12)
     assert abs(compiled.value - python.value) <= slack
+    assert compiled.lower <= python.upper + 1e-12 and python.lower <= compiled.upper + 1e-12
+
+
+@given(
+    grasps(cones=True, dims=(3,)),
+    st.sampled_from(["l1", "linf"]),
+    st.one_of(st.none(), st.floats(0.0, 0.5)),
+)
+def test_the_compiled_and_python_loops_agree_on_curved_sets(
+    g: graspopt.Grasp, norm: str, torsion: float | None
+) -> None:
+    """Exact cones (hard, or soft fingers with ``torsion``) in the compiled loop and in the
+    Python loop: the same status and verdict, brackets that overlap (to rounding), each
+    certified."""
+    if torsion is not None:
+        g = g.replace(contact="soft", torsion=torsion)
+    note(repr(g.to_dict()))
+    compiled, python = quality(g, norm), quality(g, norm, kernel="numpy")
+    for r in (compiled, python):
+        assert_sound(r)
+    assert compiled.status == python.status and compiled.force_closure == python.force_closure
     assert compiled.lower <= python.upper + 1e-12 and python.lower <= compiled.upper + 1e-12
 
 

@@ -1,0 +1,194 @@
+"""Exact cones and soft fingers in the compiled loop, against the Python loop (the reference).
+
+Both loops run on the same grasps — random exact-cone and soft grasps, spatial (planar exact cones
+are polyhedral and were compiled before), L1, L∞ and weighted sets, force closure and not, on
+the force-closure boundary — and must give the same status and verdict, and brackets that
+overlap and are each certified. The compiled loop's closed-form support values are checked
+against the support function, and its hand-backs (the force-closure check, a torn step) against
+the Python loop's own answers.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import graspopt
+from graspopt import Grasp, quality, quality_many
+from graspopt.core import L1, LInf, Weighted
+from graspopt.core._support_function import SupportOracle
+from graspopt.examples import random_grasp
+from graspopt.methods import STATUSES
+from graspopt.methods._pipeline import IN_PROCESS, Evaluation
+from graspopt.methods.exact import POLYHEDRAL_TOL, SMOOTH_TOL, _compiled, exact_quality
+
+pytestmark = pytest.mark.skipif(
+    _compiled.compiled_module is None, reason="the compiled loop was not built"
+)
+
+RELATIVE_SLACK = 1e-12
+"""Rounding allowed where two certified brackets of the same Q meet (relative to Q)."""
+
+
+def assert_certified(r: graspopt.QualityResult) -> None:
+    assert r.lower <= r.value <= r.upper, r
+    assert r.status in STATUSES, r.status
+    if r.force_closure is True:
+        assert r.lower > 0 and r.scaled_lower > r.details["tau"], r
+    if r.force_closure is False:
+        assert r.value == 0.0 and r.lower == 0.0, r
+    if r.status == "not_force_closure":
+        assert r.scaled_upper <= r.details["tau"], r
+
+
+def assert_agree(compiled: graspopt.QualityResult, python: graspopt.QualityResult) -> None:
+    """Same status and verdict; brackets that overlap, each certified."""
+    for r in (compiled, python):
+        assert_certified(r)
+    assert (compiled.status, compiled.force_closure) == (python.status, python.force_closure), (
+        compiled,
+        python,
+        compiled.details,
+        python.details,
+    )
+    slack = RELATIVE_SLACK * max(compiled.upper, python.upper, 1e-300)
+    assert compiled.lower <= python.upper + slack and python.lower <= compiled.upper + slack
+
+
+def soft_pair(mu: float, gap: float, torsion: float = 0.05) -> Grasp:
+    """Two soft fingers at (+-1, 0, 0) whose normals lean off the line between them by
+    arctan(mu (1 - gap)): force closure for gap > 0, not for gap < 0."""
+    theta = np.arctan(mu * (1 - gap))
+    normals = [[-np.cos(theta), np.sin(theta), 0.0], [np.cos(theta), np.sin(theta), 0.0]]
+    points = [[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]]
+    return Grasp(points, normals, mu, contact="soft", torsion=torsion, cone="exact")
+
+
+def random_curved(seed: int, n: int, contact: str) -> Grasp:
+    """A random spatial exact-cone grasp: n contacts on the unit sphere, tilts up to 1.2."""
+    rng = np.random.default_rng(seed)
+    torsion = rng.uniform(0.0, 0.3, n) if contact == "soft" else None
+    return random_grasp(
+        rng,
+        n,
+        3,
+        (0.1, 1.0),
+        int(rng.integers(3, 17)),
+        tilt=float(rng.uniform(0.1, 1.2)),
+        contact=contact,
+        torsion=torsion,
+        cone="exact",
+    )
+
+
+SUITE = [
+    *(
+        random_curved(seed, n, contact)
+        for seed in range(6)
+        for n in (2, 3, 4, 7)
+        for contact in ("hard", "soft")
+    ),
+    *(soft_pair(mu, gap) for mu in (0.3, 1.0) for gap in (-1e-2, -1e-4, 1e-4, 1e-2)),
+]
+"""Random exact-cone and soft grasps (force closure and not), and soft pairs on the boundary."""
+
+
+@pytest.mark.parametrize("force_set", [L1(), LInf()], ids=["l1", "linf"])
+def test_a_batch_of_curved_sets_agrees_with_the_python_loop(
+    force_set: graspopt.core.ForceSet,
+) -> None:
+    batch = Evaluation.of(force_set).compiled_batch(SUITE, IN_PROCESS)
+    verdicts = set()
+    for g, c in zip(SUITE, batch, strict=True):
+        assert_agree(c, exact_quality(g, force_set, kernel="numpy"))
+        verdicts.add(c.force_closure)
+        assert c.details["tol"] == SMOOTH_TOL
+    assert verdicts == {True, False}  # (the suite holds both)
+    assert sum(c.details["loop"] == "compiled" for c in batch) >= 0.9 * len(SUITE)
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_a_weighted_curved_set_agrees_with_the_python_loop(seed: int) -> None:
+    """Through the whole pipeline (limits normalised, Q scaled back), one call and the batch."""
+    rng = np.random.default_rng(seed)
+    grasps = [random_curved(seed, n, contact) for n in (3, 5) for contact in ("hard", "soft")]
+    for g in grasps:
+        limits = Weighted(rng.uniform(0.2, 3.0, g.n_contacts))
+        assert_agree(quality(g, limits), quality(g, limits, kernel="numpy"))
+
+
+@pytest.mark.parametrize("norm", ["l1", "linf"])
+@pytest.mark.parametrize("mu", [0.3, 1.0])
+def test_the_boundary_of_a_soft_pair_is_decided_alike(norm: str, mu: float) -> None:
+    """Within 1e-4 of mu of the boundary, on both sides, the loops give one verdict, the right one.
+
+    (Such thin sets tear steps often: the Python loop rebuilds its polytope a few times on some,
+    and the compiled loop hands those back to it.)
+    """
+    for gap in (-1e-4, 1e-4):
+        g = soft_pair(mu, gap)
+        compiled, python = quality(g, norm), quality(g, norm, kernel="numpy")
+        assert_agree(compiled, python)
+        assert compiled.force_closure is (gap > 0)
+
+
+def test_the_compiled_support_values_are_the_closed_forms() -> None:
+    """Each run's upper bound is h(u) at its worst direction: the cones' own support function."""
+    for g in SUITE[:24]:
+        for norm in ("l1", "linf"):
+            r = quality(g, norm)
+            if r.force_closure is not True or r.details["loop"] != "compiled":
+                continue
+            h = float(SupportOracle.of(g, norm).support(r.worst_direction)[0])
+            assert r.upper == pytest.approx(h, rel=1e-12, abs=1e-15)
+
+
+def test_curved_and_pyramid_grasps_of_one_shape_are_run_apart_in_order() -> None:
+    """A cone set lies between its inscribed pyramid and the pyramid around it, each with the
+    default tol of its kind, in one batch of mixed grasps."""
+    rng = np.random.default_rng(3)
+    cones = [random_grasp(rng, 4, 3, 0.6, 16, tilt=0.3, cone="exact") for _ in range(5)]
+    inner = [g.replace(cone="pyramid") for g in cones]
+    outer = [g.sandwich_pyramids(16)[1] for g in cones]
+    mixed = [g for triple in zip(inner, cones, outer, strict=True) for g in triple]
+    batch = quality_many(mixed, "linf")
+    for k in range(0, len(mixed), 3):
+        low, mid, high = batch[k : k + 3]
+        assert [r.details["loop"] for r in (low, mid, high)] == ["compiled"] * 3
+        assert (low.details["tol"], mid.details["tol"]) == (POLYHEDRAL_TOL, SMOOTH_TOL)
+        assert low.lower <= mid.upper and mid.lower <= high.upper
+
+
+def test_a_miss_on_the_curved_boundary_is_certified_by_the_force_closure_check(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """The compiled loop stops where the Python loop makes its check, and makes the same check."""
+    from test_certified import pad_against_a_point
+
+    checked = []
+    real = _compiled.closure_checked
+
+    def spy(grasp: Grasp, *args: object) -> graspopt.QualityResult:
+        checked.append(grasp)
+        return real(grasp, *args)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(_compiled, "closure_checked", spy)
+    for mu, verdict in ((0.12, False), (0.15, True)):
+        g = pad_against_a_point(mu)
+        compiled, python = quality(g, "l1", time_limit=5.0), quality(g, "l1", kernel="numpy")
+        assert_agree(compiled, python)
+        assert compiled.force_closure is verdict
+    assert len(checked) >= 1
+
+
+def test_a_grasp_the_compiled_loop_hands_back_gets_the_python_loops_answer(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """A torn step ("fallback") sends the grasp to the Python loop, with the curved set's tol."""
+    names = ("fallback",) * len(_compiled.STATUS_NAMES)  # (whatever the loop ended with)
+    monkeypatch.setattr(_compiled, "STATUS_NAMES", names)
+    g = random_curved(0, 4, "soft")
+    r = quality(g, "linf")
+    assert r.details["loop"] == "python" and r.details["tol"] == SMOOTH_TOL
+    monkeypatch.undo()
+    assert_agree(quality(g, "linf"), r)
