@@ -297,7 +297,10 @@ def test_an_outer_pyramid_certifies_a_miss_when_the_dual_cannot(
     u = r.worst_direction
     assert float(u @ SupportOracle.of(pad_against_a_point(0.12), L1()).support_point(u)) <= 1e-12
     monkeypatch.setattr(_loop, "OUTER_PYRAMID_EDGES", ())
-    assert graspopt.quality(pad_against_a_point(0.12), "l1", time_limit=1.0).status == "time_limit"
+    alone = graspopt.quality(pad_against_a_point(0.12), "l1", time_limit=1.0)
+    # (with neither: the loop finds the miss from the facets through the origin, or runs out of
+    # time; never another verdict)
+    assert alone.status in ("not_force_closure", "time_limit") and alone.force_closure is not True
 
 
 def test_a_small_planar_set_that_qhull_must_joggle_runs_the_loop() -> None:

@@ -173,12 +173,12 @@ def test_a_miss_on_the_curved_boundary_is_certified_by_the_force_closure_check(
         return real(grasp, *args)  # type: ignore[arg-type]
 
     monkeypatch.setattr(_compiled, "closure_checked", spy)
-    for mu, verdict in ((0.12, False), (0.15, True)):
+    for mu, verdict in ((0.125, False), (0.13, False), (0.15, True)):
         g = pad_against_a_point(mu)
         compiled, python = quality(g, "l1", time_limit=5.0), quality(g, "l1", kernel="numpy")
         assert_agree(compiled, python)
         assert compiled.force_closure is verdict
-    assert len(checked) >= 1
+    assert len(checked) >= 2
 
 
 def test_a_grasp_the_compiled_loop_hands_back_gets_the_python_loops_answer(

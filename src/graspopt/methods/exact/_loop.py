@@ -13,8 +13,10 @@ scheme for grasp quality):
    W's extreme points along the axes, far from the nearest facet. At 4 × 8 L∞, force-closure
    grasps end with 18 % fewer facets, and misses are decided in 5.5 steps instead of 12.3.)
 2. Take the facet of P nearest the origin, with outward unit normal :math:`u` and distance
-   :math:`b` (for a polyhedral W, while the origin is still a vertex of P, the facet through it
-   along which W is thinnest instead: :func:`origin_facet`). Since :math:`P \subset W`, the
+   :math:`b` (with closed-form support, while the origin is still a vertex of P, the facet
+   through it along which W is thinnest instead: :func:`origin_facet`; on 200 seeded 4-contact
+   exact-cone grasps it decides 65 of the 75 misses at L1, 26 of 78 at L∞, before the
+   force-closure check, against 50 and 6 without). Since :math:`P \subset W`, the
    ball of radius :math:`\min_f b_f` lies in W, and any direction bounds Q from above:
 
    .. math:: \text{lower} = \max_k \min_f b_f^{(k)} \;\le\; Q \;\le\;
@@ -290,7 +292,7 @@ def origin_facet(poly: InnerPolytope, oracle: Oracle) -> int | None:
     origin. Any facet's support point is a point of W, so the polytope stays inside W, and the
     bounds are unchanged: ``lower`` is still the nearest facet's distance, every ``h(u)`` asked
     bounds Q from above. The compiled loop makes the same choice (``origin_facet`` in
-    ``_kernel.c``), for the polyhedral sets with closed-form support the Python loop asks it for.
+    ``kernel/loop.c``), for the sets with closed-form support the Python loop asks it for.
     """
     through = np.flatnonzero(poly.alive & (poly.facets[:, 0] == 0))
     if through.size == 0:
@@ -397,9 +399,8 @@ class _Run:
         self.tau = FORCE_CLOSURE_RTOL  # (in the scaled coordinates)
         self.bracket = Bracket()
         self.details: dict[str, Any] = {"kernel": None, "tol": tol, "tau": self.tau}
-        # (closed-form polyhedral support, as in the compiled loop: a support value from a solver
-        # is a solve, and curved sets keep their own force-closure check at CLOSURE_CHECK_AFTER)
-        self._by_origin = solver is None and grasp.is_polyhedral
+        # (closed-form support, as in the compiled loop: a support value from a solver is a solve)
+        self._by_origin = solver is None
         # (the set whose support points build the starting simplex: for L-infinity and weighted
         # sets, the one-contact subset)
         subset = oracle.one_contact_subset() if isinstance(oracle, SupportOracle) else None

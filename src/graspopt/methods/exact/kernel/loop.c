@@ -225,8 +225,8 @@ KERNEL_HIDDEN void solve_one(const WrenchSet *S, const double *metric, double ta
     if (!heap_fill(&heap, &P, 0, INFINITY)) status = S_NO_MEMORY;
     Py_ssize_t nearest = heap_nearest(&heap, &P);
     if (nearest < 0) status = S_NO_MEMORY, nearest = 0; /* (the simplex's rows are live) */
-    int origin_phase = 0; /* (polyhedral sets only, as in the Python loop) */
-    if (!S->k && !(origin_phase = origin_keys_ready(ws, P.capacity, 0, P.n_slots))) status = S_NO_MEMORY;
+    int origin_phase = origin_keys_ready(ws, P.capacity, 0, P.n_slots);
+    if (!origin_phase) status = S_NO_MEMORY;
     facet_direction(&P, nearest, out->direction); /* (the first nearest facet's, as the Python loop starts with) */
     for (Py_ssize_t it = 1; it <= cfg->max_iterations && status != S_NO_MEMORY; it++) {
         out->iterations = it;
