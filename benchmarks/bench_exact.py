@@ -17,7 +17,8 @@ The ratios are against the hull and against the batch, measured in the same run.
 measures ``quality_many`` throughput at 4 x 8 L1 on ``--throughput`` grasps, in-process and on 2
 worker processes (the pool is started once before timing: pools are reused). The L-infinity hull
 is attempted only where its Minkowski point set is at most ``--hull-linf-points``. A last table
-times exact friction cones (the Python loop, ``tol`` 1e-6) against 16-edge pyramids.
+times exact friction cones (the compiled loop, ``tol`` 1e-6) against 16-edge pyramids, one call
+at a time (``bench_curved.py`` times them in batches, soft fingers too).
 """
 
 from __future__ import annotations
@@ -121,7 +122,7 @@ def throughput(count: int) -> list[tuple[object, ...]]:
 
 
 def cones(seeds: int) -> list[tuple[object, ...]]:
-    """Exact friction cones (the Python loop, tol 1e-6) against the 16-edge pyramid (compiled)."""
+    """Exact friction cones (tol 1e-6) against the 16-edge pyramid, one call each (both compiled)."""
     rows = []
     for norm in ("l1", "linf"):
         for n in (4, 8, 12):

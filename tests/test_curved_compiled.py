@@ -192,3 +192,32 @@ def test_a_grasp_the_compiled_loop_hands_back_gets_the_python_loops_answer(
     assert r.details["loop"] == "python" and r.details["tol"] == SMOOTH_TOL
     monkeypatch.undo()
     assert_agree(quality(g, "linf"), r)
+
+
+@pytest.mark.parametrize("kernel", ["compiled", "numpy"])
+def test_a_force_closure_grasp_at_the_check_asks_no_program(
+    kernel: str, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """An exact-cone grasp that is force closure but still undecided after 20 steps: its inscribed
+    pyramid is force closure, so no direction can certify a miss, and the check ends there. (The
+    check asked the force-closure program, then the 16-, 128- and 1024-edge outer pyramids, about
+    0.5 s for an 8-contact L-infinity grasp, before the loop went on.)"""
+    from graspopt.methods.exact import _loop
+    from graspopt.programs import _closure as closure
+
+    checks: list[str | None] = []
+    certify = _loop._Run.certify_miss
+
+    def spy(run: object, *args: object) -> str | None:
+        checks.append(certify(run, *args))  # type: ignore[arg-type]
+        return checks[-1]
+
+    def refuse(*args: object) -> None:
+        raise AssertionError("the force-closure program was asked")
+
+    monkeypatch.setattr(_loop._Run, "certify_miss", spy)
+    monkeypatch.setattr(closure, "closure_certificate", refuse)
+    g = random_grasp(np.random.default_rng(33), 8, 3, 0.6, 16, tilt=0.3, cone="exact")
+    r = quality(g, "linf", kernel=kernel)
+    assert r.status == "optimal" and r.force_closure is True
+    assert checks == [None]

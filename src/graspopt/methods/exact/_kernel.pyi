@@ -28,6 +28,7 @@ SOLVE_MAX_ITERATIONS: int
 SOLVE_TIME_LIMIT: int
 SOLVE_FALLBACK: int
 SOLVE_NO_MEMORY: int
+SOLVE_CLOSURE_CHECK: int
 SET_L1: int
 SET_LINF: int
 SET_WEIGHTED: int
@@ -63,6 +64,7 @@ class _Settings(Protocol):
     retry_factor: float
     retries: int
     initial_rows: int
+    closure_check_after: int
 
 class _Outputs(Protocol):
     status: NDArray[np.int64]
@@ -91,6 +93,10 @@ def solve(
     settings: _Settings,
     out: _Outputs,
     workspace: Workspace | None = None,
+    *,
+    basis: NDArray[np.float64] | None = None,
+    mu: NDArray[np.float64] | None = None,
+    torsion: NDArray[np.float64] | None = None,
 ) -> None: ...
 def workspace() -> Workspace: ...
 def wrenches(
@@ -106,6 +112,7 @@ def wrenches(
     edges: int,
     wrenches: NDArray[np.float64],
     metric: NDArray[np.float64],
+    basis: NDArray[np.float64] | None = None,
     /,
 ) -> None: ...
 def vertex_limit(p: int, /) -> int: ...
