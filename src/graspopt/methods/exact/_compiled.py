@@ -13,7 +13,8 @@ the sum over the contacts with a positive score
 stacked and handed over in one call (:func:`job_members`, :func:`run_stack_job`; the pipeline,
 :meth:`graspopt.methods._pipeline.Evaluation.compiled_batch`, sends the jobs and builds the results). The
 Python loop of :mod:`._loop` stays the readable reference; the two are tested against each other
-and agree to rounding, status for status.
+and agree status for status: to rounding on pyramids, with overlapping certified brackets on exact
+cones (where rounding sends them along different, equally certified paths).
 
 A grasp whose polytope the compiled loop cannot update (a step torn after its retries, where the
 Python loop rebuilds the polytope with qhull) is run by the Python loop instead; so is every grasp
