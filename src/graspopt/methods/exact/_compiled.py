@@ -402,31 +402,45 @@ def results_of(
 
 
 def sandwiches(grasps: list[Grasp], force_set: ForceSet, settings: LoopSettings) -> list[Sandwich]:
-    """The results of the :func:`~._loop.sandwich_grasps` of curved grasps, by the compiled loop.
+    """The runs of the :func:`~._loop.sandwich_grasps` of curved grasps, by the compiled loop.
 
     They are the first answers of the force-closure check (:meth:`~._loop._Run.certify_miss`),
-    run here as two stacked jobs instead of two Python loops per grasp.
+    run here as stacked jobs instead of Python loops per grasp: the pyramids around the cones of
+    every grasp, then the inscribed pyramids of those whose outer pyramid does not miss (a miss
+    ends the check; its certificate is checked then).
     """
     stack = GraspStack.of(grasps)
     edges = OUTER_PYRAMID_EDGES[0]
     outer = replace(stack, mu=stack.mu / math.cos(math.pi / edges), edges=edges)
+    rounds = pyramid_runs(outer, SandwichGrasps(grasps, 0), force_set, settings)
+    rest = [k for k, r in enumerate(rounds) if r.force_closure is not False]
+    inner: list[QualityResult | None] = [None] * len(grasps)
+    if rest:
+        kept = [grasps[k] for k in rest]
+        runs = pyramid_runs(GraspStack.of(kept), SandwichGrasps(kept, 1), force_set, settings)
+        for k, r in zip(rest, runs, strict=True):
+            inner[k] = r
+    return list(zip(rounds, inner, strict=True))
+
+
+def pyramid_runs(
+    stack: GraspStack, grasps: Sequence[Grasp], force_set: ForceSet, settings: LoopSettings
+) -> list[QualityResult]:
+    """The compiled loop on a stack of pyramid grasps, at the force-closure check's ``tol``.
+
+    ``grasps`` are the same grasps, indexed only for a run handed back to the Python loop.
+    """
     quick = replace(settings, tol=SANDWICH_TOL)
     limits = (
         force_set.contact_limits(stack.arms.shape[1]) if isinstance(force_set, Weighted) else None
     )
-    kind = SET_KINDS[type(force_set)]
-    start = time.perf_counter()
-    sides = []
-    for side, pyramids in enumerate((stack, outer)):  # (the stacks of the pyramids, no Grasp made)
-        out = run_stack_job(StackJob(pyramids, kind, limits, quick))
-        chosen = SandwichGrasps(grasps, side)  # (a Grasp is made only for a run handed back)
-        sides.append(results_of(chosen, force_set, out, quick, start, curved=False))
-    return list(zip(sides[0], sides[1], strict=True))
+    out = run_stack_job(StackJob(stack, SET_KINDS[type(force_set)], limits, quick))
+    return results_of(grasps, force_set, out, quick, time.perf_counter(), curved=False)
 
 
 @dataclass(frozen=True)
 class SandwichGrasps(Sequence[Grasp]):
-    """The inscribed (``side`` 0) or outer (1) pyramids of :func:`~._loop.sandwich_grasps`.
+    """The pyramids around the cones (``side`` 0) or inscribed (1) of :func:`~._loop.sandwich_grasps`.
 
     Each grasp is made on first use: the compiled loop runs their stacks, and only a run it hands
     back needs a :class:`~graspopt.Grasp`.
@@ -501,6 +515,7 @@ __all__ = [
     "compiled_kind",
     "handles",
     "job_members",
+    "pyramid_runs",
     "results_of",
     "run_stack_job",
     "sandwiches",

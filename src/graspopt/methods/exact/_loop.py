@@ -48,9 +48,9 @@ support value certainly is at most :math:`\tau` (``scaled_upper`` ≤ :math:`\ta
 and undecided (``None``) in between — only when a run stops early. A grasp that is not force
 closure stops as soon as such a direction is found, and it is the certificate. A curved W (exact cones, soft fingers) whose polytope does not yet
 contain the ball of radius :math:`\tau` after :data:`CLOSURE_CHECK_AFTER` steps is checked
-once: first against two pyramid grasps (:func:`sandwich_grasps`) — if the inscribed pyramid is
-force closure there is no miss to find and the loop goes on, if the pyramid around the cones
-misses, its separating u is checked against the cones' support function — then by the
+once: first against two pyramid grasps (:func:`sandwich_grasps`) — if the pyramid around the
+cones misses, its separating u is checked against the cones' support function; if the inscribed
+pyramid is force closure there is no miss to find and the loop goes on — then by the
 force-closure program, whose dual gives that u where the loop would only creep towards it; when
 the dual is not accurate enough to certify :math:`h(u) \le \tau`, finer pyramids that contain
 the cones (:data:`OUTER_PYRAMID_EDGES`) give it instead.
@@ -112,21 +112,21 @@ direction is checked against the cone's own support function. The band this cann
 SANDWICH_TOL = 0.5
 """The ``tol`` of the pyramid runs of the force-closure check: only their verdicts are used."""
 
-Sandwich: TypeAlias = tuple[QualityResult, QualityResult]
-"""The results of the inscribed pyramid and the first pyramid around the cones
-(:func:`sandwich_grasps`)."""
+Sandwich: TypeAlias = tuple[QualityResult | None, QualityResult | None]
+"""The results of the runs of :func:`sandwich_grasps` made already (``None``: not run)."""
 
 
 def sandwich_grasps(grasp: Grasp) -> tuple[Grasp, Grasp]:
-    r"""The pyramid grasps the force-closure check of exact cones asks first.
+    r"""The pyramid grasps the force-closure check of exact cones asks first, in turn.
 
-    They are the inscribed pyramid (the grasp's own ``edges``, whose wrenches the scaling metric
-    is taken from, so that its scaled coordinates are the cone set's) and the regular pyramid
-    with ``OUTER_PYRAMID_EDGES[0]`` edges and friction :math:`\mu/\cos(\pi/E)` around the cones
-    (:meth:`~graspopt.Grasp.sandwich_pyramids`).
+    They are the regular pyramid with ``OUTER_PYRAMID_EDGES[0]`` edges and friction
+    :math:`\mu/\cos(\pi/E)` around the cones (:meth:`~graspopt.Grasp.sandwich_pyramids`),
+    whose miss certifies one of the cones, and the inscribed pyramid (the grasp's own ``edges``,
+    whose wrenches the scaling metric is taken from, so that its scaled coordinates are the cone
+    set's), whose force closure shows there is no miss to find.
     """
     _, outer = grasp.sandwich_pyramids(OUTER_PYRAMID_EDGES[0])
-    return grasp.replace(cone="pyramid"), outer
+    return outer, grasp.replace(cone="pyramid")
 
 
 MAX_REBUILDS = 100
@@ -498,27 +498,28 @@ class _Run:
         """``(u, h(u), how)`` with ``h(u) <= tau``, or ``None``.
 
         The bound is certified by the cone's own support function. For exact cones the pyramids
-        of :func:`sandwich_grasps` are asked first (``sandwich``: their results, if run already):
-        when the inscribed one certainly holds the ball of radius tau, so does W, which contains
-        it, in the same scaled coordinates, and no u has h(u) at most tau — there is no miss to
-        find; when the one around the cones misses, its separating direction is checked. Then the
-        force-closure program's dual is tried, and the finer pyramids around the cones.
+        of :func:`sandwich_grasps` are asked first (``sandwich``: the results of those run
+        already, ``None`` for one not run): when the one around the cones misses, its separating
+        direction is checked; when the inscribed one certainly holds the ball of radius tau, so
+        does W, which contains it, in the same scaled coordinates, and no u has h(u) at most tau —
+        there is no miss to find. Then the force-closure program's dual is tried, and the finer
+        pyramids around the cones.
         """
         from ...programs._closure import CLOSURE_LP_TOL, closure_certificate
 
         curved = self.solver is None and self.grasp.cone == "exact"
         outer_edges: tuple[int, ...] = OUTER_PYRAMID_EDGES if curved else ()
         if outer_edges:
-            if sandwich is None:
-                sandwich = self._sandwich(deadline)
-            if sandwich is None:
+            known = sandwich or (None, None)
+            outer = known[0] or self._pyramid_run(0, deadline)
+            if outer is None:
                 return None  # (no time left)
-            inner, outer = sandwich
-            if inner.force_closure is True:
-                return None
             found = self._outer_miss(outer, outer_edges[0])
             if found is not None or outer.force_closure is None:
                 return found
+            inner = known[1] or self._pyramid_run(1, deadline)
+            if inner is None or inner.force_closure is True:
+                return None
             outer_edges = outer_edges[1:]
         margin, direction = closure_certificate(self.grasp, self.solver)
         if margin <= CLOSURE_LP_TOL and direction is not None:
@@ -526,27 +527,23 @@ class _Run:
             if dual is not None:
                 return (*dual, "the dual of the force-closure program")
         for edges in outer_edges:
-            _, around = self.grasp.sandwich_pyramids(edges)
             left = deadline - time.perf_counter()
             if left <= 0:
                 return None
-            r = exact_quality(around, self.force_set, tol=SANDWICH_TOL, time_limit=left)
+            _, pyramid = self.grasp.sandwich_pyramids(edges)
+            r = exact_quality(pyramid, self.force_set, tol=SANDWICH_TOL, time_limit=left)
             found = self._outer_miss(r, edges)
             if found is not None or r.force_closure is None:
                 return found
         return None
 
-    def _sandwich(self, deadline: float) -> Sandwich | None:
-        """The results of the :func:`sandwich_grasps` (``None`` if the deadline passes first)."""
-        results = []
-        for pyramid in sandwich_grasps(self.grasp):
-            left = deadline - time.perf_counter()
-            if left <= 0:
-                return None
-            results.append(
-                exact_quality(pyramid, self.force_set, tol=SANDWICH_TOL, time_limit=left)
-            )
-        return results[0], results[1]
+    def _pyramid_run(self, side: int, deadline: float) -> QualityResult | None:
+        """The run of ``sandwich_grasps(grasp)[side]`` (``None`` if the deadline passes first)."""
+        left = deadline - time.perf_counter()
+        if left <= 0:
+            return None
+        pyramid = sandwich_grasps(self.grasp)[side]
+        return exact_quality(pyramid, self.force_set, tol=SANDWICH_TOL, time_limit=left)
 
     def _outer_miss(self, outer: QualityResult, edges: int) -> tuple[FloatArray, float, str] | None:
         r"""The separating direction of a missing pyramid grasp around the cones, if certified."""
