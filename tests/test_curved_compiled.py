@@ -221,3 +221,56 @@ def test_a_force_closure_grasp_at_the_check_asks_no_program(
     r = quality(g, "linf", kernel=kernel)
     assert r.status == "optimal" and r.force_closure is True
     assert checks == [None]
+
+
+def test_a_torn_step_hands_its_polytope_to_the_python_loop() -> None:
+    """Where the compiled loop cannot repair a step (these thin sets tear), the Python loop goes on
+    from its polytope, rebuilt with qhull, and its bracket: the answer is the Python loop's."""
+    from test_certified import pad_against_a_point
+
+    grasps = [soft_pair(mu, gap) for mu in (0.3, 1.0) for gap in (-1e-4, 1e-4)]
+    grasps += [pad_against_a_point(mu) for mu in (0.12, 0.15)]
+    resumed = 0
+    for g in grasps:
+        for norm in ("l1", "linf"):
+            r = quality(g, norm)
+            if "resumed_after" not in r.details:
+                continue
+            resumed += 1
+            assert r.details["loop"] == "python" and r.iterations > r.details["resumed_after"]
+            assert_agree(r, quality(g, norm, kernel="numpy"))
+    assert resumed >= 1
+
+
+def test_a_rebuilt_polytope_certifies_only_what_its_merged_planes_allow() -> None:
+    """qhull's merged planes on near-duplicate points missed their simplices' vertices by up to
+    1.5e-2 of the scale, and the Python loop took their distances for a certified lower bound:
+    on these four coincident soft fingers (found by the fuzz suite) its bracket lay above the
+    support value h(u) of a direction the compiled loop asked. A rebuilt facet now certifies its
+    distance less that miss."""
+    pair = [[9.932045800551435] * 3] * 4
+    points = [*pair, [9.932045800551435, 9.932045800551435, -4.192371519262585]]
+    points += [[9.932045800551435, -8.562883582298632, 9.932045800551435], [9.932045872601014] * 3]
+    n = [0.0, -0.8955467810788715, -0.44496737284802296]
+    normals = [n] * 4 + [[0.0, -0.3180208197923861, 0.948083729518959]]
+    normals += [[-0.0, 0.9903697708701473, -0.1384475241620869], n]
+    g = Grasp(
+        points,
+        normals,
+        0.0024902777736283076,
+        contact="soft",
+        torsion=0.4832591705081042,
+        cone="exact",
+        edges=5,
+        lam=0.01,
+        center=[0.22702347931901667, 6.777034352784591e-51, 0.9899931044140269],
+    )
+    oracle = SupportOracle.of(g, "l1")
+    runs = [quality(g, "l1", kernel=kernel) for kernel in ("compiled", "numpy")]
+    for r in runs:
+        assert_certified(r)
+        assert r.details["rebuilds"] > 0
+    for r in runs:  # (each lower bound is below every support value either loop found)
+        for other in runs:
+            h = float(oracle.support(other.worst_direction)[0])
+            assert r.lower <= h * (1 + RELATIVE_SLACK), (r, other)

@@ -121,14 +121,25 @@ def test_the_compiled_and_python_loops_agree_on_curved_sets(
 ) -> None:
     """Exact cones (hard, or soft fingers with ``torsion``) in the compiled loop and in the
     Python loop: the same status and verdict, brackets that overlap (to rounding), each
-    certified."""
+    certified.
+
+    Two exceptions, where rounding sends the loops along different paths (a cone's support
+    point along a direction whose tangential part nearly vanishes is ill-conditioned: any force
+    on the cone's rim is nearly as good): a set within the rank tolerance of a hyperplane may be
+    called degenerate by one loop and certified a miss by the other, both Q = 0 and not force
+    closure (found on five coincident contacts with mu = 1e-8); and on near-duplicate contacts
+    one loop's qhull rebuild may fail ("stalled", its bracket certified) where the other's
+    succeeds (found on four coincident soft fingers)."""
     if torsion is not None:
         g = g.replace(contact="soft", torsion=torsion)
     note(repr(g.to_dict()))
     compiled, python = quality(g, norm), quality(g, norm, kernel="numpy")
     for r in (compiled, python):
         assert_sound(r)
-    assert compiled.status == python.status and compiled.force_closure == python.force_closure
+    statuses = {compiled.status, python.status}
+    if "stalled" not in statuses:
+        assert len(statuses) == 1 or statuses == {"degenerate", "not_force_closure"}
+        assert compiled.force_closure == python.force_closure
     assert compiled.lower <= python.upper + 1e-12 and python.lower <= compiled.upper + 1e-12
 
 

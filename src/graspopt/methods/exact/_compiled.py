@@ -17,8 +17,9 @@ and agree status for status: to rounding on pyramids, with overlapping certified
 cones (where rounding sends them along different, equally certified paths).
 
 A grasp whose polytope the compiled loop cannot update (a step torn after its retries, where the
-Python loop rebuilds the polytope with qhull) is run by the Python loop instead; so is every grasp
-when the extension was not built (no C compiler at install). A curved set still undecided after
+Python loop rebuilds the polytope with qhull) goes on in the Python loop from that polytope
+(:func:`handed_back`); every grasp runs the Python loop when the extension was not built (no C
+compiler at install). A curved set still undecided after
 :data:`~._loop.CLOSURE_CHECK_AFTER` steps comes back with its bracket so far (``closure_check``),
 where the Python loop asks the force-closure program: the same check is made here
 (:func:`~._loop.certify_curved_miss`), and if it certifies no miss the grasp runs again with the
@@ -51,6 +52,7 @@ from ._loop import (
     Sandwich,
     certify_curved_miss,
     exact_quality,
+    resumed_quality,
     sandwich_grasps,
 )
 from ._polytope import (
@@ -259,6 +261,15 @@ def thread_workspace() -> object:
 
 def run_stack_job(job: StackJob) -> Outcomes:
     """Primitive wrenches, scales and the compiled loop for every grasp of ``job.stack``."""
+    return solved_stack(job)[0]
+
+
+def solved_stack(job: StackJob, vertices: FloatArray | None = None) -> tuple[Outcomes, FloatArray]:
+    """:func:`run_stack_job`, and the grasps' scaling metrics (G, p).
+
+    ``vertices`` (for a job of one grasp) gets the polytope's vertices and the point not added
+    if the loop ends at a step it could not repair (``fallback``), scaled.
+    """
     assert compiled_module is not None
     stack = job.stack
     cones: dict[str, FloatArray | None] = {}
@@ -291,8 +302,9 @@ def run_stack_job(job: StackJob) -> Outcomes:
         out,
         thread_workspace(),
         **cones,
+        vertices=vertices,
     )
-    return out
+    return out, metric
 
 
 def job_members(grasps: Sequence[Grasp], chunk: int, workers: int = 1) -> list[list[int]]:
@@ -337,13 +349,15 @@ def results_of(
     settings: LoopSettings,
     start: float,
     curved: bool | None = None,
+    check_after: int = CLOSURE_CHECK_AFTER,
 ) -> list[QualityResult]:
     """The :class:`QualityResult` of each grasp of a job from what the compiled loop wrote.
 
     A grasp it handed back (``fallback``, ``no_memory``) is run by the Python loop; a curved set
     it stopped for the force-closure check (``closure_check``) goes to :func:`closure_checked`.
     The grasps of a job are all polyhedral or all ``curved`` (:func:`job_members`; by default
-    the first grasp says which). ``grasps`` is indexed only for those handed back.
+    the first grasp says which; ``check_after`` is the job's ``closure_check_after``). ``grasps``
+    is indexed only for those handed back.
     """
     columns = zip(
         out.status.tolist(),
@@ -368,16 +382,13 @@ def results_of(
         columns
     ):
         status = STATUS_NAMES[code]
-        if status in ("fallback", "no_memory"):  # (the Python loop can rebuild with qhull)
-            results.append(  # (with the compiled step: 4-5x the NumPy twin's speed on exact cones)
-                exact_quality(
-                    grasps[k],
-                    force_set,
-                    tol=tol,
-                    max_iterations=settings.max_iterations,
-                    time_limit=settings.time_limit,
-                )
-            )
+        if status == "fallback":  # (the Python loop can rebuild with qhull)
+            bracket = Bracket(lower, upper, np.array(u), its, s_low, s_up)
+            run = RunState(bracket, vertices, seconds, check_after)
+            results.append(handed_back(grasps[k], force_set, settings, tol, run))
+            continue
+        if status == "no_memory":
+            results.append(handed_back(grasps[k], force_set, settings, tol))
             continue
         details = Details(common)
         if status == "degenerate":
@@ -462,6 +473,63 @@ class SandwichGrasps(Sequence[Grasp]):
         return sandwich_grasps(self.grasps[k])[self.side]
 
 
+@dataclass(frozen=True)
+class RunState:
+    """Where the compiled loop stopped, on a step it could not repair.
+
+    That is its certified bracket, its polytope's vertex count, its time and the job's
+    ``closure_check_after``.
+    """
+
+    bracket: Bracket
+    vertices: int
+    seconds: float
+    check_after: int
+
+
+def handed_back(
+    grasp: Grasp,
+    force_set: ForceSet,
+    settings: LoopSettings,
+    tol: float,
+    run: RunState | None = None,
+) -> QualityResult:
+    """The Python loop's result for a grasp the compiled loop handed back.
+
+    After a step it could not repair (``run``), the Python loop goes on from the compiled
+    loop's polytope, rebuilt with qhull as it rebuilds its own
+    (:func:`~._loop.resumed_quality`): the grasp is run again, alone, by the compiled loop (the
+    same steps, exactly) to keep that polytope's vertices. Out of memory (``run`` is ``None``),
+    or if the second run did not end where the first did, the Python loop starts afresh.
+    """
+    if run is not None:
+        job = stack_job([grasp], force_set, settings)
+        job = replace(job, closure_check_after=run.check_after)
+        kept = np.zeros((run.vertices + 2, grasp.wrench_dim))
+        out, metric = solved_stack(job, kept)
+        assert compiled_module is not None
+        tore = int(out.status[0]) == compiled_module.SOLVE_FALLBACK  # (then it kept the vertices)
+        if tore and int(out.vertices[0]) == run.vertices:
+            return resumed_quality(
+                grasp,
+                force_set,
+                run.bracket,
+                kept[: run.vertices + 1],
+                metric=metric[0],
+                tol=tol,
+                max_iterations=settings.max_iterations,
+                time_limit=settings.time_limit,
+                seconds=run.seconds + float(out.seconds[0]),
+            )
+    return exact_quality(  # (with the compiled step: 4-5x the NumPy twin's speed on exact cones)
+        grasp,
+        force_set,
+        tol=tol,
+        max_iterations=settings.max_iterations,
+        time_limit=settings.time_limit,
+    )
+
+
 def closure_checked(
     grasp: Grasp,
     force_set: ForceSet,
@@ -499,7 +567,7 @@ def closure_checked(
         closure_check_after=0,
     )
     out = run_stack_job(job)
-    (result,) = results_of([grasp], force_set, out, job.settings, 0.0)
+    (result,) = results_of([grasp], force_set, out, job.settings, 0.0, True, check_after=0)
     return replace(result, seconds=result.seconds + spent)
 
 
@@ -513,12 +581,14 @@ __all__ = [
     "batch_metric",
     "closure_checked",
     "compiled_kind",
+    "handed_back",
     "handles",
     "job_members",
     "pyramid_runs",
     "results_of",
     "run_stack_job",
     "sandwiches",
+    "solved_stack",
     "stack_job",
     "stack_wrenches",
 ]

@@ -97,6 +97,7 @@ def solve(
     basis: NDArray[np.float64] | None = None,
     mu: NDArray[np.float64] | None = None,
     torsion: NDArray[np.float64] | None = None,
+    vertices: NDArray[np.float64] | None = None,
 ) -> None: ...
 def workspace() -> Workspace: ...
 def wrenches(

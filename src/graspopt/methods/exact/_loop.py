@@ -361,6 +361,32 @@ def exact_quality(
     return run.solve(max_iterations, time_limit, kernel)
 
 
+def resumed_quality(
+    grasp: Grasp,
+    force_set: ForceSet,
+    bracket: Bracket,
+    vertices: FloatArray,
+    *,
+    metric: FloatArray,
+    tol: float,
+    max_iterations: int,
+    time_limit: float,
+    seconds: float,
+) -> QualityResult:
+    """The Python loop going on from a polytope the compiled loop could not update.
+
+    The compiled loop stopped after ``bracket.iterations`` steps and ``seconds``, at a step it
+    could not repair (where this loop rebuilds its polytope with qhull); ``vertices`` are its
+    polytope's and the point it could not add, scaled by its ``metric``, and ``bracket`` its
+    certified bracket. The polytope is rebuilt and the loop goes on for what is left of
+    ``max_iterations`` and ``time_limit`` (:meth:`_Run.resume`).
+    """
+    start = time.perf_counter() - seconds
+    run = _Run(grasp, force_set, SupportOracle.of(grasp, force_set), None, tol, start)
+    run.bracket, run.metric = bracket, metric  # (the coordinates the vertices are in)
+    return run.resume(vertices, bracket.iterations, max_iterations, time_limit)
+
+
 def certify_curved_miss(
     grasp: Grasp,
     force_set: ForceSet,
@@ -429,10 +455,32 @@ class _Run:
         except PolytopeError:
             return self._zero(normal, "degenerate", reason="the starting simplex has no volume")
         self.details.update(kernel=poly.kernel_name, loop="python")
-        deadline = self.start + time_limit
+        self.bracket.direction = poly.direction(poly.nearest())[0]
+        return self._iterate(poly, 1, max_iterations, self.start + time_limit)
+
+    def resume(
+        self, vertices: FloatArray, done: int, max_iterations: int, time_limit: float
+    ) -> QualityResult:
+        """Go on after ``done`` steps of the compiled loop from its polytope and bracket.
+
+        ``vertices`` (scaled, the starting simplex first) are the compiled loop's polytope and
+        the point its step could not add, rebuilt here by qhull, as this loop rebuilds its own
+        polytope where a step tears; the bracket (``self.bracket``) is the compiled loop's.
+        """
+        try:
+            poly = InnerPolytope.rebuilt(vertices, self.metric)
+        except PolytopeError as exc:
+            self.details["reason"] = str(exc).splitlines()[0]
+            return self._finish("stalled")
+        self.details.update(kernel=poly.kernel_name, loop="python", resumed_after=done)
+        return self._iterate(poly, done + 1, max_iterations, self.start + time_limit)
+
+    def _iterate(
+        self, poly: InnerPolytope, first: int, max_iterations: int, deadline: float
+    ) -> QualityResult:
+        """The loop's steps ``first`` .. ``max_iterations`` on ``poly`` (see the module docstring)."""
         b = self.bracket
-        b.direction = poly.direction(poly.nearest())[0]
-        for it in range(1, max_iterations + 1):
+        for it in range(first, max_iterations + 1):
             b.iterations = it
             nearest = poly.nearest()
             b.bound_below(poly.direction(nearest)[1])  # (every plane from its vertices: certified)
@@ -573,7 +621,7 @@ class _Run:
 
     def _result(self, status: str, poly: InnerPolytope) -> QualityResult:
         self.details.update(vertices=poly.n_vertices, facets=poly.n_facets, rebuilds=poly.rebuilds)
-        self.bracket.scaled_lower = max(0.0, float(poly.offsets[poly.alive].min()))
+        self.bracket.scaled_lower = poly.scaled_inradius()
         b = self.bracket
         if status == "optimal" and self.solver is not None:
             if not (b.lower > 0 and b.upper - b.lower <= self.tol * b.upper):

@@ -123,6 +123,24 @@ class InnerPolytope:
         self.rebuilds = 0
         self.rebuild_seconds = 0.0  # (how long the last rebuild took)
 
+    @classmethod
+    def rebuilt(
+        cls, vertices: FloatArray, metric: FloatArray | None = None, kernel: str | None = None
+    ) -> InnerPolytope:
+        """The polytope of ``vertices`` (scaled coordinates), built by qhull (:meth:`rebuild`).
+
+        The first p + 1 rows must be affinely independent (a starting simplex). This is where the
+        Python loop goes on from a polytope the compiled loop could not update.
+        """
+        p = vertices.shape[1]
+        poly = cls(vertices[: p + 1], metric, kernel)
+        poly._vertices = np.zeros((max(2 * vertices.shape[0], poly._vertices.shape[0]), p))
+        poly._vertices[: vertices.shape[0]] = vertices
+        poly.n_vertices = vertices.shape[0]
+        poly.scale = float(np.abs(vertices).max())
+        poly.rebuild()
+        return poly
+
     def _set(
         self, facets: IntArray, neighbors: IntArray, normals: FloatArray, offsets: FloatArray
     ) -> None:
@@ -308,7 +326,24 @@ class InnerPolytope:
         self._set(facets, neighbors, normals, offsets)
         # (a merged plane may miss its simplices' vertices by qhull's merge tolerance: say so)
         residual = np.einsum("fkp,fp->fk", self.vertices[facets], normals) - offsets[:, None]
-        self._errors[: facets.shape[0]] += np.abs(residual).max(axis=1)
+        miss = np.abs(residual).max(axis=1)
+        size = facets.shape[0]
+        self._errors[:size] += miss
+        # a simplex's vertices, so all its points, lie within `miss` of the plane: it is at least
+        # (b - miss) / |D a| from the origin, the distance its facet certifies (qhull's merges
+        # on near-duplicate points were seen to miss by 1.5e-2 of the scale)
+        self._distances[:size] = (offsets - miss) / np.linalg.norm(normals * self.metric, axis=1)
+        self._find_nearest()
+
+    def scaled_inradius(self) -> float:
+        """A certified inradius bound in the scaled coordinates (0 if none).
+
+        It is the least live facet offset, each less its error bound (how far the facet's
+        vertices may lie off its plane).
+        """
+        live = self.alive
+        bound = self.offsets[live] - self._errors[: self.n_slots][live]
+        return max(0.0, float(bound.min()))
 
 
 def _grown(array: np.ndarray, fill: float) -> np.ndarray:

@@ -17,7 +17,8 @@
  * keeps lower = the largest nearest-facet distance seen (a certified inner ball: P only grows) and
  * upper = the least support value h(u) asked, and stops as the Python loop does. Where the Python
  * loop would rebuild the polytope with qhull (a step torn after its retries), solve() reports
- * FALLBACK for that grasp and the Python loop runs it instead. Where the Python loop would put a
+ * FALLBACK for that grasp (and, for one grasp, can hand over the polytope's vertices) and the
+ * Python loop goes on from there. Where the Python loop would put a
  * curved set to the force-closure program (still undecided after closure_check_after steps),
  * solve() reports CLOSURE_CHECK with the bracket so far: the caller asks the program, and if it
  * cannot certify a miss runs the grasp again with the check off.

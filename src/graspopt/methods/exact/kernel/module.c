@@ -243,17 +243,17 @@ static int get_cones(PyObject *bo, PyObject *uo, PyObject *go, Py_ssize_t G, Py_
 
 static PyObject *py_solve(PyObject *self, PyObject *args, PyObject *kwargs) {
     static char *keywords[] = {"wrenches", "n", "m", "kind", "limits", "metric", "tau", "settings",
-                               "out", "workspace", "basis", "mu", "torsion", NULL};
+                               "out", "workspace", "basis", "mu", "torsion", "vertices", NULL};
     PyObject *wo, *lo, *mo, *to, *settings, *out, *capsule = Py_None;
-    PyObject *bo = Py_None, *uo = Py_None, *go = Py_None;
+    PyObject *bo = Py_None, *uo = Py_None, *go = Py_None, *vo = Py_None;
     Py_ssize_t n, m, k = 0;
     int kind;
     (void)self;
-    if (!PyArg_ParseTupleAndKeywords(args, kwargs, "OnniOOOOO|O$OOO", keywords, &wo, &n, &m, &kind, &lo,
-                                     &mo, &to, &settings, &out, &capsule, &bo, &uo, &go))
+    if (!PyArg_ParseTupleAndKeywords(args, kwargs, "OnniOOOOO|O$OOOO", keywords, &wo, &n, &m, &kind, &lo,
+                                     &mo, &to, &settings, &out, &capsule, &bo, &uo, &go, &vo))
         return NULL;
     Py_buffer wb = {0}, lb = {0}, mb = {0}, tb = {0}, ob[N_OUTPUTS] = {{0}};
-    Py_buffer bb = {0}, ub = {0}, gb = {0};
+    Py_buffer bb = {0}, ub = {0}, gb = {0}, vb = {0};
     PyObject *result = NULL;
     Settings cfg;
     HeldWorkspace *held = NULL;
@@ -265,6 +265,10 @@ static PyObject *py_solve(PyObject *self, PyObject *args, PyObject *kwargs) {
         if (!get_output(out, j, G, p, &ob[j])) goto done;
     if (kind == SET_WEIGHTED && !get_buffer(lo, &lb, 'd', n, 0, "limits")) goto done;
     if (bo != Py_None && !get_cones(bo, uo, go, G, n, p, &bb, &ub, &gb, &k)) goto done;
+    if (vo != Py_None && (!get_buffer(vo, &vb, 'd', p, 1, "vertices") || G != 1)) {
+        if (vb.obj) PyErr_SetString(PyExc_ValueError, "solve: vertices are kept for one grasp only");
+        goto done;
+    }
     if (p < 2 || p > MAX_DIMENSION || n < 1 || m < 1 || wb.shape[0] != G * n * m || tb.shape[0] != G ||
         (kind == SET_WEIGHTED && lb.shape[0] != G) || kind < SET_L1 || kind > SET_WEIGHTED) {
         PyErr_SetString(PyExc_ValueError, "solve: inconsistent arrays");
@@ -297,6 +301,10 @@ static PyObject *py_solve(PyObject *self, PyObject *args, PyObject *kwargs) {
         ((double *)ob[OUT_SECONDS].buf)[g] = o.seconds;
         ((double *)ob[OUT_SCALED_LOWER].buf)[g] = o.scaled_lower;
         ((double *)ob[OUT_SCALED_UPPER].buf)[g] = o.scaled_upper;
+        /* a step it could not repair: the polytope's vertices and the point it did not add (row
+         * o.vertices), scaled, for the Python loop to rebuild with qhull and go on from */
+        if (vb.obj && o.status == S_FALLBACK && o.vertices < vb.shape[0])
+            memcpy(vb.buf, ws->P.vertices, sizeof(double) * (size_t)((o.vertices + 1) * p));
     }
     Py_END_ALLOW_THREADS
     if (ws != &own) {
@@ -309,6 +317,7 @@ static PyObject *py_solve(PyObject *self, PyObject *args, PyObject *kwargs) {
     result = Py_None;
 done:
     release(&wb), release(&lb), release(&mb), release(&tb), release(&bb), release(&ub), release(&gb);
+    release(&vb);
     for (int j = 0; j < N_OUTPUTS; j++) release(&ob[j]);
     return result;
 }
@@ -327,10 +336,11 @@ static PyMethodDef methods[] = {
      "graspopt.methods.exact._step.step_numpy for the contract."},
     {"solve", (PyCFunction)(void (*)(void))py_solve, METH_VARARGS | METH_KEYWORDS,
      "solve(wrenches, n, m, kind, limits, metric, tau, settings, out, workspace=None, *, basis=None, "
-     "mu=None, torsion=None) -> None\n\n"
+     "mu=None, torsion=None, vertices=None) -> None\n\n"
      "The exact method for a stack of grasps of one shape: settings and out are read by name (the "
      "loop's settings; the output arrays, written in place), workspace is one made by "
-     "workspace(); basis, mu (and torsion for soft fingers) make the cones exact; see "
+     "workspace(); basis, mu (and torsion for soft fingers) make the cones exact; vertices (one "
+     "grasp) gets the polytope of a step the loop could not repair; see "
      "graspopt.methods.exact._compiled."},
     {"workspace", py_workspace, METH_NOARGS,
      "workspace() -> a workspace for solve(), whose memory is kept between the calls given it."},
