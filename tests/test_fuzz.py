@@ -129,7 +129,9 @@ def test_the_compiled_and_python_loops_agree_on_curved_sets(
     called degenerate by one loop and certified a miss by the other, both Q = 0 and not force
     closure (found on five coincident contacts with mu = 1e-8); and on near-duplicate contacts
     one loop's qhull rebuild may fail ("stalled", its bracket certified) where the other's
-    succeeds (found on four coincident soft fingers)."""
+    succeeds (found on four coincident soft fingers). And the NumPy loop, 20-30x slower, may
+    meet ``time_limit`` where the compiled one finishes (a 5-contact soft grasp of 570 steps
+    took it 8 s, more on a loaded machine)."""
     if torsion is not None:
         g = g.replace(contact="soft", torsion=torsion)
     note(repr(g.to_dict()))
@@ -137,7 +139,7 @@ def test_the_compiled_and_python_loops_agree_on_curved_sets(
     for r in (compiled, python):
         assert_sound(r)
     statuses = {compiled.status, python.status}
-    if "stalled" not in statuses:
+    if not statuses & {"stalled", "time_limit"}:  # (early stops: their brackets are certified)
         assert len(statuses) == 1 or statuses == {"degenerate", "not_force_closure"}
         assert compiled.force_closure == python.force_closure
     assert compiled.lower <= python.upper + 1e-12 and python.lower <= compiled.upper + 1e-12
