@@ -28,10 +28,11 @@ coordinates = st.floats(-10, 10, allow_nan=False, allow_subnormal=False)
 
 
 @st.composite
-def grasps(draw: st.DrawFn, cones: bool = False) -> graspopt.Grasp:
-    """A random grasp: planar or spatial, 1 to 7 contacts, friction 0 to 2 (often small), 3 to 8
-    pyramid edges, with now and then a near-duplicate contact or contacts on one plane."""
-    dim = draw(st.sampled_from([2, 3]))
+def grasps(draw: st.DrawFn, cones: bool = False, dims: tuple[int, ...] = (2, 3)) -> graspopt.Grasp:
+    """A random grasp: planar or spatial (``dims``), 1 to 7 contacts, friction 0 to 2 (often
+    small), 3 to 8 pyramid edges, with now and then a near-duplicate contact or contacts on one
+    plane."""
+    dim = draw(st.sampled_from(dims))
     n = draw(st.integers(1, 7))
     points = draw(hnp.arrays(float, (n, dim), elements=coordinates))
     noise = draw(hnp.arrays(float, (n, dim), elements=coordinates))
@@ -107,6 +108,40 @@ def test_the_compiled_and_python_loops_agree(g: graspopt.Grasp, norm: str) -> No
     assert compiled.status == python.status and compiled.force_closure == python.force_closure
     slack = max(compiled.gap, python.gap, 1e-9 * abs(python.value), 1e-12)
     assert abs(compiled.value - python.value) <= slack
+    assert compiled.lower <= python.upper + 1e-12 and python.lower <= compiled.upper + 1e-12
+
+
+@given(
+    grasps(cones=True, dims=(3,)),
+    st.sampled_from(["l1", "linf"]),
+    st.one_of(st.none(), st.floats(0.0, 0.5)),
+)
+def test_the_compiled_and_python_loops_agree_on_curved_sets(
+    g: graspopt.Grasp, norm: str, torsion: float | None
+) -> None:
+    """Exact cones (hard, or soft fingers with ``torsion``) in the compiled loop and in the
+    Python loop: the same status and verdict, brackets that overlap (to rounding), each
+    certified.
+
+    Two exceptions, where rounding sends the loops along different paths (a cone's support
+    point along a direction whose tangential part nearly vanishes is ill-conditioned: any force
+    on the cone's rim is nearly as good): a set within the rank tolerance of a hyperplane may be
+    called degenerate by one loop and certified a miss by the other, both Q = 0 and not force
+    closure (found on five coincident contacts with mu = 1e-8); and on near-duplicate contacts
+    one loop's qhull rebuild may fail ("stalled", its bracket certified) where the other's
+    succeeds (found on four coincident soft fingers). And the NumPy loop, 20-30x slower, may
+    meet ``time_limit`` where the compiled one finishes (a 5-contact soft grasp of 570 steps
+    took it 8 s, more on a loaded machine)."""
+    if torsion is not None:
+        g = g.replace(contact="soft", torsion=torsion)
+    note(repr(g.to_dict()))
+    compiled, python = quality(g, norm), quality(g, norm, kernel="numpy")
+    for r in (compiled, python):
+        assert_sound(r)
+    statuses = {compiled.status, python.status}
+    if not statuses & {"stalled", "time_limit"}:  # (early stops: their brackets are certified)
+        assert len(statuses) == 1 or statuses == {"degenerate", "not_force_closure"}
+        assert compiled.force_closure == python.force_closure
     assert compiled.lower <= python.upper + 1e-12 and python.lower <= compiled.upper + 1e-12
 
 

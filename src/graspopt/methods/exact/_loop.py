@@ -13,8 +13,10 @@ scheme for grasp quality):
    W's extreme points along the axes, far from the nearest facet. At 4 × 8 L∞, force-closure
    grasps end with 18 % fewer facets, and misses are decided in 5.5 steps instead of 12.3.)
 2. Take the facet of P nearest the origin, with outward unit normal :math:`u` and distance
-   :math:`b` (for a polyhedral W, while the origin is still a vertex of P, the facet through it
-   along which W is thinnest instead: :func:`origin_facet`). Since :math:`P \subset W`, the
+   :math:`b` (with closed-form support, while the origin is still a vertex of P, the facet
+   through it along which W is thinnest instead: :func:`origin_facet`; on 200 seeded 4-contact
+   exact-cone grasps it decides 65 of the 75 misses at L1, 26 of 78 at L∞, before the
+   force-closure check, against 50 and 6 without). Since :math:`P \subset W`, the
    ball of radius :math:`\min_f b_f` lies in W, and any direction bounds Q from above:
 
    .. math:: \text{lower} = \max_k \min_f b_f^{(k)} \;\le\; Q \;\le\;
@@ -45,10 +47,13 @@ contains a ball of radius :math:`\tau` = :data:`~graspopt.core._tolerances.FORCE
 support value certainly is at most :math:`\tau` (``scaled_upper`` ≤ :math:`\tau`),
 and undecided (``None``) in between — only when a run stops early. A grasp that is not force
 closure stops as soon as such a direction is found, and it is the certificate. A curved W (exact cones, soft fingers) whose polytope does not yet
-contain the ball of radius :math:`\tau` after :data:`CLOSURE_CHECK_AFTER` steps is put to the
-force-closure program once, whose dual gives that u where the loop would only creep towards it;
-when the dual is not accurate enough to certify :math:`h(u) \le \tau`, the pyramids that
-contain the cones (:data:`OUTER_PYRAMID_EDGES`) give it instead.
+contain the ball of radius :math:`\tau` after :data:`CLOSURE_CHECK_AFTER` steps is checked
+once: first against two pyramid grasps (:func:`sandwich_grasps`) — if the pyramid around the
+cones misses, its separating u is checked against the cones' support function; if the inscribed
+pyramid is force closure there is no miss to find and the loop goes on — then by the
+force-closure program, whose dual gives that u where the loop would only creep towards it; when
+the dual is not accurate enough to certify :math:`h(u) \le \tau`, finer pyramids that contain
+the cones (:data:`OUTER_PYRAMID_EDGES`) give it instead.
 
 Only the support function is needed: closed forms for L1, L∞ and weighted sets with pyramids,
 exact cones and soft fingers, and a small LP in the normal forces for general polyhedral sets.
@@ -88,19 +93,41 @@ from ._step import KERNELS
 
 CLOSURE_CHECK_AFTER = 20
 """A curved wrench set (exact cones, soft fingers) whose polytope does not yet hold the ball of
-radius tau after this many iterations is put to the force-closure program once. Where the origin
-lies on the boundary of a curved W, the support values only creep towards 0 (1e-3, 1e-4, 1e-5
-after 100, 300, 1000 iterations on a measured grasp) and no h(u) <= 0 would be found; the program
-decides at once, and its dual gives the separating direction. (At 50, the soft-finger pairs of a
-robust-quality run that miss force closure spent two thirds of its time, with qhull rebuilds,
-getting there; a force-closure grasp still undecided here costs one program, about 2 ms.)"""
+radius tau after this many iterations is checked once (:meth:`_Run.certify_miss`). Where the
+origin lies on the boundary of a curved W, the support values only creep towards 0 (1e-3, 1e-4,
+1e-5 after 100, 300, 1000 iterations on a measured grasp) and no h(u) <= 0 would be found; the
+pyramids of :func:`sandwich_grasps` or the program decide at once, and give the separating
+direction. (At 50, the soft-finger pairs of a robust-quality run that miss force closure spent two
+thirds of its time, with qhull rebuilds, getting there. The two pyramids cost two runs of the
+loop on pyramids; the program about 2 ms.)"""
 
 OUTER_PYRAMID_EDGES = (16, 128, 1024)
-r"""When the force-closure program's dual cannot certify a miss, the regular pyramids with these
-many edges and friction :math:`\mu / \cos(\pi/E)`, which contain the exact cones, are tried in
-turn: if such a pyramid grasp is not force closure, neither is the cone grasp, and the pyramid's
-separating direction is checked against the cone's own support function. The band this cannot
-decide is :math:`1/\cos(\pi/E) - 1` of μ (5e-6 at 1,024 edges)."""
+r"""The regular pyramids with these many edges and friction :math:`\mu / \cos(\pi/E)`, which
+contain the exact cones: the first is asked before the force-closure program
+(:func:`sandwich_grasps`), the others when the program's dual cannot certify a miss. If such a
+pyramid grasp is not force closure, neither is the cone grasp, and the pyramid's separating
+direction is checked against the cone's own support function. The band this cannot decide is
+:math:`1/\cos(\pi/E) - 1` of μ (5e-6 at 1,024 edges)."""
+
+SANDWICH_TOL = 0.5
+"""The ``tol`` of the pyramid runs of the force-closure check: only their verdicts are used."""
+
+Sandwich: TypeAlias = tuple[QualityResult | None, QualityResult | None]
+"""The results of the runs of :func:`sandwich_grasps` made already (``None``: not run)."""
+
+
+def sandwich_grasps(grasp: Grasp) -> tuple[Grasp, Grasp]:
+    r"""The pyramid grasps the force-closure check of exact cones asks first, in turn.
+
+    They are the regular pyramid with ``OUTER_PYRAMID_EDGES[0]`` edges and friction
+    :math:`\mu/\cos(\pi/E)` around the cones (:meth:`~graspopt.Grasp.sandwich_pyramids`),
+    whose miss certifies one of the cones, and the inscribed pyramid (the grasp's own ``edges``,
+    whose wrenches the scaling metric is taken from, so that its scaled coordinates are the cone
+    set's), whose force closure shows there is no miss to find.
+    """
+    _, outer = grasp.sandwich_pyramids(OUTER_PYRAMID_EDGES[0])
+    return outer, grasp.replace(cone="pyramid")
+
 
 MAX_REBUILDS = 100
 """Stop (status ``"stalled"``, bracket kept) once the polytope has needed this many qhull rebuilds."""
@@ -265,7 +292,7 @@ def origin_facet(poly: InnerPolytope, oracle: Oracle) -> int | None:
     origin. Any facet's support point is a point of W, so the polytope stays inside W, and the
     bounds are unchanged: ``lower`` is still the nearest facet's distance, every ``h(u)`` asked
     bounds Q from above. The compiled loop makes the same choice (``origin_facet`` in
-    ``_kernel.c``), for the polyhedral sets with closed-form support the Python loop asks it for.
+    ``kernel/loop.c``), for the sets with closed-form support the Python loop asks it for.
     """
     through = np.flatnonzero(poly.alive & (poly.facets[:, 0] == 0))
     if through.size == 0:
@@ -334,6 +361,51 @@ def exact_quality(
     return run.solve(max_iterations, time_limit, kernel)
 
 
+def resumed_quality(
+    grasp: Grasp,
+    force_set: ForceSet,
+    bracket: Bracket,
+    vertices: FloatArray,
+    *,
+    metric: FloatArray,
+    tol: float,
+    max_iterations: int,
+    time_limit: float,
+    seconds: float,
+) -> QualityResult:
+    """The Python loop going on from a polytope the compiled loop could not update.
+
+    The compiled loop stopped after ``bracket.iterations`` steps and ``seconds``, at a step it
+    could not repair (where this loop rebuilds its polytope with qhull); ``vertices`` are its
+    polytope's and the point it could not add, scaled by its ``metric``, and ``bracket`` its
+    certified bracket. The polytope is rebuilt and the loop goes on for what is left of
+    ``max_iterations`` and ``time_limit`` (:meth:`_Run.resume`).
+    """
+    start = time.perf_counter() - seconds
+    run = _Run(grasp, force_set, SupportOracle.of(grasp, force_set), None, tol, start)
+    run.bracket, run.metric = bracket, metric  # (the coordinates the vertices are in)
+    return run.resume(vertices, bracket.iterations, max_iterations, time_limit)
+
+
+def certify_curved_miss(
+    grasp: Grasp,
+    force_set: ForceSet,
+    bracket: Bracket,
+    deadline: float,
+    sandwich: Sandwich | None = None,
+) -> str | None:
+    """The force-closure check of a curved set, for a run of the compiled loop.
+
+    The compiled loop stops a curved set still undecided after :data:`CLOSURE_CHECK_AFTER` steps
+    (with the bracket so far) where this loop makes its force-closure check: this is that check,
+    :meth:`_Run.certify_miss`, on the compiled loop's ``bracket`` (updated in place on a miss);
+    ``sandwich`` holds the results of the :func:`sandwich_grasps` if they were run already.
+    """
+    run = _Run(grasp, force_set, SupportOracle.of(grasp, force_set), None, SMOOTH_TOL, 0.0)
+    run.bracket = bracket
+    return run.certify_miss(deadline, sandwich)
+
+
 class _Run:
     """One evaluation of the exact method: the loop, and the result it ends with."""
 
@@ -353,9 +425,8 @@ class _Run:
         self.tau = FORCE_CLOSURE_RTOL  # (in the scaled coordinates)
         self.bracket = Bracket()
         self.details: dict[str, Any] = {"kernel": None, "tol": tol, "tau": self.tau}
-        # (closed-form polyhedral support, as in the compiled loop: a support value from a solver
-        # is a solve, and curved sets keep their own force-closure check at CLOSURE_CHECK_AFTER)
-        self._by_origin = solver is None and grasp.is_polyhedral
+        # (closed-form support, as in the compiled loop: a support value from a solver is a solve)
+        self._by_origin = solver is None
         # (the set whose support points build the starting simplex: for L-infinity and weighted
         # sets, the one-contact subset)
         subset = oracle.one_contact_subset() if isinstance(oracle, SupportOracle) else None
@@ -384,10 +455,32 @@ class _Run:
         except PolytopeError:
             return self._zero(normal, "degenerate", reason="the starting simplex has no volume")
         self.details.update(kernel=poly.kernel_name, loop="python")
-        deadline = self.start + time_limit
+        self.bracket.direction = poly.direction(poly.nearest())[0]
+        return self._iterate(poly, 1, max_iterations, self.start + time_limit)
+
+    def resume(
+        self, vertices: FloatArray, done: int, max_iterations: int, time_limit: float
+    ) -> QualityResult:
+        """Go on after ``done`` steps of the compiled loop from its polytope and bracket.
+
+        ``vertices`` (scaled, the starting simplex first) are the compiled loop's polytope and
+        the point its step could not add, rebuilt here by qhull, as this loop rebuilds its own
+        polytope where a step tears; the bracket (``self.bracket``) is the compiled loop's.
+        """
+        try:
+            poly = InnerPolytope.rebuilt(vertices, self.metric)
+        except PolytopeError as exc:
+            self.details["reason"] = str(exc).splitlines()[0]
+            return self._finish("stalled")
+        self.details.update(kernel=poly.kernel_name, loop="python", resumed_after=done)
+        return self._iterate(poly, done + 1, max_iterations, self.start + time_limit)
+
+    def _iterate(
+        self, poly: InnerPolytope, first: int, max_iterations: int, deadline: float
+    ) -> QualityResult:
+        """The loop's steps ``first`` .. ``max_iterations`` on ``poly`` (see the module docstring)."""
         b = self.bracket
-        b.direction = poly.direction(poly.nearest())[0]
-        for it in range(1, max_iterations + 1):
+        for it in range(first, max_iterations + 1):
             b.iterations = it
             nearest = poly.nearest()
             b.bound_below(poly.direction(nearest)[1])  # (every plane from its vertices: certified)
@@ -409,12 +502,14 @@ class _Run:
                 return self._result("optimal", poly)
             undecided = float(poly.offsets[nearest]) <= self.tau  # (the nearest facet, scaled)
             if it == CLOSURE_CHECK_AFTER and undecided and not self.grasp.is_polyhedral:
-                separated = self._separating_direction(deadline)
-                if separated is not None:
-                    u, value, certificate = separated
-                    b.bound_above(value, u, self.metric)
+                certificate = self.certify_miss(deadline)
+                if certificate is not None:
                     return self._zero(
-                        u, "not_force_closure", reason=SEPARATED, poly=poly, certificate=certificate
+                        None,
+                        "not_force_closure",
+                        reason=SEPARATED,
+                        poly=poly,
+                        certificate=certificate,
                     )
             try:
                 poly.add(y, seed=f, deadline=deadline)
@@ -430,34 +525,82 @@ class _Run:
                 return self._result("time_limit", poly)
         return self._result("max_iterations", poly)
 
-    def _separating_direction(self, deadline: float) -> tuple[FloatArray, float, str] | None:
+    def certify_miss(self, deadline: float, sandwich: Sandwich | None = None) -> str | None:
+        """How a miss of a curved set still undecided was certified, or ``None``.
+
+        This is the check at :data:`CLOSURE_CHECK_AFTER` steps (``sandwich``: see
+        :meth:`_separating_direction`). On a certified miss the bracket takes the separating
+        direction and its support value.
+        """
+        separated = self._separating_direction(deadline, sandwich)
+        if separated is None:
+            return None
+        u, value, certificate = separated
+        self.bracket.bound_above(value, u, self.metric)
+        self.bracket.direction = u
+        return certificate
+
+    def _separating_direction(
+        self, deadline: float, sandwich: Sandwich | None = None
+    ) -> tuple[FloatArray, float, str] | None:
         """``(u, h(u), how)`` with ``h(u) <= tau``, or ``None``.
 
-        The bound is certified by the cone's own support function, from the force-closure
-        program's dual or else from an outer pyramid.
+        The bound is certified by the cone's own support function. For exact cones the pyramids
+        of :func:`sandwich_grasps` are asked first (``sandwich``: the results of those run
+        already, ``None`` for one not run): when the one around the cones misses, its separating
+        direction is checked; when the inscribed one certainly holds the ball of radius tau, so
+        does W, which contains it, in the same scaled coordinates, and no u has h(u) at most tau —
+        there is no miss to find. Then the force-closure program's dual is tried, and the finer
+        pyramids around the cones.
         """
         from ...programs._closure import CLOSURE_LP_TOL, closure_certificate
 
+        curved = self.solver is None and self.grasp.cone == "exact"
+        outer_edges: tuple[int, ...] = OUTER_PYRAMID_EDGES if curved else ()
+        if outer_edges:
+            known = sandwich or (None, None)
+            outer = known[0] or self._pyramid_run(0, deadline)
+            if outer is None:
+                return None  # (no time left)
+            found = self._outer_miss(outer, outer_edges[0])
+            if found is not None or outer.force_closure is None:
+                return found
+            inner = known[1] or self._pyramid_run(1, deadline)
+            if inner is None or inner.force_closure is True:
+                return None
+            outer_edges = outer_edges[1:]
         margin, direction = closure_certificate(self.grasp, self.solver)
         if margin <= CLOSURE_LP_TOL and direction is not None:
-            found = self._certified_miss(np.vstack([direction, -direction]))
-            if found is not None:
-                return (*found, "the dual of the force-closure program")
-        if self.solver is not None or self.grasp.cone != "exact":
-            return None
-        for edges in OUTER_PYRAMID_EDGES:
-            _, outer = self.grasp.sandwich_pyramids(edges)
+            dual = self._certified_miss(np.vstack([direction, -direction]))
+            if dual is not None:
+                return (*dual, "the dual of the force-closure program")
+        for edges in outer_edges:
             left = deadline - time.perf_counter()
             if left <= 0:
                 return None
-            r = exact_quality(outer, self.force_set, tol=0.5, time_limit=left)
-            if r.force_closure is False and r.worst_direction is not None:
-                found = self._certified_miss(r.worst_direction[None, :])
-                if found is not None:
-                    return (*found, f"the {edges}-edge pyramid around the cones misses too")
-            if r.force_closure is None:
-                return None
+            _, pyramid = self.grasp.sandwich_pyramids(edges)
+            r = exact_quality(pyramid, self.force_set, tol=SANDWICH_TOL, time_limit=left)
+            found = self._outer_miss(r, edges)
+            if found is not None or r.force_closure is None:
+                return found
         return None
+
+    def _pyramid_run(self, side: int, deadline: float) -> QualityResult | None:
+        """The run of ``sandwich_grasps(grasp)[side]`` (``None`` if the deadline passes first)."""
+        left = deadline - time.perf_counter()
+        if left <= 0:
+            return None
+        pyramid = sandwich_grasps(self.grasp)[side]
+        return exact_quality(pyramid, self.force_set, tol=SANDWICH_TOL, time_limit=left)
+
+    def _outer_miss(self, outer: QualityResult, edges: int) -> tuple[FloatArray, float, str] | None:
+        r"""The separating direction of a missing pyramid grasp around the cones, if certified."""
+        if outer.force_closure is not False or outer.worst_direction is None:
+            return None
+        found = self._certified_miss(outer.worst_direction[None, :])
+        if found is None:
+            return None
+        return (*found, f"the {edges}-edge pyramid around the cones misses too")
 
     def _certified_miss(self, candidates: FloatArray) -> tuple[FloatArray, float] | None:
         """The candidate u with the least :math:`h(u)`, if that is at most tau once scaled."""
@@ -478,7 +621,7 @@ class _Run:
 
     def _result(self, status: str, poly: InnerPolytope) -> QualityResult:
         self.details.update(vertices=poly.n_vertices, facets=poly.n_facets, rebuilds=poly.rebuilds)
-        self.bracket.scaled_lower = max(0.0, float(poly.offsets[poly.alive].min()))
+        self.bracket.scaled_lower = poly.scaled_inradius()
         b = self.bracket
         if status == "optimal" and self.solver is not None:
             if not (b.lower > 0 and b.upper - b.lower <= self.tol * b.upper):

@@ -259,6 +259,10 @@ KERNEL_HIDDEN void solve_one(const WrenchSet *S, const double *metric, double ta
             status = S_OPTIMAL;
             break;
         }
+        if (S->k && it == cfg->closure_check_after && P.offsets[nearest] <= tau) {
+            status = S_CLOSURE_CHECK; /* (a curved set still undecided: the caller asks the program) */
+            break;
+        }
         if (P.n_vertices == P.vertex_capacity) {
             if (!grow((void **)&P.vertices, sizeof(double) * P.vertex_capacity * p,
                       sizeof(double) * 2 * P.vertex_capacity * p)) {
