@@ -8,7 +8,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP_RUN  := $(VENV)/.installed-run
 STAMP_TEST := $(VENV)/.installed-test
-EXTRAS := test,dev,dask,notebooks,parquet,mesh,docs
+EXTRAS := test,dev,dask,notebooks,parquet,mesh,docs,sim
 
 PY_VERSION := $(shell $(PYTHON) -c 'import sys; print("%d.%d" % sys.version_info[:2])')
 LOCK := requirements/lock-py$(PY_VERSION).txt

@@ -10,6 +10,7 @@ The top level holds the names a user needs; everything else lives in its subpack
 ``graspopt.methods``   :func:`quality`, :func:`quality_many` and the exact, hull and sampled methods
 ``graspopt.planning``  the paper's §5 planner for polygons
 ``graspopt.research``  other tools' conventions, validation of their numbers, solver studies
+``graspopt.sim``       simulated grasp trials in MuJoCo (does the label predict the outcome?)
 ``graspopt.plot``      the paper's figures
 ``graspopt.cli``       the ``graspopt`` command
 =====================  ===========================================================================
@@ -46,6 +47,7 @@ SUBPACKAGES = (
     "plot",
     "programs",
     "research",
+    "sim",
     "solvers",
 )
 """Reachable as attributes (``graspopt.plot.figure1``), imported on first use."""

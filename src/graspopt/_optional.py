@@ -13,6 +13,8 @@ EXTRAS = {
     "trimesh": 'pip install "graspopt[mesh]"',
     "fcl": 'pip install "graspopt[mesh]"',
     "nbclient": 'pip install "graspopt[notebooks]"',
+    "mujoco": 'pip install "graspopt[sim]"',
+    "coacd": 'pip install "graspopt[sim]"',
 }
 """The install hint of each optional module; core dependencies get ``pip install <module>``."""
 
