@@ -97,6 +97,7 @@ bench: $(STAMP_TEST)
 	$(BIN)/python benchmarks/bench_osqp.py
 	$(BIN)/python benchmarks/bench_planning.py
 	$(BIN)/python benchmarks/bench_mesh.py
+	$(BIN)/python benchmarks/bench_sim.py
 	$(BIN)/python benchmarks/bench_startup.py
 
 clean:

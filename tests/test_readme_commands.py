@@ -24,6 +24,7 @@ EXTRA_MODULES = {
     "mesh": ["trimesh", "fcl", "embreex", "rtree"],
     "test": ["ecos", "highspy"],
     "notebooks": ["nbclient"],
+    "sim": ["mujoco", "coacd"],
 }
 """The modules each extra adds (hidden from a command that does not name the extra)."""
 

@@ -16,6 +16,7 @@ from ._output import GuardedStream, StandardOutputError, one_line
 from ._plan_command import add_plan_command
 from ._quality_command import add_quality_command
 from ._research_commands import add_research_commands
+from ._sim_command import add_sim_command
 
 
 class OneLineErrors(argparse.ArgumentParser):
@@ -96,6 +97,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_plan_command(sub)
     add_research_commands(sub)
     add_mesh_commands(sub)
+    add_sim_command(sub)
     for command in sub.choices.values():
         command.formatter_class = HelpFormatter
         command.epilog = f"{command.epilog}\n\n{COMMON_STATUSES}" if command.epilog else None

@@ -179,8 +179,8 @@ def _robust_columns(args: argparse.Namespace, obj: Any, poses: Any, gripper: Any
     )
 
 
-def _read_grasps(path: str) -> tuple[Any, dict[str, Any]]:
-    """A grasp table and its metadata, its poses checked (a bad table names the file and cell)."""
+def read_grasp_table(path: str) -> tuple[Any, Any, dict[str, Any]]:
+    """A grasp table, its poses (checked: a bad table names the file and cell) and metadata."""
     from ..mesh._dataset import read_table
     from ..mesh._labels import POSE_COLUMNS, poses_from_frame
 
@@ -192,6 +192,12 @@ def _read_grasps(path: str) -> tuple[Any, dict[str, Any]]:
         poses = poses_from_frame(grasps)
     except GraspOptError as exc:
         raise InvalidGraspError(f"{path}: {exc}") from exc
+    return grasps, poses, info
+
+
+def _read_grasps(path: str) -> tuple[Any, dict[str, Any]]:
+    """A grasp table's poses and metadata (:func:`read_grasp_table`)."""
+    _, poses, info = read_grasp_table(path)
     return poses, info
 
 

@@ -27,7 +27,7 @@ from ..mesh._labels import poses_from_frame
 from ..mesh._objects import MeshObject, load_object
 from ..mesh._poses import GraspPoses
 from ..parallel import parallel_map
-from ._decomposition import ConvexParts, convex_parts
+from ._decomposition import DEFAULT_MAX_PARTS, ConvexParts, convex_parts
 from ._settings import Physics, Protocol
 from ._simulate import simulate_grasps
 
@@ -151,6 +151,7 @@ def simulate_table(
     client: Any = None,
     progress: bool = False,
     cache_dir: Any = None,
+    max_parts: int = DEFAULT_MAX_PARTS,
 ) -> pd.DataFrame:
     """Simulate every grasp of a table on one mesh, in chunks, in parallel.
 
@@ -177,6 +178,9 @@ def simulate_table(
         Draw a progress bar (per chunk) on stderr; default False.
     cache_dir : str or path-like, optional
         Where the decomposition is kept (:func:`~._decomposition.convex_parts`).
+    max_parts : int
+        The most convex parts of the object (1: its hull, without CoACD); default
+        :data:`~._decomposition.DEFAULT_MAX_PARTS`.
 
     Returns
     -------
@@ -207,6 +211,7 @@ def simulate_table(
     poses = poses_from_frame(table)
     ids = _grasp_ids(table)
     size = whole_number(chunk, "chunk", minimum=1, maximum=MAX_CHUNK)
+    whole_number(max_parts, "max_parts", minimum=1, maximum=64)
     seed_value = seed_number(seed)
     physics = physics or Physics()
     protocol = protocol or Protocol()
@@ -214,7 +219,7 @@ def simulate_table(
     instance(protocol, Protocol, "protocol")
     mu_value = gripper.mu if mu is None else friction(mu)
     obj = load_object(mesh, scale=scale)
-    parts = convex_parts(obj, cache_dir=cache_dir)
+    parts = convex_parts(obj, cache_dir=cache_dir, max_parts=max_parts)
     jobs = [
         SimJob(
             os.fspath(mesh),

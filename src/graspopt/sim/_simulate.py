@@ -119,7 +119,8 @@ def simulate_grasps(
         its centre of mass moved in the palm's frame after the closing; NaN when the fingers
         did not grip it), ``slip_angle`` (radians), ``gripped`` (both fingers touched it after
         the closing), ``width_sim`` (metres between the pads then), ``initial_contact`` (the
-        open gripper touched it where it was placed), ``t_sim`` (seconds of the trial). Its
+        open gripper touched it where it was placed), ``t_sim`` (seconds of the trial, wall
+        time) and ``t_cpu`` (its CPU time: on a shared machine, what it costs a core). Its
         ``attrs`` hold ``mu``, ``physics``, ``protocol``, ``mass`` (kg), ``mass_source`` and
         ``parts``.
 
@@ -155,7 +156,7 @@ def simulate_grasps(
     frames = poses.frames()
     rows = []
     for center, frame, number in zip(poses.centers, frames, numbers, strict=True):
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.process_time()
         out = runner.run(center, frame, np.random.default_rng([seed_value, int(number)]))
         rows.append(
             (
@@ -166,9 +167,10 @@ def simulate_grasps(
                 out.width,
                 out.initial_contact,
                 time.perf_counter() - start,
+                time.process_time() - cpu,
             )
         )
-    table = pd.DataFrame(rows, columns=[*OUTCOME_COLUMNS, "t_sim"], index=names)
+    table = pd.DataFrame(rows, columns=[*OUTCOME_COLUMNS, "t_sim", "t_cpu"], index=names)
     for column in ("held", "gripped", "initial_contact"):
         table[column] = table[column].astype(bool)
     table.attrs.update(
