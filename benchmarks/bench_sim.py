@@ -111,10 +111,13 @@ def main() -> None:
         f"{total} grasps; target {TARGET:g}: {'met' if min(rates) >= TARGET else 'NOT met'}"
     )
     if args.check:
-        worst = max(float(r.get("changed", 0.0)) for r in rows)  # type: ignore[arg-type]
+        changed = sum(float(r["changed"]) * int(r["grasps"]) for r in rows if "changed" in r)  # type: ignore[call-overload]
+        worst = max(rows, key=lambda r: float(r.get("changed", 0.0)))  # type: ignore[arg-type]
+        overall = changed / total if total else float("nan")
         print(
-            f"timestep check: at most {worst:.1%} of the outcomes change at half the step "
-            f"(allowed {CONVERGENCE_FRACTION:.0%})"
+            f"timestep check: {overall:.1%} of all {total} outcomes change at half the step "
+            f"(allowed {CONVERGENCE_FRACTION:.0%}: {'passed' if overall <= CONVERGENCE_FRACTION else 'FAILED'}); "
+            f"the most on one mesh: {float(worst['changed']):.1%} ({worst['mesh']})"  # type: ignore[arg-type]
         )
 
 

@@ -9,6 +9,7 @@ r"""Simulated grasp trials in MuJoCo: does the label predict whether the grasp h
 :mod:`._trial`                     one trial: place, close, lift, hold, shake; held and slip
 :mod:`._simulate`                  many grasps of one object; the timestep-halving check
 :mod:`._dataset`                   a grasp table in parallel, joined to its labels by grasp id
+:mod:`._prediction`                how well a label predicts the outcome: ROC AUC, precision, CIs
 ================================  ==============================================================
 
 It sits beside :mod:`graspopt.mesh`, on top of it: it uses the mesh's objects, poses and gripper,
