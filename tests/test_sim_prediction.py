@@ -17,7 +17,7 @@ def pair_auc(score, outcome):
     they tie."""
     wins = [
         1.0 if a > b else 0.5 if a == b else 0.0
-        for (a, ya), (b, yb) in itertools.product(zip(score, outcome), repeat=2)
+        for (a, ya), (b, yb) in itertools.product(zip(score, outcome, strict=True), repeat=2)
         if ya and not yb
     ]
     return float(np.mean(wins))
