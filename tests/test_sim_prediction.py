@@ -62,6 +62,25 @@ def test_precision_at_top_is_the_success_rate_of_the_best(share):
     assert precision_at_top(score, outcome, share) == pytest.approx(np.mean(outcome[best]))
 
 
+def test_ties_at_the_cut_do_not_depend_on_the_order_of_the_grasps():
+    # a label of few values (GraspNet's grid) on grasps listed object by object: the first
+    # object's grasps all hold, the second's all fail; every grasp has the same score
+    held = np.r_[np.ones(10, bool), np.zeros(10, bool)]
+    grid = np.r_[np.full(10, 0.4), np.full(10, 0.4)]
+    base = held.mean()
+    assert precision_at_top(grid, held, 0.1) == pytest.approx(base)
+    assert precision_at_top(grid[::-1], held[::-1], 0.1) == pytest.approx(base)
+    # a strict leader counts fully, the tied rest in proportion
+    score = np.r_[1.0, np.zeros(19)]
+    outcome = np.r_[False, held[1:]]
+    expected = (0 + 3 * outcome[1:].mean()) / 4  # (4 places: the leader and 3 of 19 tied)
+    assert precision_at_top(score, outcome, 0.2) == pytest.approx(expected)
+    rng = np.random.default_rng(0)
+    for _ in range(5):
+        order = rng.permutation(20)
+        assert precision_at_top(score[order], outcome[order], 0.2) == pytest.approx(expected)
+
+
 def test_the_table_ranks_labels_and_brackets_them():
     rng = np.random.default_rng(2)
     n = 300

@@ -118,11 +118,14 @@ def roc_curve(score: Any, outcome: Any) -> tuple[FloatArray, FloatArray]:
 
 
 def _precision(s: FloatArray, y: np.ndarray, share: float) -> float:
-    k = max(1, math.ceil(share * len(s)))
+    """The success rate of the k = ceil(share n) best, ties at the cut shared out evenly."""
     if not len(s):
         return math.nan
-    best = np.argsort(-s, kind="stable")[:k]
-    return float(y[best].mean())
+    k = max(1, math.ceil(share * len(s)))
+    cut = np.partition(s, len(s) - k)[len(s) - k]  # (the k-th highest score)
+    above, tied = s > cut, s == cut
+    slots = k - int(above.sum())  # (filled from the tied grasps, as a random order would)
+    return float((y[above].sum() + slots * y[tied].mean()) / k)
 
 
 def precision_at_top(score: Any, outcome: Any, fraction: float = TOP_FRACTION) -> float:
@@ -138,7 +141,10 @@ def precision_at_top(score: Any, outcome: Any, fraction: float = TOP_FRACTION) -
     Returns
     -------
     float
-        The precision (NaN for no grasps). Ties at the cut are taken in the grasps' order.
+        The precision (NaN for no grasps). Grasps that tie at the cut fill the remaining places
+        in proportion (the mean over random orders of the ties), so the answer does not depend
+        on the order of the grasps: a label with few distinct values (GraspNet's grid) or none
+        gets its fair precision, not that of whichever grasps come first.
 
     Raises
     ------

@@ -66,7 +66,7 @@ def mass_properties(obj: MeshObject, parts: ConvexParts, density: float) -> Mass
         mesh, source = trimesh.util.concatenate(pieces), "convex parts"
     volume = float(mesh.volume)
     if not volume > 0:
-        raise InvalidGeometryError(f"{_num(obj.name)} has no volume to give it a mass")
+        raise InvalidGeometryError(f"{obj.name!r} has no volume to give it a mass")
     mesh = mesh.copy()
     mesh.density = density
     props = mesh.mass_properties
