@@ -34,6 +34,7 @@ def test_the_notebooks_exist() -> None:
         "03-validate-hull-results",
         "04-planning",
         "05-meshes",
+        "07-physics",
     }
     assert expected <= names
 
@@ -62,7 +63,7 @@ def test_notebook_is_stored_without_outputs(path: Path) -> None:
 
 
 @pytest.mark.parametrize(
-    "name", ["01-paper-figures", "02-solver-comparison", "04-planning", "05-meshes"]
+    "name", ["01-paper-figures", "02-solver-comparison", "04-planning", "05-meshes", "07-physics"]
 )
 def test_notebooks_with_figures_mark_them(name: str) -> None:
     nbformat = pytest.importorskip("nbformat")

@@ -106,6 +106,28 @@ def test_the_table_ranks_labels_and_brackets_them():
     assert out.loc["good", "auc_low"] > out.loc["noise", "auc_high"]
 
 
+def test_the_auc_within_objects_ignores_which_objects_are_easy():
+    rng = np.random.default_rng(4)
+    n = 200
+    easy = np.r_[np.ones(n // 2, bool), np.zeros(n // 2, bool)]
+    held = np.where(easy, rng.random(n) < 0.9, rng.random(n) < 0.1)
+    table = pd.DataFrame(
+        {
+            "object": np.where(easy, "easy", "hard"),
+            "held": held,
+            "object_only": easy + 0.0,  # (knows the object, nothing about the grasp)
+            "noisy": held + rng.normal(scale=1.0, size=n),
+        }
+    )
+    labels = {"object_only": ("object_only", True), "noisy": ("noisy", True)}
+    out = prediction_table(table, labels, samples=0, group="object")
+    assert out.loc["object_only", "auc"] > 0.8
+    assert out.loc["object_only", "auc_within"] == pytest.approx(0.5)
+    expected = np.mean([roc_auc(part.noisy, part.held) for _, part in table.groupby("object")])
+    assert out.loc["noisy", "auc_within"] == pytest.approx(expected)
+    assert (out.groups == 2).all()
+
+
 @pytest.mark.parametrize(
     ("call", "match"),
     [

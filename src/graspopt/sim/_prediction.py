@@ -171,6 +171,7 @@ def prediction_table(
     samples: int = 1000,
     level: float = 0.95,
     seed: int = 0,
+    group: str | None = None,
 ) -> pd.DataFrame:
     """ROC AUC and precision at the top of several labels, with bootstrap intervals.
 
@@ -190,13 +191,19 @@ def prediction_table(
         The intervals' confidence, in (0, 1); default 0.95.
     seed : int
         The seed of the resamples; default 0.
+    group : str, optional
+        A column that groups the grasps (``"object"``): adds ``auc_within``, the mean of the
+        AUCs within each group that has both outcomes. A pooled AUC also rewards a label for
+        ranking the easy objects above the hard ones; the mean within objects does not.
 
     Returns
     -------
     pandas.DataFrame
         Indexed by label name: ``auc``, ``auc_low``, ``auc_high``, ``precision``,
         ``precision_low``, ``precision_high``, ``grasps`` and ``base_rate`` (the fraction of
-        successes: the precision of a label that knows nothing), sorted by ``auc``, best first.
+        successes: the precision of a label that knows nothing), and ``auc_within`` with
+        ``groups`` (the number of groups it averages) when ``group`` is given; sorted by
+        ``auc``, best first.
 
     Raises
     ------
@@ -208,7 +215,8 @@ def prediction_table(
 
     if not isinstance(table, pd.DataFrame):
         raise InvalidGraspError(f"table must be a DataFrame, got {type(table).__name__}")
-    missing = [c for c in [outcome, *(c for c, _ in labels.values())] if c not in table.columns]
+    needed = [outcome, *(c for c, _ in labels.values()), *([group] if group is not None else [])]
+    missing = [c for c in needed if c not in table.columns]
     if missing:
         raise InvalidGraspError(f"the table lacks the column(s) {', '.join(missing)}")
     n_samples = whole_number(samples, "samples", minimum=0, maximum=100_000)
@@ -235,5 +243,13 @@ def prediction_table(
             "grasps": len(s),
             "base_rate": float(yy.mean()) if len(yy) else math.nan,
         }
+        if group is not None:
+            within = [
+                _auc(s[members], yy[members])
+                for members in table.groupby(group, sort=True).indices.values()
+                if 0 < yy[members].sum() < len(members)
+            ]
+            rows[name]["auc_within"] = float(np.mean(within)) if within else math.nan
+            rows[name]["groups"] = len(within)
     out = pd.DataFrame.from_dict(rows, orient="index")
     return out.sort_values("auc", ascending=False)
