@@ -45,6 +45,17 @@ def test_the_area_under_the_curve_is_the_auc(seed):
     assert area == pytest.approx(roc_auc(score, outcome), abs=1e-12)
 
 
+def test_tied_infinite_scores_are_one_point_of_the_curve():
+    # (labels of grasps without contacts are -inf: inf - inf is NaN, which no tie test may see as
+    # a difference)
+    score = np.array([-np.inf, -np.inf, 0.5, np.inf, np.inf])
+    outcome = np.array([True, False, True, False, True])
+    fpr, tpr = roc_curve(score, outcome)
+    assert len(fpr) == 4  # (the origin and one point per distinct score)
+    area = float(np.sum(np.diff(fpr) * (tpr[1:] + tpr[:-1]) / 2))
+    assert area == pytest.approx(pair_auc(score, outcome))
+
+
 def test_extreme_scores():
     y = np.array([False, False, True, True])
     assert roc_auc([1, 2, 3, 4], y) == 1.0 and roc_auc([4, 3, 2, 1], y) == 0.0

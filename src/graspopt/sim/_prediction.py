@@ -110,7 +110,8 @@ def roc_curve(score: Any, outcome: Any) -> tuple[FloatArray, FloatArray]:
     s, y = _scores_outcomes(score, outcome)
     order = np.argsort(-s, kind="stable")
     s, y = s[order], y[order]
-    last = np.r_[np.flatnonzero(np.diff(s) != 0), len(s) - 1]  # (the end of each run of ties)
+    # the end of each run of ties (compared, not subtracted: inf - inf is NaN, not a tie)
+    last = np.r_[np.flatnonzero(s[1:] != s[:-1]), len(s) - 1]
     tp = np.cumsum(y)[last] if len(s) else np.zeros(0)
     fp = (last + 1) - tp
     positives, negatives = max(int(y.sum()), 1), max(int((~y).sum()), 1)
