@@ -11,7 +11,9 @@ the bunny and the bottle in metres), ``n`` grasps are sampled (the default gripp
 mesh's seed its position in the folder) and labelled: Q1, Q∞, μ* (lower is better), the robust
 quality under Dex-Net's perturbations (mean, 10 % quantile, P(force closure)), and GraspNet's
 score (the smallest μ of 0.2, 0.4, …, 1.2 at which the two contacts pass the antipodal test;
-lower is better, none counts as worst). Each grasp is then simulated (graspopt.sim's default
+lower is better, none counts as worst), and Dex-Net's ``ferrari_canny_L1`` in its own convention
+(:mod:`graspopt.research.conventions`: soft fingers, cosine-weighted edges, the slip check, its
+torque scaling). Each grasp is then simulated (graspopt.sim's default
 protocol) at the label's μ and with the simulation's friction perturbed to 0.8 μ and 1.2 μ. For
 each label and each friction: the ROC AUC and the precision among the 10 % best-scoring grasps
 for predicting ``held``, with 95 % bootstrap intervals (1,000 resamples of the grasps, seed 0).
@@ -27,6 +29,7 @@ import argparse
 import platform
 import time
 from pathlib import Path
+from typing import Any
 
 import matplotlib
 
@@ -70,6 +73,7 @@ LABELS = {
     "robust Q1, 10 % quantile": ("robust_q10", True),
     "robust P(force closure)": ("robust_p_fc", True),
     "GraspNet score (lower is better)": ("graspnet", False),
+    "Dex-Net's Q (its convention)": ("dexnet_q", True),
 }
 """The labels compared: ``{name: (column, higher is better)}``."""
 
@@ -92,6 +96,37 @@ def graspnet_score(table: pd.DataFrame) -> np.ndarray:
     return np.where(idx < len(GRASPNET_GRID), GRASPNET_GRID[np.minimum(idx, 5)], np.inf)
 
 
+def dexnet_q(table: pd.DataFrame, obj: Any) -> np.ndarray:
+    """Dex-Net's ``ferrari_canny_L1`` of each grasp, as graspopt models its convention.
+
+    Its soft fingers (torsion wrenches of a 5 mm finger radius), 8 cosine-weighted edges in its
+    tangent frame, the slip check of the closing directions, torques about the centre times
+    1 / median of the bounding box's upper corner; NaN where the contacts were not found.
+    """
+    from graspopt.research.conventions import DEXNET
+
+    out = np.full(len(table), np.nan)
+    corner = np.asarray(obj.mesh.bounds[1], dtype=float).tolist()
+    for k, row in enumerate(table.itertuples(index=False)):
+        if row.status != "ok":
+            continue
+        axis = [row.ax, row.ay, row.az]
+        fields = {
+            "points": [[row.p1_x, row.p1_y, row.p1_z], [row.p2_x, row.p2_y, row.p2_z]],
+            "normals": [[row.n1_x, row.n1_y, row.n1_z], [row.n2_x, row.n2_y, row.n2_z]],
+            "normals_point": "in",
+            "mu": float(row.mu),
+            "norm": "l1",
+            "center": obj.center.tolist(),
+            "bounding_box_max": corner,
+            "soft_fingers": True,
+            "approach": [axis, [-x for x in axis]],
+        }
+        tool = DEXNET.build(DEXNET.resolve(fields))
+        out[k] = DEXNET.tool_number(tool, tool.quality()).value
+    return out
+
+
 def study_mesh(item: tuple[int, str, int]) -> pd.DataFrame:
     """Sample, label and simulate the grasps of one mesh (a top-level function: it pickles)."""
     seed, name, n = item
@@ -106,6 +141,7 @@ def study_mesh(item: tuple[int, str, int]) -> pd.DataFrame:
         if column not in table.columns:
             table.insert(0, column, value)
     table["graspnet"] = graspnet_score(table)
+    table["dexnet_q"] = dexnet_q(table, obj)
     parts = convex_parts(obj)
     for factor in FRICTION_FACTORS:
         sim = simulate_grasps(obj, found.poses, gripper, mu=factor * gripper.mu, parts=parts)
@@ -197,6 +233,18 @@ def main() -> None:
     paths = sorted(p for p in args.meshes.iterdir() if p.suffix.lower() in SUFFIXES)
     if args.reuse:
         table = pd.read_parquet(args.out)
+        if "dexnet_q" not in table.columns:  # (a table of a run before the column existed)
+            by_name = {p.name: p for p in paths}
+            table["dexnet_q"] = np.nan
+            for name, rows in table.groupby("object").groups.items():
+                path = (
+                    by_name[f"{name}"]
+                    if name in by_name
+                    else next(p for p in paths if p.stem == name)
+                )
+                obj = load_object(path, scale=scale_of(path))
+                table.loc[rows, "dexnet_q"] = dexnet_q(table.loc[rows], obj)
+            table.to_parquet(args.out)
     else:
         items = [(k, str(p), args.n) for k, p in enumerate(paths)]
         tables = parallel_map(study_mesh, items, processes=args.processes, chunksize=1, min_items=2)
