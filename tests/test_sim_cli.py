@@ -75,6 +75,8 @@ def test_the_timestep_check_reports_the_fraction_changed(folder, capsys):
         (["--mu", "-1"], "--mu"),
         (["--max-opening", "0"], "--max-opening"),
         (["--scale", "2"], "--scale 2 differs"),
+        (["--scheduler", "no address"], "--scheduler"),
+        (["--max-parts", "0"], "--max-parts"),
     ],
 )
 def test_bad_options_are_one_line_usage_errors(folder, capsys, options, message):

@@ -13,9 +13,8 @@ from dataclasses import replace
 from typing import Any
 
 from ..errors import GraspOptError, InvalidGraspError
-from ..parallel import MAX_PROCESSES
 from ..sim._settings import MAX_TIMESTEP, Physics, Protocol
-from ._arguments import Number, count_up_to, mesh_table, positive_number, seed_value, worker_count
+from ._arguments import Number, count_up_to, mesh_table, positive_number, seed_value
 from ._mesh_commands import (
     SCALE_HELP,
     _add_gripper_options,
@@ -24,6 +23,7 @@ from ._mesh_commands import (
     read_grasp_table,
 )
 from ._output import one_line, print_table, progress_wanted
+from ._research_commands import _add_scale_out
 
 MAX_CHUNK = 10_000
 """The most grasps in one task of ``simulate --chunk``."""
@@ -51,13 +51,13 @@ def _settings(args: argparse.Namespace) -> tuple[Physics, Protocol]:
         raise InvalidGraspError(f"the simulation options: {exc}") from exc
 
 
-def _summary(obj_name: str, table: Any, seconds: float, processes: int, mu: float) -> None:
+def _summary(obj_name: str, table: Any, seconds: float, where: str, mu: float) -> None:
     n = len(table)
     busy = float(table.t_cpu.sum())  # (CPU seconds: what the trials cost a core, however shared)
     per_core = n / busy if busy > 0 else float("inf")
     print(
         f"{obj_name}: simulated {n} grasps in {seconds:.2f} s ({n / seconds:.1f} grasps/s on "
-        f"{processes} process{'es' if processes > 1 else ''}; {per_core:.1f} grasps/s per core) "
+        f"{where}; {per_core:.1f} grasps/s per core) "
         f"at mu = {mu:g}, {table.attrs.get('parts', '?')} convex parts, "
         f"mass {table.attrs.get('mass', float('nan')):.4g} kg"
     )
@@ -97,6 +97,7 @@ def _run_simulate(args: argparse.Namespace) -> int:
             seed=args.seed,
             chunk=args.chunk,
             processes=args.processes,
+            client=args.scheduler,
             progress=progress_wanted(args.progress, chunks),
             max_parts=args.max_parts,
         )
@@ -111,7 +112,8 @@ def _run_simulate(args: argparse.Namespace) -> int:
     }
     write_table(table, args.out, gripper=gripper, extra=extra)
     name = str(grasps["object"].iloc[0]) if "object" in grasps.columns else args.mesh
-    _summary(one_line(name), table, time.perf_counter() - start, processes or 1, gripper.mu)
+    where = "a Dask cluster" if args.scheduler else f"{processes or 1} process(es)"
+    _summary(one_line(name), table, time.perf_counter() - start, where, gripper.mu)
     print(f"-> {args.out} (joins the label table on object, grasp_id)")
     if args.check_timestep:
         return _timestep_check(args, grasps, gripper, scale, physics, protocol, table)
@@ -143,6 +145,7 @@ def _timestep_check(
         seed=args.seed,
         chunk=args.chunk,
         processes=args.processes,
+        client=args.scheduler,
         max_parts=args.max_parts,
     )
     changed = float(np.mean(table.held.to_numpy() != halved.held.to_numpy()))
@@ -215,13 +218,7 @@ def add_sim_command(sub: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     p.add_argument(
         "--chunk", type=count_up_to(MAX_CHUNK), default=16, help="grasps per parallel task"
     )
-    p.add_argument(
-        "--processes",
-        type=worker_count,
-        default=None,
-        metavar="N",
-        help=f"local worker processes (-1: all CPUs, at most {MAX_PROCESSES}; default: in-process)",
-    )
+    _add_scale_out(p)
     p.add_argument(
         "--progress",
         action=argparse.BooleanOptionalAction,
