@@ -43,6 +43,7 @@ API = [
     ("graspopt.io", "grasp files"),
     ("graspopt.planning", "the paper's planner for polygons"),
     ("graspopt.mesh", "parallel-jaw grasps on meshes"),
+    ("graspopt.sim", "simulated grasp trials in MuJoCo"),
     ("graspopt.plot", "the paper's figures"),
     ("graspopt.research.conventions", "other tools' conventions"),
     ("graspopt.research.validation", "validating other tools' numbers"),

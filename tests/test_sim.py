@@ -19,12 +19,13 @@ mujoco = pytest.importorskip("mujoco", reason=MISSING)
 trimesh = pytest.importorskip("trimesh", reason="graspopt.sim needs trimesh (graspopt[mesh])")
 
 from graspopt.errors import InvalidGraspError  # noqa: E402
-from graspopt.mesh import GraspPoses, ParallelJawGripper, load_object  # noqa: E402
+from graspopt.mesh import GraspPoses, ParallelJawGripper, load_object, poses_frame  # noqa: E402
 from graspopt.sim import (  # noqa: E402
     Physics,
     Protocol,
     convex_parts,
     simulate_grasps,
+    simulate_table,
     timestep_check,
 )
 from graspopt.sim._trial import GRAVITY  # noqa: E402
@@ -198,6 +199,11 @@ def test_a_convex_mesh_is_one_part_without_coacd(cache):
         (lambda o, p, g: Protocol(grip_force=float("nan")), "protocol grip_force"),
         (lambda o, p, g: Protocol(tugs=1.5), "protocol tugs"),
         (lambda o, p, g: convex_parts(o, threshold=2), "threshold"),
+        (lambda o, p, g: simulate_table("m.stl", poses_frame(p), g, physics=0), "physics must"),
+        (lambda o, p, g: simulate_table("m.stl", poses_frame(p), g, chunk=0), "chunk"),
+        (lambda o, p, g: simulate_table("m.stl", poses_frame(p), g, mu=-1), "mu must"),
+        (lambda o, p, g: simulate_table("m.stl", poses_frame(p), g, max_parts=99), "max_parts"),
+        (lambda o, p, g: simulate_table("m.stl", {"cx": [0]}, g), "table must be a DataFrame"),
         (lambda o, p, g: convex_parts(o, cache_dir=3), "cache_dir"),
     ],
 )

@@ -21,7 +21,7 @@ import numpy as np
 
 from ..core._arrays import whole_number
 from ..errors import InvalidGraspError
-from ..mesh._checks import friction, instance, seed_number
+from ..mesh._checks import friction, instance, optional_instance, seed_number
 from ..mesh._gripper import ParallelJawGripper
 from ..mesh._labels import poses_from_frame
 from ..mesh._objects import MeshObject, load_object
@@ -213,10 +213,8 @@ def simulate_table(
     size = whole_number(chunk, "chunk", minimum=1, maximum=MAX_CHUNK)
     whole_number(max_parts, "max_parts", minimum=1, maximum=64)
     seed_value = seed_number(seed)
-    physics = physics or Physics()
-    protocol = protocol or Protocol()
-    instance(physics, Physics, "physics")
-    instance(protocol, Protocol, "protocol")
+    physics = optional_instance(physics, Physics, "physics") or Physics()
+    protocol = optional_instance(protocol, Protocol, "protocol") or Protocol()
     mu_value = gripper.mu if mu is None else friction(mu)
     obj = load_object(mesh, scale=scale)
     parts = convex_parts(obj, cache_dir=cache_dir, max_parts=max_parts)
