@@ -179,9 +179,13 @@ def test_a_concave_object_is_decomposed_once_and_cached(cache):
         assert np.array_equal(v, w)
 
 
-def test_a_convex_mesh_is_one_part_without_coacd(cache):
-    parts = convex_parts(box(), cache_dir=cache)
+def test_a_convex_mesh_is_one_part_without_coacd(tmp_path):
+    from graspopt.sim import _decomposition
+
+    _decomposition._MEMORY.clear()
+    parts = convex_parts(box(), cache_dir=tmp_path)
     assert parts.method == "convex" and len(parts) == 1
+    assert not list(tmp_path.iterdir())  # (a hull is not worth a file in the cache)
 
 
 @pytest.mark.parametrize(

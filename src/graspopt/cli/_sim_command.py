@@ -36,7 +36,7 @@ that is not a whole number or is repeated: the message names the file, the colum
 or whose --scale conflicts with the table's."""
 
 
-def _settings(args: argparse.Namespace) -> tuple[Physics, Protocol]:
+def _trial_settings(args: argparse.Namespace) -> tuple[Physics, Protocol]:
     physics, protocol = Physics(), Protocol()
     try:
         if args.timestep is not None:
@@ -77,7 +77,7 @@ def _summary(obj_name: str, table: Any, seconds: float, where: str, mu: float) -
 
 def _run_simulate(args: argparse.Namespace) -> int:
     start = time.perf_counter()
-    physics, protocol = _settings(args)
+    physics, protocol = _trial_settings(args)
     grasps, _, info = read_grasp_table(args.grasps)
     scale = _label_scale(args.scale, info, args.grasps)
     gripper = _gripper_of_args(args, info["gripper"])

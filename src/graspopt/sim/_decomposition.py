@@ -9,7 +9,9 @@ part, its hull, without CoACD.
 A decomposition takes seconds to minutes (the 16,301-face bunny: about a minute at
 :data:`DEFAULT_THRESHOLD`), so it is cached: in memory for the process, and in ``cache_dir``
 (default :func:`default_cache_dir`) as an ``.npz`` file named by a hash of the mesh's vertices,
-faces and the decomposition's settings, so every worker and every later run reads it back.
+faces and the decomposition's settings, so every worker and every later run reads it back. A
+convex mesh's hull (and the hull ``max_parts=1`` asks for) takes milliseconds and is kept in
+memory only.
 """
 
 from __future__ import annotations
@@ -224,6 +226,7 @@ def convex_parts(
         else:
             found, method = _coacd_parts(obj, t, n, trimesh), "coacd"
         parts = ConvexParts([v for v, _ in found], [f for _, f in found], method, key)
-        _save(path, parts)
+        if method == "coacd":  # (a hull takes milliseconds: only CoACD's parts are kept on disk)
+            _save(path, parts)
     _MEMORY[key] = parts
     return parts
