@@ -86,6 +86,22 @@ def test_bad_options_are_one_line_usage_errors(folder, capsys, options, message)
     assert message in err and "Traceback" not in err and len(err.strip().splitlines()) == 1
 
 
+def test_a_bad_table_is_refused_before_the_mesh_is_loaded(folder, tmp_path, capsys, monkeypatch):
+    import graspopt.sim._dataset as dataset
+
+    def work(*args, **kwargs):
+        raise AssertionError("the work started before the table was checked")
+
+    monkeypatch.setattr(dataset, "load_object", work)
+    grasps, info = read_table(folder / "grasps.parquet")
+    grasps["grasp_id"] = grasps["grasp_id"].astype(float) + 0.5
+    write_table(grasps, tmp_path / "halves.parquet", gripper=info["gripper"])
+    argv = [str(folder / "box.stl"), str(tmp_path / "halves.parquet")]
+    assert main(["simulate", *argv, "--out", str(tmp_path / "r.parquet")]) == EXIT_USAGE
+    err = capsys.readouterr().err
+    assert "grasp_id" in err and "Traceback" not in err
+
+
 def test_bad_inputs_are_one_line_errors_before_any_trial(folder, tmp_path, capsys):
     grasps, info = read_table(folder / "grasps.parquet")
     twice = grasps.copy()
