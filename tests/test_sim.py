@@ -96,6 +96,18 @@ def test_a_sphere_held_through_its_centre_holds_by_the_same_rule(factor, cache):
     assert outcome == (factor > 1)
 
 
+def test_a_light_rod_in_a_firm_grip_holds_through_the_shake(cache):
+    # 5 g in a 20 N grip (2 mu F is 400 times its weight): MuJoCo's default contact time
+    # constant (0.02 s) let the pads sink through it, and it dropped
+    rod = trimesh.creation.cylinder(radius=0.004, height=0.1, sections=24)
+    rod.apply_transform(trimesh.transformations.rotation_matrix(np.pi / 2, [1, 0, 0]))
+    obj = load_object(rod, name="rod")  # (along y)
+    assert obj.mesh.volume * Protocol().density < 0.006
+    outcome, table = held(obj, from_above([0.0, 0.0, -0.01]), 0.5, cache, protocol=Protocol())
+    assert outcome and table.slip.iloc[0] < 0.002
+    assert table.width_sim.iloc[0] > 0.006  # (the pads stop on its 8 mm, not through it)
+
+
 def wedge(alpha, half_length=0.03, half_width=0.02, height=0.06):
     """A prism whose two faces lean by alpha from the y-z plane: x = ±(w0 + y tan alpha)."""
     points = [

@@ -178,7 +178,9 @@ def scene_xml(
     fmax = protocol.grip_force
     return (
         '<mujoco model="graspopt-trial"><compiler angle="radian" inertiafromgeom="false"/>'
-        f"{_options(physics)}<asset>{assets}</asset>"
+        f"{_options(physics)}"
+        f'<default><geom solref="{_num(physics.contact_timeconst)} 1"/></default>'
+        f"<asset>{assets}</asset>"
         f"<worldbody>{body}{_gripper_xml(gripper, protocol, mu, physics.margin)}</worldbody>"
         '<equality><weld body1="palm" body2="target" solref="0.01 1"/></equality>'
         "<actuator>"

@@ -94,6 +94,14 @@ class Physics:
         Several contact points between two convex shapes that touch along a face (MuJoCo's
         ``multiccd`` flag); default True: a pad on a flat face touches it at its corners, so the
         patch resists a torque about the closing axis as a pad does.
+    contact_timeconst : float
+        Seconds: the time constant of the contacts' ``solref`` (damping ratio 1); default
+        0.004, twice the default step (the least MuJoCo allows; it is not tied to ``timestep``,
+        so :meth:`halved` simulates the same contacts). MuJoCo's contacts are stiff in
+        proportion to the bodies' masses, and its default of 0.02 s let a 20 N grip push the
+        pads 7 mm into a 5 g tube and through its walls (the shared meshes' rod and tube: 13 %
+        and 22 % held, and 10 % of the outcomes changed at half the step; at 0.004 s all hold,
+        and none change). It must be at least twice ``timestep``.
     """
 
     timestep: float = 0.002
@@ -105,6 +113,7 @@ class Physics:
     iterations: int = 100
     tolerance: float = 1e-10
     multiccd: bool = True
+    contact_timeconst: float = 0.004
 
     def __post_init__(self) -> None:
         object.__setattr__(
@@ -121,6 +130,18 @@ class Physics:
             whole_number(self.iterations, "physics iterations", minimum=1, maximum=10_000),
         )
         object.__setattr__(self, "tolerance", _non_negative(self.tolerance, "physics tolerance", 1))
+        object.__setattr__(
+            self,
+            "contact_timeconst",
+            _positive(self.contact_timeconst, "physics contact_timeconst", 1.0),
+        )
+        if self.contact_timeconst < 2 * self.timestep * (1 - 1e-12):
+            from ..errors import InvalidGraspError
+
+            raise InvalidGraspError(
+                f"physics contact_timeconst = {self.contact_timeconst:g} s is below twice the "
+                f"timestep ({self.timestep:g} s): MuJoCo would raise it to that without a word"
+            )
         if not isinstance(self.multiccd, bool):
             from ..errors import InvalidGraspError
 
