@@ -212,6 +212,7 @@ def test_a_convex_mesh_is_one_part_without_coacd(tmp_path):
         (lambda o, p, g: simulate_grasps(o, p, g, index=[1.5]), "index must hold"),
         (lambda o, p, g: Physics(timestep=0), "physics timestep"),
         (lambda o, p, g: Physics(cone="round"), "physics cone"),
+        (lambda o, p, g: Physics(timestep=0.005), "below twice the timestep"),
         (lambda o, p, g: Protocol(grip_force=float("nan")), "protocol grip_force"),
         (lambda o, p, g: Protocol(tugs=1.5), "protocol tugs"),
         (lambda o, p, g: convex_parts(o, threshold=2), "threshold"),

@@ -54,6 +54,13 @@ def test_simulate_writes_results_that_join_the_labels(folder, capsys):
     assert results[columns].equals(serial[columns])
 
 
+def test_a_longer_timestep_raises_the_contacts_time_constant_with_it(folder):
+    status, path = run(folder, "--timestep", "0.005", "--tugs", "0", out="coarse.parquet")
+    assert status == EXIT_OK
+    physics = read_table(path)[1]["physics"]
+    assert physics["timestep"] == 0.005 and physics["contact_timeconst"] == 0.01
+
+
 def test_the_timestep_check_reports_the_fraction_changed(folder, capsys):
     status, _ = run(folder, "--check-timestep", "--tugs", "0")
     assert status in (0, 1)

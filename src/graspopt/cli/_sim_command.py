@@ -40,7 +40,8 @@ def _trial_settings(args: argparse.Namespace) -> tuple[Physics, Protocol]:
     physics, protocol = Physics(), Protocol()
     try:
         if args.timestep is not None:
-            physics = replace(physics, timestep=args.timestep)
+            least = max(physics.contact_timeconst, 2 * args.timestep)  # (MuJoCo's floor)
+            physics = replace(physics, timestep=args.timestep, contact_timeconst=least)
         changes = {
             k: getattr(args, k)
             for k in ("grip_force", "density", "tugs")
@@ -202,7 +203,8 @@ def add_sim_command(sub: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         type=Number(0.0, MAX_TIMESTEP, above=True),
         default=None,
         metavar="S",
-        help=f"MuJoCo's timestep in seconds (default {Physics().timestep:g})",
+        help=f"MuJoCo's timestep in seconds (default {Physics().timestep:g}; the contacts' time "
+        f"constant, {Physics().contact_timeconst:g} s, is raised to twice a longer one)",
     )
     p.add_argument(
         "--check-timestep",

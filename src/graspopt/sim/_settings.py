@@ -6,7 +6,9 @@ say how it was made (:meth:`Physics.as_dict`, :meth:`Protocol.as_dict`).
 **Physics** (MuJoCo's ``<option>``; the reasons for each value are in :class:`Physics`): a
 2 ms step with the ``implicitfast`` integrator and the Newton solver, **elliptic** friction cones
 (the Coulomb cone itself, not a pyramid), ``impratio`` 10 (friction ten times stiffer than the
-normal direction, so a grasp inside its cone does not creep), a contact margin of 0.5 mm, and
+normal direction, so a grasp inside its cone does not creep), contacts with a 4 ms time
+constant (stiff enough that a firm grip does not sink into a light object), a contact margin of
+0.5 mm, and
 MuJoCo's multi-point convex collisions (``multiccd``), so that a pad pressed on a face touches it
 at several points, as a pad does.
 
@@ -75,8 +77,8 @@ class Physics:
         The ratio of the friction to the normal constraints' impedance (MuJoCo's
         ``impratio``); default 10. MuJoCo's contacts are soft, friction included: a grasp well
         inside its cone still creeps. Measured on the pinched box of the tests (grip 5 N, held
-        above 1.05 times the μ that carries its weight): it slips 3.9 mm at ``impratio`` 1 and
-        0.39 mm at 10, where the flip from slipping to held lies within 1 % of the analytic μ.
+        above 1.05 times the μ that carries its weight): it slips 1.4 mm at ``impratio`` 1 and
+        0.14 mm at 10, where the flip from slipping to held lies within 1 % of the analytic μ.
     margin : float
         Metres: contacts are detected at this distance, before the surfaces touch; default
         0.0005 (half a millimetre, small against a pad and against the objects).
