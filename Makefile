@@ -8,7 +8,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP_RUN  := $(VENV)/.installed-run
 STAMP_TEST := $(VENV)/.installed-test
-EXTRAS := test,dev,dask,notebooks,parquet,mesh,docs,datasets
+EXTRAS := test,dev,dask,notebooks,parquet,mesh,docs,datasets,sim
 
 PY_VERSION := $(shell $(PYTHON) -c 'import sys; print("%d.%d" % sys.version_info[:2])')
 LOCK := requirements/lock-py$(PY_VERSION).txt
@@ -101,6 +101,7 @@ bench: $(STAMP_TEST)
 	$(BIN)/python benchmarks/bench_mesh.py
 	$(BIN)/python benchmarks/bench_labels.py
 	$(BIN)/python benchmarks/bench_graspnet.py
+	$(BIN)/python benchmarks/bench_sim.py
 	$(BIN)/python benchmarks/bench_startup.py
 
 clean:

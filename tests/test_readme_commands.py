@@ -25,6 +25,7 @@ EXTRA_MODULES = {
     "test": ["ecos", "highspy"],
     "notebooks": ["nbclient"],
     "datasets": ["h5py"],
+    "sim": ["mujoco", "coacd"],
 }
 """The modules each extra adds (hidden from a command that does not name the extra)."""
 

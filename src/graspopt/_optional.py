@@ -15,6 +15,8 @@ EXTRAS = {
     "nbclient": 'pip install "graspopt[notebooks]"',
     "h5py": 'pip install "graspopt[datasets]"',
     "yaml": 'pip install "graspopt[datasets]"',
+    "mujoco": 'pip install "graspopt[sim]"',
+    "coacd": 'pip install "graspopt[sim]"',
 }
 """The install hint of each optional module; core dependencies get ``pip install <module>``."""
 

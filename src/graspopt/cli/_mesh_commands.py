@@ -201,8 +201,8 @@ def _robust_columns(args: argparse.Namespace, obj: Any, poses: Any, gripper: Any
     )
 
 
-def _read_grasps(path: str) -> tuple[Any, dict[str, Any]]:
-    """A grasp table and its metadata, its poses checked (a bad table names the file and cell)."""
+def read_grasp_table(path: str) -> tuple[Any, Any, dict[str, Any]]:
+    """A grasp table, its poses (checked: a bad table names the file and cell) and metadata."""
     from ..mesh._dataset import read_table
     from ..mesh._labels import POSE_COLUMNS, poses_from_frame
 
@@ -215,10 +215,10 @@ def _read_grasps(path: str) -> tuple[Any, dict[str, Any]]:
     except GraspOptError as exc:
         raise InvalidGraspError(f"{path}: {exc}") from exc
     objects = grasps["object"].astype(str).unique() if "object" in grasps.columns else []
-    return poses, {**info, "objects": sorted(objects)}
+    return grasps, poses, {**info, "objects": sorted(objects)}
 
 
-def _check_same_object(objects: list[str], name: str, path: str) -> None:
+def check_same_object(objects: list[str], name: str, path: str) -> None:
     """Refuse a grasp table whose ``object`` column names another object than the mesh."""
     if objects and objects != [name]:
         shown = ", ".join(repr(one_line(o)) for o in objects[:3]) + (", ..." * (len(objects) > 3))
@@ -227,6 +227,12 @@ def _check_same_object(objects: list[str], name: str, path: str) -> None:
             "is in its own object's frame, so label a table on the mesh it was sampled on (or "
             "rename its object column)"
         )
+
+
+def _read_grasps(path: str) -> tuple[Any, dict[str, Any]]:
+    """A grasp table's poses and metadata (:func:`read_grasp_table`)."""
+    _, poses, info = read_grasp_table(path)
+    return poses, info
 
 
 def _run_label(args: argparse.Namespace) -> int:
@@ -248,7 +254,7 @@ def _run_label(args: argparse.Namespace) -> int:
         )
     gripper = _gripper_of_args(args, info["gripper"])
     obj = load_object(args.mesh, scale=scale)
-    _check_same_object(info.get("objects", []), obj.name, args.grasps)
+    check_same_object(info.get("objects", []), obj.name, args.grasps)
     args.caster = RayCaster(obj.vertices, obj.faces, args.engine)
     from ..mesh._dataset import write_table
     from ..mesh._labels import label_grasps
