@@ -25,6 +25,8 @@ from ._dataset_poses import isaac_frames as isaac_frames
 from ._dataset_poses import isaac_poses as isaac_poses
 from ._dataset_poses import poses_from_frames as poses_from_frames
 from ._dataset_poses import read_dataset_poses as read_dataset_poses
+from ._fingertips import FingertipAscent as FingertipAscent
+from ._fingertips import ascend_fingertips as ascend_fingertips
 from ._gripper import CollisionChecker as CollisionChecker
 from ._gripper import ParallelJawGripper as ParallelJawGripper
 from ._gripper_presets import GRIPPER_PRESETS as GRIPPER_PRESETS
