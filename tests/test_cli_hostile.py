@@ -220,7 +220,20 @@ NUMERIC = {
     "quality": ["--tol", "--processes"],
     "validate": ["--rtol", "--atol", "--second-opinion", "--processes"],
     "compare": ["--count", "--seed", "--tol", "--directions", "--rtol", "--processes"],
-    "plan": ["--mu", "--lam", "--max-opening", "--jaw-width", "--finger-length", "--top"],
+    "plan": [
+        "--mu",
+        "--lam",
+        "--max-opening",
+        "--jaw-width",
+        "--finger-length",
+        "--top",
+        "--fingers",
+        "--torsion",
+        "--seeds",
+        "--seed",
+        "--rounds",
+        "--scale",
+    ],
 }
 
 

@@ -12,6 +12,7 @@ from ..planning._planner import SEARCHES, Plan, plan
 from ..plot._plans import plot_plan
 from ._arguments import Number, figure_path, nonnegative_number, positive_integer, positive_number
 from ._output import print_json
+from ._plan3d_command import add_mesh_plan_options, check_polygon_options, is_mesh, run_mesh_plan
 
 
 def _gripper_of_args(args: argparse.Namespace) -> Gripper:
@@ -54,6 +55,10 @@ def format_plan(result: Plan, top: int | None = None) -> str:
 
 
 def _run_plan(args: argparse.Namespace) -> int:
+    if is_mesh(args.shape):
+        return run_mesh_plan(args)
+    check_polygon_options(args)
+    args.gripper = args.gripper or "two-jaw"
     result = plan(
         args.shape,
         _gripper_of_args(args),
@@ -77,19 +82,26 @@ def add_plan_command(subparsers: Any) -> argparse.ArgumentParser:
     """Register ``graspopt plan SHAPE ...`` on the ``graspopt`` subparsers."""
     cmd = subparsers.add_parser(
         "plan",
-        help="plan grasps of a polygon with a two-jaw or three-jaw gripper (paper §5)",
+        help="plan grasps of a polygon with a two-jaw or three-jaw gripper (paper §5), or "
+        "optimised grasps of a mesh (jaws or fingertips)",
         description="Rank the grasps of a polygon (a JSON, WKT or GeoJSON file) by "
         "Ferrari & Canny's Q: the critical orientations of a rotating-calipers sweep and the "
         "vertex configurations between them (the paper's §5), or the best orientation in each "
-        "interval (--search continuous).",
-        epilog="exit status: 0 when a grasp is feasible, 1 when none is, 2 for bad usage or a "
-        "polygon that cannot be read.",
+        "interval (--search continuous). A SHAPE that is a mesh file plans in 3-D instead "
+        "(see the 3-D options below).",
+        epilog="exit status: 0 when a grasp is feasible (for a mesh: a force-closure grasp was "
+        "found), 1 when none is, 2 for bad usage or a polygon or mesh that cannot be read.",
     )
     cmd.add_argument(
-        "shape", metavar="SHAPE", help="polygon file (.json coordinates or GeoJSON, .wkt, .geojson)"
+        "shape",
+        metavar="SHAPE",
+        help="polygon file (.json coordinates or GeoJSON, .wkt, .geojson), or a mesh file",
     )
     cmd.add_argument(
-        "--gripper", choices=("two-jaw", "three-jaw"), default="two-jaw", help="the gripper"
+        "--gripper",
+        choices=("two-jaw", "three-jaw", "jaws"),
+        default=None,
+        help="the gripper (default: two-jaw for a polygon; jaws, parallel jaws, for a mesh)",
     )
     cmd.add_argument("--norm", choices=("l1", "linf"), default="l1", help="the force bound")
     cmd.add_argument(
@@ -117,7 +129,7 @@ def add_plan_command(subparsers: Any) -> argparse.ArgumentParser:
         "--max-opening",
         type=positive_number,
         default=None,
-        help="two-jaw: the widest opening (default: none)",
+        help="two-jaw and a mesh's jaws: the widest opening (default: none; jaws 0.085)",
     )
     cmd.add_argument(
         "--jaw-width",
@@ -145,6 +157,7 @@ def add_plan_command(subparsers: Any) -> argparse.ArgumentParser:
         help="draw the best grasp into this file (any format matplotlib saves)",
     )
     cmd.add_argument("--json", action="store_true", help="print the plan as JSON")
+    add_mesh_plan_options(cmd)
     cmd.set_defaults(run=_run_plan)
     return cmd
 
