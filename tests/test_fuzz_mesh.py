@@ -76,6 +76,7 @@ from graspopt.mesh import (  # noqa: E402
     sample_grasps,
     signed_distance_grid,
     soft_pair_mu_star,
+    top_jaw_seeds,
     write_table,
 )
 from hostile import hostile_values  # noqa: E402
@@ -446,6 +447,20 @@ ENTRY_POINTS: dict[str, tuple[Any, dict[str, Any]]] = {
             "objective": "quality",
             "iterations": 0,
             "seconds": 0.0,
+        },
+    ),
+    "top_jaw_seeds": (
+        top_jaw_seeds,
+        {
+            "obj": OBJ,
+            "gripper": GRIPPER,
+            "count": 1,
+            "pool": 2,
+            "seed": 0,
+            "norm": "l1",
+            "mu": 0.5,
+            "edges": 4,
+            "caster": CASTER,
         },
     ),
     "JawAscent": (

@@ -23,6 +23,7 @@ from graspopt.mesh import (  # noqa: E402
     close_jaws,
     load_object,
     sample_grasps,
+    top_jaw_seeds,
 )
 from graspopt.mesh._jaw_ascent import soft_pair  # noqa: E402
 
@@ -98,3 +99,29 @@ def test_a_seed_that_does_not_close_is_refused(climbed: Any) -> None:
     far = GraspPoses(obj.center + np.array([[1.0, 1.0, 1.0]]), [[1.0, 0.0, 0.0]], [0.0])
     with pytest.raises(InvalidGraspError, match="seed 0 does not close"):
         ascend_jaws(obj, GRIPPER, far)
+
+
+def test_top_seeds_are_the_pools_best_distinct_grasps(climbed: Any) -> None:
+    """Ranked by the certified Q of their own soft pairs, computed here again (the hull)."""
+    obj = climbed[0]
+    caster = RayCaster(obj.vertices, obj.faces)
+    seeds, values = top_jaw_seeds(obj, GRIPPER, 5, pool=40, seed=2, caster=caster)
+    assert len(seeds) == 5 and np.all(np.diff(values) <= 0)
+    jaws = close_jaws(obj, caster, seeds.centers, seeds.axes, GRIPPER.max_opening)
+    assert jaws.ok.all()
+    offsets = jaws.offsets.reshape(len(seeds), -1)
+    assert len(np.unique(np.round(offsets / (1e-6 * obj.rho)), axis=0)) == len(seeds)
+    for i, value in enumerate(values):
+        hull = graspopt.quality(
+            soft_pair(obj, GRIPPER, jaws, i, GRIPPER.mu, 8), "l1", method="hull"
+        )
+        EXACT_VS_HULL.assert_close(value, hull.value, f"seed {i}")
+    pool = sample_grasps(obj, GRIPPER, 40, seed=2, approach_angles=1, caster=caster).poses
+    every = close_jaws(obj, caster, pool.centers, pool.axes, GRIPPER.max_opening)
+    best = max(
+        graspopt.quality(soft_pair(obj, GRIPPER, every, i, GRIPPER.mu, 8)).value
+        for i in range(len(pool))
+    )
+    assert values[0] == pytest.approx(best, rel=1e-12)
+    with pytest.raises(InvalidGraspError, match="pool"):
+        top_jaw_seeds(obj, GRIPPER, 5, pool=4)

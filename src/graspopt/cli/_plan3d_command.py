@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import time
 from typing import Any
 
 from ..errors import InvalidGraspError
@@ -41,7 +42,9 @@ MESH_DEFAULTS: dict[str, Any] = {
 }
 """The mesh options' defaults (None on the parser, so that a polygon can refuse them)."""
 
-MESH_OPTIONS = ("fingers", "out", "torsion", "progress", *MESH_DEFAULTS)
+MESH_OPTIONS = ("fingers", "out", "torsion", "pool", "progress", *MESH_DEFAULTS)
+
+MAX_POOL = 1_000_000
 
 MAX_SEEDS = 10_000
 MAX_ROUNDS = 10_000
@@ -85,6 +88,12 @@ def add_mesh_plan_options(cmd: argparse.ArgumentParser) -> None:
         type=count_up_to(MAX_SEEDS),
         default=None,
         help=f"grasps climbed (default {MESH_DEFAULTS['seeds']})",
+    )
+    g.add_argument(
+        "--pool",
+        type=count_up_to(MAX_POOL),
+        default=None,
+        help="sample this many grasps and climb the best --seeds of them (default 25 x --seeds)",
     )
     g.add_argument(
         "--seed",
@@ -190,21 +199,24 @@ def run_mesh_plan(args: argparse.Namespace) -> int:
 
 def _plan_jaws(obj: Any, gripper: Any, args: argparse.Namespace) -> tuple[Any, Any, float, str]:
     from ..mesh._jaw_ascent import ascend_jaws
+    from ..mesh._jaw_seeds import top_jaw_seeds
     from ..mesh._labels import poses_frame
-    from ..mesh._sampler import sample_grasps
 
-    found = sample_grasps(obj, gripper, args.seeds, seed=args.seed)
-    if len(found.poses) == 0:
+    start = time.perf_counter()
+    seeds, _ = top_jaw_seeds(
+        obj, gripper, args.seeds, pool=args.pool, seed=args.seed, norm=args.norm
+    )
+    if len(seeds) == 0:
         raise InvalidGraspError(
             f"the sampler found no parallel-jaw grasp of {obj.name} within the opening "
-            f"{gripper.max_opening:g} m (rejects: {dict(found.rejects)})"
+            f"{gripper.max_opening:g} m"
         )
     result = ascend_jaws(
-        obj, gripper, found.poses, norm=args.norm, rounds=args.rounds, progress=args.progress
+        obj, gripper, seeds, norm=args.norm, rounds=args.rounds, progress=args.progress
     )
     table = poses_frame(result.poses)
     _add_quality(table, result.quality, result.seed_quality, result.steps)
-    return table, result.quality, found.seconds + result.seconds, "parallel jaws"
+    return table, result.quality, time.perf_counter() - start, "parallel jaws"
 
 
 def _plan_fingertips(
@@ -224,6 +236,7 @@ def _plan_fingertips(
         mu=args.mu,
         torsion=gripper.torsion,
         rounds=args.rounds,
+        pool=args.pool,
         progress=args.progress,
     )
     columns: dict[str, Any] = {}

@@ -33,6 +33,7 @@ from ._gripper_presets import GRIPPER_PRESETS as GRIPPER_PRESETS
 from ._gripper_presets import gripper_preset as gripper_preset
 from ._jaw_ascent import JawAscent as JawAscent
 from ._jaw_ascent import ascend_jaws as ascend_jaws
+from ._jaw_seeds import top_jaw_seeds as top_jaw_seeds
 from ._labels import label_grasps as label_grasps
 from ._labels import poses_frame as poses_frame
 from ._labels import poses_from_frame as poses_from_frame
