@@ -34,6 +34,7 @@ def test_the_notebooks_exist() -> None:
         "03-validate-hull-results",
         "04-planning",
         "05-meshes",
+        "06-planning-3d",
     }
     assert expected <= names
 
