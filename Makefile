@@ -99,6 +99,7 @@ bench: $(STAMP_TEST)
 	$(BIN)/python benchmarks/bench_planning.py
 	$(BIN)/python benchmarks/bench_mesh.py
 	$(BIN)/python benchmarks/bench_labels.py
+	$(BIN)/python benchmarks/bench_plan3d.py
 	$(BIN)/python benchmarks/bench_graspnet.py
 	$(BIN)/python benchmarks/bench_startup.py
 

@@ -15,7 +15,8 @@ the exact method (λ = 1/ρ², μ = 0.5, 8-edge pyramids), in one run and on one
    random samples drawn in the ascent's own wall time (the first k of the N, k from the measured
    time per sample). Target (issue 22): at least the best of 10,000 in a tenth of their time.
 2. **Fingertips** (n = 3, 4 hard contacts): ``ascend_fingertips`` from 20 uniform surface seeds,
-   against the best of N random sets of surface points at the same wall time, and against DFC's
+   and from the best 20 of ``--tip-pool`` random sets (``pool=``), each against the best of N
+   random sets of surface points drawn in its own wall time; and against DFC's
    surrogate ascent (``objective="surrogate"``: −‖G·n‖² by the same optimiser from the same
    seeds), both scored by the true certified Q1; the two distributions (median and best of the 20
    returned grasps, and how many are force closure).
@@ -129,8 +130,12 @@ def tip_rows(obj: Any, args: argparse.Namespace) -> list[list[str]]:
         dfc = ascend_fingertips(
             obj, fingers, SEEDS, seed=args.seed, mu=MU, rounds=args.rounds, objective="surrogate"
         )
+        picked = ascend_fingertips(
+            obj, fingers, SEEDS, seed=args.seed, mu=MU, rounds=args.rounds, pool=args.tip_pool
+        )
         q_ours = np.array([r.value for r in ours.quality])
         q_dfc = np.array([r.value for r in dfc.quality])
+        q_picked = max(r.value for r in picked.quality)
         row = [
             obj.name,
             str(fingers),
@@ -138,12 +143,14 @@ def tip_rows(obj: Any, args: argparse.Namespace) -> list[list[str]]:
             f"{np.median(q_dfc):.4f} / {q_dfc.max():.4f} / {int((q_dfc > 0).sum())}",
             f"{q_ours.max() / max(q_dfc.max(), 1e-300):.2f}",
             f"{ours.seconds:.1f}",
+            f"{q_picked:.4f} in {picked.seconds:.1f} s",
         ]
         for n in (args.small, args.large):
             values, t = random_tips(obj, fingers, n, args.seed + 1)
             row += [
-                f"{values.max():.4f}",
+                f"{values.max():.4f} in {t:.1f} s",
                 f"{q_ours.max() / best_prefix(values, t, ours.seconds):.2f}",
+                f"{q_picked / best_prefix(values, t, picked.seconds):.2f}",
             ]
         print(" | ".join(row), flush=True)
         rows.append(row)
@@ -161,6 +168,7 @@ def main() -> None:
     parser.add_argument("--large", type=int, default=10_000)
     parser.add_argument("--pool", type=int, default=500)
     parser.add_argument("--rounds", type=int, default=30)
+    parser.add_argument("--tip-pool", type=int, default=2000)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--only", choices=("jaws", "fingertips"), default=None)
     args = parser.parse_args()
@@ -180,9 +188,10 @@ def main() -> None:
             "Q1 of DFC surrogate: median / best / FC",
             "best ratio",
             "ascent s",
+            f"best Q1, ascent from the top 20 of {args.tip_pool:,}",
         ]
         for n in (args.small, args.large):
-            head += [f"best of {n:,} random", "ratio at same time"]
+            head += [f"best of {n:,} random", "ratio at same time", "top-seeded ratio"]
         print("\n### Fingertips\n\n" + markdown_table(head, tips))
     if args.only != "fingertips":
         jaws: list[list[str]] = []

@@ -154,3 +154,33 @@ def test_the_pool_keeps_the_best_seeds() -> None:
 def test_bad_arguments_are_refused_by_name(kwargs: dict[str, Any], match: str) -> None:
     with pytest.raises(InvalidGraspError, match=match):
         ascend_fingertips(ellipsoid(), **kwargs)
+
+
+def test_a_failed_evaluation_of_a_miss_does_not_stop_the_ascent(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """As when OSQP alone cannot solve a miss's distance program (the extras not installed):
+    such a grasp's derivative is recorded as failed, and the ascent steps around it."""
+    import graspopt.mesh._fingertips as fingertips
+    from graspopt.errors import SolverError
+    from graspopt.methods._pipeline import failed_result
+
+    real = fingertips.quality_many
+
+    def flaky(grasps: Any, norm: str, **options: Any) -> Any:
+        if not options.get("gradient"):
+            return real(grasps, norm, **options)
+        if options.get("errors") != "record":
+            raise SolverError("osqp could not solve the distance-to-force-closure program")
+        batch = real(grasps, norm, **options)
+        for i, r in enumerate(batch):
+            if not r.force_closure:
+                batch[i] = failed_result(norm, "exact", "osqp could not solve it")
+        return batch
+
+    monkeypatch.setattr(fingertips, "quality_many", flaky)
+    obj = ellipsoid()
+    result = ascend_fingertips(obj, 3, 6, seed=1, rounds=6)
+    before = np.array([r.value for r in result.seed_quality])
+    after = np.array([r.value for r in result.quality])
+    assert np.all(after >= before - 1e-12) and all(r.certified for r in result.quality)

@@ -125,3 +125,32 @@ def test_top_seeds_are_the_pools_best_distinct_grasps(climbed: Any) -> None:
     assert values[0] == pytest.approx(best, rel=1e-12)
     with pytest.raises(InvalidGraspError, match="pool"):
         top_jaw_seeds(obj, GRIPPER, 5, pool=4)
+
+
+def test_a_failed_derivative_does_not_stop_the_ascent(
+    climbed: Any, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """As when OSQP alone cannot solve a miss's distance program: the grasp's derivative is
+    recorded as failed (every second one here), and the ascent goes on around it."""
+    import graspopt.mesh._jaw_ascent as jaw_ascent
+    from graspopt.errors import SolverError
+    from graspopt.methods._pipeline import failed_result
+
+    real = jaw_ascent.quality_many
+
+    def flaky(grasps: Any, norm: str, **options: Any) -> Any:
+        if not options.get("gradient"):
+            return real(grasps, norm, **options)
+        if options.get("errors") != "record":
+            raise SolverError("osqp could not solve the distance-to-force-closure program")
+        batch = real(grasps, norm, **options)
+        for i in range(1, len(batch), 2):
+            batch[i] = failed_result(norm, "exact", "osqp could not solve it")
+        return batch
+
+    monkeypatch.setattr(jaw_ascent, "quality_many", flaky)
+    obj, seeds, _ = climbed
+    result = ascend_jaws(obj, GRIPPER, seeds, rounds=4)
+    before = np.array([r.value for r in result.seed_quality])
+    after = np.array([r.value for r in result.quality])
+    assert np.all(after >= before - 1e-12) and all(r.certified for r in result.quality)

@@ -139,10 +139,8 @@ class _Fingers:
         if self.objective == "surrogate":
             return self._surrogate(faces, bary)
         grasps = [self.grasp(f, b) for f, b in zip(faces, bary, strict=True)]
-        batch = quality_many(grasps, self.norm, gradient=True)
-        values = np.array([r.gradient.value for r in batch])  # type: ignore[union-attr]
-        d_points = np.array([r.gradient.points for r in batch])  # type: ignore[union-attr]
-        return values, d_points
+        batch = quality_many(grasps, self.norm, gradient=True, errors="record")
+        return climbing_values(batch, faces.shape[1])
 
     def _surrogate(self, faces: IntArray, bary: FloatArray) -> tuple[FloatArray, FloatArray]:
         r"""DFC's energy :math:`-\lVert\sum_i (n_i, \sqrt\lambda\, p_i \times n_i)\rVert^2`."""
@@ -159,6 +157,22 @@ class _Fingers:
         """The grasps and their certified quality (exact method)."""
         grasps = [self.grasp(f, b) for f, b in zip(faces, bary, strict=True)]
         return grasps, quality_many(grasps, self.norm)
+
+
+def climbing_values(batch: QualityBatch, fingers: int) -> tuple[FloatArray, FloatArray]:
+    """The signed quality and its derivatives with respect to the points, of each grasp.
+
+    A grasp whose evaluation failed (``errors="record"``: e.g. a solver that could not solve the
+    distance program of a miss) or has no finite derivative gets ``-inf`` and a zero derivative: a
+    step to it is never kept, and from it no step is tried.
+    """
+    values = np.full(len(batch), -np.inf)
+    d_points = np.zeros((len(batch), fingers, 3))
+    for i, r in enumerate(batch):
+        g = r.gradient
+        if g is not None and np.isfinite(g.value) and np.all(np.isfinite(g.points)):
+            values[i], d_points[i] = g.value, g.points
+    return values, d_points
 
 
 def surface_seeds(

@@ -124,7 +124,9 @@ class _Setup:
         idx = np.flatnonzero(feasible)
         if idx.size == 0:
             return feasible, values, d_center, d_axis
-        batch = quality_many([self.grasp(jaws, int(i)) for i in idx], self.norm, gradient=True)
+        batch = quality_many(
+            [self.grasp(jaws, int(i)) for i in idx], self.norm, gradient=True, errors="record"
+        )
         sub = JawContacts(
             jaws.points[idx],
             jaws.normals[idx],
@@ -134,10 +136,18 @@ class _Setup:
             jaws.offsets[idx],
         )
         derivs = jaw_derivatives(self.obj, sub, centers[idx], axes[idx])
-        d_points = np.array([r.gradient.points for r in batch])  # type: ignore[union-attr]
-        d_normals = np.array([r.gradient.normals for r in batch])  # type: ignore[union-attr]
+        # (a grasp whose derivative failed, e.g. a miss's distance program that the only solver
+        # installed could not solve, keeps -inf and a zero gradient: never stepped to, nor from)
+        d_points, d_normals = np.zeros((idx.size, 2, 3)), np.zeros((idx.size, 2, 3))
+        got = np.zeros(idx.size, dtype=bool)
+        for k, r in enumerate(batch):
+            g = r.gradient
+            if g is not None and np.isfinite(g.value) and np.all(np.isfinite(g.points)):
+                got[k] = True
+                d_points[k], d_normals[k] = g.points, g.normals
+                values[idx[k]] = g.value
         dc, da, _ = derivs.pose_gradient(d_points, d_normals)
-        values[idx] = [r.gradient.value for r in batch]  # type: ignore[union-attr]
+        dc[~got], da[~got] = 0.0, 0.0
         d_center[idx], d_axis[idx] = dc, da
         return feasible, values, d_center, d_axis
 
