@@ -166,7 +166,7 @@ def main() -> None:
     parser.add_argument("--size", type=float, default=0.15)
     parser.add_argument("--small", type=int, default=1000)
     parser.add_argument("--large", type=int, default=10_000)
-    parser.add_argument("--pool", type=int, default=500)
+    parser.add_argument("--pool", type=int, default=2000)
     parser.add_argument("--rounds", type=int, default=30)
     parser.add_argument("--tip-pool", type=int, default=2000)
     parser.add_argument("--seed", type=int, default=0)

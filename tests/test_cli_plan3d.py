@@ -80,6 +80,7 @@ def test_a_polygon_is_still_planned_in_2d(capsys: pytest.CaptureFixture[str]) ->
         (["plan", "MESH", "--fingers", "6"], "--fingers"),
         (["plan", "MESH", "--seeds", "0"], "--seeds"),
         (["plan", "MESH", "--torsion", "-1"], "--torsion"),
+        (["plan", "MESH", "--pool", "5"], "--pool 5 must be at least --seeds 20"),
         (["plan", "MESH", "--out", "x.txt"], "--out"),
     ],
 )

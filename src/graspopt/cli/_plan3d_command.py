@@ -45,6 +45,9 @@ MESH_DEFAULTS: dict[str, Any] = {
 MESH_OPTIONS = ("fingers", "out", "torsion", "pool", "progress", *MESH_DEFAULTS)
 
 MAX_POOL = 1_000_000
+POOL_FACTOR = 100
+"""The default pool: a hundred samples a seed (certified Q of a sample costs tens of
+microseconds; jaw samples cost more, their ray casts and collision checks)."""
 
 MAX_SEEDS = 10_000
 MAX_ROUNDS = 10_000
@@ -93,7 +96,7 @@ def add_mesh_plan_options(cmd: argparse.ArgumentParser) -> None:
         "--pool",
         type=count_up_to(MAX_POOL),
         default=None,
-        help="sample this many grasps and climb the best --seeds of them (default 25 x --seeds)",
+        help="sample this many grasps and climb the best --seeds of them (default 100 x --seeds)",
     )
     g.add_argument(
         "--seed",
@@ -141,6 +144,9 @@ def _checked_mesh_args(args: argparse.Namespace) -> None:
     for name, default in POLYGON_ONLY.items():
         if getattr(args, name) != default:
             raise InvalidGraspError(f"--{name.replace('_', '-')} is for a polygon SHAPE")
+    seeds = MESH_DEFAULTS["seeds"] if args.seeds is None else args.seeds
+    if args.pool is not None and args.pool < seeds:
+        raise InvalidGraspError(f"--pool {args.pool} must be at least --seeds {seeds}")
 
 
 def run_mesh_plan(args: argparse.Namespace) -> int:
@@ -197,6 +203,11 @@ def run_mesh_plan(args: argparse.Namespace) -> int:
     return 0 if max(values) > 0 else 1
 
 
+def pool_size(args: argparse.Namespace) -> int:
+    """``--pool``, else :data:`POOL_FACTOR` times ``--seeds``."""
+    return int(args.pool) if args.pool is not None else POOL_FACTOR * args.seeds
+
+
 def _plan_jaws(obj: Any, gripper: Any, args: argparse.Namespace) -> tuple[Any, Any, float, str]:
     from ..mesh._jaw_ascent import ascend_jaws
     from ..mesh._jaw_seeds import top_jaw_seeds
@@ -204,7 +215,7 @@ def _plan_jaws(obj: Any, gripper: Any, args: argparse.Namespace) -> tuple[Any, A
 
     start = time.perf_counter()
     seeds, _ = top_jaw_seeds(
-        obj, gripper, args.seeds, pool=args.pool, seed=args.seed, norm=args.norm
+        obj, gripper, args.seeds, pool=pool_size(args), seed=args.seed, norm=args.norm
     )
     if len(seeds) == 0:
         raise InvalidGraspError(
@@ -236,7 +247,7 @@ def _plan_fingertips(
         mu=args.mu,
         torsion=gripper.torsion,
         rounds=args.rounds,
-        pool=args.pool,
+        pool=pool_size(args),
         progress=args.progress,
     )
     columns: dict[str, Any] = {}

@@ -47,7 +47,7 @@ def top_jaw_seeds(
     count : int
         The seeds wanted (1 .. 10,000).
     pool : int, optional
-        The grasps sampled (``count`` .. 1,000,000); default ``25 * count``.
+        The grasps sampled (``count`` .. 1,000,000); default ``100 * count``.
     seed : int
         The sampler's seed (default 0).
     norm : {"l1", "linf"}
@@ -69,7 +69,7 @@ def top_jaw_seeds(
     instance(obj, MeshObject, "obj")
     instance(gripper, ParallelJawGripper, "gripper")
     count = whole_number(count, "count", minimum=1, maximum=10_000)
-    pool = 25 * count if pool is None else whole_number(pool, "pool", minimum=count, maximum=10**6)
+    pool = 100 * count if pool is None else whole_number(pool, "pool", minimum=count, maximum=10**6)
     seed = seed_number(seed)
     check_option("norm", norm, NORMS)
     coefficient = gripper.mu if mu is None else friction(mu)
