@@ -557,3 +557,32 @@ def test_the_sweep_covers_the_mesh_api() -> None:
     skipped = datasets | {"DEXNET", "embree_available", "FRANKA_TCP_DEPTH", "GRIPPER_PRESETS"}
     for name in mesh.__all__:
         assert name in covered | skipped, f"{name} is not in the hostile-input sweep"
+
+
+@LABELLING
+@given(
+    shape=shapes(),
+    scale=scales,
+    seed=st.integers(0, 2**16),
+    fingers=st.integers(2, 5),
+    contact=st.sampled_from(["hard", "soft"]),
+)
+def test_fingertips_climb_on_the_surface(
+    shape: Any, scale: float, seed: int, fingers: int, contact: str
+) -> None:
+    """Issue 22: on any small box or sphere at any scale, the certified Q never falls and every
+    contact stays on the surface (in the object's frame, within 1e-9 of its size)."""
+    obj = load_object(shape, scale=scale)
+    result = ascend_fingertips(
+        obj, fingers, 2, seed=seed, contact=contact, torsion=0.01 * obj.rho, rounds=3
+    )
+    before = np.array([r.value for r in result.seed_quality])
+    after = np.array([r.value for r in result.quality])
+    assert np.all(after >= before - 1e-12 * np.maximum(1.0, before))
+    assert all(r.certified for r in result.quality)
+    local = result.points - obj.center
+    tri = obj.local_triangles[result.faces]
+    normal = obj.face_normals[result.faces]
+    off_plane = np.abs(np.sum((local - tri[:, :, 0]) * normal, axis=-1))
+    assert np.all(off_plane <= 1e-9 * obj.length_scale), off_plane.max()
+    assert np.all(result.barycentric >= 0)
