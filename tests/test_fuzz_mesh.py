@@ -35,6 +35,7 @@ import graspopt  # noqa: E402
 from graspopt import Grasp  # noqa: E402
 from graspopt.mesh import (  # noqa: E402
     CollisionChecker,
+    FingertipAscent,
     GraspPoses,
     JawAscent,
     JawContacts,
@@ -49,6 +50,7 @@ from graspopt.mesh import (  # noqa: E402
     acronym_poses,
     acronym_transforms,
     antipodal_mu,
+    ascend_fingertips,
     ascend_jaws,
     bisection_mu_star,
     bisection_mu_stars,
@@ -74,6 +76,7 @@ from graspopt.mesh import (  # noqa: E402
     sample_grasps,
     signed_distance_grid,
     soft_pair_mu_star,
+    top_jaw_seeds,
     write_table,
 )
 from hostile import hostile_values  # noqa: E402
@@ -412,6 +415,54 @@ ENTRY_POINTS: dict[str, tuple[Any, dict[str, Any]]] = {
             "progress": False,
         },
     ),
+    "ascend_fingertips": (
+        ascend_fingertips,
+        {
+            "obj": OBJ,
+            "fingers": 3,
+            "count": 1,
+            "seed": 0,
+            "norm": "l1",
+            "contact": "soft",
+            "mu": 0.5,
+            "torsion": 0.001,
+            "edges": 4,
+            "rounds": 1,
+            "pool": 2,
+            "objective": "quality",
+            "progress": False,
+        },
+    ),
+    "FingertipAscent": (
+        FingertipAscent,
+        {
+            "faces": np.zeros((1, 2), dtype=np.int64),
+            "barycentric": np.full((1, 2, 3), 1 / 3),
+            "points": np.zeros((1, 2, 3)),
+            "normals": np.zeros((1, 2, 3)),
+            "grasps": [SOFT_PAIR],
+            "quality": graspopt.quality_many([SOFT_PAIR]),
+            "seed_quality": graspopt.quality_many([SOFT_PAIR]),
+            "steps": np.zeros(1, dtype=np.int64),
+            "objective": "quality",
+            "iterations": 0,
+            "seconds": 0.0,
+        },
+    ),
+    "top_jaw_seeds": (
+        top_jaw_seeds,
+        {
+            "obj": OBJ,
+            "gripper": GRIPPER,
+            "count": 1,
+            "pool": 2,
+            "seed": 0,
+            "norm": "l1",
+            "mu": 0.5,
+            "edges": 4,
+            "caster": CASTER,
+        },
+    ),
     "JawAscent": (
         JawAscent,
         {
@@ -506,3 +557,32 @@ def test_the_sweep_covers_the_mesh_api() -> None:
     skipped = datasets | {"DEXNET", "embree_available", "FRANKA_TCP_DEPTH", "GRIPPER_PRESETS"}
     for name in mesh.__all__:
         assert name in covered | skipped, f"{name} is not in the hostile-input sweep"
+
+
+@LABELLING
+@given(
+    shape=shapes(),
+    scale=scales,
+    seed=st.integers(0, 2**16),
+    fingers=st.integers(2, 5),
+    contact=st.sampled_from(["hard", "soft"]),
+)
+def test_fingertips_climb_on_the_surface(
+    shape: Any, scale: float, seed: int, fingers: int, contact: str
+) -> None:
+    """Issue 22: on any small box or sphere at any scale, the certified Q never falls and every
+    contact stays on the surface (in the object's frame, within 1e-9 of its size)."""
+    obj = load_object(shape, scale=scale)
+    result = ascend_fingertips(
+        obj, fingers, 2, seed=seed, contact=contact, torsion=0.01 * obj.rho, rounds=3
+    )
+    before = np.array([r.value for r in result.seed_quality])
+    after = np.array([r.value for r in result.quality])
+    assert np.all(after >= before - 1e-12 * np.maximum(1.0, before))
+    assert all(r.certified for r in result.quality)
+    local = result.points - obj.center
+    tri = obj.local_triangles[result.faces]
+    normal = obj.face_normals[result.faces]
+    off_plane = np.abs(np.sum((local - tri[:, :, 0]) * normal, axis=-1))
+    assert np.all(off_plane <= 1e-9 * obj.length_scale), off_plane.max()
+    assert np.all(result.barycentric >= 0)

@@ -25,12 +25,15 @@ from ._dataset_poses import isaac_frames as isaac_frames
 from ._dataset_poses import isaac_poses as isaac_poses
 from ._dataset_poses import poses_from_frames as poses_from_frames
 from ._dataset_poses import read_dataset_poses as read_dataset_poses
+from ._fingertips import FingertipAscent as FingertipAscent
+from ._fingertips import ascend_fingertips as ascend_fingertips
 from ._gripper import CollisionChecker as CollisionChecker
 from ._gripper import ParallelJawGripper as ParallelJawGripper
 from ._gripper_presets import GRIPPER_PRESETS as GRIPPER_PRESETS
 from ._gripper_presets import gripper_preset as gripper_preset
 from ._jaw_ascent import JawAscent as JawAscent
 from ._jaw_ascent import ascend_jaws as ascend_jaws
+from ._jaw_seeds import top_jaw_seeds as top_jaw_seeds
 from ._labels import label_grasps as label_grasps
 from ._labels import poses_frame as poses_frame
 from ._labels import poses_from_frame as poses_from_frame
