@@ -153,6 +153,54 @@ def test_misses_report_the_signed_quality(norm: str) -> None:
         assert r.gradient.value < 0
 
 
+@pytest.mark.parametrize("norm", ["l1", "linf"])
+@pytest.mark.parametrize("case", ["planar", "spatial hard", "spatial soft"])
+def test_wolfe_nearest_point_is_the_distance_programs(case: str, norm: str) -> None:
+    """Wolfe's algorithm finds the distance QP's nearest point of S, and its bracket holds."""
+    from graspopt.programs._nearest_wrench import closure_distance
+    from graspopt.programs._wolfe import nearest_point
+
+    for grasp in grasps_of(case, seed=11, count=4, closure=False):
+        qp = closure_distance(grasp, norm)
+        found = nearest_point(primitive_wrenches(grasp), norm == "linf")
+        assert found is not None, (case, norm, qp)
+        assert found.distance == pytest.approx(qp.distance, rel=1e-9)
+        assert found.lower <= qp.distance * (1 + 1e-12) and qp.lower <= found.distance
+        np.testing.assert_allclose(found.point, qp.nearest_wrench, atol=1e-9 * qp.distance)
+        w = primitive_wrenches(grasp)
+        np.testing.assert_allclose(
+            np.einsum("ij,ijp->p", found.weights, w), found.point, atol=1e-12
+        )
+
+
+def test_wolfe_certifies_no_distance_when_the_origin_is_in_the_set() -> None:
+    """An L1 force-closure grasp has the origin inside the hull S of its primitive wrenches."""
+    from graspopt.programs._wolfe import nearest_point
+
+    for grasp in grasps_of("spatial hard", seed=11, count=3):
+        assert nearest_point(primitive_wrenches(grasp), linf=False) is None
+
+
+@pytest.mark.parametrize("norm", ["l1", "linf"])
+def test_a_miss_has_one_derivative_by_wolfe_and_by_the_distance_program(
+    norm: str, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from graspopt.methods.gradient import _driver
+
+    grasps = grasps_of("spatial hard", seed=7, count=4, closure=False)
+    fast = quality_many(grasps, norm, gradient=True)
+    monkeypatch.setattr(_driver, "nearest_point", lambda wrenches, linf: None)
+    slow = quality_many(grasps, norm, gradient=True)
+    for a, b in zip(fast, slow, strict=True):
+        assert a.gradient is not None and b.gradient is not None
+        assert a.gradient.status == b.gradient.status
+        assert a.gradient.value == pytest.approx(b.gradient.value, rel=1e-12)
+        for name in FIELDS:
+            np.testing.assert_allclose(
+                getattr(a.gradient, name), getattr(b.gradient, name), rtol=1e-8, atol=1e-12
+            )
+
+
 def test_gradient_is_the_same_from_quality_and_quality_many() -> None:
     grasps = grasps_of("spatial hard", seed=3, count=3)
     batch = quality_many(grasps, "linf", gradient=True)

@@ -4,7 +4,8 @@ For each grasp (see :mod:`graspopt.methods.gradient` for the derivation):
 
 1. the value V and direction a of its finished result: Q and ``worst_direction`` for a
    force-closure grasp, :math:`-D` and minus the separating normal for a certified miss (the
-   distance to the 0-less set S, :func:`~graspopt.programs._nearest_wrench.closure_distance`);
+   distance to the 0-less set S: Wolfe's algorithm, :func:`~graspopt.programs._wolfe.nearest_point`,
+   or the QP of :func:`~graspopt.programs._nearest_wrench.closure_distance`);
 2. the face touched and the weights of its foot point (:mod:`._faces`; a miss's foot point is then
    made exact: the point of the face's affine hull nearest the origin);
 3. :math:`\partial V/\partial w_{ij} = \lambda_{ij} a`, chained through the wrenches
@@ -32,6 +33,7 @@ from ...core._wrench_derivatives import (
     wrench_functional_derivatives,
 )
 from ...errors import GraspOptError
+from ...programs._wolfe import nearest_point
 from .._gradient_result import ContactGradient, QualityGradient
 from .._result import QualityResult
 from ._curved import curved_start
@@ -214,12 +216,7 @@ def missed_start(
     scale: float,
 ) -> Pending:
     r"""The signed value :math:`-D` of a miss, its direction and face (the foot made exact)."""
-    miss = result.details.get("closure_distance")
-    if miss is None:
-        from ...programs._nearest_wrench import closure_distance
-
-        miss = closure_distance(grasp, force_set)
-    nearest = np.asarray(miss.nearest_wrench, dtype=float)
+    nearest, miss_gap = nearest_of_miss(result, grasp, force_set, linf, wrenches)
     distance = float(np.linalg.norm(nearest))
     if not distance > ACTIVE_RTOL * scale:
         u = np.asarray(result.worst_direction, dtype=float)
@@ -227,7 +224,7 @@ def missed_start(
             grasp, 0.0, u, None, "nondifferentiable", "the origin is on the boundary of the set"
         )
     direction = -nearest / distance
-    tol = max(ACTIVE_RTOL * scale, 2.0 * float(miss.gap))
+    tol = max(ACTIVE_RTOL * scale, 2.0 * miss_gap)
     units = generator_units(grasp)
     face = face_of(
         wrenches,
@@ -256,6 +253,26 @@ def missed_start(
     else:
         p.status, p.reason = "nondifferentiable", face.reason
     return p
+
+
+def nearest_of_miss(
+    result: QualityResult, grasp: Grasp, force_set: ForceSet, linf: bool, wrenches: FloatArray
+) -> tuple[FloatArray, float]:
+    """A miss's nearest point of the 0-less set S and the width of its certified bracket.
+
+    The run's own (``signed=True``), else Wolfe's algorithm on the primitive wrenches
+    (:func:`~graspopt.programs._wolfe.nearest_point`), else the distance QP where Wolfe's bracket
+    does not close (the origin on the boundary of S, say).
+    """
+    miss = result.details.get("closure_distance")
+    if miss is None:
+        found = nearest_point(wrenches, linf)
+        if found is not None:
+            return found.point, found.gap
+        from ...programs._nearest_wrench import closure_distance
+
+        miss = closure_distance(grasp, force_set)
+    return np.asarray(miss.nearest_wrench, dtype=float), float(miss.gap)
 
 
 def exact_foot(
