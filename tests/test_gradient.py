@@ -237,12 +237,12 @@ def test_coupled_contacts_have_one_derivative() -> None:
 def test_batched_faces_are_those_of_one_grasp_at_a_time() -> None:
     from graspopt.methods.gradient import _driver
     from graspopt.methods.gradient._faces import face_of
-    from graspopt.methods.gradient._forces import generator_units
+    from graspopt.methods.gradient._forces import generator_units, pyramid_forces
 
     grasps = grasps_of("spatial hard", seed=9, count=12)
     results = list(quality_many(grasps, "l1"))
     wrenches = _driver.stacked_wrenches(grasps)
-    fast = _driver.batched_l1_faces(results, grasps, wrenches)
+    fast = _driver.batched_faces(results, grasps, wrenches, linf=False)
     assert fast, "no simplicial face among the grasps"
     for k, face in fast.items():
         r, w = results[k], wrenches[k]
@@ -259,8 +259,90 @@ def test_batched_faces_are_those_of_one_grasp_at_a_time() -> None:
             scale=scale,
         )
         assert one is not None and one.unique and face.unique
-        np.testing.assert_allclose(face.weights, one.weights, atol=1e-10)
-        assert face.radius == pytest.approx(one.radius, rel=1e-9)
+        if np.count_nonzero(one.weights) == w.shape[-1]:  # (a simplex: unique weights)
+            np.testing.assert_allclose(face.weights, one.weights, atol=1e-10)
+            assert face.radius == pytest.approx(one.radius, rel=1e-9)
+        else:  # (a whole pyramid base: unique forces; see the next test)
+            mine = pyramid_forces(grasps[k], face.weights)
+            theirs = pyramid_forces(grasps[k], one.weights)
+            np.testing.assert_allclose(mine.normal, theirs.normal, atol=1e-10)
+            np.testing.assert_allclose(mine.tangential, theirs.tangential, atol=1e-10)
+
+
+@pytest.mark.parametrize("norm", ["l1", "linf"])
+def test_faces_on_aggregates_are_those_of_one_grasp_at_a_time(norm: str) -> None:
+    """A face that holds a whole pyramid base, solved on the contacts' aggregate forces, has the
+    forces, gap and status of face_of's; its positive weights rebuild the foot point, and its
+    inner radius is one: the points at that distance from the foot in the facet are in the face."""
+    from scipy.optimize import nnls
+
+    from graspopt.methods.gradient._aggregate_faces import aggregate_faces
+    from graspopt.methods.gradient._faces import face_of
+    from graspopt.methods.gradient._forces import generator_units, pyramid_forces
+
+    linf = norm == "linf"
+    grasps = [random_grasp(np.random.default_rng(s), 4, 3, 0.6, 8, tilt=0.3) for s in range(40)]
+    grasps = [g for g in grasps if graspopt.force_closure(g)][:16]
+    results = list(quality_many(grasps, norm))
+    stack = np.array([primitive_wrenches(g) for g in grasps])
+    scales = np.abs(stack).max(axis=(1, 2, 3))
+    tols = np.maximum(1e-9 * scales, 2 * np.array([r.gap for r in results]))
+    directions = np.array([r.worst_direction for r in results])
+    values = np.array([r.value for r in results])
+    found = aggregate_faces(stack, directions, values, tols, linf)
+    rng = np.random.default_rng(0)
+    whole = 0
+    for k, face in enumerate(found):
+        if face is None:
+            continue
+        w, a, q = stack[k], directions[k], values[k]
+        one = face_of(
+            w,
+            generator_units(grasps[k]),
+            a,
+            q,
+            linf=linf,
+            with_origin=True,
+            tol=tols[k],
+            scale=scales[k],
+        )
+        assert one is not None and one.unique and face.unique
+        mine, theirs = (
+            pyramid_forces(grasps[k], face.weights),
+            pyramid_forces(grasps[k], one.weights),
+        )
+        np.testing.assert_allclose(mine.normal, theirs.normal, atol=1e-10)
+        np.testing.assert_allclose(mine.tangential, theirs.tangential, atol=1e-10)
+        assert face.gap == pytest.approx(one.gap, rel=1e-12)
+        assert face.weights.min() >= 0
+        np.testing.assert_allclose(np.einsum("ij,ijp->p", face.weights, w), q * a, atol=1e-9)
+        chosen = (w @ a >= (w @ a).max(axis=1 if linf else None, keepdims=linf) - tols[k]) & (
+            face.weights > 0 if linf else True
+        )
+        whole += int(np.any(chosen.sum(axis=1) == w.shape[1]))
+        for _ in range(4):  # (a point of the facet at the inner radius: in the face)
+            v = rng.normal(size=a.size)
+            v -= (v @ a) * a
+            x = q * a + 0.999 * face.radius * v / np.linalg.norm(v)
+            assert in_face(w, chosen, x, linf, nnls), (k, face.radius)
+    assert whole >= 3, "too few faces with a whole pyramid base among the seeds"
+
+
+def in_face(w: np.ndarray, chosen: np.ndarray, x: np.ndarray, linf: bool, nnls: Any) -> bool:
+    """Whether x is a combination of the chosen generators with the face's group sums (NNLS)."""
+    n = w.shape[0]
+    cols, sums = [], []
+    for i, j in zip(*np.nonzero(chosen), strict=True):
+        cols.append(w[i, j])
+        sums.append(np.eye(n)[i] if linf else np.ones(1))
+    if linf:  # (a contact's origin: a zero wrench in its group)
+        for i in range(n):
+            cols.append(np.zeros(w.shape[-1]))
+            sums.append(np.eye(n)[i])
+    A = np.vstack([np.array(cols).T, 1e3 * np.array(sums).T])
+    b = np.concatenate([x, 1e3 * np.ones(n if linf else 1)])
+    _, residual = nnls(A, b)
+    return bool(residual <= 1e-9 * max(1.0, float(np.abs(w).max())))
 
 
 # -- the planar antipodal pair, by hand -------------------------------------------------------

@@ -36,6 +36,7 @@ from ...errors import GraspOptError
 from ...programs._wolfe import nearest_point
 from .._gradient_result import ContactGradient, QualityGradient
 from .._result import QualityResult
+from ._aggregate_faces import aggregate_faces
 from ._curved import curved_start
 from ._faces import (
     ACTIVE_RTOL,
@@ -66,7 +67,7 @@ def with_gradients(
     """
     linf = isinstance(force_set, LInf)
     wrenches = stacked_wrenches(grasps)
-    faces = {} if linf else batched_l1_faces(results, grasps, wrenches)
+    faces = batched_faces(results, grasps, wrenches, linf)
     pending: list[Pending | None] = []
     failures: dict[int, str] = {}
     for k, (r, g) in enumerate(zip(results, grasps, strict=True)):
@@ -122,28 +123,41 @@ def stacked_wrenches(grasps: list[Grasp]) -> list[FloatArray | None]:
     return out
 
 
-def batched_l1_faces(
-    results: list[QualityResult], grasps: list[Grasp], wrenches: list[FloatArray | None]
+def batched_faces(
+    results: list[QualityResult],
+    grasps: list[Grasp],
+    wrenches: list[FloatArray | None],
+    linf: bool,
 ) -> dict[int, Face]:
-    """The simplicial faces of the optimal force-closure L1 results, a stack of one shape at once.
+    """The faces of the optimal force-closure results that a stack of one shape solves at once.
 
-    :func:`~._faces.simplicial_l1_faces`; the others are left to :func:`~._faces.face_of`.
+    :func:`~._faces.simplicial_l1_faces` first (L1), then, for spatial hard contacts,
+    :func:`~._aggregate_faces.aggregate_faces` (a whole pyramid base in the face); the others are
+    left to :func:`~._faces.face_of`.
     """
-    groups: dict[tuple[int, ...], list[int]] = {}
+    groups: dict[tuple[tuple[int, ...], int, str], list[int]] = {}
     for k, (r, w) in enumerate(zip(results, wrenches, strict=True)):
         if w is not None and r.force_closure and r.status == "optimal":
-            groups.setdefault(w.shape, []).append(k)
+            groups.setdefault((w.shape, grasps[k].dim, grasps[k].contact), []).append(k)
     out: dict[int, Face] = {}
-    for members in groups.values():
+    for (_, dim, contact), members in groups.items():
         stack = np.array([wrenches[k] for k in members])
         scale = np.maximum(np.abs(stack).max(axis=(1, 2, 3)), 1e-300)
         gaps = np.array([results[k].gap for k in members])
-        found = simplicial_l1_faces(
-            stack,
-            np.array([results[k].worst_direction for k in members]),
-            np.array([results[k].value for k in members]),
-            np.maximum(ACTIVE_RTOL * scale, 2.0 * gaps),
-        )
+        directions = np.array([results[k].worst_direction for k in members])
+        values = np.array([results[k].value for k in members])
+        tols = np.maximum(ACTIVE_RTOL * scale, 2.0 * gaps)
+        found: list[Face | None] = [None] * len(members)
+        if not linf:
+            found = simplicial_l1_faces(stack, directions, values, tols)
+        if dim == 3 and contact == "hard":
+            left = [s for s, f in enumerate(found) if f is None]
+            if left:
+                more = aggregate_faces(
+                    stack[left], directions[left], values[left], tols[left], linf
+                )
+                for s, f in zip(left, more, strict=True):
+                    found[s] = f
         out.update({k: f for k, f in zip(members, found, strict=True) if f is not None})
     return out
 
@@ -158,7 +172,7 @@ def start(
 ) -> Pending | None:
     """The value, direction and face of one result (and its touch, if a certificate is due).
 
-    ``known`` is its face when :func:`batched_l1_faces` found it.
+    ``known`` is its face when :func:`batched_faces` found it.
     """
     if result.status == "error" or result.worst_direction is None:
         return None

@@ -38,7 +38,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ...core._arrays import FloatArray
+from ...core._arrays import FloatArray, IntArray
 
 ACTIVE_RTOL = 1e-9
 """A point is a candidate of the face when its score is within this fraction of the set's scale
@@ -367,34 +367,41 @@ class FootSystem:
         return out
 
     def inner_radius(self, weights: FloatArray, p: int) -> float:
-        r"""A lower bound on the distance from the foot point to the face's relative boundary.
+        """:func:`inner_radius` of the free candidates (the fixed ones do not move)."""
+        return inner_radius(self.columns, weights, np.asarray(self.free_groups, dtype=int), p)
 
-        Moving the weights by :math:`Z\xi` (Z an orthonormal basis of the directions that keep
-        each group's sum) keeps them non-negative while :math:`\lVert\xi\rVert \le r =
-        \min_k \lambda_k / \sqrt{1 - 1/|g_k|}`, and moves the foot point by :math:`C Z \xi`, so
-        the face holds the ball of radius :math:`\sigma_{p-1}(CZ)\, r` around it in the span of
-        CZ (the (p - 1)-th singular value: coplanar generators make CZ wider than its rank), which
-        is the facet's hyperplane when that rank is p - 1; otherwise the bound is 0.
-        """
-        if self.free == 0:
-            return 0.0
-        blocks = []
-        sizes = np.bincount(self.free_groups)
-        limit = math.inf
-        for g, size in enumerate(sizes):
-            members = [k for k, h in enumerate(self.free_groups) if h == g]
-            basis = sum_zero_basis(int(size))
-            block = np.zeros((self.free, size - 1))
-            block[members] = basis
-            blocks.append(block)
-            limit = min(limit, float(weights[members].min()) / math.sqrt(1.0 - 1.0 / size))
-        Z = np.hstack(blocks)
-        if Z.shape[1] == 0:
-            return 0.0
-        sv = np.linalg.svd(self.columns @ Z, compute_uv=False)
-        if sv.size < p - 1:
-            return 0.0
-        return float(sv[p - 2]) * limit
+
+def inner_radius(columns: FloatArray, weights: FloatArray, groups: IntArray, p: int) -> float:
+    r"""A lower bound on the distance from a foot point to its face's relative boundary.
+
+    ``columns`` (p, K) are the candidates' points (0 for an origin), ``weights`` (K,) their
+    positive weights, ``groups`` (K,) the group of each (its weights sum to 1). Moving the
+    weights by :math:`Z\xi` (Z an orthonormal basis of the directions that keep each group's sum)
+    keeps them non-negative while :math:`\lVert\xi\rVert \le r = \min_k \lambda_k / \sqrt{1 -
+    1/|g_k|}`, and moves the foot point by :math:`C Z \xi`, so the face holds the ball of radius
+    :math:`\sigma_{p-1}(CZ)\, r` around it in the span of CZ (the (p - 1)-th singular value:
+    coplanar generators make CZ wider than its rank), which is the facet's hyperplane when that
+    rank is p - 1; otherwise the bound is 0.
+    """
+    free = weights.size
+    if free == 0:
+        return 0.0
+    blocks = []
+    limit = math.inf
+    for g, size in enumerate(np.bincount(groups)):
+        if size < 2:
+            continue
+        members = np.flatnonzero(groups == g)
+        block = np.zeros((free, size - 1))
+        block[members] = sum_zero_basis(int(size))
+        blocks.append(block)
+        limit = min(limit, float(weights[members].min()) / math.sqrt(1.0 - 1.0 / size))
+    if not blocks:
+        return 0.0
+    sv = np.linalg.svd(columns @ np.hstack(blocks), compute_uv=False)
+    if sv.size < p - 1:
+        return 0.0
+    return float(sv[p - 2]) * limit
 
 
 def simplicial_l1_faces(
@@ -500,5 +507,6 @@ __all__ = [
     "basic_weights",
     "candidate_groups",
     "face_of",
+    "inner_radius",
     "simplicial_l1_faces",
 ]
