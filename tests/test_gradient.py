@@ -277,7 +277,7 @@ def test_faces_on_aggregates_are_those_of_one_grasp_at_a_time(norm: str) -> None
     from scipy.optimize import nnls
 
     from graspopt.methods.gradient._aggregate_faces import aggregate_faces
-    from graspopt.methods.gradient._faces import face_of
+    from graspopt.methods.gradient._faces import face_of, inner_radius
     from graspopt.methods.gradient._forces import generator_units, pyramid_forces
 
     linf = norm == "linf"
@@ -316,27 +316,40 @@ def test_faces_on_aggregates_are_those_of_one_grasp_at_a_time(norm: str) -> None
         assert face.gap == pytest.approx(one.gap, rel=1e-12)
         assert face.weights.min() >= 0
         np.testing.assert_allclose(np.einsum("ij,ijp->p", face.weights, w), q * a, atol=1e-9)
-        chosen = (w @ a >= (w @ a).max(axis=1 if linf else None, keepdims=linf) - tols[k]) & (
-            face.weights > 0 if linf else True
+        scores = w @ a
+        top = np.maximum(scores.max(axis=1), 0) if linf else np.full(4, scores.max())
+        chosen = scores >= top[:, None] - tols[k]
+        origins = top <= tols[k]
+        contacts, generators = np.nonzero(chosen)  # (the radius by face_of's own formula)
+        holes = np.flatnonzero(origins)
+        columns = np.hstack([w[contacts, generators].T, np.zeros((w.shape[-1], holes.size))])
+        shares = np.concatenate(
+            [face.weights[contacts, generators], 1 - face.weights[holes].sum(1)]
+        )
+        groups = np.concatenate([contacts, holes]) if linf else np.zeros(shares.size, dtype=int)
+        assert face.radius == pytest.approx(
+            inner_radius(columns, shares, groups, w.shape[-1]), rel=1e-9
         )
         whole += int(np.any(chosen.sum(axis=1) == w.shape[1]))
-        for _ in range(4):  # (a point of the facet at the inner radius: in the face)
+        for _ in range(16):  # (a point of the facet at the inner radius: in the face)
             v = rng.normal(size=a.size)
             v -= (v @ a) * a
             x = q * a + 0.999 * face.radius * v / np.linalg.norm(v)
-            assert in_face(w, chosen, x, linf, nnls), (k, face.radius)
+            assert in_face(w, chosen, origins, x, linf, nnls), (k, face.radius)
     assert whole >= 3, "too few faces with a whole pyramid base among the seeds"
 
 
-def in_face(w: np.ndarray, chosen: np.ndarray, x: np.ndarray, linf: bool, nnls: Any) -> bool:
-    """Whether x is a combination of the chosen generators with the face's group sums (NNLS)."""
+def in_face(
+    w: np.ndarray, chosen: np.ndarray, origins: np.ndarray, x: np.ndarray, linf: bool, nnls: Any
+) -> bool:
+    """Whether x is a combination of the face's candidates with its group sums (NNLS)."""
     n = w.shape[0]
     cols, sums = [], []
     for i, j in zip(*np.nonzero(chosen), strict=True):
         cols.append(w[i, j])
         sums.append(np.eye(n)[i] if linf else np.ones(1))
-    if linf:  # (a contact's origin: a zero wrench in its group)
-        for i in range(n):
+    if linf:  # (a contact's origin, where it is a candidate: a zero wrench in its group)
+        for i in np.flatnonzero(origins):
             cols.append(np.zeros(w.shape[-1]))
             sums.append(np.eye(n)[i])
     A = np.vstack([np.array(cols).T, 1e3 * np.array(sums).T])

@@ -5,40 +5,43 @@ A spatial hard contact's m generators :math:`w_{ij} = B_i e_j`, :math:`e_j = (1,
 foot point's weights on that contact are not unique (m of them for a 3-D aggregate), so
 :func:`~._faces.face_of` solves a rank-deficient system, appends the aggregates to decide that
 they are unique, and looks for positive weights by NNLS, grasp by grasp. Most faces of 4 × 8
-spatial grasps are of this kind. Here the unknowns are the aggregates themselves:
+spatial grasps are of this kind. Here the unknowns are the aggregates themselves, the same
+number for every grasp of a stack (so the whole stack is one batched SVD): each contact's
+:math:`x_i \in \mathbb R^3` and origin weight :math:`o_i`,
 
-.. math:: \sum_{i\ \text{whole}} B_i x_i + \sum_{(i, j)\ \text{single}} \lambda_{ij} w_{ij}
-          = V a, \qquad \text{the group sums of } x_{i,0} \text{ and } \lambda \text{ equal } 1,
+.. math:: \sum_i B_i x_i = V a, \qquad \text{the group sums of } x_{i,0} + o_i = 1,
+          \qquad P_i x_i = 0, \qquad o_i = 0 \text{ unless the origin is a candidate},
 
 with :math:`B_i = W_i^\top (E^+)^\top` read off the generators (E the (m, 3) table of the
-:math:`e_j`). When this system has full column rank the aggregates are unique (the rank test of
+:math:`e_j`) and :math:`P_i` the projector off the span of contact i's candidates' :math:`e_j`
+(the identity for none, 0 for a whole base). When this system has full column rank the aggregates are unique (the rank test of
 :func:`~._faces.face_of`); the foot point is strictly inside the face when every single weight is
-positive and each whole contact's :math:`x_i = N_i (1, z_i)` has :math:`N_i > 0` and :math:`z_i`
+positive (one or two candidates of a contact: their weights are read off :math:`x_i`), every
+origin weight too, and each whole contact's :math:`x_i = N_i (1, z_i)` has :math:`N_i > 0` and :math:`z_i`
 inside its base polygon by the depth :func:`~._faces.FootSystem.interior_weights` asks
 (its gauge at most :math:`1/(1 + s)`, s the last of :data:`~._faces.INTERIOR_PUSHES`). The
 positive weights are then :math:`N_i\,((1 - g)/m + g\,\beta)`, the mean of the base and the
 point of its boundary along :math:`z_i` (gauge g, barycentric :math:`\beta` on that edge); the
-inner radius is :func:`~._faces.inner_radius` of those weights. Anything else (a soft or planar
-contact, two or m - 1 of a base, a rank-deficient or edge case) is left to ``face_of``: ``None``.
+inner radius is that of :func:`~._faces.inner_radius` for those weights, with the projector onto
+the weight changes that keep the group sums in place of its orthonormal basis (the same singular
+values), zero-padded to one shape. Anything else (a soft or planar
+contact, three to m - 1 of a base, a rank-deficient or edge case) is left to ``face_of``: ``None``.
 """
 
 from __future__ import annotations
 
 import functools
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
-from ...core._arrays import BoolArray, FloatArray, IntArray
+from ...core._arrays import BoolArray, FloatArray
 from ...core._contacts import edge_directions
-from ._faces import (
-    INTERIOR_PUSHES,
-    RESIDUAL_RTOL,
-    WEIGHT_RTOL,
-    Face,
-    inner_radius,
-)
+from ._faces import INTERIOR_PUSHES, RESIDUAL_RTOL, WEIGHT_RTOL, Face
+
+RANK_RTOL = 1e-12
+"""The system has full column rank when the least eigenvalue of its normal matrix is above this
+share of the largest (a condition number below 1e6: a nearer one is left to face_of)."""
 
 DEPTH = 1.0 / (1.0 + INTERIOR_PUSHES[-1])
 """A whole base's aggregate must have gauge at most this in its polygon (the face_of depth)."""
@@ -52,183 +55,213 @@ def aggregate_faces(
     ``directions`` (G, p), ``values`` and ``tols`` (G,) as for
     :func:`~._faces.simplicial_l1_faces`; ``None`` where :func:`~._faces.face_of` must decide.
     """
-    m = wrenches.shape[2]
+    G, n, m, _ = wrenches.shape
+    scale = np.maximum(np.abs(wrenches).max(axis=(1, 2, 3)), 1.0)
     scores = np.einsum("gimp,gp->gim", wrenches, directions)
-    bases = np.einsum("kj,gijp->gikp", _pinv_units(m), wrenches)  # (G, n, 3, p): B_i^T
-    scales = np.abs(wrenches).max(axis=(1, 2, 3))
+    best = scores.max(axis=2)
+    top = np.maximum(best, 0.0) if linf else np.maximum(best.max(axis=1), 0.0)[:, None] + 0 * best
+    total = top.sum(axis=1) if linf else top[:, 0]
+    chosen = scores >= (top - tols[:, None])[..., None]
+    origins = (top <= tols[:, None]) if linf else np.zeros((G, n), dtype=bool)
+    counts = chosen.sum(axis=2)
+    whole = counts == m
+    ok = (np.abs(total - values) <= np.maximum(tols, RESIDUAL_RTOL * scale)) & (total > tols)
+    ok &= ~np.any((counts > 2) & ~whole, axis=1)
+    gaps = np.min(top - np.where(chosen, -np.inf, scores).max(axis=2), axis=1)
+    gaps = np.minimum(gaps, np.where(origins, np.inf, top).min(axis=1))
+    solved, good = _solve(wrenches, chosen, origins, directions * values[:, None], linf, scale)
+    ok &= good
+    x, o = solved[..., :3], solved[..., 3]  # (G, n, 3), (G, n)
+    weights, positive = _weights(x, chosen, counts, whole, m)
+    ok &= positive & np.all(~origins | (o > WEIGHT_RTOL), axis=1)
+    foot = np.einsum("gij,gijp->gp", weights, wrenches)
+    ok &= np.abs(foot - directions * values[:, None]).max(axis=1) <= RESIDUAL_RTOL * scale
+    radii = _radii(wrenches, chosen, origins, weights, o, linf)
     return [
-        _face(
-            Problem(wrenches[g], bases[g], scores[g], directions[g], float(values[g]), linf),
-            float(tols[g]),
-            float(scales[g]),
-        )
-        for g in range(wrenches.shape[0])
+        Face(weights[g], True, float(gaps[g]), float(radii[g])) if ok[g] else None for g in range(G)
     ]
 
 
 @functools.lru_cache(maxsize=16)
-def _pinv_units(m: int) -> FloatArray:
-    """The pseudo-inverse (3, m) of a hard contact's generator units (m, 3): B^T = E^+ W."""
+def _units(m: int) -> tuple[FloatArray, FloatArray]:
+    """A hard contact's generator units E (m, 3) and the pseudo-inverse (3, m): B^T = E^+ W."""
     units = np.concatenate([np.ones((m, 1)), edge_directions(m)], axis=1)
-    out = np.linalg.pinv(units)
-    out.setflags(write=False)
+    inverse = np.linalg.pinv(units)
+    units.setflags(write=False)
+    inverse.setflags(write=False)
+    return units, inverse
+
+
+def _solve(
+    wrenches: FloatArray,
+    chosen: BoolArray,
+    origins: BoolArray,
+    foot: FloatArray,
+    linf: bool,
+    scale: FloatArray,
+) -> tuple[FloatArray, BoolArray]:
+    """The unknowns (G, n, 4) of every grasp's system, and whether it has full column rank.
+
+    Columns: contact i's :math:`x_i` (3) then :math:`o_i`. Rows: the wrench, the group sums, the
+    origins left out, the projectors (see the module docstring).
+    """
+    G, n, m, p = wrenches.shape
+    units, inverse = _units(m)
+    bases = np.einsum("kj,gijp->gipk", inverse, wrenches)  # (G, n, p, 3): B_i
+    projector = _projectors(chosen, units)
+    K, groups = 4 * n, n if linf else 1
+    M = np.zeros((G, p + groups + n + 3 * n, K))
+    M[:, :p].reshape(G, p, n, 4)[..., :3] = bases.transpose(0, 2, 1, 3)
+    rows = M[:, p : p + groups].reshape(G, groups, n, 4)
+    if linf:
+        rows[:, np.arange(n), np.arange(n), 0] = 1.0
+        rows[:, np.arange(n), np.arange(n), 3] = 1.0
+    else:
+        rows[:, 0, :, 0] = 1.0
+    left_out = M[:, p + groups : p + groups + n].reshape(G, n, n, 4)
+    left_out[:, np.arange(n), np.arange(n), 3] = (~origins).astype(float)
+    spans = M[:, p + groups + n :].reshape(G, n, 3, n, 4)
+    spans[:, np.arange(n), :, np.arange(n), :3] = projector.transpose(1, 0, 2, 3)
+    rhs = np.zeros((G, M.shape[1]))
+    rhs[:, :p] = foot
+    rhs[:, p : p + groups] = 1.0
+    MtM = M.transpose(0, 2, 1) @ M
+    spectrum = np.linalg.eigvalsh(MtM)
+    rank_ok = spectrum[:, 0] > RANK_RTOL * spectrum[:, -1]
+    MtM[~rank_ok] = np.eye(K)
+    solved = np.linalg.solve(MtM, (M.transpose(0, 2, 1) @ rhs[..., None]))[..., 0]
+    residual = np.abs(np.einsum("grk,gk->gr", M, solved) - rhs).max(axis=1)
+    return solved.reshape(G, n, 4), rank_ok & (residual <= RESIDUAL_RTOL * scale)
+
+
+def _projectors(chosen: BoolArray, units: FloatArray) -> FloatArray:
+    r"""Each contact's projector (G, n, 3, 3) off the span of its candidates' units.
+
+    None chosen: the identity; one, e: :math:`I - ee^\top/e^\top e`; two: :math:`\hat\nu
+    \hat\nu^\top`, :math:`\nu = e_1 \times e_2`; three or more (a whole base): 0.
+    """
+    counts = chosen.sum(axis=2)
+    order = np.argsort(~chosen, axis=2, kind="stable")
+    first, second = units[order[..., 0]], units[order[..., 1]]  # (G, n, 3)
+    out = np.zeros((*counts.shape, 3, 3))
+    out[counts == 0] = np.eye(3)
+    e = first[counts == 1]
+    out[counts == 1] = (
+        np.eye(3) - np.einsum("ti,tj->tij", e, e) / (e * e).sum(axis=1)[:, None, None]
+    )
+    nu = np.cross(first[counts == 2], second[counts == 2])
+    nu /= np.linalg.norm(nu, axis=1)[:, None]
+    out[counts == 2] = np.einsum("ti,tj->tij", nu, nu)
     return out
 
 
-@dataclass(frozen=True)
-class Problem:
-    """One grasp's face problem: its wrenches (n, m, p), bases (n, 3, p), scores, a and V."""
-
-    wrenches: FloatArray
-    bases: FloatArray
-    scores: FloatArray
-    direction: FloatArray
-    value: float
-    linf: bool
-
-
-def _face(problem: Problem, tol: float, scale: float) -> Face | None:
-    """One grasp's face on aggregates (see the module docstring), or ``None``."""
-    wrenches, scores, linf = problem.wrenches, problem.scores, problem.linf
-    n, m, p = wrenches.shape
-    if linf:
-        top = np.maximum(scores.max(axis=1), 0.0)
-        total = float(top.sum())
-    else:
-        top = np.full(n, max(float(scores.max()), 0.0))
-        total = float(top[0])
-    if abs(total - problem.value) > max(tol, RESIDUAL_RTOL * scale) or not total > tol:
-        return None
-    chosen = scores >= (top - tol)[:, None]
-    origins = top <= tol  # (L∞ only: L1's top is the value, above tol)
-    counts = chosen.sum(axis=1)
-    whole = counts == m
-    if np.any((counts > 2) & ~whole):
-        return None
-    gap = float(np.min(top - np.where(chosen, -np.inf, scores).max(axis=1)))
-    if np.any(~origins):
-        gap = min(gap, float(top[~origins].min()))
-    unknowns = Unknowns.of(problem, chosen, whole, origins)
-    M = unknowns.matrix(n if linf else 1)
-    rhs = np.concatenate([problem.value * problem.direction, np.ones(M.shape[0] - p)])
-    solved, _, rank, _ = np.linalg.lstsq(M, rhs, rcond=None)
-    if rank < M.shape[1] or np.abs(M @ solved - rhs).max() > RESIDUAL_RTOL * max(scale, 1.0):
-        return None
-    weights = unknowns.positive_weights(solved, whole, m)
-    if weights is None:
-        return None
-    foot = np.einsum("ij,ijp->p", weights, wrenches)
-    if np.abs(foot - problem.value * problem.direction).max() > RESIDUAL_RTOL * max(scale, 1.0):
-        return None
-    return Face(weights, True, gap, unknowns.radius(wrenches, solved, weights, chosen))
-
-
-@dataclass(frozen=True)
-class Unknowns:
-    """The unknowns of one face: 3 per whole base (its aggregate), 1 per single or origin.
-
-    ``owner`` is each unknown's contact, ``kind`` its generator (-2 an aggregate's coordinate,
-    -1 the origin).
-    """
-
-    columns: FloatArray  # (p, K)
-    normals: FloatArray  # (K,): each unknown's share of its group's sum
-    owner: IntArray
-    kind: IntArray
-    linf: bool
-
-    @classmethod
-    def of(
-        cls, problem: Problem, chosen: BoolArray, whole: BoolArray, origins: BoolArray
-    ) -> Unknowns:
-        p = problem.wrenches.shape[-1]
-        columns, normals, owners, kinds = [], [], [], []
-        for i in range(chosen.shape[0]):
-            if whole[i]:
-                columns.append(problem.bases[i].T)
-                normals.append(np.array([1.0, 0.0, 0.0]))
-                owners.extend([i] * 3)
-                kinds.extend([-2] * 3)
-            else:
-                js = np.flatnonzero(chosen[i])
-                columns.append(problem.wrenches[i, js].T)
-                normals.append(np.ones(js.size))
-                owners.extend([i] * js.size)
-                kinds.extend(js.tolist())
-            if origins[i]:
-                columns.append(np.zeros((p, 1)))
-                normals.append(np.ones(1))
-                owners.append(i)
-                kinds.append(-1)
-        return cls(
-            np.hstack(columns),
-            np.concatenate(normals),
-            np.asarray(owners),
-            np.asarray(kinds),
-            problem.linf,
+def _weights(
+    x: FloatArray, chosen: BoolArray, counts: FloatArray, whole: BoolArray, m: int
+) -> tuple[FloatArray, BoolArray]:
+    """Positive generator weights (G, n, m) rebuilding each aggregate, and whether they exist."""
+    units, _ = _units(m)
+    G, n, _ = x.shape
+    weights = np.zeros((G, n, m))
+    ok = np.ones(G, dtype=bool)
+    one = counts == 1  # (its weight is the aggregate's normal part)
+    weights[one] = chosen[one] * x[one][:, :1]
+    ok &= ~np.any(one & ~(x[..., 0] > WEIGHT_RTOL), axis=1)
+    two = counts == 2
+    if np.any(two):
+        js = np.sort(np.argsort(~chosen[two], axis=1, kind="stable")[:, :2], axis=1)
+        E = units[js]  # (T, 2, 3)
+        lam = np.linalg.solve(E @ E.transpose(0, 2, 1), (E @ x[two][..., None]))[..., 0]
+        rows = np.zeros((js.shape[0], m))
+        np.put_along_axis(rows, js, lam, axis=1)
+        weights[two] = rows
+        bad = np.zeros((G, n), dtype=bool)
+        bad[two] = ~(lam.min(axis=1) > WEIGHT_RTOL)
+        ok &= ~bad.any(axis=1)
+    if np.any(whole):
+        normal = x[whole][:, 0]
+        spread, inside = base_weights(
+            x[whole][:, 1:] / np.where(normal > 0, normal, 1.0)[:, None], m
         )
-
-    def matrix(self, groups: int) -> FloatArray:
-        """The system's matrix: the columns over one row per group sum."""
-        rows = np.zeros((groups, self.owner.size))
-        rows[self.owner if self.linf else 0, np.arange(self.owner.size)] = self.normals
-        return np.vstack([self.columns, rows])
-
-    def positive_weights(self, solved: FloatArray, whole: BoolArray, m: int) -> FloatArray | None:
-        """The (n, m) generator weights, if every one can be positive (see the module docstring)."""
-        singles = self.kind != -2
-        if solved[singles].size and solved[singles].min() <= WEIGHT_RTOL:
-            return None
-        out = np.zeros((whole.size, m))
-        picked = self.kind >= 0
-        out[self.owner[picked], self.kind[picked]] = solved[picked]
-        for i in np.flatnonzero(whole):
-            x = solved[(self.owner == i) & ~singles]
-            if not x[0] > WEIGHT_RTOL:
-                return None
-            spread = base_weights(x[1:] / x[0], m)
-            if spread is None:
-                return None
-            out[i] = x[0] * spread
-        return out
-
-    def radius(
-        self, wrenches: FloatArray, solved: FloatArray, weights: FloatArray, chosen: BoolArray
-    ) -> float:
-        """:func:`~._faces.inner_radius` over every candidate generator and origin."""
-        contacts, generators = np.nonzero(chosen)
-        origin = self.kind == -1
-        p = wrenches.shape[-1]
-        columns = np.hstack([wrenches[contacts, generators].T, np.zeros((p, int(origin.sum())))])
-        owners = np.concatenate([contacts, self.owner[origin]])
-        groups = owners if self.linf else np.zeros_like(owners)
-        candidate_weights = np.concatenate([weights[contacts, generators], solved[origin]])
-        return inner_radius(columns, candidate_weights, groups, p)
+        weights[whole] = normal[:, None] * spread
+        bad = np.zeros((G, n), dtype=bool)
+        bad[whole] = ~(inside & (normal > WEIGHT_RTOL))
+        ok &= ~bad.any(axis=1)
+    return weights, ok
 
 
-def base_weights(z: FloatArray, m: int) -> FloatArray | None:
-    r"""Positive barycentric weights (m,) of a point z of a regular m-gon's interior, or ``None``.
+def base_weights(z: FloatArray, m: int) -> tuple[FloatArray, BoolArray]:
+    r"""Positive barycentric weights (T, m) of points z (T, 2) of a regular m-gon, and which are.
 
     The polygon's vertices are :math:`(\cos\theta_j, \sin\theta_j)`; its gauge at z is
     :math:`g = \max_j z^\top \nu_j / \cos(\pi/m)` over its edges' normals :math:`\nu_j`. The
     weights mix the vertices' mean (the centre) and the boundary point z/g on edge j:
-    :math:`(1 - g)/m + g\,\beta`. ``None`` unless :math:`g \le` :data:`DEPTH`.
+    :math:`(1 - g)/m + g\,\beta`; they are positive where :math:`g \le` :data:`DEPTH`.
     """
     vertices = edge_directions(m)
     half = math.pi / m
     angles = 2.0 * math.pi * np.arange(m) / m + half
-    gauges = (np.cos(angles) * z[0] + np.sin(angles) * z[1]) / math.cos(half)
-    j = int(np.argmax(gauges))
-    g = float(gauges[j])
-    if not g <= DEPTH:
-        return None
-    out = np.full(m, (1.0 - g) / m)
-    if g > 0:
-        a, b = vertices[j], vertices[(j + 1) % m]
-        t = float(np.clip((z / g - a) @ (b - a) / float((b - a) @ (b - a)), 0.0, 1.0))
-        out[j] += g * (1.0 - t)
-        out[(j + 1) % m] += g * t
-    return out
+    gauges = (z @ np.stack([np.cos(angles), np.sin(angles)])) / math.cos(half)  # (T, m)
+    j = np.argmax(gauges, axis=1)
+    g = gauges[np.arange(z.shape[0]), j]
+    a, b = vertices[j], vertices[(j + 1) % m]
+    boundary = z / np.where(g > 0, g, 1.0)[:, None]
+    t = np.clip(
+        np.einsum("td,td->t", boundary - a, b - a) / np.einsum("td,td->t", b - a, b - a), 0, 1
+    )
+    out = np.repeat(((1.0 - g) / m)[:, None], m, axis=1)
+    rows = np.arange(z.shape[0])
+    lean = np.maximum(g, 0.0)
+    out[rows, j] += lean * (1.0 - t)
+    out[rows, (j + 1) % m] += lean * t
+    if np.any(g < 0):  # (g < 0 only at the centre's rounding: the mean alone)
+        out[g < 0] = 1.0 / m
+    return out, g <= DEPTH
+
+
+def _radii(
+    wrenches: FloatArray,
+    chosen: BoolArray,
+    origins: BoolArray,
+    weights: FloatArray,
+    o: FloatArray,
+    linf: bool,
+) -> FloatArray:
+    r"""Each face's :func:`~._faces.inner_radius`, (G,), on zero-padded candidates.
+
+    Slots (i, j), j < m a generator and j = m contact i's origin; the weight changes that keep the
+    group sums are those of :math:`\Pi = \operatorname{diag}(c) - \sum_g c_g c_g^\top / |g|` (c
+    the indicator of the candidates of the groups of two or more), the orthogonal projector onto
+    them, so the singular values of :math:`C\Pi` (each candidate's point less its group's mean)
+    are those of :math:`CZ` (and zeros).
+    """
+    G, n, _, p = wrenches.shape
+    slots = np.concatenate([chosen, origins[..., None]], axis=2)  # (G, n, m + 1)
+    columns = np.concatenate([wrenches, np.zeros((G, n, 1, p))], axis=2)  # (G, n, m + 1, p)
+    shares = np.concatenate([weights, o[..., None]], axis=2)
+    if linf:
+        sizes = slots.sum(axis=2)  # (G, n)
+        moving = slots & (sizes >= 2)[..., None]
+        least = np.where(moving, shares, np.inf).min(axis=2)
+        limit = (least / np.sqrt(1.0 - 1.0 / np.maximum(sizes, 2))).min(axis=1)
+        means = np.einsum("gijp,gij->gip", columns, moving) / np.maximum(sizes, 1)[..., None]
+        moved = (columns - means[:, :, None, :]) * moving[..., None]  # (C Pi, slot by slot)
+    else:
+        flat = slots.reshape(G, -1)
+        size = flat.sum(axis=1)
+        least = np.where(flat, shares.reshape(G, -1), np.inf).min(axis=1)
+        limit = least / np.sqrt(1.0 - 1.0 / np.maximum(size, 2))
+        spread = columns.reshape(G, -1, p)
+        mean = np.einsum("gkp,gk->gp", spread, flat) / size[:, None]
+        moved = (spread - mean[:, None, :]) * flat[..., None]
+    A = moved.reshape(G, -1, p)
+    spectrum = np.linalg.eigvalsh(A.transpose(0, 2, 1) @ A)  # (G, p), ascending: sigma^2
+    second = np.maximum(spectrum[:, 1] - EIGEN_SLACK * spectrum[:, -1], 0.0)
+    return np.where(np.isfinite(limit), np.sqrt(second) * limit, 0.0)
+
+
+EIGEN_SLACK = 64 * float(np.finfo(float).eps)
+"""The squared singular values come from :math:`A^\top A` with an error below this share of the
+largest: each is lowered by it, so the radius stays a lower bound."""
 
 
 __all__ = ["aggregate_faces", "base_weights"]
