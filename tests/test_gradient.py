@@ -165,7 +165,8 @@ def test_wolfe_nearest_point_is_the_distance_programs(case: str, norm: str) -> N
         found = nearest_point(primitive_wrenches(grasp), norm == "linf")
         assert found is not None, (case, norm, qp)
         assert found.distance == pytest.approx(qp.distance, rel=1e-9)
-        assert found.lower <= qp.distance * (1 + 1e-12) and qp.lower <= found.distance
+        rounding = 1e-12 * qp.distance  # (the brackets overlap: each is certified)
+        assert found.lower <= qp.distance + rounding and qp.lower <= found.distance + rounding
         np.testing.assert_allclose(found.point, qp.nearest_wrench, atol=1e-9 * qp.distance)
         w = primitive_wrenches(grasp)
         np.testing.assert_allclose(
@@ -188,9 +189,15 @@ def test_a_miss_has_one_derivative_by_wolfe_and_by_the_distance_program(
     from graspopt.methods.gradient import _driver
 
     grasps = grasps_of("spatial hard", seed=7, count=4, closure=False)
+    results = list(quality_many(grasps, norm))
+    batch = _driver.batched_misses(
+        results, grasps, _driver.stacked_wrenches(grasps), norm == "linf"
+    )
+    assert sum(face is not None for _, face in batch.values()) >= 3  # (the batched faces)
     fast = quality_many(grasps, norm, gradient=True)
+    monkeypatch.setattr(_driver, "nearest_points", lambda stack, linf: [None] * len(stack))
     monkeypatch.setattr(_driver, "nearest_point", lambda wrenches, linf: None)
-    slow = quality_many(grasps, norm, gradient=True)
+    slow = quality_many(grasps, norm, gradient=True)  # (the QP, face_of, the exact foot)
     for a, b in zip(fast, slow, strict=True):
         assert a.gradient is not None and b.gradient is not None
         assert a.gradient.status == b.gradient.status

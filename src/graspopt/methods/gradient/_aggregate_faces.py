@@ -48,27 +48,35 @@ DEPTH = 1.0 / (1.0 + INTERIOR_PUSHES[-1])
 
 
 def aggregate_faces(
-    wrenches: FloatArray, directions: FloatArray, values: FloatArray, tols: FloatArray, linf: bool
+    wrenches: FloatArray,
+    directions: FloatArray,
+    values: FloatArray,
+    tols: FloatArray,
+    linf: bool,
+    with_origin: bool = True,
 ) -> list[Face | None]:
     """The faces of a stack of spatial hard-contact pyramid grasps (G, n, m, p), where simple.
 
     ``directions`` (G, p), ``values`` and ``tols`` (G,) as for
-    :func:`~._faces.simplicial_l1_faces`; ``None`` where :func:`~._faces.face_of` must decide.
+    :func:`~._faces.simplicial_l1_faces`, ``with_origin`` as for :func:`~._faces.face_of`
+    (``False``: the 0-less set of a miss); ``None`` where ``face_of`` must decide.
     """
     G, n, m, _ = wrenches.shape
     scale = np.maximum(np.abs(wrenches).max(axis=(1, 2, 3)), 1.0)
     scores = np.einsum("gimp,gp->gim", wrenches, directions)
-    best = scores.max(axis=2)
-    top = np.maximum(best, 0.0) if linf else np.maximum(best.max(axis=1), 0.0)[:, None] + 0 * best
+    best = scores.max(axis=2) if linf else np.repeat(scores.max(axis=(1, 2))[:, None], n, axis=1)
+    top = np.maximum(best, 0.0) if with_origin else best
     total = top.sum(axis=1) if linf else top[:, 0]
     chosen = scores >= (top - tols[:, None])[..., None]
-    origins = (top <= tols[:, None]) if linf else np.zeros((G, n), dtype=bool)
+    origins = (top <= tols[:, None]) if linf and with_origin else np.zeros((G, n), dtype=bool)
     counts = chosen.sum(axis=2)
     whole = counts == m
-    ok = (np.abs(total - values) <= np.maximum(tols, RESIDUAL_RTOL * scale)) & (total > tols)
+    ok = np.abs(total - values) <= np.maximum(tols, RESIDUAL_RTOL * scale)
     ok &= ~np.any((counts > 2) & ~whole, axis=1)
     gaps = np.min(top - np.where(chosen, -np.inf, scores).max(axis=2), axis=1)
-    gaps = np.minimum(gaps, np.where(origins, np.inf, top).min(axis=1))
+    if with_origin:
+        ok &= total > tols
+        gaps = np.minimum(gaps, np.where(origins, np.inf, top).min(axis=1))
     solved, good = _solve(wrenches, chosen, origins, directions * values[:, None], linf, scale)
     ok &= good
     x, o = solved[..., :3], solved[..., 3]  # (G, n, 3), (G, n)

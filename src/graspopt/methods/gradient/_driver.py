@@ -33,7 +33,7 @@ from ...core._wrench_derivatives import (
     wrench_functional_derivatives,
 )
 from ...errors import GraspOptError
-from ...programs._wolfe import nearest_point
+from ...programs._wolfe import NearestPoint, nearest_point, nearest_points
 from .._gradient_result import ContactGradient, QualityGradient
 from .._result import QualityResult
 from ._aggregate_faces import aggregate_faces
@@ -68,11 +68,14 @@ def with_gradients(
     linf = isinstance(force_set, LInf)
     wrenches = stacked_wrenches(grasps)
     faces = batched_faces(results, grasps, wrenches, linf)
+    misses = batched_misses(results, grasps, wrenches, linf)
     pending: list[Pending | None] = []
     failures: dict[int, str] = {}
     for k, (r, g) in enumerate(zip(results, grasps, strict=True)):
         try:
-            pending.append(start(r, g, force_set, linf, wrenches[k], faces.get(k)))
+            point, face = misses.get(k, (None, None))
+            known = faces.get(k, face)
+            pending.append(start(r, g, force_set, linf, wrenches[k], known, point))
         except GraspOptError as exc:
             if errors == "raise":
                 raise
@@ -162,6 +165,49 @@ def batched_faces(
     return out
 
 
+def batched_misses(
+    results: list[QualityResult],
+    grasps: list[Grasp],
+    wrenches: list[FloatArray | None],
+    linf: bool,
+) -> dict[int, tuple[NearestPoint, Face | None]]:
+    """The nearest points of S of the certified pyramid misses, and their faces, stack by stack.
+
+    :func:`~graspopt.programs._wolfe.nearest_points`, then (spatial hard contacts)
+    :func:`~._aggregate_faces.aggregate_faces` at those points; a miss whose run has its own
+    point (``signed=True``), or whose bracket Wolfe's algorithm does not close, is left to
+    :func:`nearest_of_miss`, a face not found there to :func:`~._faces.face_of`.
+    """
+    groups: dict[tuple[tuple[int, ...], int, str], list[int]] = {}
+    for k, (r, w) in enumerate(zip(results, wrenches, strict=True)):
+        own = "closure_distance" in r.details
+        if w is not None and r.status in MISSED and not r.force_closure and not own:
+            groups.setdefault((w.shape, grasps[k].dim, grasps[k].contact), []).append(k)
+    out: dict[int, tuple[NearestPoint, Face | None]] = {}
+    for (_, dim, contact), members in groups.items():
+        stack = np.array([wrenches[k] for k in members])
+        found = nearest_points(stack, linf)
+        kept = [s for s, f in enumerate(found) if f is not None]
+        faces: list[Face | None] = [None] * len(kept)
+        if kept and dim == 3 and contact == "hard":
+            points = [found[s] for s in kept]
+            scale = np.abs(stack[kept]).max(axis=(1, 2, 3))
+            distances = np.array([f.distance for f in points if f is not None])
+            faces = aggregate_faces(
+                stack[kept],
+                -np.array([f.point for f in points if f is not None]) / distances[:, None],
+                -distances,
+                np.maximum(ACTIVE_RTOL * scale, 2.0 * np.array([f.gap for f in points if f])),
+                linf,
+                with_origin=False,
+            )
+        for s, face in zip(kept, faces, strict=True):
+            point = found[s]
+            assert point is not None
+            out[members[s]] = (point, face)
+    return out
+
+
 def start(
     result: QualityResult,
     grasp: Grasp,
@@ -169,10 +215,12 @@ def start(
     linf: bool,
     wrenches: FloatArray | None = None,
     known: Face | None = None,
+    nearest: NearestPoint | None = None,
 ) -> Pending | None:
     """The value, direction and face of one result (and its touch, if a certificate is due).
 
-    ``known`` is its face when :func:`batched_faces` found it.
+    ``known`` is its face when :func:`batched_faces` found it (for a miss: its face at
+    ``nearest``, its nearest point, when :func:`batched_misses` found them).
     """
     if result.status == "error" or result.worst_direction is None:
         return None
@@ -218,7 +266,7 @@ def start(
             "uncertified",
             f"the run ended {result.status!r} without a verdict",
         )
-    return missed_start(result, grasp, force_set, linf, wrenches, scale)
+    return missed_start(result, grasp, force_set, linf, wrenches, scale, nearest, known)
 
 
 def missed_start(
@@ -228,9 +276,16 @@ def missed_start(
     linf: bool,
     wrenches: FloatArray,
     scale: float,
+    found: NearestPoint | None = None,
+    known: Face | None = None,
 ) -> Pending:
-    r"""The signed value :math:`-D` of a miss, its direction and face (the foot made exact)."""
-    nearest, miss_gap = nearest_of_miss(result, grasp, force_set, linf, wrenches)
+    r"""The signed value :math:`-D` of a miss, its direction and face (the foot made exact).
+
+    ``known`` is the face at ``found``'s point when :func:`batched_misses` solved it: Wolfe's
+    point is already the nearest point of its face's affine hull (the affine minimiser of its
+    corral, on which every point of the face scores the same), so it is not made exact again.
+    """
+    nearest, miss_gap = nearest_of_miss(result, grasp, force_set, linf, wrenches, found)
     distance = float(np.linalg.norm(nearest))
     if not distance > ACTIVE_RTOL * scale:
         u = np.asarray(result.worst_direction, dtype=float)
@@ -238,6 +293,8 @@ def missed_start(
             grasp, 0.0, u, None, "nondifferentiable", "the origin is on the boundary of the set"
         )
     direction = -nearest / distance
+    if found is not None and known is not None:
+        return missed_pending(grasp, -distance, direction, known)
     tol = max(ACTIVE_RTOL * scale, 2.0 * miss_gap)
     units = generator_units(grasp)
     face = face_of(
@@ -258,7 +315,12 @@ def missed_start(
             distance = float(np.linalg.norm(foot))
             direction = -foot / distance
             face = refined
-    p = Pending(grasp, -distance, direction, face)
+    return missed_pending(grasp, -distance, direction, face)
+
+
+def missed_pending(grasp: Grasp, value: float, direction: FloatArray, face: Face | None) -> Pending:
+    """The pending derivative of a miss of signed value ``value`` and its face."""
+    p = Pending(grasp, value, direction, face)
     if face is None:
         p.status, p.reason = "uncertified", "the nearest wrench and its face do not agree"
     elif face.unique:
@@ -270,14 +332,21 @@ def missed_start(
 
 
 def nearest_of_miss(
-    result: QualityResult, grasp: Grasp, force_set: ForceSet, linf: bool, wrenches: FloatArray
+    result: QualityResult,
+    grasp: Grasp,
+    force_set: ForceSet,
+    linf: bool,
+    wrenches: FloatArray,
+    found: NearestPoint | None = None,
 ) -> tuple[FloatArray, float]:
     """A miss's nearest point of the 0-less set S and the width of its certified bracket.
 
-    The run's own (``signed=True``), else Wolfe's algorithm on the primitive wrenches
-    (:func:`~graspopt.programs._wolfe.nearest_point`), else the distance QP where Wolfe's bracket
-    does not close (the origin on the boundary of S, say).
+    ``found`` (the batch's), else the run's own (``signed=True``), else Wolfe's algorithm on the
+    primitive wrenches (:func:`~graspopt.programs._wolfe.nearest_point`), else the distance QP
+    where Wolfe's bracket does not close (the origin on the boundary of S, say).
     """
+    if found is not None:
+        return found.point, found.gap
     miss = result.details.get("closure_distance")
     if miss is None:
         found = nearest_point(wrenches, linf)
