@@ -241,6 +241,61 @@ def test_coupled_contacts_have_one_derivative() -> None:
     raise AssertionError("no grasp with two coupled contacts among the seeds")
 
 
+def test_coupled_faces_of_a_batch_have_face_ofs_derivative() -> None:
+    """The batch solves a coupled face (two whole contacts: its forces not unique) on its
+    least-norm forces, once ``inert`` shows the trade-off changes no derivative: its derivative is
+    that of face_of's forces (an LP's), and a face whose trade-off matters is not taken."""
+    from graspopt.core._wrench_derivatives import wrench_functional_derivatives
+    from graspopt.methods.gradient import _driver
+    from graspopt.methods.gradient._aggregate_faces import aggregate_faces
+    from graspopt.methods.gradient._faces import face_of
+    from graspopt.methods.gradient._forces import generator_units, pyramid_forces
+
+    grasps = [random_grasp(np.random.default_rng(s), 4, 3, 0.6, 8, tilt=0.3) for s in range(300)]
+    grasps = [g for g in grasps if graspopt.force_closure(g)]
+    results = list(quality_many(grasps, "linf"))
+    coupled = []
+    for g, r in zip(grasps, results, strict=True):
+        scores = primitive_wrenches(g) @ r.worst_direction
+        if np.sum(np.abs(scores).max(axis=1) <= 1e-9) >= 2:
+            coupled.append((g, r))
+    stack = np.array([primitive_wrenches(g) for g, _ in coupled])
+    scales = np.abs(stack).max(axis=(1, 2, 3))
+    tols = np.maximum(1e-9 * scales, 2 * np.array([r.gap for _, r in coupled]))
+    directions = np.array([r.worst_direction for _, r in coupled])
+    values = np.array([r.value for _, r in coupled])
+    inert = _driver.inert_among([g for g, _ in coupled], directions)
+    found = aggregate_faces(stack, directions, values, tols, True, inert=inert)
+    assert not any(aggregate_faces(stack, directions, values, tols, True))  # (no inert: none)
+    refused = aggregate_faces(stack, directions, values, tols, True, inert=lambda g, c: False)
+    assert not any(refused)
+    taken = 0
+    for k, face in enumerate(found):
+        if face is None:
+            continue
+        g = coupled[k][0]
+        one = face_of(
+            stack[k],
+            generator_units(g),
+            directions[k],
+            values[k],
+            linf=True,
+            with_origin=True,
+            tol=tols[k],
+            scale=scales[k],
+            inert=_driver.inert_for(g, directions[k]),
+        )
+        assert one is not None and one.unique and face.weights.min() >= 0
+        mine = wrench_functional_derivatives(g, directions[k], pyramid_forces(g, face.weights))
+        theirs = wrench_functional_derivatives(g, directions[k], pyramid_forces(g, one.weights))
+        for name in FIELDS:
+            np.testing.assert_allclose(
+                getattr(mine, name), getattr(theirs, name), rtol=1e-8, atol=1e-11
+            )
+        taken += 1
+    assert taken >= 2, f"only {taken} of {len(coupled)} coupled faces solved in the batch"
+
+
 def test_batched_faces_are_those_of_one_grasp_at_a_time() -> None:
     from graspopt.methods.gradient import _driver
     from graspopt.methods.gradient._faces import face_of

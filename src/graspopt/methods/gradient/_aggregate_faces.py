@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import functools
 import math
+from collections.abc import Callable
 
 import numpy as np
 
@@ -54,12 +55,18 @@ def aggregate_faces(
     tols: FloatArray,
     linf: bool,
     with_origin: bool = True,
+    inert: Callable[[int, list[FloatArray]], bool] | None = None,
 ) -> list[Face | None]:
     """The faces of a stack of spatial hard-contact pyramid grasps (G, n, m, p), where simple.
 
     ``directions`` (G, p), ``values`` and ``tols`` (G,) as for
     :func:`~._faces.simplicial_l1_faces`, ``with_origin`` as for :func:`~._faces.face_of`
     (``False``: the 0-less set of a miss); ``None`` where ``face_of`` must decide.
+
+    A system without full column rank (two contacts' whole sets in one facet, whose forces along
+    the line through them trade off) gets its least-norm solution; ``inert(g, changes)`` is asked
+    whether the changes of weights (n, m) that keep grasp g's foot point change no derivative
+    (as in ``face_of``), and the face counts only if they do not and that solution is positive.
     """
     G, n, m, _ = wrenches.shape
     scale = np.maximum(np.abs(wrenches).max(axis=(1, 2, 3)), 1.0)
@@ -77,13 +84,17 @@ def aggregate_faces(
     if with_origin:
         ok &= total > tols
         gaps = np.minimum(gaps, np.where(origins, np.inf, top).min(axis=1))
-    solved, good = _solve(wrenches, chosen, origins, directions * values[:, None], linf, scale)
+    solved, good, null = _solve(
+        wrenches, chosen, origins, directions * values[:, None], linf, scale
+    )
     ok &= good
     x, o = solved[..., :3], solved[..., 3]  # (G, n, 3), (G, n)
     weights, positive = _weights(x, chosen, counts, whole, m)
     ok &= positive & np.all(~origins | (o > WEIGHT_RTOL), axis=1)
     foot = np.einsum("gij,gijp->gp", weights, wrenches)
     ok &= np.abs(foot - directions * values[:, None]).max(axis=1) <= RESIDUAL_RTOL * scale
+    for g in np.flatnonzero(ok & np.any(null, axis=(1, 2, 3))):
+        ok[g] = inert is not None and inert(int(g), _weight_changes(null[g], m))
     radii = _radii(wrenches, chosen, origins, weights, o, linf)
     return [
         Face(weights[g], True, float(gaps[g]), float(radii[g])) if ok[g] else None for g in range(G)
@@ -107,8 +118,11 @@ def _solve(
     foot: FloatArray,
     linf: bool,
     scale: FloatArray,
-) -> tuple[FloatArray, BoolArray]:
-    """The unknowns (G, n, 4) of every grasp's system, and whether it has full column rank.
+) -> tuple[FloatArray, BoolArray, FloatArray]:
+    """The unknowns (G, n, 4) of every grasp's system, whether they solve it, and its null space.
+
+    The null space (G, K, n, 4) holds a basis of the system's null vectors (zero rows for the
+    rest): empty where the system has full column rank.
 
     Columns: contact i's :math:`x_i` (3) then :math:`o_i`. Rows: the wrench, the group sums, the
     origins left out, the projectors (see the module docstring).
@@ -134,12 +148,25 @@ def _solve(
     rhs[:, :p] = foot
     rhs[:, p : p + groups] = 1.0
     MtM = M.transpose(0, 2, 1) @ M
-    spectrum = np.linalg.eigvalsh(MtM)
-    rank_ok = spectrum[:, 0] > RANK_RTOL * spectrum[:, -1]
-    MtM[~rank_ok] = np.eye(K)
-    solved = np.linalg.solve(MtM, (M.transpose(0, 2, 1) @ rhs[..., None]))[..., 0]
+    spectrum, vectors = np.linalg.eigh(MtM)
+    kept = spectrum > RANK_RTOL * spectrum[:, -1:]
+    inverse = np.where(kept, 1.0 / np.where(kept, spectrum, 1.0), 0.0)
+    along = np.einsum("gkl,gk->gl", vectors, (M.transpose(0, 2, 1) @ rhs[..., None])[..., 0])
+    solved = np.einsum("gkl,gl->gk", vectors, inverse * along)  # (the least-norm solution)
     residual = np.abs(np.einsum("grk,gk->gr", M, solved) - rhs).max(axis=1)
-    return solved.reshape(G, n, 4), rank_ok & (residual <= RESIDUAL_RTOL * scale)
+    null = np.where(~kept[:, None, :], vectors, 0.0).transpose(0, 2, 1).reshape(G, K, n, 4)
+    return solved.reshape(G, n, 4), residual <= RESIDUAL_RTOL * scale, null
+
+
+def _weight_changes(null: FloatArray, m: int) -> list[FloatArray]:
+    r"""The null directions (K, n, 4) of a system as changes of weights (n, m) with their forces.
+
+    Contact i's aggregate change :math:`(\delta N, \delta y)` is that of the weights
+    :math:`\delta N/m + (2/m)\,\delta y^\top(\cos\theta_j, \sin\theta_j)` (a regular base's
+    directions sum to 0 and their outer products to m/2); the origin's weight moves no force.
+    """
+    directions = edge_directions(m)
+    return [v[:, :1] / m + (2.0 / m) * v[:, 1:3] @ directions.T for v in null if np.any(v)]
 
 
 def _projectors(chosen: BoolArray, units: FloatArray) -> FloatArray:
@@ -264,7 +291,7 @@ def _radii(
     A = moved.reshape(G, -1, p)
     spectrum = np.linalg.eigvalsh(A.transpose(0, 2, 1) @ A)  # (G, p), ascending: sigma^2
     second = np.maximum(spectrum[:, 1] - EIGEN_SLACK * spectrum[:, -1], 0.0)
-    return np.where(np.isfinite(limit), np.sqrt(second) * limit, 0.0)
+    return np.sqrt(second) * np.where(np.isfinite(limit), limit, 0.0)
 
 
 EIGEN_SLACK = 64 * float(np.finfo(float).eps)

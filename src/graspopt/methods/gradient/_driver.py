@@ -157,7 +157,12 @@ def batched_faces(
             left = [s for s, f in enumerate(found) if f is None]
             if left:
                 more = aggregate_faces(
-                    stack[left], directions[left], values[left], tols[left], linf
+                    stack[left],
+                    directions[left],
+                    values[left],
+                    tols[left],
+                    linf,
+                    inert=inert_among([grasps[members[s]] for s in left], directions[left]),
                 )
                 for s, f in zip(left, more, strict=True):
                     found[s] = f
@@ -403,6 +408,17 @@ def exact_foot(
 INERT_RTOL = 1e-9
 """A change of weights that keeps the foot point changes no derivative when the chain rule gives
 it at most this times the grasp's wrench scale."""
+
+
+def inert_among(
+    grasps: list[Grasp], directions: FloatArray
+) -> Callable[[int, list[FloatArray]], bool]:
+    """:func:`inert_for` of the g-th of ``grasps`` along its direction, for a stack's faces."""
+
+    def inert(g: int, changes: list[FloatArray]) -> bool:
+        return inert_for(grasps[g], directions[g])(changes)
+
+    return inert
 
 
 def inert_for(grasp: Grasp, direction: FloatArray) -> Callable[[list[FloatArray]], bool]:
