@@ -175,11 +175,18 @@ def test_wolfe_nearest_point_is_the_distance_programs(case: str, norm: str) -> N
 
 
 def test_wolfe_certifies_no_distance_when_the_origin_is_in_the_set() -> None:
-    """An L1 force-closure grasp has the origin inside the hull S of its primitive wrenches."""
-    from graspopt.programs._wolfe import nearest_point
+    """An L1 force-closure grasp has the origin inside the hull S of its primitive wrenches: no
+    positive distance, only the bracket [0, |x|] of a point x of S at the origin's rounding."""
+    from graspopt.programs._wolfe import CERTIFIED_RTOL, nearest_point
 
     for grasp in grasps_of("spatial hard", seed=11, count=3):
-        assert nearest_point(primitive_wrenches(grasp), linf=False) is None
+        w = primitive_wrenches(grasp)
+        found = nearest_point(w, linf=False)
+        if found is not None:
+            assert found.lower == 0 and found.distance <= CERTIFIED_RTOL * np.abs(w).max()
+            rebuilt = np.einsum("ij,ijp->p", found.weights, w)
+            np.testing.assert_allclose(rebuilt, found.point, atol=1e-12 * np.abs(w).max())
+            assert found.weights.min() >= 0 and found.weights.sum() == pytest.approx(1.0)
 
 
 @pytest.mark.parametrize("norm", ["l1", "linf"])
@@ -196,7 +203,6 @@ def test_a_miss_has_one_derivative_by_wolfe_and_by_the_distance_program(
     assert sum(face is not None for _, face in batch.values()) >= 3  # (the batched faces)
     fast = quality_many(grasps, norm, gradient=True)
     monkeypatch.setattr(_driver, "nearest_points", lambda stack, linf: [None] * len(stack))
-    monkeypatch.setattr(_driver, "nearest_point", lambda wrenches, linf: None)
     slow = quality_many(grasps, norm, gradient=True)  # (the QP, face_of, the exact foot)
     for a, b in zip(fast, slow, strict=True):
         assert a.gradient is not None and b.gradient is not None
@@ -206,6 +212,23 @@ def test_a_miss_has_one_derivative_by_wolfe_and_by_the_distance_program(
             np.testing.assert_allclose(
                 getattr(a.gradient, name), getattr(b.gradient, name), rtol=1e-8, atol=1e-12
             )
+
+
+def test_a_miss_touching_the_origin_has_the_distance_programs_verdict(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """Seeds whose 0-less set S reaches the origin (to rounding): Wolfe's point there gives the
+    verdict of the distance QP's (nondifferentiable, value 0) without solving the QP."""
+    from graspopt.methods.gradient import _driver
+
+    grasps = [random_grasp(np.random.default_rng(s), 4, 3, 0.6, 8, tilt=0.3) for s in (76, 276)]
+    fast = quality_many(grasps, "l1", gradient=True)
+    monkeypatch.setattr(_driver, "nearest_points", lambda stack, linf: [None] * len(stack))
+    slow = quality_many(grasps, "l1", gradient=True)
+    for a, b in zip(fast, slow, strict=True):
+        assert a.force_closure is False and a.gradient is not None and b.gradient is not None
+        assert (a.gradient.status, a.gradient.value) == (b.gradient.status, b.gradient.value)
+        assert a.gradient.status == "nondifferentiable" and a.gradient.value == 0.0
 
 
 def test_gradient_is_the_same_from_quality_and_quality_many() -> None:

@@ -18,8 +18,10 @@ a few dozen NumPy calls for the stack, far less than one QP on OSQP a grasp.
 
 The answer certifies itself the way :class:`~._nearest_wrench.ClosureDistance` does: x lies in S,
 so :math:`D \le \lVert x\rVert`, and :math:`D \ge \min_{s \in S} u^\top s` at
-:math:`u = x/\lVert x\rVert`, in closed form. ``None`` when the bracket does not close (the origin
-in S or on its boundary, rounding at a degenerate corral): the caller then solves the QP.
+:math:`u = x/\lVert x\rVert`, in closed form. A point within :data:`CERTIFIED_RTOL` of the origin
+comes back with the bracket :math:`[0, \lVert x\rVert]` (the origin in S or on its boundary, to
+rounding); ``None`` when the bracket does not close otherwise (rounding at a degenerate corral):
+the caller then solves the QP.
 """
 
 from __future__ import annotations
@@ -216,13 +218,14 @@ def _certified(
     n, m, _ = wrenches.shape
     scale = float(np.abs(wrenches).max(initial=0.0))
     distance = float(np.linalg.norm(x))
-    if not distance > CERTIFIED_RTOL * scale:
-        return None
-    u = x / distance
-    scores = wrenches @ u
-    lower = float(scores.min(axis=1).sum()) if linf else float(scores.min())
-    if not distance - lower <= CERTIFIED_RTOL * scale:
-        return None
+    if distance > CERTIFIED_RTOL * scale:
+        u = x / distance
+        scores = wrenches @ u
+        lower = float(scores.min(axis=1).sum()) if linf else float(scores.min())
+        if not distance - lower <= CERTIFIED_RTOL * scale:
+            return None
+    else:  # (the origin within rounding of S: D in [0, distance])
+        lower = 0.0
     weights = np.zeros((n, m))
     for w, pick in zip(lam[active], picks[active], strict=True):
         if linf:

@@ -4,7 +4,7 @@ For each grasp (see :mod:`graspopt.methods.gradient` for the derivation):
 
 1. the value V and direction a of its finished result: Q and ``worst_direction`` for a
    force-closure grasp, :math:`-D` and minus the separating normal for a certified miss (the
-   distance to the 0-less set S: Wolfe's algorithm, :func:`~graspopt.programs._wolfe.nearest_point`,
+   distance to the 0-less set S: Wolfe's algorithm, :func:`~graspopt.programs._wolfe.nearest_points`,
    or the QP of :func:`~graspopt.programs._nearest_wrench.closure_distance`);
 2. the face touched and the weights of its foot point (:mod:`._faces`; a miss's foot point is then
    made exact: the point of the face's affine hull nearest the origin);
@@ -33,7 +33,7 @@ from ...core._wrench_derivatives import (
     wrench_functional_derivatives,
 )
 from ...errors import GraspOptError
-from ...programs._wolfe import NearestPoint, nearest_point, nearest_points
+from ...programs._wolfe import NearestPoint, nearest_points
 from .._gradient_result import ContactGradient, QualityGradient
 from .._result import QualityResult
 from ._aggregate_faces import aggregate_faces
@@ -346,17 +346,13 @@ def nearest_of_miss(
 ) -> tuple[FloatArray, float]:
     """A miss's nearest point of the 0-less set S and the width of its certified bracket.
 
-    ``found`` (the batch's), else the run's own (``signed=True``), else Wolfe's algorithm on the
-    primitive wrenches (:func:`~graspopt.programs._wolfe.nearest_point`), else the distance QP
-    where Wolfe's bracket does not close (the origin on the boundary of S, say).
+    ``found`` (the batch's: Wolfe's algorithm, :func:`batched_misses`), else the run's own
+    (``signed=True``), else the distance QP (where Wolfe's bracket does not close).
     """
     if found is not None:
         return found.point, found.gap
     miss = result.details.get("closure_distance")
     if miss is None:
-        found = nearest_point(wrenches, linf)
-        if found is not None:
-            return found.point, found.gap
         from ...programs._nearest_wrench import closure_distance
 
         miss = closure_distance(grasp, force_set)
