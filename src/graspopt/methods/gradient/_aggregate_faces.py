@@ -148,14 +148,22 @@ def _solve(
     rhs[:, :p] = foot
     rhs[:, p : p + groups] = 1.0
     MtM = M.transpose(0, 2, 1) @ M
-    spectrum, vectors = np.linalg.eigh(MtM)
-    kept = spectrum > RANK_RTOL * spectrum[:, -1:]
-    inverse = np.where(kept, 1.0 / np.where(kept, spectrum, 1.0), 0.0)
-    along = np.einsum("gkl,gk->gl", vectors, (M.transpose(0, 2, 1) @ rhs[..., None])[..., 0])
-    solved = np.einsum("gkl,gl->gk", vectors, inverse * along)  # (the least-norm solution)
+    Mtb = (M.transpose(0, 2, 1) @ rhs[..., None])[..., 0]
+    spectrum = np.linalg.eigvalsh(MtM)
+    full = spectrum[:, 0] > RANK_RTOL * spectrum[:, -1]
+    solved = np.zeros((G, K))
+    if full.any():
+        solved[full] = np.linalg.solve(MtM[full], Mtb[full][..., None])[..., 0]
+    null = np.zeros((G, K, K))
+    if not full.all():  # (the least-norm solution, and the null space)
+        values, vectors = np.linalg.eigh(MtM[~full])
+        kept = values > RANK_RTOL * values[:, -1:]
+        inverse = np.where(kept, 1.0 / np.where(kept, values, 1.0), 0.0)
+        along = np.einsum("gkl,gk->gl", vectors, Mtb[~full])
+        solved[~full] = np.einsum("gkl,gl->gk", vectors, inverse * along)
+        null[~full] = np.where(~kept[:, None, :], vectors, 0.0).transpose(0, 2, 1)
     residual = np.abs(np.einsum("grk,gk->gr", M, solved) - rhs).max(axis=1)
-    null = np.where(~kept[:, None, :], vectors, 0.0).transpose(0, 2, 1).reshape(G, K, n, 4)
-    return solved.reshape(G, n, 4), residual <= RESIDUAL_RTOL * scale, null
+    return solved.reshape(G, n, 4), residual <= RESIDUAL_RTOL * scale, null.reshape(G, K, n, 4)
 
 
 def _weight_changes(null: FloatArray, m: int) -> list[FloatArray]:
