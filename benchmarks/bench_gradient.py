@@ -5,12 +5,13 @@ Run:  .venv/bin/python benchmarks/bench_gradient.py [--grasps 500] [--rounds 5] 
 Seeded spatial grasps (``common.sphere_grasp``: 4 contacts on the unit sphere, 8-edge pyramids,
 μ = 0.6, λ = 1), Q1 and Q∞, in one batch each: the first ``--grasps`` that are force closure, and
 apart from them the first ``--grasps`` that miss it (whose derivative is that of the signed
-quality, which needs the distance program of ``signed=True``). In the same run and on the same
-grasps it times ``quality_many`` with and without ``gradient=True`` (wall time per grasp, the
+quality: the nearest point of the 0-less wrench set, by Wolfe's algorithm on the whole batch).
+In the same run and on the same grasps it times ``quality_many`` with and without ``gradient=True`` (wall time per grasp, the
 median of ``--rounds`` rounds, the two in turn in every round), and reports their ratio (the
 issue's target: at most 1.5 for force-closure grasps), the share of grasps whose gradient is
 certified ``"differentiable"`` and how the extra time divides between the faces, weights and
-chain rule (Python, grasp by grasp) and the certificate (one more compiled batch: the pushed run).
+chain rule (NumPy, the batch's stacks at once; for a miss, Wolfe's nearest point too) and the
+certificate (one more compiled batch: the pushed run).
 """
 
 from __future__ import annotations

@@ -29,6 +29,13 @@ weight and the centre are held fixed.
 :math:`-D`, :math:`D = \min_{x \in S}\lVert x\rVert` over the 0-less set S
 (:mod:`graspopt.methods._signed`): the nearest point :math:`x^* = \sum\lambda_k v_k` is unique, so
 :math:`\partial(-D)/\partial v_k = -\lambda_k x^*/D`, the same formula with :math:`a = -x^*/D`.
+For pyramids :math:`x^*` comes from Wolfe's algorithm on the whole batch
+(:mod:`graspopt.programs._wolfe`, certified by the closed-form support function), the distance QP
+only where its bracket does not close.
+
+**The batch.** The faces of spatial hard-contact pyramids, including those that hold a whole
+pyramid base or two contacts' whole sets, are solved for a whole stack at once on the contacts'
+aggregate forces (:mod:`._aggregate_faces`); :func:`~._faces.face_of` takes the rest, one by one.
 
 **Curved sets.** For exact cones and soft fingers each contact's support point along u is a closed
 form (:class:`~graspopt.core.SupportOracle`), the face touched is spanned by the support points of
