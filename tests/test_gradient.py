@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 import pytest
-from hypothesis import given, note
+from hypothesis import event, given, note
 from hypothesis import strategies as st
 
 import graspopt
@@ -761,6 +761,130 @@ def test_gradients_of_any_grasp_return_or_raise_a_graspopt_error(
         assert all(np.all(np.isfinite(getattr(g, k))) for k in FIELDS)
         for piece in g.subgradients:
             assert np.all(np.isfinite(piece.points))
+
+
+@pytest.mark.fuzz
+@pytest.mark.filterwarnings("ignore::graspopt.UnitsWarning")
+@given(args=grasp_arguments(hostile=False), linf=st.booleans())
+def test_wolfe_never_claims_a_distance_the_qp_refutes(args: dict[str, Any], linf: bool) -> None:
+    """Extreme but valid pyramid grasps: Wolfe's nearest point of S is a point of S (its weights
+    rebuild it), and its certified bracket overlaps the distance QP's; or it gives none."""
+    from graspopt.programs._nearest_wrench import closure_distance
+    from graspopt.programs._wolfe import nearest_point
+
+    try:
+        grasp = Grasp(**args)
+    except graspopt.GraspOptError:
+        return
+    if not grasp.is_polyhedral:
+        return
+    w = primitive_wrenches(grasp)
+    scale = float(np.max(np.abs(w), initial=0.0))
+    if not np.all(np.isfinite(w)) or not 1e-100 < scale < 1e100:
+        return
+    found = nearest_point(w, linf)
+    if found is None:
+        return
+    note(f"{found.distance} {found.lower}")
+    assert found.weights.min() >= 0
+    sums = found.weights.sum(axis=1) if linf else found.weights.sum()
+    np.testing.assert_allclose(sums, 1.0, rtol=1e-9)
+    rebuilt = np.einsum("ij,ijp->p", found.weights, w)
+    np.testing.assert_allclose(rebuilt, found.point, atol=1e-9 * scale)
+    try:
+        qp = closure_distance(grasp, "linf" if linf else "l1")
+    except graspopt.GraspOptError:
+        return
+    event("compared with the distance QP")
+    slack = 1e-8 * scale
+    assert found.lower <= qp.distance + slack and qp.lower <= found.distance + slack, qp
+
+
+@pytest.mark.fuzz
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    n=st.integers(2, 5),
+    edges=st.integers(3, 8),
+    mu=st.floats(0.05, 1.5),
+    linf=st.booleans(),
+)
+def test_batched_faces_agree_with_face_of(
+    seed: int, n: int, edges: int, mu: float, linf: bool
+) -> None:
+    """Random spatial pyramid grasps: a face the batch solves is one face_of calls unique, with its
+    gap and a derivative equal to that of face_of's weights."""
+    from graspopt.core._wrench_derivatives import wrench_functional_derivatives
+    from graspopt.methods.gradient import _driver
+    from graspopt.methods.gradient._faces import face_of
+    from graspopt.methods.gradient._forces import generator_units, pyramid_forces
+
+    grasp = random_grasp(np.random.default_rng(seed), n, 3, mu, edges, tilt=0.3)
+    r = quality(grasp, "linf" if linf else "l1")
+    if not (r.force_closure and r.status == "optimal"):
+        return
+    w = primitive_wrenches(grasp)
+    faces = _driver.batched_faces([r], [grasp], [w], linf)
+    if not faces:
+        return
+    face = faces[0]
+    scale = float(np.abs(w).max())
+    one = face_of(
+        w,
+        generator_units(grasp),
+        r.worst_direction,
+        r.value,
+        linf=linf,
+        with_origin=True,
+        tol=max(1e-9 * scale, 2 * r.gap),
+        scale=scale,
+        inert=_driver.inert_for(grasp, r.worst_direction),
+    )
+    note(f"{r} {face} {one}")
+    event("a batched face compared")
+    assert one is not None and one.unique and face.unique
+    assert face.gap == pytest.approx(one.gap, rel=1e-9, abs=1e-12 * scale)
+    a = wrench_functional_derivatives(grasp, r.worst_direction, pyramid_forces(grasp, face.weights))
+    b = wrench_functional_derivatives(grasp, r.worst_direction, pyramid_forces(grasp, one.weights))
+    for name in FIELDS:
+        np.testing.assert_allclose(getattr(a, name), getattr(b, name), rtol=1e-7, atol=1e-10)
+
+
+@pytest.mark.fuzz
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    n=st.integers(2, 5),
+    edges=st.integers(3, 8),
+    mu=st.floats(0.05, 1.5),
+    linf=st.booleans(),
+)
+def test_a_batched_miss_has_the_distance_programs_derivative(
+    seed: int, n: int, edges: int, mu: float, linf: bool
+) -> None:
+    """Random spatial pyramid misses: Wolfe's point and the batch's face give the status, the
+    signed value and the derivative of the distance QP, face_of and the exact foot."""
+    from graspopt.core import as_force_set
+    from graspopt.methods.gradient import _driver
+
+    grasp = random_grasp(np.random.default_rng(seed), n, 3, mu, edges, tilt=0.3)
+    norm = "linf" if linf else "l1"
+    r = quality(grasp, norm)
+    if r.force_closure is not False:
+        return
+    w = primitive_wrenches(grasp)
+    point, face = _driver.batched_misses([r], [grasp], [w], linf).get(0, (None, None))
+    if point is None or face is None:
+        return
+    force_set = as_force_set(norm)
+    fast = _driver.start(r, grasp, force_set, linf, w, face, point)
+    slow = _driver.start(r, grasp, force_set, linf, w)  # (the QP: no point given)
+    assert fast is not None and slow is not None
+    note(f"{r} {fast.status} {slow.status} {fast.value} {slow.value}")
+    event("a batched miss compared")
+    assert fast.status == slow.status
+    assert fast.value == pytest.approx(slow.value, rel=1e-9, abs=1e-12)
+    a, b = _driver.finished(fast), _driver.finished(slow)
+    for name in FIELDS:
+        np.testing.assert_allclose(getattr(a, name), getattr(b, name), rtol=1e-6, atol=1e-9)
 
 
 # -- arguments ------------------------------------------------------------------------------
