@@ -47,6 +47,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._arrays import FloatArray
+from ._contacts import tangent_basis
 from ._grasp import Grasp
 
 FRAMES = ("grasp", "free")
@@ -137,10 +138,15 @@ class ContactArrays:
     def of(cls, grasps: list[Grasp]) -> ContactArrays:
         """The contacts of ``grasps`` (one dimension), grasp after grasp."""
         spatial = grasps[0].dim == 3
+        normals = np.concatenate([g.normals for g in grasps])
+        if all(g.tangent is None for g in grasps):  # (one call: the grasps' own convention)
+            tangents = tangent_basis(normals)
+        else:
+            tangents = np.concatenate([g.tangents for g in grasps])
         return cls(
             np.concatenate([g.points - g.center for g in grasps]),
-            np.concatenate([g.normals for g in grasps]),
-            np.concatenate([g.tangents for g in grasps]),
+            normals,
+            tangents,
             np.concatenate([g.mu for g in grasps]),
             np.concatenate([np.full(g.n_contacts, np.sqrt(g.lam)) for g in grasps]),
             np.concatenate([frame_axes(g) for g in grasps]) if spatial else None,

@@ -436,8 +436,10 @@ def axis_switch(grasp: Grasp) -> bool:
     """Whether a spatial pyramid on the default frame sits where its tangent axis switches."""
     if grasp.dim != 3 or grasp.tangent is not None or grasp.contact == "frictionless":
         return False
-    sizes = np.sort(np.abs(grasp.normals), axis=1)
-    return bool(np.any(sizes[:, 1] - sizes[:, 0] <= AXIS_RTOL))
+    sizes = np.abs(grasp.normals)
+    least, most = sizes.min(axis=1), sizes.max(axis=1)
+    middle = sizes.sum(axis=1) - least - most  # (the second smallest of three)
+    return bool(np.any(middle - least <= AXIS_RTOL))
 
 
 def certify(pending: list[Pending]) -> None:

@@ -46,8 +46,14 @@ def generator_units(grasp: Grasp) -> FloatArray:
     so two weight vectors with the same aggregates have the same derivatives (the generators of
     one pyramid are coplanar: many weights give one force).
     """
-    table = unit_table(grasp.contact, grasp.dim, grasp.edges)
-    return np.broadcast_to(table, (grasp.n_contacts, *table.shape))
+    return contact_units(grasp.contact, grasp.dim, grasp.edges, grasp.n_contacts)
+
+
+@functools.lru_cache(maxsize=256)
+def contact_units(contact: str, dim: int, edges: int, n: int) -> FloatArray:
+    """:func:`unit_table` for each of n contacts, (n, m, k) (a read-only broadcast view)."""
+    table = unit_table(contact, dim, edges)
+    return np.broadcast_to(table, (n, *table.shape))
 
 
 @functools.lru_cache(maxsize=64)
@@ -67,4 +73,4 @@ def unit_table(contact: str, dim: int, edges: int) -> FloatArray:
     return table
 
 
-__all__ = ["generator_units", "pyramid_forces", "unit_table"]
+__all__ = ["contact_units", "generator_units", "pyramid_forces", "unit_table"]
