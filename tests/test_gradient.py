@@ -231,6 +231,17 @@ def test_a_miss_touching_the_origin_has_the_distance_programs_verdict(
         assert a.gradient.status == "nondifferentiable" and a.gradient.value == 0.0
 
 
+@pytest.mark.parametrize("norm", ["l1", "linf"])
+def test_a_miss_at_the_origin_gets_a_status_not_a_numpy_error(norm: str) -> None:
+    """Two frictionless contacts at one point pushing against each other: S holds the origin, so
+    Wolfe's point is 0 and no face is solved at it (found by the fuzz property below: the batch
+    divided by the zero distance and NumPy's eigenvalue solver raised)."""
+    grasp = Grasp([[0.0, 0, 0], [0, 0, 0]], [[1.0, 0, 0], [-1, 0, 0]], mu=0.0, edges=3)
+    r = quality(grasp, norm, gradient=True)
+    assert r.force_closure is False and r.gradient is not None
+    assert r.gradient.status in GRADIENT_STATUSES and r.gradient.status != "differentiable"
+
+
 def test_gradient_is_the_same_from_quality_and_quality_many() -> None:
     grasps = grasps_of("spatial hard", seed=3, count=3)
     batch = quality_many(grasps, "linf", gradient=True)

@@ -69,6 +69,12 @@ def aggregate_faces(
     (as in ``face_of``), and the face counts only if they do not and that solution is positive.
     """
     G, n, m, _ = wrenches.shape
+    finite = np.isfinite(directions).all(axis=1) & np.isfinite(values)
+    finite &= np.isfinite(wrenches).all(axis=(1, 2, 3))
+    if not finite.all():  # (none of those: zeros keep the linear algebra quiet)
+        wrenches = np.where(finite[:, None, None, None], wrenches, 0.0)
+        directions = np.where(finite[:, None], directions, 0.0)
+        values = np.where(finite, values, 0.0)
     scale = np.maximum(np.abs(wrenches).max(axis=(1, 2, 3)), 1.0)
     scores = np.einsum("gimp,gp->gim", wrenches, directions)
     best = scores.max(axis=2) if linf else np.repeat(scores.max(axis=(1, 2))[:, None], n, axis=1)
@@ -78,7 +84,7 @@ def aggregate_faces(
     origins = (top <= tols[:, None]) if linf and with_origin else np.zeros((G, n), dtype=bool)
     counts = chosen.sum(axis=2)
     whole = counts == m
-    ok = np.abs(total - values) <= np.maximum(tols, RESIDUAL_RTOL * scale)
+    ok = finite & (np.abs(total - values) <= np.maximum(tols, RESIDUAL_RTOL * scale))
     ok &= ~np.any((counts > 2) & ~whole, axis=1)
     gaps = np.min(top - np.where(chosen, -np.inf, scores).max(axis=2), axis=1)
     if with_origin:

@@ -192,24 +192,27 @@ def batched_misses(
     for (_, dim, contact), members in groups.items():
         stack = np.array([wrenches[k] for k in members])
         found = nearest_points(stack, linf)
-        kept = [s for s, f in enumerate(found) if f is not None]
-        faces: list[Face | None] = [None] * len(kept)
-        if kept and dim == 3 and contact == "hard":
-            points = [found[s] for s in kept]
-            scale = np.abs(stack[kept]).max(axis=(1, 2, 3))
-            distances = np.array([f.distance for f in points if f is not None])
+        scales = np.abs(stack).max(axis=(1, 2, 3))
+        for s, f in enumerate(found):
+            if f is not None:
+                out[members[s]] = (f, None)
+        # (a face only away from the origin: nearer, missed_start calls it on the boundary)
+        apart = [
+            s for s, f in enumerate(found) if f is not None and f.distance > ACTIVE_RTOL * scales[s]
+        ]
+        if apart and dim == 3 and contact == "hard":
+            points = [f for f in (found[s] for s in apart) if f is not None]
+            distances = np.array([f.distance for f in points])
             faces = aggregate_faces(
-                stack[kept],
-                -np.array([f.point for f in points if f is not None]) / distances[:, None],
+                stack[apart],
+                -np.array([f.point for f in points]) / distances[:, None],
                 -distances,
-                np.maximum(ACTIVE_RTOL * scale, 2.0 * np.array([f.gap for f in points if f])),
+                np.maximum(ACTIVE_RTOL * scales[apart], 2.0 * np.array([f.gap for f in points])),
                 linf,
                 with_origin=False,
             )
-        for s, face in zip(kept, faces, strict=True):
-            point = found[s]
-            assert point is not None
-            out[members[s]] = (point, face)
+            for s, f, face in zip(apart, points, faces, strict=True):
+                out[members[s]] = (f, face)
     return out
 
 
