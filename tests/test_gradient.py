@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 import pytest
-from hypothesis import given, note
+from hypothesis import event, given, note
 from hypothesis import strategies as st
 
 import graspopt
@@ -153,6 +153,95 @@ def test_misses_report_the_signed_quality(norm: str) -> None:
         assert r.gradient.value < 0
 
 
+@pytest.mark.parametrize("norm", ["l1", "linf"])
+@pytest.mark.parametrize("case", ["planar", "spatial hard", "spatial soft"])
+def test_wolfe_nearest_point_is_the_distance_programs(case: str, norm: str) -> None:
+    """Wolfe's algorithm finds the distance QP's nearest point of S, and its bracket holds."""
+    from graspopt.programs._nearest_wrench import closure_distance
+    from graspopt.programs._wolfe import nearest_point
+
+    for grasp in grasps_of(case, seed=11, count=4, closure=False):
+        qp = closure_distance(grasp, norm)
+        found = nearest_point(primitive_wrenches(grasp), norm == "linf")
+        assert found is not None, (case, norm, qp)
+        assert found.distance == pytest.approx(qp.distance, rel=1e-9)
+        rounding = 1e-12 * qp.distance  # (the brackets overlap: each is certified)
+        assert found.lower <= qp.distance + rounding and qp.lower <= found.distance + rounding
+        np.testing.assert_allclose(found.point, qp.nearest_wrench, atol=1e-9 * qp.distance)
+        w = primitive_wrenches(grasp)
+        np.testing.assert_allclose(
+            np.einsum("ij,ijp->p", found.weights, w), found.point, atol=1e-12
+        )
+
+
+def test_wolfe_certifies_no_distance_when_the_origin_is_in_the_set() -> None:
+    """An L1 force-closure grasp has the origin inside the hull S of its primitive wrenches: no
+    positive distance, only the bracket [0, |x|] of a point x of S at the origin's rounding."""
+    from graspopt.programs._wolfe import CERTIFIED_RTOL, nearest_point
+
+    for grasp in grasps_of("spatial hard", seed=11, count=3):
+        w = primitive_wrenches(grasp)
+        found = nearest_point(w, linf=False)
+        if found is not None:
+            assert found.lower == 0 and found.distance <= CERTIFIED_RTOL * np.abs(w).max()
+            rebuilt = np.einsum("ij,ijp->p", found.weights, w)
+            np.testing.assert_allclose(rebuilt, found.point, atol=1e-12 * np.abs(w).max())
+            assert found.weights.min() >= 0 and found.weights.sum() == pytest.approx(1.0)
+
+
+@pytest.mark.parametrize("norm", ["l1", "linf"])
+def test_a_miss_has_one_derivative_by_wolfe_and_by_the_distance_program(
+    norm: str, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from graspopt.methods.gradient import _driver
+
+    grasps = grasps_of("spatial hard", seed=7, count=4, closure=False)
+    results = list(quality_many(grasps, norm))
+    batch = _driver.batched_misses(
+        results, grasps, _driver.stacked_wrenches(grasps), norm == "linf"
+    )
+    assert sum(face is not None for _, face in batch.values()) >= 3  # (the batched faces)
+    fast = quality_many(grasps, norm, gradient=True)
+    monkeypatch.setattr(_driver, "nearest_points", lambda stack, linf: [None] * len(stack))
+    slow = quality_many(grasps, norm, gradient=True)  # (the QP, face_of, the exact foot)
+    for a, b in zip(fast, slow, strict=True):
+        assert a.gradient is not None and b.gradient is not None
+        assert a.gradient.status == b.gradient.status
+        assert a.gradient.value == pytest.approx(b.gradient.value, rel=1e-12)
+        for name in FIELDS:
+            np.testing.assert_allclose(
+                getattr(a.gradient, name), getattr(b.gradient, name), rtol=1e-8, atol=1e-12
+            )
+
+
+def test_a_miss_touching_the_origin_has_the_distance_programs_verdict(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """Seeds whose 0-less set S reaches the origin (to rounding): Wolfe's point there gives the
+    verdict of the distance QP's (nondifferentiable, value 0) without solving the QP."""
+    from graspopt.methods.gradient import _driver
+
+    grasps = [random_grasp(np.random.default_rng(s), 4, 3, 0.6, 8, tilt=0.3) for s in (76, 276)]
+    fast = quality_many(grasps, "l1", gradient=True)
+    monkeypatch.setattr(_driver, "nearest_points", lambda stack, linf: [None] * len(stack))
+    slow = quality_many(grasps, "l1", gradient=True)
+    for a, b in zip(fast, slow, strict=True):
+        assert a.force_closure is False and a.gradient is not None and b.gradient is not None
+        assert (a.gradient.status, a.gradient.value) == (b.gradient.status, b.gradient.value)
+        assert a.gradient.status == "nondifferentiable" and a.gradient.value == 0.0
+
+
+@pytest.mark.parametrize("norm", ["l1", "linf"])
+def test_a_miss_at_the_origin_gets_a_status_not_a_numpy_error(norm: str) -> None:
+    """Two frictionless contacts at one point pushing against each other: S holds the origin, so
+    Wolfe's point is 0 and no face is solved at it (found by the fuzz property below: the batch
+    divided by the zero distance and NumPy's eigenvalue solver raised)."""
+    grasp = Grasp([[0.0, 0, 0], [0, 0, 0]], [[1.0, 0, 0], [-1, 0, 0]], mu=0.0, edges=3)
+    r = quality(grasp, norm, gradient=True)
+    assert r.force_closure is False and r.gradient is not None
+    assert r.gradient.status in GRADIENT_STATUSES and r.gradient.status != "differentiable"
+
+
 def test_gradient_is_the_same_from_quality_and_quality_many() -> None:
     grasps = grasps_of("spatial hard", seed=3, count=3)
     batch = quality_many(grasps, "linf", gradient=True)
@@ -186,15 +275,70 @@ def test_coupled_contacts_have_one_derivative() -> None:
     raise AssertionError("no grasp with two coupled contacts among the seeds")
 
 
+def test_coupled_faces_of_a_batch_have_face_ofs_derivative() -> None:
+    """The batch solves a coupled face (two whole contacts: its forces not unique) on its
+    least-norm forces, once ``inert`` shows the trade-off changes no derivative: its derivative is
+    that of face_of's forces (an LP's), and a face whose trade-off matters is not taken."""
+    from graspopt.core._wrench_derivatives import wrench_functional_derivatives
+    from graspopt.methods.gradient import _driver
+    from graspopt.methods.gradient._aggregate_faces import aggregate_faces
+    from graspopt.methods.gradient._faces import face_of
+    from graspopt.methods.gradient._forces import generator_units, pyramid_forces
+
+    grasps = [random_grasp(np.random.default_rng(s), 4, 3, 0.6, 8, tilt=0.3) for s in range(300)]
+    grasps = [g for g in grasps if graspopt.force_closure(g)]
+    results = list(quality_many(grasps, "linf"))
+    coupled = []
+    for g, r in zip(grasps, results, strict=True):
+        scores = primitive_wrenches(g) @ r.worst_direction
+        if np.sum(np.abs(scores).max(axis=1) <= 1e-9) >= 2:
+            coupled.append((g, r))
+    stack = np.array([primitive_wrenches(g) for g, _ in coupled])
+    scales = np.abs(stack).max(axis=(1, 2, 3))
+    tols = np.maximum(1e-9 * scales, 2 * np.array([r.gap for _, r in coupled]))
+    directions = np.array([r.worst_direction for _, r in coupled])
+    values = np.array([r.value for _, r in coupled])
+    inert = _driver.inert_among([g for g, _ in coupled], directions)
+    found = aggregate_faces(stack, directions, values, tols, True, inert=inert)
+    assert not any(aggregate_faces(stack, directions, values, tols, True))  # (no inert: none)
+    refused = aggregate_faces(stack, directions, values, tols, True, inert=lambda g, c: False)
+    assert not any(refused)
+    taken = 0
+    for k, face in enumerate(found):
+        if face is None:
+            continue
+        g = coupled[k][0]
+        one = face_of(
+            stack[k],
+            generator_units(g),
+            directions[k],
+            values[k],
+            linf=True,
+            with_origin=True,
+            tol=tols[k],
+            scale=scales[k],
+            inert=_driver.inert_for(g, directions[k]),
+        )
+        assert one is not None and one.unique and face.weights.min() >= 0
+        mine = wrench_functional_derivatives(g, directions[k], pyramid_forces(g, face.weights))
+        theirs = wrench_functional_derivatives(g, directions[k], pyramid_forces(g, one.weights))
+        for name in FIELDS:
+            np.testing.assert_allclose(
+                getattr(mine, name), getattr(theirs, name), rtol=1e-8, atol=1e-11
+            )
+        taken += 1
+    assert taken >= 2, f"only {taken} of {len(coupled)} coupled faces solved in the batch"
+
+
 def test_batched_faces_are_those_of_one_grasp_at_a_time() -> None:
     from graspopt.methods.gradient import _driver
     from graspopt.methods.gradient._faces import face_of
-    from graspopt.methods.gradient._forces import generator_units
+    from graspopt.methods.gradient._forces import generator_units, pyramid_forces
 
     grasps = grasps_of("spatial hard", seed=9, count=12)
     results = list(quality_many(grasps, "l1"))
     wrenches = _driver.stacked_wrenches(grasps)
-    fast = _driver.batched_l1_faces(results, grasps, wrenches)
+    fast = _driver.batched_faces(results, grasps, wrenches, linf=False)
     assert fast, "no simplicial face among the grasps"
     for k, face in fast.items():
         r, w = results[k], wrenches[k]
@@ -211,8 +355,103 @@ def test_batched_faces_are_those_of_one_grasp_at_a_time() -> None:
             scale=scale,
         )
         assert one is not None and one.unique and face.unique
-        np.testing.assert_allclose(face.weights, one.weights, atol=1e-10)
-        assert face.radius == pytest.approx(one.radius, rel=1e-9)
+        if np.count_nonzero(one.weights) == w.shape[-1]:  # (a simplex: unique weights)
+            np.testing.assert_allclose(face.weights, one.weights, atol=1e-10)
+            assert face.radius == pytest.approx(one.radius, rel=1e-9)
+        else:  # (a whole pyramid base: unique forces; see the next test)
+            mine = pyramid_forces(grasps[k], face.weights)
+            theirs = pyramid_forces(grasps[k], one.weights)
+            np.testing.assert_allclose(mine.normal, theirs.normal, atol=1e-10)
+            np.testing.assert_allclose(mine.tangential, theirs.tangential, atol=1e-10)
+
+
+@pytest.mark.parametrize("norm", ["l1", "linf"])
+def test_faces_on_aggregates_are_those_of_one_grasp_at_a_time(norm: str) -> None:
+    """A face that holds a whole pyramid base, solved on the contacts' aggregate forces, has the
+    forces, gap and status of face_of's; its positive weights rebuild the foot point, and its
+    inner radius is one: the points at that distance from the foot in the facet are in the face."""
+    from scipy.optimize import nnls
+
+    from graspopt.methods.gradient._aggregate_faces import aggregate_faces
+    from graspopt.methods.gradient._faces import face_of, inner_radius
+    from graspopt.methods.gradient._forces import generator_units, pyramid_forces
+
+    linf = norm == "linf"
+    grasps = [random_grasp(np.random.default_rng(s), 4, 3, 0.6, 8, tilt=0.3) for s in range(40)]
+    grasps = [g for g in grasps if graspopt.force_closure(g)][:16]
+    results = list(quality_many(grasps, norm))
+    stack = np.array([primitive_wrenches(g) for g in grasps])
+    scales = np.abs(stack).max(axis=(1, 2, 3))
+    tols = np.maximum(1e-9 * scales, 2 * np.array([r.gap for r in results]))
+    directions = np.array([r.worst_direction for r in results])
+    values = np.array([r.value for r in results])
+    found = aggregate_faces(stack, directions, values, tols, linf)
+    rng = np.random.default_rng(0)
+    whole = 0
+    for k, face in enumerate(found):
+        if face is None:
+            continue
+        w, a, q = stack[k], directions[k], values[k]
+        one = face_of(
+            w,
+            generator_units(grasps[k]),
+            a,
+            q,
+            linf=linf,
+            with_origin=True,
+            tol=tols[k],
+            scale=scales[k],
+        )
+        assert one is not None and one.unique and face.unique
+        mine, theirs = (
+            pyramid_forces(grasps[k], face.weights),
+            pyramid_forces(grasps[k], one.weights),
+        )
+        np.testing.assert_allclose(mine.normal, theirs.normal, atol=1e-10)
+        np.testing.assert_allclose(mine.tangential, theirs.tangential, atol=1e-10)
+        assert face.gap == pytest.approx(one.gap, rel=1e-12)
+        assert face.weights.min() >= 0
+        np.testing.assert_allclose(np.einsum("ij,ijp->p", face.weights, w), q * a, atol=1e-9)
+        scores = w @ a
+        top = np.maximum(scores.max(axis=1), 0) if linf else np.full(4, scores.max())
+        chosen = scores >= top[:, None] - tols[k]
+        origins = top <= tols[k]
+        contacts, generators = np.nonzero(chosen)  # (the radius by face_of's own formula)
+        holes = np.flatnonzero(origins)
+        columns = np.hstack([w[contacts, generators].T, np.zeros((w.shape[-1], holes.size))])
+        shares = np.concatenate(
+            [face.weights[contacts, generators], 1 - face.weights[holes].sum(1)]
+        )
+        groups = np.concatenate([contacts, holes]) if linf else np.zeros(shares.size, dtype=int)
+        assert face.radius == pytest.approx(
+            inner_radius(columns, shares, groups, w.shape[-1]), rel=1e-9
+        )
+        whole += int(np.any(chosen.sum(axis=1) == w.shape[1]))
+        for _ in range(16):  # (a point of the facet at the inner radius: in the face)
+            v = rng.normal(size=a.size)
+            v -= (v @ a) * a
+            x = q * a + 0.999 * face.radius * v / np.linalg.norm(v)
+            assert in_face(w, chosen, origins, x, linf, nnls), (k, face.radius)
+    assert whole >= 3, "too few faces with a whole pyramid base among the seeds"
+
+
+def in_face(
+    w: np.ndarray, chosen: np.ndarray, origins: np.ndarray, x: np.ndarray, linf: bool, nnls: Any
+) -> bool:
+    """Whether x is a combination of the face's candidates with its group sums (NNLS)."""
+    n = w.shape[0]
+    cols, sums = [], []
+    for i, j in zip(*np.nonzero(chosen), strict=True):
+        cols.append(w[i, j])
+        sums.append(np.eye(n)[i] if linf else np.ones(1))
+    if linf:  # (a contact's origin, where it is a candidate: a zero wrench in its group)
+        for i in np.flatnonzero(origins):
+            cols.append(np.zeros(w.shape[-1]))
+            sums.append(np.eye(n)[i])
+    A = np.vstack([np.array(cols).T, 1e3 * np.array(sums).T])
+    b = np.concatenate([x, 1e3 * np.ones(n if linf else 1)])
+    _, residual = nnls(A, b)
+    return bool(residual <= 1e-9 * max(1.0, float(np.abs(w).max())))
 
 
 # -- the planar antipodal pair, by hand -------------------------------------------------------
@@ -533,6 +772,130 @@ def test_gradients_of_any_grasp_return_or_raise_a_graspopt_error(
         assert all(np.all(np.isfinite(getattr(g, k))) for k in FIELDS)
         for piece in g.subgradients:
             assert np.all(np.isfinite(piece.points))
+
+
+@pytest.mark.fuzz
+@pytest.mark.filterwarnings("ignore::graspopt.UnitsWarning")
+@given(args=grasp_arguments(hostile=False), linf=st.booleans())
+def test_wolfe_never_claims_a_distance_the_qp_refutes(args: dict[str, Any], linf: bool) -> None:
+    """Extreme but valid pyramid grasps: Wolfe's nearest point of S is a point of S (its weights
+    rebuild it), and its certified bracket overlaps the distance QP's; or it gives none."""
+    from graspopt.programs._nearest_wrench import closure_distance
+    from graspopt.programs._wolfe import nearest_point
+
+    try:
+        grasp = Grasp(**args)
+    except graspopt.GraspOptError:
+        return
+    if not grasp.is_polyhedral:
+        return
+    w = primitive_wrenches(grasp)
+    scale = float(np.max(np.abs(w), initial=0.0))
+    if not np.all(np.isfinite(w)) or not 1e-100 < scale < 1e100:
+        return
+    found = nearest_point(w, linf)
+    if found is None:
+        return
+    note(f"{found.distance} {found.lower}")
+    assert found.weights.min() >= 0
+    sums = found.weights.sum(axis=1) if linf else found.weights.sum()
+    np.testing.assert_allclose(sums, 1.0, rtol=1e-9)
+    rebuilt = np.einsum("ij,ijp->p", found.weights, w)
+    np.testing.assert_allclose(rebuilt, found.point, atol=1e-9 * scale)
+    try:
+        qp = closure_distance(grasp, "linf" if linf else "l1")
+    except graspopt.GraspOptError:
+        return
+    event("compared with the distance QP")
+    slack = 1e-8 * scale
+    assert found.lower <= qp.distance + slack and qp.lower <= found.distance + slack, qp
+
+
+@pytest.mark.fuzz
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    n=st.integers(2, 5),
+    edges=st.integers(3, 8),
+    mu=st.floats(0.05, 1.5),
+    linf=st.booleans(),
+)
+def test_batched_faces_agree_with_face_of(
+    seed: int, n: int, edges: int, mu: float, linf: bool
+) -> None:
+    """Random spatial pyramid grasps: a face the batch solves is one face_of calls unique, with its
+    gap and a derivative equal to that of face_of's weights."""
+    from graspopt.core._wrench_derivatives import wrench_functional_derivatives
+    from graspopt.methods.gradient import _driver
+    from graspopt.methods.gradient._faces import face_of
+    from graspopt.methods.gradient._forces import generator_units, pyramid_forces
+
+    grasp = random_grasp(np.random.default_rng(seed), n, 3, mu, edges, tilt=0.3)
+    r = quality(grasp, "linf" if linf else "l1")
+    if not (r.force_closure and r.status == "optimal"):
+        return
+    w = primitive_wrenches(grasp)
+    faces = _driver.batched_faces([r], [grasp], [w], linf)
+    if not faces:
+        return
+    face = faces[0]
+    scale = float(np.abs(w).max())
+    one = face_of(
+        w,
+        generator_units(grasp),
+        r.worst_direction,
+        r.value,
+        linf=linf,
+        with_origin=True,
+        tol=max(1e-9 * scale, 2 * r.gap),
+        scale=scale,
+        inert=_driver.inert_for(grasp, r.worst_direction),
+    )
+    note(f"{r} {face} {one}")
+    event("a batched face compared")
+    assert one is not None and one.unique and face.unique
+    assert face.gap == pytest.approx(one.gap, rel=1e-9, abs=1e-12 * scale)
+    a = wrench_functional_derivatives(grasp, r.worst_direction, pyramid_forces(grasp, face.weights))
+    b = wrench_functional_derivatives(grasp, r.worst_direction, pyramid_forces(grasp, one.weights))
+    for name in FIELDS:
+        np.testing.assert_allclose(getattr(a, name), getattr(b, name), rtol=1e-7, atol=1e-10)
+
+
+@pytest.mark.fuzz
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    n=st.integers(2, 5),
+    edges=st.integers(3, 8),
+    mu=st.floats(0.05, 1.5),
+    linf=st.booleans(),
+)
+def test_a_batched_miss_has_the_distance_programs_derivative(
+    seed: int, n: int, edges: int, mu: float, linf: bool
+) -> None:
+    """Random spatial pyramid misses: Wolfe's point and the batch's face give the status, the
+    signed value and the derivative of the distance QP, face_of and the exact foot."""
+    from graspopt.core import as_force_set
+    from graspopt.methods.gradient import _driver
+
+    grasp = random_grasp(np.random.default_rng(seed), n, 3, mu, edges, tilt=0.3)
+    norm = "linf" if linf else "l1"
+    r = quality(grasp, norm)
+    if r.force_closure is not False:
+        return
+    w = primitive_wrenches(grasp)
+    point, face = _driver.batched_misses([r], [grasp], [w], linf).get(0, (None, None))
+    if point is None or face is None:
+        return
+    force_set = as_force_set(norm)
+    fast = _driver.start(r, grasp, force_set, linf, w, face, point)
+    slow = _driver.start(r, grasp, force_set, linf, w)  # (the QP: no point given)
+    assert fast is not None and slow is not None
+    note(f"{r} {fast.status} {slow.status} {fast.value} {slow.value}")
+    event("a batched miss compared")
+    assert fast.status == slow.status
+    assert fast.value == pytest.approx(slow.value, rel=1e-9, abs=1e-12)
+    a, b = _driver.finished(fast), _driver.finished(slow)
+    for name in FIELDS:
+        np.testing.assert_allclose(getattr(a, name), getattr(b, name), rtol=1e-6, atol=1e-9)
 
 
 # -- arguments ------------------------------------------------------------------------------

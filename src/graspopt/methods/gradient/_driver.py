@@ -4,7 +4,8 @@ For each grasp (see :mod:`graspopt.methods.gradient` for the derivation):
 
 1. the value V and direction a of its finished result: Q and ``worst_direction`` for a
    force-closure grasp, :math:`-D` and minus the separating normal for a certified miss (the
-   distance to the 0-less set S, :func:`~graspopt.programs._nearest_wrench.closure_distance`);
+   distance to the 0-less set S: Wolfe's algorithm, :func:`~graspopt.programs._wolfe.nearest_points`,
+   or the QP of :func:`~graspopt.programs._nearest_wrench.closure_distance`);
 2. the face touched and the weights of its foot point (:mod:`._faces`; a miss's foot point is then
    made exact: the point of the face's affine hull nearest the origin);
 3. :math:`\partial V/\partial w_{ij} = \lambda_{ij} a`, chained through the wrenches
@@ -32,8 +33,10 @@ from ...core._wrench_derivatives import (
     wrench_functional_derivatives,
 )
 from ...errors import GraspOptError
+from ...programs._wolfe import NearestPoint, nearest_points
 from .._gradient_result import ContactGradient, QualityGradient
 from .._result import QualityResult
+from ._aggregate_faces import aggregate_faces
 from ._curved import curved_start
 from ._faces import (
     ACTIVE_RTOL,
@@ -64,12 +67,15 @@ def with_gradients(
     """
     linf = isinstance(force_set, LInf)
     wrenches = stacked_wrenches(grasps)
-    faces = {} if linf else batched_l1_faces(results, grasps, wrenches)
+    faces = batched_faces(results, grasps, wrenches, linf)
+    misses = batched_misses(results, grasps, wrenches, linf)
     pending: list[Pending | None] = []
     failures: dict[int, str] = {}
     for k, (r, g) in enumerate(zip(results, grasps, strict=True)):
         try:
-            pending.append(start(r, g, force_set, linf, wrenches[k], faces.get(k)))
+            point, face = misses.get(k, (None, None))
+            known = faces.get(k, face)
+            pending.append(start(r, g, force_set, linf, wrenches[k], known, point))
         except GraspOptError as exc:
             if errors == "raise":
                 raise
@@ -120,29 +126,93 @@ def stacked_wrenches(grasps: list[Grasp]) -> list[FloatArray | None]:
     return out
 
 
-def batched_l1_faces(
-    results: list[QualityResult], grasps: list[Grasp], wrenches: list[FloatArray | None]
+def batched_faces(
+    results: list[QualityResult],
+    grasps: list[Grasp],
+    wrenches: list[FloatArray | None],
+    linf: bool,
 ) -> dict[int, Face]:
-    """The simplicial faces of the optimal force-closure L1 results, a stack of one shape at once.
+    """The faces of the optimal force-closure results that a stack of one shape solves at once.
 
-    :func:`~._faces.simplicial_l1_faces`; the others are left to :func:`~._faces.face_of`.
+    :func:`~._faces.simplicial_l1_faces` first (L1), then, for spatial hard contacts,
+    :func:`~._aggregate_faces.aggregate_faces` (a whole pyramid base in the face); the others are
+    left to :func:`~._faces.face_of`.
     """
-    groups: dict[tuple[int, ...], list[int]] = {}
+    groups: dict[tuple[tuple[int, ...], int, str], list[int]] = {}
     for k, (r, w) in enumerate(zip(results, wrenches, strict=True)):
         if w is not None and r.force_closure and r.status == "optimal":
-            groups.setdefault(w.shape, []).append(k)
+            groups.setdefault((w.shape, grasps[k].dim, grasps[k].contact), []).append(k)
     out: dict[int, Face] = {}
-    for members in groups.values():
+    for (_, dim, contact), members in groups.items():
         stack = np.array([wrenches[k] for k in members])
         scale = np.maximum(np.abs(stack).max(axis=(1, 2, 3)), 1e-300)
         gaps = np.array([results[k].gap for k in members])
-        found = simplicial_l1_faces(
-            stack,
-            np.array([results[k].worst_direction for k in members]),
-            np.array([results[k].value for k in members]),
-            np.maximum(ACTIVE_RTOL * scale, 2.0 * gaps),
-        )
+        directions = np.array([results[k].worst_direction for k in members])
+        values = np.array([results[k].value for k in members])
+        tols = np.maximum(ACTIVE_RTOL * scale, 2.0 * gaps)
+        found: list[Face | None] = [None] * len(members)
+        if not linf:
+            found = simplicial_l1_faces(stack, directions, values, tols)
+        if dim == 3 and contact == "hard":
+            left = [s for s, f in enumerate(found) if f is None]
+            if left:
+                more = aggregate_faces(
+                    stack[left],
+                    directions[left],
+                    values[left],
+                    tols[left],
+                    linf,
+                    inert=inert_among([grasps[members[s]] for s in left], directions[left]),
+                )
+                for s, f in zip(left, more, strict=True):
+                    found[s] = f
         out.update({k: f for k, f in zip(members, found, strict=True) if f is not None})
+    return out
+
+
+def batched_misses(
+    results: list[QualityResult],
+    grasps: list[Grasp],
+    wrenches: list[FloatArray | None],
+    linf: bool,
+) -> dict[int, tuple[NearestPoint, Face | None]]:
+    """The nearest points of S of the certified pyramid misses, and their faces, stack by stack.
+
+    :func:`~graspopt.programs._wolfe.nearest_points`, then (spatial hard contacts)
+    :func:`~._aggregate_faces.aggregate_faces` at those points; a miss whose run has its own
+    point (``signed=True``), or whose bracket Wolfe's algorithm does not close, is left to
+    :func:`nearest_of_miss`, a face not found there to :func:`~._faces.face_of`.
+    """
+    groups: dict[tuple[tuple[int, ...], int, str], list[int]] = {}
+    for k, (r, w) in enumerate(zip(results, wrenches, strict=True)):
+        own = "closure_distance" in r.details
+        if w is not None and r.status in MISSED and not r.force_closure and not own:
+            groups.setdefault((w.shape, grasps[k].dim, grasps[k].contact), []).append(k)
+    out: dict[int, tuple[NearestPoint, Face | None]] = {}
+    for (_, dim, contact), members in groups.items():
+        stack = np.array([wrenches[k] for k in members])
+        found = nearest_points(stack, linf)
+        scales = np.abs(stack).max(axis=(1, 2, 3))
+        for s, f in enumerate(found):
+            if f is not None:
+                out[members[s]] = (f, None)
+        # (a face only away from the origin: nearer, missed_start calls it on the boundary)
+        apart = [
+            s for s, f in enumerate(found) if f is not None and f.distance > ACTIVE_RTOL * scales[s]
+        ]
+        if apart and dim == 3 and contact == "hard":
+            points = [f for f in (found[s] for s in apart) if f is not None]
+            distances = np.array([f.distance for f in points])
+            faces = aggregate_faces(
+                stack[apart],
+                -np.array([f.point for f in points]) / distances[:, None],
+                -distances,
+                np.maximum(ACTIVE_RTOL * scales[apart], 2.0 * np.array([f.gap for f in points])),
+                linf,
+                with_origin=False,
+            )
+            for s, f, face in zip(apart, points, faces, strict=True):
+                out[members[s]] = (f, face)
     return out
 
 
@@ -153,10 +223,12 @@ def start(
     linf: bool,
     wrenches: FloatArray | None = None,
     known: Face | None = None,
+    nearest: NearestPoint | None = None,
 ) -> Pending | None:
     """The value, direction and face of one result (and its touch, if a certificate is due).
 
-    ``known`` is its face when :func:`batched_l1_faces` found it.
+    ``known`` is its face when :func:`batched_faces` found it (for a miss: its face at
+    ``nearest``, its nearest point, when :func:`batched_misses` found them).
     """
     if result.status == "error" or result.worst_direction is None:
         return None
@@ -202,7 +274,7 @@ def start(
             "uncertified",
             f"the run ended {result.status!r} without a verdict",
         )
-    return missed_start(result, grasp, force_set, linf, wrenches, scale)
+    return missed_start(result, grasp, force_set, linf, wrenches, scale, nearest, known)
 
 
 def missed_start(
@@ -212,14 +284,16 @@ def missed_start(
     linf: bool,
     wrenches: FloatArray,
     scale: float,
+    found: NearestPoint | None = None,
+    known: Face | None = None,
 ) -> Pending:
-    r"""The signed value :math:`-D` of a miss, its direction and face (the foot made exact)."""
-    miss = result.details.get("closure_distance")
-    if miss is None:
-        from ...programs._nearest_wrench import closure_distance
+    r"""The signed value :math:`-D` of a miss, its direction and face (the foot made exact).
 
-        miss = closure_distance(grasp, force_set)
-    nearest = np.asarray(miss.nearest_wrench, dtype=float)
+    ``known`` is the face at ``found``'s point when :func:`batched_misses` solved it: Wolfe's
+    point is already the nearest point of its face's affine hull (the affine minimiser of its
+    corral, on which every point of the face scores the same), so it is not made exact again.
+    """
+    nearest, miss_gap = nearest_of_miss(result, grasp, force_set, linf, wrenches, found)
     distance = float(np.linalg.norm(nearest))
     if not distance > ACTIVE_RTOL * scale:
         u = np.asarray(result.worst_direction, dtype=float)
@@ -227,7 +301,9 @@ def missed_start(
             grasp, 0.0, u, None, "nondifferentiable", "the origin is on the boundary of the set"
         )
     direction = -nearest / distance
-    tol = max(ACTIVE_RTOL * scale, 2.0 * float(miss.gap))
+    if found is not None and known is not None:
+        return missed_pending(grasp, -distance, direction, known)
+    tol = max(ACTIVE_RTOL * scale, 2.0 * miss_gap)
     units = generator_units(grasp)
     face = face_of(
         wrenches,
@@ -247,7 +323,12 @@ def missed_start(
             distance = float(np.linalg.norm(foot))
             direction = -foot / distance
             face = refined
-    p = Pending(grasp, -distance, direction, face)
+    return missed_pending(grasp, -distance, direction, face)
+
+
+def missed_pending(grasp: Grasp, value: float, direction: FloatArray, face: Face | None) -> Pending:
+    """The pending derivative of a miss of signed value ``value`` and its face."""
+    p = Pending(grasp, value, direction, face)
     if face is None:
         p.status, p.reason = "uncertified", "the nearest wrench and its face do not agree"
     elif face.unique:
@@ -256,6 +337,29 @@ def missed_start(
     else:
         p.status, p.reason = "nondifferentiable", face.reason
     return p
+
+
+def nearest_of_miss(
+    result: QualityResult,
+    grasp: Grasp,
+    force_set: ForceSet,
+    linf: bool,
+    wrenches: FloatArray,
+    found: NearestPoint | None = None,
+) -> tuple[FloatArray, float]:
+    """A miss's nearest point of the 0-less set S and the width of its certified bracket.
+
+    ``found`` (the batch's: Wolfe's algorithm, :func:`batched_misses`), else the run's own
+    (``signed=True``), else the distance QP (where Wolfe's bracket does not close).
+    """
+    if found is not None:
+        return found.point, found.gap
+    miss = result.details.get("closure_distance")
+    if miss is None:
+        from ...programs._nearest_wrench import closure_distance
+
+        miss = closure_distance(grasp, force_set)
+    return np.asarray(miss.nearest_wrench, dtype=float), float(miss.gap)
 
 
 def exact_foot(
@@ -305,6 +409,17 @@ INERT_RTOL = 1e-9
 it at most this times the grasp's wrench scale."""
 
 
+def inert_among(
+    grasps: list[Grasp], directions: FloatArray
+) -> Callable[[int, list[FloatArray]], bool]:
+    """:func:`inert_for` of the g-th of ``grasps`` along its direction, for a stack's faces."""
+
+    def inert(g: int, changes: list[FloatArray]) -> bool:
+        return inert_for(grasps[g], directions[g])(changes)
+
+    return inert
+
+
 def inert_for(grasp: Grasp, direction: FloatArray) -> Callable[[list[FloatArray]], bool]:
     """Whether weight changes (n, m) each leave every derivative of this grasp along a unchanged."""
     scale = max(1.0, float(np.abs(grasp.points - grasp.center).max()))
@@ -324,8 +439,10 @@ def axis_switch(grasp: Grasp) -> bool:
     """Whether a spatial pyramid on the default frame sits where its tangent axis switches."""
     if grasp.dim != 3 or grasp.tangent is not None or grasp.contact == "frictionless":
         return False
-    sizes = np.sort(np.abs(grasp.normals), axis=1)
-    return bool(np.any(sizes[:, 1] - sizes[:, 0] <= AXIS_RTOL))
+    sizes = np.abs(grasp.normals)
+    least, most = sizes.min(axis=1), sizes.max(axis=1)
+    middle = sizes.sum(axis=1) - least - most  # (the second smallest of three)
+    return bool(np.any(middle - least <= AXIS_RTOL))
 
 
 def certify(pending: list[Pending]) -> None:
