@@ -242,6 +242,34 @@ def test_a_torn_step_hands_its_polytope_to_the_python_loop() -> None:
     assert resumed >= 1
 
 
+def test_the_force_closure_check_runs_its_finer_pyramids_compiled(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """A 4-contact L-infinity grasp whose check needs the 128- and 1,024-edge pyramids around the
+    cones (the 16-edge one is force closure, the inscribed one is not, the program's dual does not
+    certify a miss): the compiled loop runs them, not the Python loop (0.14 s for these two)."""
+    from graspopt.methods.exact import _loop
+
+    def refuse(*args: object, **kwargs: object) -> None:
+        raise AssertionError("the Python loop was asked")
+
+    edges: list[int] = []
+    real = _compiled.pyramid_run
+
+    def spy(pyramid: Grasp, *args: object) -> graspopt.QualityResult:
+        edges.append(pyramid.edges)
+        return real(pyramid, *args)  # type: ignore[arg-type]
+
+    g = random_grasp(np.random.default_rng(136), 4, 3, 0.6, 16, tilt=0.3, cone="exact")
+    python = quality(g, "linf", kernel="numpy")
+    monkeypatch.setattr(_loop, "exact_quality", refuse)
+    monkeypatch.setattr(_compiled, "pyramid_run", spy)
+    r = quality(g, "linf")
+    assert edges == [128, 1024]
+    assert r.details["loop"] == "compiled"
+    assert_agree(r, python)
+
+
 def test_a_rebuilt_polytope_certifies_only_what_its_merged_planes_allow() -> None:
     """qhull's merged planes on near-duplicate points missed their simplices' vertices by up to
     1.5e-2 of the scale, and the Python loop took their distances for a certified lower bound:

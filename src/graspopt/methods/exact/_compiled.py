@@ -449,6 +449,16 @@ def pyramid_runs(
     return results_of(grasps, force_set, out, quick, time.perf_counter(), curved=False)
 
 
+def pyramid_run(pyramid: Grasp, force_set: ForceSet, settings: LoopSettings) -> QualityResult:
+    """:func:`pyramid_runs` on one pyramid grasp of the force-closure check."""
+    if not handles(pyramid, force_set):
+        return exact_quality(
+            pyramid, force_set, tol=SANDWICH_TOL, time_limit=settings.time_limit
+        )  # (a set the compiled loop does not take: the Python loop, as the check would run it)
+    (result,) = pyramid_runs(GraspStack.of([pyramid]), [pyramid], force_set, settings)
+    return result
+
+
 @dataclass(frozen=True)
 class SandwichGrasps(Sequence[Grasp]):
     """The pyramids around the cones (``side`` 0) or inscribed (1) of :func:`~._loop.sandwich_grasps`.
@@ -542,14 +552,21 @@ def closure_checked(
     """The result of a curved set the compiled loop stopped for the force-closure check.
 
     The check is the Python loop's (:func:`~._loop.certify_curved_miss`, within what is left of
-    ``time_limit`` after the loop's ``seconds``). A certified miss ends the run; otherwise the
+    ``time_limit`` after the loop's ``seconds``), with its pyramid grasps run by the compiled loop
+    (:func:`pyramid_run`: the finer pyramids around the cones, 128 and 1,024 edges, took the
+    Python loop some 0.14 s a grasp at 4 contacts under L∞, half of a 200-grasp batch's time
+    for the two grasps that needed them). A certified miss ends the run; otherwise the
     loop goes on, as the Python loop's does: the grasp is run again with the check off (the
     compiled loop repeats its first steps exactly, in a fraction of the check's time), and that
     run's result, its time added, is the grasp's.
     """
     began = time.perf_counter()
     deadline = began + settings.time_limit - seconds
-    certificate = certify_curved_miss(grasp, force_set, bracket, deadline, sandwich)
+
+    def pyramids(pyramid: Grasp, seconds: float) -> QualityResult:
+        return pyramid_run(pyramid, force_set, replace(settings, time_limit=seconds))
+
+    certificate = certify_curved_miss(grasp, force_set, bracket, deadline, sandwich, pyramids)
     spent = seconds + time.perf_counter() - began
     if certificate is not None:
         bracket.scaled_lower = 0.0  # (as the Python loop leaves it on a miss)
@@ -584,6 +601,7 @@ __all__ = [
     "handed_back",
     "handles",
     "job_members",
+    "pyramid_run",
     "pyramid_runs",
     "results_of",
     "run_stack_job",

@@ -64,6 +64,7 @@ exact cones it converges to ``tol``.
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import replace
 from functools import cache
 from typing import TYPE_CHECKING, Any, TypeAlias
@@ -114,6 +115,11 @@ SANDWICH_TOL = 0.5
 
 Sandwich: TypeAlias = tuple[QualityResult | None, QualityResult | None]
 """The results of the runs of :func:`sandwich_grasps` made already (``None``: not run)."""
+
+PyramidRun: TypeAlias = Callable[[Grasp, float], QualityResult]
+"""How the force-closure check runs a pyramid grasp (within the seconds given, at
+:data:`SANDWICH_TOL`, under the run's force set): this loop by default, the compiled loop for a run
+of the compiled loop (:func:`certify_curved_miss`)."""
 
 
 def sandwich_grasps(grasp: Grasp) -> tuple[Grasp, Grasp]:
@@ -393,16 +399,20 @@ def certify_curved_miss(
     bracket: Bracket,
     deadline: float,
     sandwich: Sandwich | None = None,
+    pyramids: PyramidRun | None = None,
 ) -> str | None:
     """The force-closure check of a curved set, for a run of the compiled loop.
 
     The compiled loop stops a curved set still undecided after :data:`CLOSURE_CHECK_AFTER` steps
     (with the bracket so far) where this loop makes its force-closure check: this is that check,
     :meth:`_Run.certify_miss`, on the compiled loop's ``bracket`` (updated in place on a miss);
-    ``sandwich`` holds the results of the :func:`sandwich_grasps` if they were run already.
+    ``sandwich`` holds the results of the :func:`sandwich_grasps` if they were run already, and
+    ``pyramids`` runs the pyramid grasps the check asks (by default this loop).
     """
     run = _Run(grasp, force_set, SupportOracle.of(grasp, force_set), None, SMOOTH_TOL, 0.0)
     run.bracket = bracket
+    if pyramids is not None:
+        run.pyramids = pyramids
     return run.certify_miss(deadline, sandwich)
 
 
@@ -427,6 +437,7 @@ class _Run:
         self.details: dict[str, Any] = {"kernel": None, "tol": tol, "tau": self.tau}
         # (closed-form support, as in the compiled loop: a support value from a solver is a solve)
         self._by_origin = solver is None
+        self.pyramids: PyramidRun = self._python_pyramid_run
         # (the set whose support points build the starting simplex: for L-infinity and weighted
         # sets, the one-contact subset)
         subset = oracle.one_contact_subset() if isinstance(oracle, SupportOracle) else None
@@ -579,7 +590,7 @@ class _Run:
             if left <= 0:
                 return None
             _, pyramid = self.grasp.sandwich_pyramids(edges)
-            r = exact_quality(pyramid, self.force_set, tol=SANDWICH_TOL, time_limit=left)
+            r = self.pyramids(pyramid, left)
             found = self._outer_miss(r, edges)
             if found is not None or r.force_closure is None:
                 return found
@@ -591,7 +602,11 @@ class _Run:
         if left <= 0:
             return None
         pyramid = sandwich_grasps(self.grasp)[side]
-        return exact_quality(pyramid, self.force_set, tol=SANDWICH_TOL, time_limit=left)
+        return self.pyramids(pyramid, left)
+
+    def _python_pyramid_run(self, pyramid: Grasp, seconds: float) -> QualityResult:
+        """The Python loop on a pyramid grasp of the force-closure check (:data:`PyramidRun`)."""
+        return exact_quality(pyramid, self.force_set, tol=SANDWICH_TOL, time_limit=seconds)
 
     def _outer_miss(self, outer: QualityResult, edges: int) -> tuple[FloatArray, float, str] | None:
         r"""The separating direction of a missing pyramid grasp around the cones, if certified."""
