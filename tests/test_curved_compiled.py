@@ -223,13 +223,28 @@ def test_a_force_closure_grasp_at_the_check_asks_no_program(
     assert checks == [None]
 
 
-def test_a_torn_step_hands_its_polytope_to_the_python_loop() -> None:
-    """Where the compiled loop cannot repair a step (these thin sets tear), the Python loop goes on
-    from its polytope, rebuilt with qhull, and its bracket: the answer is the Python loop's."""
+def torn_grasps() -> list[Grasp]:
+    """Curved grasps on which the compiled loop tears a step (thin sets, and 4-contact grasps of
+    the benchmark's kind whose bracket closes on facets a few 1e-7 wide)."""
     from test_certified import pad_against_a_point
 
     grasps = [soft_pair(mu, gap) for mu in (0.3, 1.0) for gap in (-1e-4, 1e-4)]
     grasps += [pad_against_a_point(mu) for mu in (0.12, 0.15)]
+    soft = {"contact": "soft", "torsion": 0.05}
+    for seed, options in ((173, {}), (113, soft), (186, soft)):
+        rng = np.random.default_rng(seed)
+        grasps.append(random_grasp(rng, 4, 3, 0.6, 16, tilt=0.3, cone="exact", **options))
+    return grasps
+
+
+def test_a_torn_step_hands_its_polytope_to_the_python_loop(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """Where the compiled loop cannot repair a step (these thin sets tear; with no other support
+    points tried), the Python loop goes on from its polytope, rebuilt with qhull, and its
+    bracket: the answer is the Python loop's."""
+    monkeypatch.setattr(_compiled, "TEAR_REPAIRS", 0)
+    grasps = torn_grasps()
     resumed = 0
     for g in grasps:
         for norm in ("l1", "linf"):
@@ -240,6 +255,27 @@ def test_a_torn_step_hands_its_polytope_to_the_python_loop() -> None:
             assert r.details["loop"] == "python" and r.iterations > r.details["resumed_after"]
             assert_agree(r, quality(g, norm, kernel="numpy"))
     assert resumed >= 1
+
+
+def test_a_torn_step_of_a_curved_set_is_repaired_in_the_compiled_loop(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """A step torn after its retries is tried again with other support points beyond the same
+    facet (the support point along u turned towards the facet's vertices): on grasps that tear,
+    the compiled loop finishes some itself, certified, with the Python loop's status."""
+    torn = []
+    for g in torn_grasps():
+        for norm in ("l1", "linf"):
+            with monkeypatch.context() as m:
+                m.setattr(_compiled, "TEAR_REPAIRS", 0)
+                if "resumed_after" in quality(g, norm).details:
+                    torn.append((g, norm))
+    repaired = 0
+    for g, norm in torn:
+        r = quality(g, norm)
+        repaired += r.details["loop"] == "compiled"
+        assert_agree(r, quality(g, norm, kernel="numpy"))
+    assert len(torn) >= 3 and repaired >= 2
 
 
 def test_the_force_closure_check_runs_its_finer_pyramids_compiled(
@@ -270,12 +306,15 @@ def test_the_force_closure_check_runs_its_finer_pyramids_compiled(
     assert_agree(r, python)
 
 
-def test_a_rebuilt_polytope_certifies_only_what_its_merged_planes_allow() -> None:
+def test_a_rebuilt_polytope_certifies_only_what_its_merged_planes_allow(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
     """qhull's merged planes on near-duplicate points missed their simplices' vertices by up to
     1.5e-2 of the scale, and the Python loop took their distances for a certified lower bound:
     on these four coincident soft fingers (found by the fuzz suite) its bracket lay above the
     support value h(u) of a direction the compiled loop asked. A rebuilt facet now certifies its
-    distance less that miss."""
+    distance less that miss. (The compiled loop hands the grasp back when it tries no other
+    support points at its torn step; when it does, it repairs the step itself, also certified.)"""
     pair = [[9.932045800551435] * 3] * 4
     points = [*pair, [9.932045800551435, 9.932045800551435, -4.192371519262585]]
     points += [[9.932045800551435, -8.562883582298632, 9.932045800551435], [9.932045872601014] * 3]
@@ -294,10 +333,14 @@ def test_a_rebuilt_polytope_certifies_only_what_its_merged_planes_allow() -> Non
         center=[0.22702347931901667, 6.777034352784591e-51, 0.9899931044140269],
     )
     oracle = SupportOracle.of(g, "l1")
+    repaired = quality(g, "l1")
+    monkeypatch.setattr(_compiled, "TEAR_REPAIRS", 0)
     runs = [quality(g, "l1", kernel=kernel) for kernel in ("compiled", "numpy")]
     for r in runs:
         assert_certified(r)
         assert r.details["rebuilds"] > 0
+    assert_certified(repaired)
+    runs.append(repaired)
     for r in runs:  # (each lower bound is below every support value either loop found)
         for other in runs:
             h = float(oracle.support(other.worst_direction)[0])

@@ -16,9 +16,10 @@ Python loop of :mod:`._loop` stays the readable reference; the two are tested ag
 and agree status for status: to rounding on pyramids, with overlapping certified brackets on exact
 cones (where rounding sends them along different, equally certified paths).
 
-A grasp whose polytope the compiled loop cannot update (a step torn after its retries, where the
-Python loop rebuilds the polytope with qhull) goes on in the Python loop from that polytope
-(:func:`handed_back`); every grasp runs the Python loop when the extension was not built (no C
+A step of a curved set torn after its retries (where the Python loop rebuilds the polytope with
+qhull) is tried again with other points beyond the same facet (:data:`TEAR_REPAIRS`). A grasp
+whose polytope the compiled loop still cannot update goes on in the Python loop from that
+polytope (:func:`handed_back`); every grasp runs the Python loop when the extension was not built (no C
 compiler at install). A curved set still undecided after
 :data:`~._loop.CLOSURE_CHECK_AFTER` steps comes back with its bracket so far (``closure_check``),
 where the Python loop asks the force-closure program: the same check is made here
@@ -216,6 +217,20 @@ def stack_wrenches(
     return wrenches, metric
 
 
+TEAR_REPAIRS = 14
+"""At a step of a curved set torn after its retries, the compiled loop tries this many other points
+beyond the same facet before it hands the grasp to the Python loop (whose qhull rebuild of a
+polytope of thousands of facets, and its own steps after it, cost more than the whole compiled
+run: 10-65 ms a grasp at 4 contacts, a quarter to a third of a 200-grasp batch's time): the
+support points along u turned towards (then away from) each of the facet's vertices, by the
+angle sqrt(lead / scale) (the lead: how far the first point lay beyond the facet), then that
+point pulled half and three quarters of the way towards the facet's centroid. Each is a point of
+W (the last two convex combinations of points of W) and each support value an upper bound, so
+the bracket stays certified; only the path differs from the Python loop's, which rebuilds
+instead. Of the 2,400 exact-cone and soft-finger grasps of the benchmark batches (4-12 contacts),
+none is handed back now (8 of the 800 at 4 contacts were), each with the Python loop's status."""
+
+
 @dataclass(frozen=True)
 class KernelSettings:
     """What the compiled loop reads by name: the batch's settings and the loop's constants.
@@ -227,6 +242,7 @@ class KernelSettings:
     time_limit: float
     max_iterations: int
     closure_check_after: int = 0
+    tear_repairs: int = 0
     rank_rtol: float = RANK_RTOL
     visible_rtol: float = VISIBLE_RTOL
     noise_rtol: float = NOISE_RTOL
@@ -240,7 +256,8 @@ class KernelSettings:
     ) -> KernelSettings:
         """The kernel's settings for a job of polyhedral or ``curved`` sets."""
         tol = settings.tol_for(curved)
-        return cls(tol, settings.time_limit, settings.max_iterations, check_after if curved else 0)
+        check, repairs = (check_after, TEAR_REPAIRS) if curved else (0, 0)
+        return cls(tol, settings.time_limit, settings.max_iterations, check, repairs)
 
 
 _workspaces = threading.local()
@@ -592,6 +609,7 @@ __all__ = [
     "CONTACT_CODES",
     "SET_KINDS",
     "STATUS_NAMES",
+    "TEAR_REPAIRS",
     "LoopSettings",
     "Outcomes",
     "StackJob",

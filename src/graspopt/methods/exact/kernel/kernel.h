@@ -15,8 +15,10 @@
  * a.y <= b with unit a; its distance from the origin in the original metric is b / |D a|. New facet
  * planes are computed from their own vertices: (Y - c) a' = 1 with c the interior point. The loop
  * keeps lower = the largest nearest-facet distance seen (a certified inner ball: P only grows) and
- * upper = the least support value h(u) asked, and stops as the Python loop does. Where the Python
- * loop would rebuild the polytope with qhull (a step torn after its retries), solve() reports
+ * upper = the least support value h(u) asked, and stops as the Python loop does. A step of a curved
+ * set torn after its retries is tried again with other points of W beyond the same facet
+ * (Settings.tear_repairs: graspopt.methods.exact._compiled.TEAR_REPAIRS). Where the Python
+ * loop would rebuild the polytope with qhull (a step still torn), solve() reports
  * FALLBACK for that grasp (and, for one grasp, can hand over the polytope's vertices) and the
  * Python loop goes on from there. Where the Python loop would put a
  * curved set to the force-closure program (still undecided after closure_check_after steps),
@@ -136,6 +138,7 @@ typedef struct { /* the loop's settings (graspopt.methods.exact and .polytope) *
     double tol, time_limit, rank_rtol, visible_rtol, noise_rtol, retry_factor;
     Py_ssize_t max_iterations, retries, initial_rows;
     Py_ssize_t closure_check_after; /* curved sets: CLOSURE_CHECK after this many steps (0: never) */
+    Py_ssize_t tear_repairs; /* curved sets: other support points tried at a torn step before FALLBACK */
 } Settings;
 
 typedef struct { /* what the loop ends with */

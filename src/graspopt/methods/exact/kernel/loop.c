@@ -192,12 +192,96 @@ static double scaled_beyond(const Poly *P, Py_ssize_t f, const double *w, double
     return beyond;
 }
 
+/* Q <= h(u), and the scaled set reaches h(u) / |D^-1 u| along D^-1 u: the bracket's upper bounds
+ * (graspopt.methods.exact._bracket.Bracket.bound_above). Returns the scaled upper bound. */
+static double bound_above(Py_ssize_t p, double h, const double *u, const double *metric, Outcome *out) {
+    double stretch = 0.0;
+    if (h < out->upper) {
+        out->upper = h;
+        memcpy(out->direction, u, sizeof(double) * p);
+    }
+    for (Py_ssize_t k = 0; k < p; k++) stretch += (u[k] / metric[k]) * (u[k] / metric[k]);
+    if (h / sqrt(stretch) < out->scaled_upper) out->scaled_upper = h / sqrt(stretch);
+    return out->scaled_upper;
+}
+
+/* v = u turned by the angle `turn` towards vertex `which` % p of facet f (its part across u, in the
+ * original coordinates; away from it for `which` >= p), unit; 0 when that vertex lies on the line
+ * of u (the origin, say). */
+static int turned_direction(const Poly *P, Py_ssize_t f, const double *u, Py_ssize_t which, double turn,
+                            double *v) {
+    Py_ssize_t p = P->p;
+    const double *y = P->vertices + P->facets[f * p + which % p] * p;
+    double along = 0.0, across = 0.0;
+    for (Py_ssize_t k = 0; k < p; k++) v[k] = y[k] / P->metric[k], along += v[k] * u[k];
+    for (Py_ssize_t k = 0; k < p; k++) v[k] -= along * u[k], across += v[k] * v[k];
+    across = sqrt(across);
+    if (!(across > 0) || !(turn > 0)) return 0;
+    double c = cos(turn), s = which / p % 2 ? -sin(turn) : sin(turn);
+    for (Py_ssize_t k = 0; k < p; k++) v[k] = c * u[k] + s * v[k] / across;
+    return 1;
+}
+
+/* The centroid of facet f's vertices (scaled coordinates). */
+static void facet_centroid(const Poly *P, Py_ssize_t f, double *c) {
+    Py_ssize_t p = P->p;
+    memset(c, 0, sizeof(double) * p);
+    for (Py_ssize_t j = 0; j < p; j++)
+        for (Py_ssize_t k = 0; k < p; k++) c[k] += P->vertices[P->facets[f * p + j] * p + k];
+    for (Py_ssize_t k = 0; k < p; k++) c[k] /= (double)p;
+}
+
+/* Add the scaled point y (size: its largest |component|; it lies beyond facet f by seed_beyond) to
+ * the polytope as vertex P->n_vertices, seen from f: a torn horizon is retried with stricter
+ * visibility (graspopt.methods.exact._polytope.InnerPolytope.add). On OK the heap and `nearest` are
+ * brought up to date. Returns the step's status (TORN after the retries). */
+static int insert_point(Poly *P, Scratch *scratch, Heap *heap, Workspace *ws, const Settings *cfg,
+                        Py_ssize_t f, const double *y, double size, double seed_beyond, double *scale,
+                        Py_ssize_t *n_facets, int origin_phase, double upper, Py_ssize_t *nearest) {
+    Py_ssize_t p = P->p;
+    if (P->n_vertices == P->vertex_capacity) {
+        if (!grow((void **)&P->vertices, sizeof(double) * P->vertex_capacity * p,
+                  sizeof(double) * 2 * P->vertex_capacity * p))
+            return NO_MEMORY;
+        P->vertex_capacity *= 2;
+    }
+    Py_ssize_t index = P->n_vertices;
+    memcpy(P->vertices + index * p, y, sizeof(double) * p);
+    double eps = cfg->visible_rtol * fmax(*scale, size), step_scale = fmax(fmax(*scale, size), 1e-300);
+    int step = TORN;
+    for (Py_ssize_t attempt = 0; attempt <= cfg->retries; attempt++) {
+        Py_ssize_t n_seen, n_new, first = P->n_slots;
+        while ((step = poly_step(P, scratch, index, f, eps, step_scale, &n_seen, &n_new)) == FULL)
+            if (!grow_facets(P)) return NO_MEMORY;
+        if (step == OK) {
+            P->n_vertices++;
+            if (size > *scale) *scale = size;
+            P->n_slots += n_new;
+            *n_facets += n_new - n_seen;
+            if (P->n_slots - *n_facets > 2 * *n_facets + 64) {
+                if (!compact(P, n_facets)) return NO_MEMORY;
+                heap_clear(heap);
+                first = 0;
+            }
+            if (origin_phase && !origin_keys_ready(ws, P->capacity, first, P->n_slots)) return NO_MEMORY;
+            double limit = heap_limit(upper);
+            if (!heap_fill(heap, P, first, limit)) return NO_MEMORY;
+            *nearest = nearest_row(heap, P, limit);
+            return *nearest < 0 ? NO_MEMORY : OK; /* (there are live rows: only memory fails) */
+        }
+        if (step != TORN) return step;
+        double next = eps * cfg->retry_factor, half = 0.5 * seed_beyond;
+        eps = next < half ? next : half;
+    }
+    return step;
+}
+
 /* One grasp, the whole loop, in the workspace. `out->direction` must have room for p doubles. */
 KERNEL_HIDDEN void solve_one(const WrenchSet *S, const double *metric, double tau, const Settings *cfg,
                       Workspace *ws, Outcome *out) {
     Py_ssize_t p = S->p;
     double simplex[(MAX_DIMENSION + 1) * MAX_DIMENSION], interior[MAX_DIMENSION];
-    double u[MAX_DIMENSION], point[MAX_DIMENSION], y[MAX_DIMENSION];
+    double u[MAX_DIMENSION], v[MAX_DIMENSION], point[MAX_DIMENSION], y[MAX_DIMENSION];
     double started = now(), deadline = started + cfg->time_limit;
     out->lower = 0.0, out->upper = INFINITY, out->iterations = 0, out->vertices = 0, out->facets = 0;
     out->seconds = 0.0, out->scaled_lower = 0.0, out->scaled_upper = INFINITY;
@@ -239,14 +323,8 @@ KERNEL_HIDDEN void solve_one(const WrenchSet *S, const double *metric, double ta
         }
         facet_direction(&P, f, u);
         if (distance > out->lower) out->lower = distance;
-        double h = support_point(S, u, point, 0), stretch = 0.0;
-        if (h < out->upper) {
-            out->upper = h;
-            memcpy(out->direction, u, sizeof(double) * p);
-        }
-        for (Py_ssize_t k = 0; k < p; k++) stretch += (u[k] / metric[k]) * (u[k] / metric[k]);
-        if (h / sqrt(stretch) < out->scaled_upper) out->scaled_upper = h / sqrt(stretch);
-        if (out->scaled_upper <= tau) {
+        double h = support_point(S, u, point, 0);
+        if (bound_above(p, h, u, metric, out) <= tau) {
             status = S_NOT_FORCE_CLOSURE;
             break;
         }
@@ -263,49 +341,41 @@ KERNEL_HIDDEN void solve_one(const WrenchSet *S, const double *metric, double ta
             status = S_CLOSURE_CHECK; /* (a curved set still undecided: the caller asks the program) */
             break;
         }
-        if (P.n_vertices == P.vertex_capacity) {
-            if (!grow((void **)&P.vertices, sizeof(double) * P.vertex_capacity * p,
-                      sizeof(double) * 2 * P.vertex_capacity * p)) {
-                status = S_NO_MEMORY;
-                break;
-            }
-            P.vertex_capacity *= 2;
-        }
-        Py_ssize_t index = P.n_vertices;
-        memcpy(P.vertices + index * p, y, sizeof(double) * p);
-        double eps = cfg->visible_rtol * fmax(scale, size), step_scale = fmax(fmax(scale, size), 1e-300);
-        int step = TORN;
-        for (Py_ssize_t attempt = 0; attempt <= cfg->retries; attempt++) {
-            Py_ssize_t n_seen, n_new, first = P.n_slots;
-            while ((step = poly_step(&P, &scratch, index, f, eps, step_scale, &n_seen, &n_new)) == FULL)
-                if (!grow_facets(&P)) {
-                    step = NO_MEMORY;
+        int step = insert_point(&P, &scratch, &heap, ws, cfg, f, y, size, seed_beyond, &scale, &n_facets,
+                                origin_phase, out->upper, &nearest);
+        for (Py_ssize_t repair = 0; step == TORN && S->k && repair < cfg->tear_repairs; repair++) {
+            /* a curved set: another point of W beyond facet f. First the support point along u
+             * turned towards one of f's vertices (or away from it), by an angle whose cosine costs
+             * it about half the lead; the last two tries, y pulled half and three quarters of the way
+             * towards f's centroid (in P, so the point stays in W), which leaves the facets about
+             * f, near-coplanar with y, clearly below it. */
+            double turned, *target = y;
+            Py_ssize_t pulls = cfg->tear_repairs > 2 ? 2 : cfg->tear_repairs;
+            if (repair >= cfg->tear_repairs - pulls) {
+                double pull = repair == cfg->tear_repairs - pulls ? 0.5 : 0.75;
+                facet_centroid(&P, f, v);
+                for (Py_ssize_t k = 0; k < p; k++) v[k] += (1.0 - pull) * (y[k] - v[k]);
+                turned = dot(p, P.normals + f * p, v) - P.offsets[f], size = max_abs(v, p), target = v;
+                if (!(turned > cfg->noise_rtol * fmax(scale, 1.0))) continue;
+            } else {
+                if (!turned_direction(&P, f, u, repair, sqrt(seed_beyond / fmax(scale, 1.0)), v)) continue;
+                h = support_point(S, v, point, 0);
+                if (bound_above(p, h, v, metric, out) <= tau) {
+                    status = S_NOT_FORCE_CLOSURE;
                     break;
                 }
-            if (step == OK) {
-                P.n_vertices++;
-                if (size > scale) scale = size;
-                P.n_slots += n_new;
-                n_facets += n_new - n_seen;
-                if (P.n_slots - n_facets > 2 * n_facets + 64) {
-                    if (!compact(&P, &n_facets)) {
-                        step = NO_MEMORY;
-                        break;
-                    }
-                    heap_clear(&heap);
-                    first = 0;
+                if (out->lower > 0 && out->upper - out->lower <= cfg->tol * out->upper) {
+                    status = S_OPTIMAL;
+                    break;
                 }
-                if (origin_phase && !origin_keys_ready(ws, P.capacity, first, P.n_slots)) step = NO_MEMORY;
-                double limit = heap_limit(out->upper);
-                if (!heap_fill(&heap, &P, first, limit)) step = NO_MEMORY;
-                nearest = nearest_row(&heap, &P, limit);
-                if (nearest < 0) step = NO_MEMORY; /* (there are live rows: only memory fails) */
-                break;
+                turned = scaled_beyond(&P, f, point, point, &size); /* (point becomes D w) */
+                if (turned <= cfg->noise_rtol * fmax(scale, 1.0) || turned == seed_beyond) continue;
+                target = point;
             }
-            if (step != TORN) break;
-            double next = eps * cfg->retry_factor, half = 0.5 * seed_beyond;
-            eps = next < half ? next : half;
+            step = insert_point(&P, &scratch, &heap, ws, cfg, f, target, size, turned, &scale, &n_facets,
+                                origin_phase, out->upper, &nearest);
         }
+        if (status == S_NOT_FORCE_CLOSURE || status == S_OPTIMAL) break;
         if (step == NOT_SEEN) { /* (cannot be: the seed is beyond by more than eps) */
             status = S_OPTIMAL;
             break;

@@ -176,6 +176,7 @@ static int read_settings(PyObject *obj, Settings *cfg) {
     struct { const char *name; Py_ssize_t *value; } counts[] = {
         {"max_iterations", &cfg->max_iterations}, {"retries", &cfg->retries},
         {"initial_rows", &cfg->initial_rows}, {"closure_check_after", &cfg->closure_check_after},
+        {"tear_repairs", &cfg->tear_repairs},
     };
     for (size_t k = 0; k < sizeof(reals) / sizeof(reals[0]); k++) {
         PyObject *v = PyObject_GetAttrString(obj, reals[k].name);
@@ -192,7 +193,7 @@ static int read_settings(PyObject *obj, Settings *cfg) {
         if (*counts[k].value == -1 && PyErr_Occurred()) return 0;
     }
     if (cfg->max_iterations < 1 || !(cfg->time_limit > 0) || !(cfg->tol >= 0) || cfg->retries < 0 ||
-        cfg->initial_rows < 1 || cfg->closure_check_after < 0) {
+        cfg->initial_rows < 1 || cfg->closure_check_after < 0 || cfg->tear_repairs < 0) {
         PyErr_SetString(PyExc_ValueError, "solve: settings out of range");
         return 0;
     }
