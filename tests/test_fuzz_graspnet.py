@@ -222,7 +222,10 @@ def _io_entry_points() -> dict[str, tuple[object, dict[str, object]]]:
     return points
 
 
-def test_every_argument_of_the_dataset_io_refuses_hostile_values() -> None:
+def test_every_argument_of_the_dataset_io_refuses_hostile_values(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.chdir(tmp_path)  # (a hostile path such as 'abc' is written where the test runs)
     from test_fuzz_inputs import FIXED_HOSTILE_VALUES, returns_or_raises_a_graspopt_error
 
     for call, arguments in _io_entry_points().values():
@@ -278,7 +281,10 @@ def _research_entry_points() -> dict[str, tuple[object, dict[str, object]]]:
     }
 
 
-def test_every_argument_of_the_graspnet_model_refuses_hostile_values() -> None:
+def test_every_argument_of_the_graspnet_model_refuses_hostile_values(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.chdir(tmp_path)  # (a hostile path such as 'abc' is written where the test runs)
     from test_fuzz_inputs import FIXED_HOSTILE_VALUES, returns_or_raises_a_graspopt_error
 
     for call, arguments in _research_entry_points().values():

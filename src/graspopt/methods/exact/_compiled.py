@@ -16,9 +16,10 @@ Python loop of :mod:`._loop` stays the readable reference; the two are tested ag
 and agree status for status: to rounding on pyramids, with overlapping certified brackets on exact
 cones (where rounding sends them along different, equally certified paths).
 
-A grasp whose polytope the compiled loop cannot update (a step torn after its retries, where the
-Python loop rebuilds the polytope with qhull) goes on in the Python loop from that polytope
-(:func:`handed_back`); every grasp runs the Python loop when the extension was not built (no C
+A step of a curved set torn after its retries (where the Python loop rebuilds the polytope with
+qhull) is tried again with other points beyond the same facet (:data:`TEAR_REPAIRS`). A grasp
+whose polytope the compiled loop still cannot update goes on in the Python loop from that
+polytope (:func:`handed_back`); every grasp runs the Python loop when the extension was not built (no C
 compiler at install). A curved set still undecided after
 :data:`~._loop.CLOSURE_CHECK_AFTER` steps comes back with its bracket so far (``closure_check``),
 where the Python loop asks the force-closure program: the same check is made here
@@ -216,6 +217,20 @@ def stack_wrenches(
     return wrenches, metric
 
 
+TEAR_REPAIRS = 14
+"""At a step of a curved set torn after its retries, the compiled loop tries this many other points
+beyond the same facet before it hands the grasp to the Python loop (whose qhull rebuild of a
+polytope of thousands of facets, and its own steps after it, cost more than the whole compiled
+run: 10-65 ms a grasp at 4 contacts, a quarter to a third of a 200-grasp batch's time): the
+support points along u turned towards (then away from) each of the facet's vertices, by the
+angle sqrt(lead / scale) (the lead: how far the first point lay beyond the facet), then that
+point pulled half and three quarters of the way towards the facet's centroid. Each is a point of
+W (the last two convex combinations of points of W) and each support value an upper bound, so
+the bracket stays certified; only the path differs from the Python loop's, which rebuilds
+instead. Of the 2,400 exact-cone and soft-finger grasps of the benchmark batches (4-12 contacts),
+none is handed back now (8 of the 800 at 4 contacts were), each with the Python loop's status."""
+
+
 @dataclass(frozen=True)
 class KernelSettings:
     """What the compiled loop reads by name: the batch's settings and the loop's constants.
@@ -227,6 +242,7 @@ class KernelSettings:
     time_limit: float
     max_iterations: int
     closure_check_after: int = 0
+    tear_repairs: int = 0
     rank_rtol: float = RANK_RTOL
     visible_rtol: float = VISIBLE_RTOL
     noise_rtol: float = NOISE_RTOL
@@ -240,7 +256,8 @@ class KernelSettings:
     ) -> KernelSettings:
         """The kernel's settings for a job of polyhedral or ``curved`` sets."""
         tol = settings.tol_for(curved)
-        return cls(tol, settings.time_limit, settings.max_iterations, check_after if curved else 0)
+        check, repairs = (check_after, TEAR_REPAIRS) if curved else (0, 0)
+        return cls(tol, settings.time_limit, settings.max_iterations, check, repairs)
 
 
 _workspaces = threading.local()
@@ -449,6 +466,16 @@ def pyramid_runs(
     return results_of(grasps, force_set, out, quick, time.perf_counter(), curved=False)
 
 
+def pyramid_run(pyramid: Grasp, force_set: ForceSet, settings: LoopSettings) -> QualityResult:
+    """:func:`pyramid_runs` on one pyramid grasp of the force-closure check."""
+    if not handles(pyramid, force_set):
+        return exact_quality(
+            pyramid, force_set, tol=SANDWICH_TOL, time_limit=settings.time_limit
+        )  # (a set the compiled loop does not take: the Python loop, as the check would run it)
+    (result,) = pyramid_runs(GraspStack.of([pyramid]), [pyramid], force_set, settings)
+    return result
+
+
 @dataclass(frozen=True)
 class SandwichGrasps(Sequence[Grasp]):
     """The pyramids around the cones (``side`` 0) or inscribed (1) of :func:`~._loop.sandwich_grasps`.
@@ -542,14 +569,21 @@ def closure_checked(
     """The result of a curved set the compiled loop stopped for the force-closure check.
 
     The check is the Python loop's (:func:`~._loop.certify_curved_miss`, within what is left of
-    ``time_limit`` after the loop's ``seconds``). A certified miss ends the run; otherwise the
+    ``time_limit`` after the loop's ``seconds``), with its pyramid grasps run by the compiled loop
+    (:func:`pyramid_run`: the finer pyramids around the cones, 128 and 1,024 edges, took the
+    Python loop some 0.14 s a grasp at 4 contacts under L∞, half of a 200-grasp batch's time
+    for the two grasps that needed them). A certified miss ends the run; otherwise the
     loop goes on, as the Python loop's does: the grasp is run again with the check off (the
     compiled loop repeats its first steps exactly, in a fraction of the check's time), and that
     run's result, its time added, is the grasp's.
     """
     began = time.perf_counter()
     deadline = began + settings.time_limit - seconds
-    certificate = certify_curved_miss(grasp, force_set, bracket, deadline, sandwich)
+
+    def pyramids(pyramid: Grasp, seconds: float) -> QualityResult:
+        return pyramid_run(pyramid, force_set, replace(settings, time_limit=seconds))
+
+    certificate = certify_curved_miss(grasp, force_set, bracket, deadline, sandwich, pyramids)
     spent = seconds + time.perf_counter() - began
     if certificate is not None:
         bracket.scaled_lower = 0.0  # (as the Python loop leaves it on a miss)
@@ -575,6 +609,7 @@ __all__ = [
     "CONTACT_CODES",
     "SET_KINDS",
     "STATUS_NAMES",
+    "TEAR_REPAIRS",
     "LoopSettings",
     "Outcomes",
     "StackJob",
@@ -584,6 +619,7 @@ __all__ = [
     "handed_back",
     "handles",
     "job_members",
+    "pyramid_run",
     "pyramid_runs",
     "results_of",
     "run_stack_job",
