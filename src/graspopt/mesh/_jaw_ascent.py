@@ -30,13 +30,14 @@ from ..core._arrays import FloatArray, check_option, whole_number
 from ..core._grasp import Grasp
 from ..errors import InvalidGraspError
 from ..methods import QualityBatch, quality_many
-from ._checks import flag, friction, instance, same_mesh
+from ._checks import flag, friction, instance
 from ._closing import JawContacts, close_jaws
 from ._gripper import CollisionChecker, ParallelJawGripper
 from ._objects import MeshObject
 from ._pose_derivatives import jaw_derivatives
 from ._poses import GraspPoses
 from ._raycast import RayCaster
+from ._sampler import ray_tools
 
 START_RADIUS = 0.05
 """The first trust radius of every grasp, in the scaled pose (a move of 5 % of the object's size
@@ -205,16 +206,7 @@ def ascend_jaws(
     rounds = whole_number(rounds, "rounds", minimum=1, maximum=10_000)
     coefficient = gripper.mu if mu is None else friction(mu)
     show = flag(progress, "progress")
-    if caster is None:
-        caster = RayCaster(obj.vertices, obj.faces)
-    same_mesh(instance(caster, RayCaster, "caster"), obj, "caster")
-    if checker is None:
-        checker = CollisionChecker(obj.vertices, obj.faces, gripper)
-    same_mesh(instance(checker, CollisionChecker, "checker"), obj, "checker")
-    if checker.gripper != gripper:
-        raise InvalidGraspError(
-            f"checker was built for another gripper ({checker.gripper}) than {gripper}"
-        )
+    caster, checker = ray_tools(obj, gripper, caster, checker)
     setup = _Setup(
         obj,
         gripper,

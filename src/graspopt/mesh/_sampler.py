@@ -165,6 +165,23 @@ def _checked_settings(
     )
 
 
+def ray_tools(
+    obj: MeshObject, gripper: ParallelJawGripper, caster: Any, checker: Any
+) -> tuple[RayCaster, CollisionChecker]:
+    """The caster and checker given, checked to be of ``obj`` (and ``gripper``), or new ones."""
+    if caster is None:
+        caster = RayCaster(obj.vertices, obj.faces)
+    same_mesh(instance(caster, RayCaster, "caster"), obj, "caster")
+    if checker is None:
+        checker = CollisionChecker(obj.vertices, obj.faces, gripper)
+    same_mesh(instance(checker, CollisionChecker, "checker"), obj, "checker")
+    if checker.gripper != gripper:
+        raise InvalidGraspError(
+            f"checker was built for another gripper ({checker.gripper}) than {gripper}"
+        )
+    return caster, checker
+
+
 def sample_grasps(
     obj: MeshObject,
     gripper: ParallelJawGripper,
@@ -252,16 +269,7 @@ def sample_grasps(
     settings = _checked_settings(
         gripper, n, seed, mu, approach_angles, flush_fraction, min_distance, max_rounds, batch
     )
-    if caster is None:
-        caster = RayCaster(obj.vertices, obj.faces)
-    same_mesh(instance(caster, RayCaster, "caster"), obj, "caster")
-    if checker is None:
-        checker = CollisionChecker(obj.vertices, obj.faces, gripper)
-    same_mesh(instance(checker, CollisionChecker, "checker"), obj, "checker")
-    if checker.gripper != gripper:
-        raise InvalidGraspError(
-            f"checker was built for another gripper ({checker.gripper}) than {gripper}"
-        )
+    caster, checker = ray_tools(obj, gripper, caster, checker)
     sampler = _Sampler(obj, gripper, settings, caster, checker)
     sampler.run()
     return sampler.result(time.perf_counter() - start)
